@@ -1,0 +1,67 @@
+# gp toolkit — plain Makefile.  Parts of the tree add their own rules in mk/*.mk.
+
+VERSION    = 0.1.0
+PREFIX    ?= /usr/local
+BINDIR     = $(PREFIX)/bin
+LIBEXECDIR = $(PREFIX)/libexec/gp
+SHAREDIR   = $(PREFIX)/share/gp
+MANDIR     = $(PREFIX)/share/man
+
+CXX       ?= g++
+CXXFLAGS  ?= -O2 -g
+CXXFLAGS  += -std=c++17 -Wall -Wextra -Wno-unused-parameter -pthread
+CPPFLAGS  += -Ilib -DGP_VERSION=\"$(VERSION)\" -DdDOUBLE
+LDLIBS    += -pthread
+
+# Debian packages the project needs; each mk/*.mk adds its own.
+DEBS = g++ make gawk libgtest-dev
+
+# Built programs (bin/NAME from bin/NAME.cc) and scripts; mk/*.mk append.
+PROGRAMS =
+SCRIPTS  =
+MANPAGES =
+UNIT_TESTS =
+BENCHES =
+CLEAN =
+
+all: build
+
+include mk/*.mk
+
+build: $(PROGRAMS)
+
+deps:
+	@missing=""; for p in $(DEBS); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -z "$$missing" ]; then exit 0; fi; \
+	if [ "$$(id -u)" = 0 ]; then \
+	  echo "make deps: installing$$missing" >&2; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >&2; \
+	else \
+	  echo "make deps: run as root: apt-get install$$missing" >&2; exit 1; \
+	fi
+
+test: deps
+	@$(MAKE) --no-print-directory build $(UNIT_TESTS)
+	@sh tests/run $(UNIT_TESTS)
+
+bench: deps
+	@$(MAKE) --no-print-directory build $(BENCHES)
+	@sh bench/run
+
+demo: deps
+	@$(MAKE) --no-print-directory build
+	@sh share/sh/demo
+
+install: build
+	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
+	for f in $(PROGRAMS) $(SCRIPTS); do cp $$f $(DESTDIR)$(BINDIR)/; done
+	cp -R share/characters share/configs share/awk share/sh $(DESTDIR)$(SHAREDIR)/
+	[ ! -d lib/python ] || { mkdir -p $(DESTDIR)$(SHAREDIR)/python && cp -R lib/python/. $(DESTDIR)$(SHAREDIR)/python/; }
+	for m in $(MANPAGES); do s=$${m##*.}; cp $$m $(DESTDIR)$(MANDIR)/man$$s/; done
+
+clean:
+	rm -f $(PROGRAMS) $(UNIT_TESTS) $(BENCHES) $(CLEAN) lib/*/*.o bin/*.o tests/unit/*.o bench/*.o
+
+.PHONY: all build deps test bench demo install clean

@@ -1,0 +1,27 @@
+// gp-breed: makes the next generation from selected parents.
+#include "gp/cli.hpp"
+#include "gp/evolve.hpp"
+
+static const char usage[] =
+    "usage: gp-breed -c CFG [-s SEED] [-g GEN] [--KEY=VALUE ...] [FILE|-]\n"
+    "Breeds generation GEN+1 (GEN defaults to the parents' generation) by\n"
+    "crossover, mutation and copying; each child records its parents and op.\n";
+
+int main(int argc, char** argv) {
+	return gp::run_tool("gp-breed", usage, {}, argc, argv, [](gp::Cli& cli) {
+		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
+		std::string input = cli.args.empty() ? "-" : cli.args[0];
+		auto problem = gp::load_problem(cli.cfg);
+		auto parents = gp::read_population(input, problem->nodes(), int(cli.cfg.integer("nodeLimit")));
+		int gen = cli.generation ? cli.generation : parents[0].gen;
+		// Parents are reused in turn when there are fewer than `population`.
+		size_t want = size_t(cli.cfg.integer("population")), have = parents.size();
+		for (size_t k = have; k < want; k++) parents.push_back(parents[k % have]);
+		if (parents.size() > want) parents.resize(want);
+		auto children = gp::breed(parents, *problem, cli.cfg, gen + 1);
+		std::string text;
+		for (const auto& ind : children) gp::write_individual(text, ind, problem->nodes());
+		gp::write_stdout(text);
+		return 0;
+	});
+}

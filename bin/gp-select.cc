@@ -1,0 +1,49 @@
+// gp-select: tournament selection of parents, the N best, and stats lines.
+#include <cstdio>
+#include <sys/stat.h>
+
+#include "gp/cli.hpp"
+#include "gp/evolve.hpp"
+
+static const char usage[] =
+    "usage: gp-select -c CFG [-s SEED] [-g GEN] [--best N] [--stats FILE] [--KEY=VALUE ...] [FILE|-]\n"
+    "Writes the parents of the next generation chosen by tournament, or with\n"
+    "--best N the N fittest, best first.  --stats appends Penalty lines.\n";
+
+static void append_stats(const std::string& path, const std::vector<gp::Individual>& pop,
+                         const std::vector<std::string>& terms, int cycle) {
+	struct stat st;
+	bool header = stat(path.c_str(), &st) != 0 || st.st_size == 0;
+	std::string text = gp::stats_lines(pop, terms, cycle, header);
+	FILE* f = std::fopen(path.c_str(), "a");
+	if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0)
+		throw std::runtime_error("cannot append stats to " + path);
+}
+
+int main(int argc, char** argv) {
+	return gp::run_tool("gp-select", usage, {{"--best", true}, {"--stats", true}}, argc, argv, [](gp::Cli& cli) {
+		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
+		std::string input = cli.args.empty() ? "-" : cli.args[0];
+		auto problem = gp::load_problem(cli.cfg);
+		auto pop = gp::read_population(input, problem->nodes(), int(cli.cfg.integer("nodeLimit")));
+		auto terms = problem->term_names();
+		gp::check_scored(pop, terms, input == "-" ? "<stdin>" : input);
+		int gen = cli.generation ? cli.generation : pop[0].gen;
+		long group_gens = std::max(1L, cli.cfg.integer("groupGenerations"));
+		int cycle = cli.cfg.str("evolutionType") == "multiGroup" ? int((gen - 1) / group_gens + 1) : 1;
+		if (cli.has("--stats")) append_stats(cli.get("--stats"), pop, terms, cycle);
+		std::vector<gp::Individual> out;
+		if (cli.has("--best")) {
+			long n = cli.get_int("--best");
+			if (n < 0) throw gp::UsageError("--best needs a count of 0 or more");
+			out = gp::ranked(pop);
+			if (long(out.size()) > n) out.resize(n);
+		} else {
+			out = gp::tournament_select(pop, cli.cfg, gen + 1);
+		}
+		std::string text;
+		for (const auto& ind : out) gp::write_individual(text, ind, problem->nodes());
+		gp::write_stdout(text);
+		return 0;
+	});
+}

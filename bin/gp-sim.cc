@@ -1,0 +1,46 @@
+// gp-sim: scores each record of a stream and writes it back with its fitness.
+#include <cstdio>
+
+#include "gp/cli.hpp"
+#include "gp/score.hpp"
+#include "sim/trace.hpp"
+
+static const char usage[] =
+    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--KEY=VALUE ...] [FILE|-]\n"
+    "Scores every record and writes it back with (fitness X) and (terms ...).\n";
+
+int main(int argc, char** argv) {
+	return gp::run_tool("gp-sim", usage, {{"--trace", true}}, argc, argv, [](gp::Cli& cli) {
+		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
+		std::string input = cli.args.empty() ? "-" : cli.args[0];
+		auto problem = gp::load_problem(cli.cfg);
+		auto pop = gp::read_population(input, problem->nodes(), int(cli.cfg.integer("nodeLimit")));
+		gp::EvalContext ctx;
+		ctx.seed = uint64_t(cli.cfg.integer("seed"));
+		ctx.generations = int(cli.cfg.integer("generations"));
+		ctx.generation = cli.generation;
+		std::function<void(size_t)> progress;
+		if (cli.show_progress())
+			progress = [&](size_t done) { std::fprintf(stderr, "\rgp-sim: %zu/%zu scored", done, pop.size()); };
+		gp::score_population(pop, *problem, ctx, cli.generation == 0, cli.jobs, progress);
+		if (progress) std::fprintf(stderr, "\n");
+		if (cli.has("--trace") && !pop.empty()) {
+			auto* tracer = dynamic_cast<const sim::TracingProblem*>(problem.get());
+			if (!tracer) throw std::runtime_error("--trace needs a physics character");
+			if (cli.generation == 0) ctx.generation = pop[0].gen;
+			sim::Trace trace;
+			tracer->trace(pop[0], ctx, &trace);
+			std::string text;
+			sim::write_trace(text, trace);
+			std::string path = cli.get("--trace"), tmp = path + ".tmp";
+			FILE* f = std::fopen(tmp.c_str(), "w");
+			if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0 ||
+			    std::rename(tmp.c_str(), path.c_str()) != 0)
+				throw std::runtime_error("cannot write trace " + path);
+		}
+		std::string out;
+		for (const auto& ind : pop) gp::write_individual(out, ind, problem->nodes());
+		gp::write_stdout(out);
+		return 0;
+	});
+}

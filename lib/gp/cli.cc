@@ -1,0 +1,106 @@
+#include "gp/cli.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <unistd.h>
+
+namespace gp {
+
+static long to_long(const std::string& opt, const std::string& v) {
+	char* end = nullptr;
+	errno = 0;
+	long n = std::strtol(v.c_str(), &end, 10);
+	if (v.empty() || *end || errno) throw UsageError("option " + opt + " needs an integer, not '" + v + "'");
+	return n;
+}
+
+long Cli::get_int(const std::string& opt) const { return to_long(opt, get(opt)); }
+
+bool Cli::show_progress() const { return verbose || isatty(2); }
+
+void write_stdout(const std::string& s) {
+	if (std::fwrite(s.data(), 1, s.size(), stdout) != s.size() || std::fflush(stdout) != 0)
+		throw std::runtime_error(std::string("write error: ") + std::strerror(errno));
+}
+
+int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>& own, int argc, char** argv,
+             const std::function<int(Cli&)>& body) {
+	Cli cli;
+	cli.tool = tool;
+	try {
+		std::string config_path;
+		std::vector<std::string> overrides;
+		bool print_config = false;
+		for (int i = 1; i < argc; i++) {
+			std::string a = argv[i];
+			auto value = [&](const std::string& name) -> std::string {
+				if (i + 1 >= argc) throw UsageError("option " + name + " needs a value");
+				return argv[++i];
+			};
+			if (a == "-h" || a == "--help") {
+				std::printf("%s", usage);
+				return 0;
+			}
+			if (a == "--version") {
+				std::printf("%s (gp toolkit) %s\n", tool, GP_VERSION);
+				return 0;
+			}
+			if (a == "--") {
+				for (i++; i < argc; i++) cli.args.push_back(argv[i]);
+				break;
+			}
+			const ToolOption* match = nullptr;
+			std::string inline_value;
+			bool has_inline = false;
+			for (const ToolOption& o : own) {
+				std::string n = o.name;
+				if (a == n) match = &o;
+				else if (o.takes_value && a.compare(0, n.size() + 1, n + "=") == 0 && n[1] == '-')
+					match = &o, inline_value = a.substr(n.size() + 1), has_inline = true;
+				if (match) break;
+			}
+			if (match) {
+				cli.options[match->name] = match->takes_value ? (has_inline ? inline_value : value(a)) : "1";
+			} else if (a == "-c") {
+				config_path = value(a);
+			} else if (a == "-s") {
+				overrides.push_back("seed=" + value(a));
+			} else if (a == "-g") {
+				cli.generation = int(to_long(a, value(a)));
+				if (cli.generation < 1) throw UsageError("generations are numbered from 1");
+			} else if (a == "-j") {
+				cli.jobs = int(to_long(a, value(a)));
+				if (cli.jobs < 1) throw UsageError("-j needs at least 1");
+			} else if (a == "--print-config") {
+				print_config = true;
+			} else if (a == "-v") {
+				cli.verbose = true;
+			} else if (a.size() > 2 && a.compare(0, 2, "--") == 0 && a.find('=') != std::string::npos) {
+				overrides.push_back(a.substr(2));
+			} else if (a.size() > 1 && a[0] == '-') {
+				throw UsageError("unknown option '" + a + "'");
+			} else {
+				cli.args.push_back(a);
+			}
+		}
+		if (!config_path.empty()) cli.cfg.load(config_path);
+		for (const std::string& o : overrides) cli.cfg.set_override(o);
+		if (print_config) {
+			write_stdout(cli.cfg.dump());
+			return 0;
+		}
+		return body(cli);
+	} catch (const UsageError& e) {
+		std::fprintf(stderr, "%s: %s\n%s", tool, e.what(), usage);
+		return 2;
+	} catch (const InputError& e) {
+		std::fprintf(stderr, "%s: %s: %s\n", tool, e.where().c_str(), e.what());
+		return 1;
+	} catch (const std::exception& e) {
+		std::fprintf(stderr, "%s: %s\n", tool, e.what());
+		return 1;
+	}
+}
+
+}  // namespace gp

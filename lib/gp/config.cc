@@ -1,0 +1,229 @@
+#include "gp/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace gp {
+
+namespace {
+
+enum class Type { Int, Number, String, Flag, Choice };
+
+struct KeyInfo {
+	const char* name;
+	Type type;
+	const char* fallback;  // default value
+	const char* choices;   // Choice: space-separated words
+};
+
+// Every key the toolkit knows, with its default.  The thesis's keys (its
+// appendix B.2) come first.
+const KeyInfo keys[] = {
+    {"character", Type::String, "quartic", nullptr},
+    {"population", Type::Int, "500", nullptr},
+    {"generations", Type::Int, "50", nullptr},
+    {"tournamentSize", Type::Int, "7", nullptr},
+    {"nodeLimit", Type::Int, "100", nullptr},
+    {"crowding", Type::Flag, "0", nullptr},
+    {"crowdGenerations", Type::Int, "0", nullptr},
+    {"evolutionType", Type::Choice, "singleGroup", "singleGroup multiGroup"},
+    {"groupGenerations", Type::Int, "10", nullptr},
+    {"numGroups", Type::Int, "1", nullptr},
+    {"mutationFraction", Type::Number, "0.1", nullptr},
+    {"recombinationFraction", Type::Number, "0.8", nullptr},
+    {"initMutationFraction", Type::Number, "0.2", nullptr},
+    {"initRecombinationFraction", Type::Number, "0.6", nullptr},
+    {"perGenerationOutput", Type::Int, "9", nullptr},
+    {"finalGenerationOutput", Type::Int, "20", nullptr},
+    {"heightLimit", Type::Number, "10", nullptr},
+    {"maxSteps", Type::Int, "1000", nullptr},
+    {"worldGravity", Type::Number, "-9.81", nullptr},
+    {"worldCFM", Type::Number, "1e-5", nullptr},
+    {"worldERP", Type::Number, "0.2", nullptr},
+    {"worldSurfaceLayer", Type::Number, "0.001", nullptr},
+    {"worldMCVel", Type::Number, "infinite", nullptr},
+    {"cSoftCFM", Type::Number, "0.001", nullptr},
+    {"cSoftERP", Type::Number, "0.4", nullptr},
+    {"cMu", Type::Number, "infinite", nullptr},
+    {"cBounce", Type::Number, "0.05", nullptr},
+    {"cBounceVel", Type::Number, "0.5", nullptr},
+    // Beyond the thesis.
+    {"seed", Type::Int, "1", nullptr},
+    {"stepSize", Type::Number, "0.01", nullptr},
+    {"worldStepper", Type::Choice, "step", "step quick"},
+    {"constMean", Type::Number, "0", nullptr},
+    {"constDeviation", Type::Number, "1", nullptr},
+    {"sshloginfile", Type::String, "", nullptr},
+    {"parallelJobs", Type::Int, "0", nullptr},
+};
+
+const char* node_names[] = {"Add", "Sub",   "Mul",     "Div",     "Iflz", "Sin", "Cos", "Max", "Min",
+                            "Fmod", "Const", "Joint",   "Contact", "Balance", "Time", "Set", "Input"};
+
+const KeyInfo* find_key(const std::string& name) {
+	for (const KeyInfo& k : keys)
+		if (name == k.name) return &k;
+	return nullptr;
+}
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+	std::vector<size_t> row(b.size() + 1);
+	for (size_t j = 0; j <= b.size(); j++) row[j] = j;
+	for (size_t i = 1; i <= a.size(); i++) {
+		size_t diag = row[0];
+		row[0] = i;
+		for (size_t j = 1; j <= b.size(); j++) {
+			size_t up = row[j];
+			bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+			row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
+			diag = up;
+		}
+	}
+	return row[b.size()];
+}
+
+bool parse_value(const KeyInfo& k, const std::string& v, std::string& why) {
+	double d;
+	switch (k.type) {
+	case Type::Int:
+		if (!parse_number(v, d) || d != std::floor(d) || !std::isfinite(d)) return why = "an integer", false;
+		if (d < 0) return why = "a non-negative integer", false;
+		return true;
+	case Type::Number:
+		if (v == "infinite" || v == "infinity") return true;
+		if (!parse_number(v, d) || std::isnan(d)) return why = "a number or 'infinite'", false;
+		return true;
+	case Type::Flag:
+		if (v != "0" && v != "1") return why = "0 or 1", false;
+		return true;
+	case Type::Choice: {
+		std::istringstream in(k.choices);
+		std::string c;
+		while (in >> c)
+			if (c == v) return true;
+		return why = std::string("one of: ") + k.choices, false;
+	}
+	case Type::String:
+		if (v.empty()) return why = "a value", false;
+		return true;
+	}
+	return false;
+}
+
+}  // namespace
+
+bool is_node_config_name(const std::string& name) {
+	for (const char* n : node_names)
+		if (name == n) return true;
+	return false;
+}
+
+std::vector<std::string> Config::known_keys() {
+	std::vector<std::string> v;
+	for (const KeyInfo& k : keys) v.push_back(k.name);
+	for (const char* n : node_names) v.push_back(n);
+	return v;
+}
+
+std::string Config::nearest_key(const std::string& key) {
+	std::string best;
+	size_t best_d = size_t(-1);
+	for (const std::string& k : known_keys()) {
+		size_t d = edit_distance(key, k);
+		if (d < best_d) best_d = d, best = k;
+	}
+	return best;
+}
+
+void Config::set(const std::string& key, const std::string& value, const std::string& source, int line, int col) {
+	if (is_node_config_name(key)) {
+		if (value != "0" && value != "1")
+			throw InputError(source, line, col, "node switch '" + key + "' takes 0 or 1, not '" + value + "'");
+		node_switches_.emplace_back(key, value == "1");
+		return;
+	}
+	const KeyInfo* k = find_key(key);
+	if (!k) throw InputError(source, line, col, "unknown key '" + key + "' (did you mean '" + nearest_key(key) + "'?)");
+	std::string why;
+	if (!parse_value(*k, value, why))
+		throw InputError(source, line, col, "bad value '" + value + "' for " + key + ": expected " + why);
+	values_[key] = value;
+}
+
+void Config::load(const std::string& path) {
+	std::string text = read_file(path);
+	size_t slash = path.rfind('/');
+	base_dir_ = slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
+	std::istringstream in(text);
+	std::string line;
+	int lineno = 0;
+	while (std::getline(in, line)) {
+		lineno++;
+		size_t hash = line.find('#');
+		if (hash != std::string::npos) line.erase(hash);
+		size_t b = line.find_first_not_of(" \t\r");
+		if (b == std::string::npos) continue;
+		size_t e = line.find_first_of(" \t\r", b);
+		std::string key = line.substr(b, e - b);
+		std::string value;
+		if (e != std::string::npos) {
+			size_t vb = line.find_first_not_of(" \t\r", e);
+			if (vb != std::string::npos) {
+				size_t ve = line.find_last_not_of(" \t\r");
+				value = line.substr(vb, ve - vb + 1);
+			}
+		}
+		if (value.empty()) throw InputError(path, lineno, int(b + 1), "key '" + key + "' has no value");
+		if (value.find_first_of(" \t") != std::string::npos && find_key(key) && find_key(key)->type != Type::String)
+			throw InputError(path, lineno, int(b + 1), "key '" + key + "' takes one value, got '" + value + "'");
+		set(key, value, path, lineno, int(b + 1));
+	}
+}
+
+void Config::set_override(const std::string& kv) {
+	size_t eq = kv.find('=');
+	if (eq == std::string::npos) throw InputError("command line", 0, 0, "override '--" + kv + "' needs =VALUE");
+	set(kv.substr(0, eq), kv.substr(eq + 1), "command line", 0, 0);
+}
+
+bool Config::has(const std::string& key) const { return values_.count(key) > 0; }
+
+std::string Config::str(const std::string& key) const {
+	auto it = values_.find(key);
+	if (it != values_.end()) return it->second;
+	const KeyInfo* k = find_key(key);
+	return k ? k->fallback : "";
+}
+
+double Config::number(const std::string& key) const {
+	std::string v = str(key);
+	if (v == "infinite" || v == "infinity") return INFINITY;
+	double d = 0;
+	parse_number(v, d);
+	return d;
+}
+
+long Config::integer(const std::string& key) const { return long(number(key)); }
+
+bool Config::flag(const std::string& key) const { return str(key) == "1"; }
+
+std::string Config::dump() const {
+	std::string out;
+	for (const KeyInfo& k : keys) {
+		std::string v = str(k.name);
+		// A character given as a relative path is made absolute, so the dump
+		// reads the same from any directory.
+		if (v.size() && std::string(k.name) == "character" && v[0] != '/' &&
+		    (v.find('/') != std::string::npos || (v.size() > 3 && v.compare(v.size() - 3, 3, ".sx") == 0))) {
+			char* abs = realpath((base_dir_ + "/" + v).c_str(), nullptr);
+			if (abs) v = abs, free(abs);
+		}
+		if (!v.empty()) out += std::string(k.name) + " " + v + "\n";
+	}
+	for (const auto& s : node_switches_) out += s.first + (s.second ? " 1\n" : " 0\n");
+	return out;
+}
+
+}  // namespace gp

@@ -1,0 +1,47 @@
+// One config parser for every tool: "key value" lines, '#' comments, and
+// --key=value overrides from the command line.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gp/sexpr.hpp"
+
+namespace gp {
+
+class Config {
+public:
+	// Reads a file; throws InputError at the line of an unknown key or bad
+	// value, suggesting the nearest known key.
+	void load(const std::string& path);
+	// Applies one "key=value" override given on the command line.
+	void set_override(const std::string& key_value);
+	void set(const std::string& key, const std::string& value, const std::string& source, int line, int col);
+
+	bool has(const std::string& key) const;
+	std::string str(const std::string& key) const;
+	long integer(const std::string& key) const;
+	double number(const std::string& key) const;  // "infinite" reads as infinity
+	bool flag(const std::string& key) const;
+
+	// Node switches given as "Name 0" / "Name 1", in file order.
+	const std::vector<std::pair<std::string, bool>>& node_switches() const { return node_switches_; }
+	// The whole config in "key value" form, keys in a fixed order.
+	std::string dump() const;
+	// The directory of the loaded file, for paths relative to it.
+	const std::string& base_dir() const { return base_dir_; }
+
+	static std::vector<std::string> known_keys();
+	static std::string nearest_key(const std::string& key);
+
+private:
+	std::map<std::string, std::string> values_;
+	std::vector<std::pair<std::string, bool>> node_switches_;
+	std::string base_dir_ = ".";
+};
+
+// Node config names every problem may switch (used to accept "Sin 0" before
+// the problem is known).
+bool is_node_config_name(const std::string& name);
+
+}  // namespace gp

@@ -1,0 +1,206 @@
+#include "gp/evolve.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "gp/ops.hpp"
+
+namespace gp {
+
+namespace {
+
+int node_limit(const Config& cfg) {
+	long n = cfg.integer("nodeLimit");
+	if (n < 3) throw std::runtime_error("nodeLimit must be at least 3");
+	return int(n);
+}
+
+// Counts of each operator for n individuals; crossover counts are even.
+void split_counts(long n, double recombination, double mutation, long* n_cross, long* n_mut) {
+	if (recombination < 0 || mutation < 0 || recombination + mutation > 1 + 1e-12)
+		throw std::runtime_error("recombination and mutation fractions must be non-negative and sum to at most 1");
+	*n_cross = long(std::floor(n * recombination + 1e-9)) / 2 * 2;
+	*n_mut = std::min(n - *n_cross, long(std::llround(n * mutation)));
+}
+
+// Makes children [first, first + count) of `out` from `parents` (one
+// group's), child i of the group using the operator its index falls in.
+void breed_group(const std::vector<const Individual*>& parents, const Problem& p, const Config& cfg, int gen,
+                 long first_index, std::vector<Individual>& out) {
+	uint64_t seed = uint64_t(cfg.integer("seed"));
+	int limit = node_limit(cfg);
+	long n = long(parents.size());
+	long n_cross, n_mut;
+	split_counts(n, cfg.number("recombinationFraction"), cfg.number("mutationFraction"), &n_cross, &n_mut);
+	for (long i = 0; i < n; i++) {
+		Individual child = *parents[i];
+		child.id = make_id(gen, first_index + i);
+		child.gen = gen;
+		child.parents = {parents[i]->id};
+		child.scored = false;
+		child.terms.clear();
+		child.extra.clear();
+		if (i < n_cross) {
+			if (i % 2 == 1) continue;  // made with its partner below
+			Individual other = *parents[i + 1];
+			Rng rng(seed, gen, child.id, "crossover");
+			crossover_individuals(child, other, rng, limit);
+			child.op = "crossover";
+			child.parents.push_back(parents[i + 1]->id);
+			other.id = make_id(gen, first_index + i + 1);
+			other.gen = gen;
+			other.op = "crossover";
+			other.parents = {parents[i + 1]->id, parents[i]->id};
+			other.scored = false;
+			other.terms.clear();
+			other.extra.clear();
+			out.push_back(std::move(child));
+			out.push_back(std::move(other));
+			continue;
+		}
+		if (i < n_cross + n_mut) {
+			Rng rng(seed, gen, child.id, "mutation");
+			if (!mutate_individual(child, p.nodes(), rng, limit, &child.op)) child.op = "copy";
+		} else {
+			child.op = "copy";
+		}
+		out.push_back(std::move(child));
+	}
+}
+
+std::map<int, std::vector<const Individual*>> by_group(const std::vector<Individual>& pop) {
+	std::map<int, std::vector<const Individual*>> groups;
+	for (const Individual& ind : pop) groups[ind.group].push_back(&ind);
+	return groups;
+}
+
+}  // namespace
+
+std::vector<Individual> ranked(std::vector<Individual> pop) {
+	std::sort(pop.begin(), pop.end(), fitter);
+	return pop;
+}
+
+std::vector<Individual> init_population(const Problem& p, const Config& cfg, const std::vector<Individual>* samples) {
+	long n = cfg.integer("population");
+	if (n < 1) throw std::runtime_error("population must be at least 1");
+	int limit = node_limit(cfg);
+	uint64_t seed = uint64_t(cfg.integer("seed"));
+	long groups = cfg.str("evolutionType") == "multiGroup" ? std::max(1L, cfg.integer("numGroups")) : 1;
+	if (p.nodes().terminals().empty()) throw std::runtime_error("every terminal node is switched off");
+	auto names = p.controller_names();
+
+	long n_cross = 0, n_mut = 0;
+	if (samples && !samples->empty())
+		split_counts(n, cfg.number("initRecombinationFraction"), cfg.number("initMutationFraction"), &n_cross, &n_mut);
+	long n_random = n - n_cross - n_mut;
+	long half = (n_random + 1) / 2;  // grown ones; the others are full
+
+	std::vector<Individual> pop;
+	pop.reserve(n);
+	for (long k = 0; k < n; k++) {
+		std::string id = make_id(1, k);
+		Rng rng(seed, 1, id, "init");
+		Individual ind;
+		if (k < n_cross) {
+			const Individual& a = (*samples)[rng.below(samples->size())];
+			const Individual& b = (*samples)[rng.below(samples->size())];
+			Individual other = b;
+			ind = a;
+			crossover_individuals(ind, other, rng, limit);
+			ind.op = "crossover";
+			ind.parents = {a.id, b.id};
+		} else if (k < n_cross + n_mut) {
+			const Individual& a = (*samples)[rng.below(samples->size())];
+			ind = a;
+			if (!mutate_individual(ind, p.nodes(), rng, limit, &ind.op)) ind.op = "copy";
+			ind.parents = {a.id};
+		} else {
+			// Ramped: node limits spread evenly from 3 to nodeLimit, the
+			// same ramp for the grown half and the full half.
+			long r = k - n_cross - n_mut;
+			bool full = r % 2 == 1;
+			long slot = r / 2, slots = full ? n_random - half : half;
+			int l = slots > 1 ? int(3 + std::llround(double(limit - 3) * slot / double(slots - 1))) : limit;
+			ind = random_individual(p.nodes(), names, rng, l, full);
+		}
+		ind.id = id;
+		ind.gen = 1;
+		ind.group = int(k % groups);
+		ind.scored = false;
+		ind.terms.clear();
+		ind.extra.clear();
+		pop.push_back(std::move(ind));
+	}
+	return pop;
+}
+
+std::vector<Individual> tournament_select(const std::vector<Individual>& scored, const Config& cfg, int next_gen) {
+	long size = cfg.integer("tournamentSize");
+	if (size < 1) throw std::runtime_error("tournamentSize must be at least 1");
+	uint64_t seed = uint64_t(cfg.integer("seed"));
+	std::vector<Individual> sorted = ranked(scored);
+	auto groups = by_group(sorted);
+	std::vector<Individual> out;
+	out.reserve(scored.size());
+	long slot = 0;
+	for (auto& [group, members] : groups) {
+		for (size_t i = 0; i < members.size(); i++, slot++) {
+			Rng rng(seed, next_gen, make_id(next_gen, slot), "tournament");
+			// Members are sorted best first, so the winner is the lowest index drawn.
+			size_t best = members.size();
+			for (long t = 0; t < size; t++) best = std::min(best, size_t(rng.below(members.size())));
+			out.push_back(*members[best]);
+		}
+	}
+	return out;
+}
+
+std::vector<Individual> breed(const std::vector<Individual>& parents, const Problem& p, const Config& cfg, int next_gen) {
+	std::vector<Individual> out;
+	out.reserve(parents.size());
+	long first = 0;
+	for (auto& [group, members] : by_group(parents)) {
+		breed_group(members, p, cfg, next_gen, first, out);
+		first += long(members.size());
+	}
+	return out;
+}
+
+std::string stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms, int cycle,
+                        bool header) {
+	std::string out;
+	if (header) {
+		out += "Penalty cycle group generation rank";
+		for (const std::string& t : terms) out += ' ' + t;
+		out += " fitness\n";
+	}
+	std::vector<Individual> sorted = ranked(pop);
+	std::map<int, long> rank;
+	for (const Individual& ind : sorted) {
+		out += "Penalty " + std::to_string(cycle) + ' ' + std::to_string(ind.group) + ' ' + std::to_string(ind.gen) + ' ' +
+		       std::to_string(++rank[ind.group]);
+		for (const auto& t : ind.terms) out += ' ', append_number(out, t.second);
+		out += ' ';
+		append_number(out, ind.fitness);
+		out += '\n';
+	}
+	return out;
+}
+
+void check_scored(const std::vector<Individual>& pop, const std::vector<std::string>& terms, const std::string& source) {
+	for (const Individual& ind : pop) {
+		if (!ind.scored) throw InputError(source, 0, 0, "record " + ind.id + " has no (fitness ...): score it with gp-sim first");
+		if (ind.terms.size() != terms.size())
+			throw InputError(source, 0, 0, "record " + ind.id + " has " + std::to_string(ind.terms.size()) +
+			                                   " terms, the problem declares " + std::to_string(terms.size()));
+		for (size_t i = 0; i < terms.size(); i++)
+			if (ind.terms[i].first != terms[i])
+				throw InputError(source, 0, 0, "record " + ind.id + ": term " + std::to_string(i + 1) + " is '" +
+				                                   ind.terms[i].first + "', expected '" + terms[i] + "'");
+	}
+}
+
+}  // namespace gp

@@ -1,0 +1,49 @@
+// An individual: one record of a stream.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gp/sexpr.hpp"
+#include "gp/tree.hpp"
+
+namespace gp {
+
+struct Controller {
+	std::string name;
+	Tree tree;
+};
+
+struct Individual {
+	std::string id;  // "g3.i17"
+	int gen = 0;
+	int group = 0;
+	std::string op;  // "random", "crossover", "grow", "copy" ...
+	std::vector<std::string> parents;
+	bool scored = false;
+	double fitness = 0;
+	std::vector<std::pair<std::string, double>> terms;
+	std::vector<Controller> controllers;
+	std::vector<Sexp> extra;  // fields this toolkit does not know, passed through unchanged
+
+	Controller* controller(const std::string& name);
+	const Controller* controller(const std::string& name) const;
+	size_t node_count() const;
+};
+
+// Reads one `(ind ...)` record; `node_limit` > 0 rejects larger controllers.
+Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::string& source, int node_limit);
+// Writes one record on one line, with a trailing newline.
+void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes);
+
+// Reads every record of a file ("-" for standard input).
+std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit);
+
+// "g3.i17" for generation 3, index 17.
+std::string make_id(int gen, long index);
+
+// Orders individuals best first: higher fitness, then id, so ties are
+// broken the same way everywhere.
+bool fitter(const Individual& a, const Individual& b);
+
+}  // namespace gp

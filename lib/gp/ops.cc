@@ -1,0 +1,214 @@
+#include "gp/ops.hpp"
+
+#include <algorithm>
+
+namespace gp {
+
+namespace {
+
+// Appends a random subtree of at most `budget` nodes to out, in prefix
+// order.  With force_function the root is a function (when one fits).
+void grow_into(std::vector<Node>& out, const NodeSet& set, Rng& rng, int budget, bool force_function) {
+	auto funcs = set.functions();
+	auto terms = set.terminals();
+	int used = 0, pending = 1;
+	bool first = true;
+	std::vector<const NodeKind*> fitting;
+	while (pending > 0) {
+		fitting.clear();
+		for (const NodeKind* f : funcs)
+			if (used + pending + f->arity <= budget) fitting.push_back(f);
+		const NodeKind* k;
+		size_t choices = fitting.size() + (first && force_function && !fitting.empty() ? 0 : terms.size());
+		size_t pick = rng.below(choices);
+		k = pick < fitting.size() ? fitting[pick] : terms[pick - fitting.size()];
+		out.push_back(set.make(*k, rng));
+		used++;
+		pending += k->arity - 1;
+		first = false;
+	}
+}
+
+// Index of a random node: a function with probability 0.9 when there is one
+// (Koza's bias, so crossover moves more than single leaves).
+size_t pick_point(const Tree& t, Rng& rng, bool bias) {
+	size_t n = t.size();
+	if (!bias || n == 1) return rng.below(n);
+	size_t funcs = 0;
+	for (const Node& x : t.nodes) funcs += x.arity > 0;
+	bool want_function = funcs > 0 && rng.chance(0.9);
+	size_t count = want_function ? funcs : n - funcs;
+	size_t k = rng.below(count);
+	for (size_t i = 0; i < n; i++)
+		if ((t.nodes[i].arity > 0) == want_function && k-- == 0) return i;
+	return 0;
+}
+
+// Replaces the subtree at i with `with`.
+void splice(Tree& t, size_t i, const Node* with, size_t with_size) {
+	size_t old = t.nodes[i].size;
+	std::vector<Node> out;
+	out.reserve(t.size() - old + with_size);
+	out.insert(out.end(), t.nodes.begin(), t.nodes.begin() + i);
+	out.insert(out.end(), with, with + with_size);
+	out.insert(out.end(), t.nodes.begin() + i + old, t.nodes.end());
+	t.nodes.swap(out);
+	fix_sizes(t);
+}
+
+template <class Pred>
+bool pick_matching(const Tree& t, Rng& rng, Pred pred, size_t* at) {
+	size_t count = 0;
+	for (const Node& n : t.nodes) count += pred(n);
+	if (count == 0) return false;
+	size_t k = rng.below(count);
+	for (size_t i = 0; i < t.size(); i++)
+		if (pred(t.nodes[i]) && k-- == 0) return *at = i, true;
+	return false;
+}
+
+bool grow_mutation(Tree& t, const NodeSet& set, Rng& rng, int limit) {
+	size_t at;
+	if (!pick_matching(t, rng, [](const Node& n) { return n.arity == 0; }, &at)) return false;
+	int budget = limit - int(t.size()) + 1;
+	if (budget < 1 + set.min_function_arity() || set.functions().empty()) return false;
+	std::vector<Node> branch;
+	grow_into(branch, set, rng, budget, true);
+	splice(t, at, branch.data(), branch.size());
+	return true;
+}
+
+bool shrink_mutation(Tree& t, const NodeSet& set, Rng& rng) {
+	size_t at;
+	auto terms = set.terminals();
+	if (terms.empty() || !pick_matching(t, rng, [](const Node& n) { return n.arity > 0; }, &at)) return false;
+	Node leaf = set.make(*terms[rng.below(terms.size())], rng);
+	splice(t, at, &leaf, 1);
+	return true;
+}
+
+bool switch_mutation(Tree& t, Rng& rng) {
+	// Two disjoint subtrees trade places.
+	for (int attempt = 0; attempt < 10; attempt++) {
+		size_t a = rng.below(t.size()), b = rng.below(t.size());
+		if (a > b) std::swap(a, b);
+		if (a == b || b < a + t.nodes[a].size) continue;  // same, or b inside a
+		size_t sa = t.nodes[a].size, sb = t.nodes[b].size;
+		std::vector<Node> out;
+		out.reserve(t.size());
+		out.insert(out.end(), t.nodes.begin(), t.nodes.begin() + a);
+		out.insert(out.end(), t.nodes.begin() + b, t.nodes.begin() + b + sb);
+		out.insert(out.end(), t.nodes.begin() + a + sa, t.nodes.begin() + b);
+		out.insert(out.end(), t.nodes.begin() + a, t.nodes.begin() + a + sa);
+		out.insert(out.end(), t.nodes.begin() + b + sb, t.nodes.end());
+		t.nodes.swap(out);
+		fix_sizes(t);
+		return true;
+	}
+	return false;
+}
+
+bool cycle_mutation(Tree& t, const NodeSet& set, Rng& rng) {
+	size_t at = rng.below(t.size());
+	Node& n = t.nodes[at];
+	std::vector<const NodeKind*> same;
+	const NodeKind* now = set.kind_of(n);
+	for (const NodeKind& k : set.kinds())
+		if (k.enabled && k.arity == n.arity && (&k != now || k.op == Op::Const)) same.push_back(&k);
+	if (same.empty()) return false;
+	Node fresh = set.make(*same[rng.below(same.size())], rng);
+	fresh.size = n.size;
+	n = fresh;
+	return true;
+}
+
+}  // namespace
+
+Tree grow_tree(const NodeSet& set, Rng& rng, int limit) {
+	Tree t;
+	grow_into(t.nodes, set, rng, std::max(limit, 1), false);
+	fix_sizes(t);
+	return t;
+}
+
+Tree full_tree(const NodeSet& set, Rng& rng, int limit) {
+	Tree t = grow_tree(set, rng, limit);
+	int min_arity = set.min_function_arity();
+	if (min_arity == 0) return t;
+	// Each pass replaces one terminal, so this ends within `limit` passes.
+	while (int(t.size()) + min_arity <= limit) {
+		if (!grow_mutation(t, set, rng, limit)) break;
+	}
+	return t;
+}
+
+bool crossover(Tree& a, Tree& b, Rng& rng, int limit) {
+	for (int attempt = 0; attempt < 10; attempt++) {
+		size_t pa = pick_point(a, rng, true), pb = pick_point(b, rng, true);
+		size_t sa = a.nodes[pa].size, sb = b.nodes[pb].size;
+		if (a.size() - sa + sb > size_t(limit) || b.size() - sb + sa > size_t(limit)) continue;
+		std::vector<Node> from_a(a.nodes.begin() + pa, a.nodes.begin() + pa + sa);
+		std::vector<Node> from_b(b.nodes.begin() + pb, b.nodes.begin() + pb + sb);
+		splice(a, pa, from_b.data(), from_b.size());
+		splice(b, pb, from_a.data(), from_a.size());
+		return true;
+	}
+	return false;
+}
+
+const char* mutation_name(Mutation m) {
+	switch (m) {
+	case Mutation::Grow: return "grow";
+	case Mutation::Shrink: return "shrink";
+	case Mutation::Switch: return "switch";
+	case Mutation::Cycle: return "cycle";
+	}
+	return "?";
+}
+
+bool mutate(Tree& t, Mutation m, const NodeSet& set, Rng& rng, int limit) {
+	switch (m) {
+	case Mutation::Grow: return grow_mutation(t, set, rng, limit);
+	case Mutation::Shrink: return shrink_mutation(t, set, rng);
+	case Mutation::Switch: return switch_mutation(t, rng);
+	case Mutation::Cycle: return cycle_mutation(t, set, rng);
+	}
+	return false;
+}
+
+bool mutate_any(Tree& t, const NodeSet& set, Rng& rng, int limit, Mutation* used) {
+	Mutation order[4] = {Mutation::Grow, Mutation::Shrink, Mutation::Switch, Mutation::Cycle};
+	for (int i = 3; i > 0; i--) std::swap(order[i], order[rng.below(i + 1)]);
+	for (Mutation m : order)
+		if (mutate(t, m, set, rng, limit)) return *used = m, true;
+	return false;
+}
+
+bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit) {
+	std::vector<std::pair<Controller*, Controller*>> shared;
+	for (Controller& ca : a.controllers)
+		if (Controller* cb = b.controller(ca.name)) shared.emplace_back(&ca, cb);
+	if (shared.empty()) return false;
+	auto& pick = shared[rng.below(shared.size())];
+	return crossover(pick.first->tree, pick.second->tree, rng, limit);
+}
+
+bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op) {
+	if (ind.controllers.empty()) return false;
+	Controller& c = ind.controllers[rng.below(ind.controllers.size())];
+	Mutation m;
+	if (!mutate_any(c.tree, set, rng, limit, &m)) return false;
+	*op = mutation_name(m);
+	return true;
+}
+
+Individual random_individual(const NodeSet& set, const std::vector<std::string>& controllers, Rng& rng, int limit,
+                             bool full) {
+	Individual ind;
+	ind.op = full ? "init-full" : "init-grow";
+	for (const std::string& name : controllers)
+		ind.controllers.push_back(Controller{name, full ? full_tree(set, rng, limit) : grow_tree(set, rng, limit)});
+	return ind;
+}
+
+}  // namespace gp

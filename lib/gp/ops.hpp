@@ -1,0 +1,39 @@
+// Tree generation and the genetic operators, all within a node limit.
+#pragma once
+#include "gp/individual.hpp"
+#include "gp/rng.hpp"
+#include "gp/tree.hpp"
+
+namespace gp {
+
+// "Grow": pick kinds at random until every branch ends in a terminal,
+// never exceeding `limit` nodes.
+Tree grow_tree(const NodeSet& set, Rng& rng, int limit);
+// "Full" as the thesis defines it: grow, then while below the limit replace a
+// random terminal with a function and grow again.
+Tree full_tree(const NodeSet& set, Rng& rng, int limit);
+
+// Subtree crossover of a and b in place.  Children never exceed `limit`; when
+// no fitting pair of points is found the parents are left unchanged and
+// false is returned.
+bool crossover(Tree& a, Tree& b, Rng& rng, int limit);
+
+enum class Mutation { Grow, Shrink, Switch, Cycle };
+const char* mutation_name(Mutation m);
+// Applies one mutation in place; false when it does not apply to this tree.
+bool mutate(Tree& t, Mutation m, const NodeSet& set, Rng& rng, int limit);
+// Tries the four mutations in random order until one applies; returns the
+// one used, or false when none does.
+bool mutate_any(Tree& t, const NodeSet& set, Rng& rng, int limit, Mutation* used);
+
+// Crosses one controller name the two individuals share (only controllers of
+// the same name recombine).
+bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit);
+// Mutates one controller picked at random; the op name is stored in *op.
+bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op);
+
+// A random individual with every named controller grown (or full) to `limit`.
+Individual random_individual(const NodeSet& set, const std::vector<std::string>& controllers, Rng& rng, int limit,
+                             bool full);
+
+}  // namespace gp

@@ -1,0 +1,56 @@
+// A problem scores individuals.  Regression and physics plug in side by side.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gp/config.hpp"
+#include "gp/individual.hpp"
+#include "gp/tree.hpp"
+
+namespace gp {
+
+struct EvalContext {
+	uint64_t seed = 1;
+	int generation = 1;   // g, from 1
+	int generations = 1;  // G
+	double phi() const;   // sqrt(g / G)
+};
+
+struct Score {
+	double fitness = 0;
+	std::vector<double> terms;  // in term_names() order
+	bool failed = false;        // broke a hard constraint, or a non-finite value
+	long steps = 0;             // simulation steps (or points) used
+};
+
+// Per-worker scoring state (an ODE world, say).  One per thread.
+class Evaluator {
+public:
+	virtual ~Evaluator() = default;
+	virtual Score evaluate(const Individual& ind, const EvalContext& ctx) = 0;
+};
+
+class Problem {
+public:
+	virtual ~Problem() = default;
+	virtual const NodeSet& nodes() const = 0;
+	// Names of the controllers every individual carries, in order.
+	virtual std::vector<std::string> controller_names() const = 0;
+	// Terms written in (terms ...) and stats lines, goal first.
+	virtual std::vector<std::string> term_names() const = 0;
+	virtual std::unique_ptr<Evaluator> make_evaluator() const = 0;
+};
+
+// The directory holding characters/, configs/, awk/: $GP_SHARE, else found
+// beside the running binary (../share or ../share/gp).
+std::string share_dir();
+// Resolves a character name ("quartic", "biped-feet") or a path to a file.
+std::string find_character(const std::string& name, const std::string& config_dir);
+
+// Loads the problem the config's `character` names, with node switches and
+// constant settings applied.  Throws InputError on a bad file.
+std::unique_ptr<Problem> load_problem(const Config& cfg);
+
+}  // namespace gp

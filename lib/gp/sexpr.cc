@@ -1,0 +1,175 @@
+#include "gp/sexpr.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace gp {
+
+std::string InputError::where() const {
+	std::string s = source;
+	if (line > 0) s += ":" + std::to_string(line) + ":" + std::to_string(col);
+	return s;
+}
+
+static const std::string empty_string;
+
+const std::string& Sexp::head() const {
+	if (is_list && !items.empty() && items[0].is_atom()) return items[0].atom;
+	return empty_string;
+}
+
+const Sexp* Sexp::find(std::string_view name) const {
+	for (size_t i = 1; i < items.size(); i++)
+		if (items[i].head() == name) return &items[i];
+	return nullptr;
+}
+
+Sexp* Sexp::find(std::string_view name) {
+	return const_cast<Sexp*>(static_cast<const Sexp*>(this)->find(name));
+}
+
+Reader::Reader(std::string text, std::string source) : text_(std::move(text)), source_(std::move(source)) {}
+
+void Reader::skip_space() {
+	while (pos_ < text_.size()) {
+		char c = text_[pos_];
+		if (c == ';') {
+			while (pos_ < text_.size() && text_[pos_] != '\n') pos_++, col_++;
+		} else if (c == '\n') {
+			pos_++, line_++, col_ = 1;
+		} else if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+			pos_++, col_++;
+		} else {
+			break;
+		}
+	}
+}
+
+bool Reader::next(Sexp& out) {
+	skip_space();
+	if (pos_ >= text_.size()) return false;
+	out = parse();
+	return true;
+}
+
+static bool is_delimiter(char c) {
+	return c == '(' || c == ')' || c == ';' || c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+
+Sexp Reader::parse() {
+	// Iterative, so a deeply nested (or hostile) input cannot overflow the stack.
+	std::vector<Sexp> stack;
+	for (;;) {
+		skip_space();
+		if (pos_ >= text_.size()) {
+			if (stack.empty()) throw error(line_, col_, "unexpected end of input");
+			const Sexp& open = stack.back();
+			throw error(line_, col_, "unexpected end of input: '(' opened at " + std::to_string(open.line) + ":" +
+			                             std::to_string(open.col) + " is not closed");
+		}
+		char c = text_[pos_];
+		Sexp done;
+		if (c == '(') {
+			Sexp l = Sexp::make_list();
+			l.line = line_, l.col = col_;
+			stack.push_back(std::move(l));
+			pos_++, col_++;
+			continue;
+		} else if (c == ')') {
+			if (stack.empty()) throw error(line_, col_, "unexpected ')'");
+			done = std::move(stack.back());
+			stack.pop_back();
+			pos_++, col_++;
+		} else {
+			size_t start = pos_;
+			int scol = col_;
+			if (c == '"') {
+				// Quoted atoms keep their quotes so they pass through unchanged.
+				pos_++;
+				while (pos_ < text_.size() && text_[pos_] != '"' && text_[pos_] != '\n') pos_ += text_[pos_] == '\\' ? 2 : 1;
+				if (pos_ >= text_.size() || text_[pos_] != '"') throw error(line_, scol, "unterminated string");
+				pos_++;
+			} else {
+				while (pos_ < text_.size() && !is_delimiter(text_[pos_])) pos_++;
+			}
+			col_ += int(pos_ - start);
+			done = Sexp::make_atom(text_.substr(start, pos_ - start));
+			done.line = line_, done.col = scol;
+		}
+		if (stack.empty()) return done;
+		stack.back().items.push_back(std::move(done));
+	}
+}
+
+std::string read_file(const std::string& path) {
+	FILE* f = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
+	if (!f) throw InputError(path, 0, 0, std::strerror(errno));
+	std::string text;
+	char buf[1 << 16];
+	size_t n;
+	while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+	bool bad = std::ferror(f);
+	if (f != stdin) std::fclose(f);
+	if (bad) throw InputError(path, 0, 0, "read error");
+	return text;
+}
+
+std::vector<Sexp> parse_all(const std::string& text, const std::string& source) {
+	Reader r(text, source);
+	std::vector<Sexp> all;
+	Sexp s;
+	while (r.next(s)) all.push_back(std::move(s));
+	return all;
+}
+
+void write(std::string& out, const Sexp& s) {
+	if (!s.is_list) {
+		out += s.atom;
+		return;
+	}
+	out += '(';
+	for (size_t i = 0; i < s.items.size(); i++) {
+		if (i) out += ' ';
+		write(out, s.items[i]);
+	}
+	out += ')';
+}
+
+std::string to_string(const Sexp& s) {
+	std::string out;
+	write(out, s);
+	return out;
+}
+
+void append_number(std::string& out, double v) {
+	if (std::isnan(v)) { out += "nan"; return; }
+	if (std::isinf(v)) { out += v < 0 ? "-inf" : "inf"; return; }
+	if (v == 0) v = 0;  // no "-0"
+	char buf[32];
+	auto r = std::to_chars(buf, buf + sizeof buf, v);
+	out.append(buf, r.ptr);
+}
+
+std::string format_number(double v) {
+	std::string s;
+	append_number(s, v);
+	return s;
+}
+
+bool parse_number(const std::string& text, double& out) {
+	if (text.empty()) return false;
+	if (text == "inf" || text == "+inf") { out = INFINITY; return true; }
+	if (text == "-inf") { out = -INFINITY; return true; }
+	if (text == "nan") { out = NAN; return true; }
+	const char* b = text.data();
+	const char* e = b + text.size();
+	if (*b == '+') b++;
+	auto r = std::from_chars(b, e, out);
+	return r.ec == std::errc() && r.ptr == e;
+}
+
+}  // namespace gp

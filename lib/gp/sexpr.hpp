@@ -1,0 +1,72 @@
+// One S-expression reader and writer for every tool.
+#pragma once
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gp {
+
+// An error in some input, with the place it was found.  Tools print it as
+// "tool: source:line:col: message".
+struct InputError : std::runtime_error {
+	std::string source;
+	int line, col;
+	InputError(std::string src, int l, int c, const std::string& msg)
+	    : std::runtime_error(msg), source(std::move(src)), line(l), col(c) {}
+	std::string where() const;  // "source:line:col"
+};
+
+// A parsed S-expression: an atom or a list.
+struct Sexp {
+	bool is_list = false;
+	std::string atom;
+	std::vector<Sexp> items;
+	int line = 0, col = 0;
+
+	static Sexp make_atom(std::string text) { Sexp s; s.atom = std::move(text); return s; }
+	static Sexp make_list(std::vector<Sexp> items = {}) { Sexp s; s.is_list = true; s.items = std::move(items); return s; }
+
+	bool is_atom() const { return !is_list; }
+	// The head atom of a list, or "" when there is none.
+	const std::string& head() const;
+	// The first sub-list whose head is `name`, or nullptr.
+	const Sexp* find(std::string_view name) const;
+	Sexp* find(std::string_view name);
+};
+
+// Reads top-level expressions one after another.  Accepts any whitespace,
+// ';' comments to the end of a line, and expressions spanning many lines.
+class Reader {
+public:
+	Reader(std::string text, std::string source);
+	// Reads the next top-level expression; false at the end of input.
+	bool next(Sexp& out);
+	const std::string& source() const { return source_; }
+	InputError error(int line, int col, const std::string& msg) const { return InputError(source_, line, col, msg); }
+
+private:
+	void skip_space();
+	Sexp parse();
+	std::string text_, source_;
+	size_t pos_ = 0;
+	int line_ = 1, col_ = 1;
+};
+
+// Reads a whole file ("-" is standard input) into a string; throws
+// InputError naming the file when it cannot be read.
+std::string read_file(const std::string& path);
+// Parses every top-level expression of `text`.
+std::vector<Sexp> parse_all(const std::string& text, const std::string& source);
+
+// Writes on one line: "(a b (c d))".
+void write(std::string& out, const Sexp& s);
+std::string to_string(const Sexp& s);
+
+// Shortest decimal form that reads back to the same double.
+std::string format_number(double v);
+void append_number(std::string& out, double v);
+// Parses a number atom (also "inf", "-inf", "nan"); false when not a number.
+bool parse_number(const std::string& text, double& out);
+
+}  // namespace gp

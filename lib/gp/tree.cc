@@ -1,0 +1,241 @@
+#include "gp/tree.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gp {
+
+bool Tree::operator==(const Tree& o) const {
+	if (nodes.size() != o.nodes.size()) return false;
+	for (size_t i = 0; i < nodes.size(); i++) {
+		const Node &a = nodes[i], &b = o.nodes[i];
+		if (a.op != b.op || a.index != b.index || a.arity != b.arity) return false;
+		if (a.op == Op::Const && a.value != b.value) return false;
+	}
+	return true;
+}
+
+void fix_sizes(Tree& t) {
+	// Walk backwards: a node's size is one plus the sizes of its arity children,
+	// which sit on the stack in order.
+	std::vector<uint32_t> stack;
+	for (size_t i = t.nodes.size(); i-- > 0;) {
+		Node& n = t.nodes[i];
+		uint32_t size = 1;
+		for (int k = 0; k < n.arity; k++) {
+			size += stack.back();
+			stack.pop_back();
+		}
+		n.size = size;
+		stack.push_back(size);
+	}
+}
+
+void NodeSet::add_standard() {
+	struct S { const char *cfg, *sym; Op op; int arity; };
+	static const S standard[] = {
+	    {"Add", "+", Op::Add, 2},       {"Sub", "-", Op::Sub, 2},    {"Mul", "*", Op::Mul, 2},
+	    {"Div", "/", Op::Div, 2},       {"Iflz", "iflz", Op::Iflz, 3}, {"Sin", "sin", Op::Sin, 1},
+	    {"Cos", "cos", Op::Cos, 1},     {"Max", "max", Op::Max, 2},  {"Min", "min", Op::Min, 2},
+	    {"Fmod", "fmod", Op::Fmod, 2},  {"Const", "", Op::Const, 0},
+	};
+	for (const S& s : standard) kinds_.push_back(NodeKind{s.cfg, s.sym, "", s.op, s.arity, 0, true});
+}
+
+void NodeSet::add_input(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
+	kinds_.push_back(NodeKind{config_name, symbol, param, Op::Input, 0, index, true});
+}
+
+void NodeSet::add_set(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
+	kinds_.push_back(NodeKind{config_name, symbol, param, Op::Set, 1, index, true});
+}
+
+bool NodeSet::enable(const std::string& config_name, bool on) {
+	bool found = false;
+	for (NodeKind& k : kinds_)
+		if (k.config_name == config_name) k.enabled = on, found = true;
+	return found;
+}
+
+bool NodeSet::has_config_name(const std::string& config_name) const {
+	for (const NodeKind& k : kinds_)
+		if (k.config_name == config_name) return true;
+	return false;
+}
+
+std::vector<std::string> NodeSet::config_names() const {
+	std::vector<std::string> names;
+	for (const NodeKind& k : kinds_)
+		if (std::find(names.begin(), names.end(), k.config_name) == names.end()) names.push_back(k.config_name);
+	return names;
+}
+
+std::vector<const NodeKind*> NodeSet::functions() const {
+	std::vector<const NodeKind*> v;
+	for (const NodeKind& k : kinds_)
+		if (k.enabled && k.arity > 0) v.push_back(&k);
+	return v;
+}
+
+std::vector<const NodeKind*> NodeSet::terminals() const {
+	std::vector<const NodeKind*> v;
+	for (const NodeKind& k : kinds_)
+		if (k.enabled && k.arity == 0) v.push_back(&k);
+	return v;
+}
+
+int NodeSet::min_function_arity() const {
+	int m = 0;
+	for (const NodeKind* k : functions())
+		if (m == 0 || k->arity < m) m = k->arity;
+	return m;
+}
+
+Node NodeSet::make(const NodeKind& k, Rng& rng) const {
+	Node n{k.op, uint8_t(k.arity), uint16_t(k.index), 1, 0.0};
+	if (k.op == Op::Const) n.value = rng.normal(const_mean, const_dev);
+	return n;
+}
+
+const NodeKind* NodeSet::kind_of(const Node& n) const {
+	for (const NodeKind& k : kinds_)
+		if (k.op == n.op && (k.op != Op::Input && k.op != Op::Set ? true : k.index == n.index)) return &k;
+	return nullptr;
+}
+
+const NodeKind* NodeSet::lookup(const std::string& symbol, const std::string& param, bool has_param) const {
+	for (const NodeKind& k : kinds_) {
+		if (k.op == Op::Const || k.symbol != symbol) continue;
+		if (has_param ? k.param == param : k.param.empty()) return &k;
+	}
+	return nullptr;
+}
+
+Tree NodeSet::parse(const Sexp& root, const std::string& source) const {
+	Tree t;
+	// Iterative pre-order walk; trees can be deep.
+	std::vector<const Sexp*> todo{&root};
+	while (!todo.empty()) {
+		const Sexp* s = todo.back();
+		todo.pop_back();
+		auto fail = [&](const Sexp& at, const std::string& msg) { return InputError(source, at.line, at.col, msg); };
+		if (s->is_atom()) {
+			double v;
+			if (parse_number(s->atom, v)) {
+				if (!std::isfinite(v)) throw fail(*s, "constant '" + s->atom + "' is not finite");
+				t.nodes.push_back(Node{Op::Const, 0, 0, 1, v});
+				continue;
+			}
+			const NodeKind* k = lookup(s->atom, "", false);
+			if (!k) throw fail(*s, "unknown node '" + s->atom + "'");
+			if (k->arity != 0) throw fail(*s, "node '" + s->atom + "' takes " + std::to_string(k->arity) + " inputs; write it as a list");
+			t.nodes.push_back(Node{k->op, 0, uint16_t(k->index), 1, 0});
+			continue;
+		}
+		if (s->items.empty() || !s->items[0].is_atom()) throw fail(*s, "expected a node name after '('");
+		const std::string& sym = s->items[0].atom;
+		size_t first = 1;
+		const NodeKind* k = nullptr;
+		if (s->items.size() > 1 && s->items[1].is_atom()) {
+			k = lookup(sym, s->items[1].atom, true);
+			if (k) first = 2;
+		}
+		if (!k) k = lookup(sym, "", false);
+		if (!k) {
+			std::string what = sym;
+			if (s->items.size() > 1 && s->items[1].is_atom()) what += " " + s->items[1].atom;
+			throw fail(s->items[0], "unknown node '" + what + "'");
+		}
+		int given = int(s->items.size() - first);
+		if (given != k->arity)
+			throw fail(*s, "node '" + sym + "' takes " + std::to_string(k->arity) + " input" + (k->arity == 1 ? "" : "s") +
+			                   ", got " + std::to_string(given));
+		t.nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
+		for (size_t i = s->items.size(); i-- > first;) todo.push_back(&s->items[i]);
+	}
+	fix_sizes(t);
+	return t;
+}
+
+static void write_node(std::string& out, const NodeSet& set, const Tree& t, size_t& i) {
+	const Node& n = t.nodes[i++];
+	if (n.op == Op::Const) {
+		append_number(out, n.value);
+		return;
+	}
+	const NodeKind* k = set.kind_of(n);
+	std::string sym = k ? k->symbol : "?";
+	if (n.arity == 0 && (!k || k->param.empty())) {
+		out += sym;
+		return;
+	}
+	out += '(';
+	out += sym;
+	if (k && !k->param.empty()) out += ' ', out += k->param;
+	for (int c = 0; c < n.arity; c++) {
+		out += ' ';
+		write_node(out, set, t, i);
+	}
+	out += ')';
+}
+
+void NodeSet::write(std::string& out, const Tree& t) const {
+	size_t i = 0;
+	if (!t.nodes.empty()) write_node(out, *this, t, i);
+}
+
+Sexp NodeSet::to_sexp(const Tree& t) const {
+	std::string s;
+	write(s, t);
+	Reader r(s, "tree");
+	Sexp out;
+	r.next(out);
+	return out;
+}
+
+static double eval_node(const Node*& p, const double* in, double* act) {
+	const Node& n = *p++;
+	switch (n.op) {
+	case Op::Const: return n.value;
+	case Op::Input: return in[n.index];
+	case Op::Add: { double a = eval_node(p, in, act); return a + eval_node(p, in, act); }
+	case Op::Sub: { double a = eval_node(p, in, act); return a - eval_node(p, in, act); }
+	case Op::Mul: { double a = eval_node(p, in, act); return a * eval_node(p, in, act); }
+	case Op::Div: {
+		double a = eval_node(p, in, act), b = eval_node(p, in, act);
+		return std::fabs(b) < 1e-6 ? 1.0 : a / b;
+	}
+	case Op::Iflz: {
+		double c = eval_node(p, in, act);
+		if (c < 0) {
+			double r = eval_node(p, in, act);
+			p += p->size;
+			return r;
+		}
+		p += p->size;
+		return eval_node(p, in, act);
+	}
+	case Op::Sin: return std::sin(eval_node(p, in, act));
+	case Op::Cos: return std::cos(eval_node(p, in, act));
+	case Op::Max: { double a = eval_node(p, in, act); return std::max(a, eval_node(p, in, act)); }
+	case Op::Min: { double a = eval_node(p, in, act); return std::min(a, eval_node(p, in, act)); }
+	case Op::Fmod: {
+		double a = eval_node(p, in, act), b = eval_node(p, in, act);
+		return std::fabs(b) < 1e-6 ? a : std::fmod(a, b);
+	}
+	case Op::Set: {
+		double v = eval_node(p, in, act);
+		act[n.index] += v;
+		return v;
+	}
+	}
+	return 0;
+}
+
+double evaluate(const Tree& t, const double* inputs, double* actuators) {
+	if (t.nodes.empty()) return 0;
+	const Node* p = t.nodes.data();
+	return eval_node(p, inputs, actuators);
+}
+
+}  // namespace gp

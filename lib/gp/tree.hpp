@@ -1,0 +1,90 @@
+// GP trees: a contiguous prefix-order array of plain nodes, and the node set
+// (the node factory) that names them.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gp/rng.hpp"
+#include "gp/sexpr.hpp"
+
+namespace gp {
+
+enum class Op : uint8_t { Const, Input, Add, Sub, Mul, Div, Iflz, Sin, Cos, Max, Min, Fmod, Set };
+
+// One node.  `size` is the number of nodes in the subtree rooted here, so a
+// subtree is the range [i, i + size) and skipping it is one addition.
+struct Node {
+	Op op;
+	uint8_t arity;
+	uint16_t index;  // Input: sensor slot; Set: actuator slot
+	uint32_t size;
+	double value;  // Const
+};
+
+struct Tree {
+	std::vector<Node> nodes;
+	size_t size() const { return nodes.size(); }
+	bool operator==(const Tree& o) const;
+};
+
+// Recomputes every node's subtree size from the arities.
+void fix_sizes(Tree& t);
+
+// A kind of node the factory can make.  Functions are the arithmetic set;
+// terminals and Set nodes belong to the problem.  `symbol` is how it is
+// written: "+", "iflz", "x", "joint"; `param` the argument of a problem node
+// ("knee.l" in "(joint knee.l)"), written after the symbol.
+struct NodeKind {
+	std::string config_name;  // "Add", "Sin", "Joint": the config key that switches it
+	std::string symbol;
+	std::string param;
+	Op op;
+	int arity;
+	int index;  // sensor or actuator slot
+	bool enabled = true;
+};
+
+// The node factory: every kind a problem can use, and which are switched on.
+class NodeSet {
+public:
+	// Adds the standard arithmetic set: Add Sub Mul Div Iflz Sin Cos Max Min Fmod Const.
+	void add_standard();
+	// A sensor terminal reading inputs[index]; written "symbol" alone when
+	// param is empty, else "(symbol param)".
+	void add_input(const std::string& config_name, const std::string& symbol, const std::string& param, int index);
+	// A side-effecting one-input node adding its input to actuators[index].
+	void add_set(const std::string& config_name, const std::string& symbol, const std::string& param, int index);
+	// Switches every kind with this config name on or off; false when no kind has it.
+	bool enable(const std::string& config_name, bool on);
+	bool has_config_name(const std::string& config_name) const;
+	std::vector<std::string> config_names() const;
+
+	double const_mean = 0, const_dev = 1;
+
+	const std::vector<NodeKind>& kinds() const { return kinds_; }
+	// Enabled kinds, split for the generators.
+	std::vector<const NodeKind*> functions() const;
+	std::vector<const NodeKind*> terminals() const;
+	int min_function_arity() const;
+
+	// Reads a tree; throws InputError at the offending atom.
+	Tree parse(const Sexp& s, const std::string& source) const;
+	Sexp to_sexp(const Tree& t) const;
+	void write(std::string& out, const Tree& t) const;
+
+	// A fresh node of this kind (constants draw their value).
+	Node make(const NodeKind& k, Rng& rng) const;
+	const NodeKind* kind_of(const Node& n) const;
+
+private:
+	const NodeKind* lookup(const std::string& symbol, const std::string& param, bool has_param) const;
+	std::vector<NodeKind> kinds_;
+};
+
+// Evaluates a tree.  Iflz evaluates only the branch it returns; Set nodes
+// add their input to actuators[index].  Protected Div returns 1 when the
+// denominator is within 1e-6 of zero; protected Fmod returns its first input.
+double evaluate(const Tree& t, const double* inputs, double* actuators);
+
+}  // namespace gp

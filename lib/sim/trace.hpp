@@ -1,0 +1,65 @@
+// A recorded motion: the shapes of a character and the pose of every body
+// at every step.  Written by `gp-sim --trace`, read by ghost-render.
+//
+// Text form, one S-expression per line:
+//   (trace (id g3.i17) (character biped) (fitness 4.31) (dt 0.01)
+//          (bodies (pelvis box 2 1 1) (thigh.l box 0.5 2 0.5) (ball sphere 0.8)))
+//   (frame 0 (test 0) (driver 0) (pelvis 0 6.5 0 1 0 0 0) (thigh.l ...) ...)
+// A frame's body entries follow the header's order: position x y z, then the
+// orientation quaternion w x y z.  (driver K) names the controller set that
+// drove that step (0 unless the individual is a blend); (blend W) is the
+// weight of the second set.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace sim {
+
+struct Shape {
+	std::string body;
+	enum Kind { Box, Sphere } kind = Box;
+	double size[3] = {1, 1, 1};  // box sides, or radius in size[0]
+};
+
+struct Pose {
+	double pos[3] = {0, 0, 0};
+	double quat[4] = {1, 0, 0, 0};  // w x y z, as ODE
+};
+
+struct TraceFrame {
+	int test = 0;
+	long step = 0;
+	int driver = 0;
+	double blend = 0;
+	std::vector<Pose> poses;  // one per shape, in header order
+};
+
+struct Trace {
+	std::string id, character;
+	double fitness = 0;
+	double dt = 0.01;
+	std::vector<Shape> shapes;
+	std::vector<TraceFrame> frames;
+};
+
+void write_trace(std::string& out, const Trace& t);
+// Throws gp::InputError on a malformed trace.
+Trace read_trace(const std::string& text, const std::string& source);
+
+}  // namespace sim
+
+#include "gp/problem.hpp"
+
+namespace sim {
+
+// A problem that can record the motion it scores (physics characters).
+// ghost-render and `gp-sim --trace` reach it by dynamic_cast from gp::Problem.
+class TracingProblem {
+public:
+	virtual ~TracingProblem() = default;
+	// Scores exactly as an Evaluator would, recording every step of every
+	// test into *trace (when not null).
+	virtual gp::Score trace(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace) const = 0;
+};
+
+}  // namespace sim

@@ -1,0 +1,76 @@
+# Shared by gp-evolve and gp-batch (POSIX sh, sourced).
+
+# die MESSAGE: prints "TOOL: MESSAGE" on stderr and exits 1.
+die() {
+	printf '%s: %s\n' "$tool" "$*" >&2
+	exit 1
+}
+
+# usage_error MESSAGE: prints the message and the usage, exits 2.
+usage_error() {
+	printf '%s: %s\n' "$tool" "$*" >&2
+	usage >&2
+	exit 2
+}
+
+# data_root: the data root directory.
+data_root() {
+	printf '%s\n' "${GP_DATA_ROOT:-$HOME/gp-data}"
+}
+
+# address_path ADDRESS: the directory an address names
+# (Job:Sequence:Category:Character.Batch:Run ...), refusing bad levels.
+address_path() {
+	_a=$1
+	case $_a in
+	*..*|*/*) die "address \"$_a\": levels are plain words (letters, digits, - and _)" ;;
+	esac
+	# Character.Batch is two levels: the first '.' in level four splits them.
+	_p=$(printf '%s\n' "$_a" | awk -F: '{
+		out = ""
+		for (i = 1; i <= NF; i++) {
+			if (i == 4 && index($i, ".")) { split($i, cb, "."); out = out "/" cb[1] "/" substr($i, length(cb[1]) + 2) }
+			else out = out "/" $i
+		}
+		print substr(out, 2)
+	}')
+	_n=0
+	_old_ifs=$IFS
+	IFS=/
+	for _l in $_p; do
+		_n=$((_n + 1))
+		case $_l in
+		""|*[!A-Za-z0-9_-]*) IFS=$_old_ifs; die "address \"$_a\": level $_n (\"$_l\") is not a plain word" ;;
+		esac
+	done
+	IFS=$_old_ifs
+	[ "$_n" -le 8 ] || die "address \"$_a\": more than eight levels"
+	printf '%s/%s\n' "$(data_root)" "$_p"
+}
+
+# is_address ARG: true when ARG is a pipeline address rather than a path.
+is_address() {
+	case $1 in
+	*/*) return 1 ;;
+	*:*) return 0 ;;
+	esac
+	return 1
+}
+
+# atomic_write FILE: copies stdin to FILE through a temporary beside it.
+atomic_write() {
+	_tmp="$1.tmp.$$"
+	if cat >"$_tmp"; then
+		mv -f "$_tmp" "$1"
+	else
+		rm -f "$_tmp"
+		return 1
+	fi
+}
+
+# progress MESSAGE: on stderr when it is a terminal or with -v.
+progress() {
+	if [ "$verbose" = 1 ] || [ -t 2 ]; then
+		printf '%s: %s\n' "$tool" "$*" >&2
+	fi
+}
