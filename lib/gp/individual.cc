@@ -27,75 +27,119 @@ bool fitter(const Individual& a, const Individual& b) {
 	return a.id < b.id;
 }
 
-static const std::string& atom_field(const Sexp& f, const std::string& source) {
-	if (f.items.size() != 2 || !f.items[1].is_atom())
-		throw InputError(source, f.line, f.col, "field (" + f.head() + " ...) takes one value");
-	return f.items[1].atom;
-}
+namespace {
 
-static double number_field(const Sexp& f, const std::string& source) {
-	double v;
-	if (!parse_number(atom_field(f, source), v))
-		throw InputError(source, f.items[1].line, f.items[1].col, "(" + f.head() + " ...) is not a number");
-	return v;
-}
+// Reading helpers over the token stream of one record.
+struct RecordReader {
+	Reader& r;
 
-static int int_field(const Sexp& f, const std::string& source) {
-	double v = number_field(f, source);
-	if (v != std::floor(v) || std::fabs(v) > 1e9)
-		throw InputError(source, f.items[1].line, f.items[1].col, "(" + f.head() + " ...) is not an integer");
-	return int(v);
+	Token expect(Token::Kind kind, const char* what) {
+		Token t = r.next_token();
+		if (t.kind != kind) throw r.error(t, std::string("expected ") + what);
+		return t;
+	}
+	void close(const Token& open, const std::string& field) {
+		Token t = r.next_token();
+		if (t.kind == Token::End) r.unclosed(open);
+		if (t.kind != Token::Close) throw r.error(t, "field (" + field + " ...) takes one value");
+	}
+	std::string atom(const Token& open, const std::string& field) {
+		Token t = r.next_token();
+		if (t.kind != Token::Atom) throw r.error(t, "field (" + field + " ...) takes one value");
+		close(open, field);
+		return std::string(t.text);
+	}
+	double number(const Token& open, const std::string& field) {
+		Token t = r.next_token();
+		double v;
+		if (t.kind != Token::Atom || !parse_number(t.text, v)) throw r.error(t, "(" + field + " ...) is not a number");
+		close(open, field);
+		return v;
+	}
+	int integer(const Token& open, const std::string& field) {
+		Token t = r.peek_token();
+		double v = number(open, field);
+		if (v != std::floor(v) || std::fabs(v) > 1e9) throw r.error(t, "(" + field + " ...) is not an integer");
+		return int(v);
+	}
+	// Calls item(open) for each "(...)" inside a list until its ')'.
+	template <class F>
+	void each_list(const Token& open, const char* what, F item) {
+		for (;;) {
+			Token t = r.next_token();
+			if (t.kind == Token::Close) return;
+			if (t.kind == Token::End) r.unclosed(open);
+			if (t.kind != Token::Open) throw r.error(t, what);
+			item(t);
+		}
+	}
+};
+
+}  // namespace
+
+Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit) {
+	RecordReader rr{r};
+	if (first.kind != Token::Open) throw r.error(first, "expected a record (ind ...)");
+	Token head = r.next_token();
+	if (head.kind != Token::Atom || head.text != "ind") throw r.error(head, "expected a record (ind ...)");
+	Individual ind;
+	bool have_id = false;
+	for (;;) {
+		Token f = r.next_token();
+		if (f.kind == Token::Close) break;
+		if (f.kind == Token::End) r.unclosed(first);
+		if (f.kind != Token::Open) throw r.error(f, "expected a field (name value ...)");
+		Token name = r.peek_token();
+		if (name.kind != Token::Atom) throw r.error(name, "expected a field name");
+		std::string h(name.text);
+		if (h == "id" || h == "gen" || h == "group" || h == "op" || h == "parents" || h == "fitness" || h == "terms" ||
+		    h == "ctl")
+			r.next_token();
+		if (h == "id") {
+			ind.id = rr.atom(f, h), have_id = true;
+		} else if (h == "gen") {
+			ind.gen = rr.integer(f, h);
+		} else if (h == "group") {
+			ind.group = rr.integer(f, h);
+		} else if (h == "op") {
+			ind.op = rr.atom(f, h);
+		} else if (h == "parents") {
+			for (Token t; (t = r.next_token()).kind != Token::Close;) {
+				if (t.kind == Token::End) r.unclosed(f);
+				if (t.kind != Token::Atom) throw r.error(t, "a parent is an id");
+				ind.parents.emplace_back(t.text);
+			}
+		} else if (h == "fitness") {
+			ind.fitness = rr.number(f, h), ind.scored = true;
+		} else if (h == "terms") {
+			rr.each_list(f, "a term is (name value)", [&](const Token& open) {
+				std::string term(rr.expect(Token::Atom, "a term name").text);
+				ind.terms.emplace_back(term, rr.number(open, term));
+			});
+		} else if (h == "ctl") {
+			rr.each_list(f, "a controller is (name tree)", [&](const Token& open) {
+				Token n = rr.expect(Token::Atom, "a controller name");
+				Controller ctl{std::string(n.text), nodes.parse(r, r.next_token())};
+				Token c = r.next_token();
+				if (c.kind == Token::End) r.unclosed(open);
+				if (c.kind != Token::Close) throw r.error(c, "a controller is (name tree): one tree");
+				if (node_limit > 0 && ctl.tree.size() > size_t(node_limit))
+					throw r.error(open, "controller '" + ctl.name + "' has " + std::to_string(ctl.tree.size()) +
+					                        " nodes, over nodeLimit " + std::to_string(node_limit));
+				ind.controllers.push_back(std::move(ctl));
+			});
+		} else {
+			ind.extra.push_back(r.parse_list(f));
+		}
+	}
+	if (!have_id) throw r.error(first, "record has no (id ...)");
+	if (ind.controllers.empty()) throw r.error(first, "record " + ind.id + " has no (ctl ...)");
+	return ind;
 }
 
 Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::string& source, int node_limit) {
-	if (s.head() != "ind") throw InputError(source, s.line, s.col, "expected a record (ind ...)");
-	Individual ind;
-	bool have_id = false;
-	for (size_t i = 1; i < s.items.size(); i++) {
-		const Sexp& f = s.items[i];
-		const std::string& h = f.head();
-		if (h.empty()) throw InputError(source, f.line, f.col, "expected a field (name value ...)");
-		if (h == "id") {
-			ind.id = atom_field(f, source), have_id = true;
-		} else if (h == "gen") {
-			ind.gen = int_field(f, source);
-		} else if (h == "group") {
-			ind.group = int_field(f, source);
-		} else if (h == "op") {
-			ind.op = atom_field(f, source);
-		} else if (h == "parents") {
-			for (size_t k = 1; k < f.items.size(); k++) {
-				if (!f.items[k].is_atom()) throw InputError(source, f.items[k].line, f.items[k].col, "a parent is an id");
-				ind.parents.push_back(f.items[k].atom);
-			}
-		} else if (h == "fitness") {
-			ind.fitness = number_field(f, source), ind.scored = true;
-		} else if (h == "terms") {
-			for (size_t k = 1; k < f.items.size(); k++) {
-				const Sexp& t = f.items[k];
-				if (t.head().empty() || t.items.size() != 2)
-					throw InputError(source, t.line, t.col, "a term is (name value)");
-				ind.terms.emplace_back(t.head(), number_field(t, source));
-			}
-		} else if (h == "ctl") {
-			for (size_t k = 1; k < f.items.size(); k++) {
-				const Sexp& c = f.items[k];
-				if (c.head().empty() || c.items.size() != 2)
-					throw InputError(source, c.line, c.col, "a controller is (name tree)");
-				Controller ctl{c.head(), nodes.parse(c.items[1], source)};
-				if (node_limit > 0 && ctl.tree.size() > size_t(node_limit))
-					throw InputError(source, c.line, c.col,
-					                 "controller '" + ctl.name + "' has " + std::to_string(ctl.tree.size()) +
-					                     " nodes, over nodeLimit " + std::to_string(node_limit));
-				ind.controllers.push_back(std::move(ctl));
-			}
-		} else {
-			ind.extra.push_back(f);
-		}
-	}
-	if (!have_id) throw InputError(source, s.line, s.col, "record has no (id ...)");
-	if (ind.controllers.empty()) throw InputError(source, s.line, s.col, "record " + ind.id + " has no (ctl ...)");
-	return ind;
+	Reader r(to_string(s), source);
+	return read_individual(r, r.next_token(), nodes, node_limit);
 }
 
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes) {
@@ -133,8 +177,7 @@ std::vector<Individual> read_population(const std::string& path, const NodeSet& 
 	std::string source = path == "-" ? "<stdin>" : path;
 	Reader r(read_file(path), source);
 	std::vector<Individual> pop;
-	Sexp s;
-	while (r.next(s)) pop.push_back(read_individual(s, nodes, source, node_limit));
+	for (Token t; (t = r.next_token()).kind != Token::End;) pop.push_back(read_individual(r, t, nodes, node_limit));
 	if (pop.empty()) throw InputError(source, 0, 0, "no records");
 	return pop;
 }

@@ -31,7 +31,10 @@ struct Individual {
 	size_t node_count() const;
 };
 
-// Reads one `(ind ...)` record; `node_limit` > 0 rejects larger controllers.
+// Reads one `(ind ...)` record starting at `first`; `node_limit` > 0
+// rejects larger controllers.
+Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit);
+// The same from an already parsed expression.
 Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::string& source, int node_limit);
 // Writes one record on one line, with a trailing newline.
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes);

@@ -49,60 +49,101 @@ void Reader::skip_space() {
 	}
 }
 
-bool Reader::next(Sexp& out) {
-	skip_space();
-	if (pos_ >= text_.size()) return false;
-	out = parse();
-	return true;
-}
-
 static bool is_delimiter(char c) {
 	return c == '(' || c == ')' || c == ';' || c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
 }
 
-Sexp Reader::parse() {
+Token Reader::next_token() {
+	skip_space();
+	Token t{Token::End, {}, line_, col_};
+	if (pos_ >= text_.size()) return t;
+	char c = text_[pos_];
+	if (c == '(' || c == ')') {
+		t.kind = c == '(' ? Token::Open : Token::Close;
+		pos_++, col_++;
+		return t;
+	}
+	size_t start = pos_;
+	if (c == '"') {
+		// Quoted atoms keep their quotes so they pass through unchanged.
+		pos_++;
+		while (pos_ < text_.size() && text_[pos_] != '"' && text_[pos_] != '\n') pos_ += text_[pos_] == '\\' ? 2 : 1;
+		if (pos_ >= text_.size() || text_[pos_] != '"') throw error(line_, col_, "unterminated string");
+		pos_++;
+	} else {
+		while (pos_ < text_.size() && !is_delimiter(text_[pos_])) pos_++;
+	}
+	col_ += int(pos_ - start);
+	t.kind = Token::Atom;
+	t.text = std::string_view(text_).substr(start, pos_ - start);
+	return t;
+}
+
+Token Reader::peek_token() {
+	size_t pos = pos_;
+	int line = line_, col = col_;
+	Token t = next_token();
+	pos_ = pos, line_ = line, col_ = col;
+	return t;
+}
+
+void Reader::unclosed(const Token& open) {
+	skip_space();
+	throw error(line_, col_, "unexpected end of input: '(' opened at " + std::to_string(open.line) + ":" +
+	                             std::to_string(open.col) + " is not closed");
+}
+
+Sexp Reader::parse_list(const Token& open) {
 	// Iterative, so a deeply nested (or hostile) input cannot overflow the stack.
 	std::vector<Sexp> stack;
+	std::vector<Token> opens{open};
+	Sexp first = Sexp::make_list();
+	first.line = open.line, first.col = open.col;
+	stack.push_back(std::move(first));
 	for (;;) {
-		skip_space();
-		if (pos_ >= text_.size()) {
-			if (stack.empty()) throw error(line_, col_, "unexpected end of input");
-			const Sexp& open = stack.back();
-			throw error(line_, col_, "unexpected end of input: '(' opened at " + std::to_string(open.line) + ":" +
-			                             std::to_string(open.col) + " is not closed");
-		}
-		char c = text_[pos_];
+		Token t = next_token();
 		Sexp done;
-		if (c == '(') {
+		switch (t.kind) {
+		case Token::End: unclosed(opens.back());
+		case Token::Open: {
 			Sexp l = Sexp::make_list();
-			l.line = line_, l.col = col_;
+			l.line = t.line, l.col = t.col;
 			stack.push_back(std::move(l));
-			pos_++, col_++;
+			opens.push_back(t);
 			continue;
-		} else if (c == ')') {
-			if (stack.empty()) throw error(line_, col_, "unexpected ')'");
+		}
+		case Token::Close:
 			done = std::move(stack.back());
 			stack.pop_back();
-			pos_++, col_++;
-		} else {
-			size_t start = pos_;
-			int scol = col_;
-			if (c == '"') {
-				// Quoted atoms keep their quotes so they pass through unchanged.
-				pos_++;
-				while (pos_ < text_.size() && text_[pos_] != '"' && text_[pos_] != '\n') pos_ += text_[pos_] == '\\' ? 2 : 1;
-				if (pos_ >= text_.size() || text_[pos_] != '"') throw error(line_, scol, "unterminated string");
-				pos_++;
-			} else {
-				while (pos_ < text_.size() && !is_delimiter(text_[pos_])) pos_++;
-			}
-			col_ += int(pos_ - start);
-			done = Sexp::make_atom(text_.substr(start, pos_ - start));
-			done.line = line_, done.col = scol;
+			opens.pop_back();
+			break;
+		case Token::Atom:
+			done = Sexp::make_atom(std::string(t.text));
+			done.line = t.line, done.col = t.col;
+			break;
 		}
 		if (stack.empty()) return done;
 		stack.back().items.push_back(std::move(done));
 	}
+}
+
+Sexp Reader::parse_from(const Token& t) {
+	switch (t.kind) {
+	case Token::Open: return parse_list(t);
+	case Token::Close: throw error(t, "unexpected ')'");
+	case Token::End: throw error(t, "unexpected end of input");
+	case Token::Atom: break;
+	}
+	Sexp a = Sexp::make_atom(std::string(t.text));
+	a.line = t.line, a.col = t.col;
+	return a;
+}
+
+bool Reader::next(Sexp& out) {
+	Token t = next_token();
+	if (t.kind == Token::End) return false;
+	out = parse_from(t);
+	return true;
 }
 
 std::string read_file(const std::string& path) {
@@ -160,7 +201,7 @@ std::string format_number(double v) {
 	return s;
 }
 
-bool parse_number(const std::string& text, double& out) {
+bool parse_number(std::string_view text, double& out) {
 	if (text.empty()) return false;
 	if (text == "inf" || text == "+inf") { out = INFINITY; return true; }
 	if (text == "-inf") { out = -INFINITY; return true; }

@@ -37,6 +37,12 @@ struct Sexp {
 
 // Reads top-level expressions one after another.  Accepts any whitespace,
 // ';' comments to the end of a line, and expressions spanning many lines.
+struct Token {
+	enum Kind { Open, Close, Atom, End } kind;
+	std::string_view text;  // the atom (valid while the Reader lives)
+	int line, col;
+};
+
 class Reader {
 public:
 	Reader(std::string text, std::string source);
@@ -44,10 +50,21 @@ public:
 	bool next(Sexp& out);
 	const std::string& source() const { return source_; }
 	InputError error(int line, int col, const std::string& msg) const { return InputError(source_, line, col, msg); }
+	InputError error(const Token& at, const std::string& msg) const { return error(at.line, at.col, msg); }
+
+	// The token level, for readers that build their own structures (trees)
+	// without going through Sexp.
+	Token next_token();
+	Token peek_token();
+	// Builds the rest of a list whose '(' was just read.
+	Sexp parse_list(const Token& open);
+	// Builds one expression starting with `first`.
+	Sexp parse_from(const Token& first);
+	// Throws the error for input that ends inside a list opened at `open`.
+	[[noreturn]] void unclosed(const Token& open);
 
 private:
 	void skip_space();
-	Sexp parse();
 	std::string text_, source_;
 	size_t pos_ = 0;
 	int line_ = 1, col_ = 1;
@@ -67,6 +84,6 @@ std::string to_string(const Sexp& s);
 std::string format_number(double v);
 void append_number(std::string& out, double v);
 // Parses a number atom (also "inf", "-inf", "nan"); false when not a number.
-bool parse_number(const std::string& text, double& out);
+bool parse_number(std::string_view text, double& out);
 
 }  // namespace gp

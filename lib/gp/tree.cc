@@ -103,7 +103,7 @@ const NodeKind* NodeSet::kind_of(const Node& n) const {
 	return nullptr;
 }
 
-const NodeKind* NodeSet::lookup(const std::string& symbol, const std::string& param, bool has_param) const {
+const NodeKind* NodeSet::lookup(std::string_view symbol, std::string_view param, bool has_param) const {
 	for (const NodeKind& k : kinds_) {
 		if (k.op == Op::Const || k.symbol != symbol) continue;
 		if (has_param ? k.param == param : k.param.empty()) return &k;
@@ -111,50 +111,76 @@ const NodeKind* NodeSet::lookup(const std::string& symbol, const std::string& pa
 	return nullptr;
 }
 
-Tree NodeSet::parse(const Sexp& root, const std::string& source) const {
+Tree NodeSet::parse(Reader& r, const Token& first) const {
+	// Iterative, straight from tokens: records are large and many, so no
+	// intermediate Sexp is built.
+	struct Open {
+		Token at;
+		std::string_view symbol;
+		int arity, remaining;
+	};
+	std::vector<Open> stack;
 	Tree t;
-	// Iterative pre-order walk; trees can be deep.
-	std::vector<const Sexp*> todo{&root};
-	while (!todo.empty()) {
-		const Sexp* s = todo.back();
-		todo.pop_back();
-		auto fail = [&](const Sexp& at, const std::string& msg) { return InputError(source, at.line, at.col, msg); };
-		if (s->is_atom()) {
+	Token tok = first;
+	auto inputs_text = [](int n) { return std::to_string(n) + (n == 1 ? " input" : " inputs"); };
+	for (;;) {
+		if (!stack.empty()) stack.back().remaining--;
+		if (tok.kind == Token::Atom) {
 			double v;
-			if (parse_number(s->atom, v)) {
-				if (!std::isfinite(v)) throw fail(*s, "constant '" + s->atom + "' is not finite");
+			if (parse_number(tok.text, v)) {
+				if (!std::isfinite(v)) throw r.error(tok, "constant '" + std::string(tok.text) + "' is not finite");
 				t.nodes.push_back(Node{Op::Const, 0, 0, 1, v});
-				continue;
+			} else {
+				std::string text(tok.text);
+				const NodeKind* k = lookup(tok.text, "", false);
+				if (!k) throw r.error(tok, "unknown node '" + text + "'");
+				if (k->arity != 0) throw r.error(tok, "node '" + text + "' takes " + inputs_text(k->arity) + "; write it as a list");
+				t.nodes.push_back(Node{k->op, 0, uint16_t(k->index), 1, 0});
 			}
-			const NodeKind* k = lookup(s->atom, "", false);
-			if (!k) throw fail(*s, "unknown node '" + s->atom + "'");
-			if (k->arity != 0) throw fail(*s, "node '" + s->atom + "' takes " + std::to_string(k->arity) + " inputs; write it as a list");
-			t.nodes.push_back(Node{k->op, 0, uint16_t(k->index), 1, 0});
-			continue;
+		} else if (tok.kind == Token::Open) {
+			Token sym = r.next_token();
+			if (sym.kind != Token::Atom) throw r.error(sym, "expected a node name after '('");
+			const NodeKind* k = nullptr;
+			Token param = r.peek_token();
+			if (param.kind == Token::Atom && (k = lookup(sym.text, param.text, true))) r.next_token();
+			if (!k) k = lookup(sym.text, "", false);
+			if (!k) {
+				std::string what(sym.text);
+				if (param.kind == Token::Atom) what += " " + std::string(param.text);
+				throw r.error(sym, "unknown node '" + what + "'");
+			}
+			t.nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
+			stack.push_back(Open{tok, sym.text, k->arity, k->arity});
+		} else if (tok.kind == Token::Close) {
+			throw r.error(tok, "unexpected ')': expected a node");
+		} else {
+			throw r.error(tok, "unexpected end of input: expected a node");
 		}
-		if (s->items.empty() || !s->items[0].is_atom()) throw fail(*s, "expected a node name after '('");
-		const std::string& sym = s->items[0].atom;
-		size_t first = 1;
-		const NodeKind* k = nullptr;
-		if (s->items.size() > 1 && s->items[1].is_atom()) {
-			k = lookup(sym, s->items[1].atom, true);
-			if (k) first = 2;
+		// Close every list whose inputs are all read.
+		while (!stack.empty() && stack.back().remaining == 0) {
+			Token c = r.next_token();
+			const Open& o = stack.back();
+			if (c.kind == Token::End) r.unclosed(o.at);
+			if (c.kind != Token::Close)
+				throw r.error(c, "node '" + std::string(o.symbol) + "' takes " + inputs_text(o.arity) + ", got more");
+			stack.pop_back();
 		}
-		if (!k) k = lookup(sym, "", false);
-		if (!k) {
-			std::string what = sym;
-			if (s->items.size() > 1 && s->items[1].is_atom()) what += " " + s->items[1].atom;
-			throw fail(s->items[0], "unknown node '" + what + "'");
+		if (stack.empty()) break;
+		tok = r.next_token();
+		if (tok.kind == Token::Close) {
+			const Open& o = stack.back();
+			throw r.error(o.at, "node '" + std::string(o.symbol) + "' takes " + inputs_text(o.arity) + ", got " +
+			                        std::to_string(o.arity - o.remaining));
 		}
-		int given = int(s->items.size() - first);
-		if (given != k->arity)
-			throw fail(*s, "node '" + sym + "' takes " + std::to_string(k->arity) + " input" + (k->arity == 1 ? "" : "s") +
-			                   ", got " + std::to_string(given));
-		t.nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
-		for (size_t i = s->items.size(); i-- > first;) todo.push_back(&s->items[i]);
+		if (tok.kind == Token::End) r.unclosed(stack.back().at);
 	}
 	fix_sizes(t);
 	return t;
+}
+
+Tree NodeSet::parse(const Sexp& s, const std::string& source) const {
+	Reader r(to_string(s), source);
+	return parse(r, r.next_token());
 }
 
 static void write_node(std::string& out, const NodeSet& set, const Tree& t, size_t& i) {

@@ -68,7 +68,10 @@ public:
 	std::vector<const NodeKind*> terminals() const;
 	int min_function_arity() const;
 
-	// Reads a tree; throws InputError at the offending atom.
+	// Reads a tree whose first token is `first`; throws InputError at the
+	// offending token.
+	Tree parse(Reader& r, const Token& first) const;
+	// Reads a tree from an already parsed expression.
 	Tree parse(const Sexp& s, const std::string& source) const;
 	Sexp to_sexp(const Tree& t) const;
 	void write(std::string& out, const Tree& t) const;
@@ -78,7 +81,7 @@ public:
 	const NodeKind* kind_of(const Node& n) const;
 
 private:
-	const NodeKind* lookup(const std::string& symbol, const std::string& param, bool has_param) const;
+	const NodeKind* lookup(std::string_view symbol, std::string_view param, bool has_param) const;
 	std::vector<NodeKind> kinds_;
 };
 
