@@ -79,6 +79,7 @@ struct RecordReader {
 
 Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit) {
 	RecordReader rr{r};
+	if (first.kind == Token::Close) throw r.error(first, "unexpected ')'");
 	if (first.kind != Token::Open) throw r.error(first, "expected a record (ind ...)");
 	Token head = r.next_token();
 	if (head.kind != Token::Atom || head.text != "ind") throw r.error(head, "expected a record (ind ...)");

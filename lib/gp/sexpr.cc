@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 namespace gp {
 
@@ -30,6 +31,59 @@ const Sexp* Sexp::find(std::string_view name) const {
 
 Sexp* Sexp::find(std::string_view name) {
 	return const_cast<Sexp*>(static_cast<const Sexp*>(this)->find(name));
+}
+
+// A copy of o's own fields without its items.
+static Sexp shallow_copy(const Sexp& o) {
+	Sexp s;
+	s.is_list = o.is_list, s.atom = o.atom, s.line = o.line, s.col = o.col;
+	return s;
+}
+
+Sexp::Sexp(const Sexp& o) : is_list(o.is_list), atom(o.atom), line(o.line), col(o.col) {
+	std::vector<std::pair<Sexp*, const Sexp*>> todo{{this, &o}};
+	while (!todo.empty()) {
+		auto [to, from] = todo.back();
+		todo.pop_back();
+		// Filled completely before pointers into it are taken.
+		to->items.reserve(from->items.size());
+		for (const Sexp& c : from->items) to->items.push_back(shallow_copy(c));
+		for (size_t i = 0; i < from->items.size(); i++)
+			if (!from->items[i].items.empty()) todo.emplace_back(&to->items[i], &from->items[i]);
+	}
+}
+
+Sexp& Sexp::operator=(const Sexp& o) {
+	if (this != &o) {
+		Sexp copy(o);
+		*this = std::move(copy);
+	}
+	return *this;
+}
+
+Sexp& Sexp::operator=(Sexp&& o) noexcept {
+	if (this != &o) {
+		Sexp old(std::move(*this));  // destroyed below, without recursion
+		is_list = o.is_list, atom = std::move(o.atom), items = std::move(o.items), line = o.line, col = o.col;
+	}
+	return *this;
+}
+
+Sexp::~Sexp() {
+	// Detach every nested list onto a work list, so each destructor that
+	// runs sees no items of its own.
+	if (items.empty()) return;
+	std::vector<Sexp> pending;
+	for (Sexp& c : items)
+		if (!c.items.empty()) pending.push_back(std::move(c));
+	items.clear();
+	while (!pending.empty()) {
+		Sexp s = std::move(pending.back());
+		pending.pop_back();
+		for (Sexp& c : s.items)
+			if (!c.items.empty()) pending.push_back(std::move(c));
+		s.items.clear();
+	}
 }
 
 Reader::Reader(std::string text, std::string source) : text_(std::move(text)), source_(std::move(source)) {}
@@ -172,12 +226,26 @@ void write(std::string& out, const Sexp& s) {
 		out += s.atom;
 		return;
 	}
+	// Iterative: each entry is a list being written and its next item.
+	std::vector<std::pair<const Sexp*, size_t>> stack{{&s, 0}};
 	out += '(';
-	for (size_t i = 0; i < s.items.size(); i++) {
+	while (!stack.empty()) {
+		const Sexp* list = stack.back().first;
+		size_t i = stack.back().second++;
+		if (i == list->items.size()) {
+			out += ')';
+			stack.pop_back();
+			continue;
+		}
 		if (i) out += ' ';
-		write(out, s.items[i]);
+		const Sexp& c = list->items[i];
+		if (c.is_list) {
+			out += '(';
+			stack.emplace_back(&c, 0);
+		} else {
+			out += c.atom;
+		}
 	}
-	out += ')';
 }
 
 std::string to_string(const Sexp& s) {

@@ -24,6 +24,15 @@ struct Sexp {
 	std::vector<Sexp> items;
 	int line = 0, col = 0;
 
+	// Copying, assigning and destroying work without recursion, so a deeply
+	// nested input cannot overflow the stack.
+	Sexp() = default;
+	Sexp(const Sexp& o);
+	Sexp(Sexp&& o) noexcept = default;
+	Sexp& operator=(const Sexp& o);
+	Sexp& operator=(Sexp&& o) noexcept;
+	~Sexp();
+
 	static Sexp make_atom(std::string text) { Sexp s; s.atom = std::move(text); return s; }
 	static Sexp make_list(std::vector<Sexp> items = {}) { Sexp s; s.is_list = true; s.items = std::move(items); return s; }
 
@@ -76,7 +85,7 @@ std::string read_file(const std::string& path);
 // Parses every top-level expression of `text`.
 std::vector<Sexp> parse_all(const std::string& text, const std::string& source);
 
-// Writes on one line: "(a b (c d))".
+// Writes on one line: "(a b (c d))" (without recursion).
 void write(std::string& out, const Sexp& s);
 std::string to_string(const Sexp& s);
 

@@ -145,8 +145,11 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 			if (param.kind == Token::Atom && (k = lookup(sym.text, param.text, true))) r.next_token();
 			if (!k) k = lookup(sym.text, "", false);
 			if (!k) {
+				// Name the parameter only for kinds that take one: "(joint ankle.x)".
 				std::string what(sym.text);
-				if (param.kind == Token::Atom) what += " " + std::string(param.text);
+				bool takes_param = false;
+				for (const NodeKind& kind : kinds_) takes_param |= kind.symbol == sym.text && !kind.param.empty();
+				if (takes_param && param.kind == Token::Atom) what += " " + std::string(param.text);
 				throw r.error(sym, "unknown node '" + what + "'");
 			}
 			t.nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
@@ -161,8 +164,16 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 			Token c = r.next_token();
 			const Open& o = stack.back();
 			if (c.kind == Token::End) r.unclosed(o.at);
-			if (c.kind != Token::Close)
-				throw r.error(c, "node '" + std::string(o.symbol) + "' takes " + inputs_text(o.arity) + ", got more");
+			if (c.kind != Token::Close) {
+				int given = o.arity;
+				for (; c.kind != Token::Close; c = r.next_token()) {
+					if (c.kind == Token::End) r.unclosed(o.at);
+					r.parse_from(c);
+					given++;
+				}
+				throw r.error(o.at, "node '" + std::string(o.symbol) + "' takes " + inputs_text(o.arity) + ", got " +
+				                        std::to_string(given));
+			}
 			stack.pop_back();
 		}
 		if (stack.empty()) break;

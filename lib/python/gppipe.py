@@ -1,0 +1,330 @@
+"""Pipeline addresses and the data root.
+
+An address names a directory of the data root by its levels:
+
+    Job:Sequence:Category:Character.Batch:Run:Section:Format
+
+Levels are joined by ":" except Character and Batch, which are joined by
+".".  A "+" inside a level matches any run of characters (also none).  A
+shorter address names a shallower directory.  Files live only in the
+eighth level.
+
+An address is handled here as a tuple of level names.  Every function that
+touches the disk takes the data root; data_root() finds it.  Symbolic
+links inside the root are followed as long as they lead to a place inside
+the root; links leading outside are skipped with a warning, so nothing is
+ever reached outside the root.
+"""
+
+import os
+import re
+import sys
+
+VERSION = "0.1.0"
+LEVELS = ("job", "sequence", "category", "character", "batch", "run",
+          "section", "format")
+DEPTH = len(LEVELS)
+CHARACTER, BATCH = 3, 4        # indexes of the two levels joined by "."
+
+# The tool name used in warnings; the command-line tools set it.
+PROG = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else "gppipe"
+
+_NAME = re.compile(r"[A-Za-z0-9_-]+\Z")
+_PATTERN = re.compile(r"[A-Za-z0-9_+-]+\Z")
+_BAD_CHAR = re.compile(r"[^A-Za-z0-9_+-]")
+
+
+class AddressError(ValueError):
+    """A malformed address; the message names the address and the level."""
+
+    def __init__(self, text, problem):
+        super().__init__('address "%s": %s' % (text, problem))
+
+
+class RootError(Exception):
+    """The data root is missing, or a path lies outside it."""
+
+
+def data_root(environ=None):
+    """The data root: $GP_DATA_ROOT, or $HOME/gp-data when unset or empty."""
+    environ = os.environ if environ is None else environ
+    root = environ.get("GP_DATA_ROOT") or os.path.join(
+        environ.get("HOME") or os.path.expanduser("~"), "gp-data")
+    return os.path.abspath(root)
+
+
+def check_root(root):
+    """Raise RootError unless the data root is an existing directory."""
+    if not os.path.isdir(root):
+        raise RootError("data root %s does not exist (set GP_DATA_ROOT)" % root)
+
+
+def level_label(index):
+    return "level %d (%s)" % (index + 1, LEVELS[index])
+
+
+def _check_level(text, index, name, patterns):
+    where = level_label(index)
+    if name == "":
+        raise AddressError(text, where + " is empty")
+    if ".." in name:
+        raise AddressError(text, where + ' is "..": an address cannot leave the data root')
+    if "/" in name:
+        raise AddressError(text, where + ' contains "/": levels are names, not paths')
+    if "." in name:
+        raise AddressError(text, where + ' contains ".": only the character and '
+                           'the batch are joined by "."')
+    if "+" in name and not patterns:
+        raise AddressError(text, where + ' has the wildcard "+", but one '
+                           'directory is needed here')
+    if not _PATTERN.match(name):
+        bad = _BAD_CHAR.search(name).group()
+        raise AddressError(text, '%s has a bad character "%s": names use '
+                           'letters, digits, "-" and "_"%s'
+                           % (where, bad, ' and the wildcard "+"' if patterns else ""))
+
+
+def parse(text, patterns=True):
+    """Split an address into a tuple of level names, checking each level.
+
+    With patterns=False a "+" is refused, for addresses that must name one
+    directory.  Raises AddressError saying which level is wrong.
+    """
+    if text == "":
+        raise AddressError(text, "it is empty")
+    fields = text.split(":")
+    joined = len(fields) > CHARACTER and "." in fields[CHARACTER]
+    count = len(fields) + (1 if joined else 0)
+    if count > DEPTH:
+        raise AddressError(text, "it has %d levels; an address has at most %d "
+                           "(Job:Sequence:Category:Character.Batch:Run:Section:Format)"
+                           % (count, DEPTH))
+    levels = []
+    for n, field in enumerate(fields):
+        index = len(levels)
+        if n == CHARACTER and ".." not in field and "/" not in field and "." in field:
+            character, _, batch = field.partition(".")
+            _check_level(text, CHARACTER, character, patterns)
+            _check_level(text, BATCH, batch, patterns)
+            levels += [character, batch]
+            continue
+        if n == CHARACTER + 1 and not joined:
+            raise AddressError(text, '%s is missing: join it to the character '
+                               'with "." (as in biped.batch-001), not ":"'
+                               % level_label(BATCH))
+        _check_level(text, index, field, patterns)
+        levels.append(field)
+    return tuple(levels)
+
+
+def format_address(levels):
+    """The address text of a tuple of level names."""
+    levels = list(levels)
+    if len(levels) > BATCH:
+        levels[CHARACTER:BATCH + 1] = [levels[CHARACTER] + "." + levels[BATCH]]
+    return ":".join(levels)
+
+
+def has_pattern(levels):
+    return any("+" in name for name in levels)
+
+
+def is_name(name):
+    """True for a directory name that an address can spell."""
+    return bool(_NAME.match(name))
+
+
+def to_path(root, levels):
+    """The path of the directory an address names (no wildcards)."""
+    for index, name in enumerate(levels):
+        if not is_name(name):
+            raise AddressError(format_address(levels),
+                               "%s is not a plain name" % level_label(index))
+    return os.path.join(root, *levels)
+
+
+def inside(real_root, real_path):
+    return real_path == real_root or real_path.startswith(real_root.rstrip(os.sep) + os.sep)
+
+
+def from_path(root, path):
+    """The level tuple of a directory path inside the root."""
+    real_root = os.path.realpath(root)
+    real = os.path.realpath(path)
+    if not inside(real_root, real):
+        raise RootError("%s is outside the data root %s" % (path, root))
+    rel = os.path.relpath(real, real_root)
+    levels = () if rel == "." else tuple(rel.split(os.sep))
+    if len(levels) > DEPTH:
+        raise RootError("%s is deeper than the eight levels of the data root" % path)
+    for index, name in enumerate(levels):
+        if not is_name(name):
+            raise RootError('%s: %s "%s" is not a name an address can spell'
+                            % (path, level_label(index), name))
+    return levels
+
+
+_warned = set()
+
+
+def warn_escape(levels):
+    """Say once per name that a link leading outside the root is skipped."""
+    text = format_address(levels)
+    if text not in _warned:
+        _warned.add(text)
+        sys.stderr.write("%s: warning: skipping %s: symbolic link leads outside "
+                         "the data root\n" % (PROG, text))
+
+
+def _reachable(real_root, path, is_link):
+    return not is_link or inside(real_root, os.path.realpath(path))
+
+
+def children(root, parent, warn=warn_escape):
+    """Sorted names of the subdirectories of a directory that addresses can spell."""
+    real_root = os.path.realpath(root)
+    found = []
+    try:
+        entries = list(os.scandir(os.path.join(root, *parent)))
+    except OSError:
+        return found
+    for entry in entries:
+        if not is_name(entry.name) or not entry.is_dir():
+            continue
+        if not _reachable(real_root, entry.path, entry.is_symlink()):
+            if warn:
+                warn(tuple(parent) + (entry.name,))
+            continue
+        found.append(entry.name)
+    return sorted(found)
+
+
+def files(root, levels, warn=warn_escape):
+    """Sorted names of the files (not directories) in one directory."""
+    real_root = os.path.realpath(root)
+    found = []
+    try:
+        entries = list(os.scandir(os.path.join(root, *levels)))
+    except OSError:
+        return found
+    for entry in entries:
+        if entry.is_dir():
+            continue
+        if entry.is_symlink() and not _reachable(real_root, entry.path, True):
+            if warn:
+                warn(tuple(levels) + (entry.name,))
+            continue
+        found.append(entry.name)
+    return sorted(found)
+
+
+def level_regex(pattern):
+    """A compiled regex that matches a whole name against one level pattern."""
+    return re.compile("".join(".*" if c == "+" else re.escape(c) for c in pattern) + r"\Z")
+
+
+def match(root, levels, warn=warn_escape):
+    """Sorted level tuples of the directories that an address matches."""
+    check_root(root)
+    real_root = os.path.realpath(root)
+    found = [()]
+    for pattern in levels:
+        deeper = []
+        if "+" in pattern:
+            regex = level_regex(pattern)
+            for parent in found:
+                deeper += [parent + (name,) for name in children(root, parent, warn)
+                           if regex.match(name)]
+        else:
+            for parent in found:
+                path = os.path.join(root, *parent, pattern)
+                if not os.path.isdir(path):
+                    continue
+                if not _reachable(real_root, path, os.path.islink(path)):
+                    if warn:
+                        warn(parent + (pattern,))
+                    continue
+                deeper.append(parent + (pattern,))
+        found = deeper
+    return sorted(found)
+
+
+def descendants(root, levels=(), warn=warn_escape):
+    """All directories below one directory, in sorted (tree) order."""
+    found = []
+    if len(levels) >= DEPTH:
+        return found
+    for name in children(root, levels, warn):
+        below = tuple(levels) + (name,)
+        found.append(below)
+        found += descendants(root, below, warn)
+    return found
+
+
+def complete(root, prefix):
+    """Completions of a partly typed address, one level at a time.
+
+    Earlier levels may hold wildcards; the last, partly typed level is
+    completed with the names found under every directory they match.  A
+    completion ends with the separator of the next level, if any.
+    """
+    fields = prefix.split(":")
+    done, partial = fields[:-1], fields[-1]
+    head = "".join(field + ":" for field in done)
+    try:
+        if len(done) == CHARACTER and "." in partial:
+            character, _, partial = partial.partition(".")
+            done_levels = parse(":".join(done + [character]))
+            head += character + "."
+        else:
+            done_levels = parse(":".join(done)) if done else ()
+            if len(done_levels) != len(done) + (1 if len(done) > CHARACTER else 0):
+                return []
+        depth = len(done_levels)
+        if depth >= DEPTH or (partial and not _PATTERN.match(partial)):
+            return []
+        parents = match(root, done_levels, warn=None)
+    except (AddressError, RootError):
+        return []
+    regex = level_regex(partial + "+")
+    names = set()
+    for parent in parents:
+        names.update(n for n in children(root, parent, warn=None) if regex.match(n))
+    sep = "." if depth == CHARACTER else (":" if depth < DEPTH - 1 else "")
+    return sorted(head + name + sep for name in names)
+
+
+def tree_size(path):
+    """Apparent size in bytes of the files below a directory (links not followed)."""
+    total = 0
+    for top, _dirs, names in os.walk(path):
+        for name in names:
+            try:
+                total += os.lstat(os.path.join(top, name)).st_size
+            except OSError:
+                pass
+    return total
+
+
+def is_empty(path):
+    """True when no file lies anywhere below a directory."""
+    for _top, _dirs, names in os.walk(path):
+        if names:
+            return False
+    return True
+
+
+def human_size(nbytes):
+    """A size as du -h prints it: rounded up, one decimal below ten."""
+    if nbytes < 1024:
+        return "%d" % nbytes
+    value = float(nbytes)
+    for unit in "KMGTPE":
+        value /= 1024
+        tenths = -(-value * 10 // 1)
+        if tenths < 100:
+            return "%d.%d%s" % (tenths // 10, tenths % 10, unit)
+        whole = -(-value // 1)
+        if whole < 1024:
+            return "%d%s" % (whole, unit)
+    return "%dE" % whole

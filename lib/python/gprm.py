@@ -1,0 +1,70 @@
+"""prm: remove the data-root directories that match pipeline addresses."""
+
+import os
+import shutil
+
+import gpcli
+import gppipe
+
+DESCRIPTION = """\
+Remove the directories of the data root that the addresses match, with
+everything in them.  Nothing is removed unless every address matches; the
+data root itself and anything outside it are never removed.  A matched
+symbolic link is removed, not the directory it leads to.  See prm(1)."""
+
+
+def main(argv):
+    p = gpcli.parser("prm", DESCRIPTION)
+    p.add_argument("-n", dest="dry_run", action="store_true",
+                   help="show what would be removed, remove nothing")
+    p.add_argument("-i", dest="interactive", action="store_true",
+                   help="ask before removing each directory")
+    p.add_argument("-v", dest="verbose", action="store_true",
+                   help="list each directory removed")
+    p.add_argument("addresses", nargs="+", metavar="ADDRESS")
+    args = p.parse_args(argv)
+
+    patterns = [(text, gpcli.parse_address(text)) for text in args.addresses]
+    root = gppipe.data_root()
+    gppipe.check_root(root)
+    found, missing = set(), []
+    for text, levels in patterns:
+        matched = gppipe.match(root, levels)
+        if not matched:
+            missing.append(text)
+        found.update(matched)
+    for text in missing[:-1]:
+        gpcli.warn("no directory matches %s" % text)
+    if missing:
+        raise gpcli.Failure("no directory matches %s; nothing removed" % missing[-1])
+
+    # A directory inside another one that goes is removed with it.
+    found = sorted(found)
+    doomed = [d for d in found if not any(d[:n] in found for n in range(1, len(d)))]
+
+    real_root = os.path.realpath(root)
+    status = gpcli.OK
+    for levels in doomed:
+        address = gppipe.format_address(levels)
+        path = os.path.join(root, *levels)
+        if not levels or os.path.realpath(path) == real_root:
+            gpcli.warn("refusing to remove the data root (%s)" % address)
+            status = gpcli.FAILURE
+            continue
+        if args.dry_run:
+            print("would remove %s" % address)
+            continue
+        if args.interactive and not gpcli.ask("remove %s" % address):
+            continue
+        try:
+            if os.path.islink(path):
+                os.unlink(path)
+            else:
+                shutil.rmtree(path)
+        except OSError as e:
+            gpcli.warn("cannot remove %s: %s" % (address, e.strerror or e))
+            status = gpcli.FAILURE
+            continue
+        if args.verbose:
+            print("removed %s" % address, flush=True)
+    return status

@@ -1,0 +1,126 @@
+"""The shell functions (under dash) and the bash completion."""
+
+import os
+import shutil
+import subprocess
+import unittest
+
+import gpfixture
+
+FUNCTIONS = os.path.join(gpfixture.TOP, "share", "sh", "gp-functions.sh")
+BASH_COMPLETION = os.path.join(gpfixture.TOP, "share", "sh", "gp-completion.bash")
+ZSH_COMPLETION = os.path.join(gpfixture.TOP, "share", "sh", "_gp-completion.zsh")
+SHELL = shutil.which("dash") or "sh"
+
+
+class ShellTests(gpfixture.RootCase):
+    def setUp(self):
+        super().setUp()
+        self.env["PATH"] = gpfixture.BIN + os.pathsep + os.environ.get("PATH", "")
+        self.make("ms:dev:evolution:biped.batch-001:data:config:text", {"run.cfg": "x\n"})
+        self.make("ms:dev:evolution:biped.batch-001:run-001:syntax:text")
+        self.make("ms:dev:evolution:bipedbalance.batch-002:data:config:text")
+        self.make("ms:dev:visualisation:biped.batch-001:run-001:geometry:obj", {"a.obj": "v"})
+        self.make("ms:dev:visualisation:biped.batch-001:run-002:geometry:obj")
+        self.make("ms:dev:visualisation:creature.batch-001:run-001:frames:mp4")
+
+    def sh(self, script, shell=SHELL):
+        result = subprocess.run([shell, "-c", script], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, env=self.env, cwd=self.tmp,
+                                universal_newlines=True, timeout=30)
+        return result.returncode, result.stdout, result.stderr
+
+    def functions(self, script):
+        return self.sh(". %s; %s" % (FUNCTIONS, script))
+
+    def test_scripts_parse(self):
+        for shell in ("sh", SHELL):
+            self.assertEqual(self.sh("%s -n %s" % (shell, FUNCTIONS))[0], 0)
+        self.assertEqual(self.sh("bash -n " + BASH_COMPLETION)[0], 0)
+        if shutil.which("zsh"):
+            self.assertEqual(self.sh("zsh -n " + ZSH_COMPLETION)[0], 0)
+
+    def test_pcd_changes_directory(self):
+        status, out, err = self.functions(
+            "pcd ms:dev:evolution:biped.batch-001:data && pwd")
+        self.assertEqual((status, err), (0, ""))
+        self.assertEqual(os.path.realpath(out.strip()),
+                         os.path.realpath(self.path("ms:dev:evolution:biped.batch-001:data")))
+
+    def test_pcd_refuses_ambiguous_and_missing(self):
+        status, out, err = self.functions("pcd 'ms:dev:+'; echo $?; pwd")
+        self.assertIn("matches more than one directory", err)
+        self.assertEqual(out.splitlines()[0], "1")
+        self.assertEqual(os.path.realpath(out.splitlines()[1]), os.path.realpath(self.tmp))
+        status, out, err = self.functions("pcd ms:nothing; echo $?")
+        self.assertEqual(out, "1\n")
+        status, out, err = self.functions("pcd; echo $?")
+        self.assertEqual(out, "2\n")
+        self.assertIn("usage: pcd ADDRESS", err)
+
+    def test_plsbatch_pads_the_batch_number(self):
+        status, out, _ = self.functions("plsbatch bip 1")
+        self.assertEqual(status, 0)
+        self.assertEqual(out.splitlines(), [
+            "ms:dev:evolution:biped.batch-001:data:config:text",
+            "ms:dev:evolution:biped.batch-001:run-001:syntax:text",
+            "ms:dev:visualisation:biped.batch-001:run-001:geometry:obj",
+            "ms:dev:visualisation:biped.batch-001:run-002:geometry:obj"])
+        _, out, _ = self.functions("plsbatch biped 2")
+        self.assertEqual(out, "ms:dev:evolution:bipedbalance.batch-002:data:config:text\n")
+
+    def test_visualisation_listings(self):
+        _, out, _ = self.functions("plsobj biped")
+        self.assertEqual(out.splitlines(), [
+            "ms:dev:visualisation:biped.batch-001:run-001:geometry:obj",
+            "ms:dev:visualisation:biped.batch-001:run-002:geometry:obj\tempty"])
+        _, out, _ = self.functions("plsmpeg")
+        self.assertEqual(out, "ms:dev:visualisation:creature.batch-001:run-001:frames:mp4\tempty\n")
+        _, out, _ = self.functions("plsvis cre")
+        self.assertEqual(out, "ms:dev:visualisation:creature.batch-001:run-001:frames\n")
+        status, out, err = self.functions("plstiff")
+        self.assertEqual((status, out), (1, ""))
+        _, out, _ = self.functions("plsconfig")
+        self.assertEqual(out.splitlines(), [
+            "ms:dev:evolution:biped.batch-001:data:config:text",
+            "ms:dev:evolution:bipedbalance.batch-002:data:config:text"])
+
+    @unittest.skipUnless(shutil.which("bash"), "bash missing")
+    def test_bash_completion_level_by_level(self):
+        script = ('. %s; complete -p pls pcp prm pcd | wc -l; '
+                  'for line in "pls ms:dev:evolution:bi" "prm ms:dev:visualisation:creature.batch-001:run-001:frames:" '
+                  '"pcd ms:d" "pcp -"; do COMP_LINE=$line; COMP_POINT=${#line}; '
+                  '_gp_complete ${line%%%% *}; printf "[%%s]" "${COMPREPLY[@]}"; echo; done'
+                  % BASH_COMPLETION)
+        status, out, err = self.sh(script, shell="bash")
+        self.assertEqual(status, 0, err)
+        lines = out.splitlines()
+        self.assertEqual(lines[0].strip(), "4")
+        # bash splits words at ":", so only the part after the last ":" is offered.
+        self.assertEqual(lines[1], "[biped.][bipedbalance.]")
+        self.assertEqual(lines[2], "[mp4 ]")
+        self.assertEqual(lines[3], "[dev:]")
+        self.assertIn("[-n]", lines[4])
+        self.assertIn("[-f]", lines[4])
+
+
+class InstalledLayoutTests(gpfixture.RootCase):
+    def test_tools_find_their_library_when_installed(self):
+        # make install puts the tools in PREFIX/bin, the library in PREFIX/share/gp/python.
+        prefix = os.path.join(self.tmp, "prefix")
+        os.makedirs(os.path.join(prefix, "bin"))
+        shutil.copytree(os.path.join(gpfixture.TOP, "lib", "python"),
+                        os.path.join(prefix, "share", "gp", "python"))
+        for tool in ("pls", "pcp", "prm", "gp-tui"):
+            shutil.copy(os.path.join(gpfixture.BIN, tool), os.path.join(prefix, "bin"))
+            result = subprocess.run([os.path.join(prefix, "bin", tool), "--version"],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                    env=self.env, universal_newlines=True, timeout=30)
+            self.assertEqual((result.returncode, result.stdout, result.stderr),
+                             (0, "%s (gp toolkit) 0.1.0\n" % tool, ""))
+        # A link to an installed tool works too.
+        os.symlink(os.path.join(prefix, "bin", "pls"), os.path.join(self.tmp, "pls"))
+        self.make("job")
+        result = subprocess.run([os.path.join(self.tmp, "pls")], stdout=subprocess.PIPE,
+                                env=self.env, universal_newlines=True, timeout=30)
+        self.assertEqual(result.stdout, "job\n")

@@ -1,0 +1,148 @@
+#!/bin/sh
+# The genetic tools on the quartic: streams, determinism, errors, gp-evolve.
+. tests/sh/tap.sh
+C=$S/configs/quartic.cfg
+small="--population=60 --generations=4"
+
+# Generation 1.
+"$B/gp-init" -c "$C" -s 7 $small >"$T/p1.sx"
+check "gp-init writes population records" test "$(wc -l <"$T/p1.sx")" -eq 60
+check "every record is generation 1" test "$(grep -c '^(ind (id g1\.i[0-9]*) (gen 1) ' "$T/p1.sx")" -eq 60
+check "ids are unique" test "$(grep -o '(id [^)]*)' "$T/p1.sx" | sort -u | wc -l)" -eq 60
+"$B/gp-init" -c "$C" -s 7 $small >"$T/p1b.sx"
+check "same seed, same bytes" cmp -s "$T/p1.sx" "$T/p1b.sx"
+"$B/gp-init" -c "$C" -s 8 $small >"$T/p1c.sx"
+check "another seed, another population" sh -c "! cmp -s '$T/p1.sx' '$T/p1c.sx'"
+check "half grown, half full" test "$(grep -c '(op init-full)' "$T/p1.sx")" -eq 30
+
+# Scoring: -j and splits never change a byte.
+"$B/gp-sim" -c "$C" -j 1 "$T/p1.sx" >"$T/s1.sx"
+"$B/gp-sim" -c "$C" -j 2 <"$T/p1.sx" >"$T/s2.sx"
+check "gp-sim -j 1 and -j 2 agree" cmp -s "$T/s1.sx" "$T/s2.sx"
+(cd "$T" && split -l 17 p1.sx part.)
+for f in "$T"/part.*; do "$B/gp-sim" -c "$C" "$f"; done >"$T/s3.sx"
+check "scoring pieces gives the pieces of scoring whole" cmp -s "$T/s1.sx" "$T/s3.sx"
+check "every record has fitness and terms" test "$(grep -c '(fitness [^)]*) (terms (error [^)]*) (hits [0-9]*))' "$T/s1.sx")" -eq 60
+"$B/gp-sim" -c "$C" "$T/s1.sx" >"$T/s1b.sx"
+check "rescoring a scored stream changes nothing" cmp -s "$T/s1.sx" "$T/s1b.sx"
+echo '(ind (id a) (gen 1) (ctl (f (+ (* x (* x (* x x))) (+ (* x (* x x)) (+ (* x x) x))))))' |
+	"$B/gp-sim" -c "$C" >"$T/exact.sx"
+check "the exact quartic scores 20 hits" grep -q '(hits 20)' "$T/exact.sx"
+check "the exact quartic's error is rounding only" awk '{ match($0, /\(error [^)]*\)/); e = substr($0, RSTART + 7, RLENGTH - 8); exit !(e + 0 < 1e-12) }' "$T/exact.sx"
+echo '(ind (id a) (gen 1) (note "kept as is") (ctl (f x)) (later (1 2)))' | "$B/gp-sim" -c "$C" >"$T/pass.sx"
+check "unknown fields pass through unchanged" grep -q '(note "kept as is") (later (1 2)) (ctl (f x))' "$T/pass.sx"
+printf '(ind (id a)\n ; a comment\n (gen 1)\n (ctl (f\n  (+ x 1))))\n' | "$B/gp-sim" -c "$C" >"$T/multi.sx"
+check "multi-line records with comments are read, one line written" test "$(wc -l <"$T/multi.sx")" -eq 1
+
+# Selection and stats.
+"$B/gp-select" -c "$C" --best 5 "$T/s1.sx" >"$T/best.sx"
+check "--best 5 writes five" test "$(wc -l <"$T/best.sx")" -eq 5
+sed 's/.*(fitness \([^)]*\)).*/\1/' "$T/best.sx" >"$T/fit"
+check "--best is best first" sh -c "sort -g -r '$T/fit' | cmp -s - '$T/fit'"
+best_all=$(sed 's/.*(fitness \([^)]*\)).*/\1/' "$T/s1.sx" | sort -g -r | head -1)
+check "--best 1 is the fittest" test "$(head -1 "$T/fit")" = "$best_all"
+sort -R "$T/s1.sx" >"$T/shuffled.sx"
+"$B/gp-select" -c "$C" -s 3 "$T/s1.sx" >"$T/par1.sx"
+"$B/gp-select" -c "$C" -s 3 "$T/shuffled.sx" >"$T/par2.sx"
+check "tournament selection ignores input order" cmp -s "$T/par1.sx" "$T/par2.sx"
+check "tournament selects population parents" test "$(wc -l <"$T/par1.sx")" -eq 60
+rm -f "$T/stats.txt"
+"$B/gp-select" -c "$C" --best 0 --stats "$T/stats.txt" "$T/s1.sx" >/dev/null
+"$B/gp-select" -c "$C" --best 0 --stats "$T/stats.txt" "$T/s1.sx" >/dev/null
+check "stats header written once" test "$(grep -c '^Penalty cycle group generation rank error hits fitness$' "$T/stats.txt")" -eq 1
+check "one Penalty line per individual per call" test "$(grep -c '^Penalty 1 0 1 ' "$T/stats.txt")" -eq 120
+check "ranks run 1..N" test "$(awk '$2 != "cycle" { print $5 }' "$T/stats.txt" | sort -n | uniq | wc -l)" -eq 60
+
+# Breeding.
+"$B/gp-breed" -c "$C" -s 3 $small "$T/par1.sx" >"$T/p2.sx"
+check "gp-breed writes population children" test "$(wc -l <"$T/p2.sx")" -eq 60
+check "children are generation 2 with ids g2.iK" test "$(grep -c '^(ind (id g2\.i[0-9]*) (gen 2) ' "$T/p2.sx")" -eq 60
+check "48 children of crossover (0.8), with two parents" test "$(grep -c '(op crossover) (parents g1\.i[0-9]* g1\.i[0-9]*)' "$T/p2.sx")" -eq 48
+check "6 mutants (0.1), one parent each" test "$(grep -E -c '\(op (grow|shrink|switch|cycle)\) \(parents g1\.i[0-9]*\)' "$T/p2.sx")" -eq 6
+check "the rest are copies" test "$(grep -c '(op copy)' "$T/p2.sx")" -eq 6
+check "children carry no fitness" sh -c "! grep -q '(fitness' '$T/p2.sx'"
+"$B/gp-breed" -c "$C" -s 3 $small "$T/par1.sx" | cmp -s - "$T/p2.sx"
+check "breeding is deterministic" test $? -eq 0
+
+# Samples.
+"$B/gp-init" -c "$C" -s 2 $small --samples "$T/best.sx" >"$T/fromsamples.sx"
+check "--samples: initRecombinationFraction from crossover" test "$(grep -c '(op crossover)' "$T/fromsamples.sx")" -eq 36
+check "--samples: initMutationFraction from mutation" test "$(grep -E -c '\(op (grow|shrink|switch|cycle|copy)\)' "$T/fromsamples.sx")" -eq 12
+check "--samples: the rest random" test "$(grep -c '(op init-' "$T/fromsamples.sx")" -eq 12
+
+# Thesis config (appendix B.2) is accepted as it is.
+check "a thesis config file is accepted" "$B/gp-init" -c tests/fixtures/thesis.cfg --character=quartic --population=4
+
+# Bad input: clear errors, exit 1; bad usage: exit 2.
+fails_with 1 "^gp-sim: <stdin>:1:25: unexpected ')'" "stray ')' is an error with line:col" sh -c "echo '(ind (id a) (ctl (f x))))' | '$B/gp-sim' -c '$C'"
+printf '(ind (id a) (ctl (f (+ x 1' >"$T/trunc.sx"
+fails_with 1 "trunc.sx:1:27: unexpected end of input: '(' opened at 1:21 is not closed" "truncated record" "$B/gp-sim" -c "$C" "$T/trunc.sx"
+fails_with 1 "unknown node 'frob'" "unknown node" sh -c "echo '(ind (id a) (ctl (f (frob x))))' | '$B/gp-sim' -c '$C'"
+fails_with 1 "<stdin>:1:21: node '+' takes 2 inputs, got 3" "wrong arity" sh -c "echo '(ind (id a) (ctl (f (+ x 1 2))))' | '$B/gp-sim' -c '$C'"
+fails_with 1 "over nodeLimit 3" "records too large for nodeLimit" sh -c "echo '(ind (id a) (ctl (f (+ x (* x x)))))' | '$B/gp-sim' -c '$C' --nodeLimit=3"
+fails_with 1 "<stdin>: no records" "empty input" sh -c ": | '$B/gp-sim' -c '$C'"
+fails_with 1 "has no (fitness" "gp-select wants scored records" "$B/gp-select" -c "$C" "$T/p1.sx"
+printf 'population 10\npopulaton 20\n' >"$T/typo.cfg"
+fails_with 1 "typo.cfg:2:1: unknown key 'populaton' (did you mean 'population'?)" "unknown config key names line and nearest key" "$B/gp-init" -c "$T/typo.cfg"
+printf 'population ten\n' >"$T/bad.cfg"
+fails_with 1 "bad.cfg:1:1: bad value 'ten' for population: expected an integer" "bad config value" "$B/gp-init" -c "$T/bad.cfg"
+fails_with 1 "command line: bad value 'x' for tournamentSize" "bad --key=value" "$B/gp-init" -c "$C" --tournamentSize=x
+fails_with 2 "unknown option '-q'" "unknown option is a usage error" "$B/gp-sim" -q
+fails_with 2 "usage:" "missing option value is a usage error" "$B/gp-select" --best
+fails_with 1 "no character 'nosuch'" "unknown character" "$B/gp-init" -c "$C" --character=nosuch
+echo '(ind (id a) (gen 1) (ctl (f (/ 1 (- x x)))))' | "$B/gp-sim" -c "$C" >"$T/div.sx"
+check "protected division: x/(x-x) scores, no crash" grep -q '(fitness' "$T/div.sx"
+for t in gp-init gp-sim gp-select gp-breed gp-evolve; do
+	check "$t --help" sh -c "'$B/$t' --help | grep -q '^usage: $t'"
+	check "$t --version" sh -c "'$B/$t' --version | grep -q '^$t (gp toolkit) [0-9]'"
+done
+
+# gp-evolve: a run, and a killed run resumed to the same bytes.
+"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=6 "$T/run" 2>"$T/evolve.err"
+check "gp-evolve finishes" test $? -eq 0
+for f in syntax/text/gen-001.sx syntax/text/gen-006.sx syntax/text/final.sx syntax/text/population.sx \
+	statistics/text/penalty.txt statistics/text/table.txt raw/text/log.txt raw/text/config.cfg raw/text/seed.txt; do
+	check "gp-evolve writes $f" test -s "$T/run/$f"
+done
+check "no temporary files left" sh -c "! find '$T/run' -name '*.tmp*' -o -name tmp | grep -q ."
+check "perGenerationOutput records a generation" test "$(wc -l <"$T/run/syntax/text/gen-003.sx")" -eq 5
+check "table has one row per generation" test "$(grep -c '^[0-9]' "$T/run/statistics/text/table.txt")" -eq 6
+check "penalty.txt has 80 lines per generation" test "$(grep -c '^Penalty [0-9]' "$T/run/statistics/text/penalty.txt")" -eq 480
+check "the checkpoint is the last generation" grep -q '^(ind (id g6\.' "$T/run/syntax/text/population.sx"
+cp -R "$T/run" "$T/run.before"
+"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=6 "$T/run" 2>/dev/null
+check "running a finished run again changes nothing" diff -r "$T/run.before" "$T/run"
+
+# Kill at several points, resume, compare every result file.
+for cut in 2 4; do
+	r=$T/cut$cut
+	"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=6 --until $cut "$r" 2>/dev/null
+	# Pretend generation cut+1 was killed half way: a stats line cut short.
+	printf 'Penalty 1 0 %d 1 3.1' $((cut + 1)) >>"$r/statistics/text/penalty.txt"
+	check "--until $cut stops after generation $cut" test ! -e "$r/syntax/text/gen-$(printf %03d $((cut + 1))).sx"
+	"$B/gp-evolve" "$r" 2>/dev/null
+	same=yes
+	for f in syntax/text/final.sx syntax/text/population.sx syntax/text/gen-006.sx statistics/text/penalty.txt statistics/text/table.txt; do
+		cmp -s "$T/run/$f" "$r/$f" || same="no ($f)"
+	done
+	check "resumed after generation $cut: same bytes as uninterrupted: $same" test "$same" = yes
+done
+# A real kill -9 at a random moment.
+r=$T/killed
+"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=6 "$r" 2>/dev/null &
+pid=$!
+sleep 0.$(awk 'BEGIN { srand(); printf "%d", 1 + rand() * 3 }')
+kill -9 $pid 2>/dev/null
+wait $pid 2>/dev/null
+"$B/gp-evolve" -c "$C" -s 5 "$r" 2>/dev/null
+same=yes
+for f in syntax/text/final.sx syntax/text/population.sx statistics/text/penalty.txt statistics/text/table.txt; do
+	cmp -s "$T/run/$f" "$r/$f" || same="no ($f)"
+done
+check "killed with -9 and resumed: same bytes: $same" test "$same" = yes
+fails_with 1 "started with seed 5, not 6" "resuming with another seed is refused" "$B/gp-evolve" -c "$C" -s 6 "$T/run"
+fails_with 1 "typo.cfg:2:1: unknown key" "gp-evolve reports config errors" "$B/gp-evolve" -c "$T/typo.cfg" "$T/badrun"
+check "a failed start leaves no config behind" test ! -e "$T/badrun/raw/text/config.cfg"
+fails_with 2 "no run directory" "gp-evolve without a run is a usage error" "$B/gp-evolve" -c "$C"
+
+done_testing
