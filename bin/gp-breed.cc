@@ -3,17 +3,26 @@
 #include "gp/evolve.hpp"
 
 static const char usage[] =
-    "usage: gp-breed -c CFG [-s SEED] [-g GEN] [--KEY=VALUE ...] [FILE|-]\n"
+    "usage: gp-breed -c CFG [-s SEED] [-g GEN] [--crowd] [--KEY=VALUE ...] [FILE|-]\n"
     "Breeds generation GEN+1 (GEN defaults to the parents' generation) by\n"
-    "crossover, mutation and copying; each child records its parents and op.\n";
+    "crossover, mutation and copying; each child records its parents and op.\n"
+    "With --crowd the input is the whole scored population, paired at random\n"
+    "for deterministic crowding (see gp-select --crowd).\n";
 
 int main(int argc, char** argv) {
-	return gp::run_tool("gp-breed", usage, {}, argc, argv, [](gp::Cli& cli) {
+	return gp::run_tool("gp-breed", usage, {{"--crowd", false}}, argc, argv, [](gp::Cli& cli) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
 		auto parents = gp::read_population(input, problem->nodes(), int(cli.cfg.integer("nodeLimit")));
 		int gen = cli.generation ? cli.generation : parents[0].gen;
+		if (cli.has("--crowd")) {
+			std::string text;
+			for (const auto& ind : gp::crowd_children(parents, *problem, cli.cfg, gen + 1))
+				gp::write_individual(text, ind, problem->nodes());
+			gp::write_stdout(text);
+			return 0;
+		}
 		// Parents are reused in turn when there are fewer than `population`.
 		size_t want = size_t(cli.cfg.integer("population")), have = parents.size();
 		for (size_t k = have; k < want; k++) parents.push_back(parents[k % have]);

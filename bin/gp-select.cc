@@ -6,9 +6,12 @@
 #include "gp/evolve.hpp"
 
 static const char usage[] =
-    "usage: gp-select -c CFG [-s SEED] [-g GEN] [--best N] [--stats FILE] [--KEY=VALUE ...] [FILE|-]\n"
-    "Writes the parents of the next generation chosen by tournament, or with\n"
-    "--best N the N fittest, best first.  --stats appends Penalty lines.\n";
+    "usage: gp-select -c CFG [-s SEED] [-g GEN] [--best N | --crowd PARENTS] [--stats FILE] [--KEY=VALUE ...] [FILE|-]\n"
+    "Writes the parents of the next generation chosen by tournament (within\n"
+    "island groups, merged and dealt out again every groupGenerations), or\n"
+    "with --best N the N fittest, best first.  With --crowd PARENTS the input\n"
+    "is scored crowding children: each meets its nearer parent and the fitter\n"
+    "survives.  --stats appends Penalty lines of what is written.\n";
 
 static void append_stats(const std::string& path, const std::vector<gp::Individual>& pop,
                          const std::vector<std::string>& terms, int cycle) {
@@ -21,7 +24,7 @@ static void append_stats(const std::string& path, const std::vector<gp::Individu
 }
 
 int main(int argc, char** argv) {
-	return gp::run_tool("gp-select", usage, {{"--best", true}, {"--stats", true}}, argc, argv, [](gp::Cli& cli) {
+	return gp::run_tool("gp-select", usage, {{"--best", true}, {"--stats", true}, {"--crowd", true}}, argc, argv, [](gp::Cli& cli) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
@@ -29,17 +32,23 @@ int main(int argc, char** argv) {
 		auto terms = problem->term_names();
 		gp::check_scored(pop, terms, input == "-" ? "<stdin>" : input);
 		int gen = cli.generation ? cli.generation : pop[0].gen;
-		long group_gens = std::max(1L, cli.cfg.integer("groupGenerations"));
-		int cycle = cli.cfg.str("evolutionType") == "multiGroup" ? int((gen - 1) / group_gens + 1) : 1;
-		if (cli.has("--stats")) append_stats(cli.get("--stats"), pop, terms, cycle);
+		if (cli.has("--crowd")) {
+			if (cli.has("--best")) throw gp::UsageError("--crowd and --best do not mix");
+			auto parents = gp::read_population(cli.get("--crowd"), problem->nodes(), 0);
+			gp::check_scored(parents, terms, cli.get("--crowd"));
+			pop = gp::crowd_replace(parents, pop, gen);
+		}
+		if (cli.has("--stats")) append_stats(cli.get("--stats"), pop, terms, gp::cycle_of(cli.cfg, gen));
 		std::vector<gp::Individual> out;
-		if (cli.has("--best")) {
+		if (cli.has("--crowd")) {
+			out = std::move(pop);
+		} else if (cli.has("--best")) {
 			long n = cli.get_int("--best");
 			if (n < 0) throw gp::UsageError("--best needs a count of 0 or more");
 			out = gp::ranked(pop);
 			if (long(out.size()) > n) out.resize(n);
 		} else {
-			out = gp::tournament_select(pop, cli.cfg, gen + 1);
+			out = gp::tournament_select(gp::regroup(pop, cli.cfg, gen), cli.cfg, gen + 1);
 		}
 		std::string text;
 		for (const auto& ind : out) gp::write_individual(text, ind, problem->nodes());

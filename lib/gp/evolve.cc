@@ -169,6 +169,134 @@ std::vector<Individual> breed(const std::vector<Individual>& parents, const Prob
 	return out;
 }
 
+int cycle_of(const Config& cfg, int gen) {
+	if (cfg.str("evolutionType") != "multiGroup") return 1;
+	long every = std::max(1L, cfg.integer("groupGenerations"));
+	return int((gen - 1) / every + 1);
+}
+
+std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen) {
+	long groups = cfg.str("evolutionType") == "multiGroup" ? std::max(1L, cfg.integer("numGroups")) : 1;
+	long every = std::max(1L, cfg.integer("groupGenerations"));
+	if (groups == 1 || gen % every != 0) return scored;
+	std::vector<Individual> out = ranked(scored);
+	for (size_t r = 0; r < out.size(); r++) out[r].group = int(r % groups);
+	return out;
+}
+
+double term_distance(const Individual& a, const Individual& b) {
+	double d = 0;
+	for (size_t i = 0; i < a.terms.size() && i < b.terms.size(); i++) {
+		// A failed individual's terms may be infinite; keep the sum finite.
+		double x = std::clamp(a.terms[i].second, -1e15, 1e15), y = std::clamp(b.terms[i].second, -1e15, 1e15);
+		if (std::isnan(x)) x = 1e15;
+		if (std::isnan(y)) y = 1e15;
+		d += (x - y) * (x - y);
+	}
+	return std::sqrt(d);
+}
+
+std::vector<Individual> crowd_children(const std::vector<Individual>& pop, const Problem& p, const Config& cfg,
+                                       int next_gen) {
+	uint64_t seed = uint64_t(cfg.integer("seed"));
+	int limit = node_limit(cfg);
+	double mutation = cfg.number("mutationFraction");
+	// Random pairs: order each group by a hash of (seed, generation, id), so
+	// the pairing never depends on the input's order.
+	std::vector<std::pair<uint64_t, const Individual*>> order;
+	for (const Individual& ind : pop) order.emplace_back(Rng(seed, next_gen, ind.id, "crowd-pair").next(), &ind);
+	std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
+		if (a.second->group != b.second->group) return a.second->group < b.second->group;
+		if (a.first != b.first) return a.first < b.first;
+		return a.second->id < b.second->id;
+	});
+	std::vector<Individual> out;
+	auto child_of = [&](const Individual& parent, long index) {
+		Individual c = parent;
+		c.id = make_id(next_gen, index);
+		c.gen = next_gen;
+		c.scored = false;
+		c.terms.clear();
+		c.extra.clear();
+		return c;
+	};
+	for (size_t i = 0; i < order.size(); i += 2) {
+		const Individual& a = *order[i].second;
+		if (i + 1 == order.size() || order[i + 1].second->group != a.group) {
+			// An odd one out is carried over unchanged.
+			Individual c = child_of(a, long(out.size()));
+			c.op = "copy";
+			c.parents = {a.id};
+			out.push_back(std::move(c));
+			i--;
+			continue;
+		}
+		const Individual& b = *order[i + 1].second;
+		Individual ca = child_of(a, long(out.size())), cb = child_of(b, long(out.size()) + 1);
+		Rng rng(seed, next_gen, ca.id, "crowd");
+		crossover_individuals(ca, cb, rng, limit);
+		ca.op = cb.op = "crowd-crossover";
+		ca.parents = {a.id, b.id};
+		cb.parents = {b.id, a.id};
+		for (Individual* c : {&ca, &cb}) {
+			std::string op;
+			if (rng.chance(mutation) && mutate_individual(*c, p.nodes(), rng, limit, &op)) c->op = "crowd-" + op;
+		}
+		out.push_back(std::move(ca));
+		out.push_back(std::move(cb));
+	}
+	return out;
+}
+
+std::vector<Individual> crowd_replace(const std::vector<Individual>& parents, const std::vector<Individual>& children,
+                                      int gen) {
+	std::map<std::string, const Individual*> by_id;
+	for (const Individual& p : parents) by_id[p.id] = &p;
+	auto parent = [&](const Individual& child, size_t k) -> const Individual& {
+		if (child.parents.size() <= k || !by_id.count(child.parents[k]))
+			throw std::runtime_error("child " + child.id + ": its parents are not in the parent population");
+		return *by_id[child.parents[k]];
+	};
+	auto survivor = [&](const Individual& child, const Individual& rival) {
+		if (!fitter(rival, child) || rival.fitness == child.fitness) return child;
+		Individual s = rival;  // the parent survives, in the child's place
+		s.id = child.id;
+		s.gen = gen;
+		s.op = "survivor";
+		s.parents = {rival.id};
+		return s;
+	};
+	std::map<std::string, size_t> index;
+	for (size_t i = 0; i < children.size(); i++) index[children[i].id] = i;
+	std::vector<Individual> out;
+	std::vector<bool> done(children.size());
+	for (size_t i = 0; i < children.size(); i++) {
+		if (done[i]) continue;
+		const Individual& c1 = children[i];
+		done[i] = true;
+		if (c1.parents.size() < 2) {  // carried over alone
+			out.push_back(survivor(c1, parent(c1, 0)));
+			continue;
+		}
+		const Individual &p1 = parent(c1, 0), &p2 = parent(c1, 1);
+		// Its sibling names the same parents the other way round.
+		size_t j = children.size();
+		for (size_t k = i + 1; k < children.size(); k++)
+			if (!done[k] && children[k].parents.size() == 2 && children[k].parents[0] == p2.id &&
+			    children[k].parents[1] == p1.id) {
+				j = k;
+				break;
+			}
+		if (j == children.size()) throw std::runtime_error("child " + c1.id + " has no sibling in the stream");
+		done[j] = true;
+		const Individual& c2 = children[j];
+		bool straight = term_distance(c1, p1) + term_distance(c2, p2) <= term_distance(c1, p2) + term_distance(c2, p1);
+		out.push_back(survivor(c1, straight ? p1 : p2));
+		out.push_back(survivor(c2, straight ? p2 : p1));
+	}
+	return out;
+}
+
 std::string stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms, int cycle,
                         bool header) {
 	std::string out;

@@ -22,6 +22,27 @@ std::vector<Individual> tournament_select(const std::vector<Individual>& scored,
 // (recombinationFraction), mutation (mutationFraction), copies for the rest.
 std::vector<Individual> breed(const std::vector<Individual>& parents, const Problem& p, const Config& cfg, int next_gen);
 
+// Island groups: every groupGenerations generations the groups are merged,
+// and the ranked population is dealt out again so each group gets its share
+// of the best.  Returns the population with its new groups (unchanged when
+// this is not a merging generation or there is one group).
+std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen);
+// The cycle a generation belongs to (1 for a single group).
+int cycle_of(const Config& cfg, int gen);
+
+// Deterministic crowding, first half: random pairs of the population (within
+// groups) each make two children by crossover, then mutation with
+// probability mutationFraction.  Children of pair m are ids 2m and 2m+1.
+std::vector<Individual> crowd_children(const std::vector<Individual>& pop, const Problem& p, const Config& cfg,
+                                       int next_gen);
+// Second half: each scored child is matched to one of its two parents so the
+// total distance between term vectors is smallest; the fitter of each match
+// survives into generation `gen`, in the child's place.
+std::vector<Individual> crowd_replace(const std::vector<Individual>& parents, const std::vector<Individual>& children,
+                                      int gen);
+// Euclidean distance between two term vectors.
+double term_distance(const Individual& a, const Individual& b);
+
 // Sorted best first (fitter), so order never depends on the input's order.
 std::vector<Individual> ranked(std::vector<Individual> pop);
 
