@@ -90,6 +90,8 @@ bool parse_value(const KeyInfo& k, const std::string& v, std::string& why) {
 	case Type::Int:
 		if (!parse_number(v, d) || d != std::floor(d) || !std::isfinite(d)) return why = "an integer", false;
 		if (d < 0) return why = "a non-negative integer", false;
+		// Larger values would not convert to a long (nor stay exact).
+		if (d > 9007199254740992.0) return why = "an integer no larger than 2^53", false;
 		return true;
 	case Type::Number:
 		if (v == "infinite" || v == "infinity") return true;
@@ -175,7 +177,9 @@ void Config::load(const std::string& path) {
 				value = line.substr(vb, ve - vb + 1);
 			}
 		}
-		if (value.empty()) throw InputError(path, lineno, int(b + 1), "key '" + key + "' has no value");
+		// An unknown key is named as such (with the nearest key) even without a value.
+		if (value.empty() && (find_key(key) || is_node_config_name(key)))
+			throw InputError(path, lineno, int(b + 1), "key '" + key + "' has no value");
 		if (value.find_first_of(" \t") != std::string::npos && find_key(key) && find_key(key)->type != Type::String)
 			throw InputError(path, lineno, int(b + 1), "key '" + key + "' takes one value, got '" + value + "'");
 		set(key, value, path, lineno, int(b + 1));

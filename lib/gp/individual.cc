@@ -23,7 +23,11 @@ size_t Individual::node_count() const {
 std::string make_id(int gen, long index) { return "g" + std::to_string(gen) + ".i" + std::to_string(index); }
 
 bool fitter(const Individual& a, const Individual& b) {
-	if (a.fitness != b.fitness) return a.fitness > b.fitness;
+	// NaN (a record may say "(fitness nan)") ranks below every number, so
+	// this stays a strict weak ordering.
+	bool a_nan = std::isnan(a.fitness), b_nan = std::isnan(b.fitness);
+	if (a_nan != b_nan) return b_nan;
+	if (!a_nan && a.fitness != b.fitness) return a.fitness > b.fitness;
 	return a.id < b.id;
 }
 

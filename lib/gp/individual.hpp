@@ -45,7 +45,7 @@ std::vector<Individual> read_population(const std::string& path, const NodeSet& 
 // "g3.i17" for generation 3, index 17.
 std::string make_id(int gen, long index);
 
-// Orders individuals best first: higher fitness, then id, so ties are
+// Orders individuals best first: higher fitness (NaN below all), then id, so ties are
 // broken the same way everywhere.
 bool fitter(const Individual& a, const Individual& b);
 

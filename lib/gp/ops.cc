@@ -44,6 +44,21 @@ size_t pick_point(const Tree& t, Rng& rng, bool bias) {
 	return 0;
 }
 
+// Like pick_point, among the nodes whose subtree size is in [lo, hi];
+// false when there is none.
+bool pick_fitting_point(const Tree& t, Rng& rng, long lo, long hi, size_t* at) {
+	auto fits = [&](const Node& x) { return long(x.size) >= lo && long(x.size) <= hi; };
+	size_t funcs = 0, leaves = 0;
+	for (const Node& x : t.nodes)
+		if (fits(x)) (x.arity > 0 ? funcs : leaves)++;
+	if (funcs + leaves == 0) return false;
+	bool want_function = funcs > 0 && (leaves == 0 || rng.chance(0.9));
+	size_t k = rng.below(want_function ? funcs : leaves);
+	for (size_t i = 0; i < t.size(); i++)
+		if (fits(t.nodes[i]) && (t.nodes[i].arity > 0) == want_function && k-- == 0) return *at = i, true;
+	return false;
+}
+
 // Replaces the subtree at i with `with`.
 void splice(Tree& t, size_t i, const Node* with, size_t with_size) {
 	size_t old = t.nodes[i].size;
@@ -67,11 +82,16 @@ bool pick_matching(const Tree& t, Rng& rng, Pred pred, size_t* at) {
 	return false;
 }
 
-bool grow_mutation(Tree& t, const NodeSet& set, Rng& rng, int limit) {
+// Replaces a terminal with a grown branch of at most `budget` nodes, or of
+// a budget drawn up to what the limit leaves when budget is 0.
+bool grow_branch(Tree& t, const NodeSet& set, Rng& rng, int limit, bool fill) {
 	size_t at;
 	if (!pick_matching(t, rng, [](const Node& n) { return n.arity == 0; }, &at)) return false;
-	int budget = limit - int(t.size()) + 1;
-	if (budget < 1 + set.min_function_arity() || set.functions().empty()) return false;
+	int room = limit - int(t.size()) + 1, least = 1 + set.min_function_arity();
+	if (room < least || set.functions().empty()) return false;
+	// A mutation draws its branch's size, so it does not always fill the
+	// tree up to the limit; "full" does fill it.
+	int budget = fill ? room : least + int(rng.below(uint64_t(room - least + 1)));
 	std::vector<Node> branch;
 	grow_into(branch, set, rng, budget, true);
 	splice(t, at, branch.data(), branch.size());
@@ -117,8 +137,8 @@ bool cycle_mutation(Tree& t, const NodeSet& set, Rng& rng) {
 		if (k.enabled && k.arity == n.arity && (&k != now || k.op == Op::Const)) same.push_back(&k);
 	if (same.empty()) return false;
 	Node fresh = set.make(*same[rng.below(same.size())], rng);
-	fresh.size = n.size;
 	n = fresh;
+	fix_sizes(t);  // also notes a Set node that was not there before
 	return true;
 }
 
@@ -137,16 +157,21 @@ Tree full_tree(const NodeSet& set, Rng& rng, int limit) {
 	if (min_arity == 0) return t;
 	// Each pass replaces one terminal, so this ends within `limit` passes.
 	while (int(t.size()) + min_arity <= limit) {
-		if (!grow_mutation(t, set, rng, limit)) break;
+		if (!grow_branch(t, set, rng, limit, true)) break;
 	}
 	return t;
 }
 
 bool crossover(Tree& a, Tree& b, Rng& rng, int limit) {
+	// The point in b is drawn among the subtrees that fit both ways, so trees
+	// at the limit still recombine (they need subtrees of equal size).
 	for (int attempt = 0; attempt < 10; attempt++) {
-		size_t pa = pick_point(a, rng, true), pb = pick_point(b, rng, true);
-		size_t sa = a.nodes[pa].size, sb = b.nodes[pb].size;
-		if (a.size() - sa + sb > size_t(limit) || b.size() - sb + sa > size_t(limit)) continue;
+		size_t pa = pick_point(a, rng, true);
+		long sa = long(a.nodes[pa].size);
+		long lo = long(b.size()) + sa - limit, hi = long(limit) - long(a.size()) + sa;
+		size_t pb;
+		if (!pick_fitting_point(b, rng, lo, hi, &pb)) continue;
+		size_t sb = b.nodes[pb].size;
 		std::vector<Node> from_a(a.nodes.begin() + pa, a.nodes.begin() + pa + sa);
 		std::vector<Node> from_b(b.nodes.begin() + pb, b.nodes.begin() + pb + sb);
 		splice(a, pa, from_b.data(), from_b.size());
@@ -168,7 +193,7 @@ const char* mutation_name(Mutation m) {
 
 bool mutate(Tree& t, Mutation m, const NodeSet& set, Rng& rng, int limit) {
 	switch (m) {
-	case Mutation::Grow: return grow_mutation(t, set, rng, limit);
+	case Mutation::Grow: return grow_branch(t, set, rng, limit, false);
 	case Mutation::Shrink: return shrink_mutation(t, set, rng);
 	case Mutation::Switch: return switch_mutation(t, rng);
 	case Mutation::Cycle: return cycle_mutation(t, set, rng);

@@ -14,7 +14,29 @@ public:
 	std::vector<std::string> inputs;
 	std::string controller = "f";
 	double hit = 0.01;
-	std::vector<std::vector<double>> rows;  // inputs..., target
+	std::vector<std::vector<double>> columns;  // one per input, a value per point
+	std::vector<double> target;
+	std::vector<const double*> column_ptrs;
+	std::vector<double> outputs;  // scratch
+
+	void set_rows(const std::vector<std::vector<double>>& rows) {
+		columns.assign(inputs.size(), {});
+		target.clear();
+		for (const auto& row : rows) {
+			for (size_t i = 0; i < inputs.size(); i++) columns[i].push_back(row[i]);
+			target.push_back(row[inputs.size()]);
+		}
+		point_columns();
+	}
+	void point_columns() {
+		column_ptrs.clear();
+		for (const auto& c : columns) column_ptrs.push_back(c.data());
+	}
+	Regression() = default;
+	Regression(const Regression& o)
+	    : set(o.set), inputs(o.inputs), controller(o.controller), hit(o.hit), columns(o.columns), target(o.target) {
+		point_columns();
+	}
 
 	const NodeSet& nodes() const override { return set; }
 	std::vector<std::string> controller_names() const override { return {controller}; }
@@ -28,15 +50,15 @@ public:
 			s.failed = true;
 		} else {
 			double error = 0, hits = 0;
-			size_t n = inputs.size();
-			for (const auto& row : rows) {
-				double out = gp::evaluate(c->tree, row.data(), nullptr);
-				double e = std::fabs(out - row[n]);
+			outputs.resize(target.size());
+			evaluate_points(c->tree, column_ptrs.data(), column_ptrs.size(), target.size(), outputs.data());
+			for (size_t j = 0; j < target.size(); j++) {
+				double e = std::fabs(outputs[j] - target[j]);
 				if (!std::isfinite(e)) { s.failed = true; break; }
 				error += e;
 				hits += e <= hit;
 			}
-			s.steps = long(rows.size());
+			s.steps = long(target.size());
 			s.terms = {error, hits};
 			s.fitness = -std::min(error, 1e29);
 		}
@@ -118,7 +140,7 @@ std::unique_ptr<Problem> load_regression(const Sexp& root, const std::string& pa
 		size_t slash = path.rfind('/');
 		table = (slash == std::string::npos ? std::string(".") : path.substr(0, slash)) + "/" + table;
 	}
-	p->rows = read_table(table, p->inputs.size() + 1);
+	p->set_rows(read_table(table, p->inputs.size() + 1));
 	for (const auto& sw : cfg.node_switches()) p->set.enable(sw.first, sw.second);
 	if (cfg.has("constMean")) p->set.const_mean = cfg.number("constMean");
 	if (cfg.has("constDeviation")) p->set.const_dev = cfg.number("constDeviation");

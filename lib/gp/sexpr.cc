@@ -121,7 +121,10 @@ Token Reader::next_token() {
 	if (c == '"') {
 		// Quoted atoms keep their quotes so they pass through unchanged.
 		pos_++;
-		while (pos_ < text_.size() && text_[pos_] != '"' && text_[pos_] != '\n') pos_ += text_[pos_] == '\\' ? 2 : 1;
+		// A backslash escapes the next character, but never a newline: a
+		// string stays on one line.
+		while (pos_ < text_.size() && text_[pos_] != '"' && text_[pos_] != '\n')
+			pos_ += text_[pos_] == '\\' && pos_ + 1 < text_.size() && text_[pos_ + 1] != '\n' ? 2 : 1;
 		if (pos_ >= text_.size() || text_[pos_] != '"') throw error(line_, col_, "unterminated string");
 		pos_++;
 	} else {
@@ -276,7 +279,7 @@ bool parse_number(std::string_view text, double& out) {
 	if (text == "nan") { out = NAN; return true; }
 	const char* b = text.data();
 	const char* e = b + text.size();
-	if (*b == '+') b++;
+	if (*b == '+' && ++b != e && *b == '-') return false;  // "+-1"
 	auto r = std::from_chars(b, e, out);
 	return r.ec == std::errc() && r.ptr == e;
 }

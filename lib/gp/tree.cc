@@ -19,8 +19,10 @@ void fix_sizes(Tree& t) {
 	// Walk backwards: a node's size is one plus the sizes of its arity children,
 	// which sit on the stack in order.
 	std::vector<uint32_t> stack;
+	t.side_effects = false;
 	for (size_t i = t.nodes.size(); i-- > 0;) {
 		Node& n = t.nodes[i];
+		t.side_effects |= n.op == Op::Set;
 		uint32_t size = 1;
 		for (int k = 0; k < n.arity; k++) {
 			size += stack.back();
@@ -269,10 +271,100 @@ static double eval_node(const Node*& p, const double* in, double* act) {
 	return 0;
 }
 
+static inline double protected_div(double a, double b) { return std::fabs(b) < 1e-6 ? 1.0 : a / b; }
+static inline double protected_fmod(double a, double b) { return std::fabs(b) < 1e-6 ? a : std::fmod(a, b); }
+
+// Pure trees: one pass from the end of the prefix array.  A function's first
+// input is on top of the stack, its second below it.  Dispatch is threaded
+// (one indirect jump per node, GCC's labels as values): the step loop of a
+// physics run spends much of its time here.
+static double eval_pure(const Tree& t, const double* in) {
+	constexpr size_t small = 256;
+	double local[small];
+	std::vector<double> big;
+	double* stack = local;
+	if (t.size() > small) big.resize(t.size()), stack = big.data();
+	// The top of the stack lives in a register; sp points past the rest.
+	double top = 0;
+	double* sp = stack;
+	const Node* const first = t.nodes.data();
+	const Node* n = first + t.size();
+	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
+	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set};
+#define NEXT                                     \
+	do {                                         \
+		if (n == first) return top;              \
+		--n;                                     \
+		goto* jump[static_cast<int>(n->op)];     \
+	} while (0)
+	NEXT;
+k_const: *sp++ = top, top = n->value; NEXT;
+k_input: *sp++ = top, top = in[n->index]; NEXT;
+k_add: top = top + *--sp; NEXT;
+k_sub: top = top - *--sp; NEXT;
+k_mul: top = top * *--sp; NEXT;
+k_div: top = protected_div(top, *--sp); NEXT;
+k_iflz: {
+	double then = sp[-1], otherwise = sp[-2];
+	sp -= 2;
+	top = top < 0 ? then : otherwise;
+	NEXT;
+}
+k_sin: top = std::sin(top); NEXT;
+k_cos: top = std::cos(top); NEXT;
+k_max: top = std::max(top, *--sp); NEXT;
+k_min: top = std::min(top, *--sp); NEXT;
+k_fmod: top = protected_fmod(top, *--sp); NEXT;
+k_set: NEXT;  // never in a pure tree
+#undef NEXT
+}
+
 double evaluate(const Tree& t, const double* inputs, double* actuators) {
 	if (t.nodes.empty()) return 0;
+	if (!t.side_effects) return eval_pure(t, inputs);
 	const Node* p = t.nodes.data();
 	return eval_node(p, inputs, actuators);
+}
+
+void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumns, size_t n, double* out) {
+	if (t.nodes.empty()) {
+		std::fill(out, out + n, 0.0);
+		return;
+	}
+	if (t.side_effects) {
+		std::vector<double> row(ncolumns), actuators(65536);
+		for (size_t j = 0; j < n; j++) {
+			for (size_t i = 0; i < ncolumns; i++) row[i] = columns[i][j];
+			out[j] = evaluate(t, row.data(), actuators.data());
+		}
+		return;
+	}
+	// Blocks of points, so each node's loop is short and vectorises.
+	constexpr size_t B = 32;
+	std::vector<double> stack(t.size() * B);
+	for (size_t base = 0; base < n; base += B) {
+		size_t m = std::min(B, n - base);
+		double* sp = stack.data();
+		for (const Node* nd = t.nodes.data() + t.size(); nd-- != t.nodes.data();) {
+			double *a = sp - B, *b = sp - 2 * B, *c = sp - 3 * B;
+			switch (nd->op) {
+			case Op::Const: std::fill(sp, sp + m, nd->value), sp += B; break;
+			case Op::Input: std::copy(columns[nd->index] + base, columns[nd->index] + base + m, sp), sp += B; break;
+			case Op::Add: for (size_t j = 0; j < m; j++) b[j] = a[j] + b[j]; sp -= B; break;
+			case Op::Sub: for (size_t j = 0; j < m; j++) b[j] = a[j] - b[j]; sp -= B; break;
+			case Op::Mul: for (size_t j = 0; j < m; j++) b[j] = a[j] * b[j]; sp -= B; break;
+			case Op::Div: for (size_t j = 0; j < m; j++) b[j] = protected_div(a[j], b[j]); sp -= B; break;
+			case Op::Max: for (size_t j = 0; j < m; j++) b[j] = std::max(a[j], b[j]); sp -= B; break;
+			case Op::Min: for (size_t j = 0; j < m; j++) b[j] = std::min(a[j], b[j]); sp -= B; break;
+			case Op::Fmod: for (size_t j = 0; j < m; j++) b[j] = protected_fmod(a[j], b[j]); sp -= B; break;
+			case Op::Sin: for (size_t j = 0; j < m; j++) a[j] = std::sin(a[j]); break;
+			case Op::Cos: for (size_t j = 0; j < m; j++) a[j] = std::cos(a[j]); break;
+			case Op::Iflz: for (size_t j = 0; j < m; j++) c[j] = a[j] < 0 ? b[j] : c[j]; sp -= 2 * B; break;
+			case Op::Set: break;
+			}
+		}
+		std::copy(stack.data(), stack.data() + m, out + base);
+	}
 }
 
 }  // namespace gp

@@ -24,11 +24,14 @@ struct Node {
 
 struct Tree {
 	std::vector<Node> nodes;
+	// False when no node has a side effect (no Set node), so evaluation
+	// order cannot matter; fix_sizes() works it out.
+	bool side_effects = true;
 	size_t size() const { return nodes.size(); }
 	bool operator==(const Tree& o) const;
 };
 
-// Recomputes every node's subtree size from the arities.
+// Recomputes every node's subtree size from the arities, and side_effects.
 void fix_sizes(Tree& t);
 
 // A kind of node the factory can make.  Functions are the arithmetic set;
@@ -88,6 +91,15 @@ private:
 // Evaluates a tree.  Iflz evaluates only the branch it returns; Set nodes
 // add their input to actuators[index].  Protected Div returns 1 when the
 // denominator is within 1e-6 of zero; protected Fmod returns its first input.
+//
+// A tree without side effects is evaluated by one loop over the array from
+// its end (children before parents, on a value stack); Iflz then computes
+// both branches and keeps one, which no pure tree can tell apart.
 double evaluate(const Tree& t, const double* inputs, double* actuators);
+
+// Evaluates a tree at n points at once: columns[i] (i < ncolumns) holds
+// input i at every point; out receives n values.  Trees with side effects
+// are evaluated point by point.
+void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumns, size_t n, double* out);
 
 }  // namespace gp

@@ -1,0 +1,115 @@
+// Benchmarks of the genetic library, in one process:
+//   eval       node evaluations per second of compiled trees
+//   breed N    selection + breeding seconds per generation at population N
+//   quartic S  one in-process quartic run with seed S: solved?, seconds
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "gp/evolve.hpp"
+#include "gp/ops.hpp"
+#include "gp/score.hpp"
+
+using Clock = std::chrono::steady_clock;
+
+static double seconds_since(Clock::time_point t0) {
+	return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+static gp::Config quartic_config() {
+	gp::Config cfg;
+	cfg.load(gp::share_dir() + "/configs/quartic.cfg");
+	return cfg;
+}
+
+static int bench_eval() {
+	gp::Config cfg = quartic_config();
+	cfg.set_override("Iflz=0");  // every node of every tree is evaluated: an exact count
+	auto problem = gp::load_problem(cfg);
+	std::vector<gp::Tree> trees;
+	size_t nodes = 0;
+	for (int i = 0; i < 200; i++) {
+		gp::Rng rng(1, 1, std::to_string(i), "bench");
+		trees.push_back(gp::full_tree(problem->nodes(), rng, 100));
+		nodes += trees.back().size();
+	}
+	double x[1] = {0.3}, sink = 0;
+	long rounds = 0;
+	auto t0 = Clock::now();
+	double elapsed;
+	do {
+		for (int r = 0; r < 100; r++, rounds++)
+			for (const auto& t : trees) sink += gp::evaluate(t, x, nullptr), x[0] += 1e-9;
+		elapsed = seconds_since(t0);
+	} while (elapsed < 1.0);
+	std::printf("eval\t%.3g node evaluations/s\tone point at a time (%zu-node trees on average, sink %g)\n",
+	            double(nodes) * rounds / elapsed, nodes / trees.size(), sink != 0 ? 1.0 : 0.0);
+	// The regression path: every node over a block of 20 points.
+	std::vector<double> xs(20), out(20);
+	for (int i = 0; i < 20; i++) xs[i] = -1 + 0.1 * i;
+	const double* cols[1] = {xs.data()};
+	rounds = 0;
+	t0 = Clock::now();
+	do {
+		for (int r = 0; r < 100; r++, rounds++)
+			for (const auto& t : trees) gp::evaluate_points(t, cols, 1, 20, out.data()), sink += out[3];
+		elapsed = seconds_since(t0);
+	} while (elapsed < 1.0);
+	std::printf("eval\t%.3g node evaluations/s\t20 points at a time\n", double(nodes) * 20 * rounds / elapsed);
+	return 0;
+}
+
+static int bench_breed(long n) {
+	gp::Config cfg = quartic_config();
+	cfg.set_override("population=" + std::to_string(n));
+	auto problem = gp::load_problem(cfg);
+	auto pop = gp::init_population(*problem, cfg, nullptr);
+	gp::score_population(pop, *problem, gp::EvalContext{}, true, 1, {});
+	int gens = 0;
+	auto t0 = Clock::now();
+	double elapsed;
+	do {
+		auto parents = gp::tournament_select(pop, cfg, 2);
+		auto children = gp::breed(parents, *problem, cfg, 2);
+		gens++;
+		elapsed = seconds_since(t0);
+	} while (elapsed < 0.5 || gens < 3);
+	std::printf("breed\t%ld\t%.6f s/generation\t%.3g us/individual\n", n, elapsed / gens, 1e6 * elapsed / gens / n);
+	return 0;
+}
+
+static int bench_quartic(uint64_t seed) {
+	gp::Config cfg = quartic_config();
+	cfg.set_override("seed=" + std::to_string(seed));
+	auto t0 = Clock::now();
+	auto problem = gp::load_problem(cfg);
+	int gens = int(cfg.integer("generations"));
+	gp::EvalContext ctx;
+	ctx.seed = seed, ctx.generations = gens;
+	auto pop = gp::init_population(*problem, cfg, nullptr);
+	double best_error = INFINITY;
+	for (int g = 1;; g++) {
+		gp::score_population(pop, *problem, ctx, true, 1, {});
+		for (const auto& ind : pop) best_error = std::min(best_error, ind.terms[0].second);
+		if (g == gens) break;
+		pop = gp::breed(gp::tournament_select(pop, cfg, g + 1), *problem, cfg, g + 1);
+	}
+	std::printf("quartic\t%llu\t%s\t%.4f s\tbest error %.3g\n", (unsigned long long)seed,
+	            best_error <= 0.2 ? "solved" : "unsolved", seconds_since(t0), best_error);
+	return 0;
+}
+
+int main(int argc, char** argv) {
+	std::string what = argc > 1 ? argv[1] : "";
+	try {
+		if (what == "eval") return bench_eval();
+		if (what == "breed" && argc > 2) return bench_breed(std::atol(argv[2]));
+		if (what == "quartic" && argc > 2) return bench_quartic(std::strtoull(argv[2], nullptr, 10));
+	} catch (const std::exception& e) {
+		std::fprintf(stderr, "gp_bench: %s\n", e.what());
+		return 1;
+	}
+	std::fprintf(stderr, "usage: gp_bench eval | breed N | quartic SEED\n");
+	return 2;
+}
