@@ -1,0 +1,93 @@
+// Simulation throughput: scoring biped-feet with eight random controllers of
+// about 150 nodes against a bare ODE loop stepping the same character with
+// fixed torques (those the scored runs applied, so both loops make the same
+// motions and contacts), and how many steps early exit leaves per individual.
+// Prints "key value" lines.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "gp/ops.hpp"
+#include "gp/problem.hpp"
+#include "sim/physics.hpp"
+
+using Clock = std::chrono::steady_clock;
+
+static double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The character with its shipped config's node set and world settings.
+static std::unique_ptr<sim::CharacterProblem> load(const std::string& name) {
+	gp::Config cfg;
+	cfg.load(gp::share_dir() + "/configs/" + name + ".cfg");
+	std::unique_ptr<gp::Problem> p = gp::load_problem(cfg);
+	return std::unique_ptr<sim::CharacterProblem>(dynamic_cast<sim::CharacterProblem*>(p.release()));
+}
+
+static gp::Individual random_individual(const sim::CharacterProblem& p, long i, int limit) {
+	gp::Rng rng(3, 0, gp::make_id(0, i), "bench");
+	gp::Individual ind = gp::random_individual(p.nodes(), p.controller_names(), rng, limit, true);
+	ind.id = gp::make_id(0, i);
+	return ind;
+}
+
+// The world alone replaying torques recorded from scored runs: the same
+// bodies, joints, contacts and trajectories, with no sensing, controllers
+// or fitness.
+static double bare_steps_per_second(const sim::CharacterProblem& p, const std::vector<std::vector<double>>& runs) {
+	sim::World world(p.character(), p.world_settings());
+	const size_t n = p.character().angles.size();
+	long steps = 0;
+	auto t0 = Clock::now();
+	for (const std::vector<double>& torques : runs) {
+		world.reset();
+		for (size_t at = 0; at + n <= torques.size(); at += n) {
+			world.add_torques(&torques[at]);
+			world.step();
+			steps++;
+		}
+	}
+	return double(steps) / seconds_since(t0);
+}
+
+int main(int argc, char** argv) {
+	long budget = argc > 1 ? std::atol(argv[1]) : 300000;  // steps to time each way
+	auto p = load("biped-feet");
+	gp::EvalContext ctx;
+	ctx.generation = 1, ctx.generations = 50;
+
+	// Random individuals, their torques recorded in an untimed first pass.
+	sim::CharacterEvaluator e(*p);
+	std::vector<gp::Individual> inds;
+	std::vector<std::vector<double>> runs;
+	long steps = 0, nodes = 0;
+	const size_t n = p->character().angles.size();
+	while (steps < budget) {
+		inds.push_back(random_individual(*p, long(inds.size()), 150));
+		nodes += long(inds.back().node_count());
+		runs.emplace_back();
+		std::vector<double>& rec = runs.back();
+		sim::StepObserver keep = [&](const sim::StepView& v) { rec.insert(rec.end(), v.torques, v.torques + n); };
+		steps += e.run(inds.back(), ctx, nullptr, &keep).steps;
+	}
+	auto t0 = Clock::now();
+	for (const gp::Individual& ind : inds) e.evaluate(ind, ctx);
+	double scored = double(steps) / seconds_since(t0);
+	double bare = bare_steps_per_second(*p, runs);
+	std::printf("sim.steps_per_second.scored %.0f\n", scored);
+	std::printf("sim.steps_per_second.bare %.0f\n", bare);
+	std::printf("sim.nodes_per_individual %.0f\n", double(nodes) / double(inds.size()));
+	std::printf("sim.scored_over_bare %.3f\n", scored / bare);
+
+	// A random generation 0: how far its individuals get before early exit.
+	const int population = 200;
+	long total = 0;
+	t0 = Clock::now();
+	for (int i = 0; i < population; i++) total += e.evaluate(random_individual(*p, 100000 + i, 150), ctx).steps;
+	double spent = seconds_since(t0);
+	std::printf("sim.mean_steps_per_individual %.1f\n", double(total) / population);
+	std::printf("sim.max_steps %ld\n", p->max_steps());
+	std::printf("sim.early_exit_saving %.3f\n", 1 - double(total) / (double(population) * double(p->max_steps())));
+	std::printf("sim.individuals_per_second %.1f\n", population / spent);
+	return 0;
+}

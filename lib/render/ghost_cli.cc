@@ -1,0 +1,397 @@
+#include "render/ghost_cli.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "gp/cli.hpp"
+#include "gp/individual.hpp"
+#include "gp/problem.hpp"
+#include "render/address.hpp"
+#include "render/obj_export.hpp"
+#include "render/renderer.hpp"
+#include "sim/trace.hpp"
+
+namespace render {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char usage[] =
+    "usage: ghost-render [-c CFG] [-s SEED] [-g GEN] [-v] [-o OUT] [--trace FILE] [--ghosts N]\n"
+    "                    [--every STEPS | --spacing DIST] [--size WxH] [--no-ground] [--no-shadows]\n"
+    "                    [--camera X,Y,Z] [--look X,Y,Z] [--fov DEG] [--test K] [--obj DIR]\n"
+    "                    [--frames DIR] [--grid CxR] [INPUT]\n"
+    "Re-simulates one individual (a record file, '-', a run directory or a run address)\n"
+    "and draws its motion as ghosted stills; --trace draws a recorded trace instead.\n"
+    "OUT and DIR may be paths or data-root addresses.\n";
+
+const std::vector<gp::ToolOption> options = {
+    {"-o", true},         {"--trace", true},  {"--ghosts", true},  {"--every", true},  {"--spacing", true},
+    {"--size", true},     {"--no-ground", false}, {"--no-shadows", false}, {"--camera", true}, {"--look", true},
+    {"--fov", true},      {"--test", true},   {"--obj", true},     {"--frames", true}, {"--grid", true},
+};
+
+// "1280x720" -> {1280, 720}.
+std::pair<int, int> parse_pair(const std::string& opt, const std::string& text, int max) {
+	int a = 0, b = 0;
+	char x = 0, rest = 0;
+	if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &rest) != 3 || (x != 'x' && x != 'X') || a < 1 || b < 1 ||
+	    a > max || b > max)
+		throw gp::UsageError("option " + opt + " needs WxH with sides from 1 to " + std::to_string(max) + ", not '" +
+		                     text + "'");
+	return {a, b};
+}
+
+double parse_double(const std::string& opt, const std::string& text) {
+	char* end = nullptr;
+	double v = std::strtod(text.c_str(), &end);
+	if (text.empty() || *end || !std::isfinite(v)) throw gp::UsageError("option " + opt + " needs a number, not '" + text + "'");
+	return v;
+}
+
+Vec3 parse_point(const std::string& opt, const std::string& text) {
+	double v[3];
+	size_t start = 0;
+	for (int i = 0; i < 3; i++) {
+		size_t comma = text.find(',', start);
+		if ((i < 2) != (comma != std::string::npos)) throw gp::UsageError("option " + opt + " needs X,Y,Z, not '" + text + "'");
+		v[i] = parse_double(opt, text.substr(start, comma - start));
+		start = comma + 1;
+	}
+	return {v[0], v[1], v[2]};
+}
+
+struct Request {
+	ViewOptions view;
+	int width = 1280, height = 720;
+	int grid_cols = 0, grid_rows = 0;  // 0: no grid
+};
+
+Request read_request(const gp::Cli& cli) {
+	Request r;
+	if (cli.has("--every") && cli.has("--spacing")) throw gp::UsageError("give --every or --spacing, not both");
+	if (cli.has("--ghosts")) {
+		r.view.ghosts.count = int(cli.get_int("--ghosts"));
+		if (r.view.ghosts.count < 1) throw gp::UsageError("--ghosts needs at least 1");
+	}
+	if (cli.has("--every")) {
+		r.view.ghosts.every = cli.get_int("--every");
+		if (r.view.ghosts.every < 1) throw gp::UsageError("--every needs at least 1 step");
+	}
+	if (cli.has("--spacing")) {
+		r.view.ghosts.spacing = parse_double("--spacing", cli.get("--spacing"));
+		if (r.view.ghosts.spacing <= 0) throw gp::UsageError("--spacing needs a positive distance");
+	}
+	if (cli.has("--size")) std::tie(r.width, r.height) = parse_pair("--size", cli.get("--size"), 16384);
+	if (cli.has("--grid")) std::tie(r.grid_cols, r.grid_rows) = parse_pair("--grid", cli.get("--grid"), 8);
+	r.view.scene.ground = !cli.has("--no-ground");
+	r.view.scene.shadows = !cli.has("--no-shadows");
+	if (cli.has("--camera")) r.view.eye = parse_point("--camera", cli.get("--camera"));
+	if (cli.has("--look")) r.view.look = parse_point("--look", cli.get("--look"));
+	if (cli.has("--look") && !cli.has("--camera")) throw gp::UsageError("--look needs --camera");
+	if (cli.has("--fov")) {
+		r.view.fov = parse_double("--fov", cli.get("--fov"));
+		if (r.view.fov <= 1 || r.view.fov >= 170) throw gp::UsageError("--fov needs degrees between 1 and 170");
+	}
+	if (cli.has("--test")) {
+		r.view.test = int(cli.get_int("--test"));
+		if (r.view.test < 0) throw gp::UsageError("--test needs a test number from 0");
+	}
+	return r;
+}
+
+// What to replay: a file of records, or a run's last generation file with
+// the run's own config and seed.
+struct Source {
+	std::string records;  // file of records, or "-"
+	std::optional<std::string> run_dir;
+	std::optional<std::vector<std::string>> run_address;  // when the run lies in the data root
+	int generation = 0;                                   // of the gen file, 0 when not from a run
+};
+
+// The generation file with the highest number in a run.
+std::pair<std::string, int> last_generation_file(const std::string& run) {
+	fs::path dir = fs::path(run) / "syntax" / "text";
+	std::string best;
+	int best_gen = -1;
+	std::error_code ec;
+	for (const auto& e : fs::directory_iterator(dir, ec)) {
+		std::string name = e.path().filename().string();
+		int gen = 0;
+		char tail[8] = {0};
+		if (name.size() < 8 || name.compare(0, 4, "gen-") != 0 || std::sscanf(name.c_str(), "gen-%d.s%7s", &gen, tail) != 2 ||
+		    std::strcmp(tail, "x") != 0)
+			continue;
+		if (gen > best_gen) best_gen = gen, best = e.path().string();
+	}
+	if (best_gen < 0) throw std::runtime_error(run + ": no syntax/text/gen-NNN.sx generation file");
+	return {best, best_gen};
+}
+
+Source find_source(const std::string& input) {
+	Source s;
+	std::string path = input;
+	if (looks_like_address(input)) {
+		std::vector<std::string> levels = parse_address(input);
+		if (levels.size() != Run + 1)
+			throw std::runtime_error("address \"" + input + "\" names a " + level_name(levels.size() - 1) +
+			                         ", not a run (Job:Sequence:Category:Character.Batch:Run)");
+		path = address_path(levels);
+		if (!fs::is_directory(path)) throw std::runtime_error("address \"" + input + "\": no such run " + path);
+		s.run_address = levels;
+	}
+	if (input != "-" && fs::is_directory(path)) {
+		s.run_dir = path;
+		if (!s.run_address) {
+			auto levels = address_of_path(path);
+			if (levels && levels->size() == Run + 1) s.run_address = levels;
+		}
+		std::tie(s.records, s.generation) = last_generation_file(path);
+	} else {
+		s.records = path;
+	}
+	return s;
+}
+
+// The first word of a file such as seed.txt.
+std::string read_first_word(const std::string& path) {
+	std::string text = gp::read_file(path);
+	size_t start = text.find_first_not_of(" \t\r\n");
+	if (start == std::string::npos) throw gp::InputError(path, 1, 1, "empty file");
+	return text.substr(start, text.find_first_of(" \t\r\n", start) - start);
+}
+
+bool same_fitness(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+// What the command line said about the config, so a run's own config can
+// take the same overrides.
+struct Given {
+	bool config = false, seed = false;
+	std::vector<std::string> overrides;  // "key=value", -s as "seed=N"
+};
+
+struct Replay {
+	std::vector<gp::Individual> individuals;  // best first
+	std::vector<sim::Trace> traces;
+	uint64_t seed = 0;
+	std::string character;
+};
+
+// Loads the config, the problem and the records, and re-simulates the best
+// `count` individuals (the first record of a plain file when count is 1).
+Replay replay(gp::Cli& cli, const Source& src, size_t count, const Given& given) {
+	gp::Config cfg = cli.cfg;
+	if (src.run_dir && !given.config) {
+		gp::Config run_cfg;
+		run_cfg.load((fs::path(*src.run_dir) / "raw" / "text" / "config.cfg").string());
+		for (const std::string& o : given.overrides) run_cfg.set_override(o);
+		cfg = run_cfg;
+	}
+	if (src.run_dir && !given.seed) {
+		std::string seed_file = (fs::path(*src.run_dir) / "raw" / "text" / "seed.txt").string();
+		if (fs::exists(seed_file)) cfg.set_override("seed=" + read_first_word(seed_file));
+	}
+	auto problem = gp::load_problem(cfg);
+	auto* tracer = dynamic_cast<const sim::TracingProblem*>(problem.get());
+	if (!tracer)
+		throw std::runtime_error("character '" + cfg.str("character") + "' has no bodies to draw (not a physics character)");
+	std::vector<gp::Individual> pop = gp::read_population(src.records, problem->nodes(), int(cfg.integer("nodeLimit")));
+	if (pop.empty()) throw std::runtime_error((src.records == "-" ? "standard input" : src.records) + ": no records");
+	// A run's generation file is ranked already, but sorting makes sure; a
+	// plain file gives its first record, or its best ones for a grid.
+	if (src.run_dir || count > 1) std::stable_sort(pop.begin(), pop.end(), gp::fitter);
+	pop.resize(std::min(pop.size(), count));
+
+	Replay r;
+	r.seed = uint64_t(cfg.integer("seed"));
+	r.character = cfg.str("character");
+	for (gp::Individual& ind : pop) {
+		gp::EvalContext ctx;
+		ctx.seed = r.seed;
+		ctx.generations = int(cfg.integer("generations"));
+		ctx.generation = cli.generation > 0 ? cli.generation : src.generation > 0 ? src.generation : std::max(1, ind.gen);
+		if (cli.show_progress()) std::fprintf(stderr, "ghost-render: replaying %s\n", ind.id.c_str());
+		sim::Trace trace;
+		gp::Score score = tracer->trace(ind, ctx, &trace);
+		if (ind.scored && !same_fitness(score.fitness, ind.fitness))
+			std::fprintf(stderr,
+			             "ghost-render: warning: %s: replayed fitness %s differs from recorded fitness %s "
+			             "(seed %llu, generation %d)\n",
+			             ind.id.c_str(), gp::format_number(score.fitness).c_str(),
+			             gp::format_number(ind.fitness).c_str(), (unsigned long long)ctx.seed, ctx.generation);
+		if (trace.id.empty()) trace.id = ind.id;
+		trace.fitness = score.fitness;
+		r.traces.push_back(std::move(trace));
+	}
+	r.individuals = std::move(pop);
+	return r;
+}
+
+// An output given as a path or as an 8-level address (whose format level
+// names the extension); `name` is the file name used inside an address.
+struct Output {
+	std::string path;  // a file for images, a directory for sequences
+	std::string format;
+};
+
+Output resolve_output(const std::string& text, const std::string& name, bool directory) {
+	if (!looks_like_address(text)) {
+		std::string ext = fs::path(text).extension().string();
+		return {text, ext.empty() ? "png" : ext.substr(1)};
+	}
+	std::vector<std::string> levels = parse_address(text);
+	if (levels.size() != level_count)
+		throw std::runtime_error("address \"" + text + "\" must name all 8 levels, down to Section:Format");
+	std::string dir = address_path(levels);
+	make_directories(dir);
+	return {directory ? dir : dir + "/" + name + "." + levels[Format], levels[Format]};
+}
+
+std::string address_output(const std::vector<std::string>& run, const std::string& section, const std::string& format) {
+	return format_address(visualisation_address(run, section, format));
+}
+
+ImageMetadata metadata(const std::vector<const sim::Trace*>& traces, const std::string& character,
+                       std::optional<uint64_t> seed) {
+	std::string ids, fitnesses;
+	for (const sim::Trace* t : traces) {
+		if (!ids.empty()) ids += ' ', fitnesses += ' ';
+		ids += t->id.empty() ? "-" : t->id;
+		fitnesses += gp::format_number(t->fitness);
+	}
+	std::string what = traces.size() > 1 ? "best " + std::to_string(traces.size()) + " individuals: " : "";
+	std::string desc = "ghosted motion of " + what + ids + " (fitness " + fitnesses + ")";
+	if (!character.empty()) desc += ", character " + character;
+	if (seed) desc += ", seed " + std::to_string(*seed);
+	ImageMetadata meta = {{"ImageDescription", desc},
+	                      {"Software", std::string("ghost-render (gp toolkit) ") + GP_VERSION},
+	                      {"gp:id", ids},
+	                      {"gp:fitness", fitnesses}};
+	if (seed) meta.push_back({"gp:seed", std::to_string(*seed)});
+	if (!character.empty()) meta.push_back({"gp:character", character});
+	return meta;
+}
+
+std::string fitness_label(int rank, double fitness) {
+	char buf[64];
+	std::snprintf(buf, sizeof buf, "#%d %.6g", rank, fitness);
+	return buf;
+}
+
+bool is_own_option(const std::string& arg) {
+	for (const gp::ToolOption& o : options)
+		if (arg.compare(0, std::strlen(o.name) + 1, std::string(o.name) + "=") == 0) return true;
+	return false;
+}
+
+Given scan_config_options(int argc, char** argv) {
+	Given g;
+	for (int i = 1; i < argc; i++) {
+		std::string a = argv[i];
+		if (a == "--") break;
+		if (a == "-c") g.config = true;
+		if (a == "-s" && i + 1 < argc) g.seed = true, g.overrides.push_back(std::string("seed=") + argv[i + 1]);
+		if (a.size() > 2 && a.compare(0, 2, "--") == 0 && a.find('=') != std::string::npos && !is_own_option(a))
+			g.overrides.push_back(a.substr(2));
+		for (const gp::ToolOption& o : options)  // skip the value of an option
+			if (o.takes_value && a == o.name) i++;
+		if (a == "-c" || a == "-s" || a == "-g" || a == "-j") i++;
+	}
+	return g;
+}
+
+int run(gp::Cli& cli, const Given& given) {
+	Request req = read_request(cli);
+	if (cli.args.size() > 1) throw gp::UsageError("one input at most");
+	if (cli.has("--trace") && !cli.args.empty()) throw gp::UsageError("give an INPUT or --trace, not both");
+	if (cli.has("--trace") && req.grid_cols) throw gp::UsageError("--grid draws individuals, not a trace");
+
+	std::vector<sim::Trace> traces;
+	std::string character;
+	std::optional<uint64_t> seed;
+	std::optional<std::vector<std::string>> run_address;
+	int generation = 0;
+	if (cli.has("--trace")) {
+		const std::string& file = cli.get("--trace");
+		traces.push_back(sim::read_trace(gp::read_file(file), file == "-" ? "standard input" : file));
+		character = traces[0].character;
+	} else {
+		Source src = find_source(cli.args.empty() ? "-" : cli.args[0]);
+		size_t count = req.grid_cols ? size_t(req.grid_cols * req.grid_rows) : 1;
+		Replay r = replay(cli, src, count, given);
+		traces = std::move(r.traces);
+		character = r.character;
+		seed = r.seed;
+		run_address = src.run_address;
+		generation = src.generation;
+	}
+	const sim::Trace& first = traces[0];
+	std::string name = first.id.empty() ? "ghost" : first.id;
+	if (req.grid_cols) {
+		char buf[32];
+		std::snprintf(buf, sizeof buf, "grid-gen-%03d", generation > 0 ? generation : cli.generation);
+		name = buf;
+	}
+
+	bool sequences = cli.has("--obj") || cli.has("--frames");
+	std::string image_out = cli.has("-o") ? cli.get("-o") : "";
+	if (image_out.empty() && !sequences) {
+		if (!run_address) throw gp::UsageError("no output: give -o FILE or -o ADDRESS (or a run address as INPUT)");
+		image_out = address_output(*run_address, "ghost", "png");
+	}
+
+	std::vector<const sim::Trace*> drawn;
+	for (const sim::Trace& t : traces) drawn.push_back(&t);
+	ImageMetadata meta = metadata(drawn, character, seed);
+	Renderer renderer(req.width, req.height);
+	auto report = [&](const std::string& what) {
+		if (cli.show_progress()) std::fprintf(stderr, "ghost-render: wrote %s\n", what.c_str());
+	};
+
+	if (!image_out.empty()) {
+		Output out = resolve_output(image_out, name, false);
+		Image img;
+		if (req.grid_cols) {
+			std::vector<GridCell> cells;
+			for (size_t i = 0; i < traces.size(); i++) cells.push_back({&traces[i], fitness_label(int(i) + 1, traces[i].fitness)});
+			img = renderer.grid_image(cells, req.grid_cols, req.grid_rows, req.view);
+		} else {
+			img = renderer.ghost_image(first, req.view);
+		}
+		write_image(out.path, img, meta);
+		report(out.path);
+	}
+	long stride = req.view.ghosts.every > 0 ? req.view.ghosts.every : 1;
+	if (cli.has("--obj")) {
+		Output out = resolve_output(cli.get("--obj"), name, true);
+		int n = write_obj_sequence(first, req.view.test, stride, out.path);
+		report(std::to_string(n) + " OBJ files to " + out.path);
+	}
+	if (cli.has("--frames")) {
+		Output out = resolve_output(cli.get("--frames"), name, true);
+		std::string format = looks_like_address(cli.get("--frames")) ? out.format : "png";
+		int n = write_frame_images(renderer, first, req.view, stride, out.path, format, meta);
+		report(std::to_string(n) + " frames to " + out.path);
+	}
+	return 0;
+}
+
+}  // namespace
+
+int ghost_render_main(int argc, char** argv) {
+	// A run replays with its own config and seed unless -c or -s say
+	// otherwise; --KEY=VALUE overrides apply to either.
+	Given given = scan_config_options(argc, argv);
+	return gp::run_tool("ghost-render", usage, options, argc, argv, [&](gp::Cli& cli) { return run(cli, given); });
+}
+
+}  // namespace render

@@ -1,0 +1,60 @@
+// Drawing a traced character with fixed-function OpenGL: lit boxes and
+// spheres, a checked ground plane with flat shadows, and a camera that
+// frames the motion.
+#pragma once
+#include <vector>
+
+#include "render/geometry.hpp"
+#include "render/image.hpp"
+#include "sim/trace.hpp"
+
+namespace render {
+
+// The palette.  Tests look for these colours in rendered images.
+constexpr Colour sky_colour{236, 239, 243};
+constexpr Colour ground_colour{166, 170, 158};      // light tiles
+constexpr Colour ground_alt_colour{150, 154, 142};  // dark tiles
+constexpr Colour shadow_colour{112, 115, 106};
+// Bodies are coloured by the controller set that drove the frame, so a
+// blend shows where it switched (as the thesis viewer did).
+constexpr Colour body_colours[] = {{222, 120, 40}, {50, 110, 210}};
+constexpr Colour ball_colour{200, 40, 48};
+
+struct Camera {
+	Vec3 eye{0, 5, 20}, target{0, 0, 0};
+	double fov = 40;  // vertical, degrees
+};
+
+struct SceneOptions {
+	bool ground = true;
+	bool shadows = true;
+};
+
+// One still of the motion, faded toward the background by `fade`
+// (0 opaque .. 1 gone).
+struct Still {
+	const sim::TraceFrame* frame = nullptr;
+	double fade = 0;
+};
+
+// The frames of one test of a trace, in order.
+std::vector<const sim::TraceFrame*> test_frames(const sim::Trace& trace, int test);
+
+// Corners of the box that holds every body in every frame.
+struct Bounds {
+	Vec3 min, max;
+};
+Bounds motion_bounds(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames);
+
+// A 3/4 view from the side and a little in front of the direction the main
+// body travels, far enough back that the whole motion fits the view.
+Camera frame_motion(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames, double aspect,
+                    double fov = 40);
+
+// Draws the stills into the current GL context's viewport (GL pixel
+// coordinates: origin bottom-left), clearing it first.  `motion` is the
+// bounds of the whole motion, so the ground stays put from frame to frame.
+void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const Bounds& motion, const Camera& camera,
+                const SceneOptions& options, int x, int y, int width, int height);
+
+}  // namespace render

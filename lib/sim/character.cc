@@ -1,0 +1,362 @@
+#include "sim/character.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sim {
+
+using gp::InputError;
+using gp::Sexp;
+
+static const double kInf = std::numeric_limits<double>::infinity();
+static const double kPi = 3.14159265358979323846;
+
+int CharacterSpec::body_index(const std::string& name) const {
+	for (size_t i = 0; i < bodies.size(); i++)
+		if (bodies[i].name == name) return int(i);
+	return -1;
+}
+
+namespace {
+
+struct FileReader {
+	const std::string& source;
+
+	InputError error(const Sexp& s, const std::string& msg) const { return InputError(source, s.line, s.col, msg); }
+
+	double number(const Sexp& s) const {
+		double v;
+		if (s.is_atom() && s.atom == "infinite") return kInf;
+		if (!s.is_atom() || !gp::parse_number(s.atom, v) || std::isnan(v)) throw error(s, "expected a number");
+		return v;
+	}
+
+	double finite(const Sexp& s) const {
+		double v = number(s);
+		if (!std::isfinite(v)) throw error(s, "expected a finite number");
+		return v;
+	}
+
+	// (field N1 ... Nk): exactly k finite numbers.
+	void numbers(const Sexp& f, double* out, size_t k) const {
+		if (f.items.size() != k + 1)
+			throw error(f, "(" + f.head() + " ...) takes " + std::to_string(k) + " number" + (k == 1 ? "" : "s"));
+		for (size_t i = 0; i < k; i++) out[i] = finite(f.items[i + 1]);
+	}
+
+	std::string name(const Sexp& s, size_t i, const char* what) const {
+		if (i >= s.items.size() || !s.items[i].is_atom()) throw error(s, std::string("expected ") + what + " in (" + s.head() + " ...)");
+		return s.items[i].atom;
+	}
+
+	// Each field of a form once.
+	void once(std::vector<std::string>& seen, const Sexp& f) const {
+		if (!f.is_list || f.items.empty() || !f.items[0].is_atom()) throw error(f, "expected a (field ...) list");
+		if (std::find(seen.begin(), seen.end(), f.head()) != seen.end()) throw error(f, "duplicate field '" + f.head() + "'");
+		seen.push_back(f.head());
+	}
+
+	void unit_vector(const Sexp& f, double* v) const {
+		numbers(f, v, 3);
+		double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+		if (len < 1e-9) throw error(f, "the axis must not be zero");
+		for (int k = 0; k < 3; k++) v[k] /= len;
+	}
+};
+
+void quat_multiply(const double* a, const double* b, double* out) {
+	double r[4] = {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+	               a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+	               a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+	               a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+	std::copy(r, r + 4, out);
+}
+
+void axis_angle_quat(const double* axis, double degrees, double* q) {
+	double half = degrees * kPi / 360.0, s = std::sin(half);
+	q[0] = std::cos(half), q[1] = axis[0] * s, q[2] = axis[1] * s, q[3] = axis[2] * s;
+}
+
+// Rotation about world x, then world y, then world z.
+void euler_quat(const double* deg, double* q) {
+	static const double ax[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+	double qx[4], qy[4], qz[4], t[4];
+	axis_angle_quat(ax[0], deg[0], qx);
+	axis_angle_quat(ax[1], deg[1], qy);
+	axis_angle_quat(ax[2], deg[2], qz);
+	quat_multiply(qy, qx, t);
+	quat_multiply(qz, t, q);
+}
+
+void read_rotation(const FileReader& r, const Sexp& f, BodySpec& b, bool& rotated) {
+	if (rotated) throw r.error(f, "a body has one rotation: axis-angle or euler");
+	rotated = true;
+	if (f.head() == "euler") {
+		double deg[3];
+		r.numbers(f, deg, 3);
+		euler_quat(deg, b.quat);
+	} else {
+		double v[4];
+		r.numbers(f, v, 4);
+		double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+		if (len < 1e-9) throw r.error(f, "the rotation axis must not be zero");
+		for (int k = 0; k < 3; k++) v[k] /= len;
+		axis_angle_quat(v, v[3], b.quat);
+	}
+}
+
+BodySpec read_body(const FileReader& r, const Sexp& s) {
+	BodySpec b;
+	b.sphere = s.head() == "sphere";
+	b.name = r.name(s, 1, "a body name");
+	std::vector<std::string> seen;
+	bool sized = false, rotated = false;
+	for (size_t i = 2; i < s.items.size(); i++) {
+		const Sexp& f = s.items[i];
+		r.once(seen, f);
+		const std::string& h = f.head();
+		if (h == "size" && !b.sphere) {
+			r.numbers(f, b.size, 3);
+			for (int k = 0; k < 3; k++)
+				if (b.size[k] <= 0) throw r.error(f.items[k + 1], "a box side must be greater than 0");
+			sized = true;
+		} else if (h == "radius" && b.sphere) {
+			r.numbers(f, b.size, 1);
+			if (b.size[0] <= 0) throw r.error(f.items[1], "a radius must be greater than 0");
+			b.size[1] = b.size[2] = b.size[0];
+			sized = true;
+		} else if (h == "density" || h == "mass") {
+			if (std::count(seen.begin(), seen.end(), "density") + std::count(seen.begin(), seen.end(), "mass") > 1)
+				throw r.error(f, "give a body's density or its mass, not both");
+			double v;
+			r.numbers(f, &v, 1);
+			if (v <= 0) throw r.error(f.items[1], "the " + h + " must be greater than 0");
+			(h == "mass" ? b.mass : b.density) = v;
+		} else if (h == "position") {
+			r.numbers(f, b.pos, 3);
+		} else if (h == "axis-angle" || h == "euler") {
+			read_rotation(r, f, b, rotated);
+		} else {
+			throw r.error(f, "unknown field '" + h + "' in (" + s.head() + " ...): expected " +
+			                     (b.sphere ? "radius" : "size") + ", density, mass, position, axis-angle or euler");
+		}
+	}
+	if (!sized) throw r.error(s, std::string("(") + s.head() + " " + b.name + " ...) needs " + (b.sphere ? "(radius R)" : "(size X Y Z)"));
+	return b;
+}
+
+int body_ref(const FileReader& r, const CharacterSpec& c, const Sexp& s, bool allow_world) {
+	if (!s.is_atom()) throw r.error(s, "expected a body name");
+	if (allow_world && s.atom == "world") return -1;
+	int i = c.body_index(s.atom);
+	if (i < 0) throw r.error(s, "unknown body '" + s.atom + "'");
+	return i;
+}
+
+// The axis, limits and torque of one degree of freedom.
+void read_angle_field(const FileReader& r, const Sexp& f, AngleSpec& a, bool& has_axis) {
+	const std::string& h = f.head();
+	if (h == "axis") {
+		r.unit_vector(f, a.dir);
+		has_axis = true;
+	} else if (h == "limit") {
+		if (f.items.size() != 3) throw r.error(f, "(limit LO HI) takes 2 numbers, in degrees");
+		double lo = r.number(f.items[1]), hi = r.number(f.items[2]);
+		if (lo > hi) throw r.error(f, "limit LO must not exceed HI");
+		if (lo < -180 || hi > 180) throw r.error(f, "limits must lie within -180 and 180 degrees");
+		a.lo = lo * kPi / 180, a.hi = hi * kPi / 180;
+	} else if (h == "torque") {
+		if (f.items.size() != 2) throw r.error(f, "(torque T) takes 1 number");
+		a.torque = r.number(f.items[1]);
+		if (!(a.torque >= 0)) throw r.error(f.items[1], "the torque limit must be 0 or more");
+	} else {
+		throw r.error(f, "unknown field '" + h + "': expected axis, limit or torque");
+	}
+}
+
+AngleSpec fresh_angle(const std::string& name) {
+	AngleSpec a;
+	a.name = name;
+	a.lo = -kInf, a.hi = kInf, a.torque = kInf;
+	return a;
+}
+
+void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
+	JointSpec j;
+	j.universal = s.head() == "universal";
+	j.name = r.name(s, 1, "a joint name");
+	for (const JointSpec& o : c.joints)
+		if (o.name == j.name) throw r.error(s.items[1], "duplicate joint name '" + j.name + "'");
+	j.first_angle = int(c.angles.size());
+	std::vector<std::string> seen;
+	std::vector<AngleSpec> angles;
+	bool has_bodies = false, has_anchor = false, has_axis = false;
+	if (!j.universal) angles.push_back(fresh_angle(j.name));
+	for (size_t i = 2; i < s.items.size(); i++) {
+		const Sexp& f = s.items[i];
+		const std::string& h = f.head();
+		if (h != "angle") r.once(seen, f);
+		if (h == "bodies") {
+			if (f.items.size() != 3) throw r.error(f, "(bodies A B) names two bodies (or one and world)");
+			j.body1 = body_ref(r, c, f.items[1], true);
+			j.body2 = body_ref(r, c, f.items[2], true);
+			if (j.body1 == j.body2) throw r.error(f, "a joint needs two different bodies");
+			has_bodies = true;
+		} else if (h == "anchor") {
+			r.numbers(f, j.anchor, 3);
+			has_anchor = true;
+		} else if (j.universal && h == "angle") {
+			if (angles.size() == 2) throw r.error(f, "a universal joint has two (angle ...) forms");
+			AngleSpec a = fresh_angle(j.name + "." + r.name(f, 1, "an angle name"));
+			bool axis = false;
+			std::vector<std::string> angle_seen;
+			for (size_t k = 2; k < f.items.size(); k++) {
+				r.once(angle_seen, f.items[k]);
+				read_angle_field(r, f.items[k], a, axis);
+			}
+			if (!axis) throw r.error(f, "(angle ...) needs an (axis X Y Z)");
+			if (!angles.empty() && angles[0].name == a.name) throw r.error(f, "duplicate angle name '" + a.name + "'");
+			angles.push_back(a);
+		} else if (!j.universal && (h == "axis" || h == "limit" || h == "torque")) {
+			read_angle_field(r, f, angles[0], has_axis);
+		} else {
+			throw r.error(f, "unknown field '" + h + "' in (" + s.head() + " ...): expected bodies, anchor, " +
+			                     (j.universal ? "angle" : "axis, limit, torque"));
+		}
+	}
+	if (!has_bodies) throw r.error(s, "(" + s.head() + " " + j.name + " ...) needs (bodies A B)");
+	if (!has_anchor) throw r.error(s, "(" + s.head() + " " + j.name + " ...) needs (anchor X Y Z)");
+	if (!j.universal && !has_axis) throw r.error(s, "(hinge " + j.name + " ...) needs (axis X Y Z)");
+	if (j.universal) {
+		if (angles.size() != 2) throw r.error(s, "(universal " + j.name + " ...) needs two (angle NAME (axis X Y Z) ...) forms");
+		const double *a = angles[0].dir, *b = angles[1].dir;
+		if (std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) > 1e-6)
+			throw r.error(s, "the two axes of universal joint '" + j.name + "' must be perpendicular");
+	}
+	for (size_t k = 0; k < angles.size(); k++) {
+		for (const AngleSpec& o : c.angles)
+			if (o.name == angles[k].name) throw r.error(s, "duplicate joint angle name '" + o.name + "'");
+		angles[k].joint = int(c.joints.size());
+		angles[k].axis = int(k);
+		c.angles.push_back(angles[k]);
+	}
+	c.joints.push_back(j);
+}
+
+std::vector<int> body_list(const FileReader& r, const CharacterSpec& c, const Sexp& f) {
+	std::vector<int> out;
+	for (size_t i = 1; i < f.items.size(); i++) {
+		int b = body_ref(r, c, f.items[i], false);
+		if (std::find(out.begin(), out.end(), b) != out.end()) throw r.error(f.items[i], "body listed twice");
+		out.push_back(b);
+	}
+	return out;
+}
+
+void read_controllers(const FileReader& r, const Sexp& f, CharacterSpec& c) {
+	std::string mode = r.name(f, 1, "per-joint or single");
+	if (mode == "per-joint" && f.items.size() == 2) {
+		c.layout = Layout::PerJoint;
+	} else if (mode == "single" && f.items.size() <= 3) {
+		c.layout = Layout::Single;
+		if (f.items.size() == 3) c.single_name = r.name(f, 2, "a controller name");
+	} else {
+		throw r.error(f, "expected (controllers per-joint) or (controllers single [NAME])");
+	}
+}
+
+void read_sensors(const FileReader& r, const Sexp& f, CharacterSpec& c) {
+	c.sense_joint = c.sense_contact = c.sense_balance = c.sense_time = false;
+	for (size_t i = 1; i < f.items.size(); i++) {
+		std::string s = r.name(f, i, "a sensor kind");
+		if (s == "joint") c.sense_joint = true;
+		else if (s == "contact") c.sense_contact = true;
+		else if (s == "balance") c.sense_balance = true;
+		else if (s == "time") c.sense_time = true;
+		else throw r.error(f.items[i], "unknown sensor '" + s + "': expected joint, contact, balance or time");
+	}
+}
+
+bool read_yes_no(const FileReader& r, const Sexp& f) {
+	std::string v = r.name(f, 1, "yes or no");
+	if (f.items.size() != 2 || (v != "yes" && v != "no")) throw r.error(f, "expected (" + f.head() + " yes) or (" + f.head() + " no)");
+	return v == "yes";
+}
+
+std::string stem(const std::string& path) {
+	size_t slash = path.find_last_of('/');
+	std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+	size_t dot = base.rfind(".sx");
+	return dot != std::string::npos && dot + 3 == base.size() ? base.substr(0, dot) : base;
+}
+
+}  // namespace
+
+CharacterSpec parse_character(const Sexp& root, const std::string& source, const ConfigLookup& lookup_config) {
+	FileReader r{source};
+	if (root.head() != "character") throw r.error(root, "expected (character ...)");
+	CharacterSpec c;
+	c.source = source;
+	c.name = stem(source);
+	const Sexp *fitness = nullptr, *main = nullptr, *feet = nullptr, *sensors = nullptr;
+	std::vector<std::string> seen;
+	bool has_contact = false;
+	for (size_t i = 1; i < root.items.size(); i++) {
+		const Sexp& f = root.items[i];
+		if (!f.is_list || f.items.empty() || !f.items[0].is_atom()) throw r.error(f, "expected a (field ...) list");
+		const std::string& h = f.head();
+		bool repeatable = h == "box" || h == "sphere" || h == "hinge" || h == "universal";
+		if (!repeatable) r.once(seen, f);
+		if (h == "name") {
+			c.name = r.name(f, 1, "a name");
+		} else if (h == "box" || h == "sphere") {
+			BodySpec b = read_body(r, f);
+			if (b.name == "world") throw r.error(f.items[1], "'world' is reserved for joints fixed to the world");
+			if (c.body_index(b.name) >= 0) throw r.error(f.items[1], "duplicate body name '" + b.name + "'");
+			if (!c.joints.empty()) throw r.error(f, "declare bodies before the joints");
+			c.bodies.push_back(b);
+		} else if (h == "hinge" || h == "universal") {
+			read_joint(r, f, c);
+		} else if (h == "contact") {
+			c.contact_bodies = body_list(r, c, f);
+			has_contact = true;
+		} else if (h == "feet") {
+			feet = &f;
+			c.feet = body_list(r, c, f);
+		} else if (h == "main") {
+			main = &f;
+			if (f.items.size() != 2) throw r.error(f, "(main BODY) names one body");
+			c.main_body = body_ref(r, c, f.items[1], false);
+		} else if (h == "self-collide") {
+			c.self_collide = read_yes_no(r, f);
+		} else if (h == "controllers") {
+			read_controllers(r, f, c);
+		} else if (h == "sensors") {
+			sensors = &f;
+		} else if (h == "fitness") {
+			fitness = &f;
+		} else {
+			throw r.error(f, "unknown field '" + h + "' in (character ...): expected name, box, sphere, hinge, universal, "
+			                 "contact, feet, main, self-collide, controllers, sensors or fitness");
+		}
+	}
+	if (c.bodies.empty()) throw r.error(root, "a character needs at least one (box ...) or (sphere ...)");
+	if (!main) c.main_body = 0;
+	if (sensors) read_sensors(r, *sensors, c);
+	else c.sense_balance = feet != nullptr;
+	if (c.sense_balance && c.feet.empty())
+		throw r.error(sensors ? *sensors : root, "the balance sensor needs (feet BODY ...)");
+	if (c.sense_contact && !has_contact) c.sense_contact = false;
+	if (c.layout == Layout::PerJoint && c.angles.empty()) throw r.error(root, "(controllers per-joint) needs at least one joint");
+
+	double max_steps = 1000;
+	lookup_config("maxSteps", max_steps);
+	std::vector<std::string> names;
+	for (const BodySpec& b : c.bodies) names.push_back(b.name);
+	c.fitness = fitness ? parse_fitness(*fitness, source, names, lookup_config, long(max_steps))
+	                    : default_fitness(c.main_body, long(max_steps));
+	return c;
+}
+
+}  // namespace sim

@@ -1,0 +1,64 @@
+// A character as data: the bodies, joints, sensors and controller layout
+// read from a `(character ...)` file.  Nothing here touches ODE; the world
+// (world.hpp) is built from this description.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "gp/sexpr.hpp"
+#include "sim/fitness.hpp"
+
+namespace sim {
+
+struct BodySpec {
+	std::string name;
+	bool sphere = false;
+	double size[3] = {1, 1, 1};  // box sides, or the radius in size[0]
+	double density = 1;          // used when mass <= 0
+	double mass = 0;
+	double pos[3] = {0, 0, 0};
+	double quat[4] = {1, 0, 0, 0};  // w x y z
+};
+
+// One degree of freedom: a hinge, or one of the two axes of a universal joint.
+struct AngleSpec {
+	std::string name;  // "knee.l", "hip.l.x"
+	int joint = 0;     // index into CharacterSpec::joints
+	int axis = 0;      // 0 or 1 within its joint
+	double dir[3] = {1, 0, 0};
+	double lo, hi;     // radians; +-inf when unlimited
+	double torque;     // clamp magnitude; inf when unclamped
+};
+
+struct JointSpec {
+	std::string name;
+	bool universal = false;
+	int body1 = -1, body2 = -1;  // -1 is the world
+	double anchor[3] = {0, 0, 0};
+	int first_angle = 0;  // its angles are [first_angle, first_angle + (universal ? 2 : 1))
+};
+
+enum class Layout { PerJoint, Single };
+
+struct CharacterSpec {
+	std::string name, source;
+	std::vector<BodySpec> bodies;  // boxes and spheres in file order
+	std::vector<JointSpec> joints;
+	std::vector<AngleSpec> angles;
+	std::vector<int> contact_bodies;  // bodies whose ground contact is sensed
+	std::vector<int> feet;            // bodies averaged by the balance sensor
+	int main_body = 0;
+	bool self_collide = true;
+	Layout layout = Layout::PerJoint;
+	std::string single_name = "body";  // the controller's name in single mode
+	bool sense_joint = true, sense_contact = true, sense_balance = false, sense_time = true;
+	FitnessSpec fitness;
+
+	int body_index(const std::string& name) const;  // -1 when unknown
+};
+
+// Reads a `(character ...)` expression; throws gp::InputError at the
+// offending place.  `lookup_config` resolves (config KEY) in the fitness.
+CharacterSpec parse_character(const gp::Sexp& root, const std::string& source, const ConfigLookup& lookup_config);
+
+}  // namespace sim

@@ -1,0 +1,252 @@
+#include "sim/physics.hpp"
+
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+namespace sim {
+
+// dWorldQuickStep draws from ODE's one process-wide random state, so with
+// the quick stepper evaluations take turns to stay deterministic.
+static std::mutex quick_step_turn;
+
+CharacterProblem::CharacterProblem(CharacterSpec spec, WorldSettings world, long max_steps)
+    : spec_(std::move(spec)), world_(world), max_steps_(max_steps) {
+	nodes_.add_standard();
+	int slot = 0;
+	for (const AngleSpec& a : spec_.angles) {
+		if (spec_.sense_joint) nodes_.add_input("Joint", "joint", a.name, slot);
+		input_names_.push_back("joint " + a.name), slot++;
+	}
+	contact_slot_ = slot;
+	for (int b : spec_.contact_bodies) {
+		if (spec_.sense_contact) nodes_.add_input("Contact", "contact", spec_.bodies[size_t(b)].name, slot);
+		input_names_.push_back("contact " + spec_.bodies[size_t(b)].name), slot++;
+	}
+	balance_slot_ = slot;
+	if (spec_.sense_balance) {
+		nodes_.add_input("Balance", "balance", "x", slot);
+		nodes_.add_input("Balance", "balance", "z", slot + 1);
+	}
+	input_names_.push_back("balance x"), input_names_.push_back("balance z"), slot += 2;
+	time_slot_ = slot;
+	if (spec_.sense_time) nodes_.add_input("Time", "time", "", slot);
+	input_names_.push_back("time");
+	if (spec_.layout == Layout::Single)
+		for (size_t k = 0; k < spec_.angles.size(); k++) nodes_.add_set("Set", "set", spec_.angles[k].name, int(k));
+}
+
+std::vector<std::string> CharacterProblem::controller_names() const {
+	if (spec_.layout == Layout::Single) return {spec_.single_name};
+	std::vector<std::string> names;
+	for (const AngleSpec& a : spec_.angles) names.push_back(a.name);
+	return names;
+}
+
+std::unique_ptr<gp::Evaluator> CharacterProblem::make_evaluator() const {
+	return std::make_unique<CharacterEvaluator>(*this);
+}
+
+gp::Score CharacterProblem::trace(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace) const {
+	CharacterEvaluator e(*this);
+	if (trace) {
+		trace->id = ind.id;
+		trace->character = spec_.name;
+		trace->dt = world_.step_size;
+		trace->shapes.clear();
+		trace->frames.clear();
+		for (const BodySpec& b : spec_.bodies) {
+			Shape s;
+			s.body = b.name;
+			s.kind = b.sphere ? Shape::Sphere : Shape::Box;
+			std::copy(b.size, b.size + 3, s.size);
+			trace->shapes.push_back(s);
+		}
+	}
+	gp::Score score = e.run(ind, ctx, trace, nullptr);
+	if (trace) trace->fitness = score.fitness;
+	return score;
+}
+
+// ---------------------------------------------------------------------------
+
+static std::vector<const double*> positions_of(const World& w) {
+	std::vector<const double*> v;
+	for (size_t i = 0; i < w.body_count(); i++) v.push_back(w.position(int(i)));
+	return v;
+}
+
+static std::vector<const double*> rotations_of(const World& w) {
+	std::vector<const double*> v;
+	for (size_t i = 0; i < w.body_count(); i++) v.push_back(w.rotation(int(i)));
+	return v;
+}
+
+CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
+    : problem_(problem),
+      spec_(problem.character()),
+      world_(problem.character(), problem.world_settings()),
+      tracker_(problem.character().fitness, positions_of(world_), rotations_of(world_)) {
+	inputs_.assign(problem.input_names().size(), 0);
+	used_.assign(problem.input_names().size(), 0);
+	torques_.assign(spec_.angles.size(), 0);
+	scratch_.assign(spec_.angles.size() + 1, 0);
+	terms_.assign(spec_.fitness.term_names.size(), 0);
+	term_sum_.assign(spec_.fitness.term_names.size(), 0);
+}
+
+gp::Score CharacterEvaluator::evaluate(const gp::Individual& ind, const gp::EvalContext& ctx) {
+	return run(ind, ctx, nullptr, nullptr);
+}
+
+// Reads the sensors the individual's trees use (reading a joint angle costs
+// ODE some trigonometry, so unused ones are skipped).
+void CharacterEvaluator::sense(long step) {
+	double* in = inputs_.data();
+	const char* used = used_.data();
+	for (size_t a = 0; a < spec_.angles.size(); a++)
+		if (used[a]) in[a] = world_.angle(int(a));
+	const int contact = problem_.contact_slot();
+	for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
+		if (used[contact + k]) in[contact + k] = world_.touching(spec_.contact_bodies[k]) ? 1 : -1;
+	const int balance = problem_.balance_slot();
+	if ((used[balance] || used[balance + 1]) && !spec_.feet.empty()) {
+		double mean_x = 0, mean_z = 0;
+		for (int f : spec_.feet) mean_x += world_.position(f)[0], mean_z += world_.position(f)[2];
+		double n = double(spec_.feet.size());
+		const double* centre = world_.position(spec_.main_body);
+		in[balance] = centre[0] - mean_x / n;
+		in[balance + 1] = centre[2] - mean_z / n;
+	}
+	// The time counter goes up by one at each evaluation of the controllers.
+	in[problem_.time_slot()] = double(step + 1);
+}
+
+// Runs the controllers into torques_, each clamped to its joint's range;
+// false on a non-finite output.
+bool CharacterEvaluator::control() {
+	const double* in = inputs_.data();
+	double* t = torques_.data();
+	size_t n = spec_.angles.size();
+	if (spec_.layout == Layout::Single) {
+		// Set nodes add into t; the sum per joint angle is clamped afterwards
+		// so that several set nodes cannot add up to superhuman strength.
+		std::fill(t, t + n, 0.0);
+		if (!std::isfinite(gp::evaluate(*trees_[0], in, t))) return false;
+	} else {
+		for (size_t a = 0; a < n; a++) t[a] = gp::evaluate(*trees_[a], in, scratch_.data());
+	}
+	for (size_t a = 0; a < n; a++) {
+		if (!std::isfinite(t[a])) return false;
+		double limit = spec_.angles[a].torque;
+		t[a] = std::min(std::max(t[a], -limit), limit);
+	}
+	return true;
+}
+
+CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::vector<Push>& pushes, double phi,
+                                                         long& steps, Trace* trace, const StepObserver* observer) {
+	world_.reset();
+	tracker_.start(phi);
+	const long max_steps = problem_.max_steps();
+	for (long s = 0; s < max_steps; s++) {
+		sense(s);
+		if (!control()) return Outcome::Fail;
+		world_.add_torques(torques_.data());
+		for (const Push& p : pushes)
+			if (s >= p.at && s < p.at + p.duration) world_.add_force(p.body, p.force);
+		world_.step();
+		steps = s + 1;
+		if (!world_.sane()) return Outcome::Fail;
+		if (trace) {
+			TraceFrame f;
+			f.test = test, f.step = s;
+			for (size_t b = 0; b < world_.body_count(); b++) f.poses.push_back(world_.pose(int(b)));
+			trace->frames.push_back(std::move(f));
+		}
+		if (observer) (*observer)(StepView{test, s, inputs_.data(), torques_.data(), world_});
+		Verdict v = tracker_.after_step(steps);
+		if (v == Verdict::Fail) return Outcome::Fail;
+		if (v == Verdict::Exit) return Outcome::Exit;
+	}
+	return Outcome::Done;
+}
+
+static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names, std::vector<const gp::Tree*>& out) {
+	out.clear();
+	for (const std::string& n : names) {
+		const gp::Controller* c = ind.controller(n);
+		if (!c || c->tree.nodes.empty()) return false;
+		out.push_back(&c->tree);
+	}
+	return true;
+}
+
+gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace,
+                                  const StepObserver* observer) {
+	const FitnessSpec& f = spec_.fitness;
+	const double phi = ctx.phi();
+	gp::Score score;
+	score.terms.assign(f.term_names.size(), 0);
+	// An individual without the controllers of this character cannot move it.
+	if (!find_trees(ind, problem_.controller_names(), trees_)) {
+		score.failed = true;
+		score.fitness = f.failure_score(phi);
+		return score;
+	}
+	// A watcher sees every sensor.
+	std::fill(used_.begin(), used_.end(), observer != nullptr);
+	for (const gp::Tree* t : trees_)
+		for (const gp::Node& n : t->nodes)
+			if (n.op == gp::Op::Input && n.index < used_.size()) used_[n.index] = 1;
+	std::unique_lock<std::mutex> turn(quick_step_turn, std::defer_lock);
+	if (problem_.world_settings().quick) turn.lock();
+
+	std::fill(term_sum_.begin(), term_sum_.end(), 0.0);
+	double fitness_sum = 0;
+	int tests = 0;
+	for (size_t k = 0; k < f.tests.size() && !score.failed; k++) {
+		std::string purpose = "test-" + std::to_string(k);
+		gp::Rng rng(ctx.seed, ctx.generation, ind.id, purpose);
+		std::vector<Push> pushes = f.tests[k].draw(rng);
+		if (problem_.world_settings().quick) dRandSetSeed((unsigned long)(gp::Rng(ctx.seed, ctx.generation, ind.id, "ode-" + purpose).next()));
+		long steps = 0;
+		Outcome o = run_test(int(k), pushes, phi, steps, trace, observer);
+		score.steps += steps;
+		tracker_.finish(steps, terms_.data());
+		double penalty = 0;
+		for (size_t i = 1; i < terms_.size(); i++) penalty += terms_[i];
+		double fitness = terms_[0] - phi * penalty;
+		if (o == Outcome::Fail || !std::isfinite(fitness)) score.failed = true;
+		for (size_t i = 0; i < terms_.size(); i++) term_sum_[i] += std::isfinite(terms_[i]) ? terms_[i] : 0;
+		fitness_sum += fitness;
+		tests++;
+	}
+	for (size_t i = 0; i < terms_.size(); i++) score.terms[i] = term_sum_[i] / tests;
+	score.fitness = score.failed ? f.failure_score(phi) : fitness_sum / tests;
+	return score;
+}
+
+// ---------------------------------------------------------------------------
+
+std::unique_ptr<gp::Problem> load_character(const gp::Sexp& root, const std::string& path, const gp::Config& cfg) {
+	init_ode_for_thread();
+	std::vector<std::string> known = gp::Config::known_keys();
+	ConfigLookup lookup = [&cfg, &known](const std::string& key, double& value) {
+		if (std::find(known.begin(), known.end(), key) == known.end()) return false;
+		value = cfg.number(key);
+		return true;
+	};
+	CharacterSpec spec = parse_character(root, path, lookup);
+	long max_steps = cfg.has("maxSteps") ? cfg.integer("maxSteps") : spec.fitness.max_steps;
+	auto problem = std::make_unique<CharacterProblem>(std::move(spec), WorldSettings::from_config(cfg), max_steps);
+	gp::NodeSet& nodes = problem->nodes();
+	for (const auto& [name, on] : cfg.node_switches()) nodes.enable(name, on);  // a switch for no node here is ignored
+	if (cfg.has("constMean")) nodes.const_mean = cfg.number("constMean");
+	if (cfg.has("constDeviation")) nodes.const_dev = cfg.number("constDeviation");
+	return problem;
+}
+
+}  // namespace sim

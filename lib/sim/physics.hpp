@@ -1,0 +1,88 @@
+// Physically simulated characters as a GP problem: sensors and joint-set
+// nodes in the node set, controllers driving an ODE world, and the fitness of
+// the character file scoring the motion.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gp/problem.hpp"
+#include "sim/character.hpp"
+#include "sim/trace.hpp"
+#include "sim/world.hpp"
+
+namespace sim {
+
+// Reads a `(character ...)` file already parsed into `root`: the problem it
+// describes, with the config's node switches and world settings applied.
+// Throws gp::InputError on a bad file.
+std::unique_ptr<gp::Problem> load_character(const gp::Sexp& root, const std::string& path, const gp::Config& cfg);
+
+// One step as the controllers saw it, for tests and tools that watch a run.
+struct StepView {
+	int test;
+	long step;
+	const double* inputs;   // sensor slots (see CharacterProblem::input_names)
+	const double* torques;  // applied, one per joint angle
+	const World& world;     // the state after the step
+};
+using StepObserver = std::function<void(const StepView&)>;
+
+class CharacterProblem : public gp::Problem, public TracingProblem {
+public:
+	CharacterProblem(CharacterSpec spec, WorldSettings world, long max_steps);
+
+	const gp::NodeSet& nodes() const override { return nodes_; }
+	gp::NodeSet& nodes() { return nodes_; }
+	std::vector<std::string> controller_names() const override;
+	std::vector<std::string> term_names() const override { return spec_.fitness.term_names; }
+	std::unique_ptr<gp::Evaluator> make_evaluator() const override;
+	gp::Score trace(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace) const override;
+
+	const CharacterSpec& character() const { return spec_; }
+	const WorldSettings& world_settings() const { return world_; }
+	long max_steps() const { return max_steps_; }
+	// Sensor slots, in order: joint angles, contacts, balance x and z, time.
+	const std::vector<std::string>& input_names() const { return input_names_; }
+	int contact_slot() const { return contact_slot_; }
+	int balance_slot() const { return balance_slot_; }
+	int time_slot() const { return time_slot_; }
+
+private:
+	CharacterSpec spec_;
+	WorldSettings world_;
+	long max_steps_;
+	gp::NodeSet nodes_;
+	std::vector<std::string> input_names_;
+	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1;
+};
+
+// Scores individuals in a world of its own; construct it in the thread that
+// uses it (ODE keeps per-thread data).
+class CharacterEvaluator : public gp::Evaluator {
+public:
+	explicit CharacterEvaluator(const CharacterProblem& problem);
+	gp::Score evaluate(const gp::Individual& ind, const gp::EvalContext& ctx) override;
+	// Scores and, when asked, records every step into *trace and shows it to *observer.
+	gp::Score run(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace, const StepObserver* observer);
+
+	World& world() { return world_; }
+
+private:
+	enum class Outcome { Done, Exit, Fail };
+	Outcome run_test(int test, const std::vector<Push>& pushes, double phi, long& steps, Trace* trace,
+	                 const StepObserver* observer);
+	void sense(long step);
+	bool control();
+
+	const CharacterProblem& problem_;
+	const CharacterSpec& spec_;
+	World world_;
+	FitnessTracker tracker_;
+	std::vector<const gp::Tree*> trees_;
+	std::vector<double> inputs_, torques_, scratch_, terms_, term_sum_;
+	std::vector<char> used_;  // sensor slots the trees read
+};
+
+}  // namespace sim

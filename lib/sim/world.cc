@@ -1,0 +1,254 @@
+#include "sim/world.hpp"
+
+#include <ode/ode.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdint>
+#include <limits>
+#include <mutex>
+#include <string>
+
+namespace sim {
+
+static const double kInf = std::numeric_limits<double>::infinity();
+// A body this far from the origin has been thrown off by a blow-up.
+static const double kFarAway = 1e4;
+
+WorldSettings::WorldSettings() : max_correcting_vel(kInf), mu(kInf) {}
+
+WorldSettings WorldSettings::from_config(const gp::Config& cfg) {
+	WorldSettings w;
+	auto num = [&cfg](const char* key, double& out) {
+		if (cfg.has(key)) out = cfg.number(key);
+	};
+	num("stepSize", w.step_size);
+	num("worldGravity", w.gravity);
+	num("worldCFM", w.cfm);
+	num("worldERP", w.erp);
+	num("worldSurfaceLayer", w.surface_layer);
+	num("worldMCVel", w.max_correcting_vel);
+	num("cSoftCFM", w.soft_cfm);
+	num("cSoftERP", w.soft_erp);
+	num("cMu", w.mu);
+	num("cBounce", w.bounce);
+	num("cBounceVel", w.bounce_vel);
+	if (cfg.has("worldStepper")) {
+		std::string s = cfg.str("worldStepper");
+		if (s == "quick") w.quick = true;
+		else if (s != "step") throw gp::InputError("config", 0, 0, "worldStepper must be 'step' or 'quick', not '" + s + "'");
+	}
+	return w;
+}
+
+// ODE's messages go to standard error as "tool: ode: ...", never to the
+// stream on standard output.
+static void log_ode(const char* kind, int num, const char* msg, va_list ap) {
+	char text[512];
+	vsnprintf(text, sizeof text, msg, ap);
+	std::fprintf(stderr, "%s: ode: %s%s\n", program_invocation_short_name, kind, text);
+}
+static void ode_message(int num, const char* msg, va_list ap) { log_ode("", num, msg, ap); }
+static void ode_debug(int num, const char* msg, va_list ap) { log_ode("internal error: ", num, msg, ap); }
+static void ode_error(int num, const char* msg, va_list ap) { log_ode("error: ", num, msg, ap); }
+
+void init_ode_for_thread() {
+	static std::once_flag once;
+	std::call_once(once, [] {
+		dSetMessageHandler(ode_message);
+		dSetDebugHandler(ode_debug);
+		dSetErrorHandler(ode_error);
+		dInitODE2(0);
+	});
+	dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+World::World(const CharacterSpec& character, const WorldSettings& settings) : spec_(character), settings_(settings) {
+	init_ode_for_thread();
+	world_ = dWorldCreate();
+	// ODE's default stepping machinery is one object shared by every world;
+	// a world stepped in its own thread needs its own.
+	threading_ = dThreadingAllocateSelfThreadedImplementation();
+	dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
+	dWorldSetGravity(world_, 0, settings.gravity, 0);
+	dWorldSetCFM(world_, settings.cfm);
+	dWorldSetERP(world_, settings.erp);
+	dWorldSetContactSurfaceLayer(world_, settings.surface_layer);
+	dWorldSetContactMaxCorrectingVel(world_, std::isfinite(settings.max_correcting_vel) ? settings.max_correcting_vel : dInfinity);
+	dWorldSetQuickStepNumIterations(world_, settings.quick_iterations);
+	space_ = dSimpleSpaceCreate(nullptr);
+	contacts_ = dJointGroupCreate(0);
+	ground_ = dCreatePlane(space_, 0, 1, 0, 0);
+	dGeomSetData(ground_, nullptr);
+
+	for (size_t i = 0; i < spec_.bodies.size(); i++) {
+		const BodySpec& b = spec_.bodies[i];
+		dBodyID body = dBodyCreate(world_);
+		dMass m;
+		dGeomID g;
+		if (b.sphere) {
+			if (b.mass > 0) dMassSetSphereTotal(&m, b.mass, b.size[0]);
+			else dMassSetSphere(&m, b.density, b.size[0]);
+			g = dCreateSphere(space_, b.size[0]);
+		} else {
+			if (b.mass > 0) dMassSetBoxTotal(&m, b.mass, b.size[0], b.size[1], b.size[2]);
+			else dMassSetBox(&m, b.density, b.size[0], b.size[1], b.size[2]);
+			g = dCreateBox(space_, b.size[0], b.size[1], b.size[2]);
+		}
+		dBodySetMass(body, &m);
+		dGeomSetBody(g, body);
+		// Geom data is the body index plus one, so the ground (null) differs.
+		dGeomSetData(g, reinterpret_cast<void*>(intptr_t(i + 1)));
+		bodies_.push_back(body);
+		geoms_.push_back(g);
+	}
+	touching_.assign(bodies_.size(), 0);
+	senses_contact_.assign(bodies_.size(), 0);
+	for (int b : spec_.contact_bodies) senses_contact_[size_t(b)] = 1;
+	// Joints take their zero angles from the poses at attachment.
+	reset();
+
+	for (const JointSpec& j : spec_.joints) {
+		dBodyID b1 = j.body1 < 0 ? nullptr : bodies_[size_t(j.body1)];
+		dBodyID b2 = j.body2 < 0 ? nullptr : bodies_[size_t(j.body2)];
+		const AngleSpec& a = spec_.angles[size_t(j.first_angle)];
+		dJointID joint;
+		if (j.universal) {
+			const AngleSpec& a2 = spec_.angles[size_t(j.first_angle + 1)];
+			joint = dJointCreateUniversal(world_, nullptr);
+			dJointAttach(joint, b1, b2);
+			dJointSetUniversalAnchor(joint, j.anchor[0], j.anchor[1], j.anchor[2]);
+			// ODE starts a universal joint with axes x and y and checks them as
+			// each is set: set first the one that cannot be parallel to the other's start.
+			if (std::fabs(a.dir[1]) > 0.5) {
+				dJointSetUniversalAxis2(joint, a2.dir[0], a2.dir[1], a2.dir[2]);
+				dJointSetUniversalAxis1(joint, a.dir[0], a.dir[1], a.dir[2]);
+			} else {
+				dJointSetUniversalAxis1(joint, a.dir[0], a.dir[1], a.dir[2]);
+				dJointSetUniversalAxis2(joint, a2.dir[0], a2.dir[1], a2.dir[2]);
+			}
+			// Set the high stop first: ODE ignores a low stop above the current high one.
+			if (std::isfinite(a.hi)) dJointSetUniversalParam(joint, dParamHiStop, a.hi);
+			if (std::isfinite(a.lo)) dJointSetUniversalParam(joint, dParamLoStop, a.lo);
+			if (std::isfinite(a2.hi)) dJointSetUniversalParam(joint, dParamHiStop2, a2.hi);
+			if (std::isfinite(a2.lo)) dJointSetUniversalParam(joint, dParamLoStop2, a2.lo);
+		} else {
+			joint = dJointCreateHinge(world_, nullptr);
+			dJointAttach(joint, b1, b2);
+			dJointSetHingeAnchor(joint, j.anchor[0], j.anchor[1], j.anchor[2]);
+			dJointSetHingeAxis(joint, a.dir[0], a.dir[1], a.dir[2]);
+			if (std::isfinite(a.hi)) dJointSetHingeParam(joint, dParamHiStop, a.hi);
+			if (std::isfinite(a.lo)) dJointSetHingeParam(joint, dParamLoStop, a.lo);
+		}
+		joints_.push_back(joint);
+	}
+}
+
+World::~World() {
+	dJointGroupDestroy(contacts_);
+	dSpaceDestroy(space_);  // destroys its geoms too
+	dWorldDestroy(world_);  // and the bodies and joints
+	dThreadingFreeImplementation(threading_);
+}
+
+void World::reset() {
+	dJointGroupEmpty(contacts_);
+	for (size_t i = 0; i < bodies_.size(); i++) {
+		const BodySpec& b = spec_.bodies[i];
+		dBodyID body = bodies_[i];
+		dBodySetPosition(body, b.pos[0], b.pos[1], b.pos[2]);
+		dQuaternion q = {b.quat[0], b.quat[1], b.quat[2], b.quat[3]};
+		dBodySetQuaternion(body, q);
+		dBodySetLinearVel(body, 0, 0, 0);
+		dBodySetAngularVel(body, 0, 0, 0);
+		dBodySetForce(body, 0, 0, 0);
+		dBodySetTorque(body, 0, 0, 0);
+		dBodyEnable(body);
+		touching_[i] = 0;
+	}
+}
+
+void World::near_callback(void* data, dGeomID a, dGeomID b) { static_cast<World*>(data)->collide_pair(a, b); }
+
+void World::collide_pair(dGeomID a, dGeomID b) {
+	dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+	if (ba && bb && (!spec_.self_collide || dAreConnectedExcluding(ba, bb, dJointTypeContact))) return;
+	const int kMaxContacts = 8;
+	dContact contact[kMaxContacts];
+	int n = dCollide(a, b, kMaxContacts, &contact[0].geom, sizeof(dContact));
+	if (n == 0) return;
+	// Ground contact of a sensing body is what the contact sensor reports.
+	intptr_t ia = intptr_t(dGeomGetData(a)), ib = intptr_t(dGeomGetData(b));
+	if (ia == 0 && senses_contact_[size_t(ib - 1)]) touching_[size_t(ib - 1)] = 1;
+	if (ib == 0 && senses_contact_[size_t(ia - 1)]) touching_[size_t(ia - 1)] = 1;
+	for (int i = 0; i < n; i++) {
+		dSurfaceParameters& s = contact[i].surface;
+		s.mode = dContactSoftERP | dContactSoftCFM | (settings_.bounce > 0 ? dContactBounce : 0);
+		s.mu = std::isfinite(settings_.mu) ? settings_.mu : dInfinity;
+		s.soft_erp = settings_.soft_erp;
+		s.soft_cfm = settings_.soft_cfm;
+		s.bounce = settings_.bounce;
+		s.bounce_vel = settings_.bounce_vel;
+		dJointID c = dJointCreateContact(world_, contacts_, &contact[i]);
+		dJointAttach(c, ba, bb);
+	}
+}
+
+void World::step() {
+	for (char& t : touching_) t = 0;
+	dSpaceCollide(space_, this, &World::near_callback);
+	if (settings_.quick) dWorldQuickStep(world_, settings_.step_size);
+	else dWorldStep(world_, settings_.step_size);
+	dJointGroupEmpty(contacts_);
+}
+
+double World::angle(int angle_index) const {
+	const AngleSpec& a = spec_.angles[size_t(angle_index)];
+	dJointID j = joints_[size_t(a.joint)];
+	if (!spec_.joints[size_t(a.joint)].universal) return dJointGetHingeAngle(j);
+	return a.axis == 0 ? dJointGetUniversalAngle1(j) : dJointGetUniversalAngle2(j);
+}
+
+void World::add_torques(const double* torques) {
+	for (size_t k = 0; k < spec_.joints.size(); k++) {
+		const JointSpec& j = spec_.joints[k];
+		const double* t = torques + j.first_angle;
+		if (j.universal) dJointAddUniversalTorques(joints_[k], t[0], t[1]);
+		else dJointAddHingeTorque(joints_[k], t[0]);
+	}
+}
+
+void World::add_force(int body, const double* force) { dBodyAddForce(bodies_[size_t(body)], force[0], force[1], force[2]); }
+
+bool World::sane() const {
+	for (dBodyID b : bodies_) {
+		const dReal* p = dBodyGetPosition(b);
+		for (int k = 0; k < 3; k++)
+			if (!(std::fabs(p[k]) < kFarAway)) return false;  // also catches NaN
+		const dReal* v = dBodyGetAngularVel(b);
+		if (!std::isfinite(v[0] + v[1] + v[2])) return false;
+	}
+	return true;
+}
+
+const double* World::position(int body) const { return dBodyGetPosition(bodies_[size_t(body)]); }
+const double* World::rotation(int body) const { return dBodyGetRotation(bodies_[size_t(body)]); }
+
+Pose World::pose(int body) const {
+	Pose p;
+	const dReal* x = dBodyGetPosition(bodies_[size_t(body)]);
+	const dReal* q = dBodyGetQuaternion(bodies_[size_t(body)]);
+	for (int k = 0; k < 3; k++) p.pos[k] = x[k];
+	for (int k = 0; k < 4; k++) p.quat[k] = q[k];
+	return p;
+}
+
+double World::mass(int body) const {
+	dMass m;
+	dBodyGetMass(bodies_[size_t(body)], &m);
+	return m.mass;
+}
+
+}  // namespace sim

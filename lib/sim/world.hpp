@@ -1,0 +1,82 @@
+// One ODE world holding one character, built once and reset for every test.
+// Not shared between threads: each evaluator owns one.
+#pragma once
+#include <ode/ode.h>
+
+#include <vector>
+
+#include "gp/config.hpp"
+#include "sim/character.hpp"
+#include "sim/trace.hpp"
+
+namespace sim {
+
+// The world and contact settings of the config (thesis appendix B.2).
+struct WorldSettings {
+	double step_size = 0.01;
+	double gravity = -9.81;
+	double cfm = 1e-5, erp = 0.2;
+	double surface_layer = 0.001;
+	double max_correcting_vel;  // infinite by default
+	double soft_cfm = 0.001, soft_erp = 0.4;
+	double mu;  // infinite by default
+	double bounce = 0.05, bounce_vel = 0.5;
+	bool quick = false;  // dWorldQuickStep instead of dWorldStep
+	int quick_iterations = 20;
+
+	WorldSettings();
+	// Throws gp::InputError for an unknown worldStepper.
+	static WorldSettings from_config(const gp::Config& cfg);
+};
+
+// Sets up ODE once per process (its message handlers too) and this thread's
+// ODE data; safe to call from any thread, any number of times.
+void init_ode_for_thread();
+
+class World {
+public:
+	World(const CharacterSpec& character, const WorldSettings& settings);
+	~World();
+	World(const World&) = delete;
+	World& operator=(const World&) = delete;
+
+	// Every body back to its starting pose, at rest, with no contacts.
+	void reset();
+	// Collides, steps once and notes which bodies touch the ground.
+	void step();
+
+	// The current angle of a degree of freedom, in radians.
+	double angle(int angle_index) const;
+	// Adds one torque per degree of freedom (in CharacterSpec::angles order).
+	void add_torques(const double* torques);
+	void add_force(int body, const double* force);
+	// Whether the body touched the ground in the last step.
+	bool touching(int body) const { return touching_[size_t(body)] != 0; }
+	// False once the simulation has blown up: a non-finite or far-off body.
+	bool sane() const;
+
+	const double* position(int body) const;
+	const double* rotation(int body) const;  // 3 rows of 4, as ODE
+	Pose pose(int body) const;
+	double mass(int body) const;
+	size_t body_count() const { return bodies_.size(); }
+	const CharacterSpec& character() const { return spec_; }
+
+private:
+	static void near_callback(void* data, dGeomID a, dGeomID b);
+	void collide_pair(dGeomID a, dGeomID b);
+
+	const CharacterSpec& spec_;
+	WorldSettings settings_;
+	dWorldID world_ = nullptr;
+	dThreadingImplementationID threading_ = nullptr;
+	dSpaceID space_ = nullptr;
+	dJointGroupID contacts_ = nullptr;
+	dGeomID ground_ = nullptr;
+	std::vector<dBodyID> bodies_;
+	std::vector<dGeomID> geoms_;
+	std::vector<dJointID> joints_;
+	std::vector<char> touching_, senses_contact_;
+};
+
+}  // namespace sim

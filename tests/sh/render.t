@@ -1,0 +1,111 @@
+#!/bin/sh
+# ghost-render and gp-plot, run as a user would: images, sequences, data-root
+# addresses, replay checks and plots.
+. tests/sh/tap.sh
+F=tests/fixtures/render
+G=$B/ghost-render
+
+# size FILE: "WxH" of an image, read back through OpenImageIO.
+size() { iinfo "$1" 2>/dev/null | sed -n 's/.* \([0-9]*\) x  *\([0-9]*\),.*/\1x\2/p'; }
+
+check "--version names the toolkit" sh -c "'$G' --version | grep -qx 'ghost-render (gp toolkit) 0.1.0'"
+check "--help prints the usage" sh -c "'$G' --help | grep -q '^usage: ghost-render'"
+fails_with 2 "not both" "--every with --spacing is bad usage" "$G" --trace "$F/slide.trace" --every 2 --spacing 1 -o "$T/x.png"
+fails_with 2 "unknown option" "an unknown option is bad usage" "$G" --nope
+fails_with 2 "WxH" "a bad --size is bad usage" "$G" --trace "$F/slide.trace" --size 10by4 -o "$T/x.png"
+fails_with 2 "no output" "a trace with no -o is bad usage" "$G" --trace "$F/slide.trace"
+printf '(trace (id a) (bodies (b box 1 1)))\n' >"$T/bad.trace"
+fails_with 1 "^ghost-render: $T/bad.trace:1:[0-9]*: " "a malformed trace is reported at its line and column" \
+	"$G" --trace "$T/bad.trace" -o "$T/x.png"
+check "a malformed trace leaves no output" test ! -e "$T/x.png"
+
+"$G" --trace "$F/creature.trace" --size 320x180 -o "$T/a.png" 2>"$T/err"
+check "--trace writes an image of the given size" test "$(size "$T/a.png")" = 320x180
+check "nothing on stderr when not a terminal and no -v" test ! -s "$T/err"
+"$G" --trace "$F/creature.trace" --size 320x180 -o "$T/b.png"
+check "same trace, same image bytes" cmp -s "$T/a.png" "$T/b.png"
+"$G" --trace "$F/creature.trace" --size 320x180 --ghosts 2 -o "$T/c.png"
+check "fewer ghosts, another image" sh -c "! cmp -s '$T/a.png' '$T/c.png'"
+check "the image carries the id" sh -c "iinfo -v '$T/a.png' | grep -q 'gp:id: \"g7.i3\"'"
+check "the image carries the fitness" sh -c "iinfo -v '$T/a.png' | grep -q 'gp:fitness: \"3.25\"'"
+check "the image names the software" sh -c "iinfo -v '$T/a.png' | grep -q 'Software: \"ghost-render (gp toolkit) 0.1.0\"'"
+"$G" --trace "$F/creature.trace" --size 160x90 -o "$T/a.tif"
+check "the extension picks the format" sh -c "iinfo '$T/a.tif' | grep -q tiff"
+"$G" -v --trace "$F/creature.trace" --size 64x36 -o "$T/v.png" 2>"$T/err"
+check "-v reports what was written" grep -q "wrote $T/v.png" "$T/err"
+
+"$G" --trace "$F/creature.trace" --obj "$T/obj"
+check "--obj writes one file per frame" test "$(ls "$T/obj" | grep -c '^frame-[0-9]*\.obj$')" -eq 60
+check "each OBJ holds the six bodies" test "$(grep -c '^o ' "$T/obj/frame-0030.obj")" -eq 6
+check "boxes are 8 vertices each" sh -c "awk '/^o /{o=\$2} /^v /{n[o]++} END{exit n[\"torso\"]!=8}' '$T/obj/frame-0001.obj'"
+"$G" --trace "$F/slide.trace" --size 64x48 --every 5 --frames "$T/frames"
+check "--frames with --every writes every fifth frame" test "$(ls "$T/frames" | grep -c '^frame-[0-9]*\.png$')" -eq 3
+check "frame images have the size" test "$(size "$T/frames/frame-0002.png")" = 64x48
+
+# A run in a data root of its own, scored by the real physics.
+R=$T/root
+export GP_DATA_ROOT="$R"
+run=$R/job/seq/evolution/creature/batch-001/run-001
+mkdir -p "$run/syntax/text" "$run/raw/text" "$run/statistics/text"
+cfg=$S/configs/creature.cfg
+small="--population=4 --generations=2 --maxSteps=150"
+"$B/gp-init" -c "$cfg" -s 5 $small --print-config >"$run/raw/text/config.cfg"
+echo 5 >"$run/raw/text/seed.txt"
+"$B/gp-init" -c "$run/raw/text/config.cfg" >"$T/pop.sx"
+"$B/gp-sim" -c "$run/raw/text/config.cfg" -g 1 "$T/pop.sx" >"$T/scored1.sx"
+"$B/gp-select" -c "$run/raw/text/config.cfg" -g 1 --best 4 "$T/scored1.sx" >"$run/syntax/text/gen-001.sx"
+"$B/gp-sim" -c "$run/raw/text/config.cfg" -g 2 "$T/pop.sx" >"$T/scored2.sx"
+"$B/gp-select" -c "$run/raw/text/config.cfg" -g 2 --best 4 "$T/scored2.sx" >"$run/syntax/text/gen-002.sx"
+best=$(sed -n '1s/^(ind (id \([^)]*\)).*/\1/p' "$run/syntax/text/gen-002.sx")
+
+"$G" --size 160x90 job:seq:evolution:creature.batch-001:run-001 2>"$T/err"
+vis=$R/job/seq/visualisation/creature/batch-001/run-001/ghost/png
+check "a run address renders to the run's visualisation address" test -f "$vis/$best.png"
+check "the replay of the run's best matches its recorded fitness" test ! -s "$T/err"
+check "the image carries the run's seed" sh -c "iinfo -v '$vis/$best.png' | grep -q 'gp:seed: \"5\"'"
+"$G" --size 160x90 -o "$T/dir.png" "$run" 2>"$T/err"
+check "a run directory renders the same best individual" cmp -s "$T/dir.png" "$vis/$best.png"
+"$G" --size 160x90 -o job:seq:visualisation:creature.batch-001:run-001:still:tif "$run"
+check "-o takes an address whose format names the extension" test -f "$R/job/seq/visualisation/creature/batch-001/run-001/still/tif/$best.tif"
+"$G" --size 300x200 --grid 2x2 job:seq:evolution:creature.batch-001:run-001 2>"$T/err"
+check "--grid draws the best of the last generation in one image" test "$(size "$vis/grid-gen-002.png")" = 300x200
+fails_with 1 "names a batch, not a run" "a batch address is not a run" "$G" job:seq:evolution:creature.batch-001
+fails_with 1 '\.\.' "an address cannot climb out of the root" "$G" 'job:..:evolution:creature.batch-001:run-001'
+
+head -n 1 "$run/syntax/text/gen-002.sx" >"$T/one.sx"
+"$B/gp-sim" -c "$run/raw/text/config.cfg" -g 2 --trace "$T/one.trace" "$T/one.sx" >/dev/null
+"$G" --size 160x90 --trace "$T/one.trace" -o "$T/traced.png"
+check "the replay draws the very motion gp-sim traced" sh -c "oiiotool '$T/traced.png' '$vis/$best.png' --diff | grep -q PASS"
+
+"$G" --maxSteps=40 --size 64x36 -o "$T/short.png" "$run" 2>"$T/err"
+check "a --KEY=VALUE override reaches the run's own config" grep -q "warning: $best: replayed fitness" "$T/err"
+
+head -n 1 "$run/syntax/text/gen-002.sx" | sed 's/(fitness [^)]*)/(fitness 123.5)/' >"$T/edited.sx"
+"$G" -c "$run/raw/text/config.cfg" -g 2 --size 64x36 -o "$T/e.png" "$T/edited.sx" 2>"$T/err"
+check "an edited fitness is reported as a replay mismatch" grep -q "warning: $best: replayed fitness .* differs from recorded fitness 123.5" "$T/err"
+check "the mismatching individual is still drawn" test -f "$T/e.png"
+"$G" -c "$run/raw/text/config.cfg" -s 5 -g 2 --size 64x36 -o "$T/o.png" - <"$T/one.sx" 2>"$T/err"
+check "a record on standard input replays without a warning" test ! -s "$T/err"
+
+# Plots.
+P=$B/gp-plot
+check "gp-plot --version" sh -c "'$P' --version | grep -qx 'gp-plot (gp toolkit) 0.1.0'"
+for r in 1 2; do
+	d=$R/job/seq/evolution/creature/batch-002/run-00$r/statistics/text
+	mkdir -p "$d"
+	printf 'Gen\tMax.distance\tAv.distance\tMax.fitness\tAv.fitness\tCount\tFailed\n' >"$d/table.txt"
+	for g in 1 2 3 4 5; do printf '%d\t%d\t%d\t%d\t%d\t10\t0\n' "$g" $((g * r)) "$g" $((g * g)) "$g" >>"$d/table.txt"; done
+done
+"$P" --size 400x300 -o "$T/plot.png" job:seq:evolution:creature.batch-002
+check "gp-plot of a batch writes a PNG of the given size" test "$(size "$T/plot.png")" = 400x300
+"$P" -t distance job:seq:evolution:creature.batch-002:run-001
+check "gp-plot of a run address writes to its plot:png address" \
+	test "$(size "$R/job/seq/visualisation/creature/batch-002/run-001/plot/png/distance.png")" = 800x500
+"$P" -t distance -t fitness --size 300x500 -o "$T/two.png" "$R/job/seq/evolution/creature/batch-002/run-002"
+check "two terms from a run directory" test "$(size "$T/two.png")" = 300x500
+fails_with 1 "no term 'speed'" "an unknown term is named" "$P" -t speed -o "$T/p.png" job:seq:evolution:creature.batch-002
+fails_with 2 "no output" "a batch without -o is bad usage" "$P" job:seq:evolution:creature.batch-002
+fails_with 1 "neither a run" "a directory without tables is refused" "$P" -o "$T/p.png" "$T"
+check "gp-plot runs under dash" dash "$P" --size 200x100 -o "$T/dash.png" job:seq:evolution:creature.batch-002
+
+done_testing

@@ -1,0 +1,171 @@
+// OBJ sequences, frame images and data-root addresses.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gp/sexpr.hpp"
+#include "render/address.hpp"
+#include "render/obj_export.hpp"
+#include "render/renderer.hpp"
+#include "sim/trace.hpp"
+
+using namespace render;
+namespace fs = std::filesystem;
+
+namespace {
+
+sim::Trace fixture(const std::string& name) {
+	std::string path = "tests/fixtures/render/" + name;
+	return sim::read_trace(gp::read_file(path), path);
+}
+
+struct ObjCounts {
+	int objects = 0, vertices = 0, faces = 0;
+	bool indices_valid = true;
+	std::vector<std::string> names;
+};
+
+// A small OBJ reader: counts, and checks every face index names a vertex.
+ObjCounts parse_obj(const std::string& text) {
+	ObjCounts c;
+	std::istringstream in(text);
+	std::string line;
+	while (std::getline(in, line)) {
+		std::istringstream l(line);
+		std::string tag;
+		l >> tag;
+		if (tag == "o") {
+			c.objects++;
+			std::string name;
+			l >> name;
+			c.names.push_back(name);
+		} else if (tag == "v") {
+			double x, y, z;
+			if (!(l >> x >> y >> z)) c.indices_valid = false;
+			c.vertices++;
+		} else if (tag == "f") {
+			c.faces++;
+			int idx, n = 0;
+			while (l >> idx) {
+				n++;
+				if (idx < 1 || idx > c.vertices) c.indices_valid = false;
+			}
+			if (n < 3) c.indices_valid = false;
+		}
+	}
+	return c;
+}
+
+std::string temp_dir(const std::string& tag) {
+	fs::path d = fs::temp_directory_path() / ("render-" + tag + "-" + std::to_string(getpid()));
+	fs::remove_all(d);
+	return d.string();
+}
+
+// Sets GP_DATA_ROOT for one test.
+struct DataRoot {
+	std::string dir;
+	explicit DataRoot(const std::string& tag) : dir(temp_dir(tag)) {
+		fs::create_directories(dir);
+		setenv("GP_DATA_ROOT", dir.c_str(), 1);
+	}
+	~DataRoot() {
+		unsetenv("GP_DATA_ROOT");
+		fs::remove_all(dir);
+	}
+};
+
+}  // namespace
+
+TEST(RenderObj, BoxesAreEightVerticesAndSixQuads) {
+	sim::Trace t = fixture("slide.trace");
+	ObjCounts c = parse_obj(frame_obj(t, t.frames[3]));
+	EXPECT_EQ(c.objects, 1);
+	EXPECT_EQ(c.vertices, 8);
+	EXPECT_EQ(c.faces, 6);
+	EXPECT_TRUE(c.indices_valid);
+	EXPECT_EQ(c.names, std::vector<std::string>{"body"});
+	// Frame 3 puts the unit cube at x = 3: its corners span 2.5 .. 3.5.
+	std::string text = frame_obj(t, t.frames[3]);
+	EXPECT_NE(text.find("v 2.5 0 -0.5"), std::string::npos) << text;
+	EXPECT_NE(text.find("v 3.5 1 0.5"), std::string::npos) << text;
+}
+
+TEST(RenderObj, CreatureHasFiveBoxesAndABall) {
+	sim::Trace t = fixture("creature.trace");
+	ObjCounts c = parse_obj(frame_obj(t, t.frames[10]));
+	EXPECT_EQ(c.objects, 6);
+	EXPECT_EQ(c.names.back(), "ball");
+	EXPECT_TRUE(c.indices_valid);
+	EXPECT_GT(c.vertices, 5 * 8 + 20);
+	EXPECT_GT(c.faces, 5 * 6 + 20);
+}
+
+TEST(RenderObj, SequenceWritesOneFilePerFrame) {
+	sim::Trace t = fixture("creature.trace");
+	std::string dir = temp_dir("obj");
+	EXPECT_EQ(write_obj_sequence(t, 0, 1, dir), 60);
+	EXPECT_TRUE(fs::exists(dir + "/frame-0001.obj"));
+	EXPECT_TRUE(fs::exists(dir + "/frame-0060.obj"));
+	EXPECT_FALSE(fs::exists(dir + "/frame-0061.obj"));
+	EXPECT_EQ(parse_obj(gp::read_file(dir + "/frame-0060.obj")).objects, 6);
+	fs::remove_all(dir);
+	EXPECT_EQ(write_obj_sequence(t, 1, 10, dir), 6);
+	int files = 0;
+	for (auto& e : fs::directory_iterator(dir)) files += e.path().extension() == ".obj";
+	EXPECT_EQ(files, 6);
+	fs::remove_all(dir);
+}
+
+TEST(RenderFrames, OneImagePerFrame) {
+	sim::Trace t = fixture("slide.trace");
+	std::string dir = temp_dir("frames");
+	Renderer r(64, 48);
+	EXPECT_EQ(write_frame_images(r, t, ViewOptions{}, 1, dir, "png", {{"gp:id", "g2.i5"}}), 11);
+	Image first = read_image(dir + "/frame-0001.png"), last = read_image(dir + "/frame-0011.png");
+	EXPECT_EQ(first.width, 64);
+	EXPECT_NE(first.pixels, last.pixels) << "the cube moved";
+	fs::remove_all(dir);
+}
+
+TEST(RenderAddress, ParsesTheJoinedCharacterAndBatch) {
+	auto l = parse_address("motion:dev:evolution:biped.batch-001:run-003");
+	EXPECT_EQ(l, (std::vector<std::string>{"motion", "dev", "evolution", "biped", "batch-001", "run-003"}));
+	EXPECT_EQ(format_address(l), "motion:dev:evolution:biped.batch-001:run-003");
+	EXPECT_EQ(format_address(visualisation_address(l, "ghost", "png")),
+	          "motion:dev:visualisation:biped.batch-001:run-003:ghost:png");
+}
+
+TEST(RenderAddress, RefusesBadLevels) {
+	EXPECT_THROW(parse_address("a:b:..:c.d"), std::runtime_error);
+	EXPECT_THROW(parse_address("a:b:c:d:batch-001"), std::runtime_error);  // ':' where '.' belongs
+	EXPECT_THROW(parse_address("a:b:c:d e.f"), std::runtime_error);
+	EXPECT_THROW(parse_address("a:b:c+:d.e"), std::runtime_error);  // no wildcards here
+	EXPECT_THROW(parse_address("a::c"), std::runtime_error);
+	EXPECT_THROW(parse_address("a:b:c:d.e:f:g:h:i"), std::runtime_error);
+	EXPECT_TRUE(looks_like_address("a:b"));
+	EXPECT_FALSE(looks_like_address("./a:b"));
+	EXPECT_FALSE(looks_like_address("run.png"));
+}
+
+TEST(RenderAddress, ResolvesUnderTheDataRoot) {
+	DataRoot root("root");
+	auto levels = parse_address("j:s:evolution:c.batch-001:run-002");
+	std::string path = address_path(levels);
+	EXPECT_EQ(path, root.dir + "/j/s/evolution/c/batch-001/run-002");
+	fs::create_directories(path);
+	auto back = address_of_path(path);
+	ASSERT_TRUE(back.has_value());
+	EXPECT_EQ(*back, levels);
+	EXPECT_FALSE(address_of_path("/tmp").has_value());
+}
+
+TEST(RenderAddress, DefaultRootIsInHome) {
+	unsetenv("GP_DATA_ROOT");
+	const char* home = std::getenv("HOME");
+	ASSERT_NE(home, nullptr);
+	EXPECT_EQ(data_root(), (fs::path(home) / "gp-data").lexically_normal().string());
+}

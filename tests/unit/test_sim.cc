@@ -1,0 +1,417 @@
+// Physics characters against real ODE: sensors, joints, clamps, pushes,
+// determinism, traces and every shipped character.
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+
+#include <cmath>
+#include <map>
+
+#include "gp/ops.hpp"
+#include "gp/problem.hpp"
+#include "sim/physics.hpp"
+
+namespace {
+
+std::unique_ptr<sim::CharacterProblem> load_text(const std::string& text, const gp::Config& cfg = gp::Config()) {
+	std::vector<gp::Sexp> all = gp::parse_all(text, "test.sx");
+	std::unique_ptr<gp::Problem> p = sim::load_character(all.at(0), "test.sx", cfg);
+	return std::unique_ptr<sim::CharacterProblem>(dynamic_cast<sim::CharacterProblem*>(p.release()));
+}
+
+std::string shipped(const std::string& name) { return gp::share_dir() + "/characters/" + name + ".sx"; }
+
+std::unique_ptr<sim::CharacterProblem> load_shipped(const std::string& name, gp::Config cfg = gp::Config()) {
+	std::string path = shipped(name);
+	std::vector<gp::Sexp> all = gp::parse_all(gp::read_file(path), path);
+	std::unique_ptr<gp::Problem> p = sim::load_character(all.at(0), path, cfg);
+	return std::unique_ptr<sim::CharacterProblem>(dynamic_cast<sim::CharacterProblem*>(p.release()));
+}
+
+// An individual whose every controller is the same tree.
+gp::Individual constant_individual(const sim::CharacterProblem& p, const std::string& tree, const std::string& id = "t1") {
+	gp::Individual ind;
+	ind.id = id;
+	for (const std::string& name : p.controller_names())
+		ind.controllers.push_back({name, p.nodes().parse(gp::parse_all(tree, "tree")[0], "tree")});
+	return ind;
+}
+
+gp::Individual random_individual(const sim::CharacterProblem& p, int index, int limit = 60) {
+	gp::Rng rng(11, 0, gp::make_id(0, index), "init");
+	gp::Individual ind = gp::random_individual(p.nodes(), p.controller_names(), rng, limit, false);
+	ind.id = gp::make_id(0, index);
+	return ind;
+}
+
+gp::EvalContext context(int g = 10, int G = 20) {
+	gp::EvalContext c;
+	c.seed = 5, c.generation = g, c.generations = G;
+	return c;
+}
+
+void expect_same(const gp::Score& a, const gp::Score& b) {
+	EXPECT_EQ(a.fitness, b.fitness);
+	EXPECT_EQ(a.failed, b.failed);
+	EXPECT_EQ(a.steps, b.steps);
+	ASSERT_EQ(a.terms.size(), b.terms.size());
+	for (size_t i = 0; i < a.terms.size(); i++) EXPECT_EQ(a.terms[i], b.terms[i]) << "term " << i;
+}
+
+// One box hanging from the world on a hinge, for joint tests.
+const char* kPendulum = R"((character (name pendulum)
+  (box arm (size 0.2 2 0.2) (position 0 5 0))
+  (hinge swing (bodies world arm) (anchor 0 6 0) (axis 0 0 1) (limit -30 30) (torque 40))
+  (controllers per-joint)
+  (fitness (goal end (y arm)) (failure -100)))
+)";
+
+}  // namespace
+
+TEST(SimCharacter, PassiveBipedFallsAndExitsEarly) {
+	auto p = load_shipped("biped");
+	auto ind = constant_individual(*p, "0");
+	sim::Trace trace;
+	// Early in a run, so that the phased-in direction check does not fail it first.
+	gp::Score s = p->trace(ind, context(1, 100), &trace);
+	EXPECT_FALSE(s.failed);
+	EXPECT_GT(s.steps, 10);
+	EXPECT_LT(s.steps, p->max_steps());
+	// It stopped because the pelvis fell below 3.5.
+	ASSERT_FALSE(trace.frames.empty());
+	EXPECT_LT(trace.frames.back().poses[0].pos[1], 3.5);
+	EXPECT_GT(trace.frames.front().poses[0].pos[1], 6.0);
+}
+
+TEST(SimCharacter, JointAnglesStayWithinLimitsUnderBigTorques) {
+	// Every joint driven at full strength, one way and then the other.
+	auto p = load_shipped("biped-feet");
+	const auto& angles = p->character().angles;
+	for (const char* push : {"1e6", "-1e6", "(iflz (- (fmod time 40) 20) 1e6 -1e6)"}) {
+		sim::CharacterEvaluator e(*p);
+		std::vector<double> lo(angles.size(), 1e9), hi(angles.size(), -1e9);
+		sim::StepObserver watch = [&](const sim::StepView& v) {
+			for (size_t a = 0; a < angles.size(); a++) {
+				double x = v.world.angle(int(a));
+				lo[a] = std::min(lo[a], x), hi[a] = std::max(hi[a], x);
+			}
+		};
+		std::vector<double> last;
+		sim::StepObserver watch_last = [&](const sim::StepView& v) {
+			watch(v);
+			last.assign(angles.size(), 0);
+			for (size_t a = 0; a < angles.size(); a++) last[a] = v.world.angle(int(a));
+		};
+		e.run(constant_individual(*p, push), context(1, 100), nullptr, &watch_last);
+		// ODE's stops act once a joint has passed them, so a leg swung hard
+		// or hit by a fall passes its stop by a little, then comes back.
+		const double overshoot = 0.2, settled = 0.03;
+		const bool constant = push[0] != '(';
+		for (size_t a = 0; a < angles.size(); a++) {
+			EXPECT_LE(hi[a], angles[a].hi + overshoot) << angles[a].name << " " << push;
+			EXPECT_GE(lo[a], angles[a].lo - overshoot) << angles[a].name << " " << push;
+			if (!constant) continue;  // pressed steadily, it rests at the stop
+			EXPECT_LE(last[a], angles[a].hi + settled) << angles[a].name << " " << push;
+			EXPECT_GE(last[a], angles[a].lo - settled) << angles[a].name << " " << push;
+		}
+		// ... and the torque did reach a stop.
+		double reach = 0;
+		for (size_t a = 0; a < angles.size(); a++)
+			reach = std::max(reach, std::max(hi[a] / angles[a].hi, lo[a] / angles[a].lo));
+		EXPECT_GT(reach, 0.9) << push;
+	}
+}
+
+TEST(SimCharacter, PerJointOutputIsClampedToTheTorqueRange) {
+	auto p = load_text(kPendulum);
+	sim::CharacterEvaluator e(*p);
+	std::vector<double> torques;
+	sim::StepObserver watch = [&](const sim::StepView& v) { torques.push_back(v.torques[0]); };
+	gp::Score huge = e.run(constant_individual(*p, "1000"), context(), nullptr, &watch);
+	ASSERT_FALSE(torques.empty());
+	for (double t : torques) EXPECT_EQ(t, 40);
+	// Clamped before it reaches the joint: the same motion as asking for 40.
+	gp::Score exact = e.run(constant_individual(*p, "40"), context(), nullptr, nullptr);
+	expect_same(huge, exact);
+	gp::Score less = e.run(constant_individual(*p, "39"), context(), nullptr, nullptr);
+	EXPECT_NE(less.fitness, exact.fitness);
+}
+
+TEST(SimCharacter, SetNodesAddUpButTheirSumIsClamped) {
+	std::string text = kPendulum;
+	text.replace(text.find("per-joint"), 9, "single arm");
+	auto p = load_text(text);
+	EXPECT_EQ(p->controller_names(), std::vector<std::string>{"arm"});
+	sim::CharacterEvaluator e(*p);
+	std::vector<double> torques;
+	sim::StepObserver watch = [&](const sim::StepView& v) { torques.push_back(v.torques[0]); };
+	e.run(constant_individual(*p, "(+ (set swing 15) (set swing 10))"), context(), nullptr, &watch);
+	ASSERT_FALSE(torques.empty());
+	EXPECT_EQ(torques[0], 25);  // both set nodes count
+	torques.clear();
+	e.run(constant_individual(*p, "(+ (set swing 30) (set swing 30))"), context(), nullptr, &watch);
+	EXPECT_EQ(torques[0], 40);  // but not beyond the joint's strength
+	torques.clear();
+	e.run(constant_individual(*p, "(- (set swing -30) (set swing -30))"), context(), nullptr, &watch);
+	EXPECT_EQ(torques[0], -40);
+}
+
+TEST(SimCharacter, ContactSensorChangesWhenAFootLands) {
+	auto p = load_text(R"((character (name drop)
+	  (box foot (size 1 0.4 1) (position 0 1.5 0))
+	  (box other (size 1 0.4 1) (position 3 5 0))
+	  (contact foot other)
+	  (controllers single)
+	  (fitness (goal end (y foot)) (failure -100))))");
+	gp::Config cfg;
+	sim::CharacterEvaluator e(*p);
+	std::vector<double> foot, other;
+	const int slot = p->contact_slot();
+	sim::StepObserver watch = [&](const sim::StepView& v) {
+		foot.push_back(v.inputs[slot]);
+		other.push_back(v.inputs[slot + 1]);
+	};
+	e.run(constant_individual(*p, "(contact foot)"), context(), nullptr, &watch);
+	ASSERT_GT(foot.size(), 100u);
+	EXPECT_EQ(foot.front(), -1);  // falling
+	EXPECT_EQ(foot.back(), 1);    // landed
+	size_t landed = size_t(std::find(foot.begin(), foot.end(), 1.0) - foot.begin());
+	// From 1.5 - 0.2 = 1.3 up, it takes about sqrt(2 * 1.3 / 9.81) = 0.51 s.
+	EXPECT_NEAR(double(landed), 51, 4);
+	// The higher box lands later.
+	size_t other_landed = size_t(std::find(other.begin(), other.end(), 1.0) - other.begin());
+	EXPECT_GT(other_landed, landed + 30);
+}
+
+TEST(SimCharacter, PushMovesTheBalancingBiped) {
+	std::string text = gp::read_file(shipped("biped-balance"));
+	auto p = load_shipped("biped-balance");
+	ASSERT_EQ(p->character().fitness.tests.size(), 4u);
+	// The same biped with a fixed push, beside one not pushed.
+	auto with = load_text(R"((character (name pushed)
+	  (box pelvis (size 2 1 1) (position 0 6.5 0))
+	  (box thigh.l (size 0.6 3 0.6) (position 0.7 4.5 0))
+	  (box thigh.r (size 0.6 3 0.6) (position -0.7 4.5 0))
+	  (universal hip.l (bodies pelvis thigh.l) (anchor 0.7 6 0) (angle x (axis 1 0 0)) (angle z (axis 0 0 1)))
+	  (universal hip.r (bodies pelvis thigh.r) (anchor -0.7 6 0) (angle x (axis 1 0 0)) (angle z (axis 0 0 1)))
+	  (fitness (goal z (z pelvis)) (failure -100)
+	    (test pushed (push pelvis (at 5) (force 200) (direction 0 0 1) (duration 10)))
+	    (test still))))");
+	sim::Trace trace;
+	with->trace(constant_individual(*with, "0"), context(), &trace);
+	std::map<int, std::vector<double>> z;
+	for (const sim::TraceFrame& f : trace.frames) z[f.test].push_back(f.poses[0].pos[2]);
+	ASSERT_GT(z[0].size(), 30u);
+	ASSERT_GT(z[1].size(), 30u);
+	EXPECT_EQ(z[0][4], z[1][4]);         // the same until the push
+	EXPECT_GT(z[0][30] - z[1][30], 0.3);  // then moved along it
+}
+
+TEST(SimCharacter, PushesAreDrawnPerIndividualAndTest) {
+	auto p = load_shipped("biped-balance");
+	const auto& tests = p->character().fitness.tests;
+	std::vector<long> first;
+	for (size_t k = 0; k < tests.size(); k++) {
+		gp::Rng a(5, 10, "g1.i1", "test-" + std::to_string(k)), b(5, 10, "g1.i1", "test-" + std::to_string(k));
+		auto pa = tests[k].draw(a), pb = tests[k].draw(b);
+		ASSERT_EQ(pa.size(), 1u);
+		EXPECT_EQ(pa[0].at, pb[0].at);
+		EXPECT_GE(pa[0].at, 0);
+		EXPECT_LT(pa[0].at, 80);
+		EXPECT_NEAR(std::sqrt(pa[0].force[0] * pa[0].force[0] + pa[0].force[2] * pa[0].force[2]), 200, 1e-9);
+		first.push_back(pa[0].at);
+	}
+	// Other individuals are pushed at other steps.
+	int differ = 0;
+	for (int i = 2; i < 12; i++) {
+		gp::Rng r(5, 10, "g1.i" + std::to_string(i), "test-0");
+		differ += tests[0].draw(r)[0].at != first[0];
+	}
+	EXPECT_GE(differ, 7);
+}
+
+TEST(SimDeterminism, ConstantControllerScoresTheSameTwice) {
+	auto p = load_shipped("biped-feet");
+	auto ind = constant_individual(*p, "(iflz (joint knee.l) 12 -7)");
+	auto e1 = p->make_evaluator();
+	auto e2 = p->make_evaluator();
+	expect_same(e1->evaluate(ind, context()), e2->evaluate(ind, context()));
+}
+
+TEST(SimDeterminism, ReusedEvaluatorMatchesAFreshOne) {
+	for (const char* name : {"biped-feet", "biped-balance", "creature-ball"}) {
+		auto p = load_shipped(name);
+		auto reused = p->make_evaluator();
+		for (int i = 0; i < 6; i++) {
+			gp::Individual ind = random_individual(*p, i);
+			gp::Score a = reused->evaluate(ind, context());
+			gp::Score b = p->make_evaluator()->evaluate(ind, context());
+			expect_same(a, b);
+		}
+	}
+}
+
+TEST(SimDeterminism, TraceScoresAsTheEvaluatorDoes) {
+	auto p = load_shipped("biped-balance");
+	gp::Individual ind = random_individual(*p, 3);
+	sim::Trace trace;
+	gp::Score traced = p->trace(ind, context(), &trace);
+	expect_same(traced, p->make_evaluator()->evaluate(ind, context()));
+	EXPECT_EQ(trace.fitness, traced.fitness);
+}
+
+TEST(SimDeterminism, QuickStepperIsRepeatable) {
+	gp::Config cfg;
+	cfg.set("worldStepper", "quick", "test", 1, 1);
+	auto p = load_shipped("biped-feet", cfg);
+	EXPECT_TRUE(p->world_settings().quick);
+	gp::Individual ind = random_individual(*p, 4);
+	gp::Score a = p->make_evaluator()->evaluate(ind, context());
+	auto e = p->make_evaluator();
+	e->evaluate(random_individual(*p, 5), context());
+	expect_same(a, e->evaluate(ind, context()));
+}
+
+TEST(SimTrace, OneFramePerStepWithEveryBody) {
+	auto p = load_shipped("creature-ball");
+	gp::Individual ind = random_individual(*p, 2);
+	sim::Trace trace;
+	gp::Score s = p->trace(ind, context(), &trace);
+	EXPECT_EQ(long(trace.frames.size()), s.steps);
+	ASSERT_EQ(trace.shapes.size(), 6u);
+	EXPECT_EQ(trace.shapes[5].body, "ball");
+	EXPECT_EQ(trace.shapes[5].kind, sim::Shape::Sphere);
+	EXPECT_EQ(trace.character, "creature-ball");
+	for (size_t i = 0; i < trace.frames.size(); i++) {
+		ASSERT_EQ(trace.frames[i].poses.size(), 6u);
+		EXPECT_EQ(trace.frames[i].step, long(i));
+	}
+	// It reads back through the trace format.
+	std::string text;
+	sim::write_trace(text, trace);
+	sim::Trace back = sim::read_trace(text, "trace");
+	EXPECT_EQ(back.frames.size(), trace.frames.size());
+	EXPECT_EQ(back.frames.back().poses[0].pos[2], trace.frames.back().poses[0].pos[2]);
+}
+
+TEST(SimTrace, FourTestsGiveFourRunsOfFrames) {
+	auto p = load_shipped("biped-balance");
+	sim::Trace trace;
+	gp::Score s = p->trace(constant_individual(*p, "0"), context(), &trace);
+	EXPECT_EQ(long(trace.frames.size()), s.steps);
+	EXPECT_EQ(trace.frames.front().test, 0);
+	EXPECT_EQ(trace.frames.back().test, 3);
+}
+
+TEST(SimRobustness, NonFiniteControllerOutputFails) {
+	auto p = load_shipped("biped");
+	gp::Score s = p->make_evaluator()->evaluate(constant_individual(*p, "(* 1e300 1e300)"), context());
+	EXPECT_TRUE(s.failed);
+	EXPECT_TRUE(std::isfinite(s.fitness));
+	EXPECT_LT(s.fitness, p->character().fitness.lowest_passing(context().phi()));
+}
+
+TEST(SimRobustness, BlownUpSimulationFailsWithoutCrashing) {
+	// An unclamped joint driven with an absurd torque throws the bodies off.
+	auto p = load_text(R"((character (name wild)
+	  (box a (size 1 1 1) (position 0 3 0))
+	  (box b (size 1 1 1) (position 1.5 3 0))
+	  (hinge j (bodies a b) (anchor 0.75 3 0) (axis 0 0 1))
+	  (fitness (goal up (y a)) (failure -100))))");
+	gp::Score s = p->make_evaluator()->evaluate(constant_individual(*p, "1e12"), context());
+	EXPECT_TRUE(s.failed);
+	EXPECT_EQ(s.fitness, -100);
+	EXPECT_LT(s.steps, p->max_steps());
+}
+
+TEST(SimRobustness, MissingControllerFails) {
+	auto p = load_shipped("biped");
+	gp::Individual ind = constant_individual(*p, "0");
+	ind.controllers.pop_back();
+	EXPECT_TRUE(p->make_evaluator()->evaluate(ind, context()).failed);
+}
+
+TEST(SimNodes, SensorsAndSwitchesInTheNodeSet) {
+	gp::Config cfg;
+	cfg.set("Balance", "0", "test", 1, 1);
+	cfg.set("Sin", "0", "test", 2, 1);
+	cfg.set("constMean", "3", "test", 3, 1);
+	cfg.set("constDeviation", "25", "test", 4, 1);
+	auto p = load_shipped("biped-feet", cfg);
+	std::vector<std::string> names = p->controller_names();
+	EXPECT_EQ(names, (std::vector<std::string>{"hip.l.x", "hip.l.z", "hip.r.x", "hip.r.z", "knee.l", "knee.r", "ankle.l",
+	                                           "ankle.r"}));
+	std::map<std::string, int> on, all;
+	for (const gp::NodeKind& k : p->nodes().kinds()) all[k.config_name]++, on[k.config_name] += k.enabled;
+	EXPECT_EQ(all["Joint"], 8);
+	EXPECT_EQ(all["Contact"], 2);
+	EXPECT_EQ(all["Balance"], 2);
+	EXPECT_EQ(on["Balance"], 0);
+	EXPECT_EQ(on["Sin"], 0);
+	EXPECT_EQ(all["Set"], 0);  // per-joint controllers have no set nodes
+	EXPECT_EQ(p->nodes().const_mean, 3);
+	EXPECT_EQ(p->nodes().const_dev, 25);
+
+	auto single = load_shipped("biped-feet-single");
+	EXPECT_EQ(single->controller_names(), std::vector<std::string>{"body"});
+	int sets = 0;
+	for (const gp::NodeKind& k : single->nodes().kinds()) sets += k.config_name == "Set";
+	EXPECT_EQ(sets, 8);
+}
+
+TEST(SimNodes, BalanceAndTimeSensorsRead) {
+	auto p = load_shipped("biped-feet");
+	sim::CharacterEvaluator e(*p);
+	std::vector<double> bx, bz, t;
+	sim::StepObserver watch = [&](const sim::StepView& v) {
+		bx.push_back(v.inputs[p->balance_slot()]);
+		bz.push_back(v.inputs[p->balance_slot() + 1]);
+		t.push_back(v.inputs[p->time_slot()]);
+	};
+	e.run(constant_individual(*p, "0"), context(), nullptr, &watch);
+	ASSERT_GT(t.size(), 3u);
+	EXPECT_EQ(t[0], 1);
+	EXPECT_EQ(t[2], 3);
+	// Pelvis centred over the feet in x, behind their centres in z (feet at z 0.3).
+	EXPECT_NEAR(bx[0], 0, 1e-9);
+	EXPECT_NEAR(bz[0], -0.3, 1e-9);
+}
+
+TEST(SimShipped, EveryCharacterLoadsSimulatesAndScores) {
+	std::string dir = gp::share_dir() + "/characters";
+	DIR* d = opendir(dir.c_str());
+	ASSERT_NE(d, nullptr) << dir;
+	int count = 0;
+	while (dirent* e = readdir(d)) {
+		std::string f = e->d_name;
+		if (f.size() < 4 || f.substr(f.size() - 3) != ".sx") continue;
+		std::string path = dir + "/" + f;
+		std::vector<gp::Sexp> all = gp::parse_all(gp::read_file(path), path);
+		if (all.empty() || all[0].head() != "character") continue;
+		std::string name = f.substr(0, f.size() - 3);
+		gp::Config cfg;
+		cfg.load(gp::share_dir() + "/configs/" + name + ".cfg");  // every character has a config
+		EXPECT_EQ(cfg.str("character"), name);
+		auto problem = gp::load_problem(cfg);
+		auto* p = dynamic_cast<sim::CharacterProblem*>(problem.get());
+		ASSERT_NE(p, nullptr) << name;
+		EXPECT_EQ(p->character().name, name);
+		ASSERT_FALSE(p->term_names().empty());
+		auto ev = p->make_evaluator();
+		bool some_moved = false;
+		for (int i = 0; i < 4; i++) {
+			gp::Score s = ev->evaluate(random_individual(*p, i), context(1, 100));
+			EXPECT_TRUE(std::isfinite(s.fitness)) << name;
+			EXPECT_EQ(s.terms.size(), p->term_names().size()) << name;
+			EXPECT_GT(s.steps, 0) << name;
+			if (!s.failed) some_moved = true;
+		}
+		EXPECT_TRUE(some_moved) << name << ": every random individual failed";
+		// A failed individual ranks below any that passes, at every phase.
+		for (double phi : {0.1, 0.5, 1.0})
+			EXPECT_LT(p->character().fitness.failure_score(phi), p->character().fitness.lowest_passing(phi)) << name;
+		count++;
+	}
+	closedir(d);
+	EXPECT_GE(count, 9);
+}

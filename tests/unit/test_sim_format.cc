@@ -1,0 +1,250 @@
+// The character file format and the fitness language: what they accept,
+// what they compute, and the errors they give.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gp/problem.hpp"
+#include "sim/physics.hpp"
+
+namespace {
+
+const char* kGood = R"((character (name two)
+  (box a (size 1 1 1) (position 0 0.5 0))
+  (box b (size 1 1 1) (mass 2) (position 2 0.5 0) (euler 0 90 0))
+  (hinge j (bodies a b) (anchor 1 0.5 0) (axis 0 0 1) (limit -10 20) (torque 5))
+  (fitness (goal far (map (z a) 10 0 1 0))))
+)";
+
+std::unique_ptr<gp::Problem> load(const std::string& text) {
+	gp::Config cfg;
+	std::vector<gp::Sexp> all = gp::parse_all(text, "bad.sx");
+	return sim::load_character(all.at(0), "bad.sx", cfg);
+}
+
+// Replaces the first `from` of the good file with `to`, loads it and returns
+// "line:col: message" of the error, or "" when it loads.
+std::string error_of(const std::string& text) {
+	try {
+		load(text);
+	} catch (const gp::InputError& e) {
+		EXPECT_EQ(e.source, "bad.sx");
+		return std::to_string(e.line) + ":" + std::to_string(e.col) + ": " + e.what();
+	}
+	return "";
+}
+
+std::string edited(const std::string& from, const std::string& to) {
+	std::string s = kGood;
+	size_t at = s.find(from);
+	EXPECT_NE(at, std::string::npos) << from;
+	return s.replace(at, from.size(), to);
+}
+
+sim::FitnessSpec fitness(const std::string& form) {
+	std::vector<gp::Sexp> all = gp::parse_all(form, "f.sx");
+	sim::ConfigLookup config = [](const std::string& key, double& v) {
+		if (key != "maxSteps") return false;
+		v = 1000;
+		return true;
+	};
+	return sim::parse_fitness(all.at(0), "f.sx", {"pelvis", "ball"}, config, 1000);
+}
+
+std::string fitness_error(const std::string& form) {
+	try {
+		fitness(form);
+	} catch (const gp::InputError& e) {
+		return std::to_string(e.line) + ":" + std::to_string(e.col) + ": " + e.what();
+	}
+	return "";
+}
+
+}  // namespace
+
+TEST(SimFormat, GoodFileLoads) {
+	auto p = load(kGood);
+	auto* c = dynamic_cast<sim::CharacterProblem*>(p.get());
+	ASSERT_NE(c, nullptr);
+	const sim::CharacterSpec& s = c->character();
+	ASSERT_EQ(s.bodies.size(), 2u);
+	EXPECT_EQ(s.bodies[1].mass, 2);
+	// euler 0 90 0: a quarter turn about y.
+	EXPECT_NEAR(s.bodies[1].quat[0], std::sqrt(0.5), 1e-12);
+	EXPECT_NEAR(s.bodies[1].quat[2], std::sqrt(0.5), 1e-12);
+	ASSERT_EQ(s.angles.size(), 1u);
+	EXPECT_NEAR(s.angles[0].lo, -10 * M_PI / 180, 1e-12);
+	EXPECT_NEAR(s.angles[0].hi, 20 * M_PI / 180, 1e-12);
+	EXPECT_EQ(s.angles[0].torque, 5);
+	EXPECT_EQ(c->term_names(), std::vector<std::string>{"far"});
+	EXPECT_EQ(c->controller_names(), std::vector<std::string>{"j"});
+}
+
+TEST(SimFormat, UniversalJointNamesItsTwoAngles) {
+	auto p = load(edited("(hinge j (bodies a b) (anchor 1 0.5 0) (axis 0 0 1) (limit -10 20) (torque 5))",
+	                     "(universal hip (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0) (limit -5 5)) "
+	                     "(angle z (axis 0 0 1) (torque 3)))"));
+	EXPECT_EQ(p->controller_names(), (std::vector<std::string>{"hip.x", "hip.z"}));
+}
+
+// "line:col" of the first `marker` in `text`.
+std::string place_of(const std::string& text, const std::string& marker) {
+	size_t at = text.find(marker);
+	EXPECT_NE(at, std::string::npos) << marker;
+	int line = 1, col = 1;
+	for (size_t i = 0; i < at; i++) text[i] == '\n' ? (line++, col = 1) : col++;
+	return std::to_string(line) + ":" + std::to_string(col);
+}
+
+TEST(SimFormat, ErrorsNameTheLineAndColumn) {
+	struct Case {
+		std::string from, to, marker, message;
+	};
+	const Case cases[] = {
+	    {"(bodies a b)", "(bodies a c)", "c)", "unknown body 'c'"},
+	    {"(size 1 1 1) (mass 2)", "(size 1 -1 1) (mass 2)", "-1 1)", "a box side must be greater than 0"},
+	    {"(limit -10 20)", "(limit 20 -10)", "(limit 20", "limit LO must not exceed HI"},
+	    {"(axis 0 0 1)", "(axis 0 0 0)", "(axis 0 0 0)", "the axis must not be zero"},
+	    {"(axis 0 0 1)", "(axis 0 0)", "(axis 0 0)", "(axis ...) takes 3 numbers"},
+	    {"(position 0 0.5 0))", "(position 0 0.5 0) (colour red))", "(colour", "unknown field 'colour'"},
+	    {"(box b (size", "(box a (size", "a (size 1 1 1) (mass", "duplicate body name 'a'"},
+	    {"(torque 5)", "(torque 5) (torque 6)", "(torque 6)", "duplicate field 'torque'"},
+	    {"(mass 2)", "(mass 2) (density 3)", "(density 3)", "give a body's density or its mass, not both"},
+	    {"(limit -10 20)", "(limit -10 200)", "(limit -10 200)", "limits must lie within -180 and 180"},
+	    {"(name two)", "(name two) (wings 2)", "(wings", "unknown field 'wings' in (character ...)"},
+	    {"(goal far", "(goal far (+ (z nobody) 1)) (penalty x", "nobody", "unknown body 'nobody'"},
+	    {"(position 0 0.5 0)", "(position 0 zero 0)", "zero", "expected a number"},
+	    {"(hinge j", "(hinge a", "(hinge a", ""},  // a joint may share a body's name
+	};
+	for (const Case& c : cases) {
+		std::string text = edited(c.from, c.to), got = error_of(text);
+		std::string want = c.message.empty() ? "" : place_of(text, c.marker) + ": " + c.message;
+		if (want.empty()) EXPECT_EQ(got, "") << "for " << c.to;
+		else EXPECT_EQ(got.substr(0, want.size()), want) << "for " << c.to << "\n got: " << got;
+	}
+}
+
+TEST(SimFormat, StructuralErrors) {
+	EXPECT_NE(error_of("(character (name x))").find("at least one (box ...)"), std::string::npos);
+	EXPECT_NE(error_of(R"((character (box a (size 1 1 1)) (box b (size 1 1 1))
+	  (universal u (bodies a b) (anchor 0 0 0) (angle x (axis 1 0 0)) (angle y (axis 1 1 0)))))")
+	              .find("must be perpendicular"),
+	          std::string::npos);
+	EXPECT_NE(error_of("(character (box a (size 1 1 1)) (hinge h (bodies a world) (axis 1 0 0)))").find("needs (anchor X Y Z)"),
+	          std::string::npos);
+	EXPECT_NE(error_of("(character (box a (size 1 1 1)) (sensors balance) (controllers single))").find("needs (feet BODY"),
+	          std::string::npos);
+	EXPECT_NE(error_of("(character (box a (size 1 1 1)) (controllers sideways))").find("(controllers per-joint)"),
+	          std::string::npos);
+}
+
+TEST(SimFitness, MapIsLinearAndClamped) {
+	// The thesis's own example (6.2.1): Map(4.3, 8, 3, 1, 0) = 0.26.
+	EXPECT_NEAR(sim::map_range(4.3, 8, 3, 1, 0), 0.26, 1e-12);
+	EXPECT_EQ(sim::map_range(9, 8, 3, 1, 0), 1);
+	EXPECT_EQ(sim::map_range(1, 8, 3, 1, 0), 0);
+	// Reversed output ranges: the low-height penalty grows as the height falls.
+	EXPECT_EQ(sim::map_range(5, 5, 3.5, 0, 1), 0);
+	EXPECT_EQ(sim::map_range(3, 5, 3.5, 0, 1), 1);
+	EXPECT_NEAR(sim::map_range(4.25, 5, 3.5, 0, 1), 0.5, 1e-12);
+}
+
+TEST(SimFitness, TermsInDeclaredOrderGoalFirst) {
+	sim::FitnessSpec f = fitness(R"((fitness (let half 0.5) (goal g (map (z pelvis) 10 0 4 0))
+	  (penalty b (* half (map (y pelvis) 1 0 1 0))) (penalty a (map steps 1000 0 0 1))))");
+	EXPECT_EQ(f.term_names, (std::vector<std::string>{"g", "b", "a"}));
+	// Lowest passing: goal 0 minus phi times the largest penalties (0.5 + 1).
+	EXPECT_DOUBLE_EQ(f.lowest_passing(1), -1.5);
+	EXPECT_DOUBLE_EQ(f.lowest_passing(0.25), -0.375);
+	EXPECT_LT(f.failure_score(1), -1.5);
+}
+
+TEST(SimFitness, TrackerReducesOverTheTestAndChecksEachStep) {
+	sim::FitnessSpec f = fitness(R"((fitness
+	  (goal top (max-of (y pelvis)))
+	  (penalty low (min-of (y pelvis)))
+	  (penalty mean (mean-of (y pelvis)))
+	  (penalty end (distance pelvis ball))
+	  (penalty facing (min-of (dot pelvis z z)))
+	  (exit (< (y pelvis) 1))
+	  (fail (> (y pelvis) (+ 5 phi)))
+	  (failure -100)))");
+	double pelvis[3] = {0, 2, 0}, ball[3] = {3, 2, 4};
+	double identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+	sim::FitnessTracker t(f, {pelvis, ball}, {identity, identity});
+	t.start(0.5);
+	pelvis[1] = 3;
+	EXPECT_EQ(t.after_step(1), sim::Verdict::Go);
+	pelvis[1] = 5.4;  // below 5 + phi
+	EXPECT_EQ(t.after_step(2), sim::Verdict::Go);
+	pelvis[1] = 0.5;
+	EXPECT_EQ(t.after_step(3), sim::Verdict::Exit);
+	double terms[5];
+	t.finish(3, terms);
+	EXPECT_EQ(terms[0], 5.4);
+	EXPECT_EQ(terms[1], 0.5);
+	EXPECT_DOUBLE_EQ(terms[2], (2 + 3 + 5.4 + 0.5) / 4);
+	EXPECT_DOUBLE_EQ(terms[3], std::sqrt(9 + 1.5 * 1.5 + 16));
+	EXPECT_EQ(terms[4], 1);
+	// A hard constraint: too high fails.
+	t.start(0.5);
+	pelvis[1] = 5.6;
+	EXPECT_EQ(t.after_step(1), sim::Verdict::Fail);
+}
+
+TEST(SimFitness, InactiveCheckFiresAfterStillSteps) {
+	sim::FitnessSpec f = fitness("(fitness (goal g (z pelvis)) (exit (inactive pelvis 0.1 3)) (failure -1))");
+	double pelvis[3] = {0, 0, 0}, ball[3] = {0, 0, 0}, r[12] = {};
+	sim::FitnessTracker t(f, {pelvis, ball}, {r, r});
+	t.start(1);
+	pelvis[2] = 0.05;
+	EXPECT_EQ(t.after_step(1), sim::Verdict::Go);
+	EXPECT_EQ(t.after_step(2), sim::Verdict::Go);
+	pelvis[2] = 0.5;  // moved: the count starts again
+	EXPECT_EQ(t.after_step(3), sim::Verdict::Go);
+	EXPECT_EQ(t.after_step(4), sim::Verdict::Go);
+	EXPECT_EQ(t.after_step(5), sim::Verdict::Go);
+	EXPECT_EQ(t.after_step(6), sim::Verdict::Exit);
+}
+
+TEST(SimFitness, LanguageErrors) {
+	EXPECT_EQ(fitness_error("(fitness (penalty p 1))").substr(0, 5), "1:10:");
+	EXPECT_NE(fitness_error("(fitness (goal g (max (y pelvis))))").find("use (max-of ...)"), std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g (z pelvis)) (exit (< (max-of (y pelvis)) 1)))").find("sums up a whole test"),
+	          std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g (map 1 2 3)))").find("takes 5 arguments"), std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g (config nonsense)))").find("unknown config key"), std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g (z pelvis)) (failure steps))").find("cannot be used here"), std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g (z pelvis)))").find("no lower bound"), std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g (map (z pelvis) 1 0 1 0)) (failure 0))").find("is not below the lowest passing"),
+	          std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g 1) (penalty g 2))").find("duplicate term name"), std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (let a b) (let b a) (goal g a))").find("defined in terms of itself"), std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g 1) (test t (push pelvis (force 1))))").find("needs (force F) and (direction"),
+	          std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g 1) (test t (push pelvis (at (random 5 2)) (force 1) (direction 1 0 0))))")
+	              .find("LO <= HI"),
+	          std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g 1) (sparkle))").find("unknown field 'sparkle'"), std::string::npos);
+}
+
+TEST(SimFormat, ManPageExampleLoadsAndScores) {
+	// The example of gp-character(5), as written there.
+	auto p = load(R"((character
+  (name pendulum)
+  (box arm (size 0.2 2 0.2) (position 0 5 0))
+  (hinge swing (bodies world arm) (anchor 0 6 0)
+    (axis 0 0 1) (limit -90 90) (torque 20))
+  (controllers per-joint)
+  (fitness
+    (goal height (map (max-of (y arm)) 7 4 1 0))
+    (penalty effort (map steps 1000 0 0.5 0)))))");
+	EXPECT_EQ(p->term_names(), (std::vector<std::string>{"height", "effort"}));
+	gp::Individual ind;
+	ind.id = "x";
+	ind.controllers.push_back({"swing", p->nodes().parse(gp::parse_all("20", "t")[0], "t")});
+	gp::EvalContext ctx;
+	gp::Score s = p->make_evaluator()->evaluate(ind, ctx);
+	EXPECT_FALSE(s.failed);
+	EXPECT_GT(s.terms[0], 0.5);  // it swung up
+}
