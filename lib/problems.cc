@@ -1,10 +1,7 @@
 // Chooses the problem kind from the head of the character file.
 #include "gp/problem.hpp"
 #include "gp/regression.hpp"
-#if __has_include("sim/physics.hpp")
 #include "sim/physics.hpp"
-#define HAVE_PHYSICS 1
-#endif
 
 namespace gp {
 
@@ -18,9 +15,7 @@ std::unique_ptr<Problem> load_problem(const Config& cfg) {
 	if (!r.next(root)) throw InputError(path, 1, 1, "empty character file");
 	std::unique_ptr<Problem> p;
 	if (root.head() == "regression") p = load_regression(root, path, cfg);
-#ifdef HAVE_PHYSICS
 	else if (root.head() == "character") p = sim::load_character(root, path, cfg);
-#endif
 	else throw InputError(path, root.line, root.col, "expected (character ...) or (regression ...)");
 	Sexp more;
 	if (r.next(more)) throw InputError(path, more.line, more.col, "unexpected expression after the character");
