@@ -368,3 +368,53 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 }
 
 }  // namespace gp
+
+namespace gp {
+
+namespace {
+
+// Appends the folded form of the subtree at i to out.
+void fold_into(const Tree& t, size_t i, std::vector<Node>& out) {
+	const Node& n = t.nodes[i];
+	bool constant = n.op != Op::Set;
+	for (size_t k = i; k < i + n.size && constant; k++) constant = t.nodes[k].op != Op::Input && t.nodes[k].op != Op::Set;
+	if (constant && n.op != Op::Const) {
+		Tree sub;
+		sub.nodes.assign(t.nodes.begin() + i, t.nodes.begin() + i + n.size);
+		fix_sizes(sub);
+		out.push_back(Node{Op::Const, 0, 0, 1, evaluate(sub, nullptr, nullptr)});
+		return;
+	}
+	if (n.op == Op::Iflz) {
+		size_t c = i + 1, a = c + t.nodes[c].size, b = a + t.nodes[a].size;
+		bool cond_constant = true;
+		for (size_t k = c; k < a && cond_constant; k++)
+			cond_constant = t.nodes[k].op != Op::Input && t.nodes[k].op != Op::Set;
+		if (cond_constant) {
+			Tree sub;
+			sub.nodes.assign(t.nodes.begin() + c, t.nodes.begin() + a);
+			fix_sizes(sub);
+			fold_into(t, evaluate(sub, nullptr, nullptr) < 0 ? a : b, out);
+			return;
+		}
+	}
+	out.push_back(n);
+	size_t child = i + 1;
+	for (int k = 0; k < n.arity; k++) {
+		fold_into(t, child, out);
+		child += t.nodes[child].size;
+	}
+}
+
+}  // namespace
+
+Tree fold_constants(const Tree& t) {
+	Tree out;
+	if (t.nodes.empty()) return out;
+	out.nodes.reserve(t.size());
+	fold_into(t, 0, out.nodes);
+	fix_sizes(out);
+	return out;
+}
+
+}  // namespace gp

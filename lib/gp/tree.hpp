@@ -97,6 +97,13 @@ private:
 // both branches and keeps one, which no pure tree can tell apart.
 double evaluate(const Tree& t, const double* inputs, double* actuators);
 
+// The same tree with every input-free subtree replaced by its value, and
+// every Iflz whose condition is such a subtree replaced by the branch it
+// takes.  Evaluating the result gives exactly the values (and side effects)
+// of evaluating the original, with fewer nodes: compile once per
+// individual, evaluate every step.
+Tree fold_constants(const Tree& t);
+
 // Evaluates a tree at n points at once: columns[i] (i < ncolumns) holds
 // input i at every point; out receives n values.  Trees with side effects
 // are evaluated point by point.

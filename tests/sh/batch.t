@@ -130,4 +130,9 @@ check "remote hosts: same population" cmp -s "$T/local/syntax/text/population.sx
 check "remote hosts: same stats" cmp -s "$T/local/statistics/text/penalty.txt" "$T/remote/statistics/text/penalty.txt"
 check "both remote hosts were used" test "$(sort -u "$T/ssh.log" | wc -l)" -eq 2
 
+check "gp-batch --help" sh -c "'$B/gp-batch' --help | grep -q '^usage: gp-batch'"
+check "gp-batch --version" sh -c "'$B/gp-batch' --version | grep -q '^gp-batch (gp toolkit) [0-9]'"
+fails_with 2 "no batch address" "gp-batch without an address is a usage error" "$B/gp-batch" -c "$C" -n 1
+fails_with 2 "needs a positive count" "gp-batch -n 0 is a usage error" "$B/gp-batch" -c "$C" -n 0 lab:dev:evolution:quartic
+
 done_testing
