@@ -1,0 +1,52 @@
+#!/bin/sh
+# The physics characters through the tools: determinism under -j and split
+# streams, every shipped character evolving, batches with islands and
+# crowding, and the thesis's own config as a batch.
+. tests/sh/tap.sh
+C=$S/configs/creature.cfg
+quick="--population=12 --generations=2 --maxSteps=80"
+
+"$B/gp-init" -c "$C" -s 4 $quick >"$T/pop.sx"
+"$B/gp-sim" -c "$C" $quick -j 1 "$T/pop.sx" >"$T/j1.sx"
+"$B/gp-sim" -c "$C" $quick -j 2 "$T/pop.sx" >"$T/j2.sx"
+check "creature: -j 1 and -j 2 give the same bytes" cmp -s "$T/j1.sx" "$T/j2.sx"
+(cd "$T" && split -l 5 pop.sx piece.)
+for p in "$T"/piece.*; do "$B/gp-sim" -c "$C" $quick -j 2 "$p"; done >"$T/split.sx"
+check "creature: scoring pieces gives the pieces of scoring whole" cmp -s "$T/j1.sx" "$T/split.sx"
+"$B/gp-sim" -c "$C" $quick -j 2 "$T/pop.sx" | cmp -s - "$T/j1.sx"
+check "creature: scoring twice gives the same bytes" test $? -eq 0
+check "creature: five terms, goal first" grep -q '(terms (distance [^)]*) (xmax [^)]*) (height [^)]*) (direction [^)]*) (early [^)]*))' "$T/j1.sx"
+head -1 "$T/pop.sx" >"$T/one.sx"
+"$B/gp-sim" -c "$C" $quick --trace "$T/trace.txt" "$T/one.sx" >/dev/null
+check "--trace writes a header and one frame a step" sh -c "head -1 '$T/trace.txt' | grep -q '^(trace (id g1.i0)' && test \$(grep -c '^(frame' '$T/trace.txt') -ge 1"
+check "gp-sim writes nothing from ODE to stdout" sh -c "'$B/gp-sim' -c '$C' $quick '$T/pop.sx' 2>/dev/null | grep -v -q '^(ind '; test \$? -eq 1"
+
+# Every shipped character evolves with its own config.
+for cfg in "$S"/configs/*.cfg; do
+	name=${cfg##*/}
+	name=${name%.cfg}
+	[ "$name" = quartic ] && continue
+	"$B/gp-evolve" -c "$cfg" -s 1 -j 2 --population=10 --generations=2 --maxSteps=60 "$T/ev-$name" 2>"$T/ev-$name.err"
+	check "$name evolves under gp-evolve with its own config" test -s "$T/ev-$name/syntax/text/final.sx"
+done
+
+# Batches of the creature with islands and with crowding, to the end.
+export GP_DATA_ROOT="$T/root"
+"$B/gp-batch" -c "$C" -n 2 -j 2 $quick --generations=4 --evolutionType=multiGroup --numGroups=3 --groupGenerations=2 \
+	lab:islands:evolution:creature 2>/dev/null
+b=$GP_DATA_ROOT/lab/islands/evolution/creature/batch-001
+check "a creature batch with islands runs to the end" test "$(awk '$2 == 4' "$b/data/statistics/text/summary.txt" | wc -l)" -eq 2
+check "its stats lines carry three groups" test "$(awk '$2 != "cycle" { print $3 }' "$b/run-001/statistics/text/penalty.txt" | sort -u | wc -l)" -eq 3
+"$B/gp-batch" -c "$C" -n 2 -j 2 $quick --generations=4 --crowding=1 --crowdGenerations=3 lab:crowding:evolution:creature 2>/dev/null
+b=$GP_DATA_ROOT/lab/crowding/evolution/creature/batch-001
+check "a creature batch with crowding runs to the end" test "$(awk '$2 == 4' "$b/data/statistics/text/summary.txt" | wc -l)" -eq 2
+check "its populations were made by crowding" grep -q '(op \(crowd-\|survivor\)' "$b/run-002/syntax/text/gen-003.sx"
+
+# The thesis's configuration (its appendix B.2) once its character line names
+# a shipped character: population and steps cut down to keep the test short.
+sed 's/character BipedStats/character biped-feet/' tests/fixtures/thesis.cfg >"$T/thesis.cfg"
+"$B/gp-batch" -c "$T/thesis.cfg" -n 1 --population=16 --generations=2 --maxSteps=60 lab:thesis:evolution:biped-feet 2>"$T/thesis.err"
+check "the thesis config runs as a batch" test $? -eq 0 -a -s "$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/run-001/syntax/text/final.sx"
+check "with its tournament size and node limit" sh -c "grep -qx 'tournamentSize 12' '$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/data/config/text/run.cfg' && grep -qx 'nodeLimit 150' '$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/data/config/text/run.cfg'"
+
+done_testing
