@@ -1,4 +1,4 @@
-# Data-root tools: pipeline addresses (lib/python), pls, pcp, prm, gp-tui.
+# Data-root tools: pipeline addresses (pipeline/), pls, pcp, prm, gp-tui.
 # Python 3 standard library only; tests are tests/python/test_*.py, run by
 # tests/run through tests/python/run_tap.py.
 

@@ -9,7 +9,7 @@ import unittest
 
 TOP = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BIN = os.path.join(TOP, "bin")
-sys.path.insert(0, os.path.join(TOP, "lib", "python"))
+sys.path.insert(0, os.path.join(TOP, "pipeline"))
 
 BATCH = "motionSynthesis:development:evolution:biped.batch-001"
 

@@ -106,11 +106,11 @@ class ShellTests(gpfixture.RootCase):
 
 class InstalledLayoutTests(gpfixture.RootCase):
     def test_tools_find_their_library_when_installed(self):
-        # make install puts the tools in PREFIX/bin, the library in PREFIX/share/gp/python.
+        # make install puts the tools in PREFIX/bin, the library in PREFIX/share/gp/pipeline.
         prefix = os.path.join(self.tmp, "prefix")
         os.makedirs(os.path.join(prefix, "bin"))
-        shutil.copytree(os.path.join(gpfixture.TOP, "lib", "python"),
-                        os.path.join(prefix, "share", "gp", "python"))
+        shutil.copytree(os.path.join(gpfixture.TOP, "pipeline"),
+                        os.path.join(prefix, "share", "gp", "pipeline"))
         for tool in ("pls", "pcp", "prm", "gp-tui"):
             shutil.copy(os.path.join(gpfixture.BIN, tool), os.path.join(prefix, "bin"))
             result = subprocess.run([os.path.join(prefix, "bin", tool), "--version"],

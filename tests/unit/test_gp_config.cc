@@ -1,0 +1,358 @@
+// Config files: the thesis's own file, defaults, errors naming the line and
+// the nearest key, command-line overrides, and node switches.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "gp/cli.hpp"
+#include "gp/config.hpp"
+#include "gp/problem.hpp"
+
+using namespace gp;
+
+namespace {
+
+std::string fixture(const std::string& name) {
+	std::string here = __FILE__;  // tests/unit/test_gp_config.cc
+	size_t slash = here.rfind('/');
+	std::string dir = slash == std::string::npos ? "." : here.substr(0, slash);
+	return dir + "/../fixtures/" + name;
+}
+
+// Writes `text` to a fresh file and returns its path.
+std::string write_temp(const std::string& name, const std::string& text) {
+	std::string path = testing::TempDir() + "/gp_config_" + name;
+	FILE* f = std::fopen(path.c_str(), "w");
+	EXPECT_NE(f, nullptr) << path;
+	if (f) {
+		std::fputs(text.c_str(), f);
+		std::fclose(f);
+	}
+	return path;
+}
+
+Config load_text(const std::string& text) {
+	Config c;
+	c.load(write_temp("cfg.cfg", text));
+	return c;
+}
+
+// The error loading `text` throws (and the test fails when there is none).
+InputError load_error(const std::string& text) {
+	std::string path = write_temp("bad.cfg", text);
+	try {
+		Config c;
+		c.load(path);
+	} catch (const InputError& e) {
+		EXPECT_EQ(e.source, path);
+		return e;
+	}
+	ADD_FAILURE() << "no error for: " << text;
+	return InputError("", 0, 0, "");
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+// Runs run_tool on argv; the body stores the Cli it got.
+int run(std::vector<std::string> args, Cli* got, std::string* err = nullptr) {
+	std::vector<char*> argv;
+	args.insert(args.begin(), "gp-test");
+	for (std::string& a : args) argv.push_back(a.data());
+	argv.push_back(nullptr);
+	testing::internal::CaptureStderr();
+	testing::internal::CaptureStdout();
+	int rc = run_tool("gp-test", "usage: gp-test\n", {{"--best", true}, {"--flag", false}}, int(args.size()),
+	                  argv.data(), [&](Cli& cli) {
+		                  *got = cli;
+		                  return 0;
+	                  });
+	testing::internal::GetCapturedStdout();
+	std::string e = testing::internal::GetCapturedStderr();
+	if (err) *err = e;
+	return rc;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// The thesis file
+
+TEST(ConfigThesis, AppendixB2IsAcceptedAsItIs) {
+	Config c;
+	ASSERT_NO_THROW(c.load(fixture("thesis.cfg")));
+	EXPECT_EQ(c.str("character"), "BipedStats");
+	EXPECT_EQ(c.integer("population"), 4000);
+	EXPECT_EQ(c.integer("generations"), 100);
+	EXPECT_EQ(c.integer("tournamentSize"), 12);
+	EXPECT_EQ(c.integer("nodeLimit"), 150);
+	EXPECT_FALSE(c.flag("crowding"));
+	EXPECT_EQ(c.integer("crowdGenerations"), 70);
+	EXPECT_EQ(c.str("evolutionType"), "singleGroup");
+	EXPECT_EQ(c.integer("groupGenerations"), 50);
+	EXPECT_EQ(c.integer("numGroups"), 10);
+	EXPECT_EQ(c.number("mutationFraction"), 0.1);
+	EXPECT_EQ(c.number("recombinationFraction"), 0.8);
+	EXPECT_EQ(c.number("initMutationFraction"), 0.2);
+	EXPECT_EQ(c.number("initRecombinationFraction"), 0.6);
+	EXPECT_EQ(c.integer("perGenerationOutput"), 9);
+	EXPECT_EQ(c.integer("finalGenerationOutput"), 20);
+	EXPECT_EQ(c.number("heightLimit"), 10.0);
+	EXPECT_EQ(c.integer("maxSteps"), 1000);
+	EXPECT_EQ(c.number("worldGravity"), -9.81);
+	EXPECT_EQ(c.number("worldCFM"), 0.0001);
+	EXPECT_EQ(c.number("worldERP"), 0.4);
+	EXPECT_EQ(c.number("worldSurfaceLayer"), 0.001);
+	EXPECT_EQ(c.number("worldMCVel"), INFINITY);
+	EXPECT_EQ(c.number("cSoftCFM"), 0.001);
+	EXPECT_EQ(c.number("cSoftERP"), 0.4);
+	EXPECT_EQ(c.number("cMu"), INFINITY);
+	EXPECT_EQ(c.number("cBounce"), 0.05);
+	EXPECT_EQ(c.number("cBounceVel"), 0.5);
+	ASSERT_EQ(c.node_switches().size(), 2u);
+	EXPECT_EQ(c.node_switches()[0], std::make_pair(std::string("Sin"), false));
+	EXPECT_EQ(c.node_switches()[1], std::make_pair(std::string("Cos"), false));
+}
+
+TEST(ConfigThesis, EveryThesisKeyIsKnown) {
+	auto known = Config::known_keys();
+	for (const char* k :
+	     {"character", "population", "generations", "tournamentSize", "nodeLimit", "crowding", "crowdGenerations",
+	      "evolutionType", "groupGenerations", "numGroups", "mutationFraction", "recombinationFraction",
+	      "initMutationFraction", "initRecombinationFraction", "perGenerationOutput", "finalGenerationOutput",
+	      "heightLimit", "maxSteps", "worldGravity", "worldCFM", "worldERP", "worldSurfaceLayer", "worldMCVel",
+	      "cSoftCFM", "cSoftERP", "cMu", "cBounce", "cBounceVel", "Sin", "Cos"})
+		EXPECT_NE(std::find(known.begin(), known.end(), k), known.end()) << k;
+}
+
+TEST(ConfigThesis, ShippedConfigsLoad) {
+	Config c;
+	ASSERT_NO_THROW(c.load(fixture("../../share/configs/quartic.cfg")));
+	EXPECT_EQ(c.str("character"), "quartic");
+}
+
+// ---------------------------------------------------------------------------
+// Values
+
+TEST(ConfigValues, DefaultsWhenNotGiven) {
+	Config c;
+	EXPECT_FALSE(c.has("population"));
+	EXPECT_EQ(c.integer("population"), 500);
+	EXPECT_EQ(c.integer("nodeLimit"), 100);
+	EXPECT_EQ(c.integer("tournamentSize"), 7);
+	EXPECT_EQ(c.integer("seed"), 1);
+	EXPECT_EQ(c.str("evolutionType"), "singleGroup");
+	EXPECT_EQ(c.number("worldMCVel"), INFINITY);
+	EXPECT_EQ(c.number("constDeviation"), 1);
+	EXPECT_EQ(c.str("nonsense"), "");
+	EXPECT_TRUE(c.node_switches().empty());
+}
+
+TEST(ConfigValues, CommentsBlanksTabsAndLineEndings) {
+	Config c = load_text(
+	    "# a comment\n"
+	    "\n"
+	    "   \t\n"
+	    "population\t30   # trailing comment\n"
+	    "  generations 7\r\n"
+	    "character my character.sx\n"
+	    "seed 42");  // no final newline
+	EXPECT_TRUE(c.has("population"));
+	EXPECT_EQ(c.integer("population"), 30);
+	EXPECT_EQ(c.integer("generations"), 7);
+	EXPECT_EQ(c.str("character"), "my character.sx");
+	EXPECT_EQ(c.integer("seed"), 42);
+}
+
+TEST(ConfigValues, InfiniteAndNumbers) {
+	Config c = load_text("worldMCVel infinite\ncMu infinity\ncBounce 1e-3\nworldGravity -9.81\nconstMean -inf\n");
+	EXPECT_EQ(c.number("worldMCVel"), INFINITY);
+	EXPECT_EQ(c.number("cMu"), INFINITY);
+	EXPECT_EQ(c.number("cBounce"), 0.001);
+	EXPECT_EQ(c.number("worldGravity"), -9.81);
+	EXPECT_EQ(c.number("constMean"), -INFINITY);
+}
+
+TEST(ConfigValues, LaterLinesWin) {
+	Config c = load_text("population 10\npopulation 20\n");
+	EXPECT_EQ(c.integer("population"), 20);
+}
+
+TEST(ConfigValues, DumpReadsBackTheSame) {
+	Config c = load_text("population 30\nworldMCVel infinite\nSin 0\nIflz 1\n");
+	std::string d = c.dump();
+	EXPECT_TRUE(contains(d, "population 30\n"));
+	EXPECT_TRUE(contains(d, "nodeLimit 100\n"));  // defaults are written out too
+	EXPECT_TRUE(contains(d, "Sin 0\nIflz 1\n"));
+	Config again = load_text(d);
+	EXPECT_EQ(again.dump(), d);
+}
+
+// ---------------------------------------------------------------------------
+// Errors
+
+TEST(ConfigErrors, UnknownKeyNamesTheLineAndTheNearestKey) {
+	auto e = load_error("# settings\npopulation 10\n\n  tournamentSise 5\n");
+	EXPECT_EQ(e.line, 4);
+	EXPECT_EQ(e.col, 3);
+	EXPECT_TRUE(contains(e.what(), "unknown key 'tournamentSise'")) << e.what();
+	EXPECT_TRUE(contains(e.what(), "did you mean 'tournamentSize'")) << e.what();
+}
+
+TEST(ConfigErrors, UnknownKeyWithoutAValue) {
+	auto e = load_error("population 10\npopluation\n");
+	EXPECT_EQ(e.line, 2);
+	EXPECT_TRUE(contains(e.what(), "unknown key 'popluation'")) << e.what();
+	EXPECT_TRUE(contains(e.what(), "'population'")) << e.what();
+}
+
+TEST(ConfigErrors, NearestKeys) {
+	EXPECT_EQ(Config::nearest_key("nodelimit"), "nodeLimit");
+	EXPECT_EQ(Config::nearest_key("popluation"), "population");
+	EXPECT_EQ(Config::nearest_key("generation"), "generations");
+	EXPECT_EQ(Config::nearest_key("mutationFractoin"), "mutationFraction");
+	EXPECT_EQ(Config::nearest_key("initMutationFrac"), "initMutationFraction");
+	EXPECT_EQ(Config::nearest_key("worldcfm"), "worldCFM");
+	EXPECT_EQ(Config::nearest_key("sin"), "Sin");
+	EXPECT_EQ(Config::nearest_key("Fmodd"), "Fmod");
+}
+
+TEST(ConfigErrors, BadValues) {
+	struct Case {
+		const char* text;
+		const char* message;
+	} cases[] = {
+	    {"population ten\n", "expected an integer"},
+	    {"population 1.5\n", "expected an integer"},
+	    {"population -5\n", "non-negative"},
+	    {"population inf\n", "expected an integer"},
+	    {"seed 1e300\n", "no larger than"},
+	    {"population 10 20\n", "takes one value"},
+	    {"population\n", "has no value"},
+	    {"crowding 2\n", "0 or 1"},
+	    {"crowding yes\n", "0 or 1"},
+	    {"evolutionType islands\n", "one of: singleGroup multiGroup"},
+	    {"worldStepper fast\n", "one of: step quick"},
+	    {"mutationFraction lots\n", "a number or 'infinite'"},
+	    {"mutationFraction nan\n", "a number or 'infinite'"},
+	    {"Sin off\n", "node switch 'Sin' takes 0 or 1"},
+	    {"Sin 0 1\n", "takes 0 or 1"},
+	    {"Sin\n", "has no value"},
+	};
+	for (const Case& c : cases) {
+		auto e = load_error(std::string("# first\n") + c.text);
+		EXPECT_EQ(e.line, 2) << c.text;
+		EXPECT_EQ(e.col, 1) << c.text;
+		EXPECT_TRUE(contains(e.what(), c.message)) << c.text << ": " << e.what();
+	}
+}
+
+TEST(ConfigErrors, MissingFile) {
+	Config c;
+	try {
+		c.load("/nonexistent/run.cfg");
+		FAIL() << "no error";
+	} catch (const InputError& e) {
+		EXPECT_EQ(e.source, "/nonexistent/run.cfg");
+	}
+}
+
+// ---------------------------------------------------------------------------
+// Overrides
+
+TEST(ConfigOverride, KeyEqualsValue) {
+	Config c = load_text("population 10\n");
+	c.set_override("population=25");
+	EXPECT_EQ(c.integer("population"), 25);
+	c.set_override("worldMCVel=infinite");
+	EXPECT_EQ(c.number("worldMCVel"), INFINITY);
+	c.set_override("Cos=0");
+	ASSERT_EQ(c.node_switches().size(), 1u);
+	EXPECT_FALSE(c.node_switches()[0].second);
+	EXPECT_THROW(c.set_override("population"), InputError);
+	EXPECT_THROW(c.set_override("population=x"), InputError);
+	try {
+		c.set_override("popultion=3");
+		FAIL();
+	} catch (const InputError& e) {
+		EXPECT_EQ(e.where(), "command line");
+		EXPECT_TRUE(contains(e.what(), "did you mean 'population'")) << e.what();
+	}
+}
+
+TEST(ConfigOverride, CommandLineOverridesTheFile) {
+	std::string path = write_temp("cli.cfg", "population 10\nnodeLimit 40\n");
+	Cli cli;
+	ASSERT_EQ(run({"-c", path, "--population=20", "-s", "9", "-g", "3", "-j", "2", "-v", "--best", "5", "--flag", "in.sx"},
+	              &cli),
+	          0);
+	EXPECT_EQ(cli.cfg.integer("population"), 20);
+	EXPECT_EQ(cli.cfg.integer("nodeLimit"), 40);
+	EXPECT_EQ(cli.cfg.integer("seed"), 9);
+	EXPECT_EQ(cli.generation, 3);
+	EXPECT_EQ(cli.jobs, 2);
+	EXPECT_TRUE(cli.verbose);
+	EXPECT_EQ(cli.get("--best"), "5");
+	EXPECT_EQ(cli.get_int("--best"), 5);
+	EXPECT_TRUE(cli.has("--flag"));
+	EXPECT_EQ(cli.args, std::vector<std::string>{"in.sx"});
+	// The override wins wherever it stands on the line.
+	ASSERT_EQ(run({"--population=30", "-c", path}, &cli), 0);
+	EXPECT_EQ(cli.cfg.integer("population"), 30);
+	ASSERT_EQ(run({"--best=7"}, &cli), 0);
+	EXPECT_EQ(cli.get("--best"), "7");
+}
+
+TEST(ConfigOverride, CommandLineErrors) {
+	std::string path = write_temp("cli2.cfg", "population 10\n");
+	Cli cli;
+	std::string err;
+	EXPECT_EQ(run({"-c", path, "--populaton=20"}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "gp-test: command line: unknown key 'populaton'")) << err;
+	EXPECT_TRUE(contains(err, "did you mean 'population'")) << err;
+	EXPECT_EQ(run({"--bogus"}, &cli, &err), 2);
+	EXPECT_TRUE(contains(err, "unknown option '--bogus'")) << err;
+	EXPECT_EQ(run({"-g", "0"}, &cli, &err), 2);
+	EXPECT_EQ(run({"-j", "x"}, &cli, &err), 2);
+	EXPECT_EQ(run({"-c"}, &cli, &err), 2);
+	std::string bad = write_temp("cli3.cfg", "population 10\nnodeLimit many\n");
+	EXPECT_EQ(run({"-c", bad}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "gp-test: " + bad + ":2:1: bad value 'many' for nodeLimit")) << err;
+}
+
+// ---------------------------------------------------------------------------
+// Node switches
+
+TEST(ConfigNodes, SwitchesAreKeptInFileOrder) {
+	Config c = load_text("Sin 0\nCos 0\nSin 1\nJoint 0\n");
+	ASSERT_EQ(c.node_switches().size(), 4u);
+	EXPECT_EQ(c.node_switches()[2], std::make_pair(std::string("Sin"), true));
+	EXPECT_EQ(c.node_switches()[3].first, "Joint");
+	for (const char* n : {"Add", "Sub", "Mul", "Div", "Iflz", "Sin", "Cos", "Max", "Min", "Fmod", "Const", "Joint",
+	                      "Contact", "Balance", "Time", "Set", "Input"})
+		EXPECT_TRUE(is_node_config_name(n)) << n;
+	EXPECT_FALSE(is_node_config_name("sin"));
+	EXPECT_FALSE(is_node_config_name("population"));
+}
+
+TEST(ConfigNodes, SwitchesReachTheProblemsNodeSet) {
+	Config c = load_text("character quartic\nSin 0\nCos 0\nIflz 0\nCos 1\n");
+	auto p = load_problem(c);
+	std::vector<std::string> on;
+	for (const NodeKind* k : p->nodes().functions()) on.push_back(k->config_name);
+	EXPECT_EQ(on, (std::vector<std::string>{"Add", "Sub", "Mul", "Div", "Cos", "Max", "Min", "Fmod"}));
+	c.set_override("Const=0");
+	p = load_problem(c);
+	ASSERT_EQ(p->nodes().terminals().size(), 1u);  // x alone
+	EXPECT_EQ(p->nodes().terminals()[0]->symbol, "x");
+}
+
+TEST(ConfigNodes, ConstantDistribution) {
+	Config c = load_text("character quartic\nconstMean 3\nconstDeviation 0.5\n");
+	auto p = load_problem(c);
+	EXPECT_EQ(p->nodes().const_mean, 3);
+	EXPECT_EQ(p->nodes().const_dev, 0.5);
+}

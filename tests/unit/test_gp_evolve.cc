@@ -1,0 +1,481 @@
+// Population steps: initialisation, tournament selection, breeding, stats
+// lines, and the keyed random numbers they all draw from.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "gp/evolve.hpp"
+#include "gp/ops.hpp"
+#include "gp/regression.hpp"
+#include "gp/rng.hpp"
+#include "gp/score.hpp"
+
+using namespace gp;
+
+namespace {
+
+class TestProblem : public Problem {
+public:
+	NodeSet set;
+	std::vector<std::string> names;
+	explicit TestProblem(std::vector<std::string> controllers = {"f"}) : names(std::move(controllers)) {
+		set.add_standard();
+		set.add_input("Input", "x", "", 0);
+	}
+	const NodeSet& nodes() const override { return set; }
+	std::vector<std::string> controller_names() const override { return names; }
+	std::vector<std::string> term_names() const override { return {"error", "hits"}; }
+	std::unique_ptr<Evaluator> make_evaluator() const override { return nullptr; }
+};
+
+Config config(std::initializer_list<const char*> overrides) {
+	Config c;
+	for (const char* o : overrides) c.set_override(o);
+	return c;
+}
+
+std::string text(const std::vector<Individual>& pop, const NodeSet& set) {
+	std::string out;
+	for (const Individual& ind : pop) write_individual(out, ind, set);
+	return out;
+}
+
+// A scored generation `gen` of n individuals in `groups` groups; fitness
+// values repeat every `distinct` individuals so there are ties.
+std::vector<Individual> scored_population(const TestProblem& p, int gen, int n, int groups = 1, int distinct = 1000000) {
+	std::vector<Individual> pop;
+	for (int k = 0; k < n; k++) {
+		Rng rng(77, gen, make_id(gen, k), "test");
+		Individual ind = random_individual(p.set, p.names, rng, 3 + int(rng.below(20)), rng.chance(0.5));
+		ind.id = make_id(gen, k);
+		ind.gen = gen;
+		ind.group = k % groups;
+		ind.scored = true;
+		ind.fitness = -double((k * 7919) % n % distinct);
+		ind.terms = {{"error", -ind.fitness}, {"hits", double(k % 5)}};
+		pop.push_back(ind);
+	}
+	return pop;
+}
+
+std::vector<Individual> shuffled(std::vector<Individual> pop, uint64_t key) {
+	Rng rng(key);
+	for (size_t i = pop.size(); i > 1; i--) std::swap(pop[i - 1], pop[rng.below(i)]);
+	return pop;
+}
+
+// Rank (0 = best) of every individual by id.
+std::map<std::string, size_t> ranks(const std::vector<Individual>& pop) {
+	std::map<std::string, size_t> r;
+	auto sorted = ranked(pop);
+	for (size_t i = 0; i < sorted.size(); i++) r[sorted[i].id] = i;
+	return r;
+}
+
+bool is_mutation(const std::string& op) { return op == "grow" || op == "shrink" || op == "switch" || op == "cycle"; }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Random numbers
+
+TEST(Rng, SplitMixReferenceValue) {
+	uint64_t state = 0;
+	EXPECT_EQ(splitmix64(state), 0xe220a8397b1dcdafULL);
+	EXPECT_EQ(splitmix64(state), 0x6e789e6aa1b965f4ULL);
+}
+
+TEST(Rng, SameKeySameStream) {
+	Rng a(1, 3, "g3.i17", "crossover"), b(1, 3, "g3.i17", "crossover");
+	for (int i = 0; i < 1000; i++) ASSERT_EQ(a.next(), b.next());
+	// Any part of the key changes the stream.
+	uint64_t first = Rng(1, 3, "g3.i17", "crossover").next();
+	EXPECT_NE(Rng(2, 3, "g3.i17", "crossover").next(), first);
+	EXPECT_NE(Rng(1, 4, "g3.i17", "crossover").next(), first);
+	EXPECT_NE(Rng(1, 3, "g3.i18", "crossover").next(), first);
+	EXPECT_NE(Rng(1, 3, "g3.i17", "mutation").next(), first);
+}
+
+TEST(Rng, BelowStaysInRange) {
+	Rng rng(5);
+	EXPECT_EQ(rng.below(0), 0u);
+	EXPECT_EQ(rng.below(1), 0u);
+	for (uint64_t n : {2ULL, 3ULL, 7ULL, 1000ULL, (1ULL << 63) + 1, ~0ULL})
+		for (int i = 0; i < 2000; i++) ASSERT_LT(rng.below(n), n);
+	for (int i = 0; i < 10000; i++) {
+		double u = rng.uniform();
+		ASSERT_GE(u, 0.0);
+		ASSERT_LT(u, 1.0);
+	}
+}
+
+TEST(Rng, BelowIsRoughlyUniform) {
+	Rng rng(6);
+	const int n = 6, draws = 60000;
+	int count[n] = {};
+	for (int i = 0; i < draws; i++) count[rng.below(n)]++;
+	double chi2 = 0;
+	for (int c : count) chi2 += (c - draws / n) * (c - draws / n) / double(draws / n);
+	EXPECT_LT(chi2, 20.5);  // 5 degrees of freedom, p = 0.001
+	// Where plain modulo would be biased: n just over 2^63 makes r % n favour
+	// the low half twice over.
+	uint64_t big = (1ULL << 63) + (1ULL << 62);
+	int low = 0;
+	for (int i = 0; i < 20000; i++) low += rng.below(big) < big / 2;
+	EXPECT_NEAR(low, 10000, 400);
+}
+
+TEST(Rng, NormalDeviates) {
+	Rng rng(7);
+	double sum = 0, sq = 0;
+	const int n = 50000;
+	for (int i = 0; i < n; i++) {
+		double v = rng.normal(-2, 3);
+		ASSERT_TRUE(std::isfinite(v));
+		sum += v, sq += v * v;
+	}
+	double mean = sum / n;
+	EXPECT_NEAR(mean, -2, 0.05);
+	EXPECT_NEAR(std::sqrt(sq / n - mean * mean), 3, 0.05);
+}
+
+// ---------------------------------------------------------------------------
+// Initialisation
+
+TEST(Init, IdsGenerationAndDeterminism) {
+	TestProblem p({"a", "b"});
+	Config cfg = config({"population=40", "nodeLimit=30", "seed=11"});
+	auto pop = init_population(p, cfg, nullptr);
+	ASSERT_EQ(pop.size(), 40u);
+	for (size_t k = 0; k < pop.size(); k++) {
+		EXPECT_EQ(pop[k].id, "g1.i" + std::to_string(k));
+		EXPECT_EQ(pop[k].gen, 1);
+		EXPECT_EQ(pop[k].group, 0);
+		EXPECT_FALSE(pop[k].scored);
+		ASSERT_EQ(pop[k].controllers.size(), 2u);
+		EXPECT_EQ(pop[k].controllers[0].name, "a");
+		EXPECT_LE(pop[k].controllers[1].tree.size(), 30u);
+	}
+	EXPECT_EQ(text(init_population(p, cfg, nullptr), p.set), text(pop, p.set));
+	Config other = config({"population=40", "nodeLimit=30", "seed=12"});
+	EXPECT_NE(text(init_population(p, other, nullptr), p.set), text(pop, p.set));
+}
+
+TEST(Init, GroupsAreDealtInTurn) {
+	TestProblem p;
+	Config cfg = config({"population=12", "evolutionType=multiGroup", "numGroups=3"});
+	auto pop = init_population(p, cfg, nullptr);
+	for (size_t k = 0; k < pop.size(); k++) EXPECT_EQ(pop[k].group, int(k % 3));
+	// numGroups counts only with multiGroup.
+	for (const Individual& ind : init_population(p, config({"population=12", "numGroups=3"}), nullptr))
+		EXPECT_EQ(ind.group, 0);
+}
+
+TEST(Init, FromSamples) {
+	TestProblem p;
+	auto samples = scored_population(p, 9, 5);
+	samples[0].extra.push_back(parse_all("(note sample)", "t")[0]);
+	Config cfg = config({"population=50", "initRecombinationFraction=0.6", "initMutationFraction=0.2", "nodeLimit=40"});
+	auto pop = init_population(p, cfg, &samples);
+	ASSERT_EQ(pop.size(), 50u);
+	std::set<std::string> sample_ids;
+	for (const Individual& s : samples) sample_ids.insert(s.id);
+	for (size_t k = 0; k < pop.size(); k++) {
+		const Individual& ind = pop[k];
+		EXPECT_EQ(ind.id, make_id(1, long(k)));
+		EXPECT_EQ(ind.gen, 1);
+		EXPECT_FALSE(ind.scored);
+		EXPECT_TRUE(ind.terms.empty());
+		EXPECT_TRUE(ind.extra.empty());
+		if (k < 30) {
+			EXPECT_EQ(ind.op, "crossover");
+			ASSERT_EQ(ind.parents.size(), 2u);
+		} else if (k < 40) {
+			EXPECT_TRUE(is_mutation(ind.op) || ind.op == "copy") << ind.op;
+			ASSERT_EQ(ind.parents.size(), 1u);
+		} else {
+			EXPECT_TRUE(ind.op == "init-grow" || ind.op == "init-full") << ind.op;
+			EXPECT_TRUE(ind.parents.empty());
+		}
+		for (const std::string& par : ind.parents) EXPECT_TRUE(sample_ids.count(par)) << par;
+	}
+}
+
+// ---------------------------------------------------------------------------
+// Selection
+
+TEST(Tournament, OneWinnerPerMemberAndDeterministic) {
+	TestProblem p;
+	auto pop = scored_population(p, 4, 60);
+	Config cfg = config({"tournamentSize=5", "seed=3"});
+	auto sel = tournament_select(pop, cfg, 5);
+	ASSERT_EQ(sel.size(), 60u);
+	std::set<std::string> ids;
+	for (const Individual& ind : pop) ids.insert(ind.id);
+	for (const Individual& s : sel) EXPECT_TRUE(ids.count(s.id));
+	EXPECT_EQ(text(tournament_select(pop, cfg, 5), p.set), text(sel, p.set));
+	EXPECT_NE(text(tournament_select(pop, cfg, 6), p.set), text(sel, p.set));
+	EXPECT_NE(text(tournament_select(pop, config({"tournamentSize=5", "seed=4"}), 5), p.set), text(sel, p.set));
+}
+
+TEST(Tournament, InputOrderDoesNotMatter) {
+	TestProblem p;
+	auto pop = scored_population(p, 4, 80, 2, 13);  // ties on fitness too
+	Config cfg = config({"tournamentSize=4", "seed=3", "population=80"});
+	std::string want = text(tournament_select(pop, cfg, 5), p.set);
+	std::string bred = text(breed(tournament_select(pop, cfg, 5), p, cfg, 5), p.set);
+	for (uint64_t key = 1; key <= 5; key++) {
+		auto mixed = shuffled(pop, key);
+		ASSERT_NE(text(mixed, p.set), text(pop, p.set));
+		EXPECT_EQ(text(tournament_select(mixed, cfg, 5), p.set), want);
+		EXPECT_EQ(text(breed(tournament_select(mixed, cfg, 5), p, cfg, 5), p.set), bred);
+	}
+}
+
+TEST(Tournament, SizeSetsThePressure) {
+	TestProblem p;
+	auto pop = scored_population(p, 2, 200);
+	auto r = ranks(pop);
+	auto mean_rank = [&](long size) {
+		Config cfg = config({"seed=9"});
+		cfg.set_override("tournamentSize=" + std::to_string(size));
+		double sum = 0;
+		auto sel = tournament_select(pop, cfg, 3);
+		for (const Individual& s : sel) sum += double(r[s.id]);
+		return sum / double(sel.size());
+	};
+	// Size 1 is a uniform draw: mean rank near the middle (99.5).
+	EXPECT_NEAR(mean_rank(1), 99.5, 12);
+	// Size 7: the best of 7 draws, expected rank about 200/8.
+	EXPECT_NEAR(mean_rank(7), 200.0 / 8 - 1, 6);
+	// Much larger than the population: nearly always the very best.
+	EXPECT_LT(mean_rank(2000), 0.5);
+	EXPECT_LT(mean_rank(7), mean_rank(2));
+	EXPECT_LT(mean_rank(2), mean_rank(1));
+}
+
+TEST(Tournament, WithinGroups) {
+	TestProblem p;
+	auto pop = scored_population(p, 3, 90, 3);
+	pop.resize(80);  // groups of 27, 27 and 26
+	Config cfg = config({"tournamentSize=3"});
+	auto sel = tournament_select(shuffled(pop, 4), cfg, 4);
+	ASSERT_EQ(sel.size(), 80u);
+	std::map<std::string, int> group_of;
+	for (const Individual& ind : pop) group_of[ind.id] = ind.group;
+	std::map<int, int> count;
+	int last = -1;
+	for (const Individual& s : sel) {
+		EXPECT_EQ(s.group, group_of[s.id]);
+		EXPECT_GE(s.group, last);  // groups in order
+		last = s.group;
+		count[s.group]++;
+	}
+	EXPECT_EQ(count[0], 27);
+	EXPECT_EQ(count[1], 27);
+	EXPECT_EQ(count[2], 26);
+}
+
+TEST(Tournament, BadSize) {
+	TestProblem p;
+	auto pop = scored_population(p, 1, 5);
+	EXPECT_THROW(tournament_select(pop, config({"tournamentSize=0"}), 2), std::runtime_error);
+}
+
+TEST(Ranked, BestFirstTiesById) {
+	TestProblem p;
+	auto pop = scored_population(p, 1, 30, 1, 4);
+	pop[3].fitness = NAN;
+	auto r = ranked(shuffled(pop, 2));
+	EXPECT_EQ(r.back().id, pop[3].id);
+	for (size_t i = 1; i + 1 < r.size(); i++) {
+		ASSERT_GE(r[i - 1].fitness, r[i].fitness);
+		if (r[i - 1].fitness == r[i].fitness) {
+			ASSERT_LT(r[i - 1].id, r[i].id);
+		}
+	}
+	EXPECT_EQ(text(ranked(shuffled(pop, 3)), p.set), text(r, p.set));
+}
+
+// ---------------------------------------------------------------------------
+// Breeding
+
+TEST(Breed, OperatorCountsFollowTheFractions) {
+	TestProblem p;
+	auto parents = scored_population(p, 7, 100);
+	Config cfg = config({"recombinationFraction=0.8", "mutationFraction=0.1", "nodeLimit=40", "seed=5"});
+	auto kids = breed(parents, p, cfg, 8);
+	ASSERT_EQ(kids.size(), 100u);
+	int cross = 0, mut = 0, copy = 0;
+	for (size_t i = 0; i < kids.size(); i++) {
+		const std::string& op = kids[i].op;
+		if (i < 80) {
+			EXPECT_EQ(op, "crossover") << i;
+		} else if (i < 90) {
+			EXPECT_TRUE(is_mutation(op) || op == "copy") << i << " " << op;
+		} else {
+			EXPECT_EQ(op, "copy") << i;
+		}
+		cross += op == "crossover", mut += is_mutation(op), copy += op == "copy";
+	}
+	EXPECT_EQ(cross, 80);
+	EXPECT_GE(mut, 8);
+	EXPECT_EQ(cross + mut + copy, 100);
+}
+
+TEST(Breed, CrossoverCountIsEven) {
+	TestProblem p;
+	auto parents = scored_population(p, 2, 11);
+	auto kids = breed(parents, p, config({"recombinationFraction=0.5", "mutationFraction=0.3"}), 3);
+	int cross = 0, mut = 0;
+	for (const Individual& k : kids) cross += k.op == "crossover", mut += is_mutation(k.op) || k.op == "copy";
+	EXPECT_EQ(cross, 4);  // floor(5.5) rounded down to even
+	EXPECT_EQ(kids[4].parents.size(), 1u);
+	for (size_t i = 4; i < 7; i++) EXPECT_NE(kids[i].op, "crossover");
+	EXPECT_THROW(breed(parents, p, config({"recombinationFraction=0.8", "mutationFraction=0.3"}), 3), std::runtime_error);
+	auto copies = breed(parents, p, config({"recombinationFraction=0", "mutationFraction=0"}), 3);
+	for (size_t i = 0; i < copies.size(); i++) {
+		EXPECT_EQ(copies[i].op, "copy");
+		EXPECT_EQ(copies[i].controllers[0].tree, parents[i].controllers[0].tree);
+	}
+}
+
+TEST(Breed, RecordsIdsParentsAndOperators) {
+	TestProblem p({"a", "b"});
+	auto parents = scored_population(p, 7, 20);
+	parents[0].extra.push_back(parse_all("(note parent)", "t")[0]);
+	Config cfg = config({"recombinationFraction=0.6", "mutationFraction=0.2", "nodeLimit=40"});
+	auto kids = breed(parents, p, cfg, 8);
+	ASSERT_EQ(kids.size(), 20u);
+	for (size_t i = 0; i < kids.size(); i++) {
+		const Individual& k = kids[i];
+		EXPECT_EQ(k.id, "g8.i" + std::to_string(i));
+		EXPECT_EQ(k.gen, 8);
+		EXPECT_FALSE(k.scored);
+		EXPECT_TRUE(k.terms.empty());
+		EXPECT_TRUE(k.extra.empty());
+		ASSERT_EQ(k.controllers.size(), 2u);
+		for (const Controller& c : k.controllers) EXPECT_LE(c.tree.size(), 40u);
+		if (i < 12) {
+			size_t first = i & ~size_t(1), second = first + 1;
+			std::vector<std::string> want = {parents[first].id, parents[second].id};
+			if (i % 2) std::swap(want[0], want[1]);
+			EXPECT_EQ(k.parents, want) << i;
+			// A pair of children holds the nodes of its pair of parents.
+			if (i % 2) {
+				EXPECT_EQ(kids[i - 1].node_count() + k.node_count(),
+				          parents[first].node_count() + parents[second].node_count());
+			}
+		} else {
+			EXPECT_EQ(k.parents, std::vector<std::string>{parents[i].id});
+		}
+		if (k.op == "copy") {
+			EXPECT_EQ(k.controllers[0].tree, parents[i].controllers[0].tree);
+			EXPECT_EQ(k.controllers[1].tree, parents[i].controllers[1].tree);
+		}
+	}
+	std::string written = text(kids, p.set);
+	EXPECT_EQ(text(breed(parents, p, cfg, 8), p.set), written);
+	EXPECT_NE(text(breed(parents, p, config({"recombinationFraction=0.6", "mutationFraction=0.2", "nodeLimit=40",
+	                                            "seed=2"}),
+	                     8),
+	               p.set),
+	          written);
+}
+
+TEST(Breed, GroupsArePreservedAndIdsRunOn) {
+	TestProblem p;
+	auto parents = tournament_select(scored_population(p, 5, 30, 3), config({"tournamentSize=2"}), 6);
+	auto kids = breed(parents, p, config({"recombinationFraction=0.8", "mutationFraction=0.1"}), 6);
+	ASSERT_EQ(kids.size(), 30u);
+	std::map<std::string, int> group_of;
+	for (const Individual& ind : parents) group_of[ind.id] = ind.group;
+	for (size_t i = 0; i < kids.size(); i++) {
+		EXPECT_EQ(kids[i].id, make_id(6, long(i)));
+		EXPECT_EQ(kids[i].group, int(i / 10));
+		for (const std::string& par : kids[i].parents) EXPECT_EQ(group_of[par], kids[i].group) << kids[i].id;
+	}
+}
+
+// ---------------------------------------------------------------------------
+// Stats lines and scoring
+
+TEST(Stats, HeaderAndRanksWithinGroups) {
+	TestProblem p;
+	std::vector<Individual> pop = scored_population(p, 3, 4, 2);
+	pop[0].fitness = -1, pop[1].fitness = -2, pop[2].fitness = -0.5, pop[3].fitness = -0.25;
+	pop[0].terms = {{"error", 1}, {"hits", 2}};
+	pop[1].terms = {{"error", 2}, {"hits", 0}};
+	pop[2].terms = {{"error", 0.5}, {"hits", 4}};
+	pop[3].terms = {{"error", 0.25}, {"hits", 3}};
+	std::string s = stats_lines(pop, p.term_names(), 2, true);
+	EXPECT_EQ(s,
+	          "Penalty cycle group generation rank error hits fitness\n"
+	          "Penalty 2 1 3 1 0.25 3 -0.25\n"
+	          "Penalty 2 0 3 1 0.5 4 -0.5\n"
+	          "Penalty 2 0 3 2 1 2 -1\n"
+	          "Penalty 2 1 3 2 2 0 -2\n");
+	std::string no_header = stats_lines(pop, p.term_names(), 2, false);
+	EXPECT_EQ(no_header, s.substr(s.find('\n') + 1));
+	EXPECT_EQ(stats_lines(shuffled(pop, 1), p.term_names(), 2, false), no_header);
+}
+
+TEST(Stats, CheckScored) {
+	TestProblem p;
+	auto pop = scored_population(p, 1, 3);
+	EXPECT_NO_THROW(check_scored(pop, p.term_names(), "s"));
+	pop[1].terms[1].first = "misses";
+	EXPECT_THROW(check_scored(pop, p.term_names(), "s"), InputError);
+	pop[1].terms.pop_back();
+	EXPECT_THROW(check_scored(pop, p.term_names(), "s"), InputError);
+	pop[1].scored = false;
+	try {
+		check_scored(pop, p.term_names(), "s");
+		FAIL();
+	} catch (const InputError& e) {
+		EXPECT_NE(std::string(e.what()).find("g1.i1"), std::string::npos) << e.what();
+	}
+}
+
+TEST(Score, NonFiniteFitnessBecomesAFailure) {
+	Individual ind;
+	Score s;
+	s.fitness = NAN;
+	s.terms = {1};
+	apply_score(ind, s, {"error", "hits"});
+	EXPECT_TRUE(ind.scored);
+	EXPECT_EQ(ind.fitness, kFailedFitness);
+	ASSERT_EQ(ind.terms.size(), 2u);
+	EXPECT_EQ(ind.terms[0], std::make_pair(std::string("error"), 1.0));
+	EXPECT_EQ(ind.terms[1].second, 0);
+	s.fitness = -INFINITY;
+	apply_score(ind, s, {"error"});
+	EXPECT_EQ(ind.fitness, kFailedFitness);
+}
+
+TEST(Score, QuarticScoresTheSameWithAnyNumberOfThreads) {
+	Config cfg = config({"character=quartic", "population=64", "nodeLimit=40"});
+	auto p = load_problem(cfg);
+	auto pop = init_population(*p, cfg, nullptr);
+	// The exact answer scores zero error and every hit.
+	Individual exact = pop[0];
+	Reader r("(+ x (* x (+ x (* x (+ x (* x x))))))", "t");
+	exact.controllers[0].tree = p->nodes().parse(r, r.next_token());
+	pop.push_back(exact);
+	auto one = pop, four = pop;
+	EvalContext ctx;
+	score_population(one, *p, ctx, true, 1, nullptr);
+	score_population(four, *p, ctx, true, 4, nullptr);
+	EXPECT_EQ(text(one, p->nodes()), text(four, p->nodes()));
+	EXPECT_NEAR(one.back().fitness, 0, 1e-12);
+	EXPECT_EQ(one.back().terms[1].second, 20);
+	for (const Individual& ind : one) {
+		EXPECT_TRUE(ind.scored);
+		EXPECT_TRUE(std::isfinite(ind.fitness));
+	}
+}
