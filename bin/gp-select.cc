@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
 		int gen = cli.generation ? cli.generation : pop[0].gen;
 		if (cli.has("--crowd")) {
 			if (cli.has("--best")) throw gp::UsageError("--crowd and --best do not mix");
-			auto parents = gp::read_population(cli.get("--crowd"), problem->nodes(), 0);
+			auto parents = gp::read_population(cli.get("--crowd"), problem->nodes(), int(cli.cfg.integer("nodeLimit")));
 			gp::check_scored(parents, terms, cli.get("--crowd"));
 			pop = gp::crowd_replace(parents, pop, gen);
 		}

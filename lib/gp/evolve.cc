@@ -46,13 +46,14 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 			if (i % 2 == 1) continue;  // made with its partner below
 			Individual other = *parents[i + 1];
 			Rng rng(seed, gen, child.id, "crossover");
-			crossover_individuals(child, other, rng, limit);
-			child.op = "crossover";
-			child.parents.push_back(parents[i + 1]->id);
+			// When no pair of points fits, both are copies, and say so.
+			bool crossed = crossover_individuals(child, other, rng, limit);
+			child.op = other.op = crossed ? "crossover" : "copy";
+			if (crossed) child.parents.push_back(parents[i + 1]->id);
 			other.id = make_id(gen, first_index + i + 1);
 			other.gen = gen;
-			other.op = "crossover";
-			other.parents = {parents[i + 1]->id, parents[i]->id};
+			other.parents = {parents[i + 1]->id};
+			if (crossed) other.parents.push_back(parents[i]->id);
 			other.scored = false;
 			other.terms.clear();
 			other.extra.clear();
@@ -109,9 +110,10 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 			const Individual& b = (*samples)[rng.below(samples->size())];
 			Individual other = b;
 			ind = a;
-			crossover_individuals(ind, other, rng, limit);
-			ind.op = "crossover";
-			ind.parents = {a.id, b.id};
+			bool crossed = crossover_individuals(ind, other, rng, limit);
+			ind.op = crossed ? "crossover" : "copy";
+			ind.parents = {a.id};
+			if (crossed) ind.parents.push_back(b.id);
 		} else if (k < n_cross + n_mut) {
 			const Individual& a = (*samples)[rng.below(samples->size())];
 			ind = a;
@@ -234,8 +236,9 @@ std::vector<Individual> crowd_children(const std::vector<Individual>& pop, const
 		const Individual& b = *order[i + 1].second;
 		Individual ca = child_of(a, long(out.size())), cb = child_of(b, long(out.size()) + 1);
 		Rng rng(seed, next_gen, ca.id, "crowd");
-		crossover_individuals(ca, cb, rng, limit);
-		ca.op = cb.op = "crowd-crossover";
+		// The pair keeps both parents either way: replacement matches on them.
+		bool crossed = crossover_individuals(ca, cb, rng, limit);
+		ca.op = cb.op = crossed ? "crowd-crossover" : "crowd-copy";
 		ca.parents = {a.id, b.id};
 		cb.parents = {b.id, a.id};
 		for (Individual* c : {&ca, &cb}) {
@@ -266,8 +269,10 @@ std::vector<Individual> crowd_replace(const std::vector<Individual>& parents, co
 		s.parents = {rival.id};
 		return s;
 	};
-	std::map<std::string, size_t> index;
-	for (size_t i = 0; i < children.size(); i++) index[children[i].id] = i;
+	// Siblings name the same two parents, the other way round.
+	std::map<std::pair<std::string, std::string>, std::vector<size_t>> by_parents;
+	for (size_t i = 0; i < children.size(); i++)
+		if (children[i].parents.size() == 2) by_parents[{children[i].parents[0], children[i].parents[1]}].push_back(i);
 	std::vector<Individual> out;
 	std::vector<bool> done(children.size());
 	for (size_t i = 0; i < children.size(); i++) {
@@ -279,11 +284,9 @@ std::vector<Individual> crowd_replace(const std::vector<Individual>& parents, co
 			continue;
 		}
 		const Individual &p1 = parent(c1, 0), &p2 = parent(c1, 1);
-		// Its sibling names the same parents the other way round.
 		size_t j = children.size();
-		for (size_t k = i + 1; k < children.size(); k++)
-			if (!done[k] && children[k].parents.size() == 2 && children[k].parents[0] == p2.id &&
-			    children[k].parents[1] == p1.id) {
+		for (size_t k : by_parents[{p2.id, p1.id}])
+			if (!done[k] && k > i) {
 				j = k;
 				break;
 			}

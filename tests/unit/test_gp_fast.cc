@@ -1,0 +1,122 @@
+// The fast paths of evaluation give exactly the values of the plain one:
+// the threaded pure evaluator, block evaluation over points, and constant
+// folding.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "gp/ops.hpp"
+#include "gp/tree.hpp"
+
+namespace {
+
+gp::NodeSet two_inputs() {
+	gp::NodeSet set;
+	set.add_standard();
+	set.add_input("Input", "x", "", 0);
+	set.add_input("Input", "y", "", 1);
+	return set;
+}
+
+// The recursive evaluator, reached by marking a pure tree as side-effecting.
+double recursive(const gp::Tree& t, const double* in) {
+	gp::Tree copy = t;
+	copy.side_effects = true;
+	double act[4] = {0, 0, 0, 0};
+	return gp::evaluate(copy, in, act);
+}
+
+bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
+
+TEST(FastEval, PureEvaluatorMatchesRecursiveBitForBit) {
+	gp::NodeSet set = two_inputs();
+	int compared = 0;
+	for (int i = 0; i < 300; i++) {
+		gp::Rng rng(3, 1, std::to_string(i), "t");
+		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 80) : gp::grow_tree(set, rng, 80);
+		ASSERT_FALSE(t.side_effects);
+		for (double x : {-1.5, -0.25, 0.0, 0.7, 3.0}) {
+			double in[2] = {x, 1 - x};
+			EXPECT_TRUE(same_double(gp::evaluate(t, in, nullptr), recursive(t, in))) << "tree " << i << " x " << x;
+			compared++;
+		}
+	}
+	EXPECT_EQ(compared, 1500);
+}
+
+TEST(FastEval, PointsMatchOnePointAtATime) {
+	gp::NodeSet set = two_inputs();
+	std::vector<double> xs, ys;
+	for (int j = 0; j < 75; j++) xs.push_back(-2 + 0.05 * j), ys.push_back(std::sin(j));
+	const double* cols[2] = {xs.data(), ys.data()};
+	for (int i = 0; i < 100; i++) {
+		gp::Rng rng(4, 1, std::to_string(i), "t");
+		gp::Tree t = gp::full_tree(set, rng, 60);
+		std::vector<double> out(xs.size());
+		gp::evaluate_points(t, cols, 2, xs.size(), out.data());
+		for (size_t j = 0; j < xs.size(); j++) {
+			double in[2] = {xs[j], ys[j]};
+			ASSERT_TRUE(same_double(out[j], gp::evaluate(t, in, nullptr))) << "tree " << i << " point " << j;
+		}
+	}
+}
+
+TEST(FastEval, PointsOfASideEffectingTreeStillEvaluate) {
+	gp::NodeSet set = two_inputs();
+	set.add_set("Set", "set", "a", 0);
+	gp::Reader r("(set a (+ x y))", "t");
+	gp::Tree t = set.parse(r, r.next_token());
+	ASSERT_TRUE(t.side_effects);
+	double xs[3] = {1, 2, 3}, ys[3] = {10, 20, 30}, out[3];
+	const double* cols[2] = {xs, ys};
+	gp::evaluate_points(t, cols, 2, 3, out);
+	EXPECT_EQ(out[0], 11);
+	EXPECT_EQ(out[2], 33);
+}
+
+gp::Tree parse(const gp::NodeSet& set, const std::string& text) {
+	gp::Reader r(text, "t");
+	return set.parse(r, r.next_token());
+}
+
+TEST(FoldConstants, FoldsInputFreeSubtrees) {
+	gp::NodeSet set = two_inputs();
+	gp::Tree t = parse(set, "(+ (* 2 3) (- x (/ 1 4)))");
+	gp::Tree f = gp::fold_constants(t);
+	std::string text;
+	set.write(text, f);
+	EXPECT_EQ(text, "(+ 6 (- x 0.25))");
+}
+
+TEST(FoldConstants, ConstantConditionKeepsOnlyTheBranchTaken) {
+	gp::NodeSet set = two_inputs();
+	set.add_set("Set", "set", "a", 0);
+	gp::Tree t = parse(set, "(iflz (- 1 2) (set a x) (set a y))");
+	gp::Tree f = gp::fold_constants(t);
+	std::string text;
+	set.write(text, f);
+	EXPECT_EQ(text, "(set a x)");
+	double in[2] = {5, 7}, act[1] = {0};
+	EXPECT_EQ(gp::evaluate(f, in, act), 5);
+	EXPECT_EQ(act[0], 5);
+}
+
+TEST(FoldConstants, SameValuesFewerNodes) {
+	gp::NodeSet set = two_inputs();
+	size_t before = 0, after = 0;
+	for (int i = 0; i < 300; i++) {
+		gp::Rng rng(5, 1, std::to_string(i), "t");
+		gp::Tree t = gp::full_tree(set, rng, 100);
+		gp::Tree f = gp::fold_constants(t);
+		before += t.size(), after += f.size();
+		EXPECT_LE(f.size(), t.size());
+		for (double x : {-0.9, 0.1, 2.5}) {
+			double in[2] = {x, x * x};
+			ASSERT_TRUE(same_double(gp::evaluate(t, in, nullptr), gp::evaluate(f, in, nullptr))) << "tree " << i;
+		}
+	}
+	EXPECT_LT(after, before);  // random trees hold constant subtrees
+}
+
+}  // namespace
