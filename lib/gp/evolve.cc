@@ -143,8 +143,10 @@ std::vector<Individual> tournament_select(const std::vector<Individual>& scored,
 	long size = cfg.integer("tournamentSize");
 	if (size < 1) throw std::runtime_error("tournamentSize must be at least 1");
 	uint64_t seed = uint64_t(cfg.integer("seed"));
-	std::vector<Individual> sorted = ranked(scored);
-	auto groups = by_group(sorted);
+	// Rank pointers, not records: a population is large to copy.
+	auto groups = by_group(scored);
+	for (auto& [group, members] : groups)
+		std::sort(members.begin(), members.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
 	std::vector<Individual> out;
 	out.reserve(scored.size());
 	long slot = 0;
