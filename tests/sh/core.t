@@ -92,6 +92,29 @@ fails_with 2 "usage:" "missing option value is a usage error" "$B/gp-select" --b
 fails_with 1 "no character 'nosuch'" "unknown character" "$B/gp-init" -c "$C" --character=nosuch
 echo '(ind (id a) (gen 1) (ctl (f (/ 1 (- x x)))))' | "$B/gp-sim" -c "$C" >"$T/div.sx"
 check "protected division: x/(x-x) scores, no crash" grep -q '(fitness' "$T/div.sx"
+# Garbage never crashes a tool: cut records, random bytes, deep nesting.
+crashed=0
+i=0
+while [ $i -lt 30 ]; do
+	head -c $((i * 37 + 5)) "$T/s1.sx" >"$T/cut.sx"
+	"$B/gp-select" -c "$C" --best 1 "$T/cut.sx" >/dev/null 2>&1
+	[ $? -lt 128 ] || crashed=$((crashed + 1))
+	head -c 300 /dev/urandom >"$T/noise.sx"
+	"$B/gp-sim" -c "$C" "$T/noise.sx" >/dev/null 2>&1
+	[ $? -lt 128 ] || crashed=$((crashed + 1))
+	i=$((i + 1))
+done
+check "cut records and random bytes: errors, never a crash ($crashed crashes)" test "$crashed" -eq 0
+awk 'BEGIN { printf "(ind (id a) (deep "; for (i = 0; i < 100000; i++) printf "("; print "" }' >"$T/deep.sx"
+fails_with 1 "not closed" "100000 unclosed lists: an error, not a stack overflow" "$B/gp-sim" -c "$C" "$T/deep.sx"
+awk 'BEGIN { printf "(ind (id a) (ctl (f "; for (i = 0; i < 5000; i++) printf "(sin "; printf "x"; for (i = 0; i < 5000; i++) printf ")"; print ")))" }' >"$T/deeptree.sx"
+fails_with 1 "over nodeLimit" "a 5000-deep tree is refused by nodeLimit, not a crash" "$B/gp-sim" -c "$C" --Sin=1 "$T/deeptree.sx"
+echo '(ind (id a) (gen 1) (fitness nan) (terms (error nan) (hits 0)) (ctl (f x)))' >"$T/nan.sx"
+"$B/gp-select" -c "$C" --best 1 "$T/nan.sx" "$T/s1.sx" >/dev/null 2>&1
+fails_with 2 "one input at most" "two inputs are a usage error" "$B/gp-select" -c "$C" --best 1 "$T/nan.sx" "$T/s1.sx"
+"$B/gp-select" -c "$C" --best 1 "$T/nan.sx" >"$T/nanbest.sx"
+check "a NaN fitness is read and ranked, not a crash" grep -q '(fitness nan)' "$T/nanbest.sx"
+
 for t in gp-init gp-sim gp-select gp-breed gp-evolve; do
 	check "$t --help" sh -c "'$B/$t' --help | grep -q '^usage: $t'"
 	check "$t --version" sh -c "'$B/$t' --version | grep -q '^$t (gp toolkit) [0-9]'"
