@@ -5,9 +5,9 @@
 
 namespace render {
 
-static double horizontal_distance(const sim::TraceFrame& a, const sim::TraceFrame& b) {
-	if (a.poses.empty() || b.poses.empty()) return 0;
-	double dx = a.poses[0].pos[0] - b.poses[0].pos[0], dz = a.poses[0].pos[2] - b.poses[0].pos[2];
+static double horizontal_distance(const sim::TraceFrame& a, const sim::TraceFrame& b, size_t main) {
+	if (a.poses.size() <= main || b.poses.size() <= main) return 0;
+	double dx = a.poses[main].pos[0] - b.poses[main].pos[0], dz = a.poses[main].pos[2] - b.poses[main].pos[2];
 	return std::sqrt(dx * dx + dz * dz);
 }
 
@@ -31,7 +31,7 @@ static std::vector<size_t> back_from_last(const std::vector<const sim::TraceFram
 	return out;
 }
 
-std::vector<size_t> choose_stills(const std::vector<const sim::TraceFrame*>& frames, const GhostOptions& o) {
+std::vector<size_t> choose_stills(const std::vector<const sim::TraceFrame*>& frames, const GhostOptions& o, size_t main) {
 	if (frames.empty()) return {};
 	if (o.every > 0) {
 		size_t limit = o.count > 0 ? size_t(o.count) : frames.size();
@@ -42,7 +42,7 @@ std::vector<size_t> choose_stills(const std::vector<const sim::TraceFrame*>& fra
 	if (o.spacing > 0) {
 		size_t limit = o.count > 0 ? size_t(o.count) : frames.size();
 		return back_from_last(frames, limit, [&](const sim::TraceFrame& newer, const sim::TraceFrame& f) {
-			return horizontal_distance(newer, f) >= o.spacing;
+			return horizontal_distance(newer, f, main) >= o.spacing;
 		});
 	}
 	return evenly_spaced(frames.size(), o.count > 0 ? size_t(o.count) : size_t(default_ghost_count));
@@ -54,8 +54,9 @@ double ghost_fade(size_t k, size_t n) {
 	return oldest_fade * (0.3 + 0.7 * age);
 }
 
-std::vector<Still> ghost_stills(const std::vector<const sim::TraceFrame*>& frames, const GhostOptions& options) {
-	std::vector<size_t> chosen = choose_stills(frames, options);
+std::vector<Still> ghost_stills(const std::vector<const sim::TraceFrame*>& frames, const GhostOptions& options,
+                                size_t main) {
+	std::vector<size_t> chosen = choose_stills(frames, options, main);
 	std::vector<Still> out;
 	for (size_t k = 0; k < chosen.size(); k++) out.push_back({frames[chosen[k]], ghost_fade(k, chosen.size())});
 	return out;

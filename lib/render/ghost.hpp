@@ -18,14 +18,17 @@ struct GhostOptions {
 
 // Indexes into `frames` of the stills, oldest first.  The last frame is
 // always the last still; --every and --spacing count back from it, as the
-// motion's present is what the image shows.
-std::vector<size_t> choose_stills(const std::vector<const sim::TraceFrame*>& frames, const GhostOptions& options);
+// motion's present is what the image shows.  `main` is the index of the body
+// whose travel --spacing measures (sim::Trace::main_index).
+std::vector<size_t> choose_stills(const std::vector<const sim::TraceFrame*>& frames, const GhostOptions& options,
+                                  size_t main = 0);
 
 // The fade of still k of n (k = 0 oldest): the last is opaque, older ones
 // fade more the older they are.
 double ghost_fade(size_t k, size_t n);
 
 // The stills of one test of a trace, faded.
-std::vector<Still> ghost_stills(const std::vector<const sim::TraceFrame*>& frames, const GhostOptions& options);
+std::vector<Still> ghost_stills(const std::vector<const sim::TraceFrame*>& frames, const GhostOptions& options,
+                                size_t main = 0);
 
 }  // namespace render

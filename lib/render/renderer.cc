@@ -46,8 +46,8 @@ Image Renderer::ghost_image(const sim::Trace& trace, const ViewOptions& view) {
 	context_->make_current();
 	std::vector<const sim::TraceFrame*> frames = frames_of(trace, view.test);
 	Camera cam = choose_camera(trace, frames, view, double(width_) / height_);
-	draw_scene(trace, ghost_stills(frames, view.ghosts), motion_bounds(trace, frames), cam, view.scene, 0, 0, width_,
-	           height_);
+	draw_scene(trace, ghost_stills(frames, view.ghosts, trace.main_index()), motion_bounds(trace, frames), cam, view.scene,
+	           0, 0, width_, height_);
 	return read();
 }
 
@@ -69,7 +69,8 @@ Image Renderer::grid_image(const std::vector<GridCell>& cells, int cols, int row
 		std::vector<const sim::TraceFrame*> frames = frames_of(*cells[i].trace, view.test);
 		Camera cam = choose_camera(*cells[i].trace, frames, view, double(cw) / ch);
 		// GL rows count from the bottom; the first cell is top-left.
-		draw_scene(*cells[i].trace, ghost_stills(frames, view.ghosts), motion_bounds(*cells[i].trace, frames), cam,
+		const sim::Trace& trace = *cells[i].trace;
+		draw_scene(trace, ghost_stills(frames, view.ghosts, trace.main_index()), motion_bounds(trace, frames), cam,
 		           view.scene, col * cw, height_ - (row + 1) * ch, cw, ch);
 	}
 	Image img = read();

@@ -239,8 +239,9 @@ Camera frame_motion(const sim::Trace& trace, const std::vector<const sim::TraceF
 
 	// The main body's horizontal travel decides which way is "side".
 	Vec3 travel{1, 0, 0};
-	if (!frames.empty() && !frames.front()->poses.empty()) {
-		Vec3 d = position(frames.back()->poses[0]) - position(frames.front()->poses[0]);
+	size_t main = trace.main_index();
+	if (!frames.empty() && frames.front()->poses.size() > main && frames.back()->poses.size() > main) {
+		Vec3 d = position(frames.back()->poses[main]) - position(frames.front()->poses[main]);
 		d.y = 0;
 		if (length(d) > 1e-3 * scene) travel = normalized(d);
 	}

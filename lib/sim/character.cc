@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/blend.hpp"
+
 namespace sim {
 
 using gp::InputError;
@@ -11,6 +13,12 @@ using gp::Sexp;
 
 static const double kInf = std::numeric_limits<double>::infinity();
 static const double kPi = 3.14159265358979323846;
+
+double StabilitySpec::weight(double measured) const {
+	if (!std::isfinite(measured)) return 1;
+	double w = (measured - stable) / (unstable - stable);
+	return std::min(1.0, std::max(0.0, w));
+}
 
 int CharacterSpec::body_index(const std::string& name) const {
 	for (size_t i = 0; i < bodies.size(); i++)
@@ -284,6 +292,44 @@ bool read_yes_no(const FileReader& r, const Sexp& f) {
 	return v == "yes";
 }
 
+// (stability (sets STABLE UNSTABLE) (measure EXPR) (stable S) (unstable U))
+void read_stability(const FileReader& r, const Sexp& f, CharacterSpec& c, const ConfigLookup& lookup_config) {
+	StabilitySpec& st = c.stability;
+	st.declared = true;
+	std::vector<std::string> seen;
+	const Sexp* measure = nullptr;
+	bool has_stable = false, has_unstable = false;
+	for (size_t i = 1; i < f.items.size(); i++) {
+		const Sexp& e = f.items[i];
+		r.once(seen, e);
+		const std::string& h = e.head();
+		if (h == "sets") {
+			if (e.items.size() != 3) throw r.error(e, "(sets STABLE UNSTABLE) names two controller sets");
+			for (int k = 0; k < 2; k++) {
+				st.sets[k] = r.name(e, size_t(k + 1), "a set name");
+				if (!is_set_name(st.sets[k])) throw r.error(e.items[size_t(k + 1)], "a set name is a plain word (letters, digits, - and _)");
+			}
+			if (st.sets[0] == st.sets[1]) throw r.error(e, "the two sets need different names");
+		} else if (h == "measure") {
+			if (e.items.size() != 2) throw r.error(e, "(measure EXPR) takes one expression");
+			measure = &e.items[1];
+		} else if (h == "stable" || h == "unstable") {
+			double v;
+			r.numbers(e, &v, 1);
+			(h == "stable" ? st.stable : st.unstable) = v;
+			(h == "stable" ? has_stable : has_unstable) = true;
+		} else {
+			throw r.error(e, "unknown field '" + h + "' in (stability ...): expected sets, measure, stable or unstable");
+		}
+	}
+	if (!measure || !has_stable || !has_unstable)
+		throw r.error(f, "(stability ...) needs (measure EXPR), (stable S) and (unstable U)");
+	if (st.stable == st.unstable) throw r.error(f, "(stable S) and (unstable U) must differ");
+	std::vector<std::string> names;
+	for (const BodySpec& b : c.bodies) names.push_back(b.name);
+	st.measure = compile_signal(*measure, r.source, names, lookup_config, BalanceBodies{c.main_body, c.feet});
+}
+
 std::string stem(const std::string& path) {
 	size_t slash = path.find_last_of('/');
 	std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -299,7 +345,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 	CharacterSpec c;
 	c.source = source;
 	c.name = stem(source);
-	const Sexp *fitness = nullptr, *main = nullptr, *feet = nullptr, *sensors = nullptr;
+	const Sexp *fitness = nullptr, *main = nullptr, *feet = nullptr, *sensors = nullptr, *stability = nullptr;
 	std::vector<std::string> seen;
 	bool has_contact = false;
 	for (size_t i = 1; i < root.items.size(); i++) {
@@ -336,9 +382,11 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 			sensors = &f;
 		} else if (h == "fitness") {
 			fitness = &f;
+		} else if (h == "stability") {
+			stability = &f;
 		} else {
 			throw r.error(f, "unknown field '" + h + "' in (character ...): expected name, box, sphere, hinge, universal, "
-			                 "contact, feet, main, self-collide, controllers, sensors or fitness");
+			                 "contact, feet, main, self-collide, controllers, sensors, stability or fitness");
 		}
 	}
 	if (c.bodies.empty()) throw r.error(root, "a character needs at least one (box ...) or (sphere ...)");
@@ -354,8 +402,10 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 	lookup_config("maxSteps", max_steps);
 	std::vector<std::string> names;
 	for (const BodySpec& b : c.bodies) names.push_back(b.name);
-	c.fitness = fitness ? parse_fitness(*fitness, source, names, lookup_config, long(max_steps))
+	c.fitness = fitness ? parse_fitness(*fitness, source, names, lookup_config, long(max_steps),
+	                                    BalanceBodies{c.main_body, c.feet})
 	                    : default_fitness(c.main_body, long(max_steps));
+	if (stability) read_stability(r, *stability, c, lookup_config);
 	return c;
 }
 

@@ -40,6 +40,21 @@ struct JointSpec {
 
 enum class Layout { PerJoint, Single };
 
+// How a blend (thesis 6.8) chooses between its two controller sets: a
+// measure of the state at each step; at or below `stable` (on the stable
+// side) the first set drives, past `unstable` the second, and in between the
+// torques are interpolated linearly.
+struct StabilitySpec {
+	bool declared = false;
+	std::string sets[2] = {"walk", "balance"};  // stable set first
+	Program measure;
+	double stable = 0, unstable = 1;  // stable != unstable; either may be the larger
+
+	// The weight of the second set for a measured value, in [0, 1]; a
+	// non-finite measure counts as unstable.
+	double weight(double measured) const;
+};
+
 struct CharacterSpec {
 	std::string name, source;
 	std::vector<BodySpec> bodies;  // boxes and spheres in file order
@@ -53,6 +68,7 @@ struct CharacterSpec {
 	std::string single_name = "body";  // the controller's name in single mode
 	bool sense_joint = true, sense_contact = true, sense_balance = false, sense_time = true;
 	FitnessSpec fitness;
+	StabilitySpec stability;
 
 	int body_index(const std::string& name) const;  // -1 when unknown
 };

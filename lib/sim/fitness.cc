@@ -11,6 +11,7 @@ using gp::InputError;
 using gp::Sexp;
 
 static const double kInf = std::numeric_limits<double>::infinity();
+static const double kPi = 3.14159265358979323846;
 
 double map_range(double v, double pmax, double pmin, double outmax, double outmin) {
 	if (pmax == pmin) return v >= pmax ? outmax : outmin;
@@ -38,6 +39,7 @@ struct Compiler {
 	std::map<std::string, const Sexp*> lets;
 	std::vector<std::string> expanding;  // lets being compiled, to catch cycles
 	FitnessSpec& spec;
+	const BalanceBodies& balance;
 
 	InputError error(const Sexp& s, const std::string& msg) const { return InputError(source, s.line, s.col, msg); }
 
@@ -176,9 +178,33 @@ struct Compiler {
 			arity(s, 2, 2);
 			return push(p, depth, {Code::Distance, 0, 0, body_of(s.items[1]), body_of(s.items[2])}, 0);
 		}
+		if (h == "tilt") {
+			need_signals(s, ctx);
+			arity(s, 1, 1);
+			return push(p, depth, {Code::Tilt, 0, 0, body_of(s.items[1])}, 0);
+		}
+		if (h == "balance") return emit_balance(s, ctx, p, depth);
 		if (h == "inactive") return emit_inactive(s, ctx, p, depth);
 		if (h == "max-of" || h == "min-of" || h == "mean-of") return emit_reduction(s, ctx, p, depth);
 		throw error(s.items[0], "unknown operator '" + h + "' in fitness expression");
+	}
+
+	// (balance x|z): the main body's offset from the mean of the feet, as
+	// the balance sensor reads it, written out in plain arithmetic.
+	void emit_balance(const Sexp& s, Context ctx, Program& p, int& depth) {
+		need_signals(s, ctx);
+		arity(s, 1, 1);
+		uint8_t axis = axis_of(s.items[1]);
+		if (axis == 1) throw error(s.items[1], "(balance ...) reads x or z");
+		if (balance.feet.empty()) throw error(s, "(balance ...) needs the character's (feet BODY ...)");
+		push(p, depth, {Code::Pos, axis, 0, balance.main}, 0);
+		for (size_t i = 0; i < balance.feet.size(); i++) {
+			push(p, depth, {Code::Pos, axis, 0, balance.feet[i]}, 0);
+			if (i > 0) push(p, depth, {Code::Add}, 2);
+		}
+		push(p, depth, {Code::Num, 0, 0, 0, 0, double(balance.feet.size())}, 0);
+		push(p, depth, {Code::Div}, 2);
+		push(p, depth, {Code::Sub}, 2);
 	}
 
 	void emit_inactive(const Sexp& s, Context ctx, Program& p, int& depth) {
@@ -237,6 +263,7 @@ Interval range_of(const Program& p, const FitnessSpec& f, double phi) {
 		case Code::Pos: st.push_back(any); break;
 		case Code::Dot: st.push_back({-1, 1}); break;
 		case Code::Distance: st.push_back({0, kInf}); break;
+		case Code::Tilt: st.push_back({0, 180}); break;
 		case Code::Reduced: st.push_back(range_of(f.reductions[in.body].arg, f, phi)); break;
 		case Code::Inactive: st.push_back(boolean); break;
 		case Code::Add: { Interval b = pop(), a = pop(); st.push_back({a.lo + b.lo, a.hi + b.hi}); break; }
@@ -337,7 +364,7 @@ PushSpec read_push(const Sexp& s, const std::string& source, Compiler& c) {
 	p.body = c.body_of(s.items[1]);
 	p.at.lo = p.at.hi = 0;
 	p.duration.lo = p.duration.hi = 1;
-	bool have_force = false, have_dir = false;
+	bool have_force = false, have_dir = false, have_every = false;
 	for (size_t i = 2; i < s.items.size(); i++) {
 		const Sexp& f = s.items[i];
 		const std::string& h = f.head();
@@ -353,19 +380,64 @@ PushSpec read_push(const Sexp& s, const std::string& source, Compiler& c) {
 			if (p.duration.lo < 1) throw InputError(source, f.line, f.col, "a push lasts at least 1 step");
 		} else if (h == "force") {
 			one(p.force, false), have_force = true;
-		} else if (h == "direction") {
-			if (f.items.size() != 4) throw InputError(source, f.line, f.col, "(direction X Y Z) takes three values");
-			for (int k = 0; k < 3; k++) p.dir[k] = read_draw(f.items[1 + k], source, false);
+		} else if (h == "every") {
+			one(p.every, true);
+			if (p.every.lo < 1) throw InputError(source, f.line, f.col, "pushes repeat every 1 step or more");
+			have_every = true;
+		} else if (h == "direction" || h == "heading") {
+			if (have_dir) throw InputError(source, f.line, f.col, "a push has one (direction X Y Z) or (heading DEGREES)");
+			if (h == "heading") {
+				one(p.heading, false);
+				p.by_heading = true;
+			} else {
+				if (f.items.size() != 4) throw InputError(source, f.line, f.col, "(direction X Y Z) takes three values");
+				for (int k = 0; k < 3; k++) p.dir[k] = read_draw(f.items[1 + k], source, false);
+			}
 			have_dir = true;
 		} else {
-			throw InputError(source, f.line, f.col, "unknown field '" + h + "' in (push ...): expected at, force, direction or duration");
+			throw InputError(source, f.line, f.col,
+			                 "unknown field '" + h + "' in (push ...): expected at, every, force, direction, heading or duration");
 		}
 	}
-	if (!have_force || !have_dir) throw InputError(source, s.line, s.col, "(push ...) needs (force F) and (direction X Y Z)");
+	if (!have_force || !have_dir)
+		throw InputError(source, s.line, s.col, "(push ...) needs (force F) and (direction X Y Z) or (heading DEGREES)");
+	if (have_every && p.every.lo < p.duration.hi)
+		throw InputError(source, s.line, s.col, "a repeated push must not last longer than the time between pushes");
+	if (p.by_heading) return p;
 	bool fixed = !p.dir[0].random && !p.dir[1].random && !p.dir[2].random;
 	if (fixed && p.dir[0].lo == 0 && p.dir[1].lo == 0 && p.dir[2].lo == 0)
 		throw InputError(source, s.line, s.col, "push direction must not be zero");
 	return p;
+}
+
+// (tilt (heading H) (angle A)): the whole character leaning at the start.
+void read_tilt(const Sexp& s, const std::string& source, StartSpec& start) {
+	if (start.tilted) throw InputError(source, s.line, s.col, "a test has one (tilt ...)");
+	start.tilted = true;
+	bool have_angle = false;
+	for (size_t i = 1; i < s.items.size(); i++) {
+		const Sexp& f = s.items[i];
+		const std::string& h = f.head();
+		if ((h != "heading" && h != "angle") || f.items.size() != 2)
+			throw InputError(source, f.line, f.col, "(tilt ...) takes (heading DEGREES) and (angle DEGREES)");
+		Draw d = read_draw(f.items[1], source, false);
+		if (h == "angle") {
+			if (d.lo < -90 || d.hi > 90) throw InputError(source, f.line, f.col, "a tilt angle lies within -90 and 90 degrees");
+			start.angle = d, have_angle = true;
+		} else {
+			start.heading = d;
+		}
+	}
+	if (!have_angle) throw InputError(source, s.line, s.col, "(tilt ...) needs an (angle DEGREES)");
+}
+
+// (velocity BODY X Y Z): a body moving at the start.
+void read_velocity(const Sexp& s, const std::string& source, Compiler& c, StartSpec& start) {
+	if (s.items.size() != 5) throw InputError(source, s.line, s.col, "(velocity BODY X Y Z) takes a body and three values");
+	StartSpec::Velocity v;
+	v.body = c.body_of(s.items[1]);
+	for (int k = 0; k < 3; k++) v.v[k] = read_draw(s.items[2 + k], source, false);
+	start.velocities.push_back(v);
 }
 
 TestSpec read_test(const Sexp& s, const std::string& source, Compiler& c) {
@@ -373,8 +445,11 @@ TestSpec read_test(const Sexp& s, const std::string& source, Compiler& c) {
 	t.name = name_at(s, 1, source, "a test name");
 	for (size_t i = 2; i < s.items.size(); i++) {
 		const Sexp& e = s.items[i];
-		if (e.head() != "push") throw InputError(source, e.line, e.col, "unknown event '" + e.head() + "' in (test ...): expected push");
-		t.pushes.push_back(read_push(e, source, c));
+		const std::string& h = e.head();
+		if (h == "push") t.pushes.push_back(read_push(e, source, c));
+		else if (h == "tilt") read_tilt(e, source, t.start);
+		else if (h == "velocity") read_velocity(e, source, c, t.start);
+		else throw InputError(source, e.line, e.col, "unknown event '" + h + "' in (test ...): expected push, tilt or velocity");
 	}
 	return t;
 }
@@ -400,13 +475,35 @@ std::vector<Push> TestSpec::draw(gp::Rng& rng) const {
 		q.body = p.body;
 		q.at = long(std::floor(p.at.take(rng)));
 		double magnitude = p.force.take(rng), d[3], len = 0;
-		for (int k = 0; k < 3; k++) d[k] = p.dir[k].take(rng), len += d[k] * d[k];
+		if (p.by_heading) {
+			double h = p.heading.take(rng) * kPi / 180;
+			d[0] = std::sin(h), d[1] = 0, d[2] = std::cos(h);
+		} else {
+			for (int k = 0; k < 3; k++) d[k] = p.dir[k].take(rng);
+		}
+		for (int k = 0; k < 3; k++) len += d[k] * d[k];
 		len = std::sqrt(len);
 		for (int k = 0; k < 3; k++) q.force[k] = len > 0 ? magnitude * d[k] / len : 0;
 		q.duration = std::max(1L, long(std::floor(p.duration.take(rng))));
+		// Drawn last, so a push without (every N) draws as it always did.
+		q.every = p.every.lo > 0 ? long(std::floor(p.every.take(rng))) : 0;
 		out.push_back(q);
 	}
 	return out;
+}
+
+Start TestSpec::draw_start(gp::Rng& rng) const {
+	Start s;
+	if (start.tilted) {
+		s.tilt_heading = start.heading.take(rng);
+		s.tilt_angle = start.angle.take(rng);
+	}
+	for (const StartSpec::Velocity& v : start.velocities) {
+		Start::Velocity r{v.body, {0, 0, 0}};
+		for (int k = 0; k < 3; k++) r.v[k] = v.v[k].take(rng);
+		s.velocities.push_back(r);
+	}
+	return s;
 }
 
 double FitnessSpec::lowest_passing(double phi) const {
@@ -421,11 +518,21 @@ double FitnessSpec::failure_score(double phi) const {
 	return std::isfinite(low) ? std::floor(low) - 1 : -1e9;
 }
 
+Program compile_signal(const Sexp& expr, const std::string& source, const std::vector<std::string>& bodies,
+                       const ConfigLookup& config, const BalanceBodies& balance) {
+	FitnessSpec scratch;
+	Compiler c{source, bodies, config, {}, {}, scratch, balance};
+	Program p = c.compile(expr, Context::Step);
+	if (!scratch.inactive.empty())
+		throw InputError(source, expr.line, expr.col, "(inactive ...) belongs in a fitness's (exit ...) or (fail ...)");
+	return p;
+}
+
 FitnessSpec parse_fitness(const Sexp& form, const std::string& source, const std::vector<std::string>& bodies,
-                          const ConfigLookup& config, long max_steps) {
+                          const ConfigLookup& config, long max_steps, const BalanceBodies& balance) {
 	FitnessSpec f;
 	f.max_steps = max_steps;
-	Compiler c{source, bodies, config, {}, {}, f};
+	Compiler c{source, bodies, config, {}, {}, f, balance};
 	const Sexp* goal = nullptr;
 	const Sexp* failure = nullptr;
 	auto add_term = [&](const Sexp& s) {
@@ -497,6 +604,13 @@ FitnessSpec default_fitness(int main_body, long max_steps) {
 // ---------------------------------------------------------------------------
 // Running
 
+// The angle between a body's local y axis and world y, in degrees: element
+// (1, 1) of the rotation is their dot product.
+static double tilt_degrees(const double* rotation) {
+	double c = std::min(1.0, std::max(-1.0, rotation[1 * 4 + 1]));
+	return std::acos(c) * 57.29577951308232;
+}
+
 FitnessTracker::FitnessTracker(const FitnessSpec& spec, std::vector<const double*> positions,
                                std::vector<const double*> rotations)
     : spec_(spec), pos_(std::move(positions)), rot_(std::move(rotations)) {
@@ -525,6 +639,7 @@ double FitnessTracker::run(const Program& p) {
 			s[top++] = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 			break;
 		}
+		case Code::Tilt: s[top++] = tilt_degrees(rot_[in.body]); break;
 		case Code::Reduced: {
 			const Reduction& r = spec_.reductions[in.body];
 			s[top++] = r.kind == Reduction::Mean ? reduced_[in.body] / double(samples_) : reduced_[in.body];
@@ -599,6 +714,12 @@ Verdict FitnessTracker::after_step(long steps) {
 		v = Verdict::Exit;
 	}
 	return v;
+}
+
+double FitnessTracker::signal(const Program& p) {
+	// A signal may need a deeper stack than the fitness (grown once).
+	if (stack_.size() < size_t(p.depth)) stack_.resize(size_t(p.depth));
+	return run(p);
 }
 
 void FitnessTracker::finish(long steps, double* terms) {

@@ -4,7 +4,8 @@
 //
 //   fitness = goal - phi * (sum of penalties), averaged over the tests.
 //
-// Expressions read body signals ((y pelvis), (dot pelvis z z), (distance a b)),
+// Expressions read body signals ((y pelvis), (dot pelvis z z), (distance a b),
+// (tilt pelvis), (balance x)),
 // reductions over a test ((max-of e), (min-of e), (mean-of e)), `steps`,
 // `phi`, (config KEY) and arithmetic, (map v pmax pmin outmax outmin) and
 // comparisons.  See gp-character(5) for the full language.
@@ -23,7 +24,7 @@ namespace sim {
 using ConfigLookup = std::function<bool(const std::string& key, double& value)>;
 
 enum class Code : uint8_t {
-	Num, Phi, Steps, Pos, Dot, Distance, Reduced, Inactive,
+	Num, Phi, Steps, Pos, Dot, Distance, Tilt, Reduced, Inactive,
 	Add, Sub, Mul, Div, Neg, Min, Max, Abs, Map, If, Less, Greater, And, Or, Not,
 };
 
@@ -62,24 +63,65 @@ struct Draw {
 	double take(gp::Rng& rng) const { return random ? lo + (hi - lo) * rng.uniform() : lo; }
 };
 
-struct PushSpec {
-	int body = 0;
-	Draw at, force, duration;
-	Draw dir[3];
+// The bodies the balance signal reads: the main body's offset from the mean
+// of the feet.  No feet: (balance ...) is not available.
+struct BalanceBodies {
+	int main = 0;
+	std::vector<int> feet;
 };
 
-// A resolved push of one test: a force on a body for steps [at, at + duration).
+struct PushSpec {
+	int body = 0;
+	Draw at, force, duration, every;
+	Draw dir[3];
+	bool by_heading = false;  // direction from `heading` (degrees about y, 0 = +z, 90 = +x)
+	Draw heading;
+};
+
+// A resolved push of one test: a force on a body for steps [at, at + duration),
+// again every `every` steps when every > 0.
 struct Push {
 	int body;
-	long at, duration;
+	long at, duration, every;
 	double force[3];
+	bool active(long step) const {
+		if (step < at) return false;
+		return every > 0 ? (step - at) % every < duration : step < at + duration;
+	}
+};
+
+// How a test starts away from the character's rest pose: the whole character
+// tilted by `angle` degrees toward `heading` (about the ground point below its
+// main body, lifted clear of the ground), and bodies set moving.
+struct StartSpec {
+	bool tilted = false;
+	Draw heading, angle;
+	struct Velocity {
+		int body;
+		Draw v[3];
+	};
+	std::vector<Velocity> velocities;
+};
+
+// A resolved start of one test.
+struct Start {
+	double tilt_heading = 0, tilt_angle = 0;  // degrees
+	struct Velocity {
+		int body;
+		double v[3];
+	};
+	std::vector<Velocity> velocities;
+	bool perturbed() const { return tilt_angle != 0 || !velocities.empty(); }
 };
 
 struct TestSpec {
 	std::string name;
 	std::vector<PushSpec> pushes;
+	StartSpec start;
 	// Draws this test's pushes; the same rng state gives the same pushes.
 	std::vector<Push> draw(gp::Rng& rng) const;
+	// Draws its start (after the pushes, from the same rng).
+	Start draw_start(gp::Rng& rng) const;
 };
 
 struct FitnessSpec {
@@ -103,7 +145,12 @@ struct FitnessSpec {
 
 // Reads `(fitness ...)`.  `bodies` are the character's body names, in index order.
 FitnessSpec parse_fitness(const gp::Sexp& form, const std::string& source, const std::vector<std::string>& bodies,
-                          const ConfigLookup& config, long max_steps);
+                          const ConfigLookup& config, long max_steps, const BalanceBodies& balance = {});
+
+// Compiles one expression of the state at a step (body signals, steps,
+// numbers, config), outside a fitness: a blend's stability measure.
+Program compile_signal(const gp::Sexp& expr, const std::string& source, const std::vector<std::string>& bodies,
+                       const ConfigLookup& config, const BalanceBodies& balance);
 
 // A fitness with no terms but the distance walked along z, for characters
 // that declare none.
@@ -122,6 +169,8 @@ public:
 	Verdict after_step(long steps);
 	// The terms (goal first) from the state at the end of the test.
 	void finish(long steps, double* terms);
+	// The value of a signal program (compile_signal) in the current state.
+	double signal(const Program& p);
 
 private:
 	double run(const Program& p);

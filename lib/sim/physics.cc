@@ -1,5 +1,7 @@
 #include "sim/physics.hpp"
 
+#include "sim/blend.hpp"
+
 #include <ode/ode.h>
 
 #include <algorithm>
@@ -38,10 +40,18 @@ CharacterProblem::CharacterProblem(CharacterSpec spec, WorldSettings world, long
 		for (size_t k = 0; k < spec_.angles.size(); k++) nodes_.add_set("Set", "set", spec_.angles[k].name, int(k));
 }
 
-std::vector<std::string> CharacterProblem::controller_names() const {
+std::vector<std::string> CharacterProblem::base_controller_names() const {
 	if (spec_.layout == Layout::Single) return {spec_.single_name};
 	std::vector<std::string> names;
 	for (const AngleSpec& a : spec_.angles) names.push_back(a.name);
+	return names;
+}
+
+std::vector<std::string> CharacterProblem::controller_names() const {
+	std::vector<std::string> base = base_controller_names();
+	if (!spec_.stability.declared) return base;
+	std::vector<std::string> names = set_controller_names(spec_.stability.sets[0], base);
+	for (const std::string& n : set_controller_names(spec_.stability.sets[1], base)) names.push_back(n);
 	return names;
 }
 
@@ -55,6 +65,7 @@ gp::Score CharacterProblem::trace(const gp::Individual& ind, const gp::EvalConte
 		trace->id = ind.id;
 		trace->character = spec_.name;
 		trace->dt = world_.step_size;
+		trace->main = spec_.bodies[size_t(spec_.main_body)].name;
 		trace->shapes.clear();
 		trace->frames.clear();
 		for (const BodySpec& b : spec_.bodies) {
@@ -92,6 +103,7 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 	inputs_.assign(problem.input_names().size(), 0);
 	used_.assign(problem.input_names().size(), 0);
 	torques_.assign(spec_.angles.size(), 0);
+	unstable_torques_.assign(spec_.angles.size(), 0);
 	scratch_.assign(spec_.angles.size() + 1, 0);
 	terms_.assign(spec_.fitness.term_names.size(), 0);
 	term_sum_.assign(spec_.fitness.term_names.size(), 0);
@@ -124,19 +136,18 @@ void CharacterEvaluator::sense(long step) {
 	in[problem_.time_slot()] = double(step + 1);
 }
 
-// Runs the controllers into torques_, each clamped to its joint's range;
-// false on a non-finite output.
-bool CharacterEvaluator::control() {
+// Runs one set of controllers into t, each torque clamped to its joint's
+// range; false on a non-finite output.
+bool CharacterEvaluator::run_set(const std::vector<const gp::Tree*>& trees, double* t) {
 	const double* in = inputs_.data();
-	double* t = torques_.data();
 	size_t n = spec_.angles.size();
 	if (spec_.layout == Layout::Single) {
 		// Set nodes add into t; the sum per joint angle is clamped afterwards
 		// so that several set nodes cannot add up to superhuman strength.
 		std::fill(t, t + n, 0.0);
-		if (!std::isfinite(gp::evaluate(*trees_[0], in, t))) return false;
+		if (!std::isfinite(gp::evaluate(*trees[0], in, t))) return false;
 	} else {
-		for (size_t a = 0; a < n; a++) t[a] = gp::evaluate(*trees_[a], in, scratch_.data());
+		for (size_t a = 0; a < n; a++) t[a] = gp::evaluate(*trees[a], in, scratch_.data());
 	}
 	for (size_t a = 0; a < n; a++) {
 		if (!std::isfinite(t[a])) return false;
@@ -146,9 +157,28 @@ bool CharacterEvaluator::control() {
 	return true;
 }
 
-CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::vector<Push>& pushes, double phi,
-                                                         long& steps, Trace* trace, const StepObserver* observer) {
-	world_.reset();
+// The torques of this step into torques_.  A blend weighs its two sets by
+// the stability measure (thesis 6.8): each set is clamped on its own, then
+// mixed; a set with no weight is not run at all.
+bool CharacterEvaluator::control() {
+	if (!blending_) return run_set(trees_, torques_.data());
+	measure_ = tracker_.signal(spec_.stability.measure);
+	weight_ = spec_.stability.weight(measure_);
+	double* t = torques_.data();
+	double* u = unstable_torques_.data();
+	if (weight_ < 1 && !run_set(trees_, t)) return false;
+	if (weight_ > 0 && !run_set(unstable_trees_, u)) return false;
+	size_t n = spec_.angles.size();
+	if (weight_ >= 1) std::copy(u, u + n, t);
+	else if (weight_ > 0)
+		for (size_t a = 0; a < n; a++) t[a] = (1 - weight_) * t[a] + weight_ * u[a];
+	return true;
+}
+
+CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::vector<Push>& pushes, const Start& start,
+                                                         double phi, long& steps, Trace* trace,
+                                                         const StepObserver* observer) {
+	world_.reset(start);
 	tracker_.start(phi);
 	const long max_steps = problem_.max_steps();
 	for (long s = 0; s < max_steps; s++) {
@@ -156,17 +186,19 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 		if (!control()) return Outcome::Fail;
 		world_.add_torques(torques_.data());
 		for (const Push& p : pushes)
-			if (s >= p.at && s < p.at + p.duration) world_.add_force(p.body, p.force);
+			if (p.active(s)) world_.add_force(p.body, p.force);
 		world_.step();
 		steps = s + 1;
 		if (!world_.sane()) return Outcome::Fail;
 		if (trace) {
 			TraceFrame f;
 			f.test = test, f.step = s;
+			f.driver = weight_ >= 0.5 ? 1 : 0;
+			f.blend = weight_;
 			for (size_t b = 0; b < world_.body_count(); b++) f.poses.push_back(world_.pose(int(b)));
 			trace->frames.push_back(std::move(f));
 		}
-		if (observer) (*observer)(StepView{test, s, inputs_.data(), torques_.data(), world_});
+		if (observer) (*observer)(StepView{test, s, inputs_.data(), torques_.data(), world_, measure_, weight_});
 		Verdict v = tracker_.after_step(steps);
 		if (v == Verdict::Fail) return Outcome::Fail;
 		if (v == Verdict::Exit) return Outcome::Exit;
@@ -184,6 +216,29 @@ static bool find_trees(const gp::Individual& ind, const std::vector<std::string>
 	return true;
 }
 
+// Picks the trees that drive the character: a plain record's controllers, or
+// a blend's two sets (named by its (blend ...) field, else the sets the
+// character's (stability ...) declares).  False when some are missing.
+bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
+	const StabilitySpec& st = spec_.stability;
+	std::string sets[2];
+	bool blend = blend_field(ind, sets);
+	if (!blend && st.declared && has_set_controllers(ind, st.sets[0])) {
+		blend = true;
+		sets[0] = st.sets[0], sets[1] = st.sets[1];
+	}
+	if (blend && !st.declared)
+		throw std::runtime_error("record " + ind.id + " is a blend, but character '" + spec_.name +
+		                         "' declares no (stability ...) to blend by");
+	blending_ = blend;
+	measure_ = weight_ = 0;
+	unstable_trees_.clear();
+	std::vector<std::string> base = problem_.base_controller_names();
+	if (!blend) return find_trees(ind, base, trees_);
+	return find_trees(ind, set_controller_names(sets[0], base), trees_) &&
+	       find_trees(ind, set_controller_names(sets[1], base), unstable_trees_);
+}
+
 gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace,
                                   const StepObserver* observer) {
 	const FitnessSpec& f = spec_.fitness;
@@ -191,16 +246,17 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 	gp::Score score;
 	score.terms.assign(f.term_names.size(), 0);
 	// An individual without the controllers of this character cannot move it.
-	if (!find_trees(ind, problem_.controller_names(), trees_)) {
+	if (!choose_trees(ind)) {
 		score.failed = true;
 		score.fitness = f.failure_score(phi);
 		return score;
 	}
 	// A watcher sees every sensor.
 	std::fill(used_.begin(), used_.end(), observer != nullptr);
-	for (const gp::Tree* t : trees_)
-		for (const gp::Node& n : t->nodes)
-			if (n.op == gp::Op::Input && n.index < used_.size()) used_[n.index] = 1;
+	for (const auto* set : {&trees_, &unstable_trees_})
+		for (const gp::Tree* t : *set)
+			for (const gp::Node& n : t->nodes)
+				if (n.op == gp::Op::Input && n.index < used_.size()) used_[n.index] = 1;
 	std::unique_lock<std::mutex> turn(quick_step_turn, std::defer_lock);
 	if (problem_.world_settings().quick) turn.lock();
 
@@ -211,9 +267,10 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		std::string purpose = "test-" + std::to_string(k);
 		gp::Rng rng(ctx.seed, ctx.generation, ind.id, purpose);
 		std::vector<Push> pushes = f.tests[k].draw(rng);
+		Start start = f.tests[k].draw_start(rng);
 		if (problem_.world_settings().quick) dRandSetSeed((unsigned long)(gp::Rng(ctx.seed, ctx.generation, ind.id, "ode-" + purpose).next()));
 		long steps = 0;
-		Outcome o = run_test(int(k), pushes, phi, steps, trace, observer);
+		Outcome o = run_test(int(k), pushes, start, phi, steps, trace, observer);
 		score.steps += steps;
 		tracker_.finish(steps, terms_.data());
 		double penalty = 0;

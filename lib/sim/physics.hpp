@@ -26,6 +26,9 @@ struct StepView {
 	const double* inputs;   // sensor slots (see CharacterProblem::input_names)
 	const double* torques;  // applied, one per joint angle
 	const World& world;     // the state after the step
+	// A blend's stability measure before the step and the weight of its
+	// second set (both 0 for a plain record).
+	double measure, blend;
 };
 using StepObserver = std::function<void(const StepView&)>;
 
@@ -35,7 +38,12 @@ public:
 
 	const gp::NodeSet& nodes() const override { return nodes_; }
 	gp::NodeSet& nodes() { return nodes_; }
+	// The character's controllers; for a character that declares
+	// (stability ...), both sets of them (walk:knee.l ... balance:knee.l ...),
+	// so new individuals are blends.
 	std::vector<std::string> controller_names() const override;
+	// The controllers one set carries (knee.l ...).
+	std::vector<std::string> base_controller_names() const;
 	std::vector<std::string> term_names() const override { return spec_.fitness.term_names; }
 	std::unique_ptr<gp::Evaluator> make_evaluator() const override;
 	gp::Score trace(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace) const override;
@@ -71,17 +79,21 @@ public:
 
 private:
 	enum class Outcome { Done, Exit, Fail };
-	Outcome run_test(int test, const std::vector<Push>& pushes, double phi, long& steps, Trace* trace,
-	                 const StepObserver* observer);
+	Outcome run_test(int test, const std::vector<Push>& pushes, const Start& start, double phi, long& steps,
+	                 Trace* trace, const StepObserver* observer);
 	void sense(long step);
 	bool control();
+	bool run_set(const std::vector<const gp::Tree*>& trees, double* torques);
+	bool choose_trees(const gp::Individual& ind);
 
 	const CharacterProblem& problem_;
 	const CharacterSpec& spec_;
 	World world_;
 	FitnessTracker tracker_;
-	std::vector<const gp::Tree*> trees_;
-	std::vector<double> inputs_, torques_, scratch_, terms_, term_sum_;
+	std::vector<const gp::Tree*> trees_, unstable_trees_;  // the second only for a blend
+	bool blending_ = false;
+	double measure_ = 0, weight_ = 0;  // of the current step
+	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;
 	std::vector<char> used_;  // sensor slots the trees read
 };
 

@@ -7,12 +7,20 @@ namespace sim {
 using gp::append_number;
 using gp::Sexp;
 
+size_t Trace::main_index() const {
+	for (size_t i = 0; i < shapes.size(); i++)
+		if (shapes[i].body == main) return i;
+	return 0;
+}
+
 void write_trace(std::string& out, const Trace& t) {
 	out += "(trace (id " + t.id + ") (character " + t.character + ") (fitness ";
 	append_number(out, t.fitness);
 	out += ") (dt ";
 	append_number(out, t.dt);
-	out += ") (bodies";
+	out += ')';
+	if (!t.main.empty()) out += " (main " + t.main + ')';
+	out += " (bodies";
 	for (const Shape& s : t.shapes) {
 		out += " (" + s.body + (s.kind == Shape::Box ? " box" : " sphere");
 		int n = s.kind == Shape::Box ? 3 : 1;
@@ -56,6 +64,7 @@ Trace read_trace(const std::string& text, const std::string& source) {
 	if (auto* f = s.find("character")) t.character = atom_at(*f, 1, source);
 	if (auto* f = s.find("fitness")) t.fitness = number_at(*f, 1, source);
 	if (auto* f = s.find("dt")) t.dt = number_at(*f, 1, source);
+	if (auto* f = s.find("main")) t.main = atom_at(*f, 1, source);
 	const Sexp* bodies = s.find("bodies");
 	if (!bodies) throw gp::InputError(source, s.line, s.col, "trace has no (bodies ...)");
 	for (size_t i = 1; i < bodies->items.size(); i++) {

@@ -2,13 +2,14 @@
 // at every step.  Written by `gp-sim --trace`, read by ghost-render.
 //
 // Text form, one S-expression per line:
-//   (trace (id g3.i17) (character biped) (fitness 4.31) (dt 0.01)
+//   (trace (id g3.i17) (character biped) (fitness 4.31) (dt 0.01) (main pelvis)
 //          (bodies (pelvis box 2 1 1) (thigh.l box 0.5 2 0.5) (ball sphere 0.8)))
 //   (frame 0 (test 0) (driver 0) (pelvis 0 6.5 0 1 0 0 0) (thigh.l ...) ...)
 // A frame's body entries follow the header's order: position x y z, then the
 // orientation quaternion w x y z.  (driver K) names the controller set that
 // drove that step (0 unless the individual is a blend); (blend W) is the
-// weight of the second set.
+// weight of the second set.  (main BODY) names the body whose travel is the
+// character's (optional; the first body when absent).
 #pragma once
 #include <string>
 #include <vector>
@@ -36,10 +37,14 @@ struct TraceFrame {
 
 struct Trace {
 	std::string id, character;
+	std::string main;  // the main body's name; may be empty
 	double fitness = 0;
 	double dt = 0.01;
 	std::vector<Shape> shapes;
 	std::vector<TraceFrame> frames;
+
+	// Index of the main body among the shapes: 0 when unnamed or unknown.
+	size_t main_index() const;
 };
 
 void write_trace(std::string& out, const Trace& t);

@@ -2,6 +2,7 @@
 
 #include <ode/ode.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdarg>
@@ -153,8 +154,22 @@ World::~World() {
 	dThreadingFreeImplementation(threading_);
 }
 
-void World::reset() {
+// ODE moves a geom to the front of its space whenever the geom's body moves,
+// and a simple space collides pairs in list order; the order of the contact
+// joints then decides how the stepper orders its rows.  So a world stepped
+// before has its geoms in another order than a new one, and scores can
+// drift apart.  Putting them back in the order of a new world makes every
+// test start from the same state, whatever ran in this world before.
+void World::restore_collision_order() {
+	for (dGeomID g : geoms_) dSpaceRemove(space_, g);
+	dSpaceRemove(space_, ground_);
+	dSpaceAdd(space_, ground_);
+	for (dGeomID g : geoms_) dSpaceAdd(space_, g);
+}
+
+void World::reset(const Start& start) {
 	dJointGroupEmpty(contacts_);
+	restore_collision_order();
 	for (size_t i = 0; i < bodies_.size(); i++) {
 		const BodySpec& b = spec_.bodies[i];
 		dBodyID body = bodies_[i];
@@ -167,6 +182,56 @@ void World::reset() {
 		dBodySetTorque(body, 0, 0, 0);
 		dBodyEnable(body);
 		touching_[i] = 0;
+	}
+	if (start.tilt_angle != 0) tilt(start.tilt_heading, start.tilt_angle);
+	for (const Start::Velocity& v : start.velocities) dBodySetLinearVel(bodies_[size_t(v.body)], v.v[0], v.v[1], v.v[2]);
+}
+
+// The lowest point of any body: box corners and sphere bottoms.
+double World::lowest_point() const {
+	double low = kInf;
+	for (size_t i = 0; i < bodies_.size(); i++) {
+		const BodySpec& b = spec_.bodies[i];
+		const dReal* p = dBodyGetPosition(bodies_[i]);
+		const dReal* r = dBodyGetRotation(bodies_[i]);
+		// Row 1 of the rotation holds the world-y part of each local axis.
+		double reach = b.sphere ? b.size[0]
+		                        : 0.5 * (std::fabs(r[4]) * b.size[0] + std::fabs(r[5]) * b.size[1] + std::fabs(r[6]) * b.size[2]);
+		low = std::min(low, p[1] - reach);
+	}
+	return low;
+}
+
+// Leans the whole character as one rigid piece, so its joints keep their
+// angles: the top moves toward the heading (0 = +z, 90 = +x), about the
+// ground point below the main body, then the character is lifted or lowered
+// so that its lowest point is where it was at rest.
+void World::tilt(double heading_degrees, double angle_degrees) {
+	const double kPi = 3.14159265358979323846;
+	double rest_low = lowest_point();
+	double h = heading_degrees * kPi / 180, a = angle_degrees * kPi / 180;
+	const dReal* m = dBodyGetPosition(bodies_[size_t(spec_.main_body)]);
+	double pivot[3] = {m[0], 0, m[2]};
+	dQuaternion q;
+	dMatrix3 turn;
+	// up x heading: the axis that tips +y toward the heading.
+	dQFromAxisAndAngle(q, std::cos(h), 0, -std::sin(h), a);
+	dQtoR(q, turn);
+	for (dBodyID body : bodies_) {
+		const dReal* p = dBodyGetPosition(body);
+		dVector3 rel = {p[0] - pivot[0], p[1] - pivot[1], p[2] - pivot[2], 0}, moved;
+		dMultiply0_331(moved, turn, rel);
+		dBodySetPosition(body, pivot[0] + moved[0], pivot[1] + moved[1], pivot[2] + moved[2]);
+		dQuaternion now, turned;
+		const dReal* old = dBodyGetQuaternion(body);
+		for (int k = 0; k < 4; k++) now[k] = old[k];
+		dQMultiply0(turned, q, now);
+		dBodySetQuaternion(body, turned);
+	}
+	double lift = rest_low - lowest_point();
+	for (dBodyID body : bodies_) {
+		const dReal* p = dBodyGetPosition(body);
+		dBodySetPosition(body, p[0], p[1] + lift, p[2]);
 	}
 }
 
@@ -243,6 +308,12 @@ Pose World::pose(int body) const {
 	for (int k = 0; k < 3; k++) p.pos[k] = x[k];
 	for (int k = 0; k < 4; k++) p.quat[k] = q[k];
 	return p;
+}
+
+std::vector<int> World::collision_order() const {
+	std::vector<int> order;
+	for (int i = 0; i < dSpaceGetNumGeoms(space_); i++) order.push_back(int(intptr_t(dGeomGetData(dSpaceGetGeom(space_, i)))) - 1);
+	return order;
 }
 
 double World::mass(int body) const {

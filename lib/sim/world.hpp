@@ -40,8 +40,9 @@ public:
 	World(const World&) = delete;
 	World& operator=(const World&) = delete;
 
-	// Every body back to its starting pose, at rest, with no contacts.
-	void reset();
+	// Every body back to its starting pose, at rest, with no contacts; then
+	// the test's start applied (a tilt of the whole character, velocities).
+	void reset(const Start& start = Start());
 	// Collides, steps once and notes which bodies touch the ground.
 	void step();
 
@@ -61,8 +62,13 @@ public:
 	double mass(int body) const;
 	size_t body_count() const { return bodies_.size(); }
 	const CharacterSpec& character() const { return spec_; }
+	// Body index of each geom in the collision space's order (-1 the ground).
+	std::vector<int> collision_order() const;
 
 private:
+	void restore_collision_order();
+	void tilt(double heading_degrees, double angle_degrees);
+	double lowest_point() const;
 	static void near_callback(void* data, dGeomID a, dGeomID b);
 	void collide_pair(dGeomID a, dGeomID b);
 

@@ -70,6 +70,10 @@ check "--samples: initRecombinationFraction from crossover" test "$(grep -c '(op
 check "--samples: initMutationFraction from mutation" test "$(grep -E -c '\(op (grow|shrink|switch|cycle|copy)\)' "$T/fromsamples.sx")" -eq 12
 check "--samples: the rest random" test "$(grep -c '(op init-' "$T/fromsamples.sx")" -eq 12
 
+"$B/gp-evolve" -c "$C" -s 2 $small --samples "$T/best.sx" "$T/fromsamples" 2>/dev/null
+check "gp-evolve --samples starts from the samples" grep -q '(op crossover) (parents g1\.' "$T/fromsamples/syntax/text/gen-001.sx"
+check "and keeps them with the run" cmp -s "$T/best.sx" "$T/fromsamples/raw/text/samples.sx"
+
 # Thesis config (appendix B.2) is accepted as it is.
 check "a thesis config file is accepted" "$B/gp-init" -c tests/fixtures/thesis.cfg --character=quartic --population=4
 

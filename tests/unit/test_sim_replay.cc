@@ -1,0 +1,126 @@
+// Replays agree with scoring: an individual scores the same whatever was
+// scored before it in the process, in a reused world or a new one, through
+// an evaluator or a trace.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+
+#include "gp/ops.hpp"
+#include "gp/problem.hpp"
+#include "sim/physics.hpp"
+
+namespace {
+
+std::unique_ptr<sim::CharacterProblem> load_shipped(const std::string& name, long max_steps) {
+	gp::Config cfg;
+	cfg.set("maxSteps", std::to_string(max_steps), "test", 1, 1);
+	std::string path = gp::share_dir() + "/characters/" + name + ".sx";
+	std::vector<gp::Sexp> all = gp::parse_all(gp::read_file(path), path);
+	std::unique_ptr<gp::Problem> p = sim::load_character(all.at(0), path, cfg);
+	return std::unique_ptr<sim::CharacterProblem>(dynamic_cast<sim::CharacterProblem*>(p.release()));
+}
+
+std::vector<gp::Individual> random_individuals(const sim::CharacterProblem& p, int n) {
+	std::vector<gp::Individual> out;
+	for (int i = 0; i < n; i++) {
+		std::string id = gp::make_id(1, i);
+		gp::Rng rng(5, 1, id, "init");
+		gp::Individual ind = gp::random_individual(p.nodes(), p.controller_names(), rng, 40, i % 2 == 1);
+		ind.id = id;
+		out.push_back(ind);
+	}
+	return out;
+}
+
+gp::EvalContext context() {
+	gp::EvalContext c;
+	c.seed = 5, c.generation = 2, c.generations = 2;
+	return c;
+}
+
+// Scores (fitness, steps) by id, in the order given, with `score`.
+template <class Score>
+std::map<std::string, std::pair<double, long>> scores(const std::vector<gp::Individual>& inds,
+                                                      const std::vector<size_t>& order, Score score) {
+	std::map<std::string, std::pair<double, long>> out;
+	for (size_t i : order) {
+		gp::Score s = score(inds[i]);
+		out[inds[i].id] = {s.fitness, s.steps};
+	}
+	return out;
+}
+
+}  // namespace
+
+// The state a world keeps from one test to the next must be the state of a
+// new world: here, the order in which its collision space pairs geoms.
+TEST(SimReplay, ResetWorldCollidesInTheOrderOfANewOne) {
+	for (const char* name : {"creature", "biped-feet"}) {
+		auto p = load_shipped(name, 60);
+		sim::World fresh(p->character(), p->world_settings());
+		sim::World used(p->character(), p->world_settings());
+		std::vector<double> torques(p->character().angles.size(), 7.0);
+		for (int s = 0; s < 60; s++) {
+			used.add_torques(torques.data());
+			used.step();
+		}
+		used.reset();
+		EXPECT_EQ(used.collision_order(), fresh.collision_order()) << name;
+	}
+}
+
+TEST(SimReplay, EveryWayOfScoringGivesTheSameFitness) {
+	for (const char* name : {"creature", "biped-feet", "biped-balance-random"}) {
+		auto p = load_shipped(name, 150);
+		std::vector<gp::Individual> inds = random_individuals(*p, 6);
+		std::vector<size_t> forward{0, 1, 2, 3, 4, 5}, backward{5, 4, 3, 2, 1, 0}, shuffled{3, 0, 5, 1, 4, 2};
+
+		auto reused = p->make_evaluator();
+		auto one_world = scores(inds, forward, [&](const gp::Individual& i) { return reused->evaluate(i, context()); });
+		auto reused2 = p->make_evaluator();
+		auto backwards = scores(inds, backward, [&](const gp::Individual& i) { return reused2->evaluate(i, context()); });
+		auto fresh = scores(inds, shuffled, [&](const gp::Individual& i) { return p->make_evaluator()->evaluate(i, context()); });
+		auto fresh_problem = scores(inds, backward, [&](const gp::Individual& i) {
+			auto q = load_shipped(name, 150);
+			return q->make_evaluator()->evaluate(i, context());
+		});
+		auto traced = scores(inds, shuffled, [&](const gp::Individual& i) {
+			sim::Trace t;
+			gp::Score s = p->trace(i, context(), &t);
+			EXPECT_EQ(t.fitness, s.fitness);
+			return s;
+		});
+		// A world that stepped others before, then a trace, then the world again.
+		auto mixed = scores(inds, backward, [&](const gp::Individual& i) {
+			reused->evaluate(inds[(std::stoi(i.id.substr(4)) + 1) % inds.size()], context());
+			p->trace(inds[(std::stoi(i.id.substr(4)) + 2) % inds.size()], context(), nullptr);
+			return reused->evaluate(i, context());
+		});
+		EXPECT_EQ(one_world, backwards) << name;
+		EXPECT_EQ(one_world, fresh) << name;
+		EXPECT_EQ(one_world, fresh_problem) << name;
+		EXPECT_EQ(one_world, traced) << name;
+		EXPECT_EQ(one_world, mixed) << name;
+	}
+}
+
+TEST(SimReplay, TraceNamesTheMainBody) {
+	auto p = load_shipped("biped-feet", 20);
+	sim::Trace t;
+	p->trace(random_individuals(*p, 1)[0], context(), &t);
+	EXPECT_EQ(t.main, "pelvis");
+	std::string text;
+	sim::write_trace(text, t);
+	EXPECT_NE(text.find("(main pelvis)"), std::string::npos);
+	sim::Trace back = sim::read_trace(text, "t");
+	EXPECT_EQ(back.main, "pelvis");
+	EXPECT_EQ(back.main_index(), 0u);
+
+	// Optional on read; an unnamed main body is the first.
+	sim::Trace old = sim::read_trace("(trace (id a) (bodies (b box 1 1 1) (c box 1 1 1)))\n(frame 0 (b 0 0 0 1 0 0 0) (c 1 0 0 1 0 0 0))\n", "t");
+	EXPECT_EQ(old.main, "");
+	EXPECT_EQ(old.main_index(), 0u);
+	sim::Trace named = sim::read_trace("(trace (id a) (main c) (bodies (b box 1 1 1) (c box 1 1 1)))\n", "t");
+	EXPECT_EQ(named.main_index(), 1u);
+}
