@@ -206,12 +206,18 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 	return Outcome::Done;
 }
 
-static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names, std::vector<const gp::Tree*>& out) {
+// Finds the named trees and compiles them for the step loop: constant
+// subtrees folded, which changes no value, only how many nodes run a step.
+static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names, std::vector<gp::Tree>& compiled,
+                       std::vector<const gp::Tree*>& out) {
 	out.clear();
+	compiled.clear();
+	compiled.reserve(names.size());  // no reallocation: out points into it
 	for (const std::string& n : names) {
 		const gp::Controller* c = ind.controller(n);
 		if (!c || c->tree.nodes.empty()) return false;
-		out.push_back(&c->tree);
+		compiled.push_back(gp::fold_constants(c->tree));
+		out.push_back(&compiled.back());
 	}
 	return true;
 }
@@ -234,9 +240,9 @@ bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
 	measure_ = weight_ = 0;
 	unstable_trees_.clear();
 	std::vector<std::string> base = problem_.base_controller_names();
-	if (!blend) return find_trees(ind, base, trees_);
-	return find_trees(ind, set_controller_names(sets[0], base), trees_) &&
-	       find_trees(ind, set_controller_names(sets[1], base), unstable_trees_);
+	if (!blend) return find_trees(ind, base, compiled_, trees_);
+	return find_trees(ind, set_controller_names(sets[0], base), compiled_, trees_) &&
+	       find_trees(ind, set_controller_names(sets[1], base), unstable_compiled_, unstable_trees_);
 }
 
 gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace,

@@ -91,6 +91,7 @@ private:
 	World world_;
 	FitnessTracker tracker_;
 	std::vector<const gp::Tree*> trees_, unstable_trees_;  // the second only for a blend
+	std::vector<gp::Tree> compiled_, unstable_compiled_;   // what they point to
 	bool blending_ = false;
 	double measure_ = 0, weight_ = 0;  // of the current step
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;

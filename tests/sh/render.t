@@ -69,6 +69,7 @@ check "a run directory renders the same best individual" cmp -s "$T/dir.png" "$v
 check "-o takes an address whose format names the extension" test -f "$R/job/seq/visualisation/creature/batch-001/run-001/still/tif/$best.tif"
 "$G" --size 300x200 --grid 2x2 job:seq:evolution:creature.batch-001:run-001 2>"$T/err"
 check "--grid draws the best of the last generation in one image" test "$(size "$vis/grid-gen-002.png")" = 300x200
+check "--grid replays each of the four as gp-sim scored it" sh -c "! grep -q differs '$T/err'"
 fails_with 1 "names a batch, not a run" "a batch address is not a run" "$G" job:seq:evolution:creature.batch-001
 fails_with 1 '\.\.' "an address cannot climb out of the root" "$G" 'job:..:evolution:creature.batch-001:run-001'
 
