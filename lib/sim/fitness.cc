@@ -297,6 +297,30 @@ Interval range_of(const Program& p, const FitnessSpec& f, double phi) {
 	return st.back();
 }
 
+// The operators both evaluators share; false for a code that reads the
+// simulation (each evaluator handles those itself).
+static inline bool apply_operator(Code code, double* s, int& top) {
+	switch (code) {
+	case Code::Add: top--, s[top - 1] += s[top]; break;
+	case Code::Sub: top--, s[top - 1] -= s[top]; break;
+	case Code::Mul: top--, s[top - 1] *= s[top]; break;
+	case Code::Div: top--, s[top - 1] /= s[top]; break;
+	case Code::Neg: s[top - 1] = -s[top - 1]; break;
+	case Code::Min: top--, s[top - 1] = std::min(s[top - 1], s[top]); break;
+	case Code::Max: top--, s[top - 1] = std::max(s[top - 1], s[top]); break;
+	case Code::Abs: s[top - 1] = std::fabs(s[top - 1]); break;
+	case Code::Map: top -= 4, s[top - 1] = map_range(s[top - 1], s[top], s[top + 1], s[top + 2], s[top + 3]); break;
+	case Code::If: top -= 2, s[top - 1] = s[top - 1] != 0 ? s[top] : s[top + 1]; break;
+	case Code::Less: top--, s[top - 1] = s[top - 1] < s[top]; break;
+	case Code::Greater: top--, s[top - 1] = s[top - 1] > s[top]; break;
+	case Code::And: top--, s[top - 1] = s[top - 1] != 0 && s[top] != 0; break;
+	case Code::Or: top--, s[top - 1] = s[top - 1] != 0 || s[top] != 0; break;
+	case Code::Not: s[top - 1] = s[top - 1] == 0; break;
+	default: return false;
+	}
+	return true;
+}
+
 double run_constant(const Program& p, double phi) {
 	// A constant program reads nothing but phi.
 	std::vector<double> stack(size_t(std::max(p.depth, 1)));
@@ -306,22 +330,9 @@ double run_constant(const Program& p, double phi) {
 		switch (in.code) {
 		case Code::Num: s[top++] = in.value; break;
 		case Code::Phi: s[top++] = phi; break;
-		case Code::Add: top--, s[top - 1] += s[top]; break;
-		case Code::Sub: top--, s[top - 1] -= s[top]; break;
-		case Code::Mul: top--, s[top - 1] *= s[top]; break;
-		case Code::Div: top--, s[top - 1] /= s[top]; break;
-		case Code::Neg: s[top - 1] = -s[top - 1]; break;
-		case Code::Min: top--, s[top - 1] = std::min(s[top - 1], s[top]); break;
-		case Code::Max: top--, s[top - 1] = std::max(s[top - 1], s[top]); break;
-		case Code::Abs: s[top - 1] = std::fabs(s[top - 1]); break;
-		case Code::Map: top -= 4, s[top - 1] = map_range(s[top - 1], s[top], s[top + 1], s[top + 2], s[top + 3]); break;
-		case Code::If: top -= 2, s[top - 1] = s[top - 1] != 0 ? s[top] : s[top + 1]; break;
-		case Code::Less: top--, s[top - 1] = s[top - 1] < s[top]; break;
-		case Code::Greater: top--, s[top - 1] = s[top - 1] > s[top]; break;
-		case Code::And: top--, s[top - 1] = s[top - 1] != 0 && s[top] != 0; break;
-		case Code::Or: top--, s[top - 1] = s[top - 1] != 0 || s[top] != 0; break;
-		case Code::Not: s[top - 1] = s[top - 1] == 0; break;
-		default: s[top++] = 0; break;  // not reachable: rejected when compiled
+		default:
+			if (!apply_operator(in.code, s, top)) s[top++] = 0;  // not reachable: rejected when compiled
+			break;
 		}
 	}
 	return s[0];
@@ -578,7 +589,7 @@ FitnessSpec parse_fitness(const Sexp& form, const std::string& source, const std
 		}
 	}
 	if (!goal) throw InputError(source, form.line, form.col, "(fitness ...) needs a (goal NAME EXPR)");
-	if (f.tests.empty()) f.tests.push_back(TestSpec{"main", {}});
+	if (f.tests.empty()) f.tests.push_back(TestSpec{"main", {}, {}});
 	if (failure) check_failure_below_passing(f, *failure, source);
 	else if (!std::isfinite(f.lowest_passing(1)))
 		throw InputError(source, form.line, form.col,
@@ -594,7 +605,7 @@ FitnessSpec default_fitness(int main_body, long max_steps) {
 	p.code.push_back({Code::Pos, 2, 0, main_body});
 	p.depth = 1;
 	f.terms.push_back(p);
-	f.tests.push_back(TestSpec{"main", {}});
+	f.tests.push_back(TestSpec{"main", {}, {}});
 	f.has_failure = true;
 	f.failure.code.push_back({Code::Num, 0, 0, 0, 0, -1e9});
 	f.failure.depth = 1;
@@ -646,21 +657,7 @@ double FitnessTracker::run(const Program& p) {
 			break;
 		}
 		case Code::Inactive: s[top++] = inactive_[in.body]; break;
-		case Code::Add: top--, s[top - 1] += s[top]; break;
-		case Code::Sub: top--, s[top - 1] -= s[top]; break;
-		case Code::Mul: top--, s[top - 1] *= s[top]; break;
-		case Code::Div: top--, s[top - 1] /= s[top]; break;
-		case Code::Neg: s[top - 1] = -s[top - 1]; break;
-		case Code::Min: top--, s[top - 1] = std::min(s[top - 1], s[top]); break;
-		case Code::Max: top--, s[top - 1] = std::max(s[top - 1], s[top]); break;
-		case Code::Abs: s[top - 1] = std::fabs(s[top - 1]); break;
-		case Code::Map: top -= 4, s[top - 1] = map_range(s[top - 1], s[top], s[top + 1], s[top + 2], s[top + 3]); break;
-		case Code::If: top -= 2, s[top - 1] = s[top - 1] != 0 ? s[top] : s[top + 1]; break;
-		case Code::Less: top--, s[top - 1] = s[top - 1] < s[top]; break;
-		case Code::Greater: top--, s[top - 1] = s[top - 1] > s[top]; break;
-		case Code::And: top--, s[top - 1] = s[top - 1] != 0 && s[top] != 0; break;
-		case Code::Or: top--, s[top - 1] = s[top - 1] != 0 || s[top] != 0; break;
-		case Code::Not: s[top - 1] = s[top - 1] == 0; break;
+		default: apply_operator(in.code, s, top); break;
 		}
 	}
 	return s[0];
