@@ -1,7 +1,7 @@
 # The C++ libraries, the tools built from bin/*.cc, and GoogleTest binaries
 # from tests/unit/test_*.cc.  Every C++ program links the whole library.
 
-DEBS += libode-dev libosmesa6-dev libopenimageio-dev parallel
+DEBS += libode-dev libosmesa6-dev libopenimageio-dev parallel procps
 
 LIB_SRC  = $(wildcard lib/gp/*.cc lib/sim/*.cc lib/render/*.cc lib/*.cc)
 LIB_OBJ  = $(LIB_SRC:.cc=.o)
