@@ -34,6 +34,11 @@ check "unknown fields pass through unchanged" grep -q '(note "kept as is") (late
 printf '(ind (id a)\n ; a comment\n (gen 1)\n (ctl (f\n  (+ x 1))))\n' | "$B/gp-sim" -c "$C" >"$T/multi.sx"
 check "multi-line records with comments are read, one line written" test "$(wc -l <"$T/multi.sx")" -eq 1
 
+"$B/gp-sim" -c "$C" "$T/p1.sx" >/dev/null 2>"$T/quiet.err"
+check "no progress on stderr when it is not a terminal" test ! -s "$T/quiet.err"
+"$B/gp-sim" -c "$C" -v "$T/p1.sx" >/dev/null 2>"$T/loud.err"
+check "progress with -v" grep -q "60/60 scored" "$T/loud.err"
+
 # Selection and stats.
 "$B/gp-select" -c "$C" --best 5 "$T/s1.sx" >"$T/best.sx"
 check "--best 5 writes five" test "$(wc -l <"$T/best.sx")" -eq 5
