@@ -9,6 +9,7 @@
 
 #include "gp/evolve.hpp"
 #include "gp/ops.hpp"
+#include "gp/program.hpp"
 #include "gp/score.hpp"
 
 using Clock = std::chrono::steady_clock;
@@ -45,6 +46,18 @@ static int bench_eval() {
 	} while (elapsed < 1.0);
 	std::printf("eval\t%.3g node evaluations/s\tone point at a time (%zu-node trees on average, sink %g)\n",
 	            double(nodes) * rounds / elapsed, nodes / trees.size(), sink != 0 ? 1.0 : 0.0);
+	// Compiled programs, as the simulation step loop runs them.
+	std::vector<gp::Program> programs;
+	for (const auto& t : trees) programs.push_back(gp::compile(t));
+	rounds = 0;
+	t0 = Clock::now();
+	do {
+		for (int r = 0; r < 100; r++, rounds++)
+			for (const auto& p : programs) sink += gp::run(p, x, nullptr), x[0] += 1e-9;
+		elapsed = seconds_since(t0);
+	} while (elapsed < 1.0);
+	std::printf("eval\t%.3g node evaluations/s\tcompiled programs, one point at a time\n",
+	            double(nodes) * rounds / elapsed);
 	// The regression path: every node over a block of 20 points.
 	std::vector<double> xs(20), out(20);
 	for (int i = 0; i < 20; i++) xs[i] = -1 + 0.1 * i;

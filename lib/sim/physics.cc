@@ -138,16 +138,16 @@ void CharacterEvaluator::sense(long step) {
 
 // Runs one set of controllers into t, each torque clamped to its joint's
 // range; false on a non-finite output.
-bool CharacterEvaluator::run_set(const std::vector<const gp::Tree*>& trees, double* t) {
+bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* t) {
 	const double* in = inputs_.data();
 	size_t n = spec_.angles.size();
 	if (spec_.layout == Layout::Single) {
 		// Set nodes add into t; the sum per joint angle is clamped afterwards
 		// so that several set nodes cannot add up to superhuman strength.
 		std::fill(t, t + n, 0.0);
-		if (!std::isfinite(gp::evaluate(*trees[0], in, t))) return false;
+		if (!std::isfinite(gp::run(trees[0], in, t))) return false;
 	} else {
-		for (size_t a = 0; a < n; a++) t[a] = gp::evaluate(*trees[a], in, scratch_.data());
+		for (size_t a = 0; a < n; a++) t[a] = gp::run(trees[a], in, scratch_.data());
 	}
 	for (size_t a = 0; a < n; a++) {
 		if (!std::isfinite(t[a])) return false;
@@ -208,16 +208,13 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 
 // Finds the named trees and compiles them for the step loop: constant
 // subtrees folded, which changes no value, only how many nodes run a step.
-static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names, std::vector<gp::Tree>& compiled,
-                       std::vector<const gp::Tree*>& out) {
+static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names,
+                       std::vector<gp::Program>& out) {
 	out.clear();
-	compiled.clear();
-	compiled.reserve(names.size());  // no reallocation: out points into it
 	for (const std::string& n : names) {
 		const gp::Controller* c = ind.controller(n);
 		if (!c || c->tree.nodes.empty()) return false;
-		compiled.push_back(gp::fold_constants(c->tree));
-		out.push_back(&compiled.back());
+		out.push_back(gp::compile(c->tree));
 	}
 	return true;
 }
@@ -240,9 +237,9 @@ bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
 	measure_ = weight_ = 0;
 	unstable_trees_.clear();
 	std::vector<std::string> base = problem_.base_controller_names();
-	if (!blend) return find_trees(ind, base, compiled_, trees_);
-	return find_trees(ind, set_controller_names(sets[0], base), compiled_, trees_) &&
-	       find_trees(ind, set_controller_names(sets[1], base), unstable_compiled_, unstable_trees_);
+	if (!blend) return find_trees(ind, base, trees_);
+	return find_trees(ind, set_controller_names(sets[0], base), trees_) &&
+	       find_trees(ind, set_controller_names(sets[1], base), unstable_trees_);
 }
 
 gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace,
@@ -260,8 +257,8 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 	// A watcher sees every sensor.
 	std::fill(used_.begin(), used_.end(), observer != nullptr);
 	for (const auto* set : {&trees_, &unstable_trees_})
-		for (const gp::Tree* t : *set)
-			for (const gp::Node& n : t->nodes)
+		for (const gp::Program& p : *set)
+			for (const gp::Node& n : p.tree.nodes)
 				if (n.op == gp::Op::Input && n.index < used_.size()) used_[n.index] = 1;
 	std::unique_lock<std::mutex> turn(quick_step_turn, std::defer_lock);
 	if (problem_.world_settings().quick) turn.lock();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gp/problem.hpp"
+#include "gp/program.hpp"
 #include "sim/character.hpp"
 #include "sim/trace.hpp"
 #include "sim/world.hpp"
@@ -83,15 +84,15 @@ private:
 	                 Trace* trace, const StepObserver* observer);
 	void sense(long step);
 	bool control();
-	bool run_set(const std::vector<const gp::Tree*>& trees, double* torques);
+	bool run_set(const std::vector<gp::Program>& trees, double* torques);
 	bool choose_trees(const gp::Individual& ind);
 
 	const CharacterProblem& problem_;
 	const CharacterSpec& spec_;
 	World world_;
 	FitnessTracker tracker_;
-	std::vector<const gp::Tree*> trees_, unstable_trees_;  // the second only for a blend
-	std::vector<gp::Tree> compiled_, unstable_compiled_;   // what they point to
+	// The controllers compiled for the step loop; the second set only for a blend.
+	std::vector<gp::Program> trees_, unstable_trees_;
 	bool blending_ = false;
 	double measure_ = 0, weight_ = 0;  // of the current step
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "gp/ops.hpp"
+#include "gp/program.hpp"
 #include "gp/tree.hpp"
 
 namespace {
@@ -117,6 +118,48 @@ TEST(FoldConstants, SameValuesFewerNodes) {
 		}
 	}
 	EXPECT_LT(after, before);  // random trees hold constant subtrees
+}
+
+TEST(Program, RunsExactlyAsTheTreeEvaluates) {
+	gp::NodeSet set = two_inputs();
+	int compared = 0;
+	size_t nodes = 0, instructions = 0;
+	for (int i = 0; i < 400; i++) {
+		gp::Rng rng(6, 1, std::to_string(i), "t");
+		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 120) : gp::grow_tree(set, rng, 120);
+		gp::Program p = gp::compile(t);
+		ASSERT_TRUE(p.pure);
+		nodes += t.size(), instructions += p.code.size();
+		for (double x : {-2.0, -0.5, 0.0, 1e-7, 0.3, 4.0}) {
+			double in[2] = {x, x - 1};
+			ASSERT_TRUE(same_double(gp::run(p, in, nullptr), gp::evaluate(t, in, nullptr))) << "tree " << i << " x " << x;
+			compared++;
+		}
+	}
+	EXPECT_EQ(compared, 2400);
+	EXPECT_LT(instructions, nodes * 3 / 4);  // leaves fused into their parents
+}
+
+TEST(Program, DeepTreesUseAStackBigEnough) {
+	gp::NodeSet set = two_inputs();
+	// (+ (+ (+ ... x) x) x) nested on the second input, so nothing fuses away the depth.
+	std::string text = "x";
+	for (int i = 0; i < 300; i++) text = "(- (* x y) " + text + ")";
+	gp::Tree t = parse(set, text);
+	gp::Program p = gp::compile(t);
+	double in[2] = {1.5, 2};
+	EXPECT_TRUE(same_double(gp::run(p, in, nullptr), gp::evaluate(t, in, nullptr)));
+}
+
+TEST(Program, SideEffectsRunAsTheTree) {
+	gp::NodeSet set = two_inputs();
+	set.add_set("Set", "set", "a", 0);
+	gp::Tree t = parse(set, "(+ (set a x) (iflz y (set a 1) (set a 2)))");
+	gp::Program p = gp::compile(t);
+	EXPECT_FALSE(p.pure);
+	double in[2] = {3, -1}, act[1] = {0};
+	EXPECT_EQ(gp::run(p, in, act), 4);
+	EXPECT_EQ(act[0], 4);  // 3, then only the branch taken
 }
 
 }  // namespace

@@ -1,0 +1,140 @@
+#include "gp/program.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gp {
+
+namespace {
+
+// Binary functions: name, and the value from first input a and second b.
+#define GP_BINARY(X)                                             \
+	X(add, a + b)                                                \
+	X(sub, a - b)                                                \
+	X(mul, a * b)                                                \
+	X(div, std::fabs(b) < 1e-6 ? 1.0 : a / b)                    \
+	X(max, std::max(a, b))                                       \
+	X(min, std::min(a, b))                                       \
+	X(fmod, std::fabs(b) < 1e-6 ? a : std::fmod(a, b))
+
+// Every binary function comes in five forms: both inputs on the stack, or
+// one of them a constant (k) or an input (i), first (f) or second (s).
+enum Code : uint8_t {
+	push_const,
+	push_input,
+	op_sin,
+	op_cos,
+	op_iflz,
+#define GP_CODES(name, expr) op_##name, op_##name##_fk, op_##name##_fi, op_##name##_sk, op_##name##_si,
+	GP_BINARY(GP_CODES)
+#undef GP_CODES
+	code_count
+};
+
+Code binary_base(Op op) {
+	switch (op) {
+	case Op::Add: return op_add;
+	case Op::Sub: return op_sub;
+	case Op::Mul: return op_mul;
+	case Op::Div: return op_div;
+	case Op::Max: return op_max;
+	case Op::Min: return op_min;
+	case Op::Fmod: return op_fmod;
+	default: return code_count;
+	}
+}
+
+bool is_leaf(const Node& n) { return n.op == Op::Const || n.op == Op::Input; }
+
+Instruction leaf_instruction(uint8_t code, const Node& n) { return Instruction{code, n.index, n.value}; }
+
+// Emits the subtree at i in evaluation order (last input first, as the
+// stack evaluator of tree.cc does); returns the stack slots it needs.
+size_t emit(const Tree& t, size_t i, std::vector<Instruction>& out) {
+	const Node& n = t.nodes[i];
+	if (n.op == Op::Const) return out.push_back(Instruction{push_const, 0, n.value}), 1;
+	if (n.op == Op::Input) return out.push_back(Instruction{push_input, n.index, 0}), 1;
+	if (n.op == Op::Sin || n.op == Op::Cos) {
+		size_t d = emit(t, i + 1, out);
+		out.push_back(Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0, 0});
+		return d;
+	}
+	size_t first = i + 1, second = first + t.nodes[first].size;
+	if (n.op == Op::Iflz) {
+		size_t third = second + t.nodes[second].size;
+		size_t d3 = emit(t, third, out), d2 = emit(t, second, out), d1 = emit(t, first, out);
+		out.push_back(Instruction{op_iflz, 0, 0});
+		return std::max({d3, d2 + 1, d1 + 2});
+	}
+	uint8_t base = binary_base(n.op);
+	const Node &a = t.nodes[first], &b = t.nodes[second];
+	if (is_leaf(a)) {
+		size_t d = emit(t, second, out);
+		out.push_back(leaf_instruction(uint8_t(base + (a.op == Op::Const ? 1 : 2)), a));
+		return d;
+	}
+	if (is_leaf(b)) {
+		size_t d = emit(t, first, out);
+		out.push_back(leaf_instruction(uint8_t(base + (b.op == Op::Const ? 3 : 4)), b));
+		return d;
+	}
+	size_t d2 = emit(t, second, out), d1 = emit(t, first, out);
+	out.push_back(Instruction{base, 0, 0});
+	return std::max(d2, d1 + 1);
+}
+
+}  // namespace
+
+Program compile(const Tree& t) {
+	Program p;
+	p.tree = fold_constants(t);
+	p.pure = !p.tree.side_effects;
+	if (p.pure && !p.tree.nodes.empty()) p.depth = emit(p.tree, 0, p.code);
+	return p;
+}
+
+double run(const Program& p, const double* in, double* actuators) {
+	if (!p.pure || p.code.empty()) return evaluate(p.tree, in, actuators);
+	constexpr size_t small = 64;
+	double local[small];
+	std::vector<double> big;
+	double* sp = local;  // the stack below the top, which lives in a register
+	if (p.depth > small) big.resize(p.depth), sp = big.data();
+	double top = 0;
+	const Instruction* ip = p.code.data();
+	const Instruction* const end = ip + p.code.size();
+	// Threaded dispatch (GCC's labels as values): one indirect jump each.
+	static void* const jump[code_count] = {
+	    &&l_push_const, &&l_push_input, &&l_sin, &&l_cos, &&l_iflz,
+#define GP_LABELS(name, expr) &&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si,
+	    GP_BINARY(GP_LABELS)
+#undef GP_LABELS
+	};
+#define NEXT                         \
+	do {                             \
+		if (++ip == end) return top; \
+		goto* jump[ip->code];        \
+	} while (0)
+	goto* jump[ip->code];
+l_push_const: *sp++ = top, top = ip->value; NEXT;
+l_push_input: *sp++ = top, top = in[ip->index]; NEXT;
+l_sin: top = std::sin(top); NEXT;
+l_cos: top = std::cos(top); NEXT;
+l_iflz: {
+	double then = sp[-1], otherwise = sp[-2];
+	sp -= 2;
+	top = top < 0 ? then : otherwise;
+	NEXT;
+}
+#define GP_HANDLERS(name, expr)                                          \
+	l_##name : { double a = top, b = *--sp; top = expr; NEXT; }          \
+	l_##name##_fk : { double a = ip->value, b = top; top = expr; NEXT; } \
+	l_##name##_fi : { double a = in[ip->index], b = top; top = expr; NEXT; } \
+	l_##name##_sk : { double a = top, b = ip->value; top = expr; NEXT; } \
+	l_##name##_si : { double a = top, b = in[ip->index]; top = expr; NEXT; }
+	GP_BINARY(GP_HANDLERS)
+#undef GP_HANDLERS
+#undef NEXT
+}
+
+}  // namespace gp

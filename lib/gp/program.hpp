@@ -1,0 +1,29 @@
+// A tree compiled for evaluation in a loop (every simulation step): its
+// constant subtrees folded, and each binary function fused with an operand
+// that is a leaf, so a leaf costs no dispatch of its own.  Running a Program
+// gives exactly the value (and side effects) of evaluating its tree.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "gp/tree.hpp"
+
+namespace gp {
+
+struct Instruction {
+	uint8_t code;
+	uint16_t index;  // input slot of a fused or pushed input
+	double value;    // constant of a fused or pushed constant
+};
+
+struct Program {
+	std::vector<Instruction> code;  // pure trees: run in order on a value stack
+	Tree tree;                      // trees with side effects run as trees
+	bool pure = true;
+	size_t depth = 0;               // stack slots needed
+};
+
+Program compile(const Tree& t);
+double run(const Program& p, const double* inputs, double* actuators);
+
+}  // namespace gp
