@@ -57,17 +57,6 @@ is_address() {
 	return 1
 }
 
-# atomic_write FILE: copies stdin to FILE through a temporary beside it.
-atomic_write() {
-	_tmp="$1.tmp.$$"
-	if cat >"$_tmp"; then
-		mv -f "$_tmp" "$1"
-	else
-		rm -f "$_tmp"
-		return 1
-	fi
-}
-
 # progress MESSAGE: on stderr when it is a terminal or with -v.
 progress() {
 	if [ "$verbose" = 1 ] || [ -t 2 ]; then
