@@ -107,6 +107,9 @@ check "two terms from a run directory" test "$(size "$T/two.png")" = 300x500
 fails_with 1 "no term 'speed'" "an unknown term is named" "$P" -t speed -o "$T/p.png" job:seq:evolution:creature.batch-002
 fails_with 2 "no output" "a batch without -o is bad usage" "$P" job:seq:evolution:creature.batch-002
 fails_with 1 "neither a run" "a directory without tables is refused" "$P" -o "$T/p.png" "$T"
+"$P" -t fitness -o job:seq:visualisation:creature.batch-002:run-001:plot:png job:seq:evolution:creature.batch-002
+check "gp-plot -o takes a visualisation address" test -s "$R/job/seq/visualisation/creature/batch-002/run-001/plot/png/fitness.png"
+check "gp-plot --help" sh -c "'$P' --help | grep -q '^usage: gp-plot'"
 check "gp-plot runs under dash" dash "$P" --size 200x100 -o "$T/dash.png" job:seq:evolution:creature.batch-002
 
 done_testing
