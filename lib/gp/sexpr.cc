@@ -103,9 +103,16 @@ void Reader::skip_space() {
 	}
 }
 
-static bool is_delimiter(char c) {
-	return c == '(' || c == ')' || c == ';' || c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
-}
+// Characters that end an atom, as a table: the reader's inner loop.
+struct Delimiters {
+	bool is[256] = {};
+	Delimiters() {
+		for (unsigned char c : {'(', ')', ';', ' ', '\t', '\n', '\r', '\f', '\v'}) is[c] = true;
+	}
+};
+static const Delimiters delimiters;
+
+static inline bool is_delimiter(char c) { return delimiters.is[static_cast<unsigned char>(c)]; }
 
 Token Reader::next_token() {
 	skip_space();

@@ -41,15 +41,28 @@ void NodeSet::add_standard() {
 	    {"Cos", "cos", Op::Cos, 1},     {"Max", "max", Op::Max, 2},  {"Min", "min", Op::Min, 2},
 	    {"Fmod", "fmod", Op::Fmod, 2},  {"Const", "", Op::Const, 0},
 	};
-	for (const S& s : standard) kinds_.push_back(NodeKind{s.cfg, s.sym, "", s.op, s.arity, 0, true});
+	for (const S& s : standard) add(NodeKind{s.cfg, s.sym, "", s.op, s.arity, 0, true});
+}
+
+void NodeSet::add(NodeKind k) {
+	size_t at = kinds_.size();
+	if (k.op != Op::Const) by_symbol_[k.symbol].push_back(at);
+	std::vector<int>* slots = k.op == Op::Input ? &by_input_ : k.op == Op::Set ? &by_set_ : nullptr;
+	if (slots) {
+		if (slots->size() <= size_t(k.index)) slots->resize(size_t(k.index) + 1, -1);
+		if ((*slots)[size_t(k.index)] < 0) (*slots)[size_t(k.index)] = int(at);
+	} else if (by_op_[size_t(k.op)] < 0) {
+		by_op_[size_t(k.op)] = int(at);
+	}
+	kinds_.push_back(std::move(k));
 }
 
 void NodeSet::add_input(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
-	kinds_.push_back(NodeKind{config_name, symbol, param, Op::Input, 0, index, true});
+	add(NodeKind{config_name, symbol, param, Op::Input, 0, index, true});
 }
 
 void NodeSet::add_set(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
-	kinds_.push_back(NodeKind{config_name, symbol, param, Op::Set, 1, index, true});
+	add(NodeKind{config_name, symbol, param, Op::Set, 1, index, true});
 }
 
 bool NodeSet::enable(const std::string& config_name, bool on) {
@@ -100,14 +113,21 @@ Node NodeSet::make(const NodeKind& k, Rng& rng) const {
 }
 
 const NodeKind* NodeSet::kind_of(const Node& n) const {
-	for (const NodeKind& k : kinds_)
-		if (k.op == n.op && (k.op != Op::Input && k.op != Op::Set ? true : k.index == n.index)) return &k;
-	return nullptr;
+	int at = -1;
+	if (n.op == Op::Input || n.op == Op::Set) {
+		const std::vector<int>& slots = n.op == Op::Input ? by_input_ : by_set_;
+		if (n.index < slots.size()) at = slots[n.index];
+	} else {
+		at = by_op_[size_t(n.op)];
+	}
+	return at < 0 ? nullptr : &kinds_[size_t(at)];
 }
 
 const NodeKind* NodeSet::lookup(std::string_view symbol, std::string_view param, bool has_param) const {
-	for (const NodeKind& k : kinds_) {
-		if (k.op == Op::Const || k.symbol != symbol) continue;
+	auto it = by_symbol_.find(std::string(symbol));
+	if (it == by_symbol_.end()) return nullptr;
+	for (size_t at : it->second) {
+		const NodeKind& k = kinds_[at];
 		if (has_param ? k.param == param : k.param.empty()) return &k;
 	}
 	return nullptr;
@@ -133,24 +153,31 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 				if (!std::isfinite(v)) throw r.error(tok, "constant '" + std::string(tok.text) + "' is not finite");
 				t.nodes.push_back(Node{Op::Const, 0, 0, 1, v});
 			} else {
-				std::string text(tok.text);
 				const NodeKind* k = lookup(tok.text, "", false);
-				if (!k) throw r.error(tok, "unknown node '" + text + "'");
-				if (k->arity != 0) throw r.error(tok, "node '" + text + "' takes " + inputs_text(k->arity) + "; write it as a list");
+				if (!k) throw r.error(tok, "unknown node '" + std::string(tok.text) + "'");
+				if (k->arity != 0)
+					throw r.error(tok, "node '" + std::string(tok.text) + "' takes " + inputs_text(k->arity) +
+					                       "; write it as a list");
 				t.nodes.push_back(Node{k->op, 0, uint16_t(k->index), 1, 0});
 			}
 		} else if (tok.kind == Token::Open) {
 			Token sym = r.next_token();
 			if (sym.kind != Token::Atom) throw r.error(sym, "expected a node name after '('");
 			const NodeKind* k = nullptr;
-			Token param = r.peek_token();
-			if (param.kind == Token::Atom && (k = lookup(sym.text, param.text, true))) r.next_token();
-			if (!k) k = lookup(sym.text, "", false);
+			auto kinds = by_symbol_.find(std::string(sym.text));
+			bool takes_param = false;
+			if (kinds != by_symbol_.end())
+				for (size_t at : kinds->second) takes_param |= !kinds_[at].param.empty();
+			// Only a kind that takes a parameter needs the next token.
+			Token param{Token::End, {}, 0, 0};
+			if (takes_param) {
+				param = r.peek_token();
+				if (param.kind == Token::Atom && (k = lookup(sym.text, param.text, true))) r.next_token();
+			}
+			if (!k && kinds != by_symbol_.end()) k = lookup(sym.text, "", false);
 			if (!k) {
 				// Name the parameter only for kinds that take one: "(joint ankle.x)".
 				std::string what(sym.text);
-				bool takes_param = false;
-				for (const NodeKind& kind : kinds_) takes_param |= kind.symbol == sym.text && !kind.param.empty();
 				if (takes_param && param.kind == Token::Atom) what += " " + std::string(param.text);
 				throw r.error(sym, "unknown node '" + what + "'");
 			}

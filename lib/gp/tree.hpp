@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "gp/rng.hpp"
@@ -85,7 +86,13 @@ public:
 
 private:
 	const NodeKind* lookup(std::string_view symbol, std::string_view param, bool has_param) const;
+	void add(NodeKind k);
 	std::vector<NodeKind> kinds_;
+	// Indexes into kinds_, so reading and writing large streams does not
+	// scan the kinds for every node.
+	std::unordered_map<std::string, std::vector<size_t>> by_symbol_;
+	std::vector<int> by_op_ = std::vector<int>(16, -1);       // functions and Const
+	std::vector<int> by_input_, by_set_;                      // by sensor / actuator slot
 };
 
 // Evaluates a tree.  Iflz evaluates only the branch it returns; Set nodes
