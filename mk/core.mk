@@ -35,3 +35,4 @@ bench/%: bench/%.o $(LIBGP)
 SCRIPTS += bin/gp-evolve
 SCRIPTS += bin/gp-batch
 MANPAGES += share/man/man1/gp-batch.1
+MANPAGES += share/man/man7/gp-toolkit.7
