@@ -180,42 +180,34 @@ def _reachable(real_root, path, is_link):
     return not is_link or inside(real_root, os.path.realpath(path))
 
 
-def children(root, parent, warn=warn_escape):
-    """Sorted names of the subdirectories of a directory that addresses can spell."""
+def _entries(root, levels, keep, warn):
+    """Sorted names of the entries of one directory that keep() accepts,
+    leaving out (with a warning) links that lead outside the root."""
     real_root = os.path.realpath(root)
-    found = []
-    try:
-        entries = list(os.scandir(os.path.join(root, *parent)))
-    except OSError:
-        return found
-    for entry in entries:
-        if not is_name(entry.name) or not entry.is_dir():
-            continue
-        if not _reachable(real_root, entry.path, entry.is_symlink()):
-            if warn:
-                warn(tuple(parent) + (entry.name,))
-            continue
-        found.append(entry.name)
-    return sorted(found)
-
-
-def files(root, levels, warn=warn_escape):
-    """Sorted names of the files (not directories) in one directory."""
-    real_root = os.path.realpath(root)
-    found = []
     try:
         entries = list(os.scandir(os.path.join(root, *levels)))
     except OSError:
-        return found
+        return []
+    found = []
     for entry in entries:
-        if entry.is_dir():
+        if not keep(entry):
             continue
-        if entry.is_symlink() and not _reachable(real_root, entry.path, True):
+        if not _reachable(real_root, entry.path, entry.is_symlink()):
             if warn:
                 warn(tuple(levels) + (entry.name,))
             continue
         found.append(entry.name)
     return sorted(found)
+
+
+def children(root, parent, warn=warn_escape):
+    """Sorted names of the subdirectories of a directory that addresses can spell."""
+    return _entries(root, parent, lambda e: is_name(e.name) and e.is_dir(), warn)
+
+
+def files(root, levels, warn=warn_escape):
+    """Sorted names of the files (not directories) in one directory."""
+    return _entries(root, levels, lambda e: not e.is_dir(), warn)
 
 
 def level_regex(pattern):

@@ -14,16 +14,12 @@
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "sim/trace.hpp"
+#include "render_fixture.hpp"
 
 using namespace render;
 namespace fs = std::filesystem;
 
 namespace {
-
-sim::Trace fixture(const std::string& name) {
-	std::string path = "tests/fixtures/render/" + name;
-	return sim::read_trace(gp::read_file(path), path);
-}
 
 int distance(Colour a, Colour b) { return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b); }
 

@@ -11,16 +11,12 @@
 #include "render/obj_export.hpp"
 #include "render/renderer.hpp"
 #include "sim/trace.hpp"
+#include "render_fixture.hpp"
 
 using namespace render;
 namespace fs = std::filesystem;
 
 namespace {
-
-sim::Trace fixture(const std::string& name) {
-	std::string path = "tests/fixtures/render/" + name;
-	return sim::read_trace(gp::read_file(path), path);
-}
 
 struct ObjCounts {
 	int objects = 0, vertices = 0, faces = 0;
