@@ -130,6 +130,8 @@ check "remote hosts: same population" cmp -s "$T/local/syntax/text/population.sx
 check "remote hosts: same stats" cmp -s "$T/local/statistics/text/penalty.txt" "$T/remote/statistics/text/penalty.txt"
 check "both remote hosts were used" test "$(sort -u "$T/ssh.log" | wc -l)" -eq 2
 
+GP_DATA_ROOT="$T/with space" "$B/gp-batch" -c "$C" -n 2 -j 2 --population=30 --generations=2 lab:dev:evolution:quartic 2>/dev/null
+check "a data root whose path has a space" test "$(awk '$2 == 2' "$T/with space/lab/dev/evolution/quartic/batch-001/data/statistics/text/summary.txt" | wc -l)" -eq 2
 check "gp-batch --help" sh -c "'$B/gp-batch' --help | grep -q '^usage: gp-batch'"
 check "gp-batch --version" sh -c "'$B/gp-batch' --version | grep -q '^gp-batch (gp toolkit) [0-9]'"
 fails_with 2 "no batch address" "gp-batch without an address is a usage error" "$B/gp-batch" -c "$C" -n 1
