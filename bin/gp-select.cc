@@ -11,7 +11,8 @@ static const char usage[] =
     "island groups, merged and dealt out again every groupGenerations), or\n"
     "with --best N the N fittest, best first.  With --crowd PARENTS the input\n"
     "is scored crowding children: each meets its nearer parent and the fitter\n"
-    "survives.  --stats appends Penalty lines of what is written.\n";
+    "survives.  --stats appends a Penalty line for every individual of the\n"
+    "population (after the crowding replacement, with --crowd).\n";
 
 static void append_stats(const std::string& path, const std::vector<gp::Individual>& pop,
                          const std::vector<std::string>& terms, int cycle) {
