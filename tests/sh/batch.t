@@ -47,6 +47,12 @@ check "crowding never loses the best" awk -v a="$best_after" -v b="$best_parent"
 check "survivors name the parent they were" test "$(grep -c '(op survivor) (parents g1\.' "$T/c2w.sx")" -gt 0
 check "after crowdGenerations the usual operators return" grep -q '(op crossover)' "$T/crowd/syntax/text/population.sx"
 
+# gp-evolve given a run address works in the data root.
+"$B/gp-evolve" -c "$C" -s 1 --population=30 --generations=2 lab:solo:evolution:quartic.batch-001:run-001 2>/dev/null
+check "gp-evolve takes a run address" test -s "$GP_DATA_ROOT/lab/solo/evolution/quartic/batch-001/run-001/syntax/text/final.sx"
+fails_with 1 "level 5" "gp-evolve refuses a bad address level" "$B/gp-evolve" -c "$C" "lab:solo:evolution:quartic.ba!tch:run-001"
+fails_with 1 "plain words" "gp-evolve refuses an address that climbs out of the root" "$B/gp-evolve" -c "$C" "lab:..:evolution:quartic.batch-001:run-001"
+
 # A batch in the data root.
 addr=lab:dev:evolution:quartic
 small="--population=50 --generations=5"
