@@ -132,11 +132,14 @@ void draw_ground(const Bounds& b, double far_extent) {
 	glShadeModel(GL_SMOOTH);
 	// Plain ground out to the far distance, the checks drawn over it: a
 	// separate ring around the checks would leave pixel cracks where their
-	// edges meet.
+	// edges meet.  The plain quad writes no depth: its interpolated depth,
+	// over a quad this large, is too coarse to lose reliably to the checks.
+	glDepthMask(GL_FALSE);
 	glBegin(GL_QUADS);
 	set_colour(plain);
 	ground_rect(cx - far_extent, cz - far_extent, cx + far_extent, cz + far_extent);
 	glEnd();
+	glDepthMask(GL_TRUE);
 	glEnable(GL_POLYGON_OFFSET_FILL);
 	glPolygonOffset(-1, -2);
 	glBegin(GL_QUADS);

@@ -88,6 +88,23 @@ check "the mismatching individual is still drawn" test -f "$T/e.png"
 "$G" -c "$run/raw/text/config.cfg" -s 5 -g 2 --size 64x36 -o "$T/o.png" - <"$T/one.sx" 2>"$T/err"
 check "a record on standard input replays without a warning" test ! -s "$T/err"
 
+# The checked ground stays checked under the motion whatever the view: a
+# pushed, falling biped once lost its checks to the plain ground behind them.
+"$B/gp-sim" -c "$S/configs/biped-balance-blend.cfg" -g 20 --trace "$T/fall.trace" "$S/blends/walk-balance.sx" >/dev/null
+"$G" --trace "$T/fall.trace" --test 1 --size 320x180 -o "$T/fall.png"
+oiiotool "$T/fall.png" --cut 120x40+0+140 -o "$T/fall-ground.ppm"
+python3 - "$T/fall-ground.ppm" <<'PY'
+import sys
+data = open(sys.argv[1], "rb").read()
+# Binary PPM: magic, width, height, maxval, then RGB bytes.
+fields = data.split(None, 4)
+pixels = fields[4]
+colours = {tuple(pixels[i:i + 3]) for i in range(0, len(pixels) - 2, 3)}
+lum = sorted(sum(c) for c in colours)
+sys.exit(0 if lum[-1] - lum[0] > 20 else 1)
+PY
+check "the ground under a falling biped shows its checks" test $? -eq 0
+
 # Plots.
 P=$B/gp-plot
 check "gp-plot --version" sh -c "'$P' --version | grep -qx 'gp-plot (gp toolkit) 0.1.0'"
