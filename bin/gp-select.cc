@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
 		} else if (cli.has("--best")) {
 			long n = cli.get_int("--best");
 			if (n < 0) throw gp::UsageError("--best needs a count of 0 or more");
-			out = gp::ranked(pop);
+			out = gp::ranked(std::move(pop));
 			if (long(out.size()) > n) out.resize(n);
 		} else {
 			out = gp::tournament_select(gp::regroup(pop, cli.cfg, gen), cli.cfg, gen + 1);

@@ -310,9 +310,14 @@ std::string stats_lines(const std::vector<Individual>& pop, const std::vector<st
 		for (const std::string& t : terms) out += ' ' + t;
 		out += " fitness\n";
 	}
-	std::vector<Individual> sorted = ranked(pop);
+	// Rank pointers: the records themselves are large to copy.
+	std::vector<const Individual*> sorted;
+	sorted.reserve(pop.size());
+	for (const Individual& ind : pop) sorted.push_back(&ind);
+	std::sort(sorted.begin(), sorted.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
 	std::map<int, long> rank;
-	for (const Individual& ind : sorted) {
+	for (const Individual* p : sorted) {
+		const Individual& ind = *p;
 		out += "Penalty " + std::to_string(cycle) + ' ' + std::to_string(ind.group) + ' ' + std::to_string(ind.gen) + ' ' +
 		       std::to_string(++rank[ind.group]);
 		for (const auto& t : ind.terms) out += ' ', append_number(out, t.second);
