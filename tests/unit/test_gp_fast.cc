@@ -9,16 +9,10 @@
 #include "gp/ops.hpp"
 #include "gp/program.hpp"
 #include "gp/tree.hpp"
+#include "gp_fixture.hpp"
 
 namespace {
 
-gp::NodeSet two_inputs() {
-	gp::NodeSet set;
-	set.add_standard();
-	set.add_input("Input", "x", "", 0);
-	set.add_input("Input", "y", "", 1);
-	return set;
-}
 
 // The recursive evaluator, reached by marking a pure tree as side-effecting.
 double recursive(const gp::Tree& t, const double* in) {
@@ -31,7 +25,7 @@ double recursive(const gp::Tree& t, const double* in) {
 bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
 
 TEST(FastEval, PureEvaluatorMatchesRecursiveBitForBit) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	int compared = 0;
 	for (int i = 0; i < 300; i++) {
 		gp::Rng rng(3, 1, std::to_string(i), "t");
@@ -47,7 +41,7 @@ TEST(FastEval, PureEvaluatorMatchesRecursiveBitForBit) {
 }
 
 TEST(FastEval, PointsMatchOnePointAtATime) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	std::vector<double> xs, ys;
 	for (int j = 0; j < 75; j++) xs.push_back(-2 + 0.05 * j), ys.push_back(std::sin(j));
 	const double* cols[2] = {xs.data(), ys.data()};
@@ -64,7 +58,7 @@ TEST(FastEval, PointsMatchOnePointAtATime) {
 }
 
 TEST(FastEval, PointsOfASideEffectingTreeStillEvaluate) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	set.add_set("Set", "set", "a", 0);
 	gp::Reader r("(set a (+ x y))", "t");
 	gp::Tree t = set.parse(r, r.next_token());
@@ -82,7 +76,7 @@ gp::Tree parse(const gp::NodeSet& set, const std::string& text) {
 }
 
 TEST(FoldConstants, FoldsInputFreeSubtrees) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	gp::Tree t = parse(set, "(+ (* 2 3) (- x (/ 1 4)))");
 	gp::Tree f = gp::fold_constants(t);
 	std::string text;
@@ -91,7 +85,7 @@ TEST(FoldConstants, FoldsInputFreeSubtrees) {
 }
 
 TEST(FoldConstants, ConstantConditionKeepsOnlyTheBranchTaken) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	set.add_set("Set", "set", "a", 0);
 	gp::Tree t = parse(set, "(iflz (- 1 2) (set a x) (set a y))");
 	gp::Tree f = gp::fold_constants(t);
@@ -104,7 +98,7 @@ TEST(FoldConstants, ConstantConditionKeepsOnlyTheBranchTaken) {
 }
 
 TEST(FoldConstants, SameValuesFewerNodes) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	size_t before = 0, after = 0;
 	for (int i = 0; i < 300; i++) {
 		gp::Rng rng(5, 1, std::to_string(i), "t");
@@ -121,7 +115,7 @@ TEST(FoldConstants, SameValuesFewerNodes) {
 }
 
 TEST(Program, RunsExactlyAsTheTreeEvaluates) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	int compared = 0;
 	size_t nodes = 0, instructions = 0;
 	for (int i = 0; i < 400; i++) {
@@ -141,7 +135,7 @@ TEST(Program, RunsExactlyAsTheTreeEvaluates) {
 }
 
 TEST(Program, DeepTreesUseAStackBigEnough) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	// (+ (+ (+ ... x) x) x) nested on the second input, so nothing fuses away the depth.
 	std::string text = "x";
 	for (int i = 0; i < 300; i++) text = "(- (* x y) " + text + ")";
@@ -152,7 +146,7 @@ TEST(Program, DeepTreesUseAStackBigEnough) {
 }
 
 TEST(Program, SideEffectsRunAsTheTree) {
-	gp::NodeSet set = two_inputs();
+	gp::NodeSet set = standard_xy();
 	set.add_set("Set", "set", "a", 0);
 	gp::Tree t = parse(set, "(+ (set a x) (iflz y (set a 1) (set a 2)))");
 	gp::Program p = gp::compile(t);

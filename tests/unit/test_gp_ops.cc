@@ -14,18 +14,12 @@
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
 #include "gp/tree.hpp"
+#include "gp_fixture.hpp"
 
 using namespace gp;
 
 namespace {
 
-NodeSet standard_xy() {
-	NodeSet s;
-	s.add_standard();
-	s.add_input("Input", "x", "", 0);
-	s.add_input("Input", "y", "", 1);
-	return s;
-}
 
 // Checks the prefix array is one complete tree with correct sizes and only
 // kinds the set has switched on.

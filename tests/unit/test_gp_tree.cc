@@ -8,6 +8,7 @@
 
 #include "gp/sexpr.hpp"
 #include "gp/tree.hpp"
+#include "gp_fixture.hpp"
 
 using namespace gp;
 
@@ -16,10 +17,7 @@ namespace {
 // x is input 0 and y input 1; (joint knee.l) is input 2; (set a) and
 // (set b) write actuators 0 and 1.
 NodeSet test_set() {
-	NodeSet s;
-	s.add_standard();
-	s.add_input("Input", "x", "", 0);
-	s.add_input("Input", "y", "", 1);
+	NodeSet s = standard_xy();
 	s.add_input("Joint", "joint", "knee.l", 2);
 	s.add_set("Set", "set", "a", 0);
 	s.add_set("Set", "set", "b", 1);
