@@ -130,11 +130,19 @@ fan="--population=120 --generations=3"
 check "parallel job slots: same population" cmp -s "$T/local/syntax/text/population.sx" "$T/slots/syntax/text/population.sx"
 check "parallel job slots: same stats" cmp -s "$T/local/statistics/text/penalty.txt" "$T/slots/statistics/text/penalty.txt"
 printf '1/nodeA\n1/nodeB\n' >"$T/logins"
-FAKE_SSH_LOG=$T/ssh.log PARALLEL_SSH=$(pwd)/tests/fixtures/fake-ssh \
-	"$B/gp-evolve" -c "$C" -s 9 $fan --sshloginfile="$T/logins" "$T/remote" 2>/dev/null
+# Without SHELL and HOME here, as under a bare CI runner: a real ssh
+# session supplies both on the far side, and so does the stand-in.
+env -u SHELL -u HOME FAKE_SSH_LOG="$T/ssh.log" PARALLEL_SSH="$(pwd)/tests/fixtures/fake-ssh" \
+	"$B/gp-evolve" -c "$C" -s 9 $fan --sshloginfile="$T/logins" "$T/remote" 2>"$T/remote.err"
+check "remote hosts: the run succeeds" test $? -eq 0
+[ -s "$T/remote.err" ] && sed 's/^/# /' "$T/remote.err" "$T/remote/raw/text/log.txt"
 check "remote hosts: same population" cmp -s "$T/local/syntax/text/population.sx" "$T/remote/syntax/text/population.sx"
 check "remote hosts: same stats" cmp -s "$T/local/statistics/text/penalty.txt" "$T/remote/statistics/text/penalty.txt"
 check "both remote hosts were used" test "$(sort -u "$T/ssh.log" | wc -l)" -eq 2
+# A host that runs nothing and still exits 0 must not shrink the population.
+PARALLEL_SSH=true "$B/gp-evolve" -c "$C" -s 9 $fan --sshloginfile="$T/logins" "$T/lost" 2>"$T/lost.err"
+check "records lost on the way back: the run fails" test $? -ne 0
+check "and the log says how many came back" grep -q "0 of 120 records came back" "$T/lost/raw/text/log.txt"
 
 GP_DATA_ROOT="$T/with space" "$B/gp-batch" -c "$C" -n 2 -j 2 --population=30 --generations=2 lab:dev:evolution:quartic 2>/dev/null
 check "a data root whose path has a space" test "$(awk '$2 == 2' "$T/with space/lab/dev/evolution/quartic/batch-001/data/statistics/text/summary.txt" | wc -l)" -eq 2
