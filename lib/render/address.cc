@@ -6,15 +6,26 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <pwd.h>
+#include <unistd.h>
+
 namespace render {
 
 namespace fs = std::filesystem;
 
+// $HOME, or the account's home directory when HOME is unset (cron, bare CI
+// runners), as the Python tools and the shell scripts do.
+static std::string home_dir() {
+	const char* home = std::getenv("HOME");
+	if (home && *home) return home;
+	const passwd* entry = getpwuid(getuid());
+	return entry && entry->pw_dir ? entry->pw_dir : ".";
+}
+
 std::string data_root() {
 	const char* root = std::getenv("GP_DATA_ROOT");
 	if (root && *root) return fs::absolute(root).lexically_normal().string();
-	const char* home = std::getenv("HOME");
-	return (fs::path(home && *home ? home : ".") / "gp-data").lexically_normal().string();
+	return (fs::path(home_dir()) / "gp-data").lexically_normal().string();
 }
 
 bool looks_like_address(const std::string& text) {

@@ -13,9 +13,14 @@ usage_error() {
 	exit 2
 }
 
-# data_root: the data root directory.
+# data_root: the data root directory; without HOME (cron, bare CI
+# runners) the account's home directory from the password database.
 data_root() {
-	printf '%s\n' "${GP_DATA_ROOT:-$HOME/gp-data}"
+	if [ -n "${GP_DATA_ROOT:-}" ]; then
+		printf '%s\n' "$GP_DATA_ROOT"
+	else
+		printf '%s/gp-data\n' "${HOME:-$(getent passwd "$(id -u)" | cut -d: -f6)}"
+	fi
 }
 
 # address_path ADDRESS: the directory an address names

@@ -103,6 +103,21 @@ class ShellTests(gpfixture.RootCase):
         self.assertIn("[-n]", lines[4])
         self.assertIn("[-f]", lines[4])
 
+    def test_default_root_without_home(self):
+        # Under cron or a bare runner HOME may be unset: the shell scripts and
+        # the Python tools both fall back to the account's home directory.
+        import pwd
+        for name in ("HOME", "GP_DATA_ROOT"):
+            self.env.pop(name, None)
+        code, out, err = self.sh(". %s/share/sh/gp-common.sh; data_root" % gpfixture.TOP)
+        expected = os.path.join(pwd.getpwuid(os.getuid()).pw_dir, "gp-data")
+        self.assertEqual((code, out, err), (0, expected + "\n", ""))
+        sys_path = os.path.join(gpfixture.TOP, "pipeline")
+        code, out, err = self.sh(
+            "python3 -c 'import sys; sys.path.insert(0, \"%s\"); import gppipe; print(gppipe.data_root())'"
+            % sys_path)
+        self.assertEqual((code, out), (0, expected + "\n"), err)
+
 
 class InstalledLayoutTests(gpfixture.RootCase):
     def test_tools_find_their_library_when_installed(self):

@@ -1,5 +1,7 @@
 // OBJ sequences, frame images and data-root addresses.
 #include <gtest/gtest.h>
+#include <pwd.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -161,7 +163,13 @@ TEST(RenderAddress, ResolvesUnderTheDataRoot) {
 
 TEST(RenderAddress, DefaultRootIsInHome) {
 	unsetenv("GP_DATA_ROOT");
-	const char* home = std::getenv("HOME");
-	ASSERT_NE(home, nullptr);
-	EXPECT_EQ(data_root(), (fs::path(home) / "gp-data").lexically_normal().string());
+	std::string saved = std::getenv("HOME") ? std::getenv("HOME") : "";
+	setenv("HOME", "/some/home", 1);
+	EXPECT_EQ(data_root(), "/some/home/gp-data");
+	// Without HOME, the account's home directory, as the Python tools do.
+	unsetenv("HOME");
+	const passwd* entry = getpwuid(getuid());
+	ASSERT_NE(entry, nullptr);
+	EXPECT_EQ(data_root(), (fs::path(entry->pw_dir) / "gp-data").lexically_normal().string());
+	if (!saved.empty()) setenv("HOME", saved.c_str(), 1);
 }
