@@ -106,14 +106,16 @@ done
 
 # Kill one run's gp-evolve: the batch names it; started again it completes.
 kb=lab:dev:evolution:quartic.batch-030
-"$B/gp-batch" -c "$C" -n 2 -j 2 --population=200 --generations=8 "$kb" 2>"$T/kill1.err" &
+"$B/gp-batch" -c "$C" -n 2 -j 2 --population=200 --generations=30 "$kb" 2>"$T/kill1.err" &
 pid=$!
-victim=
-for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do
+victim= i=0
+# Poll for up to 10 s: a loaded machine may be slow to start the run.
+while [ -z "$victim" ] && [ "$i" -lt 200 ]; do
 	victim=$(pgrep -f "gp-evolve .*batch-030/run-002" | head -1)
-	[ -n "$victim" ] && break
-	sleep 0.05
+	[ -n "$victim" ] || sleep 0.05
+	i=$((i + 1))
 done
+check "the run to kill was found" test -n "$victim"
 [ -n "$victim" ] && kill -9 "$victim"
 wait "$pid"
 st=$?
