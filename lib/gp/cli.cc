@@ -17,6 +17,22 @@ static long to_long(const std::string& opt, const std::string& v) {
 
 long Cli::get_int(const std::string& opt) const { return to_long(opt, get(opt)); }
 
+// A message may quote input bytes (a bad node name): control characters
+// are shown as \xNN, so an error cannot move the cursor or end early at a NUL.
+static std::string printable(const std::string& text) {
+	std::string out;
+	for (unsigned char c : text) {
+		if (c >= 0x20 && c != 0x7f) {
+			out += char(c);
+		} else {
+			char hex[5];
+			std::snprintf(hex, sizeof hex, "\\x%02x", c);
+			out += hex;
+		}
+	}
+	return out;
+}
+
 bool Cli::show_progress() const { return verbose || isatty(2); }
 
 void write_stdout(const std::string& s) {
@@ -92,13 +108,13 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 		}
 		return body(cli);
 	} catch (const UsageError& e) {
-		std::fprintf(stderr, "%s: %s\n%s", tool, e.what(), usage);
+		std::fprintf(stderr, "%s: %s\n%s", tool, printable(e.what()).c_str(), usage);
 		return 2;
 	} catch (const InputError& e) {
-		std::fprintf(stderr, "%s: %s: %s\n", tool, e.where().c_str(), e.what());
+		std::fprintf(stderr, "%s: %s: %s\n", tool, printable(e.where()).c_str(), printable(e.what()).c_str());
 		return 1;
 	} catch (const std::exception& e) {
-		std::fprintf(stderr, "%s: %s\n", tool, e.what());
+		std::fprintf(stderr, "%s: %s\n", tool, printable(e.what()).c_str());
 		return 1;
 	}
 }

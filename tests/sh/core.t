@@ -87,6 +87,8 @@ fails_with 1 "^gp-sim: <stdin>:1:25: unexpected ')'" "stray ')' is an error with
 printf '(ind (id a) (ctl (f (+ x 1' >"$T/trunc.sx"
 fails_with 1 "trunc.sx:1:27: unexpected end of input: '(' opened at 1:21 is not closed" "truncated record" "$B/gp-sim" -c "$C" "$T/trunc.sx"
 fails_with 1 "unknown node 'frob'" "unknown node" sh -c "echo '(ind (id a) (ctl (f (frob x))))' | '$B/gp-sim' -c '$C'"
+printf '(ind (id a) (ctl (f (fr\033[2Job x))))\n' >"$T/escape.sx"
+fails_with 1 "unknown node 'fr\\\\x1b\[2Job'" "a control character in a bad name is shown as \\xNN" "$B/gp-sim" -c "$C" "$T/escape.sx"
 fails_with 1 "<stdin>:1:21: node '+' takes 2 inputs, got 3" "wrong arity" sh -c "echo '(ind (id a) (ctl (f (+ x 1 2))))' | '$B/gp-sim' -c '$C'"
 fails_with 1 "over nodeLimit 3" "records too large for nodeLimit" sh -c "echo '(ind (id a) (ctl (f (+ x (* x x)))))' | '$B/gp-sim' -c '$C' --nodeLimit=3"
 fails_with 1 "<stdin>: no records" "empty input" sh -c ": | '$B/gp-sim' -c '$C'"
