@@ -9,7 +9,9 @@ MANDIR     = $(PREFIX)/share/man
 
 CXX       ?= g++
 CXXFLAGS  ?= -O2 -g
-CXXFLAGS  += -std=c++17 -Wall -Wextra -Wno-unused-parameter -pthread
+# No fused multiply-add contraction: where the target has FMA (arm64), fusing
+# would round differently from x86-64 and break byte-identical results.
+CXXFLAGS  += -std=c++17 -Wall -Wextra -Wno-unused-parameter -pthread -ffp-contract=off
 CPPFLAGS  += -Ilib -DGP_VERSION=\"$(VERSION)\" -DdDOUBLE
 LDLIBS    += -pthread
 
