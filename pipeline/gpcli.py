@@ -21,7 +21,7 @@ class Parser(argparse.ArgumentParser):
     """argparse, but bad usage is reported as "TOOL: message" (exit 2)."""
 
     def error(self, message):
-        sys.stderr.write("%s: %s\n" % (self.prog, message))
+        sys.stderr.write("%s: %s\n" % (self.prog, printable(message)))
         self.print_usage(sys.stderr)
         sys.exit(USAGE)
 
@@ -35,8 +35,15 @@ def parser(prog, description, epilog=None):
     return p
 
 
+def printable(text):
+    """Control characters (from a bad address, say) as \\xNN, so a message
+    cannot move the cursor or clear the screen."""
+    return "".join("\\x%02x" % ord(c) if ord(c) < 0x20 or ord(c) == 0x7f else c
+                   for c in str(text))
+
+
 def warn(message):
-    sys.stderr.write("%s: %s\n" % (gppipe.PROG, message))
+    sys.stderr.write("%s: %s\n" % (gppipe.PROG, printable(message)))
 
 
 def parse_address(text, patterns=True):

@@ -1,14 +1,22 @@
 # Shared by gp-evolve and gp-batch (POSIX sh, sourced).
 
+# say MESSAGE: "TOOL: MESSAGE" on stderr, control characters (from a bad
+# argument) shown as \xNN so they cannot drive the terminal.
+say() {
+	printf '%s: %s\n' "$tool" "$*" | awk '
+		BEGIN { for (i = 1; i < 32; i++) hex[sprintf("%c", i)] = sprintf("\\x%02x", i); hex[sprintf("%c", 127)] = "\\x7f" }
+		{ out = ""; for (i = 1; i <= length($0); i++) { c = substr($0, i, 1); out = out (c in hex ? hex[c] : c) }; print out }' >&2
+}
+
 # die MESSAGE: prints "TOOL: MESSAGE" on stderr and exits 1.
 die() {
-	printf '%s: %s\n' "$tool" "$*" >&2
+	say "$*"
 	exit 1
 }
 
 # usage_error MESSAGE: prints the message and the usage, exits 2.
 usage_error() {
-	printf '%s: %s\n' "$tool" "$*" >&2
+	say "$*"
 	usage >&2
 	exit 2
 }

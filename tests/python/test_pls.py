@@ -108,6 +108,8 @@ class PlsTests(gpfixture.RootCase):
             "ms:dev:evolution:biped:batch-001": "level 5 (batch) is missing",
             "a:b:c:d.e:f:g:h:i": "at most 8",
             "ms:d$v": 'level 2 (sequence) has a bad character "$"',
+            # A control character is shown, not sent to the terminal.
+            "ms:d\x1b[2Jv": 'level 2 (sequence) has a bad character "\\x1b"',
         }
         for address, message in cases.items():
             status, out, err = self.pls(address)
@@ -115,6 +117,7 @@ class PlsTests(gpfixture.RootCase):
             self.assertEqual(out, "")
             self.assertIn(message, err)
             self.assertTrue(err.startswith("pls: "), err)
+            self.assertNotIn("\x1b", err)
 
     def test_symlink_leading_outside_is_skipped_with_warning(self):
         outside = os.path.join(self.tmp, "outside")

@@ -79,6 +79,8 @@ check "a character address takes the next free batch" test -d "$GP_DATA_ROOT/lab
 check "Character.+ takes the next free batch too" test -d "$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-003/run-001"
 fails_with 2 "not a batch address" "a path is not a batch address" "$B/gp-batch" -c "$C" -n 1 "$T/x"
 fails_with 1 "level 2" "a bad level is named" "$B/gp-batch" -c "$C" -n 1 "lab:d!ev:evolution:quartic"
+fails_with 1 'level 2 ("d\\x1b\[2Jev")' "a control character in an address is shown as \\xNN" \
+	"$B/gp-batch" -c "$C" -n 1 "$(printf 'lab:d\033[2Jev:evolution:quartic')"
 fails_with 1 "has 3 runs, not 5" "resuming with another run count is refused" "$B/gp-batch" -n 5 "$addr.batch-001"
 
 # Kill the whole batch with -9 at random moments, start it again, and get
