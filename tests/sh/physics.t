@@ -30,6 +30,23 @@ for cfg in "$S"/configs/*.cfg; do
 	check "$name evolves under gp-evolve with its own config" test -s "$T/ev-$name/syntax/text/final.sx"
 done
 
+# The shipped walker steps: on biped-walk it replays its recorded fitness,
+# lasts every step, ends upright with the pelvis well forward, and both feet
+# have moved on (a fall forward would leave the pelvis low and a foot behind).
+W=$S/blends/walker.sx
+wcfg=$S/configs/biped-walk.cfg
+"$B/ghost-render" -c "$wcfg" --size 64x36 -o "$T/walker.png" "$W" 2>"$T/walker.err"
+check "the shipped walker replays its recorded fitness on biped-walk" test ! -s "$T/walker.err"
+"$B/gp-sim" -c "$wcfg" -g 40 --trace "$T/walker.trace" "$W" >/dev/null
+set -- $(awk '/^\(frame/ { n++; for (i = 1; i <= NF; i++) {
+		if ($i == "(pelvis") { py = $(i + 2); pz = $(i + 3) }
+		if ($i == "(foot.l") lz = $(i + 3)
+		if ($i == "(foot.r") rz = $(i + 3) } }
+	END { print n, py, pz, (lz < rz ? lz : rz) }' "$T/walker.trace")
+check "the walker lasts all 1000 steps" test "$1" -eq 1000
+check "and ends upright, 4 or more forward, its rear foot past 2 ($2 $3 $4)" \
+	awk -v y="$2" -v z="$3" -v rear="$4" 'BEGIN { exit !(y > 6 && z > 4 && rear > 2) }'
+
 # Batches of the creature with islands and with crowding, to the end.
 export GP_DATA_ROOT="$T/root"
 "$B/gp-batch" -c "$C" -n 2 -j 2 $quick --generations=4 --evolutionType=multiGroup --numGroups=3 --groupGenerations=2 \
