@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gp_fixture.hpp"
 #include "gp/cli.hpp"
 #include "gp/config.hpp"
 #include "gp/problem.hpp"
@@ -25,7 +26,7 @@ std::string fixture(const std::string& name) {
 
 // Writes `text` to a fresh file and returns its path.
 std::string write_temp(const std::string& name, const std::string& text) {
-	std::string path = testing::TempDir() + "/gp_config_" + name;
+	std::string path = scratch_path("gp_config_" + name);
 	FILE* f = std::fopen(path.c_str(), "w");
 	EXPECT_NE(f, nullptr) << path;
 	if (f) {

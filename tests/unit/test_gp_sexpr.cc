@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "gp_fixture.hpp"
 #include "gp/individual.hpp"
 #include "gp/rng.hpp"
 #include "gp/sexpr.hpp"
@@ -426,7 +427,7 @@ TEST(Records, RoundTripIsStable) {
 
 TEST(Records, ReadPopulationReadsEveryRecord) {
 	NodeSet set = standard_with_x();
-	std::string path = testing::TempDir() + "/gp_sexpr_pop.sx";
+	std::string path = scratch_path("gp_sexpr_pop.sx");
 	FILE* f = std::fopen(path.c_str(), "w");
 	ASSERT_NE(f, nullptr);
 	std::fputs("(ind (id a) (ctl (f x)))\n; comment\n(ind (id b)\n (ctl (f 1)))", f);
@@ -525,7 +526,7 @@ TEST(Records, MalformedRecords) {
 
 TEST(Records, ErrorInALaterRecordOfAStream) {
 	NodeSet set = standard_with_x();
-	std::string path = testing::TempDir() + "/gp_sexpr_bad.sx";
+	std::string path = scratch_path("gp_sexpr_bad.sx");
 	FILE* f = std::fopen(path.c_str(), "w");
 	ASSERT_NE(f, nullptr);
 	std::fputs("(ind (id a) (ctl (f x)))\n(ind (id b) (ctl (f x)))\n(ind (id c) (ctl (f (+ x))))\n", f);
