@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -11,52 +12,71 @@ namespace {
 
 enum class Type { Int, Number, String, Flag, Choice };
 
+constexpr double max_int = 9007199254740992.0;  // 2^53: larger would not stay exact
+
 struct KeyInfo {
 	const char* name;
 	Type type;
-	const char* fallback;  // default value
-	const char* choices;   // Choice: space-separated words
+	const char* fallback;          // default value
+	const char* choices = nullptr; // Choice: space-separated words
+	// Int and Number: the values allowed, so a nonsensical setting is
+	// refused when the config is read rather than crashing ODE later.
+	double lo = -INFINITY, hi = INFINITY;
+	bool lo_open = false;          // lo itself excluded
+	bool infinite_ok = false;      // "infinite" allowed (Number)
 };
+
+constexpr KeyInfo integer(const char* name, const char* fallback, double lo, double hi = max_int) {
+	return {name, Type::Int, fallback, nullptr, lo, hi};
+}
+constexpr KeyInfo number(const char* name, const char* fallback, double lo = -INFINITY, double hi = INFINITY,
+                         bool lo_open = false, bool infinite_ok = false) {
+	return {name, Type::Number, fallback, nullptr, lo, hi, lo_open, infinite_ok};
+}
+constexpr KeyInfo fraction(const char* name, const char* fallback) { return number(name, fallback, 0, 1); }
+constexpr KeyInfo unbounded(const char* name, const char* fallback) {
+	return number(name, fallback, 0, INFINITY, false, true);
+}
 
 // Every key the toolkit knows, with its default.  The thesis's keys (its
 // appendix B.2) come first.
 const KeyInfo keys[] = {
-    {"character", Type::String, "quartic", nullptr},
-    {"population", Type::Int, "500", nullptr},
-    {"generations", Type::Int, "50", nullptr},
-    {"tournamentSize", Type::Int, "7", nullptr},
-    {"nodeLimit", Type::Int, "100", nullptr},
-    {"crowding", Type::Flag, "0", nullptr},
-    {"crowdGenerations", Type::Int, "0", nullptr},
+    {"character", Type::String, "quartic"},
+    integer("population", "500", 1, 1e8),
+    integer("generations", "50", 1),
+    integer("tournamentSize", "7", 1),
+    integer("nodeLimit", "100", 3),
+    {"crowding", Type::Flag, "0"},
+    integer("crowdGenerations", "0", 0),
     {"evolutionType", Type::Choice, "singleGroup", "singleGroup multiGroup"},
-    {"groupGenerations", Type::Int, "10", nullptr},
-    {"numGroups", Type::Int, "1", nullptr},
-    {"mutationFraction", Type::Number, "0.1", nullptr},
-    {"recombinationFraction", Type::Number, "0.8", nullptr},
-    {"initMutationFraction", Type::Number, "0.2", nullptr},
-    {"initRecombinationFraction", Type::Number, "0.6", nullptr},
-    {"perGenerationOutput", Type::Int, "9", nullptr},
-    {"finalGenerationOutput", Type::Int, "20", nullptr},
-    {"heightLimit", Type::Number, "10", nullptr},
-    {"maxSteps", Type::Int, "1000", nullptr},
-    {"worldGravity", Type::Number, "-9.81", nullptr},
-    {"worldCFM", Type::Number, "1e-5", nullptr},
-    {"worldERP", Type::Number, "0.2", nullptr},
-    {"worldSurfaceLayer", Type::Number, "0.001", nullptr},
-    {"worldMCVel", Type::Number, "infinite", nullptr},
-    {"cSoftCFM", Type::Number, "0.001", nullptr},
-    {"cSoftERP", Type::Number, "0.4", nullptr},
-    {"cMu", Type::Number, "infinite", nullptr},
-    {"cBounce", Type::Number, "0.05", nullptr},
-    {"cBounceVel", Type::Number, "0.5", nullptr},
+    integer("groupGenerations", "10", 1),
+    integer("numGroups", "1", 1, 1e6),
+    fraction("mutationFraction", "0.1"),
+    fraction("recombinationFraction", "0.8"),
+    fraction("initMutationFraction", "0.2"),
+    fraction("initRecombinationFraction", "0.6"),
+    integer("perGenerationOutput", "9", 0),
+    integer("finalGenerationOutput", "20", 0),
+    number("heightLimit", "10", -INFINITY, INFINITY, false, true),
+    integer("maxSteps", "1000", 1),
+    number("worldGravity", "-9.81"),
+    number("worldCFM", "1e-5", 0, INFINITY, true),  // 0 leaves ODE's constraints singular
+    fraction("worldERP", "0.2"),
+    number("worldSurfaceLayer", "0.001", 0),
+    unbounded("worldMCVel", "infinite"),
+    number("cSoftCFM", "0.001", 0),
+    fraction("cSoftERP", "0.4"),
+    unbounded("cMu", "infinite"),
+    fraction("cBounce", "0.05"),
+    number("cBounceVel", "0.5", 0),
     // Beyond the thesis.
-    {"seed", Type::Int, "1", nullptr},
-    {"stepSize", Type::Number, "0.01", nullptr},
+    integer("seed", "1", 0),
+    number("stepSize", "0.01", 1e-6, 1),
     {"worldStepper", Type::Choice, "step", "step quick"},
-    {"constMean", Type::Number, "0", nullptr},
-    {"constDeviation", Type::Number, "1", nullptr},
-    {"sshloginfile", Type::String, "", nullptr},
-    {"parallelJobs", Type::Int, "0", nullptr},
+    number("constMean", "0"),
+    number("constDeviation", "1", 0),
+    {"sshloginfile", Type::String, ""},
+    integer("parallelJobs", "0", 0, 1e6),
 };
 
 const char* node_names[] = {"Add", "Sub",   "Mul",     "Div",     "Iflz", "Sin", "Cos", "Max", "Min",
@@ -84,19 +104,48 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 	return row[b.size()];
 }
 
+// "from 0 to 1", "at least 1", "greater than 0" ...
+std::string range_text(const KeyInfo& k) {
+	// Plain decimals ("100000000", "0.000001") read better here than 1e+08.
+	auto num = [](double v) {
+		if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string((long long)v);
+		char text[32];
+		std::snprintf(text, sizeof text, "%.12f", v);
+		std::string t = text;
+		t.erase(t.find_last_not_of('0') + 1);
+		return t;
+	};
+	bool has_lo = std::isfinite(k.lo), has_hi = std::isfinite(k.hi) && !(k.type == Type::Int && k.hi == max_int);
+	if (has_lo && has_hi && !k.lo_open) return "from " + num(k.lo) + " to " + num(k.hi);
+	if (has_lo && has_hi) return "greater than " + num(k.lo) + " and at most " + num(k.hi);
+	if (has_lo) return (k.lo_open ? "greater than " : "at least ") + num(k.lo);
+	if (has_hi) return "at most " + num(k.hi);
+	return "";
+}
+
+bool in_range(const KeyInfo& k, double d) {
+	return (k.lo_open ? d > k.lo : d >= k.lo) && d <= k.hi;
+}
+
 bool parse_value(const KeyInfo& k, const std::string& v, std::string& why) {
 	double d;
 	switch (k.type) {
 	case Type::Int:
 		if (!parse_number(v, d) || d != std::floor(d) || !std::isfinite(d)) return why = "an integer", false;
-		if (d < 0) return why = "a non-negative integer", false;
-		// Larger values would not convert to a long (nor stay exact).
-		if (d > 9007199254740992.0) return why = "an integer no larger than 2^53", false;
+		if (d > max_int) return why = "an integer no larger than 2^53", false;
+		if (!in_range(k, d)) return why = "an integer " + range_text(k), false;
 		return true;
-	case Type::Number:
-		if (v == "infinite" || v == "infinity") return true;
-		if (!parse_number(v, d) || std::isnan(d)) return why = "a number or 'infinite'", false;
+	case Type::Number: {
+		bool infinite = v == "infinite" || v == "infinity";
+		std::string what = std::string(k.infinite_ok ? "'infinite' or a number" : "a finite number");
+		if (!infinite && (!parse_number(v, d) || std::isnan(d))) return why = what, false;
+		if (infinite || std::isinf(d)) {
+			if (!k.infinite_ok) return why = what + (range_text(k).empty() ? "" : " " + range_text(k)), false;
+			if (infinite || d > 0) return true;
+		}
+		if (!in_range(k, d)) return why = what + " " + range_text(k), false;
 		return true;
+	}
 	case Type::Flag:
 		if (v != "0" && v != "1") return why = "0 or 1", false;
 		return true;

@@ -6,8 +6,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdarg>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -52,7 +53,17 @@ static void log_ode(const char* kind, int num, const char* msg, va_list ap) {
 	std::fprintf(stderr, "%s: ode: %s%s\n", program_invocation_short_name, kind, text);
 }
 static void ode_message(int num, const char* msg, va_list ap) { log_ode("", num, msg, ap); }
-static void ode_debug(int num, const char* msg, va_list ap) { log_ode("internal error: ", num, msg, ap); }
+// ODE aborts the process after an internal error, which a degenerate world
+// (constraint force mixing of 0, a vanishing step) can provoke mid-step with
+// no way back into a consistent world: stop here instead, with status 1
+// rather than a core dump, and say what to look at.
+static void ode_debug(int num, const char* msg, va_list ap) {
+	log_ode("internal error: ", num, msg, ap);
+	std::fprintf(stderr, "%s: the simulation broke down inside ODE; check the world settings "
+	             "(worldCFM, worldERP, stepSize) and the character's masses\n", program_invocation_short_name);
+	std::fflush(stderr);
+	std::_Exit(1);
+}
 static void ode_error(int num, const char* msg, va_list ap) { log_ode("error: ", num, msg, ap); }
 
 void init_ode_for_thread() {

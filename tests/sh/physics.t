@@ -21,6 +21,18 @@ head -1 "$T/pop.sx" >"$T/one.sx"
 check "--trace writes a header and one frame a step" sh -c "head -1 '$T/trace.txt' | grep -q '^(trace (id g1.i0)' && test \$(grep -c '^(frame' '$T/trace.txt') -ge 1"
 check "gp-sim writes nothing from ODE to stdout" sh -c "'$B/gp-sim' -c '$C' $quick '$T/pop.sx' 2>/dev/null | grep -v -q '^(ind '; test \$? -eq 1"
 
+# World settings ODE would abort on are refused when the config is read.
+fails_with 1 "bad value '0' for stepSize" "gp-sim refuses stepSize 0 (ODE would abort)" "$B/gp-sim" -c "$C" --stepSize=0 "$T/one.sx"
+fails_with 1 "bad value 'inf' for worldGravity" "gp-sim refuses an infinite gravity" "$B/gp-sim" -c "$C" --worldGravity=inf "$T/one.sx"
+printf 'character creature\nstepSize -0.01\n' >"$T/neg.cfg"
+fails_with 1 "$T/neg.cfg:2:1: bad value '-0.01' for stepSize" "and names the config line" "$B/gp-sim" -c "$T/neg.cfg" "$T/one.sx"
+
+# A world that breaks down inside ODE (constraint force mixing of almost
+# nothing) ends gp-sim with status 1 and a hint, not with ODE's abort.
+"$B/gp-init" -c "$S/configs/biped-feet.cfg" -s 1 --population=30 >"$T/p30.sx"
+fails_with 1 "broke down inside ODE; check the world settings" "an ODE internal error exits 1 with a hint" \
+	"$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --worldCFM=1e-20 "$T/p30.sx"
+
 # Every shipped character evolves with its own config.
 for cfg in "$S"/configs/*.cfg; do
 	name=${cfg##*/}

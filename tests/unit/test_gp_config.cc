@@ -169,12 +169,12 @@ TEST(ConfigValues, CommentsBlanksTabsAndLineEndings) {
 }
 
 TEST(ConfigValues, InfiniteAndNumbers) {
-	Config c = load_text("worldMCVel infinite\ncMu infinity\ncBounce 1e-3\nworldGravity -9.81\nconstMean -inf\n");
+	Config c = load_text("worldMCVel infinite\ncMu infinity\ncBounce 1e-3\nworldGravity -9.81\nheightLimit -inf\n");
 	EXPECT_EQ(c.number("worldMCVel"), INFINITY);
 	EXPECT_EQ(c.number("cMu"), INFINITY);
 	EXPECT_EQ(c.number("cBounce"), 0.001);
 	EXPECT_EQ(c.number("worldGravity"), -9.81);
-	EXPECT_EQ(c.number("constMean"), -INFINITY);
+	EXPECT_EQ(c.number("heightLimit"), -INFINITY);
 }
 
 TEST(ConfigValues, LaterLinesWin) {
@@ -228,7 +228,21 @@ TEST(ConfigErrors, BadValues) {
 	} cases[] = {
 	    {"population ten\n", "expected an integer"},
 	    {"population 1.5\n", "expected an integer"},
-	    {"population -5\n", "non-negative"},
+	    {"population -5\n", "an integer from 1 to 100000000"},
+	    {"population 1e9\n", "an integer from 1 to 100000000"},
+	    {"numGroups 0\n", "an integer from 1 to"},
+	    {"maxSteps 0\n", "an integer at least 1"},
+	    // Values ODE would abort on, or that mean nothing.
+	    {"stepSize 0\n", "a finite number from 0.000001 to 1"},
+	    {"stepSize -0.01\n", "from 0.000001 to 1"},
+	    {"worldCFM 0\n", "a finite number greater than 0"},
+	    {"worldGravity inf\n", "a finite number"},
+	    {"worldGravity infinite\n", "a finite number"},
+	    {"worldERP 5\n", "a finite number from 0 to 1"},
+	    {"cMu -1\n", "'infinite' or a number at least 0"},
+	    {"worldMCVel -inf\n", "at least 0"},
+	    {"constDeviation -1\n", "a finite number at least 0"},
+	    {"mutationFraction 1.5\n", "from 0 to 1"},
 	    {"population inf\n", "expected an integer"},
 	    {"seed 1e300\n", "no larger than"},
 	    {"population 10 20\n", "takes one value"},
@@ -237,8 +251,9 @@ TEST(ConfigErrors, BadValues) {
 	    {"crowding yes\n", "0 or 1"},
 	    {"evolutionType islands\n", "one of: singleGroup multiGroup"},
 	    {"worldStepper fast\n", "one of: step quick"},
-	    {"mutationFraction lots\n", "a number or 'infinite'"},
-	    {"mutationFraction nan\n", "a number or 'infinite'"},
+	    {"mutationFraction lots\n", "a finite number"},
+	    {"mutationFraction nan\n", "a finite number"},
+	    {"cMu nan\n", "'infinite' or a number"},
 	    {"Sin off\n", "node switch 'Sin' takes 0 or 1"},
 	    {"Sin 0 1\n", "takes 0 or 1"},
 	    {"Sin\n", "has no value"},
