@@ -65,10 +65,27 @@ struct FileReader {
 		seen.push_back(f.head());
 	}
 
+	// (field X Y Z) of a place or an extent: the world reaches 10000 from
+	// its origin (beyond, a body counts as flown off), so nothing starts there.
+	void place(const Sexp& f, double* out, size_t k) const {
+		numbers(f, out, k);
+		for (size_t i = 0; i < k; i++)
+			if (std::fabs(out[i]) > kWorldReach) throw error(f.items[i + 1], "(" + f.head() + " ...): " + f.items[i + 1].atom +
+				                                " lies outside the world (beyond 10000 from the origin)");
+	}
+
 	void unit_vector(const Sexp& f, double* v) const {
 		numbers(f, v, 3);
+		normalise(f, v, "the axis must not be zero");
+	}
+
+	// Scales v to length 1; the largest component first, so that no square
+	// overflows.
+	void normalise(const Sexp& f, double* v, const char* zero) const {
+		double big = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
+		if (big < 1e-9) throw error(f, zero);
+		for (int k = 0; k < 3; k++) v[k] /= big;
 		double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-		if (len < 1e-9) throw error(f, "the axis must not be zero");
 		for (int k = 0; k < 3; k++) v[k] /= len;
 	}
 };
@@ -107,9 +124,7 @@ void read_rotation(const FileReader& r, const Sexp& f, BodySpec& b, bool& rotate
 	} else {
 		double v[4];
 		r.numbers(f, v, 4);
-		double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-		if (len < 1e-9) throw r.error(f, "the rotation axis must not be zero");
-		for (int k = 0; k < 3; k++) v[k] /= len;
+		r.normalise(f, v, "the rotation axis must not be zero");
 		axis_angle_quat(v, v[3], b.quat);
 	}
 }
@@ -125,12 +140,12 @@ BodySpec read_body(const FileReader& r, const Sexp& s) {
 		r.once(seen, f);
 		const std::string& h = f.head();
 		if (h == "size" && !b.sphere) {
-			r.numbers(f, b.size, 3);
+			r.place(f, b.size, 3);
 			for (int k = 0; k < 3; k++)
 				if (b.size[k] <= 0) throw r.error(f.items[k + 1], "a box side must be greater than 0");
 			sized = true;
 		} else if (h == "radius" && b.sphere) {
-			r.numbers(f, b.size, 1);
+			r.place(f, b.size, 1);
 			if (b.size[0] <= 0) throw r.error(f.items[1], "a radius must be greater than 0");
 			b.size[1] = b.size[2] = b.size[0];
 			sized = true;
@@ -139,10 +154,12 @@ BodySpec read_body(const FileReader& r, const Sexp& s) {
 				throw r.error(f, "give a body's density or its mass, not both");
 			double v;
 			r.numbers(f, &v, 1);
-			if (v <= 0) throw r.error(f.items[1], "the " + h + " must be greater than 0");
+			// Far lighter or heavier than the rest, a body makes ODE's
+			// equations singular.
+			if (!(v >= 1e-6 && v <= 1e9)) throw r.error(f.items[1], "the " + h + " must be from 0.000001 to 1e9");
 			(h == "mass" ? b.mass : b.density) = v;
 		} else if (h == "position") {
-			r.numbers(f, b.pos, 3);
+			r.place(f, b.pos, 3);
 		} else if (h == "axis-angle" || h == "euler") {
 			read_rotation(r, f, b, rotated);
 		} else {
@@ -151,6 +168,13 @@ BodySpec read_body(const FileReader& r, const Sexp& s) {
 		}
 	}
 	if (!sized) throw r.error(s, std::string("(") + s.head() + " " + b.name + " ...) needs " + (b.sphere ? "(radius R)" : "(size X Y Z)"));
+	if (b.mass <= 0) {
+		double volume = b.sphere ? 4.0 / 3.0 * M_PI * b.size[0] * b.size[0] * b.size[0] : b.size[0] * b.size[1] * b.size[2];
+		double mass = b.density * volume;
+		if (!(mass >= 1e-6 && mass <= 1e9))
+			throw r.error(s, "body " + b.name + " weighs " + gp::format_number(mass) +
+			                     " (density times volume): a mass must be from 0.000001 to 1e9");
+	}
 	return b;
 }
 
@@ -212,7 +236,7 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 			if (j.body1 == j.body2) throw r.error(f, "a joint needs two different bodies");
 			has_bodies = true;
 		} else if (h == "anchor") {
-			r.numbers(f, j.anchor, 3);
+			r.place(f, j.anchor, 3);
 			has_anchor = true;
 		} else if (j.universal && h == "angle") {
 			if (angles.size() == 2) throw r.error(f, "a universal joint has two (angle ...) forms");

@@ -10,6 +10,10 @@
 
 namespace sim {
 
+// How far from the origin the world reaches: a body beyond it has flown off
+// (its individual fails), and no body, size or anchor may start beyond it.
+constexpr double kWorldReach = 1e4;
+
 struct BodySpec {
 	std::string name;
 	bool sphere = false;

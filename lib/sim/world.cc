@@ -16,9 +16,6 @@
 namespace sim {
 
 static const double kInf = std::numeric_limits<double>::infinity();
-// A body this far from the origin has been thrown off by a blow-up.
-static const double kFarAway = 1e4;
-
 WorldSettings::WorldSettings() : max_correcting_vel(kInf), mu(kInf) {}
 
 WorldSettings WorldSettings::from_config(const gp::Config& cfg) {
@@ -302,7 +299,7 @@ bool World::sane() const {
 	for (dBodyID b : bodies_) {
 		const dReal* p = dBodyGetPosition(b);
 		for (int k = 0; k < 3; k++)
-			if (!(std::fabs(p[k]) < kFarAway)) return false;  // also catches NaN
+			if (!(std::fabs(p[k]) < kWorldReach)) return false;  // also catches NaN
 		const dReal* v = dBodyGetAngularVel(b);
 		if (!std::isfinite(v[0] + v[1] + v[2])) return false;
 	}

@@ -115,6 +115,13 @@ TEST(SimFormat, ErrorsNameTheLineAndColumn) {
 	    {"(goal far", "(goal far (+ (z nobody) 1)) (penalty x", "nobody", "unknown body 'nobody'"},
 	    {"(position 0 0.5 0)", "(position 0 zero 0)", "zero", "expected a number"},
 	    {"(hinge j", "(hinge a", "(hinge a", ""},  // a joint may share a body's name
+	    // Starts ODE could not simulate: far off, weightless, or crushing.
+	    {"(position 0 0.5 0)", "(position 0 0.5 -1e9)", "-1e9", "(position ...): -1e9 lies outside the world"},
+	    {"(anchor 1 0.5 0)", "(anchor 1 20000 0)", "20000", "(anchor ...): 20000 lies outside the world"},
+	    {"(size 1 1 1) (mass 2)", "(size 1 1 1e300) (mass 2)", "1e300", "(size ...): 1e300 lies outside the world"},
+	    {"(mass 2)", "(mass 1e-300)", "1e-300", "the mass must be from 0.000001 to 1e9"},
+	    {"(box a (size 1 1 1)", "(box a (size 1e-3 1e-3 1e-3)", "(box a", "body a weighs 1e-09"},
+	    {"(axis 0 0 1)", "(axis 0 0 1e300)", "", ""},  // scaled before it is squared
 	};
 	for (const Case& c : cases) {
 		std::string text = edited(c.from, c.to), got = error_of(text);
