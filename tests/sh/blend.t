@@ -44,6 +44,14 @@ check "other set names score the same" cmp -s "$T/f1" "$T/f2"
 "$B/ghost-render" -c "$cfg" -g 20 --size 64x36 -o "$T/wb.png" "$T/s1.sx" 2>"$T/err"
 check "ghost-render replays the blend's recorded fitness" test ! -s "$T/err"
 
+# The shipped blend does better than either of its sets alone on the blend
+# character (the band suits the walker's lean): the balancer delays the
+# fall after the push.
+fit() { "$B/gp-sim" -c "$cfg" -g 20 "$1" | sed -n 's/.*(fitness \([^)]*\)).*/\1/p'; }
+fb=$(fit "$S/blends/walk-balance.sx") fw=$(fit "$W") fl=$(fit "$L")
+check "the shipped blend beats the walker and the balancer alone ($fb, $fw, $fl)" \
+	awk -v b="$fb" -v w="$fw" -v l="$fl" 'BEGIN { exit !(b > w && b > l) }'
+
 # A balancer's random pushes come from the run seed.
 rcfg=$S/configs/biped-balance-random.cfg
 for seed in 1 1 2; do "$B/gp-sim" -c "$rcfg" -s $seed -g 5 "$L" | grep -o '(fitness [^)]*)'; done >"$T/seeds"
