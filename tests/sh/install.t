@@ -1,0 +1,24 @@
+#!/bin/sh
+# make install: the installed tools find their data and each other from any
+# directory, with no trace of the source tree.
+. tests/sh/tap.sh
+unset GP_SHARE
+P=$T/prefix
+make -s install PREFIX="$P" >"$T/install.out" 2>&1
+check "make install PREFIX=... succeeds" test $? -eq 0
+for t in gp-init gp-sim gp-select gp-breed gp-evolve gp-batch gp-blend ghost-render gp-plot pls pcp prm gp-tui; do
+	check "$t is installed" test -x "$P/bin/$t"
+done
+for f in characters/biped-walk.sx configs/biped-walk.cfg blends/walker.sx blends/README awk/table.awk sh/gp-functions.sh; do
+	check "share/gp/$f is installed" test -s "$P/share/gp/$f"
+done
+check "man pages in sections 1, 5 and 7" sh -c "test -s '$P/share/man/man1/gp-evolve.1' && test -s '$P/share/man/man5/gp-character.5' && test -s '$P/share/man/man7/gp-address.7'"
+
+# From elsewhere, with the source tree out of reach of the tools' paths.
+cd "$T" || exit 1
+"$P/bin/gp-evolve" -c "$P/share/gp/configs/quartic.cfg" -s 1 --population=50 --generations=3 run 2>"$T/evolve.err"
+check "the installed gp-evolve runs the quartic from another directory" test -s run/syntax/text/final.sx -a -s run/statistics/text/table.txt
+check "and its config names the installed character" grep -qx "character quartic" run/raw/text/config.cfg
+"$P/bin/ghost-render" -c "$P/share/gp/configs/biped-walk.cfg" --size 64x36 -o walker.png "$P/share/gp/blends/walker.sx" 2>"$T/render.err"
+check "the installed ghost-render replays the installed walker without a warning" test -s walker.png -a ! -s "$T/render.err"
+done_testing
