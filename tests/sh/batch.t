@@ -143,6 +143,17 @@ check "remote hosts: the run succeeds" test $? -eq 0
 check "remote hosts: same population" cmp -s "$T/local/syntax/text/population.sx" "$T/remote/syntax/text/population.sx"
 check "remote hosts: same stats" cmp -s "$T/local/statistics/text/penalty.txt" "$T/remote/statistics/text/penalty.txt"
 check "both remote hosts were used" test "$(sort -u "$T/ssh.log" | wc -l)" -eq 2
+# Without GNU parallel, or with a login file that is not there, a fanned-out
+# run stops before its first generation and says why.
+mkdir "$T/nopar"
+for f in /usr/bin/* /bin/*; do
+	case ${f##*/} in parallel) continue ;; esac
+	[ -e "$T/nopar/${f##*/}" ] || ln -s "$f" "$T/nopar/${f##*/}"
+done
+fails_with 1 "need GNU parallel" "parallelJobs without GNU parallel is refused" \
+	env PATH="$T/nopar" "$B/gp-evolve" -c "$C" -s 9 $fan --parallelJobs=2 "$T/nopar-run"
+fails_with 1 "sshloginfile $T/no-such-file: cannot read it" "a missing sshloginfile is named" \
+	"$B/gp-evolve" -c "$C" -s 9 $fan --sshloginfile="$T/no-such-file" "$T/nologin-run"
 # A host that runs nothing and still exits 0 must not shrink the population.
 PARALLEL_SSH=true "$B/gp-evolve" -c "$C" -s 9 $fan --sshloginfile="$T/logins" "$T/lost" 2>"$T/lost.err"
 check "records lost on the way back: the run fails" test $? -ne 0
