@@ -13,6 +13,8 @@
 #include <mutex>
 #include <string>
 
+#include "gp/libm.hpp"
+
 namespace sim {
 
 static const double kInf = std::numeric_limits<double>::infinity();
@@ -76,6 +78,7 @@ void init_ode_for_thread() {
 
 World::World(const CharacterSpec& character, const WorldSettings& settings) : spec_(character), settings_(settings) {
 	init_ode_for_thread();
+	if (!gp::deterministic_maths) std::abort();  // links ODE's atan2, sincos ... to ours (gp/libm.hpp)
 	world_ = dWorldCreate();
 	// ODE's default stepping machinery is one object shared by every world;
 	// a world stepped in its own thread needs its own.

@@ -42,6 +42,18 @@ for cfg in "$S"/configs/*.cfg; do
 	check "$name evolves under gp-evolve with its own config" test -s "$T/ev-$name/syntax/text/final.sx"
 done
 
+# Machines differ in the maths library variant glibc picks (FMA, AVX2, AVX
+# or plain SSE2 builds of sin, cos, atan2 ...): masking those CPU features
+# stands in for another machine, and the scores must not change by a bit.
+"$B/gp-init" -c "$S/configs/biped-feet.cfg" -s 3 --population=40 >"$T/cpu.sx"
+"$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --maxSteps=400 "$T/cpu.sx" >"$T/cpu-native.sx"
+GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-FMA4,-AVX2,-AVX,-AVX512F \
+	"$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --maxSteps=400 "$T/cpu.sx" >"$T/cpu-plain.sx"
+check "scores are byte-identical with the CPU's FMA and AVX maths variants masked" cmp -s "$T/cpu-native.sx" "$T/cpu-plain.sx"
+GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-FMA4,-AVX2,-AVX,-AVX512F \
+	"$B/gp-sim" -c "$S/configs/biped-walk.cfg" -g 40 "$S/blends/walker.sx" | grep -o '(fitness [^)]*)' >"$T/walker-plain"
+check "and the shipped walker scores as recorded" test "$(cat "$T/walker-plain")" = "$(grep -o '(fitness [^)]*)' "$S/blends/walker.sx")"
+
 # The shipped walker steps: on biped-walk it replays its recorded fitness,
 # lasts every step, ends upright with the pelvis well forward, and both feet
 # have moved on (a fall forward would leave the pelvis low and a foot behind).

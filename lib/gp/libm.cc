@@ -1,0 +1,209 @@
+// The transcendental functions every simulation and random draw goes
+// through, written with + - * / and sqrt only, so that they give the same
+// bits on every machine.
+//
+// glibc picks an implementation of sin, cos, atan2, log ... per CPU (FMA,
+// AVX2, plain SSE2 builds), and those differ in the last bit for some
+// arguments; a chaotic simulation turns one bit into a different fitness.
+// Defined here with C linkage, these replace the C library's for the whole
+// program, including the calls the physics engine makes (atan2 for joint
+// angles, sincos, asin, acos), because a program's own definitions come
+// first when shared libraries' symbols are bound.  They are accurate to a
+// few units in the last place (tests/unit/test_gp_libm.cc: at most 6 for
+// atan2, 8 for asin and acos, 3 for log, 4e-16 absolute for sin and cos),
+// not correctly rounded: what matters is that they are the same everywhere.
+//
+// No <cmath> here: its declarations of these very functions would clash.
+
+namespace {
+
+constexpr double kPi = 0x1.921fb54442d18p+1;
+constexpr double kPiOver2 = 0x1.921fb54442d18p+0;
+constexpr double kPiOver4 = 0x1.921fb54442d18p-1;
+constexpr double kTwoOverPi = 0x1.45f306dc9c883p-1;
+// pi/2 in three parts, the first two with 33 significant bits, so k * part
+// is exact for the k of any argument below 2^19.
+constexpr double kPiOver2_1 = 0x1.921fb54400000p+0;
+constexpr double kPiOver2_2 = 0x1.0b4611a600000p-34;
+constexpr double kPiOver2_3 = 0x1.3198a2e037073p-69;
+constexpr double kTwoPi = 0x1.921fb54442d18p+2;
+// ln 2 in two parts, the first with 32 significant bits (e * part exact).
+constexpr double kLn2Hi = 0x1.62e42fee00000p-1;
+constexpr double kLn2Lo = 0x1.a39ef35793c76p-33;
+
+inline bool is_nan(double x) { return x != x; }
+inline bool is_inf(double x) { return x - x != 0 && !is_nan(x); }
+inline double abs_of(double x) { return __builtin_fabs(x); }
+inline double nan_value() { return __builtin_nan(""); }
+
+// 1/1, 1/3, 1/5 ... 1/23, rounded once by the compiler.
+constexpr double kOdd[] = {1.0 / 1,  1.0 / 3,  1.0 / 5,  1.0 / 7,  1.0 / 9,  1.0 / 11,
+                           1.0 / 13, 1.0 / 15, 1.0 / 17, 1.0 / 19, 1.0 / 21, 1.0 / 23};
+
+// atan(k/8) for k = 0 .. 8, each as a double and the rest.
+constexpr double kAtanHi[] = {0,
+                              0x1.fd5ba9aac2f6ep-4,
+                              0x1.f5b75f92c80ddp-3,
+                              0x1.6f61941e4def1p-2,
+                              0x1.dac670561bb4fp-2,
+                              0x1.1e00babdefeb4p-1,
+                              0x1.4978fa3269ee1p-1,
+                              0x1.700a7c5784634p-1,
+                              0x1.921fb54442d18p-1};
+constexpr double kAtanLo[] = {0,
+                              -0x1.cd37686760c17p-59,
+                              0x1.8ab6e3cf7afbdp-57,
+                              -0x1.c63aae6f6e918p-56,
+                              0x1.a2b7f222f65e2p-56,
+                              -0x1.928df287a668fp-58,
+                              0x1.2419a87f2a458p-56,
+                              -0x1.8c34d25aadef6p-56,
+                              0x1.1a62633145c07p-55};
+constexpr double kPiOver2Lo = 0x1.1a62633145c07p-54;
+
+// atan of t for |t| <= 1/16: its Taylor series to t^15.
+double atan_series(double t) {
+	double t2 = t * t;
+	double p = kOdd[7];
+	for (int k = 6; k >= 0; k--) p = kOdd[k] - t2 * p;
+	return t * p;
+}
+
+// atan of x >= 0: x > 1 through pi/2 - atan(1/x), then from the nearest
+// k/8, atan x = atan(k/8) + atan((x - k/8) / (1 + x k/8)).
+double atan_nonneg(double x) {
+	if (is_inf(x)) return kPiOver2;
+	bool inverted = x > 1;
+	if (inverted) x = 1 / x;
+	int k = int(x * 8 + 0.5);
+	double a;
+	if (k == 0) {
+		a = atan_series(x);
+	} else {
+		double c = k * 0.125;
+		a = kAtanHi[k] + (kAtanLo[k] + atan_series((x - c) / (1 + x * c)));
+	}
+	return inverted ? (kPiOver2 - a) + kPiOver2Lo : a;
+}
+
+// sin and cos of r for |r| <= pi/4 (a little more after rounding).
+double sin_poly(double r) {
+	static const double c[] = {-0x1.5555555555555p-3, 0x1.1111111111111p-7, -0x1.a01a01a01a01ap-13,
+	                           0x1.71de3a556c734p-19, -0x1.ae64567f544e4p-26, 0x1.6124613a86d09p-33,
+	                           -0x1.ae7f3e733b81fp-41, 0x1.952c77030ad4ap-49, -0x1.2f49b46814157p-57};
+	double r2 = r * r, p = c[8];
+	for (int k = 7; k >= 0; k--) p = c[k] + r2 * p;
+	return r + r * r2 * p;
+}
+
+double cos_poly(double r) {
+	static const double c[] = {0x1.5555555555555p-5, -0x1.6c16c16c16c17p-10, 0x1.a01a01a01a01ap-16,
+	                           -0x1.27e4fb7789f5cp-22, 0x1.1eed8eff8d898p-29, -0x1.93974a8c07c9dp-37,
+	                           0x1.ae7f3e733b81fp-45, -0x1.6827863b97d97p-53, 0x1.e542ba4020225p-62};
+	double r2 = r * r, p = c[8];
+	for (int k = 7; k >= 0; k--) p = c[k] + r2 * p;
+	return 1 - 0.5 * r2 + r2 * r2 * p;
+}
+
+// sin and cos together: reduces x to r in [-pi/4, pi/4] and a quadrant.
+void sin_cos(double x, double* s, double* c) {
+	if (is_nan(x) || is_inf(x)) {
+		*s = *c = nan_value();
+		return;
+	}
+	// Far out, reduce modulo a double 2 pi first: exact (fmod is), if not
+	// the true remainder, and the same everywhere.
+	if (abs_of(x) >= 0x1p19) x = __builtin_fmod(x, kTwoPi);
+	// The nearest multiple of pi/2, rounded half away from zero (an integer
+	// conversion, not a library call).
+	double q = x * kTwoOverPi;
+	long long n = (long long)(q + (q < 0 ? -0.5 : 0.5));
+	double k = double(n);
+	double r = ((x - k * kPiOver2_1) - k * kPiOver2_2) - k * kPiOver2_3;
+	double sr = sin_poly(r), cr = cos_poly(r);
+	switch (n & 3) {
+	case 0: *s = sr, *c = cr; break;
+	case 1: *s = cr, *c = -sr; break;
+	case 2: *s = -sr, *c = -cr; break;
+	default: *s = -cr, *c = sr; break;
+	}
+}
+
+}  // namespace
+
+extern "C" {
+
+double atan(double x) {
+	if (is_nan(x)) return x;
+	double a = atan_nonneg(abs_of(x));
+	return x < 0 ? -a : (x == 0 ? x : a);
+}
+
+double atan2(double y, double x) {
+	if (is_nan(x) || is_nan(y)) return x + y;
+	double a;
+	if (y == 0) {
+		a = __builtin_signbit(x) ? kPi : 0;
+	} else if (x == 0) {
+		a = kPiOver2;
+	} else if (is_inf(x)) {
+		if (is_inf(y)) a = x > 0 ? kPiOver4 : 3 * kPiOver4;
+		else a = x > 0 ? 0 : kPi;
+	} else if (is_inf(y)) {
+		a = kPiOver2;
+	} else {
+		a = atan_nonneg(abs_of(y / x));
+		if (x < 0) a = kPi - a;
+	}
+	return __builtin_copysign(a, y);
+}
+
+double asin(double x) {
+	if (is_nan(x) || abs_of(x) > 1) return nan_value();
+	return atan2(x, __builtin_sqrt((1 - x) * (1 + x)));
+}
+
+double acos(double x) {
+	if (is_nan(x) || abs_of(x) > 1) return nan_value();
+	return atan2(__builtin_sqrt((1 - x) * (1 + x)), x);
+}
+
+double sin(double x) {
+	if (x == 0) return x;  // keeps the sign of zero
+	double s, c;
+	sin_cos(x, &s, &c);
+	return s;
+}
+
+double cos(double x) {
+	double s, c;
+	sin_cos(x, &s, &c);
+	return c;
+}
+
+void sincos(double x, double* s, double* c) {
+	sin_cos(x, s, c);
+	if (x == 0) *s = x;
+}
+
+double log(double x) {
+	if (is_nan(x) || x < 0) return nan_value();
+	if (x == 0) return -__builtin_inf();
+	if (is_inf(x)) return x;
+	int e;
+	double m = __builtin_frexp(x, &e);  // x = m 2^e, m in [0.5, 1)
+	if (m < 0x1.6a09e667f3bcdp-1) m *= 2, e--;  // m in [sqrt(1/2), sqrt(2))
+	// log m = 2 atanh s, s = (m - 1) / (m + 1), |s| <= 0.172: its series to s^23.
+	double s = (m - 1) / (m + 1), s2 = s * s;
+	double p = kOdd[11];
+	for (int k = 10; k >= 0; k--) p = kOdd[k] + s2 * p;
+	return e * kLn2Hi + (e * kLn2Lo + 2 * s * p);
+}
+
+}  // extern "C"
+
+namespace gp {
+// Referenced from the simulation, so every program that simulates links
+// these definitions even where its own code calls none of them.
+int deterministic_maths = 1;
+}  // namespace gp
