@@ -3,10 +3,12 @@
 // fixed torques (those the scored runs applied, so both loops make the same
 // motions and contacts), and how many steps early exit leaves per individual.
 // Prints "key value" lines.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
@@ -51,7 +53,7 @@ static double bare_steps_per_second(const sim::CharacterProblem& p, const std::v
 }
 
 int main(int argc, char** argv) {
-	long budget = argc > 1 ? std::atol(argv[1]) : 300000;  // steps to time each way
+	long budget = argc > 1 ? std::atol(argv[1]) : 100000;  // steps to time each way, each round
 	auto p = load("biped-feet");
 	gp::EvalContext ctx;
 	ctx.generation = 1, ctx.generations = 50;
@@ -70,19 +72,32 @@ int main(int argc, char** argv) {
 		sim::StepObserver keep = [&](const sim::StepView& v) { rec.insert(rec.end(), v.torques, v.torques + n); };
 		steps += e.run(inds.back(), ctx, nullptr, &keep).steps;
 	}
-	auto t0 = Clock::now();
-	for (const gp::Individual& ind : inds) e.evaluate(ind, ctx);
-	double scored = double(steps) / seconds_since(t0);
-	double bare = bare_steps_per_second(*p, runs);
-	std::printf("sim.steps_per_second.scored %.0f\n", scored);
-	std::printf("sim.steps_per_second.bare %.0f\n", bare);
+	// Scored and bare in turns, five times: on a shared machine the load
+	// changes from second to second, and the median of the five ratios
+	// is steadier than one long measurement of each.
+	const int rounds = 5;
+	std::vector<double> scored(rounds), bare(rounds), ratio(rounds);
+	for (int k = 0; k < rounds; k++) {
+		auto t0 = Clock::now();
+		for (const gp::Individual& ind : inds) e.evaluate(ind, ctx);
+		scored[k] = double(steps) / seconds_since(t0);
+		bare[k] = bare_steps_per_second(*p, runs);
+		ratio[k] = scored[k] / bare[k];
+	}
+	auto median = [](std::vector<double> v) {
+		std::sort(v.begin(), v.end());
+		return v[v.size() / 2];
+	};
+	std::printf("sim.steps_per_second.scored %.0f\n", median(scored));
+	std::printf("sim.steps_per_second.bare %.0f\n", median(bare));
 	std::printf("sim.nodes_per_individual %.0f\n", double(nodes) / double(inds.size()));
-	std::printf("sim.scored_over_bare %.3f\n", scored / bare);
+	std::printf("sim.scored_over_bare %.3f (median of %d rounds, %.3f to %.3f; aim >= 0.90)\n", median(ratio), rounds,
+	            *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
 
 	// A random generation 0: how far its individuals get before early exit.
 	const int population = 200;
 	long total = 0;
-	t0 = Clock::now();
+	auto t0 = Clock::now();
 	for (int i = 0; i < population; i++) total += e.evaluate(random_individual(*p, 100000 + i, 150), ctx).steps;
 	double spent = seconds_since(t0);
 	std::printf("sim.mean_steps_per_individual %.1f\n", double(total) / population);

@@ -69,21 +69,26 @@ double atan_series(double t) {
 	return t * p;
 }
 
-// atan of x >= 0: x > 1 through pi/2 - atan(1/x), then from the nearest
-// k/8, atan x = atan(k/8) + atan((x - k/8) / (1 + x k/8)).
+// atan of x in [0, 1], from the nearest k/8:
+// atan x = atan(k/8) + atan((x - k/8) / (1 + x k/8)).
+double atan_unit(double x) {
+	int k = int(x * 8 + 0.5);
+	if (k == 0) return atan_series(x);
+	double c = k * 0.125;
+	return kAtanHi[k] + (kAtanLo[k] + atan_series((x - c) / (1 + x * c)));
+}
+
+// atan of the ratio small/big of two magnitudes, or pi/2 less that of
+// big/small when the first is the larger: one division either way.
+double atan_ratio(double num, double den) {
+	if (num <= den) return atan_unit(num / den);
+	return (kPiOver2 - atan_unit(den / num)) + kPiOver2Lo;
+}
+
+// atan of x >= 0.
 double atan_nonneg(double x) {
 	if (is_inf(x)) return kPiOver2;
-	bool inverted = x > 1;
-	if (inverted) x = 1 / x;
-	int k = int(x * 8 + 0.5);
-	double a;
-	if (k == 0) {
-		a = atan_series(x);
-	} else {
-		double c = k * 0.125;
-		a = kAtanHi[k] + (kAtanLo[k] + atan_series((x - c) / (1 + x * c)));
-	}
-	return inverted ? (kPiOver2 - a) + kPiOver2Lo : a;
+	return x <= 1 ? atan_unit(x) : (kPiOver2 - atan_unit(1 / x)) + kPiOver2Lo;
 }
 
 // sin and cos of r for |r| <= pi/4 (a little more after rounding).
@@ -152,7 +157,7 @@ double atan2(double y, double x) {
 	} else if (is_inf(y)) {
 		a = kPiOver2;
 	} else {
-		a = atan_nonneg(abs_of(y / x));
+		a = atan_ratio(abs_of(y), abs_of(x));
 		if (x < 0) a = kPi - a;
 	}
 	return __builtin_copysign(a, y);

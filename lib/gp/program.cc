@@ -24,7 +24,8 @@ enum Code : uint8_t {
 	push_input,
 	op_sin,
 	op_cos,
-	op_iflz,
+	op_branch,  // pops a condition; jumps to target unless it is below 0
+	op_jump,
 #define GP_CODES(name, expr) op_##name, op_##name##_fk, op_##name##_fi, op_##name##_sk, op_##name##_si,
 	GP_BINARY(GP_CODES)
 #undef GP_CODES
@@ -46,25 +47,33 @@ Code binary_base(Op op) {
 
 bool is_leaf(const Node& n) { return n.op == Op::Const || n.op == Op::Input; }
 
-Instruction leaf_instruction(uint8_t code, const Node& n) { return Instruction{code, n.index, n.value}; }
+Instruction leaf_instruction(uint8_t code, const Node& n) { return Instruction{code, n.index, 0, n.value}; }
 
 // Emits the subtree at i in evaluation order (last input first, as the
 // stack evaluator of tree.cc does); returns the stack slots it needs.
 size_t emit(const Tree& t, size_t i, std::vector<Instruction>& out) {
 	const Node& n = t.nodes[i];
-	if (n.op == Op::Const) return out.push_back(Instruction{push_const, 0, n.value}), 1;
-	if (n.op == Op::Input) return out.push_back(Instruction{push_input, n.index, 0}), 1;
+	if (n.op == Op::Const) return out.push_back(Instruction{push_const, 0, 0, n.value}), 1;
+	if (n.op == Op::Input) return out.push_back(Instruction{push_input, n.index}), 1;
 	if (n.op == Op::Sin || n.op == Op::Cos) {
 		size_t d = emit(t, i + 1, out);
-		out.push_back(Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0, 0});
+		out.push_back(Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0});
 		return d;
 	}
 	size_t first = i + 1, second = first + t.nodes[first].size;
 	if (n.op == Op::Iflz) {
+		// condition; branch to else; then; jump to end; else: else; end:
 		size_t third = second + t.nodes[second].size;
-		size_t d3 = emit(t, third, out), d2 = emit(t, second, out), d1 = emit(t, first, out);
-		out.push_back(Instruction{op_iflz, 0, 0});
-		return std::max({d3, d2 + 1, d1 + 2});
+		size_t d1 = emit(t, first, out);
+		size_t branch = out.size();
+		out.push_back(Instruction{op_branch, 0});
+		size_t d2 = emit(t, second, out);
+		size_t jump = out.size();
+		out.push_back(Instruction{op_jump, 0});
+		out[branch].target = uint32_t(out.size());
+		size_t d3 = emit(t, third, out);
+		out[jump].target = uint32_t(out.size());
+		return std::max({d1, d2, d3});
 	}
 	uint8_t base = binary_base(n.op);
 	const Node &a = t.nodes[first], &b = t.nodes[second];
@@ -79,7 +88,7 @@ size_t emit(const Tree& t, size_t i, std::vector<Instruction>& out) {
 		return d;
 	}
 	size_t d2 = emit(t, second, out), d1 = emit(t, first, out);
-	out.push_back(Instruction{base, 0, 0});
+	out.push_back(Instruction{base, 0});
 	return std::max(d2, d1 + 1);
 }
 
@@ -101,11 +110,12 @@ double run(const Program& p, const double* in, double* actuators) {
 	double* sp = local;  // the stack below the top, which lives in a register
 	if (p.depth > small) big.resize(p.depth), sp = big.data();
 	double top = 0;
-	const Instruction* ip = p.code.data();
+	const Instruction* const start = p.code.data();
+	const Instruction* ip = start;
 	const Instruction* const end = ip + p.code.size();
 	// Threaded dispatch (GCC's labels as values): one indirect jump each.
 	static void* const jump[code_count] = {
-	    &&l_push_const, &&l_push_input, &&l_sin, &&l_cos, &&l_iflz,
+	    &&l_push_const, &&l_push_input, &&l_sin, &&l_cos, &&l_branch, &&l_jump,
 #define GP_LABELS(name, expr) &&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si,
 	    GP_BINARY(GP_LABELS)
 #undef GP_LABELS
@@ -120,12 +130,19 @@ l_push_const: *sp++ = top, top = ip->value; NEXT;
 l_push_input: *sp++ = top, top = in[ip->index]; NEXT;
 l_sin: top = std::sin(top); NEXT;
 l_cos: top = std::cos(top); NEXT;
-l_iflz: {
-	double then = sp[-1], otherwise = sp[-2];
-	sp -= 2;
-	top = top < 0 ? then : otherwise;
-	NEXT;
+#define JUMP                         \
+	do {                             \
+		ip = start + ip->target;     \
+		if (ip == end) return top;   \
+		goto* jump[ip->code];        \
+	} while (0)
+l_branch: {
+	double condition = top;
+	top = *--sp;
+	if (condition < 0) NEXT;  // the then branch follows
+	JUMP;
 }
+l_jump: JUMP;
 #define GP_HANDLERS(name, expr)                                          \
 	l_##name : { double a = top, b = *--sp; top = expr; NEXT; }          \
 	l_##name##_fk : { double a = ip->value, b = top; top = expr; NEXT; } \
@@ -134,6 +151,7 @@ l_iflz: {
 	l_##name##_si : { double a = top, b = in[ip->index]; top = expr; NEXT; }
 	GP_BINARY(GP_HANDLERS)
 #undef GP_HANDLERS
+#undef JUMP
 #undef NEXT
 }
 

@@ -1,6 +1,7 @@
 // A tree compiled for evaluation in a loop (every simulation step): its
-// constant subtrees folded, and each binary function fused with an operand
-// that is a leaf, so a leaf costs no dispatch of its own.  Running a Program
+// constant subtrees folded, each binary function fused with an operand that
+// is a leaf, so a leaf costs no dispatch of its own, and Iflz compiled to
+// jumps, so only the branch taken runs.  Running a Program
 // gives exactly the value (and side effects) of evaluating its tree.
 #pragma once
 #include <cstdint>
@@ -12,8 +13,9 @@ namespace gp {
 
 struct Instruction {
 	uint8_t code;
-	uint16_t index;  // input slot of a fused or pushed input
-	double value;    // constant of a fused or pushed constant
+	uint16_t index;       // input slot of a fused or pushed input
+	uint32_t target = 0;  // where a jump goes (Iflz's branches)
+	double value = 0;     // constant of a fused or pushed constant
 };
 
 struct Program {
