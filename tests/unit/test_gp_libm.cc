@@ -27,26 +27,30 @@ double uniform(gp::Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng
 
 TEST(DeterministicMaths, LinkedIntoThisProgram) { EXPECT_EQ(gp::deterministic_maths, 1); }
 
-TEST(DeterministicMaths, Atan2IsWithinSixUlps) {
-	gp::Rng rng(1, 0, "atan2", "test");
+// The largest of error(rng, i) over many draws.
+template <class Error>
+double worst_over_draws(const char* tag, Error error) {
+	gp::Rng rng(1, 0, tag, "test");
 	double worst = 0;
-	for (int i = 0; i < 200000; i++) {
+	for (int i = 0; i < 200000; i++) worst = std::max(worst, error(rng, i));
+	return worst;
+}
+
+TEST(DeterministicMaths, Atan2IsWithinSixUlps) {
+	double worst = worst_over_draws("atan2", [](gp::Rng& rng, int i) {
 		double y = uniform(rng, -10, 10), x = uniform(rng, -10, 10);
 		if (i % 4 == 1) y *= 1e-8;
 		if (i % 4 == 2) x *= 1e-8;
-		worst = std::max(worst, ulps(std::atan2(y, x), atan2l(y, x)));
-	}
+		return ulps(std::atan2(y, x), atan2l(y, x));
+	});
 	EXPECT_LE(worst, 6) << worst;
 }
 
 TEST(DeterministicMaths, AsinAcosAtanWithinEightUlps) {
-	gp::Rng rng(2, 0, "asin", "test");
-	double worst = 0;
-	for (int i = 0; i < 200000; i++) {
+	double worst = worst_over_draws("asin", [](gp::Rng& rng, int) {
 		double x = uniform(rng, -1, 1);
-		worst = std::max({worst, ulps(std::asin(x), asinl(x)), ulps(std::acos(x), acosl(x)),
-		                  ulps(std::atan(x * 50), atanl(x * 50))});
-	}
+		return std::max({ulps(std::asin(x), asinl(x)), ulps(std::acos(x), acosl(x)), ulps(std::atan(x * 50), atanl(x * 50))});
+	});
 	EXPECT_LE(worst, 8) << worst;
 }
 
@@ -75,13 +79,10 @@ TEST(DeterministicMaths, SinCosCloseToExact) {
 }
 
 TEST(DeterministicMaths, LogWithinThreeUlps) {
-	gp::Rng rng(4, 0, "log", "test");
-	double worst = 0;
-	for (int i = 0; i < 200000; i++) {
-		double x = std::exp2(uniform(rng, -1000, 1000));
-		if (i % 3 == 0) x = uniform(rng, 0.5, 2);
-		worst = std::max(worst, ulps(std::log(x), logl(x)));
-	}
+	double worst = worst_over_draws("log", [](gp::Rng& rng, int i) {
+		double x = i % 3 == 0 ? uniform(rng, 0.5, 2) : std::exp2(uniform(rng, -1000, 1000));
+		return ulps(std::log(x), logl(x));
+	});
 	EXPECT_LE(worst, 3) << worst;
 	EXPECT_EQ(std::log(1.0), 0.0);
 }
