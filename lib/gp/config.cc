@@ -136,14 +136,13 @@ bool parse_value(const KeyInfo& k, const std::string& v, std::string& why) {
 		if (!in_range(k, d)) return why = "an integer " + range_text(k), false;
 		return true;
 	case Type::Number: {
-		bool infinite = v == "infinite" || v == "infinity";
-		std::string what = std::string(k.infinite_ok ? "'infinite' or a number" : "a finite number");
-		if (!infinite && (!parse_number(v, d) || std::isnan(d))) return why = what, false;
-		if (infinite || std::isinf(d)) {
-			if (!k.infinite_ok) return why = what + (range_text(k).empty() ? "" : " " + range_text(k)), false;
-			if (infinite || d > 0) return true;
-		}
-		if (!in_range(k, d)) return why = what + " " + range_text(k), false;
+		std::string what = k.infinite_ok ? "'infinite' or a number" : "a finite number";
+		std::string range = range_text(k);
+		d = INFINITY;  // the word "infinite"
+		bool word = v == "infinite" || v == "infinity";
+		if (!word && (!parse_number(v, d) || std::isnan(d))) return why = what, false;
+		if ((std::isinf(d) && !k.infinite_ok) || !in_range(k, d))
+			return why = what + (range.empty() ? "" : " " + range), false;
 		return true;
 	}
 	case Type::Flag:

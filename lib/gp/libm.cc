@@ -85,11 +85,8 @@ double atan_ratio(double num, double den) {
 	return (kPiOver2 - atan_unit(den / num)) + kPiOver2Lo;
 }
 
-// atan of x >= 0.
-double atan_nonneg(double x) {
-	if (is_inf(x)) return kPiOver2;
-	return x <= 1 ? atan_unit(x) : (kPiOver2 - atan_unit(1 / x)) + kPiOver2Lo;
-}
+// atan of x >= 0 (x / 1 is x, so this is the ratio x : 1).
+double atan_nonneg(double x) { return is_inf(x) ? kPiOver2 : atan_ratio(x, 1); }
 
 // sin and cos of r for |r| <= pi/4 (a little more after rounding).
 double sin_poly(double r) {
@@ -110,12 +107,9 @@ double cos_poly(double r) {
 	return 1 - 0.5 * r2 + r2 * r2 * p;
 }
 
-// sin and cos together: reduces x to r in [-pi/4, pi/4] and a quadrant.
-void sin_cos(double x, double* s, double* c) {
-	if (is_nan(x) || is_inf(x)) {
-		*s = *c = nan_value();
-		return;
-	}
+// Reduces x to r in [-pi/4, pi/4] (a little more after rounding) and
+// returns the quadrant n: x = r + n pi/2.
+long long reduce(double x, double* r) {
 	// Far out, reduce modulo a double 2 pi first: exact (fmod is), if not
 	// the true remainder, and the same everywhere.
 	if (abs_of(x) >= 0x1p19) x = __builtin_fmod(x, kTwoPi);
@@ -124,14 +118,20 @@ void sin_cos(double x, double* s, double* c) {
 	double q = x * kTwoOverPi;
 	long long n = (long long)(q + (q < 0 ? -0.5 : 0.5));
 	double k = double(n);
-	double r = ((x - k * kPiOver2_1) - k * kPiOver2_2) - k * kPiOver2_3;
-	double sr = sin_poly(r), cr = cos_poly(r);
-	switch (n & 3) {
-	case 0: *s = sr, *c = cr; break;
-	case 1: *s = cr, *c = -sr; break;
-	case 2: *s = -sr, *c = -cr; break;
-	default: *s = -cr, *c = sr; break;
-	}
+	*r = ((x - k * kPiOver2_1) - k * kPiOver2_2) - k * kPiOver2_3;
+	return n;
+}
+
+// sin x and cos x from the quadrant n and sin r or cos r: sin runs
+// sin r, cos r, -sin r, -cos r over the quadrants, cos runs cos r, -sin r,
+// -cos r, sin r.
+double sin_in(long long n, double sin_r, double cos_r) {
+	double v = n & 1 ? cos_r : sin_r;
+	return n & 2 ? -v : v;
+}
+double cos_in(long long n, double sin_r, double cos_r) {
+	double v = n & 1 ? sin_r : cos_r;
+	return (n + 1) & 2 ? -v : v;
 }
 
 }  // namespace
@@ -173,22 +173,32 @@ double acos(double x) {
 	return atan2(__builtin_sqrt((1 - x) * (1 + x)), x);
 }
 
+// Each evaluates only the polynomial its quadrant needs.
 double sin(double x) {
+	if (is_nan(x) || is_inf(x)) return nan_value();
 	if (x == 0) return x;  // keeps the sign of zero
-	double s, c;
-	sin_cos(x, &s, &c);
-	return s;
+	double r;
+	long long n = reduce(x, &r);
+	return n & 1 ? sin_in(n, 0, cos_poly(r)) : sin_in(n, sin_poly(r), 0);
 }
 
 double cos(double x) {
-	double s, c;
-	sin_cos(x, &s, &c);
-	return c;
+	if (is_nan(x) || is_inf(x)) return nan_value();
+	double r;
+	long long n = reduce(x, &r);
+	return n & 1 ? cos_in(n, sin_poly(r), 0) : cos_in(n, 0, cos_poly(r));
 }
 
 void sincos(double x, double* s, double* c) {
-	sin_cos(x, s, c);
-	if (x == 0) *s = x;
+	if (is_nan(x) || is_inf(x)) {
+		*s = *c = nan_value();
+		return;
+	}
+	double r;
+	long long n = reduce(x, &r);
+	double sin_r = sin_poly(r), cos_r = cos_poly(r);
+	*s = x == 0 ? x : sin_in(n, sin_r, cos_r);
+	*c = cos_in(n, sin_r, cos_r);
 }
 
 double log(double x) {
