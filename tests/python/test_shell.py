@@ -3,6 +3,7 @@
 import os
 import shutil
 import subprocess
+import sys
 import unittest
 
 import gpfixture
@@ -139,3 +140,24 @@ class InstalledLayoutTests(gpfixture.RootCase):
         result = subprocess.run([os.path.join(self.tmp, "pls")], stdout=subprocess.PIPE,
                                 env=self.env, universal_newlines=True, timeout=30)
         self.assertEqual(result.stdout, "job\n")
+
+
+class CommonOptionsTests(gpfixture.RootCase):
+    def test_help_version_and_bad_options(self):
+        # Every data-root tool: -h/--help and --version on stdout with
+        # status 0, an unknown option as "TOOL: ..." on stderr with status 2.
+        for tool in ("pls", "pcp", "prm", "gp-tui"):
+            run = lambda *args: subprocess.run(
+                [sys.executable, os.path.join(gpfixture.BIN, tool)] + list(args),
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=self.env,
+                universal_newlines=True, timeout=30, stdin=subprocess.DEVNULL)
+            for flag in ("-h", "--help"):
+                result = run(flag)
+                self.assertEqual(result.returncode, 0, tool)
+                self.assertTrue(result.stdout.startswith("usage: " + tool), result.stdout)
+            result = run("--version")
+            self.assertEqual((result.returncode, result.stdout), (0, "%s (gp toolkit) 0.1.0\n" % tool))
+            result = run("--no-such-option")
+            self.assertEqual(result.returncode, 2, tool)
+            self.assertEqual(result.stdout, "")
+            self.assertTrue(result.stderr.startswith(tool + ": "), result.stderr)

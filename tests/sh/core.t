@@ -126,9 +126,11 @@ fails_with 2 "one input at most" "two inputs are a usage error" "$B/gp-select" -
 "$B/gp-select" -c "$C" --best 1 "$T/nan.sx" >"$T/nanbest.sx"
 check "a NaN fitness is read and ranked, not a crash" grep -q '(fitness nan)' "$T/nanbest.sx"
 
-for t in gp-init gp-sim gp-select gp-breed gp-evolve; do
+for t in gp-init gp-sim gp-select gp-breed gp-blend ghost-render gp-evolve gp-batch gp-plot; do
 	check "$t --help" sh -c "'$B/$t' --help | grep -q '^usage: $t'"
+	check "$t -h" sh -c "'$B/$t' -h | grep -q '^usage: $t'"
 	check "$t --version" sh -c "'$B/$t' --version | grep -q '^$t (gp toolkit) [0-9]'"
+	fails_with 2 "^$t: unknown option" "$t: an unknown option is bad usage (status 2)" "$B/$t" --no-such-option
 done
 
 # gp-evolve: a run, and a killed run resumed to the same bytes.
