@@ -49,47 +49,91 @@ bool is_leaf(const Node& n) { return n.op == Op::Const || n.op == Op::Input; }
 
 Instruction leaf_instruction(uint8_t code, const Node& n) { return Instruction{code, n.index, 0, n.value}; }
 
-// Emits the subtree at i in evaluation order (last input first, as the
-// stack evaluator of tree.cc does); returns the stack slots it needs.
-size_t emit(const Tree& t, size_t i, std::vector<Instruction>& out) {
-	const Node& n = t.nodes[i];
-	if (n.op == Op::Const) return out.push_back(Instruction{push_const, 0, 0, n.value}), 1;
-	if (n.op == Op::Input) return out.push_back(Instruction{push_input, n.index}), 1;
-	if (n.op == Op::Sin || n.op == Op::Cos) {
-		size_t d = emit(t, i + 1, out);
-		out.push_back(Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0});
-		return d;
+// Emits the tree in evaluation order (last input first, as the stack
+// evaluator of tree.cc does); returns the stack slots it needs.  An explicit
+// stack of frames stands in for recursion, so no depth of tree can overflow
+// the call stack.
+size_t emit(const Tree& t, std::vector<Instruction>& out) {
+	struct Frame {
+		size_t i;
+		int stage = 0;
+		size_t d[3] = {0, 0, 0};  // depths of the inputs emitted so far
+		size_t mark = 0;          // Iflz: the branch, then the jump instruction
+	};
+	std::vector<Frame> stack{Frame{0}};
+	size_t ret = 0;  // the depth of the frame just finished
+	while (!stack.empty()) {
+		const size_t top = stack.size() - 1;
+		const size_t i = stack[top].i;
+		const int stage = stack[top].stage++;
+		const Node& n = t.nodes[i];
+		auto call = [&](size_t child) { stack.push_back(Frame{child}); };
+		auto finish = [&](size_t depth) { ret = depth, stack.pop_back(); };
+		if (stage > 0) stack[top].d[stage - 1] = ret;
+		if (n.op == Op::Const || n.op == Op::Input) {
+			out.push_back(n.op == Op::Const ? Instruction{push_const, 0, 0, n.value} : Instruction{push_input, n.index});
+			finish(1);
+			continue;
+		}
+		if (n.op == Op::Sin || n.op == Op::Cos) {
+			if (stage == 0) {
+				call(i + 1);
+			} else {
+				out.push_back(Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0});
+				finish(stack[top].d[0]);
+			}
+			continue;
+		}
+		size_t first = i + 1, second = first + t.nodes[first].size;
+		if (n.op == Op::Iflz) {
+			// condition; branch to else; then; jump to end; else: else; end:
+			size_t third = second + t.nodes[second].size;
+			Frame& f = stack[top];
+			switch (stage) {
+			case 0: call(first); break;
+			case 1:
+				f.mark = out.size();
+				out.push_back(Instruction{op_branch, 0});
+				call(second);
+				break;
+			case 2: {
+				size_t branch = f.mark;
+				f.mark = out.size();
+				out.push_back(Instruction{op_jump, 0});
+				out[branch].target = uint32_t(out.size());
+				call(third);
+				break;
+			}
+			default:
+				out[f.mark].target = uint32_t(out.size());
+				finish(std::max({f.d[0], f.d[1], f.d[2]}));
+			}
+			continue;
+		}
+		uint8_t base = binary_base(n.op);
+		const Node &a = t.nodes[first], &b = t.nodes[second];
+		if (is_leaf(a) || is_leaf(b)) {
+			// One input a leaf folded into the instruction; the other emitted.
+			bool a_leaf = is_leaf(a);
+			if (stage == 0) {
+				call(a_leaf ? second : first);
+			} else {
+				const Node& leaf = a_leaf ? a : b;
+				int form = a_leaf ? (leaf.op == Op::Const ? 1 : 2) : (leaf.op == Op::Const ? 3 : 4);
+				out.push_back(leaf_instruction(uint8_t(base + form), leaf));
+				finish(stack[top].d[0]);
+			}
+			continue;
+		}
+		switch (stage) {
+		case 0: call(second); break;
+		case 1: call(first); break;
+		default:
+			out.push_back(Instruction{base, 0});
+			finish(std::max(stack[top].d[0], stack[top].d[1] + 1));
+		}
 	}
-	size_t first = i + 1, second = first + t.nodes[first].size;
-	if (n.op == Op::Iflz) {
-		// condition; branch to else; then; jump to end; else: else; end:
-		size_t third = second + t.nodes[second].size;
-		size_t d1 = emit(t, first, out);
-		size_t branch = out.size();
-		out.push_back(Instruction{op_branch, 0});
-		size_t d2 = emit(t, second, out);
-		size_t jump = out.size();
-		out.push_back(Instruction{op_jump, 0});
-		out[branch].target = uint32_t(out.size());
-		size_t d3 = emit(t, third, out);
-		out[jump].target = uint32_t(out.size());
-		return std::max({d1, d2, d3});
-	}
-	uint8_t base = binary_base(n.op);
-	const Node &a = t.nodes[first], &b = t.nodes[second];
-	if (is_leaf(a)) {
-		size_t d = emit(t, second, out);
-		out.push_back(leaf_instruction(uint8_t(base + (a.op == Op::Const ? 1 : 2)), a));
-		return d;
-	}
-	if (is_leaf(b)) {
-		size_t d = emit(t, first, out);
-		out.push_back(leaf_instruction(uint8_t(base + (b.op == Op::Const ? 3 : 4)), b));
-		return d;
-	}
-	size_t d2 = emit(t, second, out), d1 = emit(t, first, out);
-	out.push_back(Instruction{base, 0});
-	return std::max(d2, d1 + 1);
+	return ret;
 }
 
 }  // namespace
@@ -98,7 +142,7 @@ Program compile(const Tree& t) {
 	Program p;
 	p.tree = fold_constants(t);
 	p.pure = !p.tree.side_effects;
-	if (p.pure && !p.tree.nodes.empty()) p.depth = emit(p.tree, 0, p.code);
+	if (p.pure && !p.tree.nodes.empty()) p.depth = emit(p.tree, p.code);
 	return p;
 }
 

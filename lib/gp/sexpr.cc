@@ -231,6 +231,26 @@ std::vector<Sexp> parse_all(const std::string& text, const std::string& source) 
 	return all;
 }
 
+const Sexp* deeper_than(const Sexp& s, size_t limit) {
+	if (!s.is_list) return nullptr;
+	if (limit == 0) return &s;
+	// Each entry is a list being walked and its next item.
+	std::vector<std::pair<const Sexp*, size_t>> stack{{&s, 0}};
+	while (!stack.empty()) {
+		const Sexp* list = stack.back().first;
+		size_t i = stack.back().second++;
+		if (i == list->items.size()) {
+			stack.pop_back();
+			continue;
+		}
+		const Sexp& c = list->items[i];
+		if (!c.is_list) continue;
+		if (stack.size() == limit) return &c;
+		stack.emplace_back(&c, 0);
+	}
+	return nullptr;
+}
+
 void write(std::string& out, const Sexp& s) {
 	if (!s.is_list) {
 		out += s.atom;

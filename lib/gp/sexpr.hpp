@@ -85,6 +85,11 @@ std::string read_file(const std::string& path);
 // Parses every top-level expression of `text`.
 std::vector<Sexp> parse_all(const std::string& text, const std::string& source);
 
+// The first list (in reading order) nested more than `limit` lists deep
+// inside s (s itself at depth 1), or nullptr: readers that walk an
+// expression recursively refuse deeper input at its line:col.
+const Sexp* deeper_than(const Sexp& s, size_t limit);
+
 // Writes on one line: "(a b (c d))" (without recursion).
 void write(std::string& out, const Sexp& s);
 std::string to_string(const Sexp& s);

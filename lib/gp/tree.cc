@@ -223,31 +223,31 @@ Tree NodeSet::parse(const Sexp& s, const std::string& source) const {
 	return parse(r, r.next_token());
 }
 
-static void write_node(std::string& out, const NodeSet& set, const Tree& t, size_t& i) {
-	const Node& n = t.nodes[i++];
-	if (n.op == Op::Const) {
-		append_number(out, n.value);
-		return;
-	}
-	const NodeKind* k = set.kind_of(n);
-	std::string sym = k ? k->symbol : "?";
-	if (n.arity == 0 && (!k || k->param.empty())) {
-		out += sym;
-		return;
-	}
-	out += '(';
-	out += sym;
-	if (k && !k->param.empty()) out += ' ', out += k->param;
-	for (int c = 0; c < n.arity; c++) {
-		out += ' ';
-		write_node(out, set, t, i);
-	}
-	out += ')';
-}
-
 void NodeSet::write(std::string& out, const Tree& t) const {
-	size_t i = 0;
-	if (!t.nodes.empty()) write_node(out, *this, t, i);
+	// One pass over the prefix array with a stack of the inputs each open
+	// list still expects, so no depth of tree can overflow the call stack.
+	std::vector<uint32_t> open;
+	static const std::string unknown = "?";
+	for (const Node& n : t.nodes) {
+		if (!open.empty()) out += ' ', open.back()--;
+		if (n.op == Op::Const) {
+			append_number(out, n.value);
+		} else {
+			const NodeKind* k = kind_of(n);
+			const std::string& sym = k ? k->symbol : unknown;
+			bool param = k && !k->param.empty();
+			if (n.arity == 0 && !param) {
+				out += sym;
+			} else {
+				out += '(';
+				out += sym;
+				if (param) out += ' ', out += k->param;
+				if (n.arity == 0) out += ')';
+				else open.push_back(n.arity);
+			}
+		}
+		while (!open.empty() && open.back() == 0) out += ')', open.pop_back();
+	}
 }
 
 Sexp NodeSet::to_sexp(const Tree& t) const {
@@ -259,47 +259,64 @@ Sexp NodeSet::to_sexp(const Tree& t) const {
 	return out;
 }
 
-static double eval_node(const Node*& p, const double* in, double* act) {
-	const Node& n = *p++;
-	switch (n.op) {
-	case Op::Const: return n.value;
-	case Op::Input: return in[n.index];
-	case Op::Add: { double a = eval_node(p, in, act); return a + eval_node(p, in, act); }
-	case Op::Sub: { double a = eval_node(p, in, act); return a - eval_node(p, in, act); }
-	case Op::Mul: { double a = eval_node(p, in, act); return a * eval_node(p, in, act); }
-	case Op::Div: {
-		double a = eval_node(p, in, act), b = eval_node(p, in, act);
-		return std::fabs(b) < 1e-6 ? 1.0 : a / b;
-	}
-	case Op::Iflz: {
-		double c = eval_node(p, in, act);
-		if (c < 0) {
-			double r = eval_node(p, in, act);
-			p += p->size;
-			return r;
-		}
-		p += p->size;
-		return eval_node(p, in, act);
-	}
-	case Op::Sin: return std::sin(eval_node(p, in, act));
-	case Op::Cos: return std::cos(eval_node(p, in, act));
-	case Op::Max: { double a = eval_node(p, in, act); return std::max(a, eval_node(p, in, act)); }
-	case Op::Min: { double a = eval_node(p, in, act); return std::min(a, eval_node(p, in, act)); }
-	case Op::Fmod: {
-		double a = eval_node(p, in, act), b = eval_node(p, in, act);
-		return std::fabs(b) < 1e-6 ? a : std::fmod(a, b);
-	}
-	case Op::Set: {
-		double v = eval_node(p, in, act);
-		act[n.index] += v;
-		return v;
-	}
-	}
-	return 0;
-}
-
 static inline double protected_div(double a, double b) { return std::fabs(b) < 1e-6 ? 1.0 : a / b; }
 static inline double protected_fmod(double a, double b) { return std::fabs(b) < 1e-6 ? a : std::fmod(a, b); }
+
+// Trees with side effects: in prefix order, first input first, Iflz running
+// only the branch it returns.  An explicit stack of the open functions stands
+// in for recursion, so no depth of tree can overflow the call stack.
+static double eval_ordered(const Tree& t, const double* in, double* act) {
+	struct Frame {
+		const Node* n;
+		int done;      // inputs evaluated so far
+		double first;  // the first input's value (Iflz: 1 when the else branch runs)
+	};
+	std::vector<Frame> stack;
+	const Node* p = t.nodes.data();
+	double v = 0;
+	for (;;) {
+		const Node& n = *p++;
+		if (n.arity > 0) {
+			stack.push_back(Frame{&n, 0, 0});
+			continue;
+		}
+		v = n.op == Op::Const ? n.value : in[n.index];
+		// Hand v up to the functions it completes.
+		for (;;) {
+			if (stack.empty()) return v;
+			Frame& f = stack.back();
+			f.done++;
+			const Op op = f.n->op;
+			if (op == Op::Sin) v = std::sin(v);
+			else if (op == Op::Cos) v = std::cos(v);
+			else if (op == Op::Set) act[f.n->index] += v;
+			else if (op == Op::Iflz) {
+				if (f.done == 1) {
+					// v is the condition: skip the then-branch unless it runs.
+					if (!(v < 0)) p += p->size, f.first = 1;
+					break;
+				}
+				if (f.first == 0) p += p->size;  // the then-branch ran: skip the else-branch
+			} else if (f.done == 1) {
+				f.first = v;
+				break;
+			} else {
+				double a = f.first;
+				switch (op) {
+				case Op::Add: v = a + v; break;
+				case Op::Sub: v = a - v; break;
+				case Op::Mul: v = a * v; break;
+				case Op::Div: v = protected_div(a, v); break;
+				case Op::Max: v = std::max(a, v); break;
+				case Op::Min: v = std::min(a, v); break;
+				case Op::Fmod: v = protected_fmod(a, v); break;
+				default: break;
+				}
+			}
+			stack.pop_back();
+		}
+	}
+}
 
 // Pure trees: one pass from the end of the prefix array.  A function's first
 // input is on top of the stack, its second below it.  Dispatch is threaded
@@ -349,8 +366,7 @@ k_set: NEXT;  // never in a pure tree
 double evaluate(const Tree& t, const double* inputs, double* actuators) {
 	if (t.nodes.empty()) return 0;
 	if (!t.side_effects) return eval_pure(t, inputs);
-	const Node* p = t.nodes.data();
-	return eval_node(p, inputs, actuators);
+	return eval_ordered(t, inputs, actuators);
 }
 
 void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumns, size_t n, double* out) {
@@ -400,36 +416,44 @@ namespace gp {
 
 namespace {
 
-// Appends the folded form of the subtree at i to out.
-void fold_into(const Tree& t, size_t i, std::vector<Node>& out) {
-	const Node& n = t.nodes[i];
-	bool constant = n.op != Op::Set;
-	for (size_t k = i; k < i + n.size && constant; k++) constant = t.nodes[k].op != Op::Input && t.nodes[k].op != Op::Set;
-	if (constant && n.op != Op::Const) {
-		Tree sub;
-		sub.nodes.assign(t.nodes.begin() + i, t.nodes.begin() + i + n.size);
-		fix_sizes(sub);
-		out.push_back(Node{Op::Const, 0, 0, 1, evaluate(sub, nullptr, nullptr)});
-		return;
-	}
-	if (n.op == Op::Iflz) {
-		size_t c = i + 1, a = c + t.nodes[c].size, b = a + t.nodes[a].size;
-		bool cond_constant = true;
-		for (size_t k = c; k < a && cond_constant; k++)
-			cond_constant = t.nodes[k].op != Op::Input && t.nodes[k].op != Op::Set;
-		if (cond_constant) {
-			Tree sub;
-			sub.nodes.assign(t.nodes.begin() + c, t.nodes.begin() + a);
-			fix_sizes(sub);
-			fold_into(t, evaluate(sub, nullptr, nullptr) < 0 ? a : b, out);
-			return;
+// The value of the input-free subtree at i.
+double subtree_value(const Tree& t, size_t i) {
+	Tree sub;
+	sub.nodes.assign(t.nodes.begin() + long(i), t.nodes.begin() + long(i + t.nodes[i].size));
+	fix_sizes(sub);
+	return evaluate(sub, nullptr, nullptr);
+}
+
+// Appends the folded form of the tree to out, subtree by subtree in prefix
+// order from a work list (no recursion, whatever the depth).
+void fold_into(const Tree& t, std::vector<Node>& out) {
+	// variable[k]: Input and Set nodes among the first k, so whether a
+	// subtree is input-free is one subtraction.
+	std::vector<uint32_t> variable(t.size() + 1, 0);
+	for (size_t k = 0; k < t.size(); k++)
+		variable[k + 1] = variable[k] + (t.nodes[k].op == Op::Input || t.nodes[k].op == Op::Set);
+	auto constant = [&](size_t i) { return variable[i + t.nodes[i].size] == variable[i]; };
+	std::vector<size_t> todo{0};
+	std::vector<size_t> children;
+	while (!todo.empty()) {
+		size_t i = todo.back();
+		todo.pop_back();
+		const Node& n = t.nodes[i];
+		if (constant(i) && n.op != Op::Const) {
+			out.push_back(Node{Op::Const, 0, 0, 1, subtree_value(t, i)});
+			continue;
 		}
-	}
-	out.push_back(n);
-	size_t child = i + 1;
-	for (int k = 0; k < n.arity; k++) {
-		fold_into(t, child, out);
-		child += t.nodes[child].size;
+		if (n.op == Op::Iflz) {
+			size_t c = i + 1, a = c + t.nodes[c].size, b = a + t.nodes[a].size;
+			if (constant(c)) {
+				todo.push_back(subtree_value(t, c) < 0 ? a : b);
+				continue;
+			}
+		}
+		out.push_back(n);
+		children.clear();
+		for (size_t k = 0, child = i + 1; k < n.arity; k++, child += t.nodes[child].size) children.push_back(child);
+		todo.insert(todo.end(), children.rbegin(), children.rend());
 	}
 }
 
@@ -439,7 +463,7 @@ Tree fold_constants(const Tree& t) {
 	Tree out;
 	if (t.nodes.empty()) return out;
 	out.nodes.reserve(t.size());
-	fold_into(t, 0, out.nodes);
+	fold_into(t, out.nodes);
 	fix_sizes(out);
 	return out;
 }

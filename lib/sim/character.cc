@@ -13,6 +13,7 @@ using gp::Sexp;
 
 static const double kInf = std::numeric_limits<double>::infinity();
 static const double kPi = 3.14159265358979323846;
+static const size_t kMaxFitnessDepth = 1000;
 
 double StabilitySpec::weight(double measured) const {
 	if (!std::isfinite(measured)) return 1;
@@ -426,6 +427,12 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 	lookup_config("maxSteps", max_steps);
 	std::vector<std::string> names;
 	for (const BodySpec& b : c.bodies) names.push_back(b.name);
+	// The fitness compiler walks expressions recursively: deeper nesting than
+	// any fitness needs is refused where it starts.
+	if (fitness)
+		if (const Sexp* deep = gp::deeper_than(*fitness, kMaxFitnessDepth))
+			throw r.error(*deep, "fitness expression nested more than " + std::to_string(kMaxFitnessDepth) +
+			                         " lists deep");
 	c.fitness = fitness ? parse_fitness(*fitness, source, names, lookup_config, long(max_steps),
 	                                    BalanceBodies{c.main_body, c.feet})
 	                    : default_fitness(c.main_body, long(max_steps));
