@@ -12,7 +12,7 @@
 
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
-#include "sim/physics.hpp"
+#include "sim/character_problem.hpp"
 
 using Clock = std::chrono::steady_clock;
 

@@ -3,7 +3,7 @@
 #include "gp/cli.hpp"
 #include "gp/problem.hpp"
 #include "sim/blend.hpp"
-#include "sim/physics.hpp"
+#include "sim/character_problem.hpp"
 
 static const char usage[] =
     "usage: gp-blend -c CFG [--stable-name NAME] [--unstable-name NAME] STABLE_FILE UNSTABLE_FILE\n"

@@ -1,7 +1,7 @@
 // Chooses the problem kind from the head of the character file.
 #include "gp/problem.hpp"
 #include "gp/regression.hpp"
-#include "sim/physics.hpp"
+#include "sim/character_problem.hpp"
 
 namespace gp {
 

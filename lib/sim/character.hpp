@@ -51,7 +51,7 @@ enum class Layout { PerJoint, Single };
 struct StabilitySpec {
 	bool declared = false;
 	std::string sets[2] = {"walk", "balance"};  // stable set first
-	Program measure;
+	Expr measure;
 	double stable = 0, unstable = 1;  // stable != unstable; either may be the larger
 
 	// The weight of the second set for a measured value, in [0, 1]; a

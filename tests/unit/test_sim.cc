@@ -9,7 +9,7 @@
 
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
-#include "sim/physics.hpp"
+#include "sim/character_problem.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "gp/problem.hpp"
-#include "sim/physics.hpp"
+#include "sim/character_problem.hpp"
 
 namespace {
 

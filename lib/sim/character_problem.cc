@@ -1,4 +1,4 @@
-#include "sim/physics.hpp"
+#include "sim/character_problem.hpp"
 
 #include "sim/blend.hpp"
 
