@@ -11,6 +11,7 @@
 #include "gp/ops.hpp"
 #include "gp/program.hpp"
 #include "gp/score.hpp"
+#include "problems/load.hpp"
 
 using Clock = std::chrono::steady_clock;
 

@@ -12,6 +12,7 @@
 
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
+#include "problems/load.hpp"
 #include "sim/character_problem.hpp"
 
 using Clock = std::chrono::steady_clock;

@@ -2,6 +2,7 @@
 // walker and a balancer, say).  The work is in lib/sim/blend.cc.
 #include "gp/cli.hpp"
 #include "gp/problem.hpp"
+#include "problems/load.hpp"
 #include "sim/blend.hpp"
 #include "sim/character_problem.hpp"
 

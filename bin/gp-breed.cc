@@ -1,6 +1,7 @@
 // gp-breed: makes the next generation from selected parents.
 #include "gp/cli.hpp"
 #include "gp/evolve.hpp"
+#include "problems/load.hpp"
 
 static const char usage[] =
     "usage: gp-breed -c CFG [-s SEED] [-g GEN] [--crowd] [--KEY=VALUE ...] [FILE|-]\n"

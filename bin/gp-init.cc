@@ -1,6 +1,7 @@
 // gp-init: writes generation 1, at random or from samples.
 #include "gp/cli.hpp"
 #include "gp/evolve.hpp"
+#include "problems/load.hpp"
 
 static const char usage[] =
     "usage: gp-init -c CFG [-s SEED] [--samples FILE] [--KEY=VALUE ...]\n"

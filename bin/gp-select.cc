@@ -4,6 +4,7 @@
 
 #include "gp/cli.hpp"
 #include "gp/evolve.hpp"
+#include "problems/load.hpp"
 
 static const char usage[] =
     "usage: gp-select -c CFG [-s SEED] [-g GEN] [--best N | --crowd PARENTS] [--stats FILE] [--KEY=VALUE ...] [FILE|-]\n"

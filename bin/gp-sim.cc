@@ -3,6 +3,7 @@
 
 #include "gp/cli.hpp"
 #include "gp/score.hpp"
+#include "problems/load.hpp"
 #include "sim/trace.hpp"
 
 static const char usage[] =

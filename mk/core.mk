@@ -3,7 +3,7 @@
 
 DEBS += libode-dev libosmesa6-dev libopenimageio-dev parallel procps
 
-LIB_SRC  = $(wildcard lib/gp/*.cc lib/sim/*.cc lib/render/*.cc lib/*.cc)
+LIB_SRC  = $(wildcard lib/gp/*.cc lib/problems/*.cc lib/sim/*.cc lib/render/*.cc)
 LIB_OBJ  = $(LIB_SRC:.cc=.o)
 LIBGP    = lib/libgp.a
 LIB_LIBS = -lode -lOSMesa -lOpenImageIO -lOpenImageIO_Util
@@ -14,7 +14,7 @@ TEST_SRC  = $(wildcard tests/unit/test_*.cc)
 UNIT_TESTS += $(TEST_SRC:.cc=)
 BENCH_SRC = $(wildcard bench/*.cc)
 BENCHES  += $(BENCH_SRC:.cc=)
-CLEAN    += $(LIBGP) lib/*/*.d lib/*.d bin/*.d tests/unit/*.d bench/*.d
+CLEAN    += $(LIBGP) lib/*/*.d bin/*.d tests/unit/*.d bench/*.d
 
 CPPFLAGS += -MMD -MP
 

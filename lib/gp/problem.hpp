@@ -18,6 +18,11 @@ struct EvalContext {
 	double phi() const;   // sqrt(g / G)
 };
 
+// The fitness of an individual that failed outright (a non-finite score,
+// a non-finite regression output): below every individual that passes.
+// Printed in records and Stats lines as -1e+30.
+constexpr double kFailedFitness = -1e30;
+
 struct Score {
 	double fitness = 0;
 	std::vector<double> terms;  // in term_names() order
@@ -48,9 +53,5 @@ public:
 std::string share_dir();
 // Resolves a character name ("quartic", "biped-feet") or a path to a file.
 std::string find_character(const std::string& name, const std::string& config_dir);
-
-// Loads the problem the config's `character` names, with node switches and
-// constant settings applied.  Throws InputError on a bad file.
-std::unique_ptr<Problem> load_problem(const Config& cfg);
 
 }  // namespace gp

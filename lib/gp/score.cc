@@ -6,7 +6,6 @@
 #include <mutex>
 #include <thread>
 
-#include "gp/regression.hpp"
 
 namespace gp {
 

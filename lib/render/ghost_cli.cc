@@ -14,6 +14,7 @@
 #include "gp/cli.hpp"
 #include "gp/individual.hpp"
 #include "gp/problem.hpp"
+#include "problems/load.hpp"
 #include "render/address.hpp"
 #include "render/obj_export.hpp"
 #include "render/renderer.hpp"

@@ -12,6 +12,7 @@
 #include "gp/cli.hpp"
 #include "gp/config.hpp"
 #include "gp/problem.hpp"
+#include "problems/load.hpp"
 
 using namespace gp;
 

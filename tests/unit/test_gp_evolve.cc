@@ -11,9 +11,10 @@
 
 #include "gp/evolve.hpp"
 #include "gp/ops.hpp"
-#include "gp/regression.hpp"
+#include "problems/regression.hpp"
 #include "gp/rng.hpp"
 #include "gp/score.hpp"
+#include "problems/load.hpp"
 
 using namespace gp;
 

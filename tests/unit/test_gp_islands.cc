@@ -7,6 +7,7 @@
 
 #include "gp/evolve.hpp"
 #include "gp/score.hpp"
+#include "problems/load.hpp"
 
 namespace {
 

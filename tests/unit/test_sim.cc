@@ -9,6 +9,7 @@
 
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
+#include "problems/load.hpp"
 #include "sim/character_problem.hpp"
 
 namespace {

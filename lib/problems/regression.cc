@@ -1,4 +1,4 @@
-#include "gp/regression.hpp"
+#include "problems/regression.hpp"
 
 #include <cmath>
 #include <fstream>

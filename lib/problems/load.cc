@@ -1,6 +1,6 @@
 // Chooses the problem kind from the head of the character file.
-#include "gp/problem.hpp"
-#include "gp/regression.hpp"
+#include "problems/load.hpp"
+#include "problems/regression.hpp"
 #include "sim/character_problem.hpp"
 
 namespace gp {
