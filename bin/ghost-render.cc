@@ -1,5 +1,240 @@
-// ghost-render: draws the motion of an evolved individual as ghosted stills.
-// The work is in lib/render (ghost_cli.cc).
-#include "render/ghost_cli.hpp"
+// ghost-render: draws the motion of an evolved individual as ghosted stills,
+// frame sequences and OBJ sequences.  Replaying is lib/render/replay.cc,
+// drawing lib/render/renderer.cc.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
 
-int main(int argc, char** argv) { return render::ghost_render_main(argc, argv); }
+#include "gp/cli.hpp"
+#include "render/address.hpp"
+#include "render/image.hpp"
+#include "render/obj_export.hpp"
+#include "render/renderer.hpp"
+#include "render/replay.hpp"
+#include "sim/trace.hpp"
+
+using namespace render;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char usage[] =
+    "usage: ghost-render [-c CFG] [-s SEED] [-g GEN] [-v] [-o OUT] [--trace FILE] [--ghosts N]\n"
+    "                    [--every STEPS | --spacing DIST] [--size WxH] [--no-ground] [--no-shadows]\n"
+    "                    [--camera X,Y,Z] [--look X,Y,Z] [--fov DEG] [--test K] [--obj DIR]\n"
+    "                    [--frames DIR] [--grid CxR] [INPUT]\n"
+    "Re-simulates one individual (a record file, '-', a run directory or a run address)\n"
+    "and draws its motion as ghosted stills; --trace draws a recorded trace instead.\n"
+    "OUT and DIR may be paths or data-root addresses.\n";
+
+const std::vector<gp::ToolOption> options = {
+    {"-o", true},         {"--trace", true},  {"--ghosts", true},  {"--every", true},  {"--spacing", true},
+    {"--size", true},     {"--no-ground", false}, {"--no-shadows", false}, {"--camera", true}, {"--look", true},
+    {"--fov", true},      {"--test", true},   {"--obj", true},     {"--frames", true}, {"--grid", true},
+};
+
+// "1280x720" -> {1280, 720}.
+std::pair<int, int> parse_pair(const std::string& opt, const std::string& text, int max) {
+	int a = 0, b = 0;
+	char x = 0, rest = 0;
+	if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &rest) != 3 || (x != 'x' && x != 'X') || a < 1 || b < 1 ||
+	    a > max || b > max)
+		throw gp::UsageError("option " + opt + " needs WxH with sides from 1 to " + std::to_string(max) + ", not '" +
+		                     text + "'");
+	return {a, b};
+}
+
+double parse_double(const std::string& opt, const std::string& text) {
+	char* end = nullptr;
+	double v = std::strtod(text.c_str(), &end);
+	if (text.empty() || *end || !std::isfinite(v)) throw gp::UsageError("option " + opt + " needs a number, not '" + text + "'");
+	return v;
+}
+
+Vec3 parse_point(const std::string& opt, const std::string& text) {
+	double v[3];
+	size_t start = 0;
+	for (int i = 0; i < 3; i++) {
+		size_t comma = text.find(',', start);
+		if ((i < 2) != (comma != std::string::npos)) throw gp::UsageError("option " + opt + " needs X,Y,Z, not '" + text + "'");
+		v[i] = parse_double(opt, text.substr(start, comma - start));
+		start = comma + 1;
+	}
+	return {v[0], v[1], v[2]};
+}
+
+struct Request {
+	ViewOptions view;
+	int width = 1280, height = 720;
+	int grid_cols = 0, grid_rows = 0;  // 0: no grid
+};
+
+Request read_request(const gp::Cli& cli) {
+	Request r;
+	if (cli.has("--every") && cli.has("--spacing")) throw gp::UsageError("give --every or --spacing, not both");
+	if (cli.has("--ghosts")) {
+		r.view.ghosts.count = int(cli.get_int("--ghosts"));
+		if (r.view.ghosts.count < 1) throw gp::UsageError("--ghosts needs at least 1");
+	}
+	if (cli.has("--every")) {
+		r.view.ghosts.every = cli.get_int("--every");
+		if (r.view.ghosts.every < 1) throw gp::UsageError("--every needs at least 1 step");
+	}
+	if (cli.has("--spacing")) {
+		r.view.ghosts.spacing = parse_double("--spacing", cli.get("--spacing"));
+		if (r.view.ghosts.spacing <= 0) throw gp::UsageError("--spacing needs a positive distance");
+	}
+	if (cli.has("--size")) std::tie(r.width, r.height) = parse_pair("--size", cli.get("--size"), 16384);
+	if (cli.has("--grid")) std::tie(r.grid_cols, r.grid_rows) = parse_pair("--grid", cli.get("--grid"), 8);
+	r.view.scene.ground = !cli.has("--no-ground");
+	r.view.scene.shadows = !cli.has("--no-shadows");
+	if (cli.has("--camera")) r.view.eye = parse_point("--camera", cli.get("--camera"));
+	if (cli.has("--look")) r.view.look = parse_point("--look", cli.get("--look"));
+	if (cli.has("--look") && !cli.has("--camera")) throw gp::UsageError("--look needs --camera");
+	if (cli.has("--fov")) {
+		r.view.fov = parse_double("--fov", cli.get("--fov"));
+		if (r.view.fov <= 1 || r.view.fov >= 170) throw gp::UsageError("--fov needs degrees between 1 and 170");
+	}
+	if (cli.has("--test")) {
+		r.view.test = int(cli.get_int("--test"));
+		if (r.view.test < 0) throw gp::UsageError("--test needs a test number from 0");
+	}
+	return r;
+}
+
+// An output given as a path or as an 8-level address (whose format level
+// names the extension); `name` is the file name used inside an address.
+struct Output {
+	std::string path;  // a file for images, a directory for sequences
+	std::string format;
+};
+
+Output resolve_output(const std::string& text, const std::string& name, bool directory) {
+	if (!looks_like_address(text)) {
+		std::string ext = fs::path(text).extension().string();
+		return {text, ext.empty() ? "png" : ext.substr(1)};
+	}
+	std::vector<std::string> levels = parse_address(text);
+	if (levels.size() != level_count)
+		throw std::runtime_error("address \"" + text + "\" must name all 8 levels, down to Section:Format");
+	std::string dir = address_path(levels);
+	make_directories(dir);
+	return {directory ? dir : dir + "/" + name + "." + levels[Format], levels[Format]};
+}
+
+std::string address_output(const std::vector<std::string>& run, const std::string& section, const std::string& format) {
+	return format_address(visualisation_address(run, section, format));
+}
+
+ImageMetadata metadata(const std::vector<const sim::Trace*>& traces, const std::string& character,
+                       std::optional<uint64_t> seed) {
+	std::string ids, fitnesses;
+	for (const sim::Trace* t : traces) {
+		if (!ids.empty()) ids += ' ', fitnesses += ' ';
+		ids += t->id.empty() ? "-" : t->id;
+		fitnesses += gp::format_number(t->fitness);
+	}
+	std::string what = traces.size() > 1 ? "best " + std::to_string(traces.size()) + " individuals: " : "";
+	std::string desc = "ghosted motion of " + what + ids + " (fitness " + fitnesses + ")";
+	if (!character.empty()) desc += ", character " + character;
+	if (seed) desc += ", seed " + std::to_string(*seed);
+	ImageMetadata meta = {{"ImageDescription", desc},
+	                      {"Software", std::string("ghost-render (gp toolkit) ") + GP_VERSION},
+	                      {"gp:id", ids},
+	                      {"gp:fitness", fitnesses}};
+	if (seed) meta.push_back({"gp:seed", std::to_string(*seed)});
+	if (!character.empty()) meta.push_back({"gp:character", character});
+	return meta;
+}
+
+std::string fitness_label(int rank, double fitness) {
+	char buf[64];
+	std::snprintf(buf, sizeof buf, "#%d %.6g", rank, fitness);
+	return buf;
+}
+
+int run(gp::Cli& cli) {
+	Request req = read_request(cli);
+	if (cli.args.size() > 1) throw gp::UsageError("one input at most");
+	if (cli.has("--trace") && !cli.args.empty()) throw gp::UsageError("give an INPUT or --trace, not both");
+	if (cli.has("--trace") && req.grid_cols) throw gp::UsageError("--grid draws individuals, not a trace");
+
+	std::vector<sim::Trace> traces;
+	std::string character;
+	std::optional<uint64_t> seed;
+	std::optional<std::vector<std::string>> run_address;
+	int generation = 0;
+	if (cli.has("--trace")) {
+		const std::string& file = cli.get("--trace");
+		traces.push_back(sim::read_trace(gp::read_file(file), file == "-" ? "standard input" : file));
+		character = traces[0].character;
+	} else {
+		Source src = find_source(cli.args.empty() ? "-" : cli.args[0]);
+		size_t count = req.grid_cols ? size_t(req.grid_cols * req.grid_rows) : 1;
+		Replay r = replay(cli, src, count);
+		traces = std::move(r.traces);
+		character = r.character;
+		seed = r.seed;
+		run_address = src.run_address;
+		generation = src.generation;
+	}
+	const sim::Trace& first = traces[0];
+	std::string name = first.id.empty() ? "ghost" : first.id;
+	if (req.grid_cols) {
+		char buf[32];
+		std::snprintf(buf, sizeof buf, "grid-gen-%03d", generation > 0 ? generation : cli.generation);
+		name = buf;
+	}
+
+	bool sequences = cli.has("--obj") || cli.has("--frames");
+	std::string image_out = cli.has("-o") ? cli.get("-o") : "";
+	if (image_out.empty() && !sequences) {
+		if (!run_address) throw gp::UsageError("no output: give -o FILE or -o ADDRESS (or a run address as INPUT)");
+		image_out = address_output(*run_address, "ghost", "png");
+	}
+
+	std::vector<const sim::Trace*> drawn;
+	for (const sim::Trace& t : traces) drawn.push_back(&t);
+	ImageMetadata meta = metadata(drawn, character, seed);
+	Renderer renderer(req.width, req.height);
+	auto report = [&](const std::string& what) {
+		if (cli.show_progress()) std::fprintf(stderr, "ghost-render: wrote %s\n", what.c_str());
+	};
+
+	if (!image_out.empty()) {
+		Output out = resolve_output(image_out, name, false);
+		Image img;
+		if (req.grid_cols) {
+			std::vector<GridCell> cells;
+			for (size_t i = 0; i < traces.size(); i++) cells.push_back({&traces[i], fitness_label(int(i) + 1, traces[i].fitness)});
+			img = renderer.grid_image(cells, req.grid_cols, req.grid_rows, req.view);
+		} else {
+			img = renderer.ghost_image(first, req.view);
+		}
+		write_image(out.path, img, meta);
+		report(out.path);
+	}
+	long stride = req.view.ghosts.every > 0 ? req.view.ghosts.every : 1;
+	if (cli.has("--obj")) {
+		Output out = resolve_output(cli.get("--obj"), name, true);
+		int n = write_obj_sequence(first, req.view.test, stride, out.path);
+		report(std::to_string(n) + " OBJ files to " + out.path);
+	}
+	if (cli.has("--frames")) {
+		Output out = resolve_output(cli.get("--frames"), name, true);
+		std::string format = looks_like_address(cli.get("--frames")) ? out.format : "png";
+		int n = write_frame_images(renderer, first, req.view, stride, out.path, format, meta);
+		report(std::to_string(n) + " frames to " + out.path);
+	}
+	return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return gp::run_tool("ghost-render", usage, options, argc, argv, run); }

@@ -46,7 +46,7 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 	cli.tool = tool;
 	try {
 		std::string config_path;
-		std::vector<std::string> overrides;
+		std::vector<std::string>& overrides = cli.overrides;
 		bool print_config = false;
 		for (int i = 1; i < argc; i++) {
 			std::string a = argv[i];
@@ -80,7 +80,9 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 				cli.options[match->name] = match->takes_value ? (has_inline ? inline_value : value(a)) : "1";
 			} else if (a == "-c") {
 				config_path = value(a);
+				cli.config_given = true;
 			} else if (a == "-s") {
+				cli.seed_given = true;
 				overrides.push_back("seed=" + value(a));
 			} else if (a == "-g") {
 				cli.generation = int(to_long(a, value(a)));

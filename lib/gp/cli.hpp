@@ -23,6 +23,9 @@ struct Cli {
 	std::string tool;
 	Config cfg;
 	int generation = 0;  // 0: not given
+	bool config_given = false;           // -c FILE was given
+	bool seed_given = false;             // -s SEED was given
+	std::vector<std::string> overrides;  // "key=value" in command-line order, -s as "seed=N"
 	int jobs = 1;
 	bool verbose = false;
 	std::map<std::string, std::string> options;  // the tool's own, by name

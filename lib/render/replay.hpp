@@ -1,0 +1,46 @@
+// Replaying what ghost-render draws: finding the records an input names (a
+// file, '-', a run directory or a run address) and re-simulating the best of
+// them into traces, with a run's own config and seed unless the command
+// line gives its own.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gp/cli.hpp"
+#include "gp/individual.hpp"
+#include "sim/trace.hpp"
+
+namespace render {
+
+// What to replay: a file of records, or a run's last generation file with
+// the run's own config and seed.
+struct Source {
+	std::string records;  // file of records, or "-"
+	std::optional<std::string> run_dir;
+	std::optional<std::vector<std::string>> run_address;  // when the run lies in the data root
+	int generation = 0;                                   // of the gen file, 0 when not from a run
+};
+
+// The generation file with the highest number in a run, and that number.
+std::pair<std::string, int> last_generation_file(const std::string& run);
+
+// What INPUT names: a record file, '-', a run directory or a run address.
+Source find_source(const std::string& input);
+
+struct Replay {
+	std::vector<gp::Individual> individuals;  // best first
+	std::vector<sim::Trace> traces;
+	uint64_t seed = 0;
+	std::string character;
+};
+
+// Loads the config, the problem and the records, and re-simulates the best
+// `count` individuals (the first record of a plain file when count is 1).
+// A run replays with its own config and seed unless -c or -s were given;
+// the command line's --KEY=VALUE overrides apply to either.
+Replay replay(const gp::Cli& cli, const Source& src, size_t count);
+
+}  // namespace render
