@@ -164,6 +164,33 @@ def from_path(root, path):
     return levels
 
 
+def confine(root, path):
+    """The real path of `path`, which must stay inside the real data root.
+
+    Every tool that reads or writes the data root resolves its paths
+    through here: symbolic links are followed, and a path that then leaves
+    the root raises AddressError naming the address and the link that leads
+    out.  `path` may name something not yet created; relative paths are
+    taken from `root`.
+    """
+    real_root = os.path.realpath(root)
+    full = os.path.join(root, path)
+    real = os.path.realpath(full)
+    if inside(real_root, real):
+        return real
+    rel = os.path.relpath(os.path.abspath(full), os.path.abspath(root))
+    parts = [] if rel == "." else rel.split(os.sep)
+    address = (format_address(parts) if parts and ".." not in parts
+               and all(is_name(p) for p in parts) else full)
+    step = os.path.abspath(root)
+    for part in parts:
+        step = os.path.join(step, part)
+        if os.path.islink(step) and not inside(real_root, os.path.realpath(step)):
+            raise AddressError(address, "symbolic link %s leads outside the data "
+                               "root (to %s)" % (step, os.path.realpath(step)))
+    raise AddressError(address, "%s lies outside the data root %s" % (full, root))
+
+
 _warned = set()
 
 

@@ -1,5 +1,6 @@
 """The address module itself: grammar, formatting, paths, sizes."""
 
+import os
 import unittest
 
 import gpfixture
@@ -106,6 +107,30 @@ class RootTests(gpfixture.RootCase):
                                          "j:s:evolution:biped.batch-001:run-001:syntax:"),
                          ["j:s:evolution:biped.batch-001:run-001:syntax:text"])
         self.assertEqual(gppipe.complete(self.root, "j:..:"), [])
+
+    def test_confine_follows_links_that_stay_inside(self):
+        real = os.path.realpath(self.root)
+        self.make("j:s:evolution:biped.batch-001")
+        os.symlink(os.path.join(self.root, "j", "s"), os.path.join(self.root, "j", "t"))
+        self.assertEqual(gppipe.confine(self.root, "j/t/evolution"),
+                         os.path.join(real, "j", "s", "evolution"))
+        self.assertEqual(gppipe.confine(self.root, "j/s/new/not-yet"),
+                         os.path.join(real, "j", "s", "new", "not-yet"))
+        self.assertEqual(gppipe.confine(self.root, self.root), real)
+
+    def test_confine_refuses_a_link_leading_out(self):
+        self.make("j:s:evolution")
+        outside = os.path.join(self.tmp, "elsewhere")
+        os.mkdir(outside)
+        link = os.path.join(self.root, "j", "s", "evolution", "biped")
+        os.symlink(outside, link)
+        with self.assertRaises(gppipe.AddressError) as caught:
+            gppipe.confine(self.root, os.path.join(link, "batch-001"))
+        message = str(caught.exception)
+        self.assertIn('address "j:s:evolution:biped.batch-001"', message)
+        self.assertIn("symbolic link %s leads outside the data root" % link, message)
+        with self.assertRaises(gppipe.AddressError):
+            gppipe.confine(self.root, self.tmp)
 
 
 class SizeTests(unittest.TestCase):
