@@ -1,5 +1,6 @@
 // gp-breed: makes the next generation from selected parents.
 #include "gp/cli.hpp"
+#include "gp/records.hpp"
 #include "gp/evolve.hpp"
 #include "problems/load.hpp"
 
@@ -15,7 +16,9 @@ int main(int argc, char** argv) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
-		auto parents = gp::read_population(input, problem->nodes(), int(cli.cfg.integer("nodeLimit")));
+		// Selected parents repeat (one record may win many tournaments); a
+		// population for crowding does not.
+		auto parents = gp::read_records(input, *problem, cli.cfg, cli.has("--crowd"));
 		int gen = cli.generation ? cli.generation : parents[0].gen;
 		if (cli.has("--crowd")) {
 			std::string text;

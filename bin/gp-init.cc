@@ -1,5 +1,6 @@
 // gp-init: writes generation 1, at random or from samples.
 #include "gp/cli.hpp"
+#include "gp/records.hpp"
 #include "gp/evolve.hpp"
 #include "problems/load.hpp"
 
@@ -13,7 +14,7 @@ int main(int argc, char** argv) {
 		auto problem = gp::load_problem(cli.cfg);
 		std::vector<gp::Individual> samples;
 		if (cli.has("--samples"))
-			samples = gp::read_population(cli.get("--samples"), problem->nodes(), int(cli.cfg.integer("nodeLimit")));
+			samples = gp::read_records(cli.get("--samples"), *problem, cli.cfg, true);
 		auto pop = gp::init_population(*problem, cli.cfg, cli.has("--samples") ? &samples : nullptr);
 		std::string out;
 		for (const auto& ind : pop) gp::write_individual(out, ind, problem->nodes());

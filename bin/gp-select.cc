@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include "gp/cli.hpp"
+#include "gp/records.hpp"
 #include "gp/evolve.hpp"
 #include "problems/load.hpp"
 
@@ -30,13 +31,13 @@ int main(int argc, char** argv) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
-		auto pop = gp::read_population(input, problem->nodes(), int(cli.cfg.integer("nodeLimit")));
+		auto pop = gp::read_records(input, *problem, cli.cfg, true);
 		auto terms = problem->term_names();
 		gp::check_scored(pop, terms, input == "-" ? "<stdin>" : input);
 		int gen = cli.generation ? cli.generation : pop[0].gen;
 		if (cli.has("--crowd")) {
 			if (cli.has("--best")) throw gp::UsageError("--crowd and --best do not mix");
-			auto parents = gp::read_population(cli.get("--crowd"), problem->nodes(), int(cli.cfg.integer("nodeLimit")));
+			auto parents = gp::read_records(cli.get("--crowd"), *problem, cli.cfg, true);
 			gp::check_scored(parents, terms, cli.get("--crowd"));
 			pop = gp::crowd_replace(parents, pop, gen);
 		}

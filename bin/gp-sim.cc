@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "gp/cli.hpp"
+#include "gp/records.hpp"
 #include "gp/score.hpp"
 #include "problems/load.hpp"
 #include "sim/trace.hpp"
@@ -15,7 +16,7 @@ int main(int argc, char** argv) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
-		auto pop = gp::read_population(input, problem->nodes(), int(cli.cfg.integer("nodeLimit")));
+		auto pop = gp::read_records(input, *problem, cli.cfg, true);
 		gp::EvalContext ctx;
 		ctx.seed = uint64_t(cli.cfg.integer("seed"));
 		ctx.generations = int(cli.cfg.integer("generations"));

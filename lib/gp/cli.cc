@@ -104,6 +104,7 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 		}
 		if (!config_path.empty()) cli.cfg.load(config_path);
 		for (const std::string& o : overrides) cli.cfg.set_override(o);
+		cli.cfg.check();
 		if (print_config) {
 			write_stdout(cli.cfg.dump());
 			return 0;

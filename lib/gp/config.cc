@@ -44,7 +44,7 @@ const KeyInfo keys[] = {
     {"character", Type::String, "quartic"},
     integer("population", "500", 1, 1e8),
     integer("generations", "50", 1),
-    integer("tournamentSize", "7", 1),
+    integer("tournamentSize", "7", 1, 1e6),  // larger only slows selection
     integer("nodeLimit", "100", 3),
     {"crowding", Type::Flag, "0"},
     integer("crowdGenerations", "0", 0),
@@ -73,8 +73,9 @@ const KeyInfo keys[] = {
     integer("seed", "1", 0),
     number("stepSize", "0.01", 1e-6, 1),
     {"worldStepper", Type::Choice, "step", "step quick"},
-    number("constMean", "0"),
-    number("constDeviation", "1", 0),
+    // Bounded so that every constant drawn (mean + deviation * normal) is finite.
+    number("constMean", "0", -1e300, 1e300),
+    number("constDeviation", "1", 0, 1e300),
     {"sshloginfile", Type::String, ""},
     integer("parallelJobs", "0", 0, 1e6),
 };
@@ -109,6 +110,7 @@ std::string range_text(const KeyInfo& k) {
 	// Plain decimals ("100000000", "0.000001") read better here than 1e+08.
 	auto num = [](double v) {
 		if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string((long long)v);
+		if (std::fabs(v) >= 1e15) return format_number(v);
 		char text[32];
 		std::snprintf(text, sizeof text, "%.12f", v);
 		std::string t = text;
@@ -200,10 +202,38 @@ void Config::set(const std::string& key, const std::string& value, const std::st
 	if (!parse_value(*k, value, why))
 		throw InputError(source, line, col, "bad value '" + value + "' for " + key + ": expected " + why);
 	values_[key] = value;
+	places_[key] = Place{source, line, col};
+}
+
+Config::Place Config::place(const std::string& key) const {
+	auto it = places_.find(key);
+	return it == places_.end() ? Place{"config", 0, 0} : it->second;
+}
+
+InputError Config::error_at(const std::string& key, const std::string& msg) const {
+	Place p = place(key);
+	return InputError(p.source, p.line, p.col, msg);
+}
+
+void Config::check() const {
+	// Fractions of one generation's children: together at most all of them.
+	for (auto [a, b] : {std::pair<const char*, const char*>{"recombinationFraction", "mutationFraction"},
+	                    {"initRecombinationFraction", "initMutationFraction"}}) {
+		double sum = number(a) + number(b);
+		if (sum > 1 + 1e-12) {
+			// Named at the one given last (an override, else the later line).
+			Place pa = place(a), pb = place(b);
+			bool at_b = !has(a) || (has(b) && (pb.line == 0 || (pa.line != 0 && pb.line > pa.line)));
+			const char* key = at_b ? b : a;
+			throw error_at(key, std::string(a) + " " + str(a) + " and " + b + " " + str(b) + " sum to " +
+			                        format_number(sum) + ", more than 1 (every child is made one way)");
+		}
+	}
 }
 
 void Config::load(const std::string& path) {
-	std::string text = read_file(path);
+	// A config is a few lines: a device or a huge file is not one.
+	std::string text = read_file(path, max_config_bytes);
 	size_t slash = path.rfind('/');
 	base_dir_ = slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
 	std::istringstream in(text);

@@ -24,6 +24,20 @@ public:
 	double number(const std::string& key) const;  // "infinite" reads as infinity
 	bool flag(const std::string& key) const;
 
+	// Where a key was set ("command line" for overrides; line 0 when never set).
+	struct Place {
+		std::string source;
+		int line = 0, col = 0;
+	};
+	Place place(const std::string& key) const;
+	// An InputError at the place the key was set.
+	InputError error_at(const std::string& key, const std::string& msg) const;
+	// Checks the values that only fail together (fractions summing past 1);
+	// throws at the line of the key given last.  Tools call it once the file
+	// and every override are read.
+	void check() const;
+	static constexpr size_t max_config_bytes = 1 << 20;
+
 	// Node switches given as "Name 0" / "Name 1", in file order.
 	const std::vector<std::pair<std::string, bool>>& node_switches() const { return node_switches_; }
 	// The whole config in "key value" form, keys in a fixed order.
@@ -36,6 +50,7 @@ public:
 
 private:
 	std::map<std::string, std::string> values_;
+	std::map<std::string, Place> places_;
 	std::vector<std::pair<std::string, bool>> node_switches_;
 	std::string base_dir_ = ".";
 };

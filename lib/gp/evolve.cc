@@ -155,7 +155,9 @@ std::vector<Individual> tournament_select(const std::vector<Individual>& scored,
 			Rng rng(seed, next_gen, make_id(next_gen, slot), "tournament");
 			// Members are sorted best first, so the winner is the lowest index drawn.
 			size_t best = members.size();
-			for (long t = 0; t < size; t++) best = std::min(best, size_t(rng.below(members.size())));
+			// Once the best member is drawn no draw can change the winner, and
+			// each slot has its own generator: stopping there keeps the bytes.
+			for (long t = 0; t < size && best != 0; t++) best = std::min(best, size_t(rng.below(members.size())));
 			out.push_back(*members[best]);
 		}
 	}

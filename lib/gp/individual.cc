@@ -88,7 +88,14 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 	Token head = r.next_token();
 	if (head.kind != Token::Atom || head.text != "ind") throw r.error(head, "expected a record (ind ...)");
 	Individual ind;
+	ind.line = first.line, ind.col = first.col;
 	bool have_id = false;
+	// Every field once: the first place of each name read so far.
+	struct Seen {
+		std::string_view name;
+		int line, col;
+	};
+	std::vector<Seen> seen;
 	for (;;) {
 		Token f = r.next_token();
 		if (f.kind == Token::Close) break;
@@ -96,6 +103,11 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		if (f.kind != Token::Open) throw r.error(f, "expected a field (name value ...)");
 		Token name = r.peek_token();
 		if (name.kind != Token::Atom) throw r.error(name, "expected a field name");
+		for (const Seen& s : seen)
+			if (s.name == name.text)
+				throw r.error(f, "field (" + std::string(name.text) + " ...) given twice (first at " +
+				                     std::to_string(s.line) + ":" + std::to_string(s.col) + ")");
+		seen.push_back(Seen{name.text, f.line, f.col});
 		std::string h(name.text);
 		if (h == "id" || h == "gen" || h == "group" || h == "op" || h == "parents" || h == "fitness" || h == "terms" ||
 		    h == "ctl")
@@ -103,7 +115,11 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		if (h == "id") {
 			ind.id = rr.atom(f, h), have_id = true;
 		} else if (h == "gen") {
+			Token v = r.peek_token();
 			ind.gen = rr.integer(f, h);
+			// 0 stands for "not given" (a blend's generation, say).
+			if (ind.gen < 0)
+				throw r.error(v, "(gen " + std::to_string(ind.gen) + "): generations count from 1 (0 when not given)");
 		} else if (h == "group") {
 			ind.group = rr.integer(f, h);
 		} else if (h == "op") {
@@ -124,6 +140,8 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		} else if (h == "ctl") {
 			rr.each_list(f, "a controller is (name tree)", [&](const Token& open) {
 				Token n = rr.expect(Token::Atom, "a controller name");
+				for (const Controller& c : ind.controllers)
+					if (c.name == n.text) throw r.error(open, "controller '" + c.name + "' given twice");
 				Controller ctl{std::string(n.text), nodes.parse(r, r.next_token())};
 				Token c = r.next_token();
 				if (c.kind == Token::End) r.unclosed(open);

@@ -25,6 +25,7 @@ struct Individual {
 	std::vector<std::pair<std::string, double>> terms;
 	std::vector<Controller> controllers;
 	std::vector<Sexp> extra;  // fields this toolkit does not know, passed through unchanged
+	int line = 0, col = 0;    // where the record starts in the stream it was read from
 
 	Controller* controller(const std::string& name);
 	const Controller* controller(const std::string& name) const;
@@ -32,7 +33,8 @@ struct Individual {
 };
 
 // Reads one `(ind ...)` record starting at `first`; `node_limit` > 0
-// rejects larger controllers.
+// rejects larger controllers.  A field given twice, a controller given
+// twice and a negative (gen N) are refused at their line:col.
 Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit);
 // The same from an already parsed expression.
 Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::string& source, int node_limit);

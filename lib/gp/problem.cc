@@ -39,7 +39,7 @@ std::string share_dir() {
 
 std::string find_character(const std::string& name, const std::string& config_dir) {
 	if (name.find('/') != std::string::npos || (name.size() > 3 && name.compare(name.size() - 3, 3, ".sx") == 0)) {
-		if (name[0] == '/') return name;
+		if (name[0] == '/') return is_file(name) ? name : "";  // not a device such as /dev/zero
 		if (is_file(config_dir + "/" + name)) return config_dir + "/" + name;
 		return is_file(name) ? name : "";
 	}

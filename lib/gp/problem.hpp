@@ -43,6 +43,10 @@ public:
 	virtual const NodeSet& nodes() const = 0;
 	// Names of the controllers every individual carries, in order.
 	virtual std::vector<std::string> controller_names() const = 0;
+	// The controllers this record must carry, each once, to be scored: by
+	// default controller_names().  Throws std::runtime_error for a record no
+	// set of controllers fits.
+	virtual std::vector<std::string> record_controllers(const Individual& ind) const { return controller_names(); }
 	// Terms written in (terms ...) and stats lines, goal first.
 	virtual std::vector<std::string> term_names() const = 0;
 	virtual std::unique_ptr<Evaluator> make_evaluator() const = 0;

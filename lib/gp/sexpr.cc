@@ -210,15 +210,25 @@ bool Reader::next(Sexp& out) {
 	return true;
 }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path) { return read_file(path, size_t(-1)); }
+
+std::string read_file(const std::string& path, size_t max_bytes) {
 	FILE* f = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
 	if (!f) throw InputError(path, 0, 0, std::strerror(errno));
 	std::string text;
 	char buf[1 << 16];
 	size_t n;
-	while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+	bool too_long = false;
+	while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+		text.append(buf, n);
+		if (text.size() > max_bytes) {
+			too_long = true;
+			break;
+		}
+	}
 	bool bad = std::ferror(f);
 	if (f != stdin) std::fclose(f);
+	if (too_long) throw InputError(path, 0, 0, "longer than " + std::to_string(max_bytes) + " bytes: not a file this tool reads");
 	if (bad) throw InputError(path, 0, 0, "read error");
 	return text;
 }

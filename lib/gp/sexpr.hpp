@@ -82,6 +82,9 @@ private:
 // Reads a whole file ("-" is standard input) into a string; throws
 // InputError naming the file when it cannot be read.
 std::string read_file(const std::string& path);
+// The same, refusing (at path, without reading on) input longer than
+// max_bytes, so a device such as /dev/zero cannot hang a reader.
+std::string read_file(const std::string& path, size_t max_bytes);
 // Parses every top-level expression of `text`.
 std::vector<Sexp> parse_all(const std::string& text, const std::string& source);
 

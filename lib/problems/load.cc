@@ -9,8 +9,10 @@ std::unique_ptr<Problem> load_problem(const Config& cfg) {
 	std::string name = cfg.str("character");
 	std::string path = find_character(name, cfg.base_dir());
 	if (path.empty())
-		throw InputError("config", 0, 0, "no character '" + name + "' in " + share_dir() + "/characters");
-	Reader r(read_file(path), path);
+		throw cfg.error_at("character", "no character '" + name + "': not a regular file, nor a name in " + share_dir() +
+		                                    "/characters");
+	// Characters are small: a file beyond this is not one.
+	Reader r(read_file(path, 64 << 20), path);
 	Sexp root;
 	if (!r.next(root)) throw InputError(path, 1, 1, "empty character file");
 	std::unique_ptr<Problem> p;

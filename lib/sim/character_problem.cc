@@ -55,6 +55,25 @@ std::vector<std::string> CharacterProblem::controller_names() const {
 	return names;
 }
 
+std::vector<std::string> CharacterProblem::record_controllers(const gp::Individual& ind) const {
+	// The same choice as CharacterEvaluator::choose_trees.
+	const StabilitySpec& st = spec_.stability;
+	std::string sets[2];
+	bool blend = blend_field(ind, sets);
+	if (!blend && st.declared && has_set_controllers(ind, st.sets[0])) {
+		blend = true;
+		sets[0] = st.sets[0], sets[1] = st.sets[1];
+	}
+	std::vector<std::string> base = base_controller_names();
+	if (!blend) return base;
+	if (!st.declared)
+		throw std::runtime_error("record " + ind.id + " is a blend, but character '" + spec_.name +
+		                         "' declares no (stability ...) to blend by");
+	std::vector<std::string> names = set_controller_names(sets[0], base);
+	for (const std::string& n : set_controller_names(sets[1], base)) names.push_back(n);
+	return names;
+}
+
 std::unique_ptr<gp::Evaluator> CharacterProblem::make_evaluator() const {
 	return std::make_unique<CharacterEvaluator>(*this);
 }

@@ -45,6 +45,8 @@ public:
 	std::vector<std::string> controller_names() const override;
 	// The controllers one set carries (knee.l ...).
 	std::vector<std::string> base_controller_names() const;
+	// A plain record's base controllers, or a blend's two sets of them.
+	std::vector<std::string> record_controllers(const gp::Individual& ind) const override;
 	std::vector<std::string> term_names() const override { return spec_.fitness.term_names; }
 	std::unique_ptr<gp::Evaluator> make_evaluator() const override;
 	gp::Score trace(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace) const override;

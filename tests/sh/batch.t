@@ -22,7 +22,7 @@ grp "$T/g1s.sx" >"$T/g1.groups"
 grp "$T/kept.sx" | join - "$T/g1.groups" | awk '$2 != $3 { bad++ } END { exit bad > 0 || NR == 0 }'
 check "between merges, parents stay in their group" test $? -eq 0
 "$B/gp-select" -c "$C" -s 2 $isl -g 3 "$T/g1s.sx" >"$T/merged.sx"
-best=$("$B/gp-select" -c "$C" --best 4 "$T/g1s.sx" | sed 's/.*(id \([^)]*\)).*/\1/' | tr '\n' ' ')
+best=$("$B/gp-select" -c "$C" $isl --best 4 "$T/g1s.sx" | sed 's/.*(id \([^)]*\)).*/\1/' | tr '\n' ' ')
 groups=$(for id in $best; do grep -m1 "(id $id) " "$T/merged.sx" | sed 's/.*(group \([0-9]*\)).*/\1/'; done | sort -u | wc -l)
 check "at a merge the best four are dealt to four groups" test "$groups" -eq 4
 

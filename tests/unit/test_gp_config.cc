@@ -242,7 +242,9 @@ TEST(ConfigErrors, BadValues) {
 	    {"worldERP 5\n", "a finite number from 0 to 1"},
 	    {"cMu -1\n", "'infinite' or a number at least 0"},
 	    {"worldMCVel -inf\n", "at least 0"},
-	    {"constDeviation -1\n", "a finite number at least 0"},
+	    {"constDeviation -1\n", "a finite number from 0 to 1e+300"},
+	    {"constDeviation 1e308\n", "a finite number from 0 to 1e+300"},
+	    {"tournamentSize 10000000\n", "an integer from 1 to 1000000"},
 	    {"mutationFraction 1.5\n", "from 0 to 1"},
 	    {"population inf\n", "expected an integer"},
 	    {"seed 1e300\n", "no larger than"},
@@ -338,6 +340,36 @@ TEST(ConfigOverride, CommandLineErrors) {
 	std::string bad = write_temp("cli3.cfg", "population 10\nnodeLimit many\n");
 	EXPECT_EQ(run({"-c", bad}, &cli, &err), 1);
 	EXPECT_TRUE(contains(err, "gp-test: " + bad + ":2:1: bad value 'many' for nodeLimit")) << err;
+}
+
+TEST(ConfigCheck, FractionsSummingPastOneAreRefusedAtTheLaterLine) {
+	std::string path = write_temp("sum.cfg", "mutationFraction 0.5\npopulation 10\nrecombinationFraction 0.6\n");
+	Cli cli;
+	std::string err;
+	EXPECT_EQ(run({"-c", path}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "gp-test: " + path + ":3:1: recombinationFraction 0.6 and mutationFraction 0.5 sum to 1.1"))
+	    << err;
+	std::string init = write_temp("sum2.cfg", "initRecombinationFraction 0.9\n");
+	EXPECT_EQ(run({"-c", init}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, init + ":1:1: initRecombinationFraction 0.9 and initMutationFraction 0.2 sum to"))
+	    << err;
+	std::string fine = write_temp("sum3.cfg", "mutationFraction 0.2\nrecombinationFraction 0.8\n");
+	EXPECT_EQ(run({"-c", fine}, &cli, &err), 0) << err;
+	EXPECT_EQ(run({"-c", fine, "--mutationFraction=0.3"}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "gp-test: command line: recombinationFraction 0.8 and mutationFraction 0.3")) << err;
+}
+
+TEST(ConfigCheck, ADeviceIsNotAConfig) {
+	InputError e("", 0, 0, "");
+	try {
+		Config c;
+		c.load("/dev/zero");
+		ADD_FAILURE() << "no error";
+	} catch (const InputError& got) {
+		e = got;
+	}
+	EXPECT_EQ(e.source, "/dev/zero");
+	EXPECT_TRUE(contains(e.what(), "longer than")) << e.what();
 }
 
 // ---------------------------------------------------------------------------

@@ -1,0 +1,60 @@
+#include "gp/records.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace gp {
+
+namespace {
+
+std::string listing(const std::vector<std::string>& names) {
+	std::string s;
+	for (const std::string& n : names) s += (s.empty() ? "" : " ") + n;
+	return s;
+}
+
+}  // namespace
+
+void check_records(const std::vector<Individual>& pop, const Problem& p, const Config& cfg, const std::string& source,
+                   bool unique_ids) {
+	long groups = cfg.str("evolutionType") == "multiGroup" ? cfg.integer("numGroups") : 1;
+	std::string character = cfg.str("character");
+	std::unordered_map<std::string_view, const Individual*> ids;
+	if (unique_ids) ids.reserve(pop.size());
+	for (const Individual& ind : pop) {
+		auto fail = [&](const std::string& msg) { return InputError(source, ind.line, ind.col, msg); };
+		if (unique_ids) {
+			auto [at, fresh] = ids.emplace(ind.id, &ind);
+			if (!fresh)
+				throw fail("duplicate id '" + ind.id + "' (also at " + std::to_string(at->second->line) + ":" +
+				           std::to_string(at->second->col) + ")");
+		}
+		if (ind.group < 0 || ind.group >= groups)
+			throw fail("record " + ind.id + " is in (group " + std::to_string(ind.group) + "), outside the " +
+			           (groups == 1 ? std::string("one group (group 0)")
+			                        : std::to_string(groups) + " groups (0 to " + std::to_string(groups - 1) + ")") +
+			           " of this config");
+		std::vector<std::string> want;
+		try {
+			want = p.record_controllers(ind);
+		} catch (const std::runtime_error& e) {
+			throw fail(e.what());
+		}
+		for (const Controller& c : ind.controllers)
+			if (std::find(want.begin(), want.end(), c.name) == want.end())
+				throw fail("record " + ind.id + " has controller '" + c.name + "', which character '" + character +
+				           "' does not drive (its controllers: " + listing(want) + ")");
+		for (const std::string& name : want)
+			if (!ind.controller(name))
+				throw fail("record " + ind.id + " has no controller '" + name + "' for character '" + character + "'");
+	}
+}
+
+std::vector<Individual> read_records(const std::string& path, const Problem& p, const Config& cfg, bool unique_ids) {
+	std::vector<Individual> pop = read_population(path, p.nodes(), int(cfg.integer("nodeLimit")));
+	check_records(pop, p, cfg, path == "-" ? "<stdin>" : path, unique_ids);
+	return pop;
+}
+
+}  // namespace gp

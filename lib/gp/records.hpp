@@ -1,0 +1,23 @@
+// Reading a stream of records checked against the problem and config that
+// will use them: every mismatch refused at the record's line:col.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "gp/config.hpp"
+#include "gp/individual.hpp"
+#include "gp/problem.hpp"
+
+namespace gp {
+
+// Checks each record against the problem and config: its controllers are
+// exactly the ones the problem drives (none missing, none unknown), its
+// (group N) is one of the configured groups, and with unique_ids no id is
+// given twice.  Throws InputError at the record's line:col.
+void check_records(const std::vector<Individual>& pop, const Problem& p, const Config& cfg, const std::string& source,
+                   bool unique_ids);
+
+// read_population with the config's nodeLimit, then check_records.
+std::vector<Individual> read_records(const std::string& path, const Problem& p, const Config& cfg, bool unique_ids);
+
+}  // namespace gp
