@@ -11,14 +11,15 @@ static const char usage[] =
     "island groups, merged and dealt out again every groupGenerations), or\n"
     "with --best N the N fittest, best first.  With --crowd PARENTS the input\n"
     "is scored crowding children: each meets its nearer parent and the fitter\n"
-    "survives.  --stats appends a Penalty line for every individual of the\n"
+    "survives.  --stats appends a Penalty line (terms and fitness) and a Stats\n"
+    "line (steps simulated, failed or not) for every individual of the\n"
     "population (after the crowding replacement, with --crowd).\n";
 
 static void append_stats(const std::string& path, const std::vector<gp::Individual>& pop,
                          const std::vector<std::string>& terms, int cycle) {
 	struct stat st;
 	bool header = stat(path.c_str(), &st) != 0 || st.st_size == 0;
-	std::string text = gp::stats_lines(pop, terms, cycle, header);
+	std::string text = gp::stats_lines(pop, terms, cycle, header) + gp::measure_lines(pop, cycle, header);
 	FILE* f = std::fopen(path.c_str(), "a");
 	if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0)
 		throw std::runtime_error("cannot append stats to " + path);

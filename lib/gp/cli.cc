@@ -5,6 +5,8 @@
 #include <cstring>
 #include <unistd.h>
 
+#include "gp/problem.hpp"
+
 namespace gp {
 
 static long to_long(const std::string& opt, const std::string& v) {
@@ -100,7 +102,7 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 				cli.args.push_back(a);
 			}
 		}
-		if (!config_path.empty()) cli.cfg.load(config_path);
+		if (!config_path.empty()) cli.cfg.load(find_config(config_path));
 		for (const std::string& o : overrides) cli.cfg.set_override(o);
 		if (print_config) {
 			write_stdout(cli.cfg.dump());

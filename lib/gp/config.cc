@@ -77,6 +77,10 @@ const KeyInfo keys[] = {
     number("constDeviation", "1", 0),
     {"sshloginfile", Type::String, ""},
     integer("parallelJobs", "0", 0, 1e6),
+    // The N best of each group copied unchanged into the next generation.
+    integer("elitism", "0", 0, 1e8),
+    // A run whose best fitness reaches this value ends there; unset, it never stops early.
+    number("stopFitness", ""),
 };
 
 const char* node_names[] = {"Add", "Sub",   "Mul",     "Div",     "Iflz", "Sin", "Cos", "Max", "Min",

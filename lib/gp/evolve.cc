@@ -32,28 +32,43 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 	uint64_t seed = uint64_t(cfg.integer("seed"));
 	int limit = node_limit(cfg);
 	long n = long(parents.size());
+	// The first `elite` parents are the group's best (see tournament_select):
+	// their children are plain copies, the rest are bred as usual.
+	long elite = std::min(n, std::max(0L, cfg.integer("elitism")));
 	long n_cross, n_mut;
-	split_counts(n, cfg.number("recombinationFraction"), cfg.number("mutationFraction"), &n_cross, &n_mut);
-	for (long i = 0; i < n; i++) {
-		Individual child = *parents[i];
+	split_counts(n - elite, cfg.number("recombinationFraction"), cfg.number("mutationFraction"), &n_cross, &n_mut);
+	for (long k = 0; k < elite; k++) {
+		Individual child = *parents[k];
+		child.id = make_id(gen, first_index + k);
+		child.gen = gen;
+		child.parents = {parents[k]->id};
+		child.scored = false;
+		child.terms.clear();
+		child.extra.clear();
+		child.op = "elite";
+		out.push_back(std::move(child));
+	}
+	first_index += elite;
+	for (long i = 0; i < n - elite; i++) {
+		Individual child = *parents[elite + i];
 		child.id = make_id(gen, first_index + i);
 		child.gen = gen;
-		child.parents = {parents[i]->id};
+		child.parents = {parents[elite + i]->id};
 		child.scored = false;
 		child.terms.clear();
 		child.extra.clear();
 		if (i < n_cross) {
 			if (i % 2 == 1) continue;  // made with its partner below
-			Individual other = *parents[i + 1];
+			Individual other = *parents[elite + i + 1];
 			Rng rng(seed, gen, child.id, "crossover");
 			// When no pair of points fits, both are copies, and say so.
 			bool crossed = crossover_individuals(child, other, rng, limit);
 			child.op = other.op = crossed ? "crossover" : "copy";
-			if (crossed) child.parents.push_back(parents[i + 1]->id);
+			if (crossed) child.parents.push_back(parents[elite + i + 1]->id);
 			other.id = make_id(gen, first_index + i + 1);
 			other.gen = gen;
-			other.parents = {parents[i + 1]->id};
-			if (crossed) other.parents.push_back(parents[i]->id);
+			other.parents = {parents[elite + i + 1]->id};
+			if (crossed) other.parents.push_back(parents[elite + i]->id);
 			other.scored = false;
 			other.terms.clear();
 			other.extra.clear();
@@ -149,9 +164,15 @@ std::vector<Individual> tournament_select(const std::vector<Individual>& scored,
 		std::sort(members.begin(), members.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
 	std::vector<Individual> out;
 	out.reserve(scored.size());
+	size_t elite = size_t(std::max(0L, cfg.integer("elitism")));
 	long slot = 0;
 	for (auto& [group, members] : groups) {
 		for (size_t i = 0; i < members.size(); i++, slot++) {
+			// Elitism: the group's first slots hold its best, in rank order.
+			if (i < elite) {
+				out.push_back(*members[i]);
+				continue;
+			}
 			Rng rng(seed, next_gen, make_id(next_gen, slot), "tournament");
 			// Members are sorted best first, so the winner is the lowest index drawn.
 			size_t best = members.size();
@@ -302,6 +323,29 @@ std::vector<Individual> crowd_replace(const std::vector<Individual>& parents, co
 	return out;
 }
 
+namespace {
+
+// Individuals ranked within their groups, best first: (rank, individual).
+std::vector<std::pair<long, const Individual*>> group_ranks(const std::vector<Individual>& pop) {
+	// Rank pointers: the records themselves are large to copy.
+	std::vector<const Individual*> sorted;
+	sorted.reserve(pop.size());
+	for (const Individual& ind : pop) sorted.push_back(&ind);
+	std::sort(sorted.begin(), sorted.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
+	std::map<int, long> rank;
+	std::vector<std::pair<long, const Individual*>> out;
+	out.reserve(sorted.size());
+	for (const Individual* p : sorted) out.emplace_back(++rank[p->group], p);
+	return out;
+}
+
+std::string line_start(const char* tag, int cycle, const Individual& ind, long rank) {
+	return std::string(tag) + ' ' + std::to_string(cycle) + ' ' + std::to_string(ind.group) + ' ' +
+	       std::to_string(ind.gen) + ' ' + std::to_string(rank);
+}
+
+}  // namespace
+
 std::string stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms, int cycle,
                         bool header) {
 	std::string out;
@@ -310,19 +354,23 @@ std::string stats_lines(const std::vector<Individual>& pop, const std::vector<st
 		for (const std::string& t : terms) out += ' ' + t;
 		out += " fitness\n";
 	}
-	// Rank pointers: the records themselves are large to copy.
-	std::vector<const Individual*> sorted;
-	sorted.reserve(pop.size());
-	for (const Individual& ind : pop) sorted.push_back(&ind);
-	std::sort(sorted.begin(), sorted.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
-	std::map<int, long> rank;
-	for (const Individual* p : sorted) {
-		const Individual& ind = *p;
-		out += "Penalty " + std::to_string(cycle) + ' ' + std::to_string(ind.group) + ' ' + std::to_string(ind.gen) + ' ' +
-		       std::to_string(++rank[ind.group]);
-		for (const auto& t : ind.terms) out += ' ', append_number(out, t.second);
+	for (const auto& [rank, p] : group_ranks(pop)) {
+		out += line_start("Penalty", cycle, *p, rank);
+		for (const auto& t : p->terms) out += ' ', append_number(out, t.second);
 		out += ' ';
-		append_number(out, ind.fitness);
+		append_number(out, p->fitness);
+		out += '\n';
+	}
+	return out;
+}
+
+std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool header) {
+	std::string out;
+	if (header) out += "Stats cycle group generation rank steps failed fitness\n";
+	for (const auto& [rank, p] : group_ranks(pop)) {
+		out += line_start("Stats", cycle, *p, rank);
+		out += ' ' + std::to_string(p->steps < 0 ? 0 : p->steps) + (p->failed ? " 1 " : " 0 ");
+		append_number(out, p->fitness);
 		out += '\n';
 	}
 	return out;

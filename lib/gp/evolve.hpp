@@ -51,6 +51,12 @@ std::vector<Individual> ranked(std::vector<Individual> pop);
 std::string stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms, int cycle,
                         bool header);
 
+// Stats lines, the thesis's other heading: the header "Stats cycle group
+// generation rank steps failed fitness" (when header is true), then one line
+// per individual in the order of its Penalty line, giving the steps it was
+// simulated for and 1 when it failed.
+std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool header);
+
 // Checks every record is scored and has the problem's terms, in order.
 void check_scored(const std::vector<Individual>& pop, const std::vector<std::string>& terms, const std::string& source);
 

@@ -98,7 +98,7 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		if (name.kind != Token::Atom) throw r.error(name, "expected a field name");
 		std::string h(name.text);
 		if (h == "id" || h == "gen" || h == "group" || h == "op" || h == "parents" || h == "fitness" || h == "terms" ||
-		    h == "ctl")
+		    h == "ctl" || h == "steps" || h == "failed")
 			r.next_token();
 		if (h == "id") {
 			ind.id = rr.atom(f, h), have_id = true;
@@ -121,6 +121,12 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 				std::string term(rr.expect(Token::Atom, "a term name").text);
 				ind.terms.emplace_back(term, rr.number(open, term));
 			});
+		} else if (h == "steps") {
+			double v = rr.number(f, h);
+			if (v != std::floor(v) || v < 0) throw r.error(f, "(steps ...) is not a count");
+			ind.steps = long(v);
+		} else if (h == "failed") {
+			ind.failed = rr.integer(f, h) != 0;
 		} else if (h == "ctl") {
 			rr.each_list(f, "a controller is (name tree)", [&](const Token& open) {
 				Token n = rr.expect(Token::Atom, "a controller name");
@@ -167,6 +173,8 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 			out += ')';
 		}
 		out += ')';
+		if (ind.steps >= 0) out += " (steps " + std::to_string(ind.steps) + ')';
+		if (ind.failed) out += " (failed 1)";
 	}
 	for (const Sexp& e : ind.extra) out += ' ', write(out, e);
 	out += " (ctl";

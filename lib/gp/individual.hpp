@@ -23,6 +23,8 @@ struct Individual {
 	bool scored = false;
 	double fitness = 0;
 	std::vector<std::pair<std::string, double>> terms;
+	long steps = -1;      // simulation steps (or data points) scored, -1 when not recorded
+	bool failed = false;  // broke a hard constraint or gave a non-finite value when scored
 	std::vector<Controller> controllers;
 	std::vector<Sexp> extra;  // fields this toolkit does not know, passed through unchanged
 

@@ -48,4 +48,13 @@ std::string find_character(const std::string& name, const std::string& config_di
 	return "";
 }
 
+std::string find_config(const std::string& name) {
+	if (is_file(name) || name == "-" || name.find('/') != std::string::npos) return name;
+	for (const char* ext : {"", ".cfg"}) {
+		std::string path = share_dir() + "/configs/" + name + ext;
+		if (is_file(path)) return path;
+	}
+	return name;
+}
+
 }  // namespace gp

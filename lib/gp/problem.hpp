@@ -49,6 +49,10 @@ std::string share_dir();
 // Resolves a character name ("quartic", "biped-feet") or a path to a file.
 std::string find_character(const std::string& name, const std::string& config_dir);
 
+// Resolves -c NAME: a file as given, else a shipped config by name
+// ("quartic" or "quartic.cfg" in share/configs); otherwise NAME unchanged.
+std::string find_config(const std::string& name);
+
 // Loads the problem the config's `character` names, with node switches and
 // constant settings applied.  Throws InputError on a bad file.
 std::unique_ptr<Problem> load_problem(const Config& cfg);

@@ -12,7 +12,10 @@ namespace gp {
 
 void apply_score(Individual& ind, const Score& s, const std::vector<std::string>& term_names) {
 	ind.scored = true;
-	ind.fitness = std::isfinite(s.fitness) && !std::isnan(s.fitness) ? s.fitness : kFailedFitness;
+	bool finite = std::isfinite(s.fitness) && !std::isnan(s.fitness);
+	ind.fitness = finite ? s.fitness : kFailedFitness;
+	ind.steps = s.steps;
+	ind.failed = s.failed || !finite;
 	ind.terms.clear();
 	for (size_t i = 0; i < term_names.size(); i++)
 		ind.terms.emplace_back(term_names[i], i < s.terms.size() ? s.terms[i] : 0.0);

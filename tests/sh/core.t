@@ -158,7 +158,7 @@ for cut in 2 4; do
 	check "--until $cut stops after generation $cut" test ! -e "$r/syntax/text/gen-$(printf %03d $((cut + 1))).sx"
 	"$B/gp-evolve" "$r" 2>/dev/null
 	same=yes
-	for f in syntax/text/final.sx syntax/text/population.sx syntax/text/gen-006.sx statistics/text/penalty.txt statistics/text/table.txt; do
+	for f in syntax/text/final.sx syntax/text/best.sx syntax/text/population.sx syntax/text/gen-006.sx statistics/text/penalty.txt statistics/text/table.txt; do
 		cmp -s "$T/run/$f" "$r/$f" || same="no ($f)"
 	done
 	check "resumed after generation $cut: same bytes as uninterrupted: $same" test "$same" = yes
@@ -170,12 +170,82 @@ pid=$!
 sleep 0.$(awk 'BEGIN { srand(); printf "%d", 1 + rand() * 3 }')
 kill -9 $pid 2>/dev/null
 wait $pid 2>/dev/null
-"$B/gp-evolve" -c "$C" -s 5 "$r" 2>/dev/null
+"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=6 "$r" 2>/dev/null
 same=yes
-for f in syntax/text/final.sx syntax/text/population.sx statistics/text/penalty.txt statistics/text/table.txt; do
+for f in syntax/text/final.sx syntax/text/best.sx syntax/text/population.sx statistics/text/penalty.txt statistics/text/table.txt; do
 	cmp -s "$T/run/$f" "$r/$f" || same="no ($f)"
 done
 check "killed with -9 and resumed: same bytes: $same" test "$same" = yes
+# The best ever: best.sx is the fittest first record over the generation files.
+check "gp-evolve keeps syntax/text/best.sx" test -s "$T/run/syntax/text/best.sx"
+awk 'FNR == 1 { f = $0; sub(/.*\(fitness /, "", f); sub(/\).*/, "", f); if (!have || f + 0 > b) { b = f + 0; rec = $0; have = 1 } nextfile }
+	END { print rec }' "$T"/run/syntax/text/gen-*.sx >"$T/fittest.sx"
+check "best.sx is the fittest record of all generation files" cmp -s "$T/fittest.sx" "$T/run/syntax/text/best.sx"
+check "best.sx holds one record with its generation" sh -c "test \$(wc -l <'$T/run/syntax/text/best.sx') -eq 1 && grep -q '(gen [0-9]*)' '$T/run/syntax/text/best.sx'"
+check "scored records carry the steps simulated" grep -q '(steps 20)' "$T/run/syntax/text/best.sx"
+check "the run log gives steps per second" grep -q '^generation 6 of 6: .* [0-9]* steps, [0-9]* steps/s)$' "$T/run/raw/text/log.txt"
+fails_with 0 "is complete" "gp-evolve on a finished run says it is complete" "$B/gp-evolve" "$T/run"
+
+# Stats lines beside the Penalty lines, in the shape the thesis's awk script reads.
+pen=$T/run/statistics/text/penalty.txt
+check "one Stats header" test "$(grep -c '^Stats cycle group generation rank steps failed fitness$' "$pen")" -eq 1
+check "a Stats line per individual" test "$(grep -c '^Stats [0-9]' "$pen")" -eq 480
+gawk '
+	($1 == "Stats") && ($2 == "cycle") && (titles == 0) { titles = 1; for (f = 1; f <= NF; f++) name[f] = $f; nf = NF }
+	($1 == "Stats") && ($2 !~ /cycle/) && ($0 !~ /nan/) {
+		if (!($4 in count)) gens++
+		count[$4]++
+		for (f = 6; f <= NF; f++) { sum[f, $4] += $f; if (!($4 in seen) || $f > max[f, $4]) max[f, $4] = $f }
+		seen[$4] = 1
+	}
+	END { for (g = 1; g <= gens; g++) printf "%d %s %d %.3f %.3f\n", g, name[6], count[g], max[6, g], sum[6, g] / count[g] }' "$pen" >"$T/thesis-stats"
+check "Stats lines parse with the thesis-style awk script" sh -c "test \$(wc -l <'$T/thesis-stats') -eq 6 && awk '\$2 != \"steps\" || \$3 != 80 || \$4 != 20 { exit 1 }' '$T/thesis-stats'"
+gawk -v tag=Stats -f "$S/awk/table.awk" "$pen" >"$T/stats-table"
+check "table.awk reads Stats lines too" sh -c "head -1 '$T/stats-table' | grep -q 'Max.steps' && test \$(grep -c '^[0-9]' '$T/stats-table') -eq 6"
+
+# table.txt after generation 1 of a run stopped there.
+"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=6 --until 1 "$T/one" 2>/dev/null
+tab=$T/one/statistics/text/table.txt
+check "table.txt exists after generation 1" test -s "$tab"
+check "table columns: Max Min Mean Median Std per term, Count, Failed" sh -c "head -1 '$tab' | grep -q '^Gen	Max.error	Min.error	Mean.error	Median.error	Std.error	.*	Max.fitness	Min.fitness	Mean.fitness	Median.fitness	Std.fitness	Count	Failed$'"
+awk '$1 == "Penalty" && $2 != "cycle" { n++; f[n] = $NF; s += $NF } END {
+	asort(f); m = n % 2 ? f[(n + 1) / 2] : (f[n / 2] + f[n / 2 + 1]) / 2
+	printf "1\t%.6g\t%.6g\t%.6g\t%.6g\t%d\t0\n", f[n], f[1], s / n, m, n }' "$T/one/statistics/text/penalty.txt" >"$T/expect1"
+awk -F'\t' 'NR == 2 { printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\n", $1, $(NF-6), $(NF-5), $(NF-4), $(NF-3), $(NF-1), $NF }' "$tab" >"$T/got1"
+check "generation 1's row: max, min, mean, median of fitness, count, failed" cmp -s "$T/expect1" "$T/got1"
+check "a run stopped with --until is not complete" sh -c "'$B/gp-evolve' -v --until 1 '$T/one' 2>&1 | grep -q 'resuming'"
+
+# A config or override that differs from the run's own is refused, naming it.
+fails_with 1 "population 90 (the run has 80)" "a differing override is refused with the difference named" "$B/gp-evolve" --population=90 "$T/one"
+fails_with 1 "generations 50 (the run has 6)" "a differing config is refused with the difference named" "$B/gp-evolve" -c "$C" "$T/one"
+"$B/gp-evolve" --until 2 --population=90 --force "$T/one" 2>/dev/null
+check "--force adopts the given config" sh -c "grep -qx 'population 90' '$T/one/raw/text/config.cfg' && test \$(grep -c '(gen 2)' '$T/one/syntax/text/population.sx') -eq 90"
+
+# Progress: generation, elapsed time and an ETA.
+"$B/gp-evolve" -c "$C" -s 5 --population=40 --generations=3 -v "$T/verbose" 2>"$T/verbose.err"
+check "gp-evolve -v shows the generation, elapsed time and an ETA" grep -q '^gp-evolve: generation 2/3 best .*, elapsed [0-9]*:[0-9][0-9], ETA [0-9]*:[0-9][0-9]$' "$T/verbose.err"
+
+# Elitism: the best individuals are copied unchanged, so the best never gets worse.
+"$B/gp-evolve" -c "$C" -s 9 --population=40 --generations=5 --elitism=2 "$T/elite" 2>/dev/null
+check "elitism 2 copies two records per generation" test "$(grep -c '(op elite)' "$T/elite/syntax/text/population.sx")" -eq 2
+awk 'FNR == 1 { f = $0; sub(/.*\(fitness /, "", f); sub(/\).*/, "", f); if (FILENAME != ARGV[1] && f + 0 < last) bad = 1; last = f + 0; nextfile } END { exit bad }' \
+	"$T"/elite/syntax/text/gen-*.sx
+check "with elitism each generation's best is no worse than the last" test $? -eq 0
+"$B/gp-select" -c "$C" --elitism=2 -g 4 "$T/elite/syntax/text/population.sx" >"$T/elite-parents.sx"
+"$B/gp-select" -c "$C" --best 2 "$T/elite/syntax/text/population.sx" >"$T/elite-best.sx"
+check "gp-select with elitism puts the best first" sh -c "head -2 '$T/elite-parents.sx' | cmp -s - '$T/elite-best.sx'"
+
+# stopFitness: the run ends when its best reaches it, and is complete.
+"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=30 --stopFitness=-0.01 "$T/stop" 2>/dev/null
+check "stopFitness ends the run early" test ! -e "$T/stop/syntax/text/gen-030.sx"
+check "a stopped run has final.sx and is recorded complete" test -s "$T/stop/syntax/text/final.sx" -a -s "$T/stop/raw/text/complete.txt"
+fails_with 0 "is complete: stopped after generation" "a run stopped at stopFitness resumes as complete" "$B/gp-evolve" "$T/stop"
+
+# -c NAME finds a shipped config from any directory.
+(cd "$T" && "$B/gp-init" -c quartic --print-config) >"$T/byname.cfg" 2>&1
+check "-c quartic finds the shipped config by name" grep -qx 'population 500' "$T/byname.cfg"
+(cd "$T" && "$B/gp-init" -c quartic.cfg --print-config) >"$T/byname2.cfg" 2>&1
+check "-c quartic.cfg too" cmp -s "$T/byname.cfg" "$T/byname2.cfg"
 fails_with 1 "started with seed 5, not 6" "resuming with another seed is refused" "$B/gp-evolve" -c "$C" -s 6 "$T/run"
 fails_with 1 "typo.cfg:2:1: unknown key" "gp-evolve reports config errors" "$B/gp-evolve" -c "$T/typo.cfg" "$T/badrun"
 check "a failed start leaves no config behind" test ! -e "$T/badrun/raw/text/config.cfg"
