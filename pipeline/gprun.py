@@ -77,6 +77,40 @@ def penalty_progress(path):
     return generation, best
 
 
+def table_progress(path):
+    """(last generation, best fitness) from a table.txt, None where unknown."""
+    text = read_text(path, 4 * 1024 * 1024)
+    lines = text.splitlines()
+    if not text.endswith("\n") and lines:
+        lines.pop()             # the last line is still being written
+    if not lines:
+        return None, None
+    header = lines[0].split("\t")
+    if "Max.fitness" not in header:
+        return None, None
+    column = header.index("Max.fitness")
+    generation = best = None
+    for line in lines[1:]:
+        fields = line.split("\t")
+        try:
+            gen = int(fields[0])
+        except (ValueError, IndexError):
+            continue
+        generation = gen if generation is None else max(generation, gen)
+        try:
+            fitness = float(fields[column])
+        except (ValueError, IndexError):
+            continue
+        if fitness == fitness:
+            best = fitness if best is None else max(best, fitness)
+    return generation, best
+
+
+def is_complete(run_dir):
+    """True when the run ended early, at its stopFitness (raw/text/complete.txt)."""
+    return os.path.isfile(os.path.join(run_dir, "raw", "text", "complete.txt"))
+
+
 def run_progress(run_dir):
     """(generations done, best fitness) of one run directory."""
     done = None
@@ -88,8 +122,12 @@ def run_progress(run_dir):
         m = _GEN_FILE.match(name)
         if m:
             done = max(done or 0, int(m.group(1)))
-    generation, best = penalty_progress(
-        os.path.join(run_dir, "statistics", "text", "penalty.txt"))
+    # The table is small and rewritten every generation; penalty.txt is
+    # read only for runs without one.
+    generation, best = table_progress(os.path.join(run_dir, "statistics", "text", "table.txt"))
+    if generation is None:
+        generation, best = penalty_progress(
+            os.path.join(run_dir, "statistics", "text", "penalty.txt"))
     if done is None:
         done = generation
     return done, best
@@ -118,10 +156,19 @@ class Batch:
         self.started = read_text(os.path.join(config, "started.txt")).strip()
         self.total = total_generations(root, batch_levels)
         self.runs = []
-        for name in runs(root, batch_levels):
+        self.complete = set()
+        started = runs(root, batch_levels)
+        for name in started:
             done, best = run_progress(os.path.join(root, *batch_levels, name))
             total = self.total or total_generations(root, batch_levels, name)
             self.runs.append((name, done, total, best))
+            if is_complete(os.path.join(root, *batch_levels, name)):
+                self.complete.add(name)
+        # The runs planned: one seed a line in seeds.txt, run-001 onwards.
+        seeds = [l for l in read_text(os.path.join(config, "seeds.txt")).splitlines() if l.strip()]
+        self.planned = max(len(seeds), len(started))
+        self.waiting = [name for name in ("run-%03d" % k for k in range(1, len(seeds) + 1))
+                        if name not in started]
 
 
 def format_progress(done, total, best):

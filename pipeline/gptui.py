@@ -14,8 +14,13 @@ Browse the evolutions in the data root: characters, their batches, the
 runs of a batch with their progress, and the files of a run.  ADDRESS
 (a character, batch or run address) opens that place directly.
 
+The screen re-reads the data root by itself every few seconds (--refresh),
+so a running batch can be watched.
+
 keys: up/down or j/k move, enter/o open, left/h/backspace go back,
 s re-reads the data root, q quits (in a file view, q goes back)."""
+
+REFRESH_SECONDS = 3
 
 HELP = "enter/o open  h/left back  s refresh  q quit"
 VIEW_LIMIT = 4 * 1024 * 1024
@@ -96,23 +101,30 @@ class BatchView(View):
         description = batch.description.splitlines() or ["-"]
         self.header = ["description: " + description[0]]
         self.header += ["             " + line for line in description[1:5]]
-        finished = sum(1 for _, done, total, _ in batch.runs
-                       if done is not None and total is not None and done >= total)
+        finished = sum(1 for name, done, total, _ in batch.runs
+                       if name in batch.complete or
+                       (done is not None and total is not None and done >= total))
         bests = [best for _, _, _, best in batch.runs if best is not None]
         self.header += [
             "started:     " + (batch.started.splitlines()[0] if batch.started else "-"),
             "generations: " + ("?" if batch.total is None else str(batch.total)),
-            "runs:        %d, %d finished, best fitness %s" % (
-                len(batch.runs), finished, "%.6g" % max(bests) if bests else "-"),
+            "runs:        %s, %d finished, best fitness %s" % (
+                str(len(batch.runs)) if batch.planned == len(batch.runs)
+                else "%d of %d planned" % (len(batch.runs), batch.planned),
+                finished, "%.6g" % max(bests) if bests else "-"),
             "",
         ]
-        self.items = [("%-12s %s" % (name, gprun.format_progress(done, total, best)), name)
+        self.items = [("%-12s %s%s" % (name, gprun.format_progress(done, total, best),
+                                       "  complete (stopFitness reached)" if name in batch.complete else ""), name)
                       for name, done, total, best in batch.runs]
+        self.items += [("%-12s not started" % name, None) for name in batch.waiting]
         if os.path.isdir(os.path.join(self.root, *self.levels, gprun.DATA_RUN)):
             self.items.append(("%-12s config, programs, statistics" % gprun.DATA_RUN,
                                gprun.DATA_RUN))
 
     def open(self, key):
+        if key is None:
+            return None         # a run not started has no files yet
         return FilesView(self.root, self.levels + (key,))
 
 
@@ -230,12 +242,17 @@ def page_with(pager, path, screen):
     return ok
 
 
-def loop(screen, views):
+def loop(screen, views, refresh=REFRESH_SECONDS):
     curses.curs_set(0)
+    # getch waits at most this long; then the view is read again.
+    screen.timeout(int(refresh * 1000) if refresh > 0 else -1)
     while True:
         view = views[-1]
         draw(screen, view)
         key = screen.getch()
+        if key == -1:
+            view.refresh()
+            continue
         height = screen.getmaxyx()[0]
         page = max(height - len(view.header) - 2, 1)
         pager = isinstance(view, TextView)
@@ -274,8 +291,13 @@ def loop(screen, views):
 
 def main(argv):
     p = gpcli.parser("gp-tui", DESCRIPTION)
+    p.add_argument("--refresh", type=float, default=REFRESH_SECONDS, metavar="SECONDS",
+                   help="re-read the data root every SECONDS (default %d; 0: only on s)"
+                   % REFRESH_SECONDS)
     p.add_argument("address", nargs="?", metavar="ADDRESS")
     args = p.parse_args(argv)
+    if args.refresh < 0:
+        raise gpcli.Failure("--refresh needs 0 or more seconds", gpcli.USAGE)
     root = gppipe.data_root()
     levels = gpcli.parse_address(args.address, patterns=False) if args.address else ()
     if levels and (len(levels) < 4 or len(levels) > 6 or levels[2] != gprun.EVOLUTION):
@@ -287,7 +309,7 @@ def main(argv):
     os.environ.setdefault("ESCDELAY", "25")
     views = start_views(root, levels)
     try:
-        curses.wrapper(loop, views)
+        curses.wrapper(loop, views, args.refresh)
     except curses.error as e:
         raise gpcli.Failure("cannot run the screen on this terminal (TERM=%s): %s"
                             % (os.environ.get("TERM", ""), e))

@@ -104,6 +104,25 @@ class TuiTests(gpfixture.RootCase):
             time.sleep(0.05)
         self.assertFalse(self.running(), "q did not quit")
 
+    def test_refreshes_by_itself_and_shows_planned_runs(self):
+        # Three runs planned, two started: the third is listed as waiting.
+        gpfixture.write(self.path(BATCH + ":data:config:text:seeds.txt"), "11\n12\n13\n")
+        self.start("--refresh", "0.5", BATCH)
+        shown = self.wait_for("run-003")
+        self.assertRegex(shown, r"run-003 +not started")
+        self.assertIn("runs:        2 of 3 planned, 1 finished", shown)
+        self.assertRegex(shown, r"run-002 +gen 12/50  best 2\.75")
+        # A new generation of run-002 appears with no key pressed.
+        run2 = BATCH + ":run-002"
+        gpfixture.write(self.path(run2 + ":syntax:text:gen-013.sx"), "(ind)\n")
+        with open(self.path(run2 + ":statistics:text:penalty.txt"), "a") as f:
+            f.write("\nPenalty 0 0 13 0 1.5 0.1 3.125\n")
+        self.wait_for("gen 13/50  best 3.125")
+        # A run that reached its stopFitness counts as finished.
+        gpfixture.write(self.path(run2 + ":raw:text:complete.txt"), "stopped after generation 13 of 50\n")
+        shown = self.wait_for("complete (stopFitness reached)")
+        self.wait_for("2 of 3 planned, 2 finished")
+
     def test_start_at_a_batch_address(self):
         self.start(BATCH)
         shown = self.wait_for("run-001")

@@ -9,11 +9,11 @@ isl="--population=80 --generations=7 --evolutionType=multiGroup --numGroups=4 --
 "$B/gp-evolve" -c "$C" -s 2 $isl "$T/islands" 2>/dev/null
 check "an island run finishes" test -s "$T/islands/syntax/text/final.sx"
 pen=$T/islands/statistics/text/penalty.txt
-check "stats lines carry four groups" test "$(awk '$2 != "cycle" { print $3 }' "$pen" | sort -u | wc -l)" -eq 4
-check "each group has 20 members a generation" test "$(awk '$2 != "cycle" && $4 == 5 && $3 == 2' "$pen" | wc -l)" -eq 20
+check "stats lines carry four groups" test "$(awk '$1 == "Penalty" && $2 != "cycle" { print $3 }' "$pen" | sort -u | wc -l)" -eq 4
+check "each group has 20 members a generation" test "$(awk '$1 == "Penalty" && $2 != "cycle" && $4 == 5 && $3 == 2' "$pen" | wc -l)" -eq 20
 check "cycles count groupGenerations: generations 1-3 cycle 1, 7 cycle 3" \
-	test "$(awk '$2 != "cycle" { print $4 ":" $2 }' "$pen" | sort -u | tr '\n' ' ')" = "1:1 2:1 3:1 4:2 5:2 6:2 7:3 "
-check "ranks restart in every group" test "$(awk '$2 != "cycle" && $4 == 1 && $5 == 1' "$pen" | wc -l)" -eq 4
+	test "$(awk '$1 == "Penalty" && $2 != "cycle" { print $4 ":" $2 }' "$pen" | sort -u | tr '\n' ' ')" = "1:1 2:1 3:1 4:2 5:2 6:2 7:3 "
+check "ranks restart in every group" test "$(awk '$1 == "Penalty" && $2 != "cycle" && $4 == 1 && $5 == 1' "$pen" | wc -l)" -eq 4
 "$B/gp-init" -c "$C" -s 2 $isl >"$T/g1.sx"
 "$B/gp-sim" -c "$C" $isl "$T/g1.sx" >"$T/g1s.sx"
 "$B/gp-select" -c "$C" -s 2 $isl -g 2 "$T/g1s.sx" >"$T/kept.sx"
