@@ -8,7 +8,9 @@
 static const char usage[] =
     "usage: gp-blend -c CFG [--stable-name NAME] [--unstable-name NAME] STABLE_FILE UNSTABLE_FILE\n"
     "Writes the blend of the first record of each file: the first drives while the character is\n"
-    "stable, the second when it is not (sets named walk and balance unless given).\n";
+    "stable, the second when it is not (sets named walk and balance unless given).\n"
+    "  --stable-name NAME    the stable set's name (default walk)\n"
+    "  --unstable-name NAME  the unstable set's name (default balance)\n";
 
 // The first record of a file (the files of runs are ranked best first),
 // checked to carry every controller of one set.

@@ -7,7 +7,9 @@ static const char usage[] =
     "Breeds generation GEN+1 (GEN defaults to the parents' generation) by\n"
     "crossover, mutation and copying; each child records its parents and op.\n"
     "With --crowd the input is the whole scored population, paired at random\n"
-    "for deterministic crowding (see gp-select --crowd).\n";
+    "for deterministic crowding (see gp-select --crowd).  With the elitism key\n"
+    "the first N parents of each group are copied unchanged (op elite).\n"
+    "  --crowd         pair the scored population for deterministic crowding\n";
 
 int main(int argc, char** argv) {
 	return gp::run_tool("gp-breed", usage, {{"--crowd", false}}, argc, argv, [](gp::Cli& cli) {

@@ -4,7 +4,8 @@
 
 static const char usage[] =
     "usage: gp-init -c CFG [-s SEED] [--samples FILE] [--KEY=VALUE ...]\n"
-    "Writes `population` individuals of generation 1, one record per line.\n";
+    "Writes `population` individuals of generation 1, one record per line.\n"
+    "  --samples FILE  make initRecombinationFraction and initMutationFraction of them from these records\n";
 
 int main(int argc, char** argv) {
 	return gp::run_tool("gp-init", usage, {{"--samples", true}}, argc, argv, [](gp::Cli& cli) {

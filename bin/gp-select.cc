@@ -13,7 +13,11 @@ static const char usage[] =
     "is scored crowding children: each meets its nearer parent and the fitter\n"
     "survives.  --stats appends a Penalty line (terms and fitness) and a Stats\n"
     "line (steps simulated, failed or not) for every individual of the\n"
-    "population (after the crowding replacement, with --crowd).\n";
+    "population (after the crowding replacement, with --crowd).  With the\n"
+    "elitism key the first N parents of each group are its N best.\n"
+    "  --best N        the N fittest, best first\n"
+    "  --crowd PARENTS deterministic crowding: children (the input) against PARENTS\n"
+    "  --stats FILE    append Penalty and Stats lines to FILE\n";
 
 static void append_stats(const std::string& path, const std::vector<gp::Individual>& pop,
                          const std::vector<std::string>& terms, int cycle) {

@@ -7,7 +7,9 @@
 
 static const char usage[] =
     "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--KEY=VALUE ...] [FILE|-]\n"
-    "Scores every record and writes it back with (fitness X) and (terms ...).\n";
+    "Scores every record and writes it back with (fitness X), (terms ...) and\n"
+    "(steps N), with (failed 1) when it broke a hard constraint.\n"
+    "  --trace FILE    write the first record's motion, a frame a step, to FILE\n";
 
 int main(int argc, char** argv) {
 	return gp::run_tool("gp-sim", usage, {{"--trace", true}}, argc, argv, [](gp::Cli& cli) {

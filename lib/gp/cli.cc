@@ -35,6 +35,18 @@ static std::string printable(const std::string& text) {
 	return out;
 }
 
+// The options every tool reads, listed after its own in --help.
+static const char common_help[] =
+    "  -c CFG          config file, or a shipped config's name (quartic, creature ...)\n"
+    "  -s SEED         the run seed (the config's seed key)\n"
+    "  -g GEN          the generation (phi's g, and the ids of new records)\n"
+    "  -j N            threads for scoring\n"
+    "  -v              progress on stderr\n"
+    "  --print-config  print the resolved config, every key, and exit\n"
+    "  --KEY=VALUE     set a config key (see gp-config(5))\n"
+    "  -h, --help      this help\n"
+    "  --version       the toolkit's version\n";
+
 bool Cli::show_progress() const { return verbose || isatty(2); }
 
 void write_stdout(const std::string& s) {
@@ -57,7 +69,7 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 				return argv[++i];
 			};
 			if (a == "-h" || a == "--help") {
-				std::printf("%s", usage);
+				std::printf("%s%s", usage, common_help);
 				return 0;
 			}
 			if (a == "--version") {

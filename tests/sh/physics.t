@@ -21,6 +21,21 @@ head -1 "$T/pop.sx" >"$T/one.sx"
 check "--trace writes a header and one frame a step" sh -c "head -1 '$T/trace.txt' | grep -q '^(trace (id g1.i0)' && test \$(grep -c '^(frame' '$T/trace.txt') -ge 1"
 check "gp-sim writes nothing from ODE to stdout" sh -c "'$B/gp-sim' -c '$C' $quick '$T/pop.sx' 2>/dev/null | grep -v -q '^(ind '; test \$? -eq 1"
 
+# Failures are read from the run itself: a creature whose torso rises over
+# heightLimit fails (a failure score of -1 - 5 phi, far above -1e29), and
+# table.txt counts it in Failed, out of the statistics.
+"$B/gp-evolve" -c "$C" -s 2 $quick --heightLimit=0.8 "$T/fails" 2>/dev/null
+tab=$T/fails/statistics/text/table.txt
+awk '$1 == "Stats" && $2 != "cycle" && $7 == 1 { n[$4]++ } END { printf "%d %d\n", n[1], n[2] }' "$T/fails/statistics/text/penalty.txt" >"$T/stats-failed"
+awk -F'\t' 'NR > 1 { printf "%s%d", (NR > 2 ? " " : ""), $NF } END { print "" }' "$tab" >"$T/table-failed"
+check "some creatures fail (Stats lines say which)" sh -c "test \$(awk '{ print \$1 + \$2 }' '$T/stats-failed') -gt 0"
+check "Failed counts a physics character's failures" cmp -s "$T/stats-failed" "$T/table-failed"
+check "Count and Failed add up to the population" awk -F'\t' 'NR > 1 && $(NF - 1) + $NF != 12 { bad = 1 } END { exit bad }' "$tab"
+check "scored creatures carry the steps simulated" grep -q '(steps [1-9][0-9]*)' "$T/fails/syntax/text/population.sx"
+"$B/gp-evolve" -c "$C" -s 2 $quick --heightLimit=0 "$T/allfail" 2>/dev/null
+check "when all fail, none is counted and the statistics are '-'" \
+	awk -F'\t' 'NR == 2 { exit !($2 == "-" && $(NF - 1) == 0 && $NF == 12) }' "$T/allfail/statistics/text/table.txt"
+
 # World settings ODE would abort on are refused when the config is read.
 fails_with 1 "bad value '0' for stepSize" "gp-sim refuses stepSize 0 (ODE would abort)" "$B/gp-sim" -c "$C" --stepSize=0 "$T/one.sx"
 fails_with 1 "bad value 'inf' for worldGravity" "gp-sim refuses an infinite gravity" "$B/gp-sim" -c "$C" --worldGravity=inf "$T/one.sx"

@@ -425,6 +425,69 @@ TEST(Stats, HeaderAndRanksWithinGroups) {
 	EXPECT_EQ(stats_lines(shuffled(pop, 1), p.term_names(), 2, false), no_header);
 }
 
+TEST(Stats, StatsLinesGiveStepsAndFailuresInPenaltyOrder) {
+	TestProblem p;
+	std::vector<Individual> pop = scored_population(p, 3, 3);
+	pop[0].fitness = -1, pop[1].fitness = -5, pop[2].fitness = -0.5;
+	pop[0].steps = 120, pop[1].steps = 7, pop[2].steps = 1000;
+	pop[1].failed = true;
+	EXPECT_EQ(measure_lines(pop, 1, true),
+	          "Stats cycle group generation rank steps failed fitness\n"
+	          "Stats 1 0 3 1 1000 0 -0.5\n"
+	          "Stats 1 0 3 2 120 0 -1\n"
+	          "Stats 1 0 3 3 7 1 -5\n");
+}
+
+TEST(Stats, StepsAndFailedRoundTripInRecords) {
+	TestProblem p;
+	Individual ind = scored_population(p, 2, 1)[0];
+	ind.steps = 345, ind.failed = true;
+	std::string text;
+	write_individual(text, ind, p.set);
+	EXPECT_NE(text.find(" (steps 345) (failed 1) (ctl"), std::string::npos) << text;
+	Reader r(text, "test");
+	Individual back = read_individual(r, r.next_token(), p.set, 0);
+	EXPECT_EQ(back.steps, 345);
+	EXPECT_TRUE(back.failed);
+	EXPECT_TRUE(back.extra.empty());
+	Score s;
+	s.fitness = -2, s.steps = 9, s.terms = {2, 1};
+	apply_score(back, s, p.term_names());
+	EXPECT_EQ(back.steps, 9);
+	EXPECT_FALSE(back.failed);
+}
+
+TEST(Elitism, BestCopiedUnchangedIntoTheNextGeneration) {
+	TestProblem p;
+	auto pop = scored_population(p, 4, 40, 2);
+	Config cfg = config({"population=40", "elitism=3", "seed=5"});
+	auto parents = tournament_select(pop, cfg, 5);
+	auto kids = breed(parents, p, cfg, 5);
+	ASSERT_EQ(kids.size(), 40u);
+	for (int group = 0; group < 2; group++) {
+		std::vector<const Individual*> members;
+		for (const Individual& ind : pop)
+			if (ind.group == group) members.push_back(&ind);
+		std::sort(members.begin(), members.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
+		std::vector<const Individual*> elite;
+		for (const Individual& k : kids)
+			if (k.group == group && k.op == "elite") elite.push_back(&k);
+		ASSERT_EQ(elite.size(), 3u) << "group " << group;
+		for (size_t i = 0; i < 3; i++) {
+			EXPECT_EQ(elite[i]->parents, std::vector<std::string>{members[i]->id});
+			EXPECT_EQ(elite[i]->gen, 5);
+			EXPECT_FALSE(elite[i]->scored);
+			std::string a, b;
+			p.set.write(a, elite[i]->controllers[0].tree);
+			p.set.write(b, members[i]->controllers[0].tree);
+			EXPECT_EQ(a, b);
+		}
+	}
+	Config none = config({"population=40", "seed=5"});
+	auto plain = breed(tournament_select(pop, none, 5), p, none, 5);
+	EXPECT_EQ(std::count_if(plain.begin(), plain.end(), [](const Individual& k) { return k.op == "elite"; }), 0);
+}
+
 TEST(Stats, CheckScored) {
 	TestProblem p;
 	auto pop = scored_population(p, 1, 3);
