@@ -18,6 +18,11 @@ struct EvalContext {
 	double phi() const;   // sqrt(g / G)
 };
 
+// The fitness of an individual that failed outright (a non-finite score,
+// a non-finite regression output): below every individual that passes.
+// Printed in records and Stats lines as -1e+30.
+constexpr double kFailedFitness = -1e30;
+
 struct Score {
 	double fitness = 0;
 	std::vector<double> terms;  // in term_names() order
@@ -52,9 +57,5 @@ std::string find_character(const std::string& name, const std::string& config_di
 // Resolves -c NAME: a file as given, else a shipped config by name
 // ("quartic" or "quartic.cfg" in share/configs); otherwise NAME unchanged.
 std::string find_config(const std::string& name);
-
-// Loads the problem the config's `character` names, with node switches and
-// constant settings applied.  Throws InputError on a bad file.
-std::unique_ptr<Problem> load_problem(const Config& cfg);
 
 }  // namespace gp
