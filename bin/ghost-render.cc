@@ -28,15 +28,34 @@ const char usage[] =
     "usage: ghost-render [-c CFG] [-s SEED] [-g GEN] [-v] [-o OUT] [--trace FILE] [--ghosts N]\n"
     "                    [--every STEPS | --spacing DIST] [--size WxH] [--no-ground] [--no-shadows]\n"
     "                    [--camera X,Y,Z] [--look X,Y,Z] [--fov DEG] [--test K] [--obj DIR]\n"
-    "                    [--frames DIR] [--grid CxR] [INPUT]\n"
+    "                    [--frames DIR] [--grid CxR] [--generation N] [--force] [INPUT]\n"
     "Re-simulates one individual (a record file, '-', a run directory or a run address)\n"
     "and draws its motion as ghosted stills; --trace draws a recorded trace instead.\n"
-    "OUT and DIR may be paths or data-root addresses.\n";
+    "A run gives its best individual (syntax/text/best.sx), --generation N that\n"
+    "generation's best.  OUT and DIR may be paths or data-root addresses.\n"
+    "  -o OUT          the image written (a path or an address; default the run's ghost:png)\n"
+    "  --trace FILE    draw a trace gp-sim --trace wrote instead of replaying\n"
+    "  --generation N  from a run: generation N's best (gen-NNN.sx); -g N does the same\n"
+    "  --force         draw a replay whose fitness differs from the record's (else exit 1)\n"
+    "  --ghosts N      how many stills of the motion\n"
+    "  --every STEPS   a still every STEPS steps\n"
+    "  --spacing DIST  a still every DIST travelled\n"
+    "  --size WxH      the image's size in pixels (default 1280x720)\n"
+    "  --no-ground     no ground plane\n"
+    "  --no-shadows    no shadows\n"
+    "  --camera X,Y,Z  the camera's position\n"
+    "  --look X,Y,Z    the point the camera looks at (with --camera)\n"
+    "  --fov DEG       the vertical field of view\n"
+    "  --test K        the character's test K (from 0)\n"
+    "  --obj DIR       write an OBJ file a frame into DIR\n"
+    "  --frames DIR    write an image a frame into DIR\n"
+    "  --grid CxR      the best C*R of the generation side by side, best.sx's generation by default\n";
 
 const std::vector<gp::ToolOption> options = {
     {"-o", true},         {"--trace", true},  {"--ghosts", true},  {"--every", true},  {"--spacing", true},
     {"--size", true},     {"--no-ground", false}, {"--no-shadows", false}, {"--camera", true}, {"--look", true},
     {"--fov", true},      {"--test", true},   {"--obj", true},     {"--frames", true}, {"--grid", true},
+    {"--generation", true}, {"--force", false},
 };
 
 // "1280x720" -> {1280, 720}.
@@ -175,9 +194,19 @@ int run(gp::Cli& cli) {
 		traces.push_back(sim::read_trace(gp::read_file(file), file == "-" ? "standard input" : file));
 		character = traces[0].character;
 	} else {
-		Source src = find_source(cli.args.empty() ? "-" : cli.args[0]);
+		int gen = 0;
+		if (cli.has("--generation")) {
+			gen = int(cli.get_int("--generation"));
+			if (gen < 1) throw gp::UsageError("--generation needs a generation from 1");
+		}
+		std::string input = cli.args.empty() ? "-" : cli.args[0];
+		Source src = find_source(input, gen, req.grid_cols > 0);
+		if (gen && !src.run_dir)
+			throw gp::UsageError("--generation picks a generation of a run; for a file of records give -g");
+		// On a run, -g N picks generation N's file as --generation does.
+		if (src.run_dir && !gen && cli.generation > 0) src = find_source(input, cli.generation, req.grid_cols > 0);
 		size_t count = req.grid_cols ? size_t(req.grid_cols * req.grid_rows) : 1;
-		Replay r = replay(cli, src, count);
+		Replay r = replay(cli, src, count, cli.has("--force"));
 		traces = std::move(r.traces);
 		character = r.character;
 		seed = r.seed;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -47,7 +48,27 @@ std::pair<std::string, int> last_generation_file(const std::string& run) {
 	return {best, best_gen};
 }
 
-Source find_source(const std::string& input) {
+namespace {
+
+// syntax/text/gen-NNN.sx of a run.
+std::string generation_file(const std::string& run, int gen) {
+	char name[32];
+	std::snprintf(name, sizeof name, "gen-%03d.sx", gen);
+	return (fs::path(run) / "syntax" / "text" / name).string();
+}
+
+// The (gen N) of the first record of a file, 0 when there is none.
+int first_record_generation(const std::string& path) {
+	std::string text = gp::read_file(path);
+	size_t at = text.find("(gen ");
+	size_t end = text.find('\n');
+	if (at == std::string::npos || (end != std::string::npos && at > end)) return 0;
+	return std::atoi(text.c_str() + at + 5);
+}
+
+}  // namespace
+
+Source find_source(const std::string& input, int generation, bool grid) {
 	Source s;
 	std::string path = input;
 	if (looks_like_address(input)) {
@@ -65,14 +86,33 @@ Source find_source(const std::string& input) {
 			auto levels = address_of_path(path);
 			if (levels && levels->size() == Run + 1) s.run_address = levels;
 		}
-		std::tie(s.records, s.generation) = last_generation_file(path);
+		std::string best = (fs::path(path) / "syntax" / "text" / "best.sx").string();
+		if (generation > 0) {
+			s.records = generation_file(path, generation);
+			s.generation = generation;
+			if (!fs::exists(s.records))
+				throw std::runtime_error(path + ": no syntax/text/" + fs::path(s.records).filename().string() +
+				                         " (generation " + std::to_string(generation) + " not run, or not kept)");
+		} else if (fs::exists(best) && fs::file_size(best) > 0) {
+			int gen = first_record_generation(best);
+			if (grid && gen > 0 && fs::exists(generation_file(path, gen))) {
+				s.records = generation_file(path, gen);
+				s.generation = gen;
+			} else if (grid) {
+				std::tie(s.records, s.generation) = last_generation_file(path);
+			} else {
+				s.records = best;
+			}
+		} else {
+			std::tie(s.records, s.generation) = last_generation_file(path);
+		}
 	} else {
 		s.records = path;
 	}
 	return s;
 }
 
-Replay replay(const gp::Cli& cli, const Source& src, size_t count) {
+Replay replay(const gp::Cli& cli, const Source& src, size_t count, bool force) {
 	gp::Config cfg = cli.cfg;
 	if (src.run_dir && !cli.config_given) {
 		gp::Config run_cfg;
@@ -106,12 +146,13 @@ Replay replay(const gp::Cli& cli, const Source& src, size_t count) {
 		if (cli.show_progress()) std::fprintf(stderr, "ghost-render: replaying %s\n", ind.id.c_str());
 		sim::Trace trace;
 		gp::Score score = tracer->trace(ind, ctx, &trace);
-		if (ind.scored && !same_fitness(score.fitness, ind.fitness))
-			std::fprintf(stderr,
-			             "ghost-render: warning: %s: replayed fitness %s differs from recorded fitness %s "
-			             "(seed %llu, generation %d)\n",
-			             ind.id.c_str(), gp::format_number(score.fitness).c_str(),
-			             gp::format_number(ind.fitness).c_str(), (unsigned long long)ctx.seed, ctx.generation);
+		if (ind.scored && !same_fitness(score.fitness, ind.fitness)) {
+			std::string what = ind.id + ": replayed fitness " + gp::format_number(score.fitness) +
+			                   " differs from recorded fitness " + gp::format_number(ind.fitness) + " (seed " +
+			                   std::to_string(ctx.seed) + ", generation " + std::to_string(ctx.generation) + ")";
+			if (!force) throw std::runtime_error(what + "; --force draws it anyway");
+			std::fprintf(stderr, "ghost-render: warning: %s\n", what.c_str());
+		}
 		if (trace.id.empty()) trace.id = ind.id;
 		trace.fitness = score.fitness;
 		r.traces.push_back(std::move(trace));

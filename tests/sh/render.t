@@ -78,13 +78,16 @@ head -n 1 "$run/syntax/text/gen-002.sx" >"$T/one.sx"
 "$G" --size 160x90 --trace "$T/one.trace" -o "$T/traced.png"
 check "the replay draws the very motion gp-sim traced" sh -c "oiiotool '$T/traced.png' '$vis/$best.png' --diff | grep -q PASS"
 
-"$G" --maxSteps=40 --size 64x36 -o "$T/short.png" "$run" 2>"$T/err"
+"$G" --maxSteps=40 --force --size 64x36 -o "$T/short.png" "$run" 2>"$T/err"
 check "a --KEY=VALUE override reaches the run's own config" grep -q "warning: $best: replayed fitness" "$T/err"
 
 head -n 1 "$run/syntax/text/gen-002.sx" | sed 's/(fitness [^)]*)/(fitness 123.5)/' >"$T/edited.sx"
-"$G" -c "$run/raw/text/config.cfg" -g 2 --size 64x36 -o "$T/e.png" "$T/edited.sx" 2>"$T/err"
-check "an edited fitness is reported as a replay mismatch" grep -q "warning: $best: replayed fitness .* differs from recorded fitness 123.5" "$T/err"
-check "the mismatching individual is still drawn" test -f "$T/e.png"
+fails_with 1 "$best: replayed fitness .* differs from recorded fitness 123.5" "a replay mismatch exits 1, naming both fitnesses" \
+	"$G" -c "$run/raw/text/config.cfg" -g 2 --size 64x36 -o "$T/e.png" "$T/edited.sx"
+check "and draws nothing" test ! -e "$T/e.png"
+"$G" -c "$run/raw/text/config.cfg" -g 2 --force --size 64x36 -o "$T/e.png" "$T/edited.sx" 2>"$T/err"
+check "with --force the mismatch is a warning" grep -q "warning: $best: replayed fitness .* differs from recorded fitness 123.5" "$T/err"
+check "and the mismatching individual is drawn" test -f "$T/e.png"
 "$G" -c "$run/raw/text/config.cfg" -s 5 -g 2 --size 64x36 -o "$T/o.png" - <"$T/one.sx" 2>"$T/err"
 check "a record on standard input replays without a warning" test ! -s "$T/err"
 
