@@ -2,7 +2,7 @@
 # Python 3 standard library only; tests are tests/python/test_*.py, run by
 # tests/run through tests/python/run_tap.py.
 
-DEBS += python3 openimageio-tools tmux
+DEBS += python3 openimageio-tools tmux zsh
 
 SCRIPTS += bin/pls bin/pcp bin/prm bin/gp-tui
 

@@ -104,6 +104,51 @@ class ShellTests(gpfixture.RootCase):
         self.assertIn("[-n]", lines[4])
         self.assertIn("[-f]", lines[4])
 
+    @unittest.skipUnless(shutil.which("bash"), "bash missing")
+    def test_bash_completion_of_the_genetic_tools(self):
+        script = ('. %s; '
+                  'for line in "gp-evolve -c qua" "gp-batch --popu" "gp-evolve --stopF" "ghost-render --gener" '
+                  '"gp-evolve ms:dev:evolution:bi" "ghost-render ms:dev:evolution:biped.batch-001:r" '
+                  '"gp-plot ms:dev:evolution:biped.batch-001:" "gp-tui ms:d" "gp-sim --tr"; do COMP_LINE=$line; '
+                  'COMP_POINT=${#line}; _gp_complete ${line%%%% *}; printf "[%%s]" "${COMPREPLY[@]}"; echo; done; '
+                  'complete -p gp-evolve gp-batch ghost-render gp-plot gp-tui gp-init | wc -l'
+                  % BASH_COMPLETION)
+        status, out, err = self.sh(script, shell="bash")
+        self.assertEqual(status, 0, err)
+        lines = out.splitlines()
+        self.assertEqual(lines[0], "[quartic]")            # a shipped config by name
+        self.assertEqual(lines[1], "[--population=]")      # config keys
+        self.assertEqual(lines[2], "[--stopFitness=]")
+        self.assertIn("[--generation]", lines[3])
+        self.assertEqual(lines[4], "[biped.][bipedbalance.]")   # addresses
+        self.assertEqual(lines[5], "[run-001:]")
+        self.assertIn("[data:]", lines[6])
+        self.assertEqual(lines[7], "[dev:]")
+        self.assertEqual(lines[8], "[--trace]")
+        self.assertEqual(lines[9].strip(), "6")
+
+    @unittest.skipUnless(shutil.which("zsh"), "zsh missing")
+    def test_zsh_completion_helpers(self):
+        # The helpers, with compadd and _files standing in for the completion
+        # system: the candidates they offer.
+        script = ('compadd() { while [[ $1 == -* ]]; do [[ $1 == -- ]] && { shift; break }; '
+                  '[[ $1 == -S ]] && shift; shift; done; print -l -- "$@" }; _files() { }; '
+                  'compdef() { }; source %s; '
+                  'print -- "-- config"; _gp_config; print -- "-- keys"; _gp_key; '
+                  'print -- "-- address"; PREFIX=ms:dev:evolution:bi SUFFIX= _gp_address'
+                  % ZSH_COMPLETION)
+        status, out, err = self.sh(script, shell="zsh")
+        self.assertEqual(status, 0, err)
+        config = out.split("-- keys")[0]
+        keys = out.split("-- keys")[1].split("-- address")[0].split()
+        address = out.split("-- address")[1].split()
+        self.assertIn("quartic", config.split())
+        self.assertIn("creature", config.split())
+        self.assertIn("--population=", keys)
+        self.assertIn("--elitism=", keys)
+        self.assertIn("--stopFitness=", keys)
+        self.assertEqual(address, ["ms:dev:evolution:biped.", "ms:dev:evolution:bipedbalance."])
+
     def test_default_root_without_home(self):
         # Under cron or a bare runner HOME may be unset: the shell scripts and
         # the Python tools both fall back to the account's home directory.
