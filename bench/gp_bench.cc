@@ -1,7 +1,9 @@
 // Benchmarks of the genetic library, in one process:
 //   eval       node evaluations per second of compiled trees
 //   breed N    selection + breeding seconds per generation at population N
-//   quartic S  one in-process quartic run with seed S: solved?, seconds
+//   quartic S [E]  one in-process quartic run with seed S (elitism E, default
+//              the shipped config's): solved?, seconds, best error ever and
+//              in the last generation
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -93,24 +95,28 @@ static int bench_breed(long n) {
 	return 0;
 }
 
-static int bench_quartic(uint64_t seed) {
+static int bench_quartic(uint64_t seed, const char* elitism) {
 	gp::Config cfg = quartic_config();
 	cfg.set_override("seed=" + std::to_string(seed));
+	if (elitism) cfg.set_override(std::string("elitism=") + elitism);
 	auto t0 = Clock::now();
 	auto problem = gp::load_problem(cfg);
 	int gens = int(cfg.integer("generations"));
 	gp::EvalContext ctx;
 	ctx.seed = seed, ctx.generations = gens;
 	auto pop = gp::init_population(*problem, cfg, nullptr);
-	double best_error = INFINITY;
+	double best_error = INFINITY, last_error = INFINITY;
 	for (int g = 1;; g++) {
 		gp::score_population(pop, *problem, ctx, true, 1, {});
-		for (const auto& ind : pop) best_error = std::min(best_error, ind.terms[0].second);
+		last_error = INFINITY;
+		for (const auto& ind : pop) last_error = std::min(last_error, ind.terms[0].second);
+		best_error = std::min(best_error, last_error);
 		if (g == gens) break;
 		pop = gp::breed(gp::tournament_select(pop, cfg, g + 1), *problem, cfg, g + 1);
 	}
-	std::printf("quartic\t%llu\t%s\t%.4f s\tbest error %.3g\n", (unsigned long long)seed,
-	            best_error <= 0.2 ? "solved" : "unsolved", seconds_since(t0), best_error);
+	std::printf("quartic\t%llu\t%s\t%.4f s\tbest error %.3g\tlast generation %.3g\telitism %ld\n",
+	            (unsigned long long)seed, best_error <= 0.2 ? "solved" : "unsolved", seconds_since(t0), best_error,
+	            last_error, cfg.integer("elitism"));
 	return 0;
 }
 
@@ -119,11 +125,12 @@ int main(int argc, char** argv) {
 	try {
 		if (what == "eval") return bench_eval();
 		if (what == "breed" && argc > 2) return bench_breed(std::atol(argv[2]));
-		if (what == "quartic" && argc > 2) return bench_quartic(std::strtoull(argv[2], nullptr, 10));
+		if (what == "quartic" && argc > 2)
+			return bench_quartic(std::strtoull(argv[2], nullptr, 10), argc > 3 ? argv[3] : nullptr);
 	} catch (const std::exception& e) {
 		std::fprintf(stderr, "gp_bench: %s\n", e.what());
 		return 1;
 	}
-	std::fprintf(stderr, "usage: gp_bench eval | breed N | quartic SEED\n");
+	std::fprintf(stderr, "usage: gp_bench eval | breed N | quartic SEED [ELITISM]\n");
 	return 2;
 }
