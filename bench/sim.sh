@@ -18,4 +18,4 @@ t1=$(seconds 1)
 t2=$(seconds 2)
 cmp -s "$tmp/out.1" "$tmp/out.2" && same=yes || same=NO
 awk -v t1="$t1" -v t2="$t2" -v same="$same" 'BEGIN {
-	printf "sim.jobs1_seconds %s\nsim.jobs2_seconds %s\nsim.jobs2_speedup %.2f (aim >= 1.8; same bytes: %s)\n", t1, t2, t1 / t2, same }'
+	printf "sim.jobs1_seconds %s\nsim.jobs2_seconds %s\nsim.jobs2_speedup %.2f (aim >= 1.9; same bytes: %s)\n", t1, t2, t1 / t2, same }'

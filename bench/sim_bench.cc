@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
 	std::printf("sim.steps_per_second.scored %.0f\n", median(scored));
 	std::printf("sim.steps_per_second.bare %.0f\n", median(bare));
 	std::printf("sim.nodes_per_individual %.0f\n", double(nodes) / double(inds.size()));
-	std::printf("sim.scored_over_bare %.3f (median of %d rounds, %.3f to %.3f; aim >= 0.90)\n", median(ratio), rounds,
+	std::printf("sim.scored_over_bare %.3f (median of %d rounds, %.3f to %.3f; aim >= 0.95)\n", median(ratio), rounds,
 	            *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
 
 	// A random generation 0: how far its individuals get before early exit.
