@@ -9,7 +9,8 @@
 
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
-#include "sim/physics.hpp"
+#include "problems/load.hpp"
+#include "sim/character_problem.hpp"
 
 namespace {
 
