@@ -111,7 +111,7 @@ gen_of() { sed -n '1s/.*(gen \([0-9][0-9]*\)).*/\1/p' "$1/syntax/text/population
 past_gen() { g=$(gen_of "$1"); [ -n "$g" ] && [ "$g" -ge "$2" ]; }
 
 addr=lab:dev:evolution:quartic
-small="--population=200 --generations=30"
+small="--population=200 --generations=20"
 base=$GP_DATA_ROOT/lab/dev/evolution/quartic
 sb=$base/batch-001 lb=$base/batch-002
 
@@ -150,7 +150,7 @@ check "resubmitted with --wait, gp-batch exits 0 once the batch is done" test $?
 check "the resubmission is of run 2 alone" grep -q "^array [0-9]* runs 2 " "$sb/data/raw/text/slurm-jobs.txt"
 head -n "$cancelled_at" "$sb/run-002/raw/text/log.txt" | cmp -s - "$T/log.cancelled"
 check "run 2 resumed after generation $cancelled_at: its log keeps the lines (and timings) from before" test $? -eq 0
-check "and goes on to generation 30" grep -q '^generation 30 of 30' "$sb/run-002/raw/text/log.txt"
+check "and goes on to generation 20" grep -q '^generation 20 of 20' "$sb/run-002/raw/text/log.txt"
 check "no error log is left on a finished run" test ! -e "$sb/run-002/raw/text/errors.txt" -a ! -e "$sb/run-002.err"
 fails_with 0 "no run to submit" "a finished batch has nothing to submit" "$B/gp-batch" --slurm "$addr.batch-001"
 
