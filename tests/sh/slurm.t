@@ -160,7 +160,9 @@ check "the local batch finishes" test $? -eq 0
 # Beside the timings (log.txt, started.txt), a run's config names its
 # batch's character by path: that is compared with the batch's name aside.
 same=yes
-for f in $(cd "$lb" && find . -type f ! -name log.txt ! -name started.txt | sort); do
+# (summary.txt.XXXXXX: a temporary file the local batch's watcher may leave
+# when it is stopped while writing the summary.)
+for f in $(cd "$lb" && find . -type f ! -name log.txt ! -name started.txt ! -name 'summary.txt.*' | sort); do
 	case $f in
 	*/raw/text/config.cfg)
 		sed 's/batch-00[12]/X/' "$sb/$f" >"$T/cfg"
@@ -168,7 +170,7 @@ for f in $(cd "$lb" && find . -type f ! -name log.txt ! -name started.txt | sort
 	*) cmp -s "$lb/$f" "$sb/$f" ;;
 	esac || same="no ($f)"
 done
-extra=$(cd "$sb" && find . -type f ! -name log.txt ! -name started.txt ! -path './data/raw/*' | sort | while read -r f; do
+extra=$(cd "$sb" && find . -type f ! -name log.txt ! -name started.txt ! -name 'summary.txt.*' ! -path './data/raw/*' | sort | while read -r f; do
 	[ -e "$lb/$f" ] || printf '%s ' "$f"
 done)
 check "Slurm and local batches hold the same bytes: $same${extra:+; only on Slurm: $extra}" test "$same" = yes -a -z "$extra"
