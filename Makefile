@@ -38,8 +38,15 @@ deps:
 	done; \
 	if [ -z "$$missing" ]; then exit 0; fi; \
 	if [ "$$(id -u)" = 0 ]; then \
-	  echo "make deps: installing$$missing" >&2; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >&2; \
+	  log=$(CURDIR)/deps.log; : >"$$log"; \
+	  echo "make deps: installing$$missing (apt-get's output in $$log)" >&2; \
+	  echo "make deps: apt-get update" >&2; \
+	  apt-get update -qq >>"$$log" 2>&1 || { echo "make deps: apt-get update failed, see $$log" >&2; exit 1; }; \
+	  for p in $$missing; do \
+	    echo "make deps: installing $$p" >&2; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$p >>"$$log" 2>&1 || \
+	      { echo "make deps: installing $$p failed, see $$log" >&2; exit 1; }; \
+	  done; \
 	else \
 	  echo "make deps: run as root: apt-get install$$missing" >&2; exit 1; \
 	fi

@@ -59,14 +59,14 @@ check "one Penalty line per individual per call" test "$(grep -c '^Penalty 1 0 1
 check "ranks run 1..N" test "$(awk '$2 != "cycle" { print $5 }' "$T/stats.txt" | sort -n | uniq | wc -l)" -eq 60
 
 # Breeding.
-"$B/gp-breed" -c "$C" -s 3 $small "$T/par1.sx" >"$T/p2.sx"
+"$B/gp-breed" -c "$C" -s 3 $small --elitism=0 "$T/par1.sx" >"$T/p2.sx"
 check "gp-breed writes population children" test "$(wc -l <"$T/p2.sx")" -eq 60
 check "children are generation 2 with ids g2.iK" test "$(grep -c '^(ind (id g2\.i[0-9]*) (gen 2) ' "$T/p2.sx")" -eq 60
 check "48 children of crossover (0.8), with two parents" test "$(grep -c '(op crossover) (parents g1\.i[0-9]* g1\.i[0-9]*)' "$T/p2.sx")" -eq 48
 check "6 mutants (0.1), one parent each" test "$(grep -E -c '\(op (grow|shrink|switch|cycle)\) \(parents g1\.i[0-9]*\)' "$T/p2.sx")" -eq 6
 check "the rest are copies" test "$(grep -c '(op copy)' "$T/p2.sx")" -eq 6
 check "children carry no fitness" sh -c "! grep -q '(fitness' '$T/p2.sx'"
-"$B/gp-breed" -c "$C" -s 3 $small "$T/par1.sx" | cmp -s - "$T/p2.sx"
+"$B/gp-breed" -c "$C" -s 3 $small --elitism=0 "$T/par1.sx" | cmp -s - "$T/p2.sx"
 check "breeding is deterministic" test $? -eq 0
 
 # Samples.

@@ -19,6 +19,10 @@ cd "$T" || exit 1
 "$P/bin/gp-evolve" -c "$P/share/gp/configs/quartic.cfg" -s 1 --population=50 --generations=3 run 2>"$T/evolve.err"
 check "the installed gp-evolve runs the quartic from another directory" test -s run/syntax/text/final.sx -a -s run/statistics/text/table.txt
 check "and its config names the installed character" grep -qx "character quartic" run/raw/text/config.cfg
+"$P/bin/gp-evolve" -c quartic -s 1 --population=30 --generations=2 byname 2>"$T/byname.err"
+check "-c quartic finds the installed shipped config by name from another directory" test -s byname/syntax/text/best.sx
+"$P/bin/gp-init" -c quartic.cfg --print-config >byname.cfg 2>&1
+check "and so does -c quartic.cfg" grep -qx "population 500" byname.cfg
 "$P/bin/ghost-render" -c "$P/share/gp/configs/biped-walk.cfg" --size 64x36 -o walker.png "$P/share/gp/blends/walker.sx" 2>"$T/render.err"
 check "the installed ghost-render replays the installed walker without a warning" test -s walker.png -a ! -s "$T/render.err"
 done_testing
