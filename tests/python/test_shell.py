@@ -127,7 +127,7 @@ class InstalledLayoutTests(gpfixture.RootCase):
         os.makedirs(os.path.join(prefix, "bin"))
         shutil.copytree(os.path.join(gpfixture.TOP, "pipeline"),
                         os.path.join(prefix, "share", "gp", "pipeline"))
-        for tool in ("pls", "pcp", "prm", "gp-tui"):
+        for tool in ("pls", "pcp", "prm", "gp-tui", "gp-view"):
             shutil.copy(os.path.join(gpfixture.BIN, tool), os.path.join(prefix, "bin"))
             result = subprocess.run([os.path.join(prefix, "bin", tool), "--version"],
                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -146,7 +146,7 @@ class CommonOptionsTests(gpfixture.RootCase):
     def test_help_version_and_bad_options(self):
         # Every data-root tool: -h/--help and --version on stdout with
         # status 0, an unknown option as "TOOL: ..." on stderr with status 2.
-        for tool in ("pls", "pcp", "prm", "gp-tui"):
+        for tool in ("pls", "pcp", "prm", "gp-tui", "gp-view"):
             run = lambda *args: subprocess.run(
                 [sys.executable, os.path.join(gpfixture.BIN, tool)] + list(args),
                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=self.env,

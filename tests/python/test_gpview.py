@@ -1,0 +1,335 @@
+"""gp-view on a real batch evolved here: the HTTP side, its safety, the
+samples export, and the pages in headless Chromium (SwiftShader WebGL)."""
+
+import http.client
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+import urllib.parse
+
+import browser
+from gpfixture import BIN, TOP
+
+BATCH = "lab:dev:evolution:creature.batch-001"
+RUN = BATCH + ":run-001"
+SECRET = "outside-the-root-secret-4711"
+
+
+def snapshot(root, skip_motion=True):
+    """Every file below the root with its size and mtime, but the motion cache."""
+    found = {}
+    for top, dirs, names in os.walk(root):
+        for name in names:
+            path = os.path.join(top, name)
+            rel = os.path.relpath(path, root)
+            if skip_motion and os.sep + "motion" + os.sep + "json" + os.sep in os.sep + rel:
+                continue
+            st = os.lstat(path)
+            found[rel] = (st.st_size, st.st_mtime_ns)
+    return found
+
+
+class Shared:
+    pass
+
+
+def setUpModule():
+    cls = Shared
+    cls.tmp = tempfile.mkdtemp(prefix="gp-view-test-")
+    cls.root = os.path.join(cls.tmp, "root")
+    os.mkdir(cls.root)
+    cls.env = dict(os.environ, GP_DATA_ROOT=cls.root)
+    subprocess.run([os.path.join(BIN, "gp-batch"), "-c", os.path.join(TOP, "share/configs/creature.cfg"),
+                    "-n", "2", "-j", "2", "-d", "gp-view test batch", "--population=12",
+                    "--generations=2", BATCH], env=cls.env, check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=300)
+    # Outside the root: a secret, and a run-shaped tree a link points to.
+    cls.outside = os.path.join(cls.tmp, "outside")
+    shutil.copytree(os.path.join(cls.root, "lab/dev/evolution/creature/batch-001"),
+                    os.path.join(cls.outside, "batch-001"))
+    for top, _, names in os.walk(cls.outside):
+        for name in names:
+            if name.endswith(".sx") and "syntax" in top:
+                with open(os.path.join(top, name), "a") as f:
+                    f.write("(ind (id %s) (gen 1) (fitness 99))\n" % SECRET)
+    with open(os.path.join(cls.outside, "secret.txt"), "w") as f:
+        f.write(SECRET + "\n")
+    os.symlink(os.path.join(cls.outside, "batch-001"),
+               os.path.join(cls.root, "lab/dev/evolution/creature/batch-666"))
+    os.symlink(os.path.join(cls.outside, "batch-001", "run-001"),
+               os.path.join(cls.root, "lab/dev/evolution/creature/batch-001/run-009"))
+    cls.server = subprocess.Popen([sys.executable, os.path.join(BIN, "gp-view"), "--port", "0", "-q"],
+                                  env=cls.env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                  universal_newlines=True)
+    line = cls.server.stdout.readline()
+    cls.url = line.split(" at ", 1)[1].strip().rstrip("/")
+    cls.host = urllib.parse.urlsplit(cls.url).netloc
+
+
+def tearDownModule():
+    cls = Shared
+    cls.server.terminate()
+    cls.server.wait(timeout=10)
+    cls.server.stdout.close()
+    shutil.rmtree(cls.tmp, ignore_errors=True)
+
+
+class ViewCase(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        for name in ("tmp", "root", "env", "outside", "server", "url", "host"):
+            setattr(cls, name, getattr(Shared, name))
+
+    def request(self, method, path, body=None, headers=None):
+        conn = http.client.HTTPConnection(self.host, timeout=60)
+        try:
+            conn.request(method, path, body=body, headers=headers or {})
+            r = conn.getresponse()
+            return r.status, r.read().decode("utf-8", "replace")
+        finally:
+            conn.close()
+
+    def get(self, path, **query):
+        return self.request("GET", path + ("?" + urllib.parse.urlencode(query) if query else ""))
+
+    def export(self, picks):
+        return self.request("POST", "/api/export", json.dumps({"picks": picks}),
+                            {"Content-Type": "application/json"})
+
+
+class TestServer(ViewCase):
+    def test_starts_on_localhost(self):
+        self.assertTrue(self.url.startswith("http://127.0.0.1:"), self.url)
+
+    def test_warns_on_other_bind(self):
+        p = subprocess.Popen([sys.executable, os.path.join(BIN, "gp-view"), "--bind", "0.0.0.0",
+                              "--port", "0", "-q"], env=self.env, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, universal_newlines=True)
+        try:
+            self.assertIn("serving", p.stdout.readline())
+        finally:
+            p.terminate()
+            _, err = p.communicate(timeout=10)
+        self.assertIn("warning: listening on 0.0.0.0", err)
+
+    def test_browse_lists_batches_runs_generations(self):
+        status, text = self.get("/browse", addr="lab:dev:evolution:creature")
+        self.assertEqual(status, 200)
+        self.assertIn("batch-001", text)
+        self.assertIn("gp-view test batch", text)
+        status, text = self.get("/browse", addr=BATCH)
+        self.assertIn("run-002", text)
+        status, text = self.get("/browse", addr=RUN)
+        self.assertIn("gen-002.sx", text)
+        status, text = self.get("/browse", addr=RUN, file="gen-002.sx")
+        with open(os.path.join(self.root, "lab/dev/evolution/creature/batch-001/run-001/syntax/text/gen-002.sx")) as f:
+            count = sum(1 for line in f if line.startswith("(ind"))
+        self.assertGreater(count, 1)
+        self.assertEqual(text.count("/view?run="), count)
+
+    def test_motion_replayed_and_cached(self):
+        status, text = self.get("/api/motion", run=RUN, file="gen-002.sx", rank="2")
+        self.assertEqual(status, 200, text)
+        m = json.loads(text)
+        self.assertTrue(m["match"], (m["recorded"], m["replayed"]))
+        self.assertEqual(m["recorded"]["fitness"], m["replayed"]["fitness"])
+        self.assertEqual(len(m["tests"][0]["steps"]), 1000)
+        self.assertEqual(len(m["tests"][0]["poses"]), 1000 * len(m["shapes"]) * 7)
+        self.assertEqual(m["address"], "lab:dev:visualisation:creature.batch-001:run-001:motion:json")
+        cached = os.path.join(self.root, "lab/dev/visualisation/creature/batch-001/run-001/motion/json",
+                              m["cache"])
+        self.assertTrue(os.path.isfile(cached))
+        status, again = self.get("/api/motion", run=RUN, file="gen-002.sx", rank="2")
+        self.assertTrue(json.loads(again)["cached"])
+
+    def test_mismatch_is_reported(self):
+        # A record whose fitness was altered: the replay must say so.
+        rec = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/run-002/syntax/text")
+        with open(os.path.join(rec, "gen-002.sx")) as f:
+            line = f.readline()
+        import re
+        altered = re.sub(r"\(fitness [^)]*\)", "(fitness 12345)", line).replace("(id ", "(id x", 1)
+        with open(os.path.join(rec, "final.sx"), "a") as f:
+            f.write(altered)
+        ident = re.search(r"\(id ([^)]*)\)", altered).group(1)
+        status, text = self.get("/api/motion", run=BATCH + ":run-002", file="final.sx", id=ident)
+        self.assertEqual(status, 200, text)
+        self.assertFalse(json.loads(text)["match"])
+
+    def test_bad_address_error_page(self):
+        for query, reason in [({"addr": "lab:dev::creature"}, "is empty"),
+                              ({"addr": "lab:dev:evolution:creature.nope"}, "nothing at")]:
+            status, text = self.get("/browse", **query)
+            self.assertIn(status, (400, 404))
+            self.assertIn('id="reason"', text)
+            self.assertIn(reason, text)
+            self.assertNotIn("Traceback", text)
+        status, text = self.get("/view", run=BATCH)
+        self.assertEqual(status, 400)
+        self.assertIn("not a run", text)
+        status, text = self.get("/api/motion", run=RUN, file="gen-077.sx")
+        self.assertEqual(status, 404)
+        self.assertIn("error", json.loads(text))
+
+
+class TestSafety(ViewCase):
+    def assert_refused(self, status, text):
+        self.assertGreaterEqual(status, 400)
+        self.assertLess(status, 500, text)
+        self.assertNotIn(SECRET, text)
+        self.assertNotIn("Traceback", text)
+
+    def test_dot_dot_and_encoded(self):
+        before = snapshot(self.root)
+        for path in ["/static/../../../../etc/passwd", "/static/%2e%2e/%2e%2e/etc/passwd",
+                     "/three/..%2f..%2f..%2fetc/passwd", "/static/%2E%2E%2Fview.css",
+                     "/browse?addr=" + urllib.parse.quote("lab:dev:..:x"),
+                     "/browse?addr=%2e%2e", "/view?run=lab:dev:evolution:creature.batch-001:..",
+                     "/api/motion?run=" + urllib.parse.quote(RUN) + "&file=..%2f..%2fraw%2ftext%2fseed.txt",
+                     "/api/motion?run=" + urllib.parse.quote(RUN) + "&file=gen-001.sx&id=..%2f..%2fx"]:
+            status, text = self.request("GET", path)
+            self.assert_refused(status, text)
+            self.assertNotIn("root:x:0", text)
+        self.assertEqual(snapshot(self.root), before)
+
+    def test_absolute_paths(self):
+        for path in ["//etc/passwd", "/static//etc/passwd", "/browse?addr=/etc/passwd",
+                     "/browse?addr=" + urllib.parse.quote(self.outside),
+                     "/api/choices?batch=" + urllib.parse.quote(self.outside)]:
+            status, text = self.request("GET", path)
+            self.assert_refused(status, text)
+
+    def test_symlinks_out_of_the_root(self):
+        for path, query in [("/browse", {"addr": "lab:dev:evolution:creature.batch-666"}),
+                            ("/review", {"batch": "lab:dev:evolution:creature.batch-666"}),
+                            ("/browse", {"addr": BATCH + ":run-009"}),
+                            ("/browse", {"addr": BATCH + ":run-009", "file": "gen-001.sx"}),
+                            ("/view", {"run": BATCH + ":run-009"}),
+                            ("/api/motion", {"run": BATCH + ":run-009", "file": "gen-001.sx"}),
+                            ("/api/choices", {"batch": "lab:dev:evolution:creature.batch-666"})]:
+            status, text = self.get(path, **query)
+            self.assert_refused(status, text)
+        status, text = self.get("/browse", addr=BATCH)
+        self.assertNotIn("run-009", text)
+        self.assertFalse(os.path.exists(os.path.join(self.outside, "batch-001", "run-001", "motion")))
+        self.assertFalse(os.path.exists(os.path.join(self.root, "lab/dev/visualisation/creature/batch-001/run-009")))
+
+    def test_only_export_writes(self):
+        before = snapshot(self.root)
+        for method, path in [("POST", "/browse"), ("PUT", "/api/export"), ("DELETE", "/api/motion"),
+                             ("POST", "/api/motion")]:
+            status, text = self.request(method, path, "{}", {"Content-Type": "application/json"})
+            self.assertGreaterEqual(status, 400)
+        status, text = self.request("POST", "/api/export", "picks", {"Content-Type": "text/plain"})
+        self.assertEqual(status, 415)
+        status, text = self.export([{"run": BATCH + ":run-009", "file": "gen-001.sx", "id": "g1.i0"}])
+        self.assert_refused(status, text)
+        status, text = self.export([{"run": "lab:dev:evolution:creature.batch-001:..", "file": "gen-001.sx"}])
+        self.assert_refused(status, text)
+        self.assertEqual(snapshot(self.root), before)
+
+
+class TestExport(ViewCase):
+    def picks(self, n=3):
+        status, text = self.get("/api/records", run=RUN, file="gen-002.sx")
+        return [{"run": RUN, "file": "gen-002.sx", "id": r["id"]} for r in json.loads(text)[:n]]
+
+    def test_export_never_overwrites_and_seeds_gp_evolve(self):
+        folder = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/samples/text")
+        os.makedirs(folder, exist_ok=True)
+        with open(os.path.join(folder, "samples-001.sx"), "w") as f:
+            f.write("; kept\n")
+        status, text = self.export(self.picks())
+        self.assertEqual(status, 200, text)
+        result = json.loads(text)
+        self.assertEqual(result["address"], "lab:dev:evolution:creature.batch-001:data:samples:text")
+        self.assertEqual(result["file"], "samples-002.sx")
+        self.assertEqual(result["count"], 3)
+        with open(os.path.join(folder, "samples-001.sx")) as f:
+            self.assertEqual(f.read(), "; kept\n")
+        samples = os.path.join(folder, "samples-002.sx")
+        with open(samples) as f:
+            self.assertEqual(len(f.readlines()), 3)
+        status, text = self.export(self.picks(1))
+        self.assertEqual(json.loads(text)["file"], "samples-003.sx")
+        # gp-evolve takes it as it is.
+        run = os.path.join(self.tmp, "seeded")
+        cfg = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/config/text/run.cfg")
+        r = subprocess.run([os.path.join(BIN, "gp-evolve"), "-c", cfg, "--samples", samples,
+                            "--population=6", "--generations=1", run], env=self.env,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
+                           timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(run, "raw", "text", "samples.sx")) as f:
+            self.assertEqual(len(f.readlines()), 3)
+
+    def test_export_refuses_nothing_marked(self):
+        status, text = self.export([])
+        self.assertEqual(status, 400)
+        self.assertIn("nothing is marked", text)
+
+
+class TestBrowser(ViewCase):
+    def test_browse_page_in_chromium(self):
+        dom = browser.chromium(self.url + "/browse?addr=" + urllib.parse.quote(BATCH), dom=True, budget=500)
+        self.assertIn("run-001", dom)
+        self.assertIn("gp-view test batch", dom)
+
+    def test_viewer_draws_and_moves(self):
+        shots = []
+        for t in ("0", "6"):
+            shot = os.path.join(self.tmp, "viewer-%s.png" % t)
+            q = urllib.parse.urlencode({"run": RUN, "t": t, "ghosts": "0"})
+            dom = browser.chromium(self.url + "/view?" + q, size=(700, 420), screenshot=shot, dom=True)
+            self.assertIn('data-ready="1"', dom)
+            self.assertIn("replayed", dom)
+            self.assertNotIn("mismatch", dom)
+            shots.append(browser.grey(shot, (0, 30, 340, 420)))
+        self.assertGreater(browser.variance(shots[0]), 20)
+        self.assertGreater(browser.difference(shots[0], shots[1]), 0.002)
+
+    def test_review_nine_viewports(self):
+        shot = os.path.join(TOP, "tests", "python", "review.png") if os.environ.get("GP_VIEW_SHOT") \
+            else os.path.join(self.tmp, "review.png")
+        dom = browser.chromium(self.url + "/review?" + urllib.parse.urlencode({"batch": BATCH, "t": "4"}),
+                               size=(1200, 760), screenshot=shot, dom=True, budget=4000)
+        self.assertIn('data-ready="1"', dom)
+        self.assertEqual(dom.count('class="cell"'), 9)
+        for kind in ("batch", "run", "gen", "rank"):
+            self.assertEqual(dom.count('<select class="%s"' % kind), 9)
+        self.assertEqual(dom.count('<option value="run-002">'), 9)
+        self.assertEqual(dom.count('<option value="gen-002.sx"'), 9)
+        self.assertGreater(browser.variance(browser.grey(shot, (0, 120, 1200, 760), 4)), 20)
+
+    def test_exported_page_without_server(self):
+        page = os.path.join(self.tmp, "page.html")
+        r = subprocess.run([sys.executable, os.path.join(BIN, "gp-view"), "--export", page,
+                            RUN + "@2", BATCH + ":run-002"], env=self.env,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("2 individuals", r.stderr)
+        with open(page) as f:
+            text = f.read()
+        self.assertNotIn('src="/', text)
+        self.assertNotIn("http://", text.split("<script>")[0])
+        # A second server-less copy: a stopped server must not matter.
+        shot = os.path.join(self.tmp, "page.png")
+        dom = browser.chromium("file://" + page, size=(900, 600), screenshot=shot, dom=True, budget=2000)
+        self.assertIn('data-ready="1"', dom)
+        self.assertGreater(browser.variance(browser.grey(shot, (0, 120, 900, 600), 3)), 20)
+
+    def test_export_bad_address(self):
+        r = subprocess.run([sys.executable, os.path.join(BIN, "gp-view"), "--export",
+                            os.path.join(self.tmp, "x.html"), BATCH + ":run-001@x"], env=self.env,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn('after "@" comes a generation number', r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "x.html")))
+
+
+if __name__ == "__main__":
+    unittest.main()
