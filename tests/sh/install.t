@@ -9,7 +9,7 @@ check "make install PREFIX=... succeeds" test $? -eq 0
 for t in gp-init gp-sim gp-select gp-breed gp-evolve gp-batch gp-blend ghost-render gp-plot pls pcp prm gp-tui gp-view; do
 	check "$t is installed" test -x "$P/bin/$t"
 done
-for f in characters/biped-walk.sx configs/biped-walk.cfg blends/walker.sx blends/README awk/table.awk sh/gp-functions.sh; do
+for f in characters/biped-walk.sx configs/biped-walk.cfg blends/walker.sx blends/README awk/table.awk sh/gp-functions.sh view/view.js view/view.css; do
 	check "share/gp/$f is installed" test -s "$P/share/gp/$f"
 done
 check "man pages in sections 1, 5 and 7" sh -c "test -s '$P/share/man/man1/gp-evolve.1' && test -s '$P/share/man/man5/gp-character.5' && test -s '$P/share/man/man7/gp-address.7'"
@@ -21,4 +21,13 @@ check "the installed gp-evolve runs the quartic from another directory" test -s 
 check "and its config names the installed character" grep -qx "character quartic" run/raw/text/config.cfg
 "$P/bin/ghost-render" -c "$P/share/gp/configs/biped-walk.cfg" --size 64x36 -o walker.png "$P/share/gp/blends/walker.sx" 2>"$T/render.err"
 check "the installed ghost-render replays the installed walker without a warning" test -s walker.png -a ! -s "$T/render.err"
+mkdir -p "$T/vroot"
+GP_DATA_ROOT=$T/vroot "$P/bin/gp-view" --port 0 -q >"$T/view.out" 2>&1 &
+vpid=$!
+sleep 2
+url=$(sed -n 's/^gp-view: serving .* at //p' "$T/view.out")
+check "the installed gp-view starts and prints its URL" test -n "$url"
+check "and serves its page script and three.js" python3 -c "import sys, urllib.request as u
+sys.exit(not (b'gp-data' in u.urlopen(sys.argv[1] + 'static/view.js').read() and b'REVISION' in u.urlopen(sys.argv[1] + 'three/three.min.js').read()))" "$url"
+kill "$vpid" 2>/dev/null; wait "$vpid" 2>/dev/null
 done_testing
