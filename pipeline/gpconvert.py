@@ -1,7 +1,8 @@
 """File conversions pcp makes when the Format level changes.
 
 Images go through OpenImageIO's oiiotool, image sequences become a movie
-through ffmpeg, and OBJ geometry is written as PLY or OFF here.  Each
+through ffmpeg (mp4, webm, gif, mpeg), OBJ geometry is written as PLY or
+OFF here, and an OBJ sequence becomes one animated glTF .glb (gpgltf).  Each
 converter writes to a temporary name beside the target and renames it, so
 a failed conversion never leaves a half-written file.
 """
@@ -11,6 +12,8 @@ import shutil
 import subprocess
 import tempfile
 
+import gpgltf
+
 # Format level -> file extension written there.
 IMAGE_FORMATS = {"png": "png", "tiff": "tif", "tif": "tif", "jpg": "jpg",
                  "jpeg": "jpg", "exr": "exr", "ppm": "ppm", "bmp": "bmp",
@@ -18,9 +21,18 @@ IMAGE_FORMATS = {"png": "png", "tiff": "tif", "tif": "tif", "jpg": "jpg",
 IMAGE_EXTENSIONS = {"png", "tif", "tiff", "jpg", "jpeg", "exr", "ppm", "pgm",
                     "pnm", "bmp", "tga", "hdr", "dpx"}
 GEOMETRY_FORMATS = {"ply": "ply", "off": "off"}
-MOVIE_FORMATS = {"mp4": ("mp4", ["-c:v", "mpeg4", "-q:v", "2"]),
-                 "mpeg": ("mpg", ["-c:v", "mpeg1video", "-q:v", "2", "-f", "mpeg"]),
-                 "mpg": ("mpg", ["-c:v", "mpeg1video", "-q:v", "2", "-f", "mpeg"])}
+# The same codecs as ghost-render --movie (lib/render/movie.cc); video
+# sides are padded to even numbers for 4:2:0.
+_EVEN = ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
+MOVIE_FORMATS = {"mp4": ("mp4", _EVEN + ["-c:v", "libx264", "-preset", "veryfast", "-crf", "20",
+                                         "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"]),
+                 "webm": ("webm", _EVEN + ["-c:v", "libvpx-vp9", "-deadline", "realtime", "-cpu-used", "8",
+                                           "-b:v", "0", "-crf", "36", "-pix_fmt", "yuv420p", "-f", "webm"]),
+                 "gif": ("gif", ["-vf", "split[a][b];[a]palettegen=max_colors=128[p];[b][p]paletteuse=dither=bayer",
+                                 "-f", "gif"]),
+                 "mpeg": ("mpg", _EVEN + ["-c:v", "mpeg1video", "-q:v", "2", "-pix_fmt", "yuv420p", "-f", "mpeg"]),
+                 "mpg": ("mpg", _EVEN + ["-c:v", "mpeg1video", "-q:v", "2", "-pix_fmt", "yuv420p", "-f", "mpeg"])}
+GLTF_FORMATS = {"glb": "glb", "gltf": "glb"}
 FRAME_RATE = 25
 
 
@@ -90,7 +102,19 @@ def make_movie(frames, target, movie_format):
         pattern = os.path.join(folder, "frame-%06d." + ext)
         _replace_with(target, lambda tmp: _run(
             ["ffmpeg", "-nostdin", "-loglevel", "error", "-y", "-framerate",
-             str(FRAME_RATE), "-i", pattern] + args + ["-pix_fmt", "yuv420p", tmp]))
+             str(FRAME_RATE), "-i", pattern] + args + ["-threads", "1", tmp]))
+
+
+def make_gltf(frames, target, name):
+    """Join an OBJ sequence (in the given order) into one animated .glb."""
+    def write(tmp):
+        try:
+            data = gpgltf.obj_sequence_to_glb(frames, name)
+        except (gpgltf.GltfError, ValueError) as e:
+            raise ConversionError(str(e))
+        with open(tmp, "wb") as out:
+            out.write(data)
+    _replace_with(target, write)
 
 
 def _obj_index(token, count, source, line_number):
@@ -190,6 +214,14 @@ def plan(names, from_format, to_format, movie_name):
             need_program("ffmpeg", "ffmpeg")
             steps.append(("movie", frames, "%s.%s" % (movie_name, MOVIE_FORMATS[to_format][0])))
         return steps
+    if to_format in GLTF_FORMATS:
+        objs = [n for n in names if extension(n) == "obj"]
+        others = [n for n in names if n not in objs]
+        if others:
+            raise ConversionError("cannot make a glTF motion from %s" % others[0])
+        if objs:
+            steps.append(("gltf", objs, "%s.%s" % (movie_name, GLTF_FORMATS[to_format])))
+        return steps
     for name in names:
         ext = extension(name)
         if to_format in IMAGE_FORMATS and ext in IMAGE_EXTENSIONS:
@@ -210,3 +242,5 @@ def perform(kind, sources, target, to_format):
         convert_geometry(sources[0], target, to_format)
     elif kind == "movie":
         make_movie(sources, target, to_format)
+    elif kind == "gltf":
+        make_gltf(sources, target, os.path.splitext(os.path.basename(target))[0])

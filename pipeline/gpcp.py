@@ -11,7 +11,8 @@ DESCRIPTION = """\
 Copy the contents of the directories that SRC matches to DST, creating
 directories as needed.  When SRC and DST are full addresses with different
 Format levels, convert: images through oiiotool, OBJ geometry to PLY or
-OFF, image sequences to an mp4 or mpeg movie through ffmpeg.  A lone "+"
+OFF, image sequences to an mp4, webm, gif or mpeg movie through ffmpeg,
+OBJ sequences to one animated glTF (glb).  A lone "+"
 in a level of DST means "the same as in the source".  Existing files are
 never overwritten without -f.  See pcp(1) and gp-address(7)."""
 
@@ -72,8 +73,8 @@ def describe(op):
     verb, sources, target, _ = op
     if verb == "mkdir":
         return "mkdir %s" % target
-    if verb == "movie":
-        return "movie %s (%d frames) %s" % (os.path.dirname(sources[0]), len(sources), target)
+    if verb in ("movie", "gltf"):
+        return verb + " %s (%d frames) %s" % (os.path.dirname(sources[0]), len(sources), target)
     return "%s %s %s" % ("copy" if verb == "copy" else "convert", sources[0], target)
 
 

@@ -15,6 +15,8 @@
 #include "gp/individual.hpp"
 #include "gp/problem.hpp"
 #include "render/address.hpp"
+#include "render/gltf.hpp"
+#include "render/movie.hpp"
 #include "render/obj_export.hpp"
 #include "render/renderer.hpp"
 #include "sim/trace.hpp"
@@ -29,7 +31,7 @@ const char usage[] =
     "usage: ghost-render [-c CFG] [-s SEED] [-g GEN] [-v] [-o OUT] [--trace FILE] [--ghosts N]\n"
     "                    [--every STEPS | --spacing DIST] [--size WxH] [--no-ground] [--no-shadows]\n"
     "                    [--camera X,Y,Z] [--look X,Y,Z] [--fov DEG] [--test K] [--obj DIR]\n"
-    "                    [--frames DIR] [--grid CxR] [INPUT]\n"
+    "                    [--frames DIR] [--movie FILE] [--gltf FILE] [--grid CxR] [INPUT]\n"
     "Re-simulates one individual (a record file, '-', a run directory or a run address)\n"
     "and draws its motion as ghosted stills; --trace draws a recorded trace instead.\n"
     "OUT and DIR may be paths or data-root addresses.\n";
@@ -38,6 +40,7 @@ const std::vector<gp::ToolOption> options = {
     {"-o", true},         {"--trace", true},  {"--ghosts", true},  {"--every", true},  {"--spacing", true},
     {"--size", true},     {"--no-ground", false}, {"--no-shadows", false}, {"--camera", true}, {"--look", true},
     {"--fov", true},      {"--test", true},   {"--obj", true},     {"--frames", true}, {"--grid", true},
+    {"--movie", true},    {"--gltf", true},
 };
 
 // "1280x720" -> {1280, 720}.
@@ -342,7 +345,7 @@ int run(gp::Cli& cli, const Given& given) {
 		name = buf;
 	}
 
-	bool sequences = cli.has("--obj") || cli.has("--frames");
+	bool sequences = cli.has("--obj") || cli.has("--frames") || cli.has("--movie") || cli.has("--gltf");
 	std::string image_out = cli.has("-o") ? cli.get("-o") : "";
 	if (image_out.empty() && !sequences) {
 		if (!run_address) throw gp::UsageError("no output: give -o FILE or -o ADDRESS (or a run address as INPUT)");
@@ -381,6 +384,18 @@ int run(gp::Cli& cli, const Given& given) {
 		std::string format = looks_like_address(cli.get("--frames")) ? out.format : "png";
 		int n = write_frame_images(renderer, first, req.view, stride, out.path, format, meta);
 		report(std::to_string(n) + " frames to " + out.path);
+	}
+	if (cli.has("--movie")) {
+		Output out = resolve_output(cli.get("--movie"), name, false);
+		long s = req.view.ghosts.every > 0 ? stride : movie_stride(first.dt);
+		int n = write_movie(renderer, first, req.view, s, 1.0 / (first.dt * double(s)), out.path);
+		report(out.path + " (" + std::to_string(n) + " frames)");
+	}
+	if (cli.has("--gltf")) {
+		Output out = resolve_output(cli.get("--gltf"), name, false);
+		if (out.format != "glb") throw gp::UsageError("--gltf writes a binary glTF file: name it FILE.glb");
+		int n = write_gltf(first, req.view.test, stride, out.path);
+		report(out.path + " (" + std::to_string(n) + " frames of " + std::to_string(first.shapes.size()) + " bodies)");
 	}
 	return 0;
 }
