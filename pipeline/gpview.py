@@ -82,27 +82,12 @@ class ViewError(Exception):
         self.status = status
 
 
-def _own_confine(root, path):
-    real_root = os.path.realpath(root)
-    real = os.path.realpath(path)
-    if not gppipe.inside(real_root, real):
-        link = path
-        probe = os.path.abspath(path)
-        while probe != os.path.dirname(probe):
-            if os.path.islink(probe):
-                link = probe
-            probe = os.path.dirname(probe)
-        raise gppipe.AddressError(link, "a symbolic link leads outside the data root")
-    return real
-
-
-confine = getattr(gppipe, "confine", _own_confine)
 
 
 def inside_root(root, path):
     """The real path of `path`, which must lie inside the data root (403)."""
     try:
-        return confine(root, path)
+        return gppipe.confine(root, path)
     except gppipe.AddressError as e:
         raise ViewError(403, str(e))
 
