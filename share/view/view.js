@@ -458,6 +458,9 @@
 				update();
 				stage.render();
 				clock.frames++;
+				// When the first motion was first drawn (ms since the page was asked for).
+				if (!document.body.hasAttribute('data-first-frame') && stage.cells.some(function (c) { return c.motion; }))
+					document.body.setAttribute('data-first-frame', performance.now().toFixed(0));
 			}
 			if (now - start > 1000) {
 				document.body.setAttribute('data-fps', (clock.frames * 1000 / (now - start)).toFixed(1));

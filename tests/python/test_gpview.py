@@ -293,8 +293,7 @@ class TestBrowser(ViewCase):
         self.assertGreater(browser.difference(shots[0], shots[1]), 0.002)
 
     def test_review_nine_viewports(self):
-        shot = os.path.join(TOP, "tests", "python", "review.png") if os.environ.get("GP_VIEW_SHOT") \
-            else os.path.join(self.tmp, "review.png")
+        shot = os.path.join(self.tmp, "review.png")
         dom = browser.chromium(self.url + "/review?" + urllib.parse.urlencode({"batch": BATCH, "t": "4"}),
                                size=(1200, 760), screenshot=shot, dom=True, budget=4000)
         self.assertIn('data-ready="1"', dom)
@@ -304,6 +303,10 @@ class TestBrowser(ViewCase):
         self.assertEqual(dom.count('<option value="run-002">'), 9)
         self.assertEqual(dom.count('<option value="gen-002.sx"'), 9)
         self.assertGreater(browser.variance(browser.grey(shot, (0, 120, 1200, 760), 4)), 20)
+        if os.environ.get("GP_VIEW_SHOT"):
+            # The README's picture: GP_VIEW_SHOT=1 python3 -m unittest test_gpview
+            subprocess.run(["oiiotool", shot, "--resize", "800x507", "-o",
+                            os.path.join(TOP, "share", "view", "review.png")], check=True)
 
     def test_exported_page_without_server(self):
         page = os.path.join(self.tmp, "page.html")
