@@ -60,7 +60,7 @@ class MovieCase(unittest.TestCase):
 
     @classmethod
     def render(cls, args):
-        r = subprocess.run([os.path.join(BIN, "ghost-render"), "-c", WALKER_CFG, "--maxSteps=%d" % STEPS]
+        r = subprocess.run([os.path.join(BIN, "ghost-render"), "-c", WALKER_CFG, "--force", "--maxSteps=%d" % STEPS]
                            + args + [WALKER], env=cls.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            universal_newlines=True, timeout=300)
         if r.returncode != 0:
