@@ -499,14 +499,20 @@ def best_of_batch(root, batch_levels, count=9):
     pool = []
     for run in gprun.runs(root, batch_levels):
         rl = batch_levels + (run,)
-        try:
-            name = default_file(root, rl)
-            records = records_of(root, rl, name)
-        except ViewError:
-            continue
-        for r in records[:count]:
-            f = number(r["fitness"])
-            pool.append((f if f == f else float("-inf"), gppipe.format_address(rl), name, r["id"]))
+        # The best ever (best.sx) and the ranked last generation, each id once.
+        files = generation_files(root, rl)
+        seen = set()
+        for name in [f for f in files if f == "best.sx"] + [f for f in files if f != "best.sx"][-1:]:
+            try:
+                records = records_of(root, rl, name)
+            except ViewError:
+                continue
+            for r in records[:count]:
+                if r["id"] in seen:
+                    continue
+                seen.add(r["id"])
+                f = number(r["fitness"])
+                pool.append((f if f == f else float("-inf"), gppipe.format_address(rl), name, r["id"]))
     pool.sort(key=lambda p: -p[0])
     return [{"run": p[1], "file": p[2], "id": p[3]} for p in pool[:count]]
 

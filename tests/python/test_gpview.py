@@ -298,6 +298,8 @@ class TestBrowser(ViewCase):
                                size=(1200, 760), screenshot=shot, dom=True, budget=4000)
         self.assertIn('data-ready="1"', dom)
         self.assertEqual(dom.count('class="cell"'), 9)
+        self.assertNotIn("empty: choose a run", dom)      # nine individuals, one a cell
+        self.assertEqual(dom.count("(replayed "), 9)
         for kind in ("batch", "run", "gen", "rank"):
             self.assertEqual(dom.count('<select class="%s"' % kind), 9)
         self.assertEqual(dom.count('<option value="run-002">'), 9)
