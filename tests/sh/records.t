@@ -16,7 +16,7 @@ big="--nodeLimit=1000000 --population=4"
 "$B/gp-sim" -c "$C" $big "$T/deep.sx" >"$T/deep-s.sx"
 check "gp-sim scores a 70,000-deep tree" grep -q '(fitness ' "$T/deep-s.sx"
 check "gp-sim writes the deep tree back as it read it" \
-	sh -c "sed 's/ (fitness [^)]*) (terms (error [^)]*) (hits [^)]*))//' '$T/deep-s.sx' | cmp -s - '$T/deep.sx'"
+	sh -c "sed 's/ (fitness [^)]*) (terms (error [^)]*) (hits [^)]*)) (steps [^)]*)//' '$T/deep-s.sx' | cmp -s - '$T/deep.sx'"
 "$B/gp-select" -c "$C" $big "$T/deep-s.sx" >"$T/deep-p.sx"
 check "gp-select selects the deep tree" test "$(wc -l <"$T/deep-p.sx")" -eq 1
 "$B/gp-breed" -c "$C" $big -s 3 "$T/deep-p.sx" >"$T/deep-c.sx"
