@@ -38,8 +38,15 @@ deps:
 	done; \
 	if [ -z "$$missing" ]; then exit 0; fi; \
 	if [ "$$(id -u)" = 0 ]; then \
-	  echo "make deps: installing$$missing" >&2; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >&2; \
+	  log=$(CURDIR)/deps.log; : >"$$log"; \
+	  echo "make deps: installing$$missing (apt-get's output in $$log)" >&2; \
+	  echo "make deps: apt-get update" >&2; \
+	  apt-get update -qq >>"$$log" 2>&1 || { echo "make deps: apt-get update failed, see $$log" >&2; exit 1; }; \
+	  for p in $$missing; do \
+	    echo "make deps: installing $$p" >&2; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$p >>"$$log" 2>&1 || \
+	      { echo "make deps: installing $$p failed, see $$log" >&2; exit 1; }; \
+	  done; \
 	else \
 	  echo "make deps: run as root: apt-get install$$missing" >&2; exit 1; \
 	fi
@@ -59,7 +66,7 @@ demo: deps
 install: build
 	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
 	for f in $(PROGRAMS) $(SCRIPTS); do cp $$f $(DESTDIR)$(BINDIR)/; done
-	cp -R share/characters share/configs share/blends share/awk share/sh $(DESTDIR)$(SHAREDIR)/
+	cp -R share/characters share/configs share/blends share/awk share/sh share/view $(DESTDIR)$(SHAREDIR)/
 	mkdir -p $(DESTDIR)$(SHAREDIR)/pipeline && cp pipeline/*.py $(DESTDIR)$(SHAREDIR)/pipeline/
 	for m in $(MANPAGES); do s=$${m##*.}; cp $$m $(DESTDIR)$(MANDIR)/man$$s/; done
 

@@ -1,5 +1,5 @@
 // ghost-render: draws the motion of an evolved individual as ghosted stills,
-// frame sequences and OBJ sequences.  Replaying is lib/render/replay.cc,
+// frame sequences, movies, OBJ sequences and glTF.  Replaying is lib/render/replay.cc,
 // drawing lib/render/renderer.cc.
 #include <algorithm>
 #include <cmath>
@@ -13,6 +13,8 @@
 
 #include "gp/cli.hpp"
 #include "render/address.hpp"
+#include "render/gltf.hpp"
+#include "render/movie.hpp"
 #include "render/image.hpp"
 #include "render/obj_export.hpp"
 #include "render/renderer.hpp"
@@ -28,7 +30,8 @@ const char usage[] =
     "usage: ghost-render [-c CFG] [-s SEED] [-g GEN] [-v] [-o OUT] [--trace FILE] [--ghosts N]\n"
     "                    [--every STEPS | --spacing DIST] [--size WxH] [--no-ground] [--no-shadows]\n"
     "                    [--camera X,Y,Z] [--look X,Y,Z] [--fov DEG] [--test K] [--obj DIR]\n"
-    "                    [--frames DIR] [--grid CxR] [--generation N] [--force] [INPUT]\n"
+    "                    [--frames DIR] [--movie FILE] [--gltf FILE] [--grid CxR] [--generation N]\n"
+    "                    [--force] [INPUT]\n"
     "Re-simulates one individual (a record file, '-', a run directory or a run address)\n"
     "and draws its motion as ghosted stills; --trace draws a recorded trace instead.\n"
     "A run gives its best individual (syntax/text/best.sx), --generation N that\n"
@@ -49,13 +52,15 @@ const char usage[] =
     "  --test K        the character's test K (from 0)\n"
     "  --obj DIR       write an OBJ file a frame into DIR\n"
     "  --frames DIR    write an image a frame into DIR\n"
+    "  --movie FILE    write a movie (.mp4, .webm or .gif, through ffmpeg), frames labelled\n"
+    "  --gltf FILE     write the motion as animated glTF 2.0 (FILE.glb), one node per body\n"
     "  --grid CxR      the best C*R of the generation side by side, best.sx's generation by default\n";
 
 const std::vector<gp::ToolOption> options = {
     {"-o", true},         {"--trace", true},  {"--ghosts", true},  {"--every", true},  {"--spacing", true},
     {"--size", true},     {"--no-ground", false}, {"--no-shadows", false}, {"--camera", true}, {"--look", true},
     {"--fov", true},      {"--test", true},   {"--obj", true},     {"--frames", true}, {"--grid", true},
-    {"--generation", true}, {"--force", false},
+    {"--generation", true}, {"--force", false}, {"--movie", true},    {"--gltf", true},
 };
 
 // "1280x720" -> {1280, 720}.
@@ -183,6 +188,10 @@ int run(gp::Cli& cli) {
 	if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 	if (cli.has("--trace") && !cli.args.empty()) throw gp::UsageError("give an INPUT or --trace, not both");
 	if (cli.has("--trace") && req.grid_cols) throw gp::UsageError("--grid draws individuals, not a trace");
+	// Output names checked before the simulation runs.
+	if (cli.has("--movie") && !looks_like_address(cli.get("--movie"))) movie_format(cli.get("--movie"));
+	if (cli.has("--gltf") && !looks_like_address(cli.get("--gltf")) && fs::path(cli.get("--gltf")).extension() != ".glb")
+		throw gp::UsageError("--gltf writes a binary glTF file: name it FILE.glb");
 
 	std::vector<sim::Trace> traces;
 	std::string character;
@@ -221,7 +230,7 @@ int run(gp::Cli& cli) {
 		name = buf;
 	}
 
-	bool sequences = cli.has("--obj") || cli.has("--frames");
+	bool sequences = cli.has("--obj") || cli.has("--frames") || cli.has("--movie") || cli.has("--gltf");
 	std::string image_out = cli.has("-o") ? cli.get("-o") : "";
 	if (image_out.empty() && !sequences) {
 		if (!run_address) throw gp::UsageError("no output: give -o FILE or -o ADDRESS (or a run address as INPUT)");
@@ -260,6 +269,18 @@ int run(gp::Cli& cli) {
 		std::string format = looks_like_address(cli.get("--frames")) ? out.format : "png";
 		int n = write_frame_images(renderer, first, req.view, stride, out.path, format, meta);
 		report(std::to_string(n) + " frames to " + out.path);
+	}
+	if (cli.has("--movie")) {
+		Output out = resolve_output(cli.get("--movie"), name, false);
+		long s = req.view.ghosts.every > 0 ? stride : movie_stride(first.dt);
+		int n = write_movie(renderer, first, req.view, s, 1.0 / (first.dt * double(s)), out.path);
+		report(out.path + " (" + std::to_string(n) + " frames)");
+	}
+	if (cli.has("--gltf")) {
+		Output out = resolve_output(cli.get("--gltf"), name, false);
+		if (out.format != "glb") throw gp::UsageError("--gltf writes a binary glTF file: name it FILE.glb");
+		int n = write_gltf(first, req.view.test, stride, out.path);
+		report(out.path + " (" + std::to_string(n) + " frames of " + std::to_string(first.shapes.size()) + " bodies)");
 	}
 	return 0;
 }
