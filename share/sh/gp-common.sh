@@ -76,3 +76,165 @@ progress() {
 		printf '%s: %s\n' "$tool" "$*" >&2
 	fi
 }
+
+# take_lock FD FILE WHAT [SECONDS]: an exclusive flock(1) on FILE through
+# descriptor FD (kept open, and so held, until this process and the
+# children that inherit it are gone: the kernel releases it however they
+# end).  Another holder is given SECONDS (1: a killed one may not have
+# been reaped yet) to let go, then WHAT is refused as in use.
+take_lock() {
+	eval "exec $1>>\"\$2\"" 2>/dev/null || die "cannot open the lock file $2"
+	if ! flock -w "${4:-1}" "$1"; then
+		_owner=$(head -c 20 "$2" 2>/dev/null | tr -cd 0-9)
+		die "$3 is in use${_owner:+ by process $_owner}"
+	fi
+	# The holder's pid, for that message only; a full disk may refuse it.
+	printf '%s\n' $$ 2>/dev/null >"$2" || :
+}
+
+# spawn COMMAND...: runs COMMAND in the background and waits for it, its
+# pid in $child meanwhile, so a signal is handled at once (a trap waits for
+# a foreground command) and on_signal ends exactly that child.
+child=
+spawn() {
+	"$@" &
+	child=$!
+	wait "$child"
+	_st=$?
+	child=
+	return "$_st"
+}
+
+# on_signal [PID...]: the INT and TERM trap: ends the running child (and
+# the given pids), waits for them, exits 130; the EXIT trap then tidies up.
+on_signal() {
+	trap '' INT TERM
+	for _p in $child "$@"; do kill -TERM "$_p" 2>/dev/null; done
+	wait
+	exit 130
+}
+
+# own_character CFG DIR: copies the character a resolved config names (and
+# the data table of a regression problem) into DIR, as character.sx, and
+# prints CFG naming it relatively ("character character.sx"), so whatever
+# holds DIR is self-contained: edit or remove the original, move the data
+# root, and a resume or a replay computes the same.
+own_character() {
+	# The value is the rest of the line: a path may hold spaces.
+	_c=$(sed -n 's/^character[[:space:]][[:space:]]*//p' "$1" | tail -n 1) || die "cannot read $1"
+	case $_c in
+	*/*|*.sx) _f=$_c ;;
+	*) _f=$share/characters/$_c.sx ;;
+	esac
+	[ -f "$_f" ] || die "no character file for '$_c'"
+	_t=$(sed -n 's/.*(table \([^)]*\)).*/\1/p' "$_f" | head -1)
+	if [ -n "$_t" ]; then
+		case $_t in /*) _tf=$_t ;; *) _tf=$(dirname "$_f")/$_t ;; esac
+		cp "$_tf" "$2/${_t##*/}" || die "cannot copy $_tf into $2"
+		sed "s|(table [^)]*)|(table ${_t##*/})|" "$_f" >"$2/character.sx" || die "cannot write $2/character.sx"
+	else
+		cp "$_f" "$2/character.sx" || die "cannot copy $_f into $2"
+	fi
+	awk '$1 == "character" { print "character character.sx"; next } { print }' "$1" ||
+		die "cannot rewrite $1"
+}
+
+# The tools a batch keeps, and runs and replays with.
+batch_tools="gp-init gp-sim gp-select gp-breed gp-evolve ghost-render"
+
+# binary_store: where the data root keeps one copy of each distinct tool
+# binary, stripped of debug information and named by its SHA-256; batches
+# hold hard links to it, so a batch costs what its results cost.
+binary_store() { printf '%s/.binaries\n' "$(data_root)"; }
+
+# sha FILE: its SHA-256, or nothing.
+sha() { [ -f "$1" ] && sha256sum <"$1" 2>/dev/null | cut -c 1-64; }
+
+# is_elf FILE: true for an ELF binary (strip it), false for a script.
+is_elf() { [ "$(od -An -tx1 -N4 "$1" 2>/dev/null | tr -d ' ')" = 7f454c46 ]; }
+
+# store_tool SRC: stores SRC (stripped when a binary), checked against SRC:
+# a script byte for byte, a binary by running both with --version.  Prints
+# the SHA-256 it is stored under; on failure says why on stderr.
+store_tool() {
+	_tmp=$(binary_store)/.tmp.${1##*/}
+	rm -f "$_tmp"
+	if is_elf "$1"; then
+		_why=$(strip --strip-debug -o "$_tmp" "$1" 2>&1) &&
+			_v1=$("$1" --version 2>&1) && _v2=$("$_tmp" --version 2>&1) && [ "$_v1" = "$_v2" ] ||
+			_why=${_why:-the stripped copy does not run as $1 does}
+	else
+		_why=$(cp "$1" "$_tmp" 2>&1) && cmp -s "$1" "$_tmp" || _why=${_why:-the copy differs from $1}
+	fi
+	if [ -n "$_why" ] || [ ! -s "$_tmp" ]; then
+		rm -f "$_tmp"
+		say "cannot store ${1##*/}: ${_why:-empty copy}"
+		return 1
+	fi
+	_sum=$(sha "$_tmp")
+	if [ -n "$_sum" ] && [ "$(sha "$(binary_store)/$_sum")" = "$_sum" ]; then
+		rm -f "$_tmp"
+	elif [ -z "$_sum" ] || ! mv -f "$_tmp" "$(binary_store)/$_sum"; then
+		rm -f "$_tmp"
+		say "cannot store ${1##*/} in $(binary_store)"
+		return 1
+	fi
+	printf '%s\n' "$_sum"
+}
+
+# link_tool SUM TOOL DIR: DIR/TOOL becomes the stored binary SUM (a hard
+# link, or a copy where links cannot be made), checked by its SHA-256.
+link_tool() {
+	_new=$3/.$2.new
+	rm -f "$_new"
+	{ ln "$(binary_store)/$1" "$_new" 2>/dev/null || cp "$(binary_store)/$1" "$_new" 2>/dev/null; } &&
+		[ "$(sha "$_new")" = "$1" ] && mv -f "$_new" "$3/$2" && return 0
+	rm -f "$_new"
+	say "cannot write $3/$2"
+	return 1
+}
+
+# store_binaries BINDIR DIR: stores the batch tools of BINDIR and links
+# them into DIR, printing "SUM TOOL" lines; exits 1 naming the tools still
+# missing when one of them cannot be stored (a full disk, say).
+store_binaries() {
+	mkdir -p "$(binary_store)" || die "cannot create $(binary_store)"
+	take_lock 7 "$(binary_store)/lock" "the binary store $(binary_store)" 60
+	rm -f "$(binary_store)"/.tmp.* || die "cannot tidy $(binary_store)"
+	_left=
+	for _t in $batch_tools; do [ -x "$1/$_t" ] && _left="$_left $_t"; done
+	for _t in gp-init gp-sim gp-select gp-breed gp-evolve; do
+		[ -x "$1/$_t" ] || die "no $1/$_t to run the batch with"
+	done
+	for _t in $_left; do
+		{ _sum=$(store_tool "$1/$_t") && link_tool "$_sum" "$_t" "$2"; } ||
+			die "the batch is not set up: $2 lacks$_left"
+		printf '%s %s\n' "$_sum" "$_t"
+		_left=${_left# "$_t"}
+	done
+	exec 7>&-
+}
+
+# check_binaries LIST DIR BINDIR: before a resume, every tool LIST names
+# ("SUM TOOL" lines) is in DIR with its SHA-256, put back from the store or
+# from BINDIR when that is the same build; exits 1 naming what is missing.
+check_binaries() {
+	_bad=
+	while read -r _sum _t; do
+		[ "$(sha "$2/$_t")" = "$_sum" ] || _bad="$_bad $_sum:$_t"
+	done <"$1"
+	[ -n "$_bad" ] || return 0
+	mkdir -p "$(binary_store)" || die "cannot create $(binary_store)"
+	take_lock 7 "$(binary_store)/lock" "the binary store $(binary_store)" 60
+	for _b in $_bad; do
+		_sum=${_b%%:*} _t=${_b#*:}
+		if [ "$(sha "$(binary_store)/$_sum")" != "$_sum" ] && [ -x "$3/$_t" ]; then
+			_got=$(store_tool "$3/$_t") || die "$2 lacks $_t"
+			[ "$_got" = "$_sum" ] || die "$2/$_t is missing or damaged and $3/$_t is another build"
+		fi
+		[ "$(sha "$(binary_store)/$_sum")" = "$_sum" ] || die "$2/$_t is missing or damaged, with no copy to restore it from"
+		link_tool "$_sum" "$_t" "$2" || die "$2 lacks $_t"
+		progress "restored $2/$_t"
+	done
+	exec 7>&-
+}
