@@ -42,6 +42,25 @@ def printable(text):
                    for c in str(text))
 
 
+def escaped(name):
+    """A file or directory name as printed: control characters (C0, DEL and
+    C1), bytes that are not UTF-8 and the backslash itself as \\xNN or
+    \\\\, so a name can neither drive the terminal nor forge a line."""
+    out = []
+    for c in str(name):
+        o = ord(c)
+        if c == "\\":
+            out.append("\\\\")
+        elif o < 0x20 or 0x7f <= o <= 0x9f:
+            out.append("\\x%02x" % o)
+        elif 0xdc80 <= o <= 0xdcff:
+            # A byte os.fsdecode could not decode (surrogateescape).
+            out.append("\\x%02x" % (o - 0xdc00))
+        else:
+            out.append(c)
+    return "".join(out)
+
+
 def warn(message):
     sys.stderr.write("%s: %s\n" % (gppipe.PROG, printable(message)))
 
@@ -54,17 +73,36 @@ def parse_address(text, patterns=True):
 
 
 def ask(question):
-    """Ask on stderr, read one answer from stdin; True for yes."""
-    sys.stderr.write("%s: %s? " % (gppipe.PROG, question))
+    """Ask on stderr, read one answer from stdin; True for yes.  A closed
+    or unreadable stdin answers no."""
+    sys.stderr.write("%s: %s? " % (gppipe.PROG, printable(question)))
     sys.stderr.flush()
-    answer = sys.stdin.readline()
+    try:
+        answer = sys.stdin.readline() if sys.stdin is not None else ""
+    except (OSError, ValueError, UnicodeDecodeError):
+        answer = ""
+    if not answer.endswith("\n"):
+        sys.stderr.write("\n")
     return answer.strip().lower() in ("y", "yes")
 
 
+def _quiet_stdout():
+    """Point stdout at /dev/null, so nothing more is written (nor flushed
+    at exit) to a reader that is gone or a device that is full."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
 def run(main, argv=None):
-    """Run a tool's main and turn its failures into messages and exit codes."""
+    """Run a tool's main and turn its failures into one-line messages and
+    exit codes: never a traceback."""
     try:
         status = main(sys.argv[1:] if argv is None else argv)
+        if sys.stdout is not None:
+            sys.stdout.flush()
     except Failure as e:
         warn(str(e))
         status = e.status
@@ -75,11 +113,15 @@ def run(main, argv=None):
         status = 130
     except BrokenPipeError:
         # The reader went away (pls | head); that is not an error.
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
+        _quiet_stdout()
         status = OK
-    try:
-        sys.stdout.flush()
-    except BrokenPipeError:
-        pass
+    except OSError as e:
+        what = e.filename if e.filename is not None else "write error"
+        warn("%s: %s" % (what, e.strerror or e))
+        _quiet_stdout()
+        status = FAILURE
+    except Exception as e:  # noqa: BLE001 - a message, not a traceback
+        warn("internal error: %s: %s" % (type(e).__name__, e))
+        _quiet_stdout()
+        status = FAILURE
     return status

@@ -54,7 +54,7 @@ def main(argv):
     out = sys.stdout
     for levels in found:
         path = os.path.join(root, *levels)
-        label = path if args.paths else gppipe.format_address(levels)
+        label = gpcli.escaped(path if args.paths else gppipe.format_address(levels))
         line = label
         if args.sizes:
             line = gppipe.human_size(gppipe.tree_size(path)) + "\t" + line
@@ -63,7 +63,7 @@ def main(argv):
         out.write(line + "\n")
         if args.files:
             for name in gppipe.files(root, levels):
-                line = label + "/" + name
+                line = label + "/" + gpcli.escaped(name)
                 if args.sizes:
                     size = os.lstat(os.path.join(path, name)).st_size
                     line = gppipe.human_size(size) + "\t" + line

@@ -10,7 +10,13 @@ DESCRIPTION = """\
 Remove the directories of the data root that the addresses match, with
 everything in them.  Nothing is removed unless every address matches; the
 data root itself and anything outside it are never removed.  A matched
-symbolic link is removed, not the directory it leads to.  See prm(1)."""
+symbolic link is removed, not the directory it leads to.  Removing whole
+batches or more (a batch, a character, ... a job) is asked about first,
+unless -f.  See prm(1)."""
+
+# Directories this many levels deep or less (Job ... Character.Batch) hold
+# whole batches.
+BATCH_LEVELS = 5
 
 
 def main(argv):
@@ -21,6 +27,8 @@ def main(argv):
                    help="ask before removing each directory")
     p.add_argument("-v", dest="verbose", action="store_true",
                    help="list each directory removed")
+    p.add_argument("-f", dest="force", action="store_true",
+                   help="remove whole batches and more without asking")
     p.add_argument("addresses", nargs="+", metavar="ADDRESS")
     args = p.parse_args(argv)
 
@@ -43,6 +51,17 @@ def main(argv):
     doomed = [d for d in found if not any(d[:n] in found for n in range(1, len(d)))]
 
     real_root = os.path.realpath(root)
+    # One question before whole batches or more go (rm -I, not rm -i).
+    whole = [levels for levels in doomed
+             if 0 < len(levels) <= BATCH_LEVELS
+             and not os.path.islink(os.path.join(root, *levels))
+             and os.path.realpath(os.path.join(root, *levels)) != real_root]
+    if whole and not (args.force or args.dry_run or args.interactive):
+        names = [gppipe.format_address(levels) for levels in whole]
+        shown = ", ".join(names[:3]) + (" and %d more" % (len(names) - 3) if len(names) > 3 else "")
+        if not gpcli.ask("remove %d %s holding whole batches (%s)"
+                         % (len(names), "directory" if len(names) == 1 else "directories", shown)):
+            raise gpcli.Failure("nothing removed (-f removes without asking)")
     status = gpcli.OK
     for levels in doomed:
         address = gppipe.format_address(levels)
@@ -52,7 +71,7 @@ def main(argv):
             status = gpcli.FAILURE
             continue
         if args.dry_run:
-            print("would remove %s" % address)
+            print("would remove %s" % gpcli.escaped(address))
             continue
         if args.interactive and not gpcli.ask("remove %s" % address):
             continue
@@ -66,5 +85,5 @@ def main(argv):
             status = gpcli.FAILURE
             continue
         if args.verbose:
-            print("removed %s" % address, flush=True)
+            print("removed %s" % gpcli.escaped(address), flush=True)
     return status

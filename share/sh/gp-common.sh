@@ -78,18 +78,40 @@ progress() {
 }
 
 # take_lock FD FILE WHAT [SECONDS]: an exclusive flock(1) on FILE through
-# descriptor FD (kept open, and so held, until this process and the
-# children that inherit it are gone: the kernel releases it however they
-# end).  Another holder is given SECONDS (1: a killed one may not have
-# been reaped yet) to let go, then WHAT is refused as in use.
+# descriptor FD, kept open and so held until this process and the children
+# that inherit it are gone: the kernel releases it however they end, so a
+# lock is never stale.  FILE holds the holder's pid, for messages: a live
+# holder refuses WHAT at once as in use; one that is gone (killed a moment
+# ago, its children not yet ended) is given a second to let go, the pid
+# read again meanwhile (a new holder may not have written it yet).  With
+# SECONDS, wait that long for any holder.
 take_lock() {
 	eval "exec $1>>\"\$2\"" 2>/dev/null || die "cannot open the lock file $2"
-	if ! flock -w "${4:-1}" "$1"; then
-		_owner=$(head -c 20 "$2" 2>/dev/null | tr -cd 0-9)
-		die "$3 is in use${_owner:+ by process $_owner}"
+	if [ -n "${4:-}" ]; then
+		flock -w "$4" "$1" || die "$3 is in use"
+	else
+		_i=0
+		while ! flock -n "$1"; do
+			_owner=$(head -c 20 "$2" 2>/dev/null | tr -cd 0-9)
+			{ [ -n "$_owner" ] && alive "$_owner"; } || [ "$_i" -ge 20 ] &&
+				die "$3 is in use${_owner:+ by process $_owner}"
+			_i=$((_i + 1))
+			sleep 0.05
+		done
 	fi
-	# The holder's pid, for that message only; a full disk may refuse it.
+	# The holder's pid, for the messages only; a full disk may refuse it.
 	printf '%s\n' $$ 2>/dev/null >"$2" || :
+}
+
+# alive PID: true while PID runs (a zombie has ended: it is only not yet
+# reaped).
+alive() {
+	if [ -r /proc/self/stat ]; then
+		_s=$(sed 's/.*) //' "/proc/$1/stat" 2>/dev/null | cut -c 1)
+		[ -n "$_s" ] && [ "$_s" != Z ] && [ "$_s" != X ]
+	else
+		kill -0 "$1" 2>/dev/null
+	fi
 }
 
 # spawn COMMAND...: runs COMMAND in the background and waits for it, its
@@ -154,15 +176,18 @@ sha() { [ -f "$1" ] && sha256sum <"$1" 2>/dev/null | cut -c 1-64; }
 is_elf() { [ "$(od -An -tx1 -N4 "$1" 2>/dev/null | tr -d ' ')" = 7f454c46 ]; }
 
 # store_tool SRC: stores SRC (stripped when a binary), checked against SRC:
-# a script byte for byte, a binary by running both with --version.  Prints
-# the SHA-256 it is stored under; on failure says why on stderr.
+# a script byte for byte, a binary by its sections (whole, and of the
+# sizes of SRC's code and data: a cut-short ELF file has lost its section
+# table).  Prints the SHA-256 it is stored under; on failure says why.
 store_tool() {
 	_tmp=$(binary_store)/.tmp.${1##*/}
 	rm -f "$_tmp"
 	if is_elf "$1"; then
 		_why=$(strip --strip-debug -o "$_tmp" "$1" 2>&1) &&
-			_v1=$("$1" --version 2>&1) && _v2=$("$_tmp" --version 2>&1) && [ "$_v1" = "$_v2" ] ||
-			_why=${_why:-the stripped copy does not run as $1 does}
+			_v1=$(size "$1" 2>&1 | sed -n '2s/[[:space:]]*[^[:space:]]*$//p') &&
+			_v2=$(size "$_tmp" 2>&1 | sed -n '2s/[[:space:]]*[^[:space:]]*$//p') &&
+			[ -n "$_v1" ] && [ "$_v1" = "$_v2" ] ||
+			_why=${_why:-the code and data of the stripped copy differ from $1}
 	else
 		_why=$(cp "$1" "$_tmp" 2>&1) && cmp -s "$1" "$_tmp" || _why=${_why:-the copy differs from $1}
 	fi

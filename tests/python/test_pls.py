@@ -178,3 +178,26 @@ class PlsTests(gpfixture.RootCase):
                                             "ms:dev:evolution:bipedbalance."])
         _, out, _ = self.pls("--complete", "ms:dev:v")
         self.assertEqual(out, "ms:dev:visualisation:\n")
+
+    def test_names_printed_escaped(self):
+        folder = self.path("ms:dev:evolution:biped.batch-001:run-001:syntax:text")
+        for name in ("a\nms:forged", "b\x1b[2Jc", "back\\slash"):
+            gpfixture.write(os.path.join(folder, name), "x\n")
+        with open(os.path.join(os.fsencode(folder), b"bad\xffbyte"), "w") as f:
+            f.write("x\n")
+        status, out, err = self.pls("-f", "ms:dev:evolution:biped.batch-001:run-001:syntax:text")
+        self.assertEqual((status, err), (0, ""))
+        label = "ms:dev:evolution:biped.batch-001:run-001:syntax:text"
+        self.assertEqual(out.splitlines(), [
+            label, label + "/a\\x0ams:forged", label + "/b\\x1b[2Jc",
+            label + "/back\\\\slash", label + "/bad\\xffbyte", label + "/gen-001.sx"])
+
+    def test_full_device_is_one_line(self):
+        import subprocess
+        import sys
+        with open("/dev/full", "w") as full:
+            result = subprocess.run([sys.executable, os.path.join(gpfixture.BIN, "pls"), "-f"],
+                                    stdout=full, stderr=subprocess.PIPE, env=self.env,
+                                    universal_newlines=True, timeout=60)
+        self.assertEqual(result.returncode, 1)
+        self.assertEqual(result.stderr, "pls: write error: No space left on device\n")

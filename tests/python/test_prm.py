@@ -54,7 +54,7 @@ class PrmTests(gpfixture.RootCase):
         self.assertTrue(self.exists(BATCH))
 
     def test_nested_matches_removed_once(self):
-        status, out, err = self.prm("-v", BATCH, BATCH + ":run-001")
+        status, out, err = self.prm("-f", "-v", BATCH, BATCH + ":run-001")
         self.assertEqual((status, err), (0, ""))
         self.assertEqual(out, "removed %s\n" % BATCH)
 
@@ -87,7 +87,7 @@ class PrmTests(gpfixture.RootCase):
         status, _, err = self.prm("ms:ext")
         self.assertEqual(status, 1)
         self.assertIn("skipping ms:ext: symbolic link leads outside", err)
-        status, _, err = self.prm("ms:+")
+        status, _, err = self.prm("-f", "ms:+")
         self.assertEqual(status, 0)
         self.assertTrue(os.path.isdir(os.path.join(outside, "keep")))
         self.assertTrue(os.path.islink(self.path("ms:ext")))
@@ -101,3 +101,40 @@ class PrmTests(gpfixture.RootCase):
 
     def test_version(self):
         self.assertEqual(self.prm("--version")[:2], (0, "prm (gp toolkit) 0.1.0\n"))
+
+    def test_whole_batches_are_asked_about(self):
+        status, out, err = self.prm(BATCH, stdin="n\n")
+        self.assertEqual((status, out), (1, ""))
+        self.assertIn("prm: remove 1 directory holding whole batches (%s)? " % BATCH, err)
+        self.assertIn("prm: nothing removed (-f removes without asking)", err)
+        self.assertTrue(self.exists(BATCH + ":run-001"))
+        status, _, err = self.prm("ms:+", stdin="")
+        self.assertEqual(status, 1)
+        self.assertTrue(self.exists(BATCH))
+        self.assertEqual(self.prm("ms:+", stdin="y\n")[0], 0)
+        self.assertFalse(self.exists("ms:dev"))
+
+    def test_whole_root_asked_about_and_forced(self):
+        self.make("other:dev:evolution:quartic.batch-001:run-001")
+        status, _, err = self.prm("+", stdin="")
+        self.assertEqual(status, 1)
+        self.assertIn("remove 2 directories holding whole batches (ms, other)", err)
+        self.assertTrue(self.exists(BATCH) and self.exists("other:dev"))
+        self.assertEqual(self.prm("-f", "+"), (0, "", ""))
+        self.assertEqual(os.listdir(self.root), [])
+
+    def test_below_a_batch_nothing_is_asked(self):
+        self.assertEqual(self.prm(BATCH + ":+"), (0, "", ""))
+        self.assertTrue(self.exists(BATCH))
+
+    def test_closed_stdin_answers_no_in_one_line(self):
+        import subprocess
+        import sys
+        for args in (["-i", BATCH + ":run-001"], [BATCH]):
+            result = subprocess.run([sys.executable, os.path.join(gpfixture.BIN, "prm")] + args,
+                                    stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                    stderr=subprocess.PIPE, env=self.env, universal_newlines=True,
+                                    timeout=60, preexec_fn=lambda: os.close(0))
+            self.assertNotIn("Traceback", result.stderr, args)
+            self.assertEqual(len(result.stderr.splitlines()), 1 if args[0] == "-i" else 2, result.stderr)
+            self.assertTrue(self.exists(BATCH + ":run-001"))
