@@ -40,6 +40,13 @@ void write_stdout(const std::string& s) {
 		throw std::runtime_error(std::string("write error: ") + std::strerror(errno));
 }
 
+// Whether a tool's usage line names a shared option ("[-g GEN]", "[-v]"):
+// an option a tool does not use is refused, not silently ignored.
+static bool uses(const char* usage, const std::string& opt) {
+	std::string u(usage);
+	return u.find("[" + opt + " ") != std::string::npos || u.find("[" + opt + "]") != std::string::npos;
+}
+
 int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>& own, int argc, char** argv,
              const std::function<int(Cli&)>& body) {
 	Cli cli;
@@ -76,6 +83,8 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 					match = &o, inline_value = a.substr(n.size() + 1), has_inline = true;
 				if (match) break;
 			}
+			if ((a == "-s" || a == "-g" || a == "-j" || a == "-v") && !uses(usage, a))
+				throw UsageError("unknown option '" + a + "' (" + tool + " does not use it)");
 			if (match) {
 				cli.options[match->name] = match->takes_value ? (has_inline ? inline_value : value(a)) : "1";
 			} else if (a == "-c") {

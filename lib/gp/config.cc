@@ -1,4 +1,5 @@
 #include "gp/config.hpp"
+#include "gp/problem.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -265,6 +266,8 @@ std::string Config::dump() const {
 	std::string out;
 	for (const KeyInfo& k : keys) {
 		std::string v = str(k.name);
+		// A thesis name for a character is dumped as the shipped one it is.
+		if (std::string(k.name) == "character") v = character_alias(v);
 		// A character given as a relative path is made absolute, so the dump
 		// reads the same from any directory.
 		if (v.size() && std::string(k.name) == "character" && v[0] != '/' &&

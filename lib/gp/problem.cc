@@ -37,7 +37,21 @@ std::string share_dir() {
 	return "/usr/local/share/gp";
 }
 
-std::string find_character(const std::string& name, const std::string& config_dir) {
+// The thesis's character names, as its config files spell them, and the
+// shipped characters they are (appendix B.2's BipedStats: the biped with
+// feet, whose stats lines are written as for any character).
+static const struct { const char* thesis; const char* shipped; } aliases[] = {
+    {"BipedStats", "biped-feet"},
+};
+
+std::string character_alias(const std::string& name) {
+	for (const auto& a : aliases)
+		if (name == a.thesis) return a.shipped;
+	return name;
+}
+
+std::string find_character(const std::string& given, const std::string& config_dir) {
+	const std::string name = character_alias(given);
 	if (name.find('/') != std::string::npos || (name.size() > 3 && name.compare(name.size() - 3, 3, ".sx") == 0)) {
 		if (name[0] == '/') return name;
 		if (is_file(config_dir + "/" + name)) return config_dir + "/" + name;

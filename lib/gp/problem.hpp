@@ -46,7 +46,11 @@ public:
 // The directory holding characters/, configs/, awk/: $GP_SHARE, else found
 // beside the running binary (../share or ../share/gp).
 std::string share_dir();
-// Resolves a character name ("quartic", "biped-feet") or a path to a file.
+// The shipped character a thesis name stands for ("BipedStats" is
+// "biped-feet"); any other name unchanged.
+std::string character_alias(const std::string& name);
+// Resolves a character name ("quartic", "biped-feet", a thesis alias) or a
+// path to a file.
 std::string find_character(const std::string& name, const std::string& config_dir);
 
 // Loads the problem the config's `character` names, with node switches and

@@ -210,6 +210,7 @@ store_tool() {
 # link_tool SUM TOOL DIR: DIR/TOOL becomes the stored binary SUM (a hard
 # link, or a copy where links cannot be made), checked by its SHA-256.
 link_tool() {
+	[ "$3/$2" -ef "$(binary_store)/$1" ] && return 0
 	_new=$3/.$2.new
 	rm -f "$_new"
 	{ ln "$(binary_store)/$1" "$_new" 2>/dev/null || cp "$(binary_store)/$1" "$_new" 2>/dev/null; } &&
@@ -229,7 +230,7 @@ store_binaries() {
 	_left=
 	for _t in $batch_tools; do [ -x "$1/$_t" ] && _left="$_left $_t"; done
 	for _t in gp-init gp-sim gp-select gp-breed gp-evolve; do
-		[ -x "$1/$_t" ] || die "no $1/$_t to run the batch with"
+		[ -x "$1/$_t" ] || die "the batch is not set up: no $1/$_t to run it with"
 	done
 	for _t in $_left; do
 		{ _sum=$(store_tool "$1/$_t") && link_tool "$_sum" "$_t" "$2"; } ||

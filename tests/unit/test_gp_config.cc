@@ -118,6 +118,17 @@ TEST(ConfigThesis, AppendixB2IsAcceptedAsItIs) {
 	EXPECT_EQ(c.node_switches()[1], std::make_pair(std::string("Cos"), false));
 }
 
+TEST(ConfigThesis, BipedStatsIsTheBipedWithFeet) {
+	Config c;
+	ASSERT_NO_THROW(c.load(fixture("thesis.cfg")));
+	EXPECT_EQ(gp::character_alias("BipedStats"), "biped-feet");
+	EXPECT_EQ(gp::character_alias("biped"), "biped");
+	std::string path = gp::find_character(c.str("character"), c.base_dir());
+	ASSERT_FALSE(path.empty());
+	EXPECT_EQ(path.substr(path.rfind('/') + 1), "biped-feet.sx");
+	EXPECT_NE(c.dump().find("\ncharacter biped-feet\n"), std::string::npos);
+}
+
 TEST(ConfigThesis, EveryThesisKeyIsKnown) {
 	auto known = Config::known_keys();
 	for (const char* k :
