@@ -83,10 +83,9 @@ b=$GP_DATA_ROOT/lab/crowding/evolution/creature/batch-001
 check "a creature batch with crowding runs to the end" test "$(awk '$2 == 4' "$b/data/statistics/text/summary.txt" | wc -l)" -eq 2
 check "its populations were made by crowding" grep -q '(op \(crowd-\|survivor\)' "$b/run-002/syntax/text/gen-003.sx"
 
-# The thesis's configuration (its appendix B.2) once its character line names
-# a shipped character: population and steps cut down to keep the test short.
-sed 's/character BipedStats/character biped-feet/' tests/fixtures/thesis.cfg >"$T/thesis.cfg"
-"$B/gp-batch" -c "$T/thesis.cfg" -n 1 --population=16 --generations=2 --maxSteps=60 lab:thesis:evolution:biped-feet 2>"$T/thesis.err"
+# The thesis's configuration (its appendix B.2) as typed, its BipedStats
+# the biped with feet: population and steps cut down to keep the test short.
+"$B/gp-batch" -c tests/fixtures/thesis.cfg -n 1 --population=16 --generations=2 --maxSteps=60 lab:thesis:evolution:biped-feet 2>"$T/thesis.err"
 check "the thesis config runs as a batch" test $? -eq 0 -a -s "$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/run-001/syntax/text/final.sx"
 check "with its tournament size and node limit" sh -c "grep -qx 'tournamentSize 12' '$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/data/config/text/run.cfg' && grep -qx 'nodeLimit 150' '$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/data/config/text/run.cfg'"
 

@@ -59,14 +59,15 @@ InputError load_error(const std::string& text) {
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // Runs run_tool on argv; the body stores the Cli it got.
-int run(std::vector<std::string> args, Cli* got, std::string* err = nullptr) {
+int run(std::vector<std::string> args, Cli* got, std::string* err = nullptr, const char* usage = nullptr) {
 	std::vector<char*> argv;
 	args.insert(args.begin(), "gp-test");
 	for (std::string& a : args) argv.push_back(a.data());
 	argv.push_back(nullptr);
 	testing::internal::CaptureStderr();
 	testing::internal::CaptureStdout();
-	int rc = run_tool("gp-test", "usage: gp-test\n", {{"--best", true}, {"--flag", false}}, int(args.size()),
+	int rc = run_tool("gp-test", usage ? usage : "usage: gp-test [-s SEED] [-g GEN] [-j N] [-v]\n",
+	                  {{"--best", true}, {"--flag", false}}, int(args.size()),
 	                  argv.data(), [&](Cli& cli) {
 		                  *got = cli;
 		                  return 0;
@@ -126,7 +127,7 @@ TEST(ConfigThesis, BipedStatsIsTheBipedWithFeet) {
 	std::string path = gp::find_character(c.str("character"), c.base_dir());
 	ASSERT_FALSE(path.empty());
 	EXPECT_EQ(path.substr(path.rfind('/') + 1), "biped-feet.sx");
-	EXPECT_NE(c.dump().find("\ncharacter biped-feet\n"), std::string::npos);
+	EXPECT_NE(("\n" + c.dump()).find("\ncharacter biped-feet\n"), std::string::npos);
 }
 
 TEST(ConfigThesis, EveryThesisKeyIsKnown) {
@@ -308,6 +309,17 @@ TEST(ConfigOverride, KeyEqualsValue) {
 		EXPECT_EQ(e.where(), "command line");
 		EXPECT_TRUE(contains(e.what(), "did you mean 'population'")) << e.what();
 	}
+}
+
+TEST(ConfigOverride, SharedOptionsAToolDoesNotUseAreRefused) {
+	Cli cli;
+	std::string err;
+	for (const char* opt : {"-g", "-j", "-s"}) {
+		EXPECT_EQ(run({opt, "3"}, &cli, &err, "usage: gp-test [-v]\n"), 2) << opt;
+		EXPECT_TRUE(contains(err, std::string("unknown option '") + opt + "' (gp-test does not use it)")) << err;
+	}
+	EXPECT_EQ(run({"-v"}, &cli, &err, "usage: gp-test [-g GEN]\n"), 2);
+	EXPECT_EQ(run({"-g", "3", "-v"}, &cli, &err, "usage: gp-test [-g GEN] [-v]\n"), 0) << err;
 }
 
 TEST(ConfigOverride, CommandLineOverridesTheFile) {
