@@ -143,7 +143,7 @@ def main(argv):
     check_collisions(ops, args.force, args.interactive)
     if args.dry_run:
         for op in ops:
-            print(describe(op))
+            print(gpcli.escaped(describe(op)))
         return gpcli.OK
 
     status = gpcli.OK
@@ -165,5 +165,5 @@ def main(argv):
                 status = gpcli.FAILURE
                 continue
         if args.verbose:
-            print(describe(op), flush=True)
+            print(gpcli.escaped(describe(op)), flush=True)
     return status

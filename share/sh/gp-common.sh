@@ -184,8 +184,8 @@ store_tool() {
 	rm -f "$_tmp"
 	if is_elf "$1"; then
 		_why=$(strip --strip-debug -o "$_tmp" "$1" 2>&1) &&
-			_v1=$(size "$1" 2>&1 | sed -n '2s/[[:space:]]*[^[:space:]]*$//p') &&
-			_v2=$(size "$_tmp" 2>&1 | sed -n '2s/[[:space:]]*[^[:space:]]*$//p') &&
+			_v1=$(size "$1" 2>&1 | awk 'NR == 2 { print $1, $2, $3 }') &&
+			_v2=$(size "$_tmp" 2>&1 | awk 'NR == 2 { print $1, $2, $3 }') &&
 			[ -n "$_v1" ] && [ "$_v1" = "$_v2" ] ||
 			_why=${_why:-the code and data of the stripped copy differ from $1}
 	else

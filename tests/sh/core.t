@@ -170,7 +170,9 @@ pid=$!
 sleep 0.$(awk 'BEGIN { srand(); printf "%d", 1 + rand() * 3 }')
 kill -9 $pid 2>/dev/null
 wait $pid 2>/dev/null
-"$B/gp-evolve" -c "$C" -s 5 "$r" 2>/dev/null
+# Resumed as it was started: killed before its config was kept, it starts
+# over with that config.
+"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=6 "$r" 2>/dev/null
 same=yes
 for f in syntax/text/final.sx syntax/text/population.sx statistics/text/penalty.txt statistics/text/table.txt; do
 	cmp -s "$T/run/$f" "$r/$f" || same="no ($f)"

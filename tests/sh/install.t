@@ -18,7 +18,8 @@ check "man pages in sections 1, 5 and 7" sh -c "test -s '$P/share/man/man1/gp-ev
 cd "$T" || exit 1
 "$P/bin/gp-evolve" -c "$P/share/gp/configs/quartic.cfg" -s 1 --population=50 --generations=3 run 2>"$T/evolve.err"
 check "the installed gp-evolve runs the quartic from another directory" test -s run/syntax/text/final.sx -a -s run/statistics/text/table.txt
-check "and its config names the installed character" grep -qx "character quartic" run/raw/text/config.cfg
+check "and its config names its own copy of the installed character" sh -c \
+	"grep -qx 'character character.sx' run/raw/text/config.cfg && cmp -s run/raw/text/character.sx '$P/share/gp/characters/quartic.sx'"
 "$P/bin/ghost-render" -c "$P/share/gp/configs/biped-walk.cfg" --size 64x36 -o walker.png "$P/share/gp/blends/walker.sx" 2>"$T/render.err"
 check "the installed ghost-render replays the installed walker without a warning" test -s walker.png -a ! -s "$T/render.err"
 done_testing

@@ -157,10 +157,11 @@ fails_with 0 "no run to submit" "a finished batch has nothing to submit" "$B/gp-
 # The same batch locally: the same bytes.
 "$B/gp-batch" -c "$C" -n 3 -j 2 -s 5 -d "on slurm" $small "$addr.batch-002" 2>/dev/null
 check "the local batch finishes" test $? -eq 0
-# Beside the timings (log.txt, started.txt), a run's config names its
-# batch's character by path: that is compared with the batch's name aside.
+# Beside the timings (log.txt, started.txt) and the locks (which hold the
+# pid of a holder killed), a run's config names its batch's character by
+# path: that is compared with the batch's name aside.
 same=yes
-for f in $(cd "$lb" && find . -type f ! -name log.txt ! -name started.txt | sort); do
+for f in $(cd "$lb" && find . -type f ! -name log.txt ! -name started.txt ! -name '*.lock' | sort); do
 	case $f in
 	*/raw/text/config.cfg)
 		sed 's/batch-00[12]/X/' "$sb/$f" >"$T/cfg"
