@@ -70,7 +70,9 @@ while [ "$trial" -le 10 ]; do
 	sleep "$(awk -v t="$trial" 'BEGIN { srand(t); printf "%.3f", rand() * 0.4 }')"
 	kill -9 -- -"$pid" 2>/dev/null
 	wait "$pid" 2>/dev/null
-	"$B/gp-batch" "$kb" 2>"$T/resume.err"
+	# Started again as it was started (killed before its set-up kept the
+	# request, it is a new batch still).
+	"$B/gp-batch" -c "$C" -n 2 -j 2 $small "$kb" 2>"$T/resume.err"
 	st=$?
 	same=yes
 	for k in 1 2; do
