@@ -2,6 +2,8 @@
 # from tests/unit/test_*.cc.  Every C++ program links the whole library.
 
 DEBS += libode-dev libosmesa6-dev libopenimageio-dev parallel procps
+# The drivers: flock and setsid (util-linux), strip and size (binutils).
+DEBS += util-linux binutils
 
 LIB_SRC  = $(wildcard lib/gp/*.cc lib/problems/*.cc lib/sim/*.cc lib/render/*.cc)
 LIB_OBJ  = $(LIB_SRC:.cc=.o)
