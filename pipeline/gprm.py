@@ -1,6 +1,8 @@
 """prm: remove the data-root directories that match pipeline addresses."""
 
+import fcntl
 import os
+import re
 import shutil
 
 import gpcli
@@ -86,4 +88,24 @@ def main(argv):
             continue
         if args.verbose:
             print("removed %s" % gpcli.escaped(address), flush=True)
+    if not args.dry_run:
+        prune_binaries(root)
     return status
+
+
+def prune_binaries(root):
+    """Remove the stored tool binaries no batch links to any more (see
+    gp-batch(1)), under the store's lock, as gp-batch takes it."""
+    store = os.path.join(root, ".binaries")
+    if not os.path.isdir(store) or os.path.islink(store):
+        return
+    try:
+        with open(os.path.join(store, "lock"), "a") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            for entry in os.scandir(store):
+                if (re.fullmatch(r"[0-9a-f]{64}", entry.name) and entry.is_file(follow_symlinks=False)
+                        and entry.stat(follow_symlinks=False).st_nlink == 1):
+                    os.unlink(entry.path)
+    except OSError:
+        # In use by a gp-batch setting up (or not ours to touch): next time.
+        pass

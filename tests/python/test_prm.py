@@ -138,3 +138,20 @@ class PrmTests(gpfixture.RootCase):
             self.assertNotIn("Traceback", result.stderr, args)
             self.assertEqual(len(result.stderr.splitlines()), 1 if args[0] == "-i" else 2, result.stderr)
             self.assertTrue(self.exists(BATCH + ":run-001"))
+
+    def test_stored_binaries_go_with_the_last_batch_that_links_them(self):
+        store = os.path.join(self.root, ".binaries")
+        os.makedirs(store)
+        shared, own = os.path.join(store, "a" * 64), os.path.join(store, "b" * 64)
+        for path in (shared, own):
+            gpfixture.write(path, path)
+        other = "ms:dev:evolution:biped.batch-002"
+        for batch, names in ((BATCH, (shared, own)), (other, (shared,))):
+            folder = self.make(batch + ":data:program:binary")
+            for i, name in enumerate(names):
+                os.link(name, os.path.join(folder, "tool%d" % i))
+        self.assertEqual(self.prm("-f", BATCH)[0], 0)
+        self.assertTrue(os.path.exists(shared))
+        self.assertFalse(os.path.exists(own))
+        self.assertEqual(self.prm("-f", other)[0], 0)
+        self.assertEqual(sorted(os.listdir(store)), ["lock"])
