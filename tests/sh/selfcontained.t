@@ -37,11 +37,11 @@ check "with the recorded fitness" test -z "$(grep differs "$T/replay.err")"
 b=lab:move:evolution:quartic
 GP_DATA_ROOT=$A "$B/gp-batch" -c "$S/configs/quartic.cfg" -n 1 --population=30 --generations=2 "$b" 2>/dev/null
 mv "$A" "$T/third-root"
-rm -rf "$T/third-root/lab/move/evolution/quartic/batch-001/run-001/syntax/text/final.sx" \
-	"$T/third-root/lab/move/evolution/quartic/batch-001/run-001/statistics/text/table.txt"
+mb=$T/third-root/lab/move/evolution/quartic/batch-001
+mv "$mb/run-001" "$T/run-before"
 GP_DATA_ROOT=$T/third-root "$B/gp-batch" "$b.batch-001" 2>"$T/b.err"
-check "a moved batch resumes (status $?: $(head -c 200 "$T/b.err"))" \
-	test -s "$T/third-root/lab/move/evolution/quartic/batch-001/run-001/syntax/text/final.sx"
+check "a moved batch resumes, its run made again from the batch alone (status $?: $(head -c 200 "$T/b.err"))" \
+	cmp -s "$T/run-before/syntax/text/final.sx" "$mb/run-001/syntax/text/final.sx"
 
 # The thesis's appendix B.2 file as typed: character BipedStats is the
 # biped with feet (population and steps cut down on the command line).
