@@ -1,16 +1,42 @@
 // gp-sim: scores each record of a stream and writes it back with its fitness.
+#include <cmath>
 #include <cstdio>
 
 #include "gp/cli.hpp"
 #include "gp/score.hpp"
+#include "gp/sexpr.hpp"
+#include "sim/gait.hpp"
 #include "sim/trace.hpp"
 
 static const char usage[] =
-    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--KEY=VALUE ...] [FILE|-]\n"
-    "Scores every record and writes it back with (fitness X) and (terms ...).\n";
+    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--gait [--gait-height H]] [--KEY=VALUE ...] [FILE|-]\n"
+    "Scores every record and writes it back with (fitness X) and (terms ...).\n"
+    "--gait replays each record instead and writes a table of its measured gait:\n"
+    "  upright, rear-foot travel, sideways drift, steps of each foot (see gp-sim(1)).\n";
+
+// --gait: one line per record of what its replay shows (sim/gait.hpp).
+static int gait_table(const gp::Cli& cli, const gp::Problem& problem, const std::vector<gp::Individual>& pop,
+                      gp::EvalContext ctx) {
+	auto* character = dynamic_cast<const sim::CharacterProblem*>(&problem);
+	if (!character) throw std::runtime_error("--gait needs a physics character");
+	sim::GaitRules rules;
+	if (cli.has("--gait-height")) {
+		double h;
+		if (!gp::parse_number(cli.get("--gait-height"), h) || !(h >= 0) || !std::isfinite(h))
+			throw gp::UsageError("--gait-height needs a height of 0 or more");
+		rules.min_height = h;
+	}
+	std::string out = sim::gait_header() + "\n";
+	for (const gp::Individual& ind : pop) {
+		if (cli.generation == 0) ctx.generation = ind.gen;
+		out += sim::gait_line(ind.id, sim::measure_gait(*character, ind, ctx, rules)) + "\n";
+	}
+	gp::write_stdout(out);
+	return 0;
+}
 
 int main(int argc, char** argv) {
-	return gp::run_tool("gp-sim", usage, {{"--trace", true}}, argc, argv, [](gp::Cli& cli) {
+	return gp::run_tool("gp-sim", usage, {{"--trace", true}, {"--gait", false}, {"--gait-height", true}}, argc, argv, [](gp::Cli& cli) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
@@ -19,6 +45,8 @@ int main(int argc, char** argv) {
 		ctx.seed = uint64_t(cli.cfg.integer("seed"));
 		ctx.generations = int(cli.cfg.integer("generations"));
 		ctx.generation = cli.generation;
+		if (cli.has("--gait")) return gait_table(cli, *problem, pop, ctx);
+		if (cli.has("--gait-height")) throw gp::UsageError("--gait-height goes with --gait");
 		std::function<void(size_t)> progress;
 		if (cli.show_progress())
 			progress = [&](size_t done) { std::fprintf(stderr, "\rgp-sim: %zu/%zu scored", done, pop.size()); };

@@ -51,7 +51,15 @@ static void log_ode(const char* kind, int num, const char* msg, va_list ap) {
 	vsnprintf(text, sizeof text, msg, ap);
 	std::fprintf(stderr, "%s: ode: %s%s\n", program_invocation_short_name, kind, text);
 }
-static void ode_message(int num, const char* msg, va_list ap) { log_ode("", num, msg, ap); }
+// ODE reports a contact problem its solver could not solve exactly as
+// "LCP internal error" and carries on with an approximate solution; each one
+// is counted for the thread (ode_lcp_messages) so a replay can tell.
+static thread_local long lcp_messages = 0;
+long ode_lcp_messages() { return lcp_messages; }
+static void ode_message(int num, const char* msg, va_list ap) {
+	if (num == d_ERR_LCP) lcp_messages++;
+	log_ode("", num, msg, ap);
+}
 // ODE aborts the process after an internal error, which a degenerate world
 // (constraint force mixing of 0, a vanishing step) can provoke mid-step with
 // no way back into a consistent world: stop here instead, with status 1

@@ -32,6 +32,8 @@ struct WorldSettings {
 // Sets up ODE once per process (its message handlers too) and this thread's
 // ODE data; safe to call from any thread, any number of times.
 void init_ode_for_thread();
+// How many "LCP internal error" messages ODE has sent from this thread.
+long ode_lcp_messages();
 
 class World {
 public:

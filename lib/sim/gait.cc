@@ -1,0 +1,108 @@
+#include "sim/gait.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "gp/sexpr.hpp"
+
+namespace sim {
+
+namespace {
+
+// One foot's ground contacts, turned into steps: a lift-off, at least
+// min_flight steps in the air while the other foot bears weight for at
+// least half of them, and a touch-down at least min_stride further forward.
+struct FootWatch {
+	bool down = true;  // the character starts standing
+	long air = 0, other_down = 0;
+	double lift_z = 0;
+};
+
+}  // namespace
+
+GaitFacts measure_gait(const CharacterProblem& problem, const gp::Individual& ind, const gp::EvalContext& ctx,
+                       const GaitRules& rules) {
+	const CharacterSpec& c = problem.character();
+	if (c.feet.size() != 2) throw std::runtime_error("character '" + c.name + "' needs (feet A B) to measure a gait");
+	const int foot[2] = {c.feet[0], c.feet[1]};
+	for (int f : foot)
+		if (std::find(c.contact_bodies.begin(), c.contact_bodies.end(), f) == c.contact_bodies.end())
+			throw std::runtime_error("character '" + c.name + "': foot " + c.bodies[size_t(f)].name +
+			                         " is not in (contact ...), so its steps cannot be seen");
+	GaitFacts g;
+	g.max_steps = problem.max_steps();
+	const BodySpec& main = c.bodies[size_t(c.main_body)];
+	g.height = rules.min_height >= 0 ? rules.min_height : 0.75 * main.pos[1];
+	g.min_height = g.min_up = std::numeric_limits<double>::infinity();
+	const double rear0 = std::min(c.bodies[size_t(foot[0])].pos[2], c.bodies[size_t(foot[1])].pos[2]);
+	const double x0 = main.pos[0];
+	FootWatch w[2];
+	int last = -1;  // the foot of the last step counted
+	double rear = rear0, x = x0;
+
+	StepObserver watch = [&](const StepView& v) {
+		if (v.test != 0) return;
+		const World& world = v.world;
+		g.steps = v.step + 1;
+		const double* p = world.position(c.main_body);
+		const double* r = world.rotation(c.main_body);
+		g.min_height = std::min(g.min_height, p[1]);
+		g.min_up = std::min(g.min_up, r[5]);  // row 1, column 1: local y along world y
+		x = p[0];
+		bool touching[2] = {world.touching(foot[0]), world.touching(foot[1])};
+		for (int k = 0; k < 2; k++) {
+			FootWatch& f = w[k];
+			double z = world.position(foot[k])[2];
+			if (!touching[k]) {
+				if (f.down) f.down = false, f.air = 0, f.other_down = 0, f.lift_z = z;
+				f.air++;
+				if (touching[1 - k]) f.other_down++;
+			} else if (!f.down) {
+				f.down = true;
+				if (f.air >= rules.min_flight && 2 * f.other_down >= f.air && z - f.lift_z >= rules.min_stride &&
+				    last != k) {
+					g.foot_steps[k]++;
+					last = k;
+				}
+			}
+		}
+		rear = std::min(world.position(foot[0])[2], world.position(foot[1])[2]);
+	};
+
+	CharacterEvaluator e(problem);
+	long before = ode_lcp_messages();
+	gp::Score s = e.run(ind, ctx, nullptr, &watch);
+	g.lcp = ode_lcp_messages() - before;
+	g.fitness = s.fitness;
+	g.rear = rear - rear0;
+	g.drift = x - x0;
+	if (g.steps == 0) g.min_height = main.pos[1], g.min_up = 1;
+	g.upright = g.steps == g.max_steps && g.min_height >= g.height && g.min_up >= rules.min_up;
+	return g;
+}
+
+std::string gait_header() {
+	return "id fitness steps upright min_height min_up rear drift steps_1 steps_2 lcp walks";
+}
+
+std::string gait_line(const std::string& id, const GaitFacts& g) {
+	auto num = [](double v) {
+		char b[32];
+		std::snprintf(b, sizeof b, "%.3f", std::fabs(v) < 5e-4 ? 0.0 : v);
+		return std::string(b);
+	};
+	std::string out = id;
+	out += ' ' + gp::format_number(g.fitness);
+	out += ' ' + std::to_string(g.steps);
+	out += g.upright ? " yes" : " no";
+	out += ' ' + num(g.min_height) + ' ' + num(g.min_up) + ' ' + num(g.rear) + ' ' + num(g.drift);
+	out += ' ' + std::to_string(g.foot_steps[0]) + ' ' + std::to_string(g.foot_steps[1]);
+	out += ' ' + std::to_string(g.lcp);
+	out += g.walks() ? " yes" : " no";
+	return out;
+}
+
+}  // namespace sim
