@@ -65,6 +65,10 @@ void NodeSet::add_set(const std::string& config_name, const std::string& symbol,
 	add(NodeKind{config_name, symbol, param, Op::Set, 1, index, true});
 }
 
+void NodeSet::add_oscillator(const std::string& config_name, const std::string& symbol, int index) {
+	add(NodeKind{config_name, symbol, "", Op::Osc, 2, index, false});
+}
+
 bool NodeSet::enable(const std::string& config_name, bool on) {
 	bool found = false;
 	for (NodeKind& k : kinds_)
@@ -259,6 +263,16 @@ Sexp NodeSet::to_sexp(const Tree& t) const {
 	return out;
 }
 
+static inline double protected_div(double a, double b) { return std::fabs(b) < 1e-6 ? 1.0 : a / b; }
+static const double kTwoPi = 6.283185307179586;
+// (osc PERIOD PHASE) at clock in[index] with phase offset in[index + 1]; in
+// this order of operations, which fold_constants spells out in plain nodes.
+static inline double oscillator(const double* in, uint16_t index, double period, double phase) {
+	double x = protected_div(in[index], period) + phase;
+	x = x + in[index + 1];
+	return std::sin(kTwoPi * x);
+}
+
 static double eval_node(const Node*& p, const double* in, double* act) {
 	const Node& n = *p++;
 	switch (n.op) {
@@ -294,11 +308,14 @@ static double eval_node(const Node*& p, const double* in, double* act) {
 		act[n.index] += v;
 		return v;
 	}
+	case Op::Osc: {
+		double period = eval_node(p, in, act);
+		return oscillator(in, n.index, period, eval_node(p, in, act));
+	}
 	}
 	return 0;
 }
 
-static inline double protected_div(double a, double b) { return std::fabs(b) < 1e-6 ? 1.0 : a / b; }
 static inline double protected_fmod(double a, double b) { return std::fabs(b) < 1e-6 ? a : std::fmod(a, b); }
 
 // Pure trees: one pass from the end of the prefix array.  A function's first
@@ -317,7 +334,7 @@ static double eval_pure(const Tree& t, const double* in) {
 	const Node* const first = t.nodes.data();
 	const Node* n = first + t.size();
 	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
-	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set};
+	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc};
 #define NEXT                                     \
 	do {                                         \
 		if (n == first) return top;              \
@@ -343,6 +360,7 @@ k_max: top = std::max(top, *--sp); NEXT;
 k_min: top = std::min(top, *--sp); NEXT;
 k_fmod: top = protected_fmod(top, *--sp); NEXT;
 k_set: NEXT;  // never in a pure tree
+k_osc: top = oscillator(in, n->index, top, *--sp); NEXT;
 #undef NEXT
 }
 
@@ -388,6 +406,16 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 			case Op::Cos: for (size_t j = 0; j < m; j++) a[j] = std::cos(a[j]); break;
 			case Op::Iflz: for (size_t j = 0; j < m; j++) c[j] = a[j] < 0 ? b[j] : c[j]; sp -= 2 * B; break;
 			case Op::Set: break;
+			case Op::Osc: {
+				const double* clock = columns[nd->index] + base;
+				const double* offset = columns[nd->index + 1] + base;
+				for (size_t j = 0; j < m; j++) {
+					double row[2] = {clock[j], offset[j]};
+					b[j] = oscillator(row, 0, a[j], b[j]);
+				}
+				sp -= B;
+				break;
+			}
 			}
 		}
 		std::copy(stack.data(), stack.data() + m, out + base);
@@ -400,11 +428,13 @@ namespace gp {
 
 namespace {
 
+bool reads_state(const Node& n) { return n.op == Op::Input || n.op == Op::Set || n.op == Op::Osc; }
+
 // Appends the folded form of the subtree at i to out.
 void fold_into(const Tree& t, size_t i, std::vector<Node>& out) {
 	const Node& n = t.nodes[i];
 	bool constant = n.op != Op::Set;
-	for (size_t k = i; k < i + n.size && constant; k++) constant = t.nodes[k].op != Op::Input && t.nodes[k].op != Op::Set;
+	for (size_t k = i; k < i + n.size && constant; k++) constant = !reads_state(t.nodes[k]);
 	if (constant && n.op != Op::Const) {
 		Tree sub;
 		sub.nodes.assign(t.nodes.begin() + i, t.nodes.begin() + i + n.size);
@@ -416,7 +446,7 @@ void fold_into(const Tree& t, size_t i, std::vector<Node>& out) {
 		size_t c = i + 1, a = c + t.nodes[c].size, b = a + t.nodes[a].size;
 		bool cond_constant = true;
 		for (size_t k = c; k < a && cond_constant; k++)
-			cond_constant = t.nodes[k].op != Op::Input && t.nodes[k].op != Op::Set;
+			cond_constant = !reads_state(t.nodes[k]);
 		if (cond_constant) {
 			Tree sub;
 			sub.nodes.assign(t.nodes.begin() + c, t.nodes.begin() + a);
@@ -424,6 +454,22 @@ void fold_into(const Tree& t, size_t i, std::vector<Node>& out) {
 			fold_into(t, evaluate(sub, nullptr, nullptr) < 0 ? a : b, out);
 			return;
 		}
+	}
+	if (n.op == Op::Osc) {
+		// Spelled out in plain nodes, so compiled programs need no oscillator:
+		// (sin (* 2pi (+ (+ (/ clock PERIOD) PHASE) offset))), the same value.
+		size_t period = i + 1, phase = period + t.nodes[period].size;
+		out.push_back(Node{Op::Sin, 1, 0, 1, 0});
+		out.push_back(Node{Op::Mul, 2, 0, 1, 0});
+		out.push_back(Node{Op::Const, 0, 0, 1, kTwoPi});
+		out.push_back(Node{Op::Add, 2, 0, 1, 0});
+		out.push_back(Node{Op::Add, 2, 0, 1, 0});
+		out.push_back(Node{Op::Div, 2, 0, 1, 0});
+		out.push_back(Node{Op::Input, 0, n.index, 1, 0});
+		fold_into(t, period, out);
+		fold_into(t, phase, out);
+		out.push_back(Node{Op::Input, 0, uint16_t(n.index + 1), 1, 0});
+		return;
 	}
 	out.push_back(n);
 	size_t child = i + 1;

@@ -11,14 +11,14 @@
 
 namespace gp {
 
-enum class Op : uint8_t { Const, Input, Add, Sub, Mul, Div, Iflz, Sin, Cos, Max, Min, Fmod, Set };
+enum class Op : uint8_t { Const, Input, Add, Sub, Mul, Div, Iflz, Sin, Cos, Max, Min, Fmod, Set, Osc };
 
 // One node.  `size` is the number of nodes in the subtree rooted here, so a
 // subtree is the range [i, i + size) and skipping it is one addition.
 struct Node {
 	Op op;
 	uint8_t arity;
-	uint16_t index;  // Input: sensor slot; Set: actuator slot
+	uint16_t index;  // Input: sensor slot; Set: actuator slot; Osc: its clock's slot
 	uint32_t size;
 	double value;  // Const
 };
@@ -59,6 +59,11 @@ public:
 	void add_input(const std::string& config_name, const std::string& symbol, const std::string& param, int index);
 	// A side-effecting one-input node adding its input to actuators[index].
 	void add_set(const std::string& config_name, const std::string& symbol, const std::string& param, int index);
+	// An oscillator (osc PERIOD PHASE): sin(2 pi (clock / PERIOD + PHASE +
+	// offset)), where clock is inputs[index] (seconds) and offset
+	// inputs[index + 1] (a fraction of the period); protected like Div
+	// (clock / PERIOD is 1 when |PERIOD| < 1e-6).  Off until switched on.
+	void add_oscillator(const std::string& config_name, const std::string& symbol, int index);
 	// Switches every kind with this config name on or off; false when no kind has it.
 	bool enable(const std::string& config_name, bool on);
 	bool has_config_name(const std::string& config_name) const;

@@ -20,6 +20,12 @@ double StabilitySpec::weight(double measured) const {
 	return std::min(1.0, std::max(0.0, w));
 }
 
+bool SymmetrySpec::mirrored(int a) const {
+	for (const AnglePair& p : angles)
+		if (p.second == a) return true;
+	return false;
+}
+
 int CharacterSpec::body_index(const std::string& name) const {
 	for (size_t i = 0; i < bodies.size(); i++)
 		if (bodies[i].name == name) return int(i);
@@ -202,8 +208,13 @@ void read_angle_field(const FileReader& r, const Sexp& f, AngleSpec& a, bool& ha
 		if (f.items.size() != 2) throw r.error(f, "(torque T) takes 1 number");
 		a.torque = r.number(f.items[1]);
 		if (!(a.torque >= 0)) throw r.error(f.items[1], "the torque limit must be 0 or more");
+	} else if (h == "servo") {
+		double g[2];
+		r.numbers(f, g, 2);
+		if (g[0] < 0 || g[1] < 0) throw r.error(f, "(servo KP KD): the gains must be 0 or more");
+		a.servo = true, a.kp = g[0], a.kd = g[1];
 	} else {
-		throw r.error(f, "unknown field '" + h + "': expected axis, limit or torque");
+		throw r.error(f, "unknown field '" + h + "': expected axis, limit, torque or servo");
 	}
 }
 
@@ -250,11 +261,11 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 			if (!axis) throw r.error(f, "(angle ...) needs an (axis X Y Z)");
 			if (!angles.empty() && angles[0].name == a.name) throw r.error(f, "duplicate angle name '" + a.name + "'");
 			angles.push_back(a);
-		} else if (!j.universal && (h == "axis" || h == "limit" || h == "torque")) {
+		} else if (!j.universal && (h == "axis" || h == "limit" || h == "torque" || h == "servo")) {
 			read_angle_field(r, f, angles[0], has_axis);
 		} else {
 			throw r.error(f, "unknown field '" + h + "' in (" + s.head() + " ...): expected bodies, anchor, " +
-			                     (j.universal ? "angle" : "axis, limit, torque"));
+			                     (j.universal ? "angle" : "axis, limit, torque, servo"));
 		}
 	}
 	if (!has_bodies) throw r.error(s, "(" + s.head() + " " + j.name + " ...) needs (bodies A B)");
@@ -354,6 +365,60 @@ void read_stability(const FileReader& r, const Sexp& f, CharacterSpec& c, const 
 	st.measure = compile_signal(*measure, r.source, names, lookup_config, BalanceBodies{c.main_body, c.feet});
 }
 
+int angle_ref(const FileReader& r, const CharacterSpec& c, const Sexp& s) {
+	if (s.is_atom())
+		for (size_t i = 0; i < c.angles.size(); i++)
+			if (c.angles[i].name == s.atom) return int(i);
+	return -1;
+}
+
+// (symmetry (pair A B [SIGN]) ... (shift F)): A and B joint angles (SIGN 1
+// or -1, default 1) or two bodies of (contact ...).
+void read_symmetry(const FileReader& r, const Sexp& f, CharacterSpec& c) {
+	SymmetrySpec& sym = c.symmetry;
+	sym.declared = true;
+	std::vector<int> used_angles, used_bodies;
+	bool shifted = false;
+	for (size_t i = 1; i < f.items.size(); i++) {
+		const Sexp& e = f.items[i];
+		const std::string& h = e.head();
+		if (h == "shift") {
+			if (shifted) throw r.error(e, "(shift F) given twice");
+			shifted = true;
+			r.numbers(e, &sym.shift, 1);
+		} else if (h == "pair") {
+			if (e.items.size() != 3 && e.items.size() != 4) throw r.error(e, "(pair A B [SIGN]) names two joint angles or two bodies");
+			int a = angle_ref(r, c, e.items[1]), b = angle_ref(r, c, e.items[2]);
+			if (a >= 0 && b >= 0) {
+				double sign = 1;
+				if (e.items.size() == 4) {
+					sign = r.finite(e.items[3]);
+					if (sign != 1 && sign != -1) throw r.error(e.items[3], "the sign of a pair is 1 or -1");
+				}
+				for (int k : {a, b})
+					if (std::count(used_angles.begin(), used_angles.end(), k)) throw r.error(e, "joint angle '" + c.angles[size_t(k)].name + "' is in two pairs");
+				if (a == b) throw r.error(e, "a pair needs two different joint angles");
+				used_angles.push_back(a), used_angles.push_back(b);
+				sym.angles.push_back({a, b, sign});
+				continue;
+			}
+			if (e.items.size() == 4) throw r.error(e.items[3], "a pair of bodies takes no sign");
+			int x = body_ref(r, c, e.items[1], false), y = body_ref(r, c, e.items[2], false);
+			for (int k : {x, y}) {
+				if (std::find(c.contact_bodies.begin(), c.contact_bodies.end(), k) == c.contact_bodies.end())
+					throw r.error(e, "body '" + c.bodies[size_t(k)].name + "' is not in (contact ...): only contact bodies are mirrored");
+				if (std::count(used_bodies.begin(), used_bodies.end(), k)) throw r.error(e, "body '" + c.bodies[size_t(k)].name + "' is in two pairs");
+			}
+			if (x == y) throw r.error(e, "a pair needs two different bodies");
+			used_bodies.push_back(x), used_bodies.push_back(y);
+			sym.bodies.push_back({x, y});
+		} else {
+			throw r.error(e, "unknown field '" + h + "' in (symmetry ...): expected pair or shift");
+		}
+	}
+	if (sym.angles.empty()) throw r.error(f, "(symmetry ...) needs at least one (pair A B) of joint angles");
+}
+
 std::string stem(const std::string& path) {
 	size_t slash = path.find_last_of('/');
 	std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -369,7 +434,8 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 	CharacterSpec c;
 	c.source = source;
 	c.name = stem(source);
-	const Sexp *fitness = nullptr, *main = nullptr, *feet = nullptr, *sensors = nullptr, *stability = nullptr;
+	const Sexp *fitness = nullptr, *main = nullptr, *feet = nullptr, *sensors = nullptr, *stability = nullptr,
+	           *symmetry = nullptr;
 	std::vector<std::string> seen;
 	bool has_contact = false;
 	for (size_t i = 1; i < root.items.size(); i++) {
@@ -408,9 +474,11 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 			fitness = &f;
 		} else if (h == "stability") {
 			stability = &f;
+		} else if (h == "symmetry") {
+			symmetry = &f;
 		} else {
 			throw r.error(f, "unknown field '" + h + "' in (character ...): expected name, box, sphere, hinge, universal, "
-			                 "contact, feet, main, self-collide, controllers, sensors, stability or fitness");
+			                 "contact, feet, main, self-collide, controllers, sensors, stability, symmetry or fitness");
 		}
 	}
 	if (c.bodies.empty()) throw r.error(root, "a character needs at least one (box ...) or (sphere ...)");
@@ -430,6 +498,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 	                                    BalanceBodies{c.main_body, c.feet})
 	                    : default_fitness(c.main_body, long(max_steps));
 	if (stability) read_stability(r, *stability, c, lookup_config);
+	if (symmetry) read_symmetry(r, *symmetry, c);
 	return c;
 }
 

@@ -32,6 +32,11 @@ struct AngleSpec {
 	double dir[3] = {1, 0, 0};
 	double lo, hi;     // radians; +-inf when unlimited
 	double torque;     // clamp magnitude; inf when unclamped
+	// A servo: the controller gives a target angle (radians) and a PD
+	// controller turns it into the torque kp (target - angle) - kd rate,
+	// clamped to `torque` like any other.
+	bool servo = false;
+	double kp = 0, kd = 0;
 };
 
 struct JointSpec {
@@ -59,6 +64,24 @@ struct StabilitySpec {
 	double weight(double measured) const;
 };
 
+// Left/right symmetry: the second angle of each pair has no controller of
+// its own; it is driven by the first angle's controller evaluated on the
+// mirrored state (paired joint angles and contacts swapped, balance x
+// negated) with every oscillator shifted by `shift` of its period.  `sign`
+// -1 mirrors an angle whose axis flips under the mirror (a hip's sideways axis).
+struct SymmetrySpec {
+	bool declared = false;
+	double shift = 0.5;
+	struct AnglePair {
+		int first, second;
+		double sign;
+	};
+	std::vector<AnglePair> angles;
+	std::vector<std::pair<int, int>> bodies;  // contact bodies swapped by the mirror
+	// True when angle a is the second of a pair (driven by its mirror).
+	bool mirrored(int a) const;
+};
+
 struct CharacterSpec {
 	std::string name, source;
 	std::vector<BodySpec> bodies;  // boxes and spheres in file order
@@ -73,6 +96,7 @@ struct CharacterSpec {
 	bool sense_joint = true, sense_contact = true, sense_balance = false, sense_time = true;
 	FitnessSpec fitness;
 	StabilitySpec stability;
+	SymmetrySpec symmetry;
 
 	int body_index(const std::string& name) const;  // -1 when unknown
 };

@@ -35,15 +35,23 @@ CharacterProblem::CharacterProblem(CharacterSpec spec, WorldSettings world, long
 	input_names_.push_back("balance x"), input_names_.push_back("balance z"), slot += 2;
 	time_slot_ = slot;
 	if (spec_.sense_time) nodes_.add_input("Time", "time", "", slot);
-	input_names_.push_back("time");
+	input_names_.push_back("time"), slot++;
+	// The oscillators' clock (seconds) and phase offset (0, or the
+	// symmetry's shift on the mirrored side); switched on by `Osc 1`.
+	clock_slot_ = slot;
+	nodes_.add_oscillator("Osc", "osc", slot);
+	input_names_.push_back("clock"), input_names_.push_back("phase offset"), slot += 2;
+	// A mirrored angle takes its mirror's output: no set node of its own.
 	if (spec_.layout == Layout::Single)
-		for (size_t k = 0; k < spec_.angles.size(); k++) nodes_.add_set("Set", "set", spec_.angles[k].name, int(k));
+		for (size_t k = 0; k < spec_.angles.size(); k++)
+			if (!spec_.symmetry.mirrored(int(k))) nodes_.add_set("Set", "set", spec_.angles[k].name, int(k));
 }
 
 std::vector<std::string> CharacterProblem::base_controller_names() const {
 	if (spec_.layout == Layout::Single) return {spec_.single_name};
 	std::vector<std::string> names;
-	for (const AngleSpec& a : spec_.angles) names.push_back(a.name);
+	for (size_t k = 0; k < spec_.angles.size(); k++)
+		if (!spec_.symmetry.mirrored(int(k))) names.push_back(spec_.angles[k].name);
 	return names;
 }
 
@@ -105,6 +113,10 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 	torques_.assign(spec_.angles.size(), 0);
 	unstable_torques_.assign(spec_.angles.size(), 0);
 	scratch_.assign(spec_.angles.size() + 1, 0);
+	mirror_out_.assign(spec_.angles.size() + 1, 0);
+	for (size_t k = 0; k < spec_.angles.size(); k++)
+		if (!spec_.symmetry.mirrored(int(k))) tree_angle_.push_back(int(k));
+	for (const AngleSpec& a : spec_.angles) any_servo_ |= a.servo;
 	terms_.assign(spec_.fitness.term_names.size(), 0);
 	term_sum_.assign(spec_.fitness.term_names.size(), 0);
 }
@@ -134,6 +146,30 @@ void CharacterEvaluator::sense(long step) {
 	}
 	// The time counter goes up by one at each evaluation of the controllers.
 	in[problem_.time_slot()] = double(step + 1);
+	in[problem_.clock_slot()] = double(step + 1) * problem_.world_settings().step_size;
+	in[problem_.clock_slot() + 1] = 0;
+}
+
+// The state as the mirrored side sees it (SymmetrySpec): paired joint angles
+// and contacts swapped, balance x negated, oscillators shifted.
+void CharacterEvaluator::mirror_inputs() {
+	const SymmetrySpec& sym = spec_.symmetry;
+	mirrored_ = inputs_;
+	double* m = mirrored_.data();
+	const double* in = inputs_.data();
+	for (const SymmetrySpec::AnglePair& p : sym.angles) {
+		m[p.first] = p.sign * in[p.second];
+		m[p.second] = p.sign * in[p.first];
+	}
+	const int contact = problem_.contact_slot();
+	auto slot_of = [&](int body) {
+		for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
+			if (spec_.contact_bodies[k] == body) return contact + int(k);
+		return -1;
+	};
+	for (const auto& [a, b] : sym.bodies) std::swap(m[slot_of(a)], m[slot_of(b)]);
+	m[problem_.balance_slot()] = -in[problem_.balance_slot()];
+	m[problem_.clock_slot() + 1] = sym.shift;
 }
 
 // Runs one set of controllers into t, each torque clamped to its joint's
@@ -141,17 +177,33 @@ void CharacterEvaluator::sense(long step) {
 bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* t) {
 	const double* in = inputs_.data();
 	size_t n = spec_.angles.size();
+	const SymmetrySpec& sym = spec_.symmetry;
+	if (sym.declared) mirror_inputs();
 	if (spec_.layout == Layout::Single) {
 		// Set nodes add into t; the sum per joint angle is clamped afterwards
 		// so that several set nodes cannot add up to superhuman strength.
 		std::fill(t, t + n, 0.0);
 		if (!std::isfinite(gp::run(trees[0], in, t))) return false;
+		if (sym.declared) {
+			double* m = mirror_out_.data();
+			std::fill(m, m + n, 0.0);
+			if (!std::isfinite(gp::run(trees[0], mirrored_.data(), m))) return false;
+			for (const SymmetrySpec::AnglePair& p : sym.angles) t[p.second] = p.sign * m[p.first];
+		}
 	} else {
-		for (size_t a = 0; a < n; a++) t[a] = gp::run(trees[a], in, scratch_.data());
+		for (size_t k = 0; k < tree_angle_.size(); k++) t[tree_angle_[k]] = gp::run(trees[k], in, scratch_.data());
+		if (sym.declared)
+			for (const SymmetrySpec::AnglePair& p : sym.angles) {
+				size_t k = size_t(std::find(tree_angle_.begin(), tree_angle_.end(), p.first) - tree_angle_.begin());
+				t[p.second] = p.sign * gp::run(trees[k], mirrored_.data(), scratch_.data());
+			}
 	}
 	for (size_t a = 0; a < n; a++) {
 		if (!std::isfinite(t[a])) return false;
-		double limit = spec_.angles[a].torque;
+		const AngleSpec& spec = spec_.angles[a];
+		// A servo's output is its target angle: PD control toward it.
+		if (spec.servo) t[a] = spec.kp * (t[a] - world_.angle(int(a))) - spec.kd * world_.angle_rate(int(a));
+		double limit = spec.torque;
 		t[a] = std::min(std::max(t[a], -limit), limit);
 	}
 	return true;
@@ -254,8 +306,9 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		score.fitness = f.failure_score(phi);
 		return score;
 	}
-	// A watcher sees every sensor.
-	std::fill(used_.begin(), used_.end(), observer != nullptr);
+	// A watcher sees every sensor; the mirrored side of a symmetric
+	// character may read any of them.
+	std::fill(used_.begin(), used_.end(), observer != nullptr || spec_.symmetry.declared);
 	for (const auto* set : {&trees_, &unstable_trees_})
 		for (const gp::Program& p : *set)
 			for (const gp::Node& n : p.tree.nodes)

@@ -57,6 +57,8 @@ public:
 	int contact_slot() const { return contact_slot_; }
 	int balance_slot() const { return balance_slot_; }
 	int time_slot() const { return time_slot_; }
+	// The oscillators' clock in seconds; the next slot is their phase offset.
+	int clock_slot() const { return clock_slot_; }
 
 private:
 	CharacterSpec spec_;
@@ -64,7 +66,7 @@ private:
 	long max_steps_;
 	gp::NodeSet nodes_;
 	std::vector<std::string> input_names_;
-	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1;
+	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1, clock_slot_ = -1;
 };
 
 // Scores individuals in a world of its own; construct it in the thread that
@@ -85,6 +87,7 @@ private:
 	void sense(long step);
 	bool control();
 	bool run_set(const std::vector<gp::Program>& trees, double* torques);
+	void mirror_inputs();
 	bool choose_trees(const gp::Individual& ind);
 
 	const CharacterProblem& problem_;
@@ -97,6 +100,9 @@ private:
 	double measure_ = 0, weight_ = 0;  // of the current step
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;
 	std::vector<char> used_;  // sensor slots the trees read
+	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
+	std::vector<int> tree_angle_;                 // the joint angle each per-joint tree drives
+	bool any_servo_ = false;
 };
 
 }  // namespace sim

@@ -295,6 +295,13 @@ double World::angle(int angle_index) const {
 	return a.axis == 0 ? dJointGetUniversalAngle1(j) : dJointGetUniversalAngle2(j);
 }
 
+double World::angle_rate(int angle_index) const {
+	const AngleSpec& a = spec_.angles[size_t(angle_index)];
+	dJointID j = joints_[size_t(a.joint)];
+	if (!spec_.joints[size_t(a.joint)].universal) return dJointGetHingeAngleRate(j);
+	return a.axis == 0 ? dJointGetUniversalAngle1Rate(j) : dJointGetUniversalAngle2Rate(j);
+}
+
 void World::add_torques(const double* torques) {
 	for (size_t k = 0; k < spec_.joints.size(); k++) {
 		const JointSpec& j = spec_.joints[k];

@@ -50,6 +50,8 @@ public:
 
 	// The current angle of a degree of freedom, in radians.
 	double angle(int angle_index) const;
+	// How fast it turns, in radians per second.
+	double angle_rate(int angle_index) const;
 	// Adds one torque per degree of freedom (in CharacterSpec::angles order).
 	void add_torques(const double* torques);
 	void add_force(int body, const double* force);
