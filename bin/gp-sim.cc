@@ -5,6 +5,7 @@
 #include "gp/cli.hpp"
 #include "gp/score.hpp"
 #include "gp/sexpr.hpp"
+#include "problems/load.hpp"
 #include "sim/gait.hpp"
 #include "sim/trace.hpp"
 

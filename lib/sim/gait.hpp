@@ -6,7 +6,7 @@
 
 #include "gp/individual.hpp"
 #include "gp/problem.hpp"
-#include "sim/physics.hpp"
+#include "sim/character_problem.hpp"
 
 namespace sim {
 

@@ -10,7 +10,7 @@
 #include "gp/problem.hpp"
 #include "gp/program.hpp"
 #include "sim/gait.hpp"
-#include "sim/physics.hpp"
+#include "sim/character_problem.hpp"
 
 namespace {
 
