@@ -107,7 +107,7 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
     : problem_(problem),
       spec_(problem.character()),
       world_(problem.character(), problem.world_settings()),
-      tracker_(problem.character().fitness, positions_of(world_), rotations_of(world_)) {
+      tracker_(problem.character().fitness, positions_of(world_), rotations_of(world_), world_.touching_flags()) {
 	inputs_.assign(problem.input_names().size(), 0);
 	used_.assign(problem.input_names().size(), 0);
 	torques_.assign(spec_.angles.size(), 0);

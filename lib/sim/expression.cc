@@ -151,6 +151,11 @@ void ExprCompiler::emit(const Sexp& s, ExprContext ctx, Expr& p, int& depth) {
 		arity(s, 1, 1);
 		return push(p, depth, {Op::Tilt, 0, 0, body_of(s.items[1])}, 0);
 	}
+	if (h == "touches") {
+		need_signals(s, ctx);
+		arity(s, 1, 1);
+		return push(p, depth, {Op::Touches, 0, 0, body_of(s.items[1])}, 0);
+	}
 	if (h == "balance") return emit_balance(s, ctx, p, depth);
 	if (h == "inactive") return emit_inactive(s, ctx, p, depth);
 	if (h == "max-of" || h == "min-of" || h == "mean-of") return emit_reduction(s, ctx, p, depth);

@@ -4,7 +4,7 @@
 // (character.hpp) are written in it:
 //
 // body signals ((y pelvis), (dot pelvis z z), (distance a b), (tilt pelvis),
-// (balance x)), reductions over a test ((max-of e), (min-of e), (mean-of e)),
+// (balance x), (touches pelvis)), reductions over a test ((max-of e), (min-of e), (mean-of e)),
 // `steps`, `phi`, (config KEY), arithmetic, (map v pmax pmin outmax outmin),
 // comparisons and (let NAME EXPR) names.  See gp-character(5).
 #pragma once
@@ -23,10 +23,10 @@ namespace sim {
 // Resolves (config KEY); false when the key is unknown.
 using ConfigLookup = std::function<bool(const std::string& key, double& value)>;
 
-// An instruction's operation.  Pos, Dot, Distance, Tilt, Steps, Reduced and
-// Inactive read the simulation; the rest are numbers and operators.
+// An instruction's operation.  Pos, Dot, Distance, Tilt, Touches, Steps,
+// Reduced and Inactive read the simulation; the rest are numbers and operators.
 enum class Op : uint8_t {
-	Num, Phi, Steps, Pos, Dot, Distance, Tilt, Reduced, Inactive,
+	Num, Phi, Steps, Pos, Dot, Distance, Tilt, Touches, Reduced, Inactive,
 	Add, Sub, Mul, Div, Neg, Min, Max, Abs, Map, If, Less, Greater, And, Or, Not,
 };
 

@@ -121,8 +121,8 @@ static double tilt_degrees(const double* rotation) {
 }
 
 FitnessTracker::FitnessTracker(const FitnessSpec& spec, std::vector<const double*> positions,
-                               std::vector<const double*> rotations)
-    : spec_(spec), pos_(std::move(positions)), rot_(std::move(rotations)) {
+                               std::vector<const double*> rotations, const char* touching)
+    : spec_(spec), pos_(std::move(positions)), rot_(std::move(rotations)), touching_(touching) {
 	reduced_.assign(spec.reductions.size(), 0);
 	stack_.assign(size_t(std::max(spec.depth, 1)), 0);
 	anchor_.assign(3 * spec.inactive.size(), 0);
@@ -149,6 +149,7 @@ double FitnessTracker::run(const Expr& p) {
 			break;
 		}
 		case Op::Tilt: s[top++] = tilt_degrees(rot_[in.body]); break;
+		case Op::Touches: s[top++] = touching_ && touching_[in.body] ? 1 : 0; break;
 		case Op::Reduced: {
 			const Reduction& r = spec_.reductions[in.body];
 			s[top++] = r.kind == Reduction::Mean ? reduced_[in.body] / double(samples_) : reduced_[in.body];

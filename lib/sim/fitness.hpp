@@ -52,7 +52,10 @@ enum class Verdict { Go, Exit, Fail };
 // stay valid for the life of the world (ODE keeps them in place).
 class FitnessTracker {
 public:
-	FitnessTracker(const FitnessSpec& spec, std::vector<const double*> positions, std::vector<const double*> rotations);
+	// `touching`, when given, holds one flag per body: it touched the ground
+	// in the last step ((touches BODY) reads it; 0 without it).
+	FitnessTracker(const FitnessSpec& spec, std::vector<const double*> positions, std::vector<const double*> rotations,
+	               const char* touching = nullptr);
 	// Starts a test: clears the reductions and samples the starting state.
 	void start(double phi);
 	// Samples the state after a step; `steps` is how many steps are done.
@@ -68,6 +71,7 @@ private:
 
 	const FitnessSpec& spec_;
 	std::vector<const double*> pos_, rot_;
+	const char* touching_;
 	std::vector<double> reduced_, stack_;
 	std::vector<double> anchor_;   // 3 per inactive check
 	std::vector<long> since_;      // step the body last moved

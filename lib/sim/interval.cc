@@ -31,6 +31,7 @@ Interval range_of(const Expr& p, const ExprTables& f, long max_steps, double phi
 		case Op::Dot: st.push_back({-1, 1}); break;
 		case Op::Distance: st.push_back({0, kInf}); break;
 		case Op::Tilt: st.push_back({0, 180}); break;
+		case Op::Touches: st.push_back(boolean); break;
 		case Op::Reduced: st.push_back(range_of(f.reductions[in.body].arg, f, max_steps, phi)); break;
 		case Op::Inactive: st.push_back(boolean); break;
 		case Op::Add: { Interval b = pop(), a = pop(); st.push_back({a.lo + b.lo, a.hi + b.hi}); break; }

@@ -125,8 +125,6 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		geoms_.push_back(g);
 	}
 	touching_.assign(bodies_.size(), 0);
-	senses_contact_.assign(bodies_.size(), 0);
-	for (int b : spec_.contact_bodies) senses_contact_[size_t(b)] = 1;
 	// Joints take their zero angles from the poses at attachment.
 	reset();
 
@@ -263,10 +261,11 @@ void World::collide_pair(dGeomID a, dGeomID b) {
 	dContact contact[kMaxContacts];
 	int n = dCollide(a, b, kMaxContacts, &contact[0].geom, sizeof(dContact));
 	if (n == 0) return;
-	// Ground contact of a sensing body is what the contact sensor reports.
+	// Ground contact of every body, for (touches BODY) in fitness
+	// expressions; the contact sensor reads those of its bodies.
 	intptr_t ia = intptr_t(dGeomGetData(a)), ib = intptr_t(dGeomGetData(b));
-	if (ia == 0 && senses_contact_[size_t(ib - 1)]) touching_[size_t(ib - 1)] = 1;
-	if (ib == 0 && senses_contact_[size_t(ia - 1)]) touching_[size_t(ia - 1)] = 1;
+	if (ia == 0) touching_[size_t(ib - 1)] = 1;
+	if (ib == 0) touching_[size_t(ia - 1)] = 1;
 	for (int i = 0; i < n; i++) {
 		dSurfaceParameters& s = contact[i].surface;
 		s.mode = dContactSoftERP | dContactSoftCFM | (settings_.bounce > 0 ? dContactBounce : 0);

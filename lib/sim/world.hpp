@@ -56,7 +56,10 @@ public:
 	void add_torques(const double* torques);
 	void add_force(int body, const double* force);
 	// Whether the body touched the ground in the last step.
+	// Every body's ground contact is noted; the contact sensor offers only
+	// those of (contact ...).
 	bool touching(int body) const { return touching_[size_t(body)] != 0; }
+	const char* touching_flags() const { return touching_.data(); }
 	// False once the simulation has blown up: a non-finite or far-off body.
 	bool sane() const;
 
@@ -86,7 +89,7 @@ private:
 	std::vector<dBodyID> bodies_;
 	std::vector<dGeomID> geoms_;
 	std::vector<dJointID> joints_;
-	std::vector<char> touching_, senses_contact_;
+	std::vector<char> touching_;
 };
 
 }  // namespace sim

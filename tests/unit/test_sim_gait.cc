@@ -272,3 +272,37 @@ TEST(SimSymmetry, BadPairsAreErrors) {
 		EXPECT_THROW(load_text(t), gp::InputError) << bad;
 	}
 }
+
+// ---------------------------------------------------------------------------
+// Ground contact in fitness expressions
+
+TEST(SimTouches, ExitWhenTheTorsoTouchesTheGround) {
+	// The passive biped falls; with the touch exit it stops at the step its
+	// pelvis lands, not before.
+	std::string text = shipped_text("biped-walk");
+	text.replace(text.find("(exit (< (y pelvis) 5))"), 23, "(exit (touches pelvis))");
+	text.replace(text.find("(fail (< (dot pelvis z z) 0))"), 29, "");
+	gp::Config cfg = config_file("biped-walk");
+	auto p = load_text(text, cfg);
+	sim::CharacterEvaluator e(*p);
+	std::vector<bool> down;
+	std::vector<double> pelvis_y;
+	sim::StepObserver watch = [&](const sim::StepView& v) {
+		down.push_back(v.world.touching(0));
+		pelvis_y.push_back(v.world.position(0)[1]);
+	};
+	gp::Score s = e.run(with_trees(*p, {}), context(), nullptr, &watch);
+	ASSERT_LT(s.steps, 1000);
+	ASSERT_EQ(size_t(s.steps), down.size());
+	EXPECT_TRUE(down.back());  // it stopped at the first step the pelvis touched
+	for (size_t i = 0; i + 1 < down.size(); i++) EXPECT_FALSE(down[i]) << i;
+	EXPECT_LT(pelvis_y.back(), 1.5);  // lying on the ground (half its depth is 0.5)
+}
+
+TEST(SimTouches, ReadsZeroForABodyInTheAir) {
+	std::string text = pendulum("");
+	text.replace(text.find("(goal end (y arm))"), 18, "(goal end (max-of (touches arm)))");
+	auto p = load_text(text);
+	gp::Score s = p->make_evaluator()->evaluate(with_trees(*p, {}), context());
+	EXPECT_EQ(s.terms[0], 0);
+}
