@@ -90,4 +90,19 @@ sed 's/character BipedStats/character biped-feet/' tests/fixtures/thesis.cfg >"$
 check "the thesis config runs as a batch" test $? -eq 0 -a -s "$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/run-001/syntax/text/final.sx"
 check "with its tournament size and node limit" sh -c "grep -qx 'tournamentSize 12' '$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/data/config/text/run.cfg' && grep -qx 'nodeLimit 150' '$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/data/config/text/run.cfg'"
 
+# The gait census: gp-sim --gait measures a replay, bench/census a batch.
+"$B/gp-sim" -c "$wcfg" --gait "$W" >"$T/gait.txt"
+check "gp-sim --gait: a header and one line for the walker, upright all 1000 steps" \
+	awk 'NR == 1 && $1 == "id" && $12 == "walks" { h = 1 } NR == 2 && $3 == 1000 && $4 == "yes" { w = 1 } END { exit !(h && w && NR == 2) }' "$T/gait.txt"
+fails_with 2 "gait-height goes with --gait" "gp-sim: --gait-height alone is a usage error" \
+	"$B/gp-sim" -c "$wcfg" --gait-height 4 "$W"
+fails_with 1 "needs (feet A B)" "gp-sim --gait: a character without feet is an error" \
+	"$B/gp-sim" -c "$C" --gait "$T/one.sx"
+sh bench/census -n 2 -s 3 --population=8 --generations=1 --maxSteps=40 lab:census:evolution:biped-walk.batch-001 \
+	>"$T/census.out" 2>"$T/census.err"
+cen=$GP_DATA_ROOT/lab/census/evolution/biped-walk/batch-001/data/statistics/text/census.txt
+check "bench/census: seeds 3 and 4 judged, the totals and the budget in its table" \
+	awk '$1 == "3" || $1 == "4" { n++ } /^# total: [0-9]+ of 2 walk/ { t = 1 } /population 8 x generations 1 x maxSteps 40/ { b = 1 } END { exit !(n == 2 && t && b) }' "$cen"
+check "and prints the same table" cmp -s "$cen" "$T/census.out"
+
 done_testing

@@ -349,7 +349,7 @@ TEST(ConfigNodes, SwitchesAreKeptInFileOrder) {
 	EXPECT_EQ(c.node_switches()[2], std::make_pair(std::string("Sin"), true));
 	EXPECT_EQ(c.node_switches()[3].first, "Joint");
 	for (const char* n : {"Add", "Sub", "Mul", "Div", "Iflz", "Sin", "Cos", "Max", "Min", "Fmod", "Const", "Joint",
-	                      "Contact", "Balance", "Time", "Set", "Input"})
+	                      "Contact", "Balance", "Time", "Set", "Input", "Osc"})
 		EXPECT_TRUE(is_node_config_name(n)) << n;
 	EXPECT_FALSE(is_node_config_name("sin"));
 	EXPECT_FALSE(is_node_config_name("population"));
