@@ -105,4 +105,9 @@ check "bench/census: seeds 3 and 4 judged, the totals and the budget in its tabl
 	awk '$1 == "3" || $1 == "4" { n++ } /^# total: [0-9]+ of 2 walk/ { t = 1 } /population 8 x generations 1 x maxSteps 40/ { b = 1 } END { exit !(n == 2 && t && b) }' "$cen"
 check "and prints the same table" cmp -s "$cen" "$T/census.out"
 
+# The census's best with the means for walking replays as recorded.
+"$B/gp-sim" -c "$S/configs/biped-walk-servo.cfg" -s 4 --generations=10 --gait "$S/blends/walker-servo.sx" >"$T/servo-gait.txt"
+check "walker-servo.sx replays its census line on biped-walk-servo" \
+	grep -qx 'g10.i14 0.4640098872360119 1000 yes 6.156 0.869 1.152 -0.589 0 1 0 no' "$T/servo-gait.txt"
+
 done_testing
