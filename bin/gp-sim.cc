@@ -11,9 +11,12 @@
 
 static const char usage[] =
     "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--gait [--gait-height H]] [--KEY=VALUE ...] [FILE|-]\n"
-    "Scores every record and writes it back with (fitness X) and (terms ...).\n"
-    "--gait replays each record instead and writes a table of its measured gait:\n"
-    "  upright, rear-foot travel, sideways drift, steps of each foot (see gp-sim(1)).\n";
+    "Scores every record and writes it back with (fitness X), (terms ...) and\n"
+    "(steps N), with (failed 1) when it broke a hard constraint.\n"
+    "  --trace FILE    write the first record's motion, a frame a step, to FILE\n"
+    "  --gait          replay each record instead and write a table of its measured\n"
+    "                  gait: upright, rear-foot travel, drift, steps of each foot\n"
+    "  --gait-height H the main body's lowest upright height (default 3/4 of its start)\n";
 
 // --gait: one line per record of what its replay shows (sim/gait.hpp).
 static int gait_table(const gp::Cli& cli, const gp::Problem& problem, const std::vector<gp::Individual>& pop,
