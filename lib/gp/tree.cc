@@ -65,6 +65,10 @@ void NodeSet::add_set(const std::string& config_name, const std::string& symbol,
 	add(NodeKind{config_name, symbol, param, Op::Set, 1, index, true});
 }
 
+void NodeSet::add_oscillator(const std::string& config_name, const std::string& symbol, int index) {
+	add(NodeKind{config_name, symbol, "", Op::Osc, 2, index, false});
+}
+
 bool NodeSet::enable(const std::string& config_name, bool on) {
 	bool found = false;
 	for (NodeKind& k : kinds_)
@@ -261,6 +265,14 @@ Sexp NodeSet::to_sexp(const Tree& t) const {
 
 static inline double protected_div(double a, double b) { return std::fabs(b) < 1e-6 ? 1.0 : a / b; }
 static inline double protected_fmod(double a, double b) { return std::fabs(b) < 1e-6 ? a : std::fmod(a, b); }
+static const double kTwoPi = 6.283185307179586;
+// (osc PERIOD PHASE) at clock in[index] with phase offset in[index + 1]; in
+// this order of operations, which fold_constants spells out in plain nodes.
+static inline double oscillator(const double* in, uint16_t index, double period, double phase) {
+	double x = protected_div(in[index], period) + phase;
+	x = x + in[index + 1];
+	return std::sin(kTwoPi * x);
+}
 
 // Trees with side effects: in prefix order, first input first, Iflz running
 // only the branch it returns.  An explicit stack of the open functions stands
@@ -310,6 +322,7 @@ static double eval_ordered(const Tree& t, const double* in, double* act) {
 				case Op::Max: v = std::max(a, v); break;
 				case Op::Min: v = std::min(a, v); break;
 				case Op::Fmod: v = protected_fmod(a, v); break;
+				case Op::Osc: v = oscillator(in, f.n->index, a, v); break;
 				default: break;
 				}
 			}
@@ -334,7 +347,7 @@ static double eval_pure(const Tree& t, const double* in) {
 	const Node* const first = t.nodes.data();
 	const Node* n = first + t.size();
 	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
-	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set};
+	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc};
 #define NEXT                                     \
 	do {                                         \
 		if (n == first) return top;              \
@@ -360,6 +373,7 @@ k_max: top = std::max(top, *--sp); NEXT;
 k_min: top = std::min(top, *--sp); NEXT;
 k_fmod: top = protected_fmod(top, *--sp); NEXT;
 k_set: NEXT;  // never in a pure tree
+k_osc: top = oscillator(in, n->index, top, *--sp); NEXT;
 #undef NEXT
 }
 
@@ -404,6 +418,16 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 			case Op::Cos: for (size_t j = 0; j < m; j++) a[j] = std::cos(a[j]); break;
 			case Op::Iflz: for (size_t j = 0; j < m; j++) c[j] = a[j] < 0 ? b[j] : c[j]; sp -= 2 * B; break;
 			case Op::Set: break;
+			case Op::Osc: {
+				const double* clock = columns[nd->index] + base;
+				const double* offset = columns[nd->index + 1] + base;
+				for (size_t j = 0; j < m; j++) {
+					double row[2] = {clock[j], offset[j]};
+					b[j] = oscillator(row, 0, a[j], b[j]);
+				}
+				sp -= B;
+				break;
+			}
 			}
 		}
 		std::copy(stack.data(), stack.data() + m, out + base);
@@ -431,13 +455,19 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 	// subtree is input-free is one subtraction.
 	std::vector<uint32_t> variable(t.size() + 1, 0);
 	for (size_t k = 0; k < t.size(); k++)
-		variable[k + 1] = variable[k] + (t.nodes[k].op == Op::Input || t.nodes[k].op == Op::Set);
+		variable[k + 1] = variable[k] + (t.nodes[k].op == Op::Input || t.nodes[k].op == Op::Set || t.nodes[k].op == Op::Osc);
 	auto constant = [&](size_t i) { return variable[i + t.nodes[i].size] == variable[i]; };
 	std::vector<size_t> todo{0};
 	std::vector<size_t> children;
+	// A work item with this bit set is an input node to emit, not a subtree.
+	const size_t emit_input = size_t(1) << 62;
 	while (!todo.empty()) {
 		size_t i = todo.back();
 		todo.pop_back();
+		if (i & emit_input) {
+			out.push_back(Node{Op::Input, 0, uint16_t(i & ~emit_input), 1, 0});
+			continue;
+		}
 		const Node& n = t.nodes[i];
 		if (constant(i) && n.op != Op::Const) {
 			out.push_back(Node{Op::Const, 0, 0, 1, subtree_value(t, i)});
@@ -449,6 +479,22 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 				todo.push_back(subtree_value(t, c) < 0 ? a : b);
 				continue;
 			}
+		}
+		if (n.op == Op::Osc) {
+			// Spelled out in plain nodes, so compiled programs need no
+			// oscillator: (sin (* 2pi (+ (+ (/ clock PERIOD) PHASE) offset))).
+			size_t period = i + 1, phase = period + t.nodes[period].size;
+			out.push_back(Node{Op::Sin, 1, 0, 1, 0});
+			out.push_back(Node{Op::Mul, 2, 0, 1, 0});
+			out.push_back(Node{Op::Const, 0, 0, 1, kTwoPi});
+			out.push_back(Node{Op::Add, 2, 0, 1, 0});
+			out.push_back(Node{Op::Add, 2, 0, 1, 0});
+			out.push_back(Node{Op::Div, 2, 0, 1, 0});
+			out.push_back(Node{Op::Input, 0, n.index, 1, 0});
+			todo.push_back(emit_input | size_t(n.index + 1));
+			todo.push_back(phase);
+			todo.push_back(period);
+			continue;
 		}
 		out.push_back(n);
 		children.clear();
