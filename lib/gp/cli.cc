@@ -1,4 +1,5 @@
 #include "gp/cli.hpp"
+#include "gp/problem.hpp"
 
 #include <cerrno>
 #include <cstdio>
@@ -103,6 +104,13 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 		if (!config_path.empty()) cli.cfg.load(config_path);
 		for (const std::string& o : overrides) cli.cfg.set_override(o);
 		if (print_config) {
+			// A switch that may name a defined node is checked against the
+			// problem's node set before the config is passed on.
+			for (const auto& place : cli.cfg.switch_places())
+				if (!place.builtin) {
+					load_problem(cli.cfg);
+					break;
+				}
 			write_stdout(cli.cfg.dump());
 			return 0;
 		}

@@ -1,6 +1,7 @@
 #include "gp/config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -76,6 +77,10 @@ const KeyInfo keys[] = {
     number("constMean", "0"),
     number("constDeviation", "1", 0),
     {"sshloginfile", Type::String, ""},
+    // Node kinds of the user's (gp-nodes(7)): definition files and plug-ins,
+    // each a space-separated list of paths relative to the config.
+    {"nodes", Type::String, ""},
+    {"plugins", Type::String, ""},
     integer("parallelJobs", "0", 0, 1e6),
 };
 
@@ -164,6 +169,13 @@ bool parse_value(const KeyInfo& k, const std::string& v, std::string& why) {
 
 }  // namespace
 
+bool could_name_node(const std::string& name) {
+	if (name.empty() || find_key(name)) return false;
+	for (char c : name)
+		if (!(std::isalnum((unsigned char)c) || c == '_' || c == '-' || c == '.')) return false;
+	return std::isalpha((unsigned char)name[0]);
+}
+
 bool is_node_config_name(const std::string& name) {
 	for (const char* n : node_names)
 		if (name == n) return true;
@@ -192,9 +204,17 @@ void Config::set(const std::string& key, const std::string& value, const std::st
 		if (value != "0" && value != "1")
 			throw InputError(source, line, col, "node switch '" + key + "' takes 0 or 1, not '" + value + "'");
 		node_switches_.emplace_back(key, value == "1");
+		switch_places_.push_back(SwitchPlace{source, line, col, true});
 		return;
 	}
 	const KeyInfo* k = find_key(key);
+	if (!k && (value == "0" || value == "1") && could_name_node(key)) {
+		// Perhaps a defined node's switch ("clamp 0"): the problem's node
+		// set says when it is loaded (complete_node_set).
+		node_switches_.emplace_back(key, value == "1");
+		switch_places_.push_back(SwitchPlace{source, line, col, false});
+		return;
+	}
 	if (!k) throw InputError(source, line, col, "unknown key '" + key + "' (did you mean '" + nearest_key(key) + "'?)");
 	std::string why;
 	if (!parse_value(*k, value, why))
@@ -261,6 +281,21 @@ long Config::integer(const std::string& key) const { return long(number(key)); }
 
 bool Config::flag(const std::string& key) const { return str(key) == "1"; }
 
+std::vector<std::string> Config::paths(const std::string& key) const {
+	std::vector<std::string> out;
+	std::istringstream words(str(key));
+	for (std::string w; words >> w;) {
+		if (w[0] != '/') {
+			std::string joined = base_dir_ + "/" + w;
+			char* abs = realpath(joined.c_str(), nullptr);
+			if (abs) w = abs, free(abs);
+			else w = joined;
+		}
+		out.push_back(w);
+	}
+	return out;
+}
+
 std::string Config::dump() const {
 	std::string out;
 	for (const KeyInfo& k : keys) {
@@ -271,6 +306,12 @@ std::string Config::dump() const {
 		    (v.find('/') != std::string::npos || (v.size() > 3 && v.compare(v.size() - 3, 3, ".sx") == 0))) {
 			char* abs = realpath((base_dir_ + "/" + v).c_str(), nullptr);
 			if (abs) v = abs, free(abs);
+		}
+		// So are node files and plug-ins.
+		if (v.size() && (std::string(k.name) == "nodes" || std::string(k.name) == "plugins")) {
+			std::string all;
+			for (const std::string& p : paths(k.name)) all += (all.empty() ? "" : " ") + p;
+			v = all;
 		}
 		if (!v.empty()) out += std::string(k.name) + " " + v + "\n";
 	}

@@ -26,6 +26,17 @@ public:
 
 	// Node switches given as "Name 0" / "Name 1", in file order.
 	const std::vector<std::pair<std::string, bool>>& node_switches() const { return node_switches_; }
+	// Where each switch was given; `builtin` false for a name that may be a
+	// defined node's, checked when the problem is loaded.
+	struct SwitchPlace {
+		std::string source;
+		int line, col;
+		bool builtin;
+	};
+	const std::vector<SwitchPlace>& switch_places() const { return switch_places_; }
+	// The words of a list-of-paths key (nodes, plugins), each made absolute
+	// from the config's directory.
+	std::vector<std::string> paths(const std::string& key) const;
 	// The whole config in "key value" form, keys in a fixed order.
 	std::string dump() const;
 	// The directory of the loaded file, for paths relative to it.
@@ -37,11 +48,15 @@ public:
 private:
 	std::map<std::string, std::string> values_;
 	std::vector<std::pair<std::string, bool>> node_switches_;
+	std::vector<SwitchPlace> switch_places_;
 	std::string base_dir_ = ".";
 };
 
 // Node config names every problem may switch (used to accept "Sin 0" before
 // the problem is known).
 bool is_node_config_name(const std::string& name);
+// True for a name a defined node could have that is no config key: its
+// "name 0" line is kept as a switch for the problem to check.
+bool could_name_node(const std::string& name);
 
 }  // namespace gp

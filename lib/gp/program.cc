@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace gp {
 
@@ -17,16 +18,21 @@ namespace {
 	X(min, std::min(a, b))                                       \
 	X(fmod, std::fabs(b) < 1e-6 ? a : std::fmod(a, b))
 
-// Every binary function comes in five forms: both inputs on the stack, or
-// one of them a constant (k) or an input (i), first (f) or second (s).
+// Every binary function comes in seven forms: both inputs on the stack, or
+// one of them a constant (k), an input (i) or a local (l: a defined node's
+// argument), first (f) or second (s).
 enum Code : uint8_t {
 	push_const,
 	push_input,
+	push_local,
 	op_sin,
 	op_cos,
 	op_branch,  // pops a condition; jumps to target unless it is below 0
 	op_jump,
-#define GP_CODES(name, expr) op_##name, op_##name##_fk, op_##name##_fi, op_##name##_sk, op_##name##_si,
+	op_store,   // pops the top into local slot index
+	op_native,  // a plug-in's function of `target` stacked inputs
+#define GP_CODES(name, expr) \
+	op_##name, op_##name##_fk, op_##name##_fi, op_##name##_sk, op_##name##_si, op_##name##_fl, op_##name##_sl,
 	GP_BINARY(GP_CODES)
 #undef GP_CODES
 	code_count
@@ -45,7 +51,14 @@ Code binary_base(Op op) {
 	}
 }
 
-bool is_leaf(const Node& n) { return n.op == Op::Const || n.op == Op::Input; }
+bool is_leaf(const Node& n) { return n.op == Op::Const || n.op == Op::Input || n.op == Op::Local; }
+
+// The offset of a fused form from its function's base code.
+uint8_t fused(const Node& leaf, bool first) {
+	int form = leaf.op == Op::Const ? 1 : leaf.op == Op::Input ? 2 : 5;
+	if (!first) form += form == 5 ? 1 : 2;
+	return uint8_t(form);
+}
 
 Instruction leaf_instruction(uint8_t code, const Node& n) { return Instruction{code, n.index, 0, n.value}; }
 
@@ -55,6 +68,35 @@ size_t emit(const Tree& t, size_t i, std::vector<Instruction>& out) {
 	const Node& n = t.nodes[i];
 	if (n.op == Op::Const) return out.push_back(Instruction{push_const, 0, 0, n.value}), 1;
 	if (n.op == Op::Input) return out.push_back(Instruction{push_input, n.index}), 1;
+	if (n.op == Op::Local) return out.push_back(Instruction{push_local, n.index}), 1;
+	if (n.op == Op::Let) {
+		// (let BODY (store VALUE)): the value into its slot, then the body.
+		size_t store = i + 1 + t.nodes[i + 1].size;
+		size_t d1 = emit(t, store + 1, out);
+		out.push_back(Instruction{op_store, t.nodes[store].index});
+		size_t d2 = emit(t, i + 1, out);
+		return std::max(d1, d2);
+	}
+	if (n.op == Op::Store) {  // not under a let: keep the value too
+		size_t d = emit(t, i + 1, out);
+		out.push_back(Instruction{op_store, n.index});
+		out.push_back(Instruction{push_local, n.index});
+		return d;
+	}
+	if (n.op == Op::Native) {
+		// Inputs last to first, so the first is on top.
+		std::vector<size_t> at;
+		for (size_t c = i + 1, k = 0; k < n.arity; k++) at.push_back(c), c += t.nodes[c].size;
+		size_t d = 0;
+		for (size_t k = at.size(); k-- > 0;) d = std::max(d, emit(t, at[k], out) + (at.size() - 1 - k));
+		Instruction x{op_native, n.index, n.arity, n.value};
+		out.push_back(x);
+		return std::max<size_t>(d, 1);
+	}
+	if (n.op == Op::Call || n.op == Op::Arg) {  // not expanded: no value
+		out.push_back(Instruction{push_const, 0, 0, NAN});
+		return 1;
+	}
 	if (n.op == Op::Sin || n.op == Op::Cos) {
 		size_t d = emit(t, i + 1, out);
 		out.push_back(Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0});
@@ -79,12 +121,12 @@ size_t emit(const Tree& t, size_t i, std::vector<Instruction>& out) {
 	const Node &a = t.nodes[first], &b = t.nodes[second];
 	if (is_leaf(a)) {
 		size_t d = emit(t, second, out);
-		out.push_back(leaf_instruction(uint8_t(base + (a.op == Op::Const ? 1 : 2)), a));
+		out.push_back(leaf_instruction(uint8_t(base + fused(a, true)), a));
 		return d;
 	}
 	if (is_leaf(b)) {
 		size_t d = emit(t, first, out);
-		out.push_back(leaf_instruction(uint8_t(base + (b.op == Op::Const ? 3 : 4)), b));
+		out.push_back(leaf_instruction(uint8_t(base + fused(b, false)), b));
 		return d;
 	}
 	size_t d2 = emit(t, second, out), d1 = emit(t, first, out);
@@ -98,9 +140,12 @@ Program compile(const Tree& t) {
 	Program p;
 	p.tree = fold_constants(t);
 	p.pure = !p.tree.side_effects;
+	p.locals = p.tree.locals;
 	if (p.pure && !p.tree.nodes.empty()) p.depth = emit(p.tree, 0, p.code);
 	return p;
 }
+
+Program compile(const Tree& t, const NodeSet& set) { return compile(set.expand(t)); }
 
 double run(const Program& p, const double* in, double* actuators) {
 	if (!p.pure || p.code.empty()) return evaluate(p.tree, in, actuators);
@@ -109,14 +154,19 @@ double run(const Program& p, const double* in, double* actuators) {
 	std::vector<double> big;
 	double* sp = local;  // the stack below the top, which lives in a register
 	if (p.depth > small) big.resize(p.depth), sp = big.data();
+	double slots_small[16];
+	std::vector<double> slots_big;
+	double* loc = slots_small;
+	if (p.locals > 16) slots_big.resize(p.locals), loc = slots_big.data();
 	double top = 0;
 	const Instruction* const start = p.code.data();
 	const Instruction* ip = start;
 	const Instruction* const end = ip + p.code.size();
 	// Threaded dispatch (GCC's labels as values): one indirect jump each.
 	static void* const jump[code_count] = {
-	    &&l_push_const, &&l_push_input, &&l_sin, &&l_cos, &&l_branch, &&l_jump,
-#define GP_LABELS(name, expr) &&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si,
+	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin, &&l_cos, &&l_branch, &&l_jump, &&l_store, &&l_native,
+#define GP_LABELS(name, expr) \
+	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl,
 	    GP_BINARY(GP_LABELS)
 #undef GP_LABELS
 	};
@@ -128,6 +178,23 @@ double run(const Program& p, const double* in, double* actuators) {
 	goto* jump[ip->code];
 l_push_const: *sp++ = top, top = ip->value; NEXT;
 l_push_input: *sp++ = top, top = in[ip->index]; NEXT;
+l_push_local: *sp++ = top, top = loc[ip->index]; NEXT;
+l_store: loc[ip->index] = top, top = *--sp; NEXT;
+l_native: {
+	uint32_t k = ip->target;
+	double values[256];
+	if (k == 0) {
+		*sp++ = top;
+	} else {
+		values[0] = top;
+		for (uint32_t j = 1; j < k; j++) values[j] = sp[-ptrdiff_t(j)];
+		sp -= k - 1;
+	}
+	NativeFn fn;
+	std::memcpy(&fn, &ip->value, sizeof fn);
+	top = fn(values, values + ip->index);
+	NEXT;
+}
 l_sin: top = std::sin(top); NEXT;
 l_cos: top = std::cos(top); NEXT;
 #define JUMP                         \
@@ -148,7 +215,9 @@ l_jump: JUMP;
 	l_##name##_fk : { double a = ip->value, b = top; top = expr; NEXT; } \
 	l_##name##_fi : { double a = in[ip->index], b = top; top = expr; NEXT; } \
 	l_##name##_sk : { double a = top, b = ip->value; top = expr; NEXT; } \
-	l_##name##_si : { double a = top, b = in[ip->index]; top = expr; NEXT; }
+	l_##name##_si : { double a = top, b = in[ip->index]; top = expr; NEXT; } \
+	l_##name##_fl : { double a = loc[ip->index], b = top; top = expr; NEXT; } \
+	l_##name##_sl : { double a = top, b = loc[ip->index]; top = expr; NEXT; }
 	GP_BINARY(GP_HANDLERS)
 #undef GP_HANDLERS
 #undef JUMP

@@ -23,9 +23,13 @@ struct Program {
 	Tree tree;                      // trees with side effects run as trees
 	bool pure = true;
 	size_t depth = 0;               // stack slots needed
+	uint16_t locals = 0;            // local slots (defined nodes' arguments)
 };
 
+// Compiles an expanded tree (one with no defined nodes, see NodeSet::expand).
 Program compile(const Tree& t);
+// Expands the defined nodes of t, then compiles it.
+Program compile(const Tree& t, const NodeSet& set);
 double run(const Program& p, const double* inputs, double* actuators);
 
 }  // namespace gp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace gp {
 
@@ -20,9 +21,11 @@ void fix_sizes(Tree& t) {
 	// which sit on the stack in order.
 	std::vector<uint32_t> stack;
 	t.side_effects = false;
+	t.locals = 0;
 	for (size_t i = t.nodes.size(); i-- > 0;) {
 		Node& n = t.nodes[i];
 		t.side_effects |= n.op == Op::Set;
+		if (n.op == Op::Store && n.index >= t.locals) t.locals = uint16_t(n.index + 1);
 		uint32_t size = 1;
 		for (int k = 0; k < n.arity; k++) {
 			size += stack.back();
@@ -46,8 +49,14 @@ void NodeSet::add_standard() {
 
 void NodeSet::add(NodeKind k) {
 	size_t at = kinds_.size();
+	if (k.op == Op::Arg) {
+		auto& v = by_symbol_[k.symbol];
+		v.insert(v.begin(), at);
+		kinds_.push_back(std::move(k));
+		return;
+	}
 	if (k.op != Op::Const) by_symbol_[k.symbol].push_back(at);
-	std::vector<int>* slots = k.op == Op::Input ? &by_input_ : k.op == Op::Set ? &by_set_ : nullptr;
+	std::vector<int>* slots = k.op == Op::Input ? &by_input_ : k.op == Op::Set ? &by_set_ : k.op == Op::Call ? &by_call_ : nullptr;
 	if (slots) {
 		if (slots->size() <= size_t(k.index)) slots->resize(size_t(k.index) + 1, -1);
 		if ((*slots)[size_t(k.index)] < 0) (*slots)[size_t(k.index)] = int(at);
@@ -63,6 +72,24 @@ void NodeSet::add_input(const std::string& config_name, const std::string& symbo
 
 void NodeSet::add_set(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
 	add(NodeKind{config_name, symbol, param, Op::Set, 1, index, true});
+}
+
+void NodeSet::add_definition(Definition d) {
+	int index = int(defs_.size());
+	add(NodeKind{d.name, d.name, "", Op::Call, d.arity, index, true});
+	defs_.push_back(std::move(d));
+}
+
+void NodeSet::add_argument(const std::string& name, int index) {
+	add(NodeKind{name, name, "", Op::Arg, 0, index, true});
+}
+
+bool NodeSet::takes_param(std::string_view symbol) const {
+	auto it = by_symbol_.find(std::string(symbol));
+	if (it == by_symbol_.end()) return false;
+	for (size_t at : it->second)
+		if (!kinds_[at].param.empty()) return true;
+	return false;
 }
 
 bool NodeSet::enable(const std::string& config_name, bool on) {
@@ -114,8 +141,8 @@ Node NodeSet::make(const NodeKind& k, Rng& rng) const {
 
 const NodeKind* NodeSet::kind_of(const Node& n) const {
 	int at = -1;
-	if (n.op == Op::Input || n.op == Op::Set) {
-		const std::vector<int>& slots = n.op == Op::Input ? by_input_ : by_set_;
+	if (n.op == Op::Input || n.op == Op::Set || n.op == Op::Call) {
+		const std::vector<int>& slots = n.op == Op::Input ? by_input_ : n.op == Op::Set ? by_set_ : by_call_;
 		if (n.index < slots.size()) at = slots[n.index];
 	} else {
 		at = by_op_[size_t(n.op)];
@@ -259,7 +286,19 @@ Sexp NodeSet::to_sexp(const Tree& t) const {
 	return out;
 }
 
-static double eval_node(const Node*& p, const double* in, double* act) {
+static NativeFn native_of(const Node& n) {
+	NativeFn fn;
+	static_assert(sizeof fn == sizeof n.value, "a function pointer fits a node's value");
+	std::memcpy(&fn, &n.value, sizeof fn);
+	return fn;
+}
+
+static double call_native(const Node& n, const double* values) {
+	return native_of(n)(values, values + n.index);
+}
+
+static double eval_node(const Node*& p, const double* in, double* act, double* loc) {
+#define eval_node(p, in, act) eval_node(p, in, act, loc)
 	const Node& n = *p++;
 	switch (n.op) {
 	case Op::Const: return n.value;
@@ -294,8 +333,32 @@ static double eval_node(const Node*& p, const double* in, double* act) {
 		act[n.index] += v;
 		return v;
 	}
+	case Op::Let: {
+		// The store (second input) first, then the body that reads it.
+		const Node* body = p;
+		p += body->size;
+		eval_node(p, in, act);
+		const Node* end = p;
+		p = body;
+		double r = eval_node(p, in, act);
+		p = end;
+		return r;
+	}
+	case Op::Store: return loc[n.index] = eval_node(p, in, act);
+	case Op::Local: return loc[n.index];
+	case Op::Native: {
+		double values[256];
+		for (int k = 0; k < n.arity; k++) values[k] = eval_node(p, in, act);
+		return call_native(n, values);
+	}
+	case Op::Call:
+	case Op::Arg:
+		// Not in an expanded tree: skip the inputs.
+		p += n.size - 1;
+		return NAN;
 	}
 	return 0;
+#undef eval_node
 }
 
 static inline double protected_div(double a, double b) { return std::fabs(b) < 1e-6 ? 1.0 : a / b; }
@@ -311,13 +374,19 @@ static double eval_pure(const Tree& t, const double* in) {
 	std::vector<double> big;
 	double* stack = local;
 	if (t.size() > small) big.resize(t.size()), stack = big.data();
+	double slots_small[16];
+	std::vector<double> slots_big;
+	double* loc = slots_small;
+	if (t.locals > 16) slots_big.resize(t.locals), loc = slots_big.data();
 	// The top of the stack lives in a register; sp points past the rest.
 	double top = 0;
 	double* sp = stack;
 	const Node* const first = t.nodes.data();
 	const Node* n = first + t.size();
 	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
-	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set};
+	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set,
+	                             &&k_call,  &&k_call,  &&k_let, &&k_store, &&k_local, &&k_native};
+	static_assert(sizeof jump / sizeof jump[0] == kOpCount, "a label per op");
 #define NEXT                                     \
 	do {                                         \
 		if (n == first) return top;              \
@@ -343,6 +412,28 @@ k_max: top = std::max(top, *--sp); NEXT;
 k_min: top = std::min(top, *--sp); NEXT;
 k_fmod: top = protected_fmod(top, *--sp); NEXT;
 k_set: NEXT;  // never in a pure tree
+k_call: {       // never in an expanded tree
+	sp -= n->arity;
+	if (n->arity == 0) *sp++ = top;
+	top = NAN;
+	NEXT;
+}
+k_let: --sp; NEXT;  // the body's value on top; the stored value below it goes
+k_store: loc[n->index] = top; NEXT;
+k_local: *sp++ = top, top = loc[n->index]; NEXT;
+k_native: {
+	int k = n->arity;
+	double values[256];
+	if (k == 0) {
+		*sp++ = top;
+	} else {
+		values[0] = top;
+		for (int j = 1; j < k; j++) values[j] = sp[-j];
+		sp -= k - 1;
+	}
+	top = call_native(*n, values);
+	NEXT;
+}
 #undef NEXT
 }
 
@@ -350,7 +441,8 @@ double evaluate(const Tree& t, const double* inputs, double* actuators) {
 	if (t.nodes.empty()) return 0;
 	if (!t.side_effects) return eval_pure(t, inputs);
 	const Node* p = t.nodes.data();
-	return eval_node(p, inputs, actuators);
+	std::vector<double> loc(t.locals);
+	return eval_node(p, inputs, actuators, loc.data());
 }
 
 void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumns, size_t n, double* out) {
@@ -368,7 +460,7 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 	}
 	// Blocks of points, so each node's loop is short and vectorises.
 	constexpr size_t B = 32;
-	std::vector<double> stack(t.size() * B);
+	std::vector<double> stack(t.size() * B), loc(size_t(t.locals) * B);
 	for (size_t base = 0; base < n; base += B) {
 		size_t m = std::min(B, n - base);
 		double* sp = stack.data();
@@ -388,6 +480,32 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 			case Op::Cos: for (size_t j = 0; j < m; j++) a[j] = std::cos(a[j]); break;
 			case Op::Iflz: for (size_t j = 0; j < m; j++) c[j] = a[j] < 0 ? b[j] : c[j]; sp -= 2 * B; break;
 			case Op::Set: break;
+			case Op::Let: std::copy(a, a + m, b), sp -= B; break;
+			case Op::Store: std::copy(a, a + m, loc.data() + size_t(nd->index) * B); break;
+			case Op::Local: {
+				const double* l = loc.data() + size_t(nd->index) * B;
+				std::copy(l, l + m, sp), sp += B;
+				break;
+			}
+			case Op::Native: {
+				int k = nd->arity;
+				double* to = k ? sp - k * B : sp;
+				for (size_t j = 0; j < m; j++) {
+					double values[256];
+					for (int q = 0; q < k; q++) values[q] = sp[-(q + 1) * ptrdiff_t(B) + ptrdiff_t(j)];
+					to[j] = call_native(*nd, values);
+				}
+				sp = to + B;
+				break;
+			}
+			case Op::Call:
+			case Op::Arg: {
+				int k = nd->arity;
+				double* to = k ? sp - k * B : sp;
+				std::fill(to, to + m, NAN);
+				sp = to + B;
+				break;
+			}
 			}
 		}
 		std::copy(stack.data(), stack.data() + m, out + base);
@@ -403,8 +521,14 @@ namespace {
 // Appends the folded form of the subtree at i to out.
 void fold_into(const Tree& t, size_t i, std::vector<Node>& out) {
 	const Node& n = t.nodes[i];
-	bool constant = n.op != Op::Set;
-	for (size_t k = i; k < i + n.size && constant; k++) constant = t.nodes[k].op != Op::Input && t.nodes[k].op != Op::Set;
+	// Sensors, side effects, and the locals of defined nodes' arguments
+	// (written in one place, read in another) are not constants.
+	auto variable = [](const Node& x) {
+		return x.op == Op::Input || x.op == Op::Set || x.op == Op::Store || x.op == Op::Local || x.op == Op::Call ||
+		       x.op == Op::Arg;
+	};
+	bool constant = true;
+	for (size_t k = i; k < i + n.size && constant; k++) constant = !variable(t.nodes[k]);
 	if (constant && n.op != Op::Const) {
 		Tree sub;
 		sub.nodes.assign(t.nodes.begin() + i, t.nodes.begin() + i + n.size);
@@ -415,8 +539,7 @@ void fold_into(const Tree& t, size_t i, std::vector<Node>& out) {
 	if (n.op == Op::Iflz) {
 		size_t c = i + 1, a = c + t.nodes[c].size, b = a + t.nodes[a].size;
 		bool cond_constant = true;
-		for (size_t k = c; k < a && cond_constant; k++)
-			cond_constant = t.nodes[k].op != Op::Input && t.nodes[k].op != Op::Set;
+		for (size_t k = c; k < a && cond_constant; k++) cond_constant = !variable(t.nodes[k]);
 		if (cond_constant) {
 			Tree sub;
 			sub.nodes.assign(t.nodes.begin() + c, t.nodes.begin() + a);

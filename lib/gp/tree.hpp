@@ -11,7 +11,22 @@
 
 namespace gp {
 
-enum class Op : uint8_t { Const, Input, Add, Sub, Mul, Div, Iflz, Sin, Cos, Max, Min, Fmod, Set };
+enum class Op : uint8_t {
+	Const, Input, Add, Sub, Mul, Div, Iflz, Sin, Cos, Max, Min, Fmod, Set,
+	// A node kind defined as data or by a plug-in (gp-nodes(7)): `index`
+	// names the definition in its NodeSet.  Stored and bred as one node;
+	// NodeSet::expand() replaces it before evaluation.
+	Call,
+	// Only inside a definition's body: its argument number `index`.
+	Arg,
+	// Only in expanded trees.  (let BODY (store VALUE)) evaluates VALUE,
+	// keeps it in local slot `index` of the store, then evaluates BODY,
+	// which reads it back with Local nodes: an argument used more than once
+	// is computed once.  Native calls a plug-in's function (its pointer in
+	// `value`) on its children: `index` arguments, then the sensors it reads.
+	Let, Store, Local, Native,
+};
+constexpr int kOpCount = int(Op::Native) + 1;
 
 // One node.  `size` is the number of nodes in the subtree rooted here, so a
 // subtree is the range [i, i + size) and skipping it is one addition.
@@ -28,11 +43,12 @@ struct Tree {
 	// False when no node has a side effect (no Set node), so evaluation
 	// order cannot matter; fix_sizes() works it out.
 	bool side_effects = true;
+	uint16_t locals = 0;  // local slots its Store nodes use (expanded trees)
 	size_t size() const { return nodes.size(); }
 	bool operator==(const Tree& o) const;
 };
 
-// Recomputes every node's subtree size from the arities, and side_effects.
+// Recomputes every node's subtree size from the arities, side_effects and locals.
 void fix_sizes(Tree& t);
 
 // A kind of node the factory can make.  Functions are the arithmetic set;
@@ -49,6 +65,21 @@ struct NodeKind {
 	bool enabled = true;
 };
 
+// The function a plug-in node computes: its arguments, then the values of
+// the sensors it declared (share/include/gp/node-plugin.h).
+using NativeFn = double (*)(const double* args, const double* sensors);
+
+// A node kind of the user's (gp-nodes(7)): a body in the node set over its
+// arguments, or a plug-in's function.
+struct Definition {
+	std::string name;
+	int arity = 0;
+	Tree body;                // data: node set kinds, Arg nodes and earlier definitions
+	NativeFn fn = nullptr;    // plug-in
+	std::vector<int> sensors; // plug-in: sensor slots passed after the arguments
+	std::string origin;       // where it was defined, for messages
+};
+
 // The node factory: every kind a problem can use, and which are switched on.
 class NodeSet {
 public:
@@ -59,6 +90,24 @@ public:
 	void add_input(const std::string& config_name, const std::string& symbol, const std::string& param, int index);
 	// A side-effecting one-input node adding its input to actuators[index].
 	void add_set(const std::string& config_name, const std::string& symbol, const std::string& param, int index);
+	// A defined node kind, switched by its own name; its index is the
+	// definition's.  The caller has checked the name is free.
+	void add_definition(Definition d);
+	const std::vector<Definition>& definitions() const { return defs_; }
+	// The same tree with every defined node replaced by its body (or its
+	// plug-in call), arguments used more than once computed once: what
+	// evaluation and compilation run.  A tree with no defined node comes back as it is.
+	Tree expand(const Tree& t) const;
+	bool has_definitions() const { return !defs_.empty(); }
+	// The kind written "symbol" or "(symbol param ...)", or nullptr.
+	const NodeKind* find(std::string_view symbol, std::string_view param = {}) const {
+		return lookup(symbol, param, !param.empty());
+	}
+	// True when some kind of this symbol takes a parameter ("joint").
+	bool takes_param(std::string_view symbol) const;
+	// A scope for a definition's body: its arguments as Arg terminals, found
+	// before any other kind of the same symbol.
+	void add_argument(const std::string& name, int index);
 	// Switches every kind with this config name on or off; false when no kind has it.
 	bool enable(const std::string& config_name, bool on);
 	bool has_config_name(const std::string& config_name) const;
@@ -91,11 +140,14 @@ private:
 	// Indexes into kinds_, so reading and writing large streams does not
 	// scan the kinds for every node.
 	std::unordered_map<std::string, std::vector<size_t>> by_symbol_;
-	std::vector<int> by_op_ = std::vector<int>(16, -1);       // functions and Const
+	std::vector<int> by_op_ = std::vector<int>(kOpCount, -1); // functions and Const
+	std::vector<int> by_call_;                                // by definition
+	std::vector<Definition> defs_;
 	std::vector<int> by_input_, by_set_;                      // by sensor / actuator slot
 };
 
-// Evaluates a tree.  Iflz evaluates only the branch it returns; Set nodes
+// Evaluates a tree (an expanded one, when it has defined nodes: see
+// NodeSet::expand; a Call left in gives NaN).  Iflz evaluates only the branch it returns; Set nodes
 // add their input to actuators[index].  Protected Div returns 1 when the
 // denominator is within 1e-6 of zero; protected Fmod returns its first input.
 //
