@@ -311,9 +311,9 @@ void load_node_plugin(NodeSet& set, const std::string& path) {
 		std::string which = "node plug-in kind " + std::to_string(i + 1);
 		if (!valid_name(name)) throw fail(which + ": bad name '" + name + "'");
 		which = "node plug-in kind '" + name + "'";
+		if (std::find(seen.begin(), seen.end(), name) != seen.end()) throw fail(which + " is registered twice");
 		std::string why = name_taken(set, name);
 		if (!why.empty()) throw fail(which + " clashes with a name that " + why);
-		if (std::find(seen.begin(), seen.end(), name) != seen.end()) throw fail(which + " is registered twice");
 		if (k.arity < 0 || k.arity > kMaxDefinedArity)
 			throw fail(which + " takes " + std::to_string(k.arity) + " inputs; from 0 to " +
 			           std::to_string(kMaxDefinedArity));

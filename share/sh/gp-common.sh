@@ -21,6 +21,33 @@ usage_error() {
 	exit 2
 }
 
+# own_nodes CFG DIR: copies the node files and plug-ins a resolved config
+# names (gp-nodes(7)) into DIR, each under a name made of its content
+# (nodes-SUM.sx; plugin-SUM.so, stripped of its debugging symbols), and
+# prints CFG naming the copies relatively, so a resume or a replay loads
+# the same definitions and the same code whatever becomes of the originals.
+own_nodes() {
+	_nodes= _plugins=
+	for _f in $(awk '$1 == "nodes" { $1 = ""; v = $0 } END { print v }' "$1"); do
+		[ -f "$_f" ] || die "no node file $_f"
+		_s=$(sha256sum <"$_f" | cut -c1-16) || die "cannot read $_f"
+		cp "$_f" "$2/nodes-$_s.sx" || die "cannot copy $_f into $2"
+		_nodes="$_nodes nodes-$_s.sx"
+	done
+	for _f in $(awk '$1 == "plugins" { $1 = ""; v = $0 } END { print v }' "$1"); do
+		[ -f "$_f" ] || die "no node plug-in $_f"
+		strip --strip-debug -o "$2/plugin.tmp" "$_f" 2>/dev/null || cp "$_f" "$2/plugin.tmp" ||
+			die "cannot copy $_f into $2"
+		_s=$(sha256sum <"$2/plugin.tmp" | cut -c1-16) || die "cannot read $2/plugin.tmp"
+		mv -f "$2/plugin.tmp" "$2/plugin-$_s.so" || die "cannot copy $_f into $2"
+		_plugins="$_plugins plugin-$_s.so"
+	done
+	awk -v nodes="${_nodes# }" -v plugins="${_plugins# }" '
+		$1 == "nodes" { print "nodes " nodes; next }
+		$1 == "plugins" { print "plugins " plugins; next }
+		{ print }' "$1" || die "cannot rewrite $1"
+}
+
 # data_root: the data root directory; without HOME (cron, bare CI
 # runners) the account's home directory from the password database.
 data_root() {

@@ -13,6 +13,8 @@
 #ifndef GP_NODE_PLUGIN_H
 #define GP_NODE_PLUGIN_H
 
+#include <stddef.h> /* NULL, for sensor lists */
+
 /* The version of this interface.  A plug-in reports the version it was
  * built with; the toolkit refuses any other. */
 #define GP_NODE_ABI 1
