@@ -2,12 +2,15 @@
 //   eval       node evaluations per second of compiled trees
 //   breed N    selection + breeding seconds per generation at population N
 //   quartic S  one in-process quartic run with seed S: solved?, seconds
+//   defined    compiled trees with defined nodes against the same trees
+//              with every body written out by hand
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "gp/evolve.hpp"
+#include "gp/nodes.hpp"
 #include "gp/ops.hpp"
 #include "gp/program.hpp"
 #include "gp/score.hpp"
@@ -73,6 +76,101 @@ static int bench_eval() {
 	return 0;
 }
 
+// t with each defined node written out by hand: its body, every use of an
+// argument replaced by a copy of that argument's subtree.
+static void by_hand(const gp::NodeSet& set, const gp::Tree& t, size_t i, std::vector<gp::Node>& out,
+                    const std::vector<std::vector<gp::Node>>* args, size_t& budget) {
+	if (budget == 0) return;  // too large by hand: left out
+	budget--;
+	const gp::Node& n = t.nodes[i];
+	if (n.op == gp::Op::Arg) {
+		if (out.size() + (*args)[n.index].size() > 2000) {
+			budget = 0;
+			return;
+		}
+		out.insert(out.end(), (*args)[n.index].begin(), (*args)[n.index].end());
+		return;
+	}
+	std::vector<std::vector<gp::Node>> given;
+	size_t c = i + 1;
+	for (int k = 0; k < n.arity; k++) {
+		given.emplace_back();
+		by_hand(set, t, c, given.back(), args, budget);
+		c += t.nodes[c].size;
+	}
+	if (n.op == gp::Op::Call) return by_hand(set, set.definitions()[n.index].body, 0, out, &given, budget);
+	out.push_back(n);
+	for (const auto& g : given) out.insert(out.end(), g.begin(), g.end());
+}
+
+static int bench_defined() {
+	gp::Config cfg = quartic_config();
+	cfg.set_override("Iflz=0");
+	cfg.set_override("nodes=" + gp::share_dir() + "/nodes/shaping.sx");
+	auto problem = gp::load_problem(cfg);
+	const gp::NodeSet& set = problem->nodes();
+	// Two kinds of tree: defined nodes whose arguments are leaves (the
+	// program is the hand-written one), put in place of terminals of trees
+	// of the built-in nodes; and trees grown with every kind, any arguments.
+	gp::NodeSet builtin = set;
+	for (const gp::Definition& d : set.definitions()) builtin.enable(d.name, false);
+	for (int leaves_only = 1; leaves_only >= 0; leaves_only--) {
+		std::vector<gp::Program> defined, hand;
+		size_t hand_nodes = 0, calls = 0;
+		for (int i = 0, tried = 0; i < 200; i++) {
+			gp::Rng rng(2, 1, std::to_string(tried++), "bench");
+			gp::Tree t;
+			if (leaves_only) {
+				gp::Tree base = gp::full_tree(builtin, rng, 60);
+				for (const gp::Node& n : base.nodes) {
+					if (n.arity > 0 || !rng.chance(0.3)) {
+						t.nodes.push_back(n);
+						continue;
+					}
+					size_t d = rng.below(set.definitions().size());
+					int arity = set.definitions()[d].arity;
+					t.nodes.push_back(gp::Node{gp::Op::Call, uint8_t(arity), uint16_t(d), 1, 0});
+					for (int a = 0; a < arity; a++)
+						t.nodes.push_back(a == 0 ? n : gp::Node{gp::Op::Const, 0, 0, 1, rng.normal(0, 1)});
+				}
+				gp::fix_sizes(t);
+			} else {
+				t = gp::grow_tree(set, rng, 40);
+			}
+			gp::Tree h;
+			size_t budget = 20000;
+			by_hand(set, t, 0, h.nodes, nullptr, budget);
+			// Nested defined nodes written out by hand can grow without
+			// bound (a cube of a cube ...): such trees are left out.
+			if ((budget == 0 || h.size() > 1000) && tried < 100000) {
+				i--;
+				continue;
+			}
+			for (const gp::Node& n : t.nodes) calls += n.op == gp::Op::Call;
+			gp::fix_sizes(h);
+			hand_nodes += h.size();
+			defined.push_back(gp::compile(t, set));
+			hand.push_back(gp::compile(h));
+		}
+		// Alternating rounds, so both see the same machine load.
+		double x[1] = {0.3}, sink = 0, t_defined = 0, t_hand = 0;
+		for (int round = 0; round < 40; round++)
+			for (int which = 0; which < 2; which++) {
+				const auto& ps = which ? hand : defined;
+				auto t0 = Clock::now();
+				for (int r = 0; r < 25; r++)
+					for (const auto& p : ps) sink += gp::run(p, x, nullptr), x[0] += 1e-9;
+				(which ? t_hand : t_defined) += seconds_since(t0);
+			}
+		std::printf("defined\t%s: defined/hand-written time %.2f (aim <= 1.00; %zu defined nodes, %.1f-node "
+		            "trees by hand, sink %g)\n",
+		            leaves_only ? "leaf arguments" : "any arguments", t_defined / t_hand, calls,
+		            double(hand_nodes) / double(hand.size()), sink != 0 ? 1.0 : 0.0);
+		std::fflush(stdout);
+	}
+	return 0;
+}
+
 static int bench_breed(long n) {
 	gp::Config cfg = quartic_config();
 	cfg.set_override("population=" + std::to_string(n));
@@ -117,12 +215,13 @@ int main(int argc, char** argv) {
 	std::string what = argc > 1 ? argv[1] : "";
 	try {
 		if (what == "eval") return bench_eval();
+		if (what == "defined") return bench_defined();
 		if (what == "breed" && argc > 2) return bench_breed(std::atol(argv[2]));
 		if (what == "quartic" && argc > 2) return bench_quartic(std::strtoull(argv[2], nullptr, 10));
 	} catch (const std::exception& e) {
 		std::fprintf(stderr, "gp_bench: %s\n", e.what());
 		return 1;
 	}
-	std::fprintf(stderr, "usage: gp_bench eval | breed N | quartic SEED\n");
+	std::fprintf(stderr, "usage: gp_bench eval | defined | breed N | quartic SEED\n");
 	return 2;
 }
