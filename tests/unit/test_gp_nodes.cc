@@ -10,7 +10,7 @@
 #include "gp/config.hpp"
 #include "gp/nodes.hpp"
 #include "gp/ops.hpp"
-#include "gp/problem.hpp"
+#include "problems/load.hpp"
 #include "gp/program.hpp"
 #include "gp/tree.hpp"
 #include "gp_fixture.hpp"
