@@ -57,9 +57,9 @@ check "generation 1 uses the plug-in's nodes" grep -q '(wave \|(softsign ' "$T/w
 "$B/gp-sim" -c "$C" -j 2 --maxSteps=150 "$T/w.sx" >"$T/w2.sx"
 check "a physics character scores with the plug-in" test "$(grep -c '(fitness ' "$T/w1.sx")" -eq 24
 check "plug-in scores: -j 1 and -j 2 give the same bytes" cmp -s "$T/w1.sx" "$T/w2.sx"
-echo '(ind (id a) (gen 1) (ctl (shoulder.l (* 40 (wave 50))) (shoulder.r (* 40 (wave 50))) (elbow.l (* -30 (wave 25))) (elbow.r (* -30 (wave 25)))))' >"$T/wave-rec.sx"
+echo '(ind (id a) (gen 1) (ctl (shoulder.l.y (* 100 (wave 50))) (shoulder.l.z 20) (shoulder.r.y (* 100 (wave 50))) (shoulder.r.z 20) (elbow.l (* -60 (wave 25))) (elbow.r (* -60 (wave 25)))))' >"$T/wave-rec.sx"
 "$B/gp-sim" -c "$C" --maxSteps=300 "$T/wave-rec.sx" >"$T/wr1.sx"
-echo '(ind (id a) (gen 1) (ctl (shoulder.l 0) (shoulder.r 0) (elbow.l 0) (elbow.r 0)))' | "$B/gp-sim" -c "$C" --maxSteps=300 >"$T/still.sx"
+echo '(ind (id a) (gen 1) (ctl (shoulder.l.y 0) (shoulder.l.z 20) (shoulder.r.y 0) (shoulder.r.z 20) (elbow.l 0) (elbow.r 0)))' | "$B/gp-sim" -c "$C" --maxSteps=300 >"$T/still.sx"
 check "the oscillator moves the creature" sh -c "! cmp -s '$T/wr1.sx' '$T/still.sx' && ! grep -q '(fitness -2)' '$T/wr1.sx'"
 
 # A run copies the plug-in into itself; a resume and a replay load the copy.
