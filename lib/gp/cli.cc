@@ -6,6 +6,8 @@
 #include <cstring>
 #include <unistd.h>
 
+#include "gp/problem.hpp"
+
 namespace gp {
 
 static long to_long(const std::string& opt, const std::string& v) {
@@ -34,6 +36,18 @@ static std::string printable(const std::string& text) {
 	return out;
 }
 
+// The options every tool reads, listed after its own in --help.
+static const char common_help[] =
+    "  -c CFG          config file, or a shipped config's name (quartic, creature ...)\n"
+    "  -s SEED         the run seed (the config's seed key)\n"
+    "  -g GEN          the generation (phi's g, and the ids of new records)\n"
+    "  -j N            threads for scoring\n"
+    "  -v              progress on stderr\n"
+    "  --print-config  print the resolved config, every key, and exit\n"
+    "  --KEY=VALUE     set a config key (see gp-config(5))\n"
+    "  -h, --help      this help\n"
+    "  --version       the toolkit's version\n";
+
 bool Cli::show_progress() const { return verbose || isatty(2); }
 
 void write_stdout(const std::string& s) {
@@ -56,7 +70,7 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 				return argv[++i];
 			};
 			if (a == "-h" || a == "--help") {
-				std::printf("%s", usage);
+				std::printf("%s%s", usage, common_help);
 				return 0;
 			}
 			if (a == "--version") {
@@ -103,7 +117,7 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 				cli.args.push_back(a);
 			}
 		}
-		if (!config_path.empty()) cli.cfg.load(config_path);
+		if (!config_path.empty()) cli.cfg.load(find_config(config_path));
 		for (const std::string& o : overrides) cli.cfg.set_override(o);
 		if (print_config) {
 			// A switch that may name a defined node is checked against the
