@@ -92,6 +92,10 @@ bool NodeSet::takes_param(std::string_view symbol) const {
 	return false;
 }
 
+void NodeSet::add_oscillator(const std::string& config_name, const std::string& symbol, int index) {
+	add(NodeKind{config_name, symbol, "", Op::Osc, 2, index, false});
+}
+
 bool NodeSet::enable(const std::string& config_name, bool on) {
 	bool found = false;
 	for (NodeKind& k : kinds_)
@@ -299,6 +303,14 @@ static double call_native(const Node& n, const double* values) {
 
 static inline double protected_div(double a, double b) { return std::fabs(b) < 1e-6 ? 1.0 : a / b; }
 static inline double protected_fmod(double a, double b) { return std::fabs(b) < 1e-6 ? a : std::fmod(a, b); }
+static const double kTwoPi = 6.283185307179586;
+// (osc PERIOD PHASE) at clock in[index] with phase offset in[index + 1]; in
+// this order of operations, which fold_constants spells out in plain nodes.
+static inline double oscillator(const double* in, uint16_t index, double period, double phase) {
+	double x = protected_div(in[index], period) + phase;
+	x = x + in[index + 1];
+	return std::sin(kTwoPi * x);
+}
 
 // Trees with side effects: in prefix order, first input first, Iflz running
 // only the branch it returns.  An explicit stack of the open functions stands
@@ -371,6 +383,7 @@ static double eval_ordered(const Tree& t, const double* in, double* act, double*
 				case Op::Max: v = std::max(a, v); break;
 				case Op::Min: v = std::min(a, v); break;
 				case Op::Fmod: v = protected_fmod(a, v); break;
+				case Op::Osc: v = oscillator(in, f.n->index, a, v); break;
 				default: break;
 				}
 			}
@@ -399,7 +412,7 @@ static double eval_pure(const Tree& t, const double* in) {
 	const Node* const first = t.nodes.data();
 	const Node* n = first + t.size();
 	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
-	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set,
+	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc,
 	                             &&k_call,  &&k_call,  &&k_let, &&k_store, &&k_local, &&k_native};
 	static_assert(sizeof jump / sizeof jump[0] == kOpCount, "a label per op");
 #define NEXT                                     \
@@ -449,6 +462,7 @@ k_native: {
 	top = call_native(*n, values);
 	NEXT;
 }
+k_osc: top = oscillator(in, n->index, top, *--sp); NEXT;
 #undef NEXT
 }
 
@@ -520,6 +534,16 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 				sp = to + B;
 				break;
 			}
+			case Op::Osc: {
+				const double* clock = columns[nd->index] + base;
+				const double* offset = columns[nd->index + 1] + base;
+				for (size_t j = 0; j < m; j++) {
+					double row[2] = {clock[j], offset[j]};
+					b[j] = oscillator(row, 0, a[j], b[j]);
+				}
+				sp -= B;
+				break;
+			}
 			}
 		}
 		std::copy(stack.data(), stack.data() + m, out + base);
@@ -535,8 +559,8 @@ namespace {
 // Sensors, side effects, and the locals of defined nodes' arguments
 // (written in one place, read in another) are not constants.
 bool is_variable(const Node& x) {
-	return x.op == Op::Input || x.op == Op::Set || x.op == Op::Store || x.op == Op::Local || x.op == Op::Call ||
-	       x.op == Op::Arg;
+	return x.op == Op::Input || x.op == Op::Set || x.op == Op::Osc || x.op == Op::Store || x.op == Op::Local ||
+	       x.op == Op::Call || x.op == Op::Arg;
 }
 
 // The value of the input-free subtree at i.
@@ -558,9 +582,15 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 	auto constant = [&](size_t i) { return variable[i + t.nodes[i].size] == variable[i]; };
 	std::vector<size_t> todo{0};
 	std::vector<size_t> children;
+	// A work item with this bit set is an input node to emit, not a subtree.
+	const size_t emit_input = size_t(1) << 62;
 	while (!todo.empty()) {
 		size_t i = todo.back();
 		todo.pop_back();
+		if (i & emit_input) {
+			out.push_back(Node{Op::Input, 0, uint16_t(i & ~emit_input), 1, 0});
+			continue;
+		}
 		const Node& n = t.nodes[i];
 		if (constant(i) && n.op != Op::Const) {
 			out.push_back(Node{Op::Const, 0, 0, 1, subtree_value(t, i)});
@@ -572,6 +602,22 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 				todo.push_back(subtree_value(t, c) < 0 ? a : b);
 				continue;
 			}
+		}
+		if (n.op == Op::Osc) {
+			// Spelled out in plain nodes, so compiled programs need no
+			// oscillator: (sin (* 2pi (+ (+ (/ clock PERIOD) PHASE) offset))).
+			size_t period = i + 1, phase = period + t.nodes[period].size;
+			out.push_back(Node{Op::Sin, 1, 0, 1, 0});
+			out.push_back(Node{Op::Mul, 2, 0, 1, 0});
+			out.push_back(Node{Op::Const, 0, 0, 1, kTwoPi});
+			out.push_back(Node{Op::Add, 2, 0, 1, 0});
+			out.push_back(Node{Op::Add, 2, 0, 1, 0});
+			out.push_back(Node{Op::Div, 2, 0, 1, 0});
+			out.push_back(Node{Op::Input, 0, n.index, 1, 0});
+			todo.push_back(emit_input | size_t(n.index + 1));
+			todo.push_back(phase);
+			todo.push_back(period);
+			continue;
 		}
 		out.push_back(n);
 		children.clear();

@@ -12,7 +12,7 @@
 namespace gp {
 
 enum class Op : uint8_t {
-	Const, Input, Add, Sub, Mul, Div, Iflz, Sin, Cos, Max, Min, Fmod, Set,
+	Const, Input, Add, Sub, Mul, Div, Iflz, Sin, Cos, Max, Min, Fmod, Set, Osc,
 	// A node kind defined as data or by a plug-in (gp-nodes(7)): `index`
 	// names the definition in its NodeSet.  Stored and bred as one node;
 	// NodeSet::expand() replaces it before evaluation.
@@ -33,7 +33,7 @@ constexpr int kOpCount = int(Op::Native) + 1;
 struct Node {
 	Op op;
 	uint8_t arity;
-	uint16_t index;  // Input: sensor slot; Set: actuator slot
+	uint16_t index;  // Input: sensor slot; Set: actuator slot; Osc: its clock's slot
 	uint32_t size;
 	double value;  // Const
 };
@@ -108,6 +108,11 @@ public:
 	// A scope for a definition's body: its arguments as Arg terminals, found
 	// before any other kind of the same symbol.
 	void add_argument(const std::string& name, int index);
+	// An oscillator (osc PERIOD PHASE): sin(2 pi (clock / PERIOD + PHASE +
+	// offset)), where clock is inputs[index] (seconds) and offset
+	// inputs[index + 1] (a fraction of the period); protected like Div
+	// (clock / PERIOD is 1 when |PERIOD| < 1e-6).  Off until switched on.
+	void add_oscillator(const std::string& config_name, const std::string& symbol, int index);
 	// Switches every kind with this config name on or off; false when no kind has it.
 	bool enable(const std::string& config_name, bool on);
 	bool has_config_name(const std::string& config_name) const;

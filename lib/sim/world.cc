@@ -51,7 +51,15 @@ static void log_ode(const char* kind, int num, const char* msg, va_list ap) {
 	vsnprintf(text, sizeof text, msg, ap);
 	std::fprintf(stderr, "%s: ode: %s%s\n", program_invocation_short_name, kind, text);
 }
-static void ode_message(int num, const char* msg, va_list ap) { log_ode("", num, msg, ap); }
+// ODE reports a contact problem its solver could not solve exactly as
+// "LCP internal error" and carries on with an approximate solution; each one
+// is counted for the thread (ode_lcp_messages) so a replay can tell.
+static thread_local long lcp_messages = 0;
+long ode_lcp_messages() { return lcp_messages; }
+static void ode_message(int num, const char* msg, va_list ap) {
+	if (num == d_ERR_LCP) lcp_messages++;
+	log_ode("", num, msg, ap);
+}
 // ODE aborts the process after an internal error, which a degenerate world
 // (constraint force mixing of 0, a vanishing step) can provoke mid-step with
 // no way back into a consistent world: stop here instead, with status 1
@@ -117,8 +125,6 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		geoms_.push_back(g);
 	}
 	touching_.assign(bodies_.size(), 0);
-	senses_contact_.assign(bodies_.size(), 0);
-	for (int b : spec_.contact_bodies) senses_contact_[size_t(b)] = 1;
 	// Joints take their zero angles from the poses at attachment.
 	reset();
 
@@ -255,10 +261,11 @@ void World::collide_pair(dGeomID a, dGeomID b) {
 	dContact contact[kMaxContacts];
 	int n = dCollide(a, b, kMaxContacts, &contact[0].geom, sizeof(dContact));
 	if (n == 0) return;
-	// Ground contact of a sensing body is what the contact sensor reports.
+	// Ground contact of every body, for (touches BODY) in fitness
+	// expressions; the contact sensor reads those of its bodies.
 	intptr_t ia = intptr_t(dGeomGetData(a)), ib = intptr_t(dGeomGetData(b));
-	if (ia == 0 && senses_contact_[size_t(ib - 1)]) touching_[size_t(ib - 1)] = 1;
-	if (ib == 0 && senses_contact_[size_t(ia - 1)]) touching_[size_t(ia - 1)] = 1;
+	if (ia == 0) touching_[size_t(ib - 1)] = 1;
+	if (ib == 0) touching_[size_t(ia - 1)] = 1;
 	for (int i = 0; i < n; i++) {
 		dSurfaceParameters& s = contact[i].surface;
 		s.mode = dContactSoftERP | dContactSoftCFM | (settings_.bounce > 0 ? dContactBounce : 0);
@@ -285,6 +292,13 @@ double World::angle(int angle_index) const {
 	dJointID j = joints_[size_t(a.joint)];
 	if (!spec_.joints[size_t(a.joint)].universal) return dJointGetHingeAngle(j);
 	return a.axis == 0 ? dJointGetUniversalAngle1(j) : dJointGetUniversalAngle2(j);
+}
+
+double World::angle_rate(int angle_index) const {
+	const AngleSpec& a = spec_.angles[size_t(angle_index)];
+	dJointID j = joints_[size_t(a.joint)];
+	if (!spec_.joints[size_t(a.joint)].universal) return dJointGetHingeAngleRate(j);
+	return a.axis == 0 ? dJointGetUniversalAngle1Rate(j) : dJointGetUniversalAngle2Rate(j);
 }
 
 void World::add_torques(const double* torques) {
