@@ -1,4 +1,5 @@
 #include "gp/cli.hpp"
+#include "problems/load.hpp"  // --print-config checks switches of defined nodes
 
 #include <cerrno>
 #include <cstdio>
@@ -129,6 +130,13 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 		for (const std::string& o : overrides) cli.cfg.set_override(o);
 		cli.cfg.check();
 		if (print_config) {
+			// A switch that may name a defined node is checked against the
+			// problem's node set before the config is passed on.
+			for (const auto& place : cli.cfg.switch_places())
+				if (!place.builtin) {
+					load_problem(cli.cfg);
+					break;
+				}
 			write_stdout(cli.cfg.dump());
 			return 0;
 		}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace gp {
 
@@ -20,9 +21,11 @@ void fix_sizes(Tree& t) {
 	// which sit on the stack in order.
 	std::vector<uint32_t> stack;
 	t.side_effects = false;
+	t.locals = 0;
 	for (size_t i = t.nodes.size(); i-- > 0;) {
 		Node& n = t.nodes[i];
 		t.side_effects |= n.op == Op::Set;
+		if (n.op == Op::Store && n.index >= t.locals) t.locals = uint16_t(n.index + 1);
 		uint32_t size = 1;
 		for (int k = 0; k < n.arity; k++) {
 			size += stack.back();
@@ -46,8 +49,14 @@ void NodeSet::add_standard() {
 
 void NodeSet::add(NodeKind k) {
 	size_t at = kinds_.size();
+	if (k.op == Op::Arg) {
+		auto& v = by_symbol_[k.symbol];
+		v.insert(v.begin(), at);
+		kinds_.push_back(std::move(k));
+		return;
+	}
 	if (k.op != Op::Const) by_symbol_[k.symbol].push_back(at);
-	std::vector<int>* slots = k.op == Op::Input ? &by_input_ : k.op == Op::Set ? &by_set_ : nullptr;
+	std::vector<int>* slots = k.op == Op::Input ? &by_input_ : k.op == Op::Set ? &by_set_ : k.op == Op::Call ? &by_call_ : nullptr;
 	if (slots) {
 		if (slots->size() <= size_t(k.index)) slots->resize(size_t(k.index) + 1, -1);
 		if ((*slots)[size_t(k.index)] < 0) (*slots)[size_t(k.index)] = int(at);
@@ -63,6 +72,24 @@ void NodeSet::add_input(const std::string& config_name, const std::string& symbo
 
 void NodeSet::add_set(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
 	add(NodeKind{config_name, symbol, param, Op::Set, 1, index, true});
+}
+
+void NodeSet::add_definition(Definition d) {
+	int index = int(defs_.size());
+	add(NodeKind{d.name, d.name, "", Op::Call, d.arity, index, true});
+	defs_.push_back(std::move(d));
+}
+
+void NodeSet::add_argument(const std::string& name, int index) {
+	add(NodeKind{name, name, "", Op::Arg, 0, index, true});
+}
+
+bool NodeSet::takes_param(std::string_view symbol) const {
+	auto it = by_symbol_.find(std::string(symbol));
+	if (it == by_symbol_.end()) return false;
+	for (size_t at : it->second)
+		if (!kinds_[at].param.empty()) return true;
+	return false;
 }
 
 void NodeSet::add_oscillator(const std::string& config_name, const std::string& symbol, int index) {
@@ -118,8 +145,8 @@ Node NodeSet::make(const NodeKind& k, Rng& rng) const {
 
 const NodeKind* NodeSet::kind_of(const Node& n) const {
 	int at = -1;
-	if (n.op == Op::Input || n.op == Op::Set) {
-		const std::vector<int>& slots = n.op == Op::Input ? by_input_ : by_set_;
+	if (n.op == Op::Input || n.op == Op::Set || n.op == Op::Call) {
+		const std::vector<int>& slots = n.op == Op::Input ? by_input_ : n.op == Op::Set ? by_set_ : by_call_;
 		if (n.index < slots.size()) at = slots[n.index];
 	} else {
 		at = by_op_[size_t(n.op)];
@@ -263,6 +290,17 @@ Sexp NodeSet::to_sexp(const Tree& t) const {
 	return out;
 }
 
+static NativeFn native_of(const Node& n) {
+	NativeFn fn;
+	static_assert(sizeof fn == sizeof n.value, "a function pointer fits a node's value");
+	std::memcpy(&fn, &n.value, sizeof fn);
+	return fn;
+}
+
+static double call_native(const Node& n, const double* values) {
+	return native_of(n)(values, values + n.index);
+}
+
 static inline double protected_div(double a, double b) { return std::fabs(b) < 1e-6 ? 1.0 : a / b; }
 static inline double protected_fmod(double a, double b) { return std::fabs(b) < 1e-6 ? a : std::fmod(a, b); }
 static const double kTwoPi = 6.283185307179586;
@@ -277,22 +315,33 @@ static inline double oscillator(const double* in, uint16_t index, double period,
 // Trees with side effects: in prefix order, first input first, Iflz running
 // only the branch it returns.  An explicit stack of the open functions stands
 // in for recursion, so no depth of tree can overflow the call stack.
-static double eval_ordered(const Tree& t, const double* in, double* act) {
+static double eval_ordered(const Tree& t, const double* in, double* act, double* loc) {
 	struct Frame {
 		const Node* n;
 		int done;      // inputs evaluated so far
 		double first;  // the first input's value (Iflz: 1 when the else branch runs)
+		const Node* body = nullptr;  // Let: its body, run after the store
+		size_t base = 0;             // Native: where its inputs start in `values`
 	};
 	std::vector<Frame> stack;
+	std::vector<double> values;  // inputs of open Native nodes
 	const Node* p = t.nodes.data();
 	double v = 0;
 	for (;;) {
 		const Node& n = *p++;
-		if (n.arity > 0) {
+		if (n.arity > 0 && n.op != Op::Call && n.op != Op::Arg) {
 			stack.push_back(Frame{&n, 0, 0});
+			if (n.op == Op::Let) stack.back().body = p, p += p->size;  // the store (second input) first
+			if (n.op == Op::Native) stack.back().base = values.size();
 			continue;
 		}
-		v = n.op == Op::Const ? n.value : in[n.index];
+		switch (n.op) {
+		case Op::Const: v = n.value; break;
+		case Op::Input: v = in[n.index]; break;
+		case Op::Local: v = loc[n.index]; break;
+		case Op::Native: v = call_native(n, nullptr); break;
+		default: v = NAN, p = &n + n.size; break;  // not in an expanded tree
+		}
 		// Hand v up to the functions it completes.
 		for (;;) {
 			if (stack.empty()) return v;
@@ -302,7 +351,19 @@ static double eval_ordered(const Tree& t, const double* in, double* act) {
 			if (op == Op::Sin) v = std::sin(v);
 			else if (op == Op::Cos) v = std::cos(v);
 			else if (op == Op::Set) act[f.n->index] += v;
-			else if (op == Op::Iflz) {
+			else if (op == Op::Store) loc[f.n->index] = v;
+			else if (op == Op::Let) {
+				if (f.done == 1) {  // stored: now the body
+					p = f.body;
+					break;
+				}
+				p = f.n + f.n->size;  // v is the body's value
+			} else if (op == Op::Native) {
+				values.push_back(v);
+				if (f.done < f.n->arity) break;
+				v = call_native(*f.n, values.data() + f.base);
+				values.resize(f.base);
+			} else if (op == Op::Iflz) {
 				if (f.done == 1) {
 					// v is the condition: skip the then-branch unless it runs.
 					if (!(v < 0)) p += p->size, f.first = 1;
@@ -341,13 +402,19 @@ static double eval_pure(const Tree& t, const double* in) {
 	std::vector<double> big;
 	double* stack = local;
 	if (t.size() > small) big.resize(t.size()), stack = big.data();
+	double slots_small[16];
+	std::vector<double> slots_big;
+	double* loc = slots_small;
+	if (t.locals > 16) slots_big.resize(t.locals), loc = slots_big.data();
 	// The top of the stack lives in a register; sp points past the rest.
 	double top = 0;
 	double* sp = stack;
 	const Node* const first = t.nodes.data();
 	const Node* n = first + t.size();
 	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
-	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc};
+	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc,
+	                             &&k_call,  &&k_call,  &&k_let, &&k_store, &&k_local, &&k_native};
+	static_assert(sizeof jump / sizeof jump[0] == kOpCount, "a label per op");
 #define NEXT                                     \
 	do {                                         \
 		if (n == first) return top;              \
@@ -373,6 +440,28 @@ k_max: top = std::max(top, *--sp); NEXT;
 k_min: top = std::min(top, *--sp); NEXT;
 k_fmod: top = protected_fmod(top, *--sp); NEXT;
 k_set: NEXT;  // never in a pure tree
+k_call: {       // never in an expanded tree
+	sp -= n->arity;
+	if (n->arity == 0) *sp++ = top;
+	top = NAN;
+	NEXT;
+}
+k_let: --sp; NEXT;  // the body's value on top; the stored value below it goes
+k_store: loc[n->index] = top; NEXT;
+k_local: *sp++ = top, top = loc[n->index]; NEXT;
+k_native: {
+	int k = n->arity;
+	double values[256];
+	if (k == 0) {
+		*sp++ = top;
+	} else {
+		values[0] = top;
+		for (int j = 1; j < k; j++) values[j] = sp[-j];
+		sp -= k - 1;
+	}
+	top = call_native(*n, values);
+	NEXT;
+}
 k_osc: top = oscillator(in, n->index, top, *--sp); NEXT;
 #undef NEXT
 }
@@ -380,7 +469,8 @@ k_osc: top = oscillator(in, n->index, top, *--sp); NEXT;
 double evaluate(const Tree& t, const double* inputs, double* actuators) {
 	if (t.nodes.empty()) return 0;
 	if (!t.side_effects) return eval_pure(t, inputs);
-	return eval_ordered(t, inputs, actuators);
+	std::vector<double> loc(t.locals);
+	return eval_ordered(t, inputs, actuators, loc.data());
 }
 
 void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumns, size_t n, double* out) {
@@ -398,7 +488,7 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 	}
 	// Blocks of points, so each node's loop is short and vectorises.
 	constexpr size_t B = 32;
-	std::vector<double> stack(t.size() * B);
+	std::vector<double> stack(t.size() * B), loc(size_t(t.locals) * B);
 	for (size_t base = 0; base < n; base += B) {
 		size_t m = std::min(B, n - base);
 		double* sp = stack.data();
@@ -418,6 +508,32 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 			case Op::Cos: for (size_t j = 0; j < m; j++) a[j] = std::cos(a[j]); break;
 			case Op::Iflz: for (size_t j = 0; j < m; j++) c[j] = a[j] < 0 ? b[j] : c[j]; sp -= 2 * B; break;
 			case Op::Set: break;
+			case Op::Let: std::copy(a, a + m, b), sp -= B; break;
+			case Op::Store: std::copy(a, a + m, loc.data() + size_t(nd->index) * B); break;
+			case Op::Local: {
+				const double* l = loc.data() + size_t(nd->index) * B;
+				std::copy(l, l + m, sp), sp += B;
+				break;
+			}
+			case Op::Native: {
+				int k = nd->arity;
+				double* to = k ? sp - k * B : sp;
+				for (size_t j = 0; j < m; j++) {
+					double values[256];
+					for (int q = 0; q < k; q++) values[q] = sp[-(q + 1) * ptrdiff_t(B) + ptrdiff_t(j)];
+					to[j] = call_native(*nd, values);
+				}
+				sp = to + B;
+				break;
+			}
+			case Op::Call:
+			case Op::Arg: {
+				int k = nd->arity;
+				double* to = k ? sp - k * B : sp;
+				std::fill(to, to + m, NAN);
+				sp = to + B;
+				break;
+			}
 			case Op::Osc: {
 				const double* clock = columns[nd->index] + base;
 				const double* offset = columns[nd->index + 1] + base;
@@ -440,6 +556,13 @@ namespace gp {
 
 namespace {
 
+// Sensors, side effects, and the locals of defined nodes' arguments
+// (written in one place, read in another) are not constants.
+bool is_variable(const Node& x) {
+	return x.op == Op::Input || x.op == Op::Set || x.op == Op::Osc || x.op == Op::Store || x.op == Op::Local ||
+	       x.op == Op::Call || x.op == Op::Arg;
+}
+
 // The value of the input-free subtree at i.
 double subtree_value(const Tree& t, size_t i) {
 	Tree sub;
@@ -455,7 +578,7 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 	// subtree is input-free is one subtraction.
 	std::vector<uint32_t> variable(t.size() + 1, 0);
 	for (size_t k = 0; k < t.size(); k++)
-		variable[k + 1] = variable[k] + (t.nodes[k].op == Op::Input || t.nodes[k].op == Op::Set || t.nodes[k].op == Op::Osc);
+		variable[k + 1] = variable[k] + is_variable(t.nodes[k]);
 	auto constant = [&](size_t i) { return variable[i + t.nodes[i].size] == variable[i]; };
 	std::vector<size_t> todo{0};
 	std::vector<size_t> children;
