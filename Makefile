@@ -1,6 +1,8 @@
 # gp toolkit — plain Makefile.  Parts of the tree add their own rules in mk/*.mk.
 
-VERSION    = 0.1.0
+# The version, for every tool: C++ (GP_VERSION), the sh drivers (through
+# gp-init/gp-address --version) and the Python tools (gppipe reads the file).
+VERSION   := $(shell cat VERSION)
 PREFIX    ?= /usr/local
 BINDIR     = $(PREFIX)/bin
 LIBEXECDIR = $(PREFIX)/libexec/gp
@@ -59,7 +61,7 @@ demo: deps
 install: build
 	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
 	for f in $(PROGRAMS) $(SCRIPTS); do cp $$f $(DESTDIR)$(BINDIR)/; done
-	cp -R share/characters share/configs share/blends share/awk share/sh $(DESTDIR)$(SHAREDIR)/
+	cp -R share/characters share/configs share/blends share/awk share/sh VERSION $(DESTDIR)$(SHAREDIR)/
 	mkdir -p $(DESTDIR)$(SHAREDIR)/pipeline && cp pipeline/*.py $(DESTDIR)$(SHAREDIR)/pipeline/
 	for m in $(MANPAGES); do s=$${m##*.}; cp $$m $(DESTDIR)$(MANDIR)/man$$s/; done
 

@@ -11,8 +11,9 @@
 #include <tuple>
 #include <vector>
 
+#include "gp/address.hpp"
 #include "gp/cli.hpp"
-#include "render/address.hpp"
+#include "gp/rundir.hpp"
 #include "render/image.hpp"
 #include "render/obj_export.hpp"
 #include "render/renderer.hpp"
@@ -116,20 +117,21 @@ struct Output {
 };
 
 Output resolve_output(const std::string& text, const std::string& name, bool directory) {
-	if (!looks_like_address(text)) {
+	if (!gp::looks_like_address(text)) {
+		gp::confine_path(text);  // refused when a link leads it out of the data root
 		std::string ext = fs::path(text).extension().string();
 		return {text, ext.empty() ? "png" : ext.substr(1)};
 	}
-	std::vector<std::string> levels = parse_address(text);
-	if (levels.size() != level_count)
+	std::vector<std::string> levels = gp::parse_address(text);
+	if (levels.size() != gp::level_count)
 		throw std::runtime_error("address \"" + text + "\" must name all 8 levels, down to Section:Format");
-	std::string dir = address_path(levels);
+	std::string dir = gp::confine(gp::data_root(), gp::address_path(levels));
 	make_directories(dir);
-	return {directory ? dir : dir + "/" + name + "." + levels[Format], levels[Format]};
+	return {directory ? dir : dir + "/" + name + "." + levels[gp::Format], levels[gp::Format]};
 }
 
 std::string address_output(const std::vector<std::string>& run, const std::string& section, const std::string& format) {
-	return format_address(visualisation_address(run, section, format));
+	return gp::format_address(gp::visualisation_address(run, section, format));
 }
 
 ImageMetadata metadata(const std::vector<const sim::Trace*>& traces, const std::string& character,
@@ -228,7 +230,7 @@ int run(gp::Cli& cli) {
 	}
 	if (cli.has("--frames")) {
 		Output out = resolve_output(cli.get("--frames"), name, true);
-		std::string format = looks_like_address(cli.get("--frames")) ? out.format : "png";
+		std::string format = gp::looks_like_address(cli.get("--frames")) ? out.format : "png";
 		int n = write_frame_images(renderer, first, req.view, stride, out.path, format, meta);
 		report(std::to_string(n) + " frames to " + out.path);
 	}

@@ -34,5 +34,5 @@ bench/%: bench/%.o $(LIBGP)
 -include $(LIB_OBJ:.o=.d) $(TOOL_SRC:.cc=.d) $(TEST_SRC:.cc=.d) $(BENCH_SRC:.cc=.d)
 SCRIPTS += bin/gp-evolve
 SCRIPTS += bin/gp-batch
-MANPAGES += share/man/man1/gp-batch.1
+MANPAGES += share/man/man1/gp-batch.1 share/man/man1/gp-address.1
 MANPAGES += share/man/man7/gp-toolkit.7

@@ -68,7 +68,9 @@ def run(main, argv=None):
     except Failure as e:
         warn(str(e))
         status = e.status
-    except gppipe.RootError as e:
+    except (gppipe.RootError, gppipe.AddressError) as e:
+        # An AddressError that parse_address did not catch is a path that
+        # leads out of the data root (gppipe.confine): a failure, not usage.
         warn(str(e))
         status = FAILURE
     except KeyboardInterrupt:

@@ -20,7 +20,19 @@ import os
 import re
 import sys
 
-VERSION = "0.1.0"
+
+def _version():
+    """The toolkit's version, from the one VERSION file: beside pipeline/ in
+    the source tree, in share/gp installed."""
+    here = os.path.dirname(os.path.realpath(__file__))
+    try:
+        with open(os.path.join(here, "..", "VERSION"), encoding="ascii") as f:
+            return f.read().strip()
+    except OSError:
+        return "unknown"
+
+
+VERSION = _version()
 LEVELS = ("job", "sequence", "category", "character", "batch", "run",
           "section", "format")
 DEPTH = len(LEVELS)
@@ -57,6 +69,40 @@ def check_root(root):
     """Raise RootError unless the data root is an existing directory."""
     if not os.path.isdir(root):
         raise RootError("data root %s does not exist (set GP_DATA_ROOT)" % root)
+
+
+# The layout of a run directory, NAME and path relative to the run, as
+# lib/gp/rundir.cc defines it (gp-address --layout prints the same lines;
+# tests/python/test_gppipe.py holds them equal).
+RUN_LAYOUT = (
+    ("syntax", "syntax/text"),
+    ("statistics", "statistics/text"),
+    ("raw", "raw/text"),
+    ("population", "syntax/text/population.sx"),
+    ("best", "syntax/text/best.sx"),
+    ("final", "syntax/text/final.sx"),
+    ("penalty", "statistics/text/penalty.txt"),
+    ("table", "statistics/text/table.txt"),
+    ("config", "raw/text/config.cfg"),
+    ("seed", "raw/text/seed.txt"),
+    ("log", "raw/text/log.txt"),
+    ("samples", "raw/text/samples.sx"),
+    ("errors", "raw/text/errors.txt"),
+    ("lock", "raw/text/lock"),
+    ("tmp", "raw/text/tmp"),
+)
+_GEN_FILE = re.compile(r"gen-([0-9]{1,9})\.sx\Z")
+
+
+def run_file(run_dir, name):
+    """The path of a named place of a run (RUN_LAYOUT)."""
+    return os.path.join(run_dir, *dict(RUN_LAYOUT)[name].split("/"))
+
+
+def generation_of(file_name):
+    """The generation of a "gen-NNN.sx" name (digits only), else 0."""
+    m = _GEN_FILE.match(file_name)
+    return int(m.group(1)) if m else 0
 
 
 def level_label(index):

@@ -5,13 +5,11 @@ so a missing file or a half-written last line is normal, never an error.
 """
 
 import os
-import re
 
 import gppipe
 
 EVOLUTION = "evolution"
 DATA_RUN = "data"
-_GEN_FILE = re.compile(r"gen-(\d+)\.sx\Z")
 
 
 def read_text(path, limit=64 * 1024):
@@ -81,15 +79,13 @@ def run_progress(run_dir):
     """(generations done, best fitness) of one run directory."""
     done = None
     try:
-        names = os.listdir(os.path.join(run_dir, "syntax", "text"))
+        names = os.listdir(gppipe.run_file(run_dir, "syntax"))
     except OSError:
         names = []
     for name in names:
-        m = _GEN_FILE.match(name)
-        if m:
-            done = max(done or 0, int(m.group(1)))
-    generation, best = penalty_progress(
-        os.path.join(run_dir, "statistics", "text", "penalty.txt"))
+        if gppipe.generation_of(name):
+            done = max(done or 0, gppipe.generation_of(name))
+    generation, best = penalty_progress(gppipe.run_file(run_dir, "penalty"))
     if done is None:
         done = generation
     return done, best
@@ -100,8 +96,8 @@ def total_generations(root, batch_levels, run=None):
     value = config_value(os.path.join(root, *batch_levels, DATA_RUN, "config", "text",
                                       "run.cfg"), "generations")
     if value is None and run:
-        value = config_value(os.path.join(root, *batch_levels, run, "raw", "text",
-                                          "config.cfg"), "generations")
+        value = config_value(gppipe.run_file(os.path.join(root, *batch_levels, run),
+                                             "config"), "generations")
     try:
         return int(value)
     except (TypeError, ValueError):

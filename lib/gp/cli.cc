@@ -1,5 +1,7 @@
 #include "gp/cli.hpp"
 
+#include "gp/address.hpp"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -110,6 +112,13 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 		}
 		return body(cli);
 	} catch (const UsageError& e) {
+		std::fprintf(stderr, "%s: %s\n%s", tool, printable(e.what()).c_str(), usage);
+		return 2;
+	} catch (const OutsideRootError& e) {
+		std::fprintf(stderr, "%s: %s\n", tool, printable(e.what()).c_str());
+		return 1;
+	} catch (const AddressError& e) {
+		// A malformed address is a bad argument, as in the Python tools.
 		std::fprintf(stderr, "%s: %s\n%s", tool, printable(e.what()).c_str(), usage);
 		return 2;
 	} catch (const InputError& e) {

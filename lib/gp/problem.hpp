@@ -22,6 +22,10 @@ struct EvalContext {
 // a non-finite regression output): below every individual that passes.
 // Printed in records and Stats lines as -1e+30.
 constexpr double kFailedFitness = -1e30;
+// Every individual that passes scores above this (a regression's error is
+// capped to stay above it); the awk scripts count a fitness at or below it
+// as failed.  gp-address --failed-fitness and --passing-floor print both.
+constexpr double kLowestPassingFitness = -1e29;
 
 struct Score {
 	double fitness = 0;
@@ -48,8 +52,10 @@ public:
 	virtual std::unique_ptr<Evaluator> make_evaluator() const = 0;
 };
 
-// The directory holding characters/, configs/, awk/: $GP_SHARE, else found
-// beside the running binary (../share or ../share/gp).
+// The directory holding characters/, configs/, awk/, sh/: $GP_SHARE, else
+// the first of ../share/gp (installed), ../share (the source tree) and
+// ../../share (tests/unit, bench) beside the running binary that has a
+// characters/ directory.  The shell drivers ask gp-address --share.
 std::string share_dir();
 // Resolves a character name ("quartic", "biped-feet") or a path to a file.
 std::string find_character(const std::string& name, const std::string& config_dir);

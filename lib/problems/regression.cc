@@ -60,7 +60,7 @@ public:
 			}
 			s.steps = long(target.size());
 			s.terms = {error, hits};
-			s.fitness = -std::min(error, 1e29);
+			s.fitness = -std::min(error, -kLowestPassingFitness);
 		}
 		if (s.failed) s.fitness = kFailedFitness, s.terms = {INFINITY, 0};
 		return s;

@@ -9,7 +9,8 @@
 
 #include "gp/problem.hpp"
 #include "problems/load.hpp"
-#include "render/address.hpp"
+#include "gp/address.hpp"
+#include "gp/rundir.hpp"
 
 namespace render {
 
@@ -29,43 +30,27 @@ bool same_fitness(double a, double b) { return a == b || (std::isnan(a) && std::
 
 }  // namespace
 
-std::pair<std::string, int> last_generation_file(const std::string& run) {
-	fs::path dir = fs::path(run) / "syntax" / "text";
-	std::string best;
-	int best_gen = -1;
-	std::error_code ec;
-	for (const auto& e : fs::directory_iterator(dir, ec)) {
-		std::string name = e.path().filename().string();
-		int gen = 0;
-		char tail[8] = {0};
-		if (name.size() < 8 || name.compare(0, 4, "gen-") != 0 || std::sscanf(name.c_str(), "gen-%d.s%7s", &gen, tail) != 2 ||
-		    std::strcmp(tail, "x") != 0)
-			continue;
-		if (gen > best_gen) best_gen = gen, best = e.path().string();
-	}
-	if (best_gen < 0) throw std::runtime_error(run + ": no syntax/text/gen-NNN.sx generation file");
-	return {best, best_gen};
-}
-
 Source find_source(const std::string& input) {
 	Source s;
 	std::string path = input;
-	if (looks_like_address(input)) {
-		std::vector<std::string> levels = parse_address(input);
-		if (levels.size() != Run + 1)
-			throw std::runtime_error("address \"" + input + "\" names a " + level_name(levels.size() - 1) +
+	if (gp::looks_like_address(input)) {
+		std::vector<std::string> levels = gp::parse_address(input);
+		if (levels.size() != gp::Run + 1)
+			throw std::runtime_error("address \"" + input + "\" names a " + gp::level_name(levels.size() - 1) +
 			                         ", not a run (Job:Sequence:Category:Character.Batch:Run)");
-		path = address_path(levels);
+		path = gp::confine(gp::data_root(), gp::address_path(levels));
 		if (!fs::is_directory(path)) throw std::runtime_error("address \"" + input + "\": no such run " + path);
 		s.run_address = levels;
+	} else if (input != "-" && fs::is_directory(gp::confine_path(input))) {
+		path = gp::confine_path(input);
 	}
 	if (input != "-" && fs::is_directory(path)) {
 		s.run_dir = path;
 		if (!s.run_address) {
-			auto levels = address_of_path(path);
-			if (levels && levels->size() == Run + 1) s.run_address = levels;
+			auto levels = gp::address_of_path(path);
+			if (levels && levels->size() == gp::Run + 1) s.run_address = levels;
 		}
-		std::tie(s.records, s.generation) = last_generation_file(path);
+		std::tie(s.records, s.generation) = gp::last_generation_file(path);
 	} else {
 		s.records = path;
 	}
@@ -76,12 +61,12 @@ Replay replay(const gp::Cli& cli, const Source& src, size_t count) {
 	gp::Config cfg = cli.cfg;
 	if (src.run_dir && !cli.config_given) {
 		gp::Config run_cfg;
-		run_cfg.load((fs::path(*src.run_dir) / "raw" / "text" / "config.cfg").string());
+		run_cfg.load((fs::path(*src.run_dir) / gp::run_file("config")).string());
 		for (const std::string& o : cli.overrides) run_cfg.set_override(o);
 		cfg = run_cfg;
 	}
 	if (src.run_dir && !cli.seed_given) {
-		std::string seed_file = (fs::path(*src.run_dir) / "raw" / "text" / "seed.txt").string();
+		std::string seed_file = (fs::path(*src.run_dir) / gp::run_file("seed")).string();
 		if (fs::exists(seed_file)) cfg.set_override("seed=" + read_first_word(seed_file));
 	}
 	auto problem = gp::load_problem(cfg);

@@ -24,9 +24,6 @@ struct Source {
 	int generation = 0;                                   // of the gen file, 0 when not from a run
 };
 
-// The generation file with the highest number in a run, and that number.
-std::pair<std::string, int> last_generation_file(const std::string& run);
-
 // What INPUT names: a record file, '-', a run directory or a run address.
 Source find_source(const std::string& input);
 

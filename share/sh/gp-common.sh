@@ -1,4 +1,5 @@
-# Shared by gp-evolve and gp-batch (POSIX sh, sourced).
+# Shared by gp-evolve, gp-batch and gp-plot (POSIX sh, sourced).  Needs
+# $tool (the name messages begin with) and $bindir (where gp-address is).
 
 # say MESSAGE: "TOOL: MESSAGE" on stderr, control characters (from a bad
 # argument) shown as \xNN so they cannot drive the terminal.
@@ -21,44 +22,35 @@ usage_error() {
 	exit 2
 }
 
-# data_root: the data root directory; without HOME (cron, bare CI
-# runners) the account's home directory from the password database.
-data_root() {
-	if [ -n "${GP_DATA_ROOT:-}" ]; then
-		printf '%s\n' "$GP_DATA_ROOT"
-	else
-		printf '%s/gp-data\n' "${HOME:-$(getent passwd "$(id -u)" | cut -d: -f6)}"
-	fi
+# gp_address ARG...: runs gp-address(1), which reads addresses and the run
+# layout for every tool; its refusal is said as this tool's own, with the
+# usage for a malformed address (exit 2), and ends the caller with its status.
+gp_address() {
+	_out=$("$bindir/gp-address" "$@" 2>&1) && { printf '%s\n' "$_out"; return 0; }
+	_st=$?
+	_msg=$(printf '%s\n' "$_out" | sed -n '1s/^gp-address: //p')
+	[ "$_st" -eq 2 ] && usage_error "${_msg:-$_out}"
+	die "${_msg:-$_out}"
 }
 
-# address_path ADDRESS: the directory an address names
-# (Job:Sequence:Category:Character.Batch:Run ...), refusing bad levels.
-address_path() {
-	_a=$1
-	case $_a in
-	*..*|*/*) die "address \"$_a\": levels are plain words (letters, digits, - and _)" ;;
-	esac
-	# Character.Batch is two levels: the first '.' in level four splits them.
-	_p=$(printf '%s\n' "$_a" | awk -F: '{
-		out = ""
-		for (i = 1; i <= NF; i++) {
-			if (i == 4 && index($i, ".")) { split($i, cb, "."); out = out "/" cb[1] "/" substr($i, length(cb[1]) + 2) }
-			else out = out "/" $i
-		}
-		print substr(out, 2)
-	}')
-	_n=0
-	_old_ifs=$IFS
-	IFS=/
-	for _l in $_p; do
-		_n=$((_n + 1))
-		case $_l in
-		""|*[!A-Za-z0-9_-]*) IFS=$_old_ifs; die "address \"$_a\": level $_n (\"$_l\") is not a plain word" ;;
-		esac
-	done
-	IFS=$_old_ifs
-	[ "$_n" -le 8 ] || die "address \"$_a\": more than eight levels"
-	printf '%s/%s\n' "$(data_root)" "$_p"
+# data_root: the data root directory ($GP_DATA_ROOT, else $HOME/gp-data).
+data_root() { gp_address --root; }
+
+# address_path ADDRESS: the directory an address names, resolved and kept
+# inside the data root (a symbolic link leading out is refused).
+address_path() { gp_address -- "$1"; }
+
+# confined_path PATH: PATH made absolute, resolved and refused when a
+# symbolic link leads it out of the data root.
+confined_path() { gp_address -p -- "$1"; }
+
+# run_layout RUN: sets text, stats and raw to the run's directories of
+# records, statistics and raw files (gp-address --layout).
+run_layout() {
+	_layout=$(gp_address --layout -- "$1") || exit $?
+	text=$(printf '%s\n' "$_layout" | sed -n 's/^syntax //p')
+	stats=$(printf '%s\n' "$_layout" | sed -n 's/^statistics //p')
+	raw=$(printf '%s\n' "$_layout" | sed -n 's/^raw //p')
 }
 
 # is_address ARG: true when ARG is a pipeline address rather than a path.
@@ -68,6 +60,12 @@ is_address() {
 	*:*) return 0 ;;
 	esac
 	return 1
+}
+
+# shell_quote WORD: WORD in single quotes, safe to paste into a script or
+# to keep in a list for `eval "set -- $list"`.
+shell_quote() {
+	printf "'%s'" "$(printf '%s' "$1" | sed "s/'/'\\\\''/g")"
 }
 
 # progress MESSAGE: on stderr when it is a terminal or with -v.

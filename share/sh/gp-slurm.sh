@@ -10,11 +10,6 @@
 # prog, runs, throttle (the -j given, or empty), slurm_finish (1 for
 # --finish) and failed (the file of unfinished runs).
 
-# shell_quote WORD: WORD in single quotes, safe to paste into a script.
-shell_quote() {
-	printf "'%s'" "$(printf '%s' "$1" | sed "s/'/'\\\\''/g")"
-}
-
 # slurm_option ARG: one of the sbatch options after --slurm, kept quoted in
 # $slurm_opts; --wait (sbatch waits for the array) is noted in $slurm_wait.
 slurm_option() {

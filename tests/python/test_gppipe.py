@@ -1,6 +1,7 @@
 """The address module itself: grammar, formatting, paths, sizes."""
 
 import os
+import subprocess
 import unittest
 
 import gpfixture
@@ -131,6 +132,47 @@ class RootTests(gpfixture.RootCase):
         self.assertIn("symbolic link %s leads outside the data root" % link, message)
         with self.assertRaises(gppipe.AddressError):
             gppipe.confine(self.root, self.tmp)
+
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TOP = os.path.normpath(os.path.join(HERE, "..", ".."))
+
+
+class SharedTableTests(unittest.TestCase):
+    """tests/fixtures/addresses.txt: the answers C++, Python and sh share."""
+
+    def test_every_address_in_the_table(self):
+        rows = 0
+        with open(os.path.join(TOP, "tests", "fixtures", "addresses.txt"), encoding="utf-8") as f:
+            for line in f:
+                line = line.rstrip("\n")
+                if not line or line.startswith("#"):
+                    continue
+                text, want = line.split("\t", 1)
+                try:
+                    got = "/".join(gppipe.parse(text, patterns=False))
+                except gppipe.AddressError as e:
+                    prefix = 'address "%s": ' % text
+                    self.assertTrue(str(e).startswith(prefix), str(e))
+                    got = "error: " + str(e)[len(prefix):]
+                self.assertEqual(got, want, text)
+                rows += 1
+        self.assertGreater(rows, 20)
+
+    def test_run_layout_is_the_one_gp_address_prints(self):
+        tool = os.path.join(TOP, "bin", "gp-address")
+        if not os.access(tool, os.X_OK):
+            self.skipTest("bin/gp-address not built")
+        out = subprocess.run([tool, "--layout"], stdout=subprocess.PIPE, check=True,
+                             universal_newlines=True).stdout
+        self.assertEqual([tuple(l.split(" ", 1)) for l in out.splitlines()],
+                         list(gppipe.RUN_LAYOUT))
+
+    def test_generation_files_by_digits_only(self):
+        self.assertEqual(gppipe.generation_of("gen-007.sx"), 7)
+        for other in ("gen-.sx", "gen-x1.sx", "gen-+5.sx", "gen-\u0665.sx", "gen-5.sx~"):
+            self.assertEqual(gppipe.generation_of(other), 0, other)
+        self.assertEqual(gppipe.run_file("/r", "population"), "/r/syntax/text/population.sx")
 
 
 class SizeTests(unittest.TestCase):

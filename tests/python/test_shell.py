@@ -110,7 +110,8 @@ class ShellTests(gpfixture.RootCase):
         import pwd
         for name in ("HOME", "GP_DATA_ROOT"):
             self.env.pop(name, None)
-        code, out, err = self.sh(". %s/share/sh/gp-common.sh; data_root" % gpfixture.TOP)
+        code, out, err = self.sh("bindir=%s/bin; . %s/share/sh/gp-common.sh; data_root"
+                                 % (gpfixture.TOP, gpfixture.TOP))
         expected = os.path.join(pwd.getpwuid(os.getuid()).pw_dir, "gp-data")
         self.assertEqual((code, out, err), (0, expected + "\n", ""))
         sys_path = os.path.join(gpfixture.TOP, "pipeline")
@@ -127,6 +128,7 @@ class InstalledLayoutTests(gpfixture.RootCase):
         os.makedirs(os.path.join(prefix, "bin"))
         shutil.copytree(os.path.join(gpfixture.TOP, "pipeline"),
                         os.path.join(prefix, "share", "gp", "pipeline"))
+        shutil.copy(os.path.join(gpfixture.TOP, "VERSION"), os.path.join(prefix, "share", "gp"))
         for tool in ("pls", "pcp", "prm", "gp-tui"):
             shutil.copy(os.path.join(gpfixture.BIN, tool), os.path.join(prefix, "bin"))
             result = subprocess.run([os.path.join(prefix, "bin", tool), "--version"],

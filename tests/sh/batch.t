@@ -50,8 +50,8 @@ check "after crowdGenerations the usual operators return" grep -q '(op crossover
 # gp-evolve given a run address works in the data root.
 "$B/gp-evolve" -c "$C" -s 1 --population=30 --generations=2 lab:solo:evolution:quartic.batch-001:run-001 2>/dev/null
 check "gp-evolve takes a run address" test -s "$GP_DATA_ROOT/lab/solo/evolution/quartic/batch-001/run-001/syntax/text/final.sx"
-fails_with 1 "level 5" "gp-evolve refuses a bad address level" "$B/gp-evolve" -c "$C" "lab:solo:evolution:quartic.ba!tch:run-001"
-fails_with 1 "plain words" "gp-evolve refuses an address that climbs out of the root" "$B/gp-evolve" -c "$C" "lab:..:evolution:quartic.batch-001:run-001"
+fails_with 2 "level 5 (batch) has a bad character" "gp-evolve refuses a bad address level (a usage error)" "$B/gp-evolve" -c "$C" "lab:solo:evolution:quartic.ba!tch:run-001"
+fails_with 2 "cannot leave the data root" "gp-evolve refuses an address that climbs out of the root" "$B/gp-evolve" -c "$C" "lab:..:evolution:quartic.batch-001:run-001"
 
 # A batch in the data root.
 addr=lab:dev:evolution:quartic
@@ -78,8 +78,8 @@ check "a character address takes the next free batch" test -d "$GP_DATA_ROOT/lab
 "$B/gp-batch" -c "$C" -n 1 $small "$addr.+" 2>/dev/null
 check "Character.+ takes the next free batch too" test -d "$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-003/run-001"
 fails_with 2 "not a batch address" "a path is not a batch address" "$B/gp-batch" -c "$C" -n 1 "$T/x"
-fails_with 1 "level 2" "a bad level is named" "$B/gp-batch" -c "$C" -n 1 "lab:d!ev:evolution:quartic"
-fails_with 1 'level 2 ("d\\x1b\[2Jev")' "a control character in an address is shown as \\xNN" \
+fails_with 2 "level 2 (sequence)" "a bad level is named" "$B/gp-batch" -c "$C" -n 1 "lab:d!ev:evolution:quartic"
+fails_with 2 'address "lab:d\\x1b\[2Jev:evolution:quartic": level 2 (sequence) has a bad character "\\x1b"' "a control character in an address is shown as \\xNN" \
 	"$B/gp-batch" -c "$C" -n 1 "$(printf 'lab:d\033[2Jev:evolution:quartic')"
 fails_with 1 "has 3 runs, not 5" "resuming with another run count is refused" "$B/gp-batch" -n 5 "$addr.batch-001"
 

@@ -126,7 +126,7 @@ fails_with 2 "one input at most" "two inputs are a usage error" "$B/gp-select" -
 "$B/gp-select" -c "$C" --best 1 "$T/nan.sx" >"$T/nanbest.sx"
 check "a NaN fitness is read and ranked, not a crash" grep -q '(fitness nan)' "$T/nanbest.sx"
 
-for t in gp-init gp-sim gp-select gp-breed gp-blend ghost-render gp-evolve gp-batch gp-plot; do
+for t in gp-init gp-sim gp-select gp-breed gp-blend ghost-render gp-evolve gp-batch gp-plot gp-address; do
 	check "$t --help" sh -c "'$B/$t' --help | grep -q '^usage: $t'"
 	check "$t -h" sh -c "'$B/$t' -h | grep -q '^usage: $t'"
 	check "$t --version" sh -c "'$B/$t' --version | grep -q '^$t (gp toolkit) [0-9]'"
@@ -170,7 +170,9 @@ pid=$!
 sleep 0.$(awk 'BEGIN { srand(); printf "%d", 1 + rand() * 3 }')
 kill -9 $pid 2>/dev/null
 wait $pid 2>/dev/null
-"$B/gp-evolve" -c "$C" -s 5 "$r" 2>/dev/null
+# The same command again (killed before its config was saved, the run
+# starts over from it).
+"$B/gp-evolve" -c "$C" -s 5 --population=80 --generations=6 "$r" 2>/dev/null
 same=yes
 for f in syntax/text/final.sx syntax/text/population.sx statistics/text/penalty.txt statistics/text/table.txt; do
 	cmp -s "$T/run/$f" "$r/$f" || same="no ($f)"

@@ -6,7 +6,7 @@ unset GP_SHARE
 P=$T/prefix
 make -s install PREFIX="$P" >"$T/install.out" 2>&1
 check "make install PREFIX=... succeeds" test $? -eq 0
-for t in gp-init gp-sim gp-select gp-breed gp-evolve gp-batch gp-blend ghost-render gp-plot pls pcp prm gp-tui; do
+for t in gp-init gp-sim gp-select gp-breed gp-evolve gp-batch gp-blend ghost-render gp-plot gp-address pls pcp prm gp-tui; do
 	check "$t is installed" test -x "$P/bin/$t"
 done
 for f in characters/biped-walk.sx configs/biped-walk.cfg blends/walker.sx blends/README awk/table.awk sh/gp-functions.sh; do

@@ -71,7 +71,7 @@ check "-o takes an address whose format names the extension" test -f "$R/job/seq
 check "--grid draws the best of the last generation in one image" test "$(size "$vis/grid-gen-002.png")" = 300x200
 check "--grid replays each of the four as gp-sim scored it" sh -c "! grep -q differs '$T/err'"
 fails_with 1 "names a batch, not a run" "a batch address is not a run" "$G" job:seq:evolution:creature.batch-001
-fails_with 1 '\.\.' "an address cannot climb out of the root" "$G" 'job:..:evolution:creature.batch-001:run-001'
+fails_with 2 'cannot leave the data root' "an address cannot climb out of the root (a usage error)" "$G" 'job:..:evolution:creature.batch-001:run-001'
 
 head -n 1 "$run/syntax/text/gen-002.sx" >"$T/one.sx"
 "$B/gp-sim" -c "$run/raw/text/config.cfg" -g 2 --trace "$T/one.trace" "$T/one.sx" >/dev/null

@@ -1,6 +1,5 @@
-// OBJ sequences, frame images and data-root addresses.
+// OBJ sequences and frame images (lib/render/obj_export.cc, renderer.cc).
 #include <gtest/gtest.h>
-#include <pwd.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -9,7 +8,6 @@
 #include <sstream>
 
 #include "gp/sexpr.hpp"
-#include "render/address.hpp"
 #include "render/obj_export.hpp"
 #include "render/renderer.hpp"
 #include "sim/trace.hpp"
@@ -63,19 +61,6 @@ std::string temp_dir(const std::string& tag) {
 	return d.string();
 }
 
-// Sets GP_DATA_ROOT for one test.
-struct DataRoot {
-	std::string dir;
-	explicit DataRoot(const std::string& tag) : dir(temp_dir(tag)) {
-		fs::create_directories(dir);
-		setenv("GP_DATA_ROOT", dir.c_str(), 1);
-	}
-	~DataRoot() {
-		unsetenv("GP_DATA_ROOT");
-		fs::remove_all(dir);
-	}
-};
-
 }  // namespace
 
 TEST(RenderObj, BoxesAreEightVerticesAndSixQuads) {
@@ -127,49 +112,4 @@ TEST(RenderFrames, OneImagePerFrame) {
 	EXPECT_EQ(first.width, 64);
 	EXPECT_NE(first.pixels, last.pixels) << "the cube moved";
 	fs::remove_all(dir);
-}
-
-TEST(RenderAddress, ParsesTheJoinedCharacterAndBatch) {
-	auto l = parse_address("motion:dev:evolution:biped.batch-001:run-003");
-	EXPECT_EQ(l, (std::vector<std::string>{"motion", "dev", "evolution", "biped", "batch-001", "run-003"}));
-	EXPECT_EQ(format_address(l), "motion:dev:evolution:biped.batch-001:run-003");
-	EXPECT_EQ(format_address(visualisation_address(l, "ghost", "png")),
-	          "motion:dev:visualisation:biped.batch-001:run-003:ghost:png");
-}
-
-TEST(RenderAddress, RefusesBadLevels) {
-	EXPECT_THROW(parse_address("a:b:..:c.d"), std::runtime_error);
-	EXPECT_THROW(parse_address("a:b:c:d:batch-001"), std::runtime_error);  // ':' where '.' belongs
-	EXPECT_THROW(parse_address("a:b:c:d e.f"), std::runtime_error);
-	EXPECT_THROW(parse_address("a:b:c+:d.e"), std::runtime_error);  // no wildcards here
-	EXPECT_THROW(parse_address("a::c"), std::runtime_error);
-	EXPECT_THROW(parse_address("a:b:c:d.e:f:g:h:i"), std::runtime_error);
-	EXPECT_TRUE(looks_like_address("a:b"));
-	EXPECT_FALSE(looks_like_address("./a:b"));
-	EXPECT_FALSE(looks_like_address("run.png"));
-}
-
-TEST(RenderAddress, ResolvesUnderTheDataRoot) {
-	DataRoot root("root");
-	auto levels = parse_address("j:s:evolution:c.batch-001:run-002");
-	std::string path = address_path(levels);
-	EXPECT_EQ(path, root.dir + "/j/s/evolution/c/batch-001/run-002");
-	fs::create_directories(path);
-	auto back = address_of_path(path);
-	ASSERT_TRUE(back.has_value());
-	EXPECT_EQ(*back, levels);
-	EXPECT_FALSE(address_of_path("/tmp").has_value());
-}
-
-TEST(RenderAddress, DefaultRootIsInHome) {
-	unsetenv("GP_DATA_ROOT");
-	std::string saved = std::getenv("HOME") ? std::getenv("HOME") : "";
-	setenv("HOME", "/some/home", 1);
-	EXPECT_EQ(data_root(), "/some/home/gp-data");
-	// Without HOME, the account's home directory, as the Python tools do.
-	unsetenv("HOME");
-	const passwd* entry = getpwuid(getuid());
-	ASSERT_NE(entry, nullptr);
-	EXPECT_EQ(data_root(), (fs::path(entry->pw_dir) / "gp-data").lexically_normal().string());
-	if (!saved.empty()) setenv("HOME", saved.c_str(), 1);
 }
