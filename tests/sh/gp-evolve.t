@@ -1,0 +1,50 @@
+#!/bin/sh
+# gp-evolve and gp-batch: options as words, the generation files they own,
+# the log line contract, and stopping only what they started.
+. tests/sh/tap.sh
+C=$S/configs/quartic.cfg
+export GP_DATA_ROOT="$T/root"
+small="--population=20 --generations=3"
+
+"$B/gp-evolve" -c "$C" -s 2 $small --until=2 "$T/until" 2>/dev/null
+check "--until=N is --until N" test -s "$T/until/syntax/text/gen-002.sx" -a ! -e "$T/until/syntax/text/gen-003.sx"
+fails_with 2 "--until needs a generation number" "--until=x is refused" "$B/gp-evolve" -c "$C" --until=x "$T/x"
+
+# An override with a space stays one word.
+mkdir -p "$T/with space"
+cp "$S/characters/quartic.sx" "$S/characters/quartic.dat" "$T/with space/"
+"$B/gp-evolve" -c "$C" -s 2 $small "--character=$T/with space/quartic.sx" "$T/spaced" 2>"$T/spaced.err"
+check "an override holding a space reaches gp-init whole" grep -q "^character $T/with space/quartic.sx\$" "$T/spaced/raw/text/config.cfg"
+
+# Files named gen-*.sx that are not generation files are not the run's to delete.
+"$B/gp-evolve" -c "$C" -s 2 $small --until=1 "$T/notes" 2>/dev/null
+echo keep >"$T/notes/syntax/text/gen-notes.sx"
+echo keep >"$T/notes/syntax/text/gen-9x.sx"
+"$B/gp-evolve" "$T/notes" 2>/dev/null
+check "resuming keeps gen-notes.sx and gen-9x.sx" test -s "$T/notes/syntax/text/gen-notes.sx" -a -s "$T/notes/syntax/text/gen-9x.sx"
+check "and finishes the run" test -s "$T/notes/syntax/text/final.sx"
+
+# The log line contract (gp-evolve(1)), which gp-batch and bench read.
+log=$T/notes/raw/text/log.txt
+check "one log line per generation in the documented form" \
+	test "$(grep -c -E '^generation [0-9]+ of [0-9]+: best fitness [^ ]+ \(scoring [0-9]+\.[0-9]{3} s of [0-9]+\.[0-9]{3} s\)$' "$log")" -eq 3
+
+# gp-batch stopped by SIGTERM ends its own processes, not its caller's
+# process group: a sibling in the same group lives on.
+sh -c 'sleep 60 & echo $! >"$1/sibling"; exec "$2/gp-batch" -c "$3" -n 2 -j 2 -s 4 --population=400 --generations=50 k:k:evolution:quartic 2>/dev/null' \
+	sh "$T" "$B" "$C" &
+batch=$!
+i=0
+while [ ! -d "$T/root/k/k/evolution/quartic/batch-001/run-001/syntax" ] && [ "$i" -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+sleep 0.5
+kill -TERM "$batch"
+wait "$batch"
+status=$?
+sibling=$(cat "$T/sibling")
+check "gp-batch stopped by SIGTERM exits 130" test "$status" -eq 130
+check "the caller's other process is untouched" kill -0 "$sibling"
+kill "$sibling" 2>/dev/null
+sleep 0.5
+check "no gp-evolve of the batch is left running" sh -c "! ps -eo args | grep -v grep | grep -q 'gp-evolve.*k/k/evolution/quartic'"
+
+done_testing
