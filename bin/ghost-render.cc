@@ -191,8 +191,8 @@ int run(gp::Cli& cli) {
 	if (cli.has("--trace") && !cli.args.empty()) throw gp::UsageError("give an INPUT or --trace, not both");
 	if (cli.has("--trace") && req.grid_cols) throw gp::UsageError("--grid draws individuals, not a trace");
 	// Output names checked before the simulation runs.
-	if (cli.has("--movie") && !looks_like_address(cli.get("--movie"))) movie_format(cli.get("--movie"));
-	if (cli.has("--gltf") && !looks_like_address(cli.get("--gltf")) && fs::path(cli.get("--gltf")).extension() != ".glb")
+	if (cli.has("--movie") && !gp::looks_like_address(cli.get("--movie"))) movie_format(cli.get("--movie"));
+	if (cli.has("--gltf") && !gp::looks_like_address(cli.get("--gltf")) && fs::path(cli.get("--gltf")).extension() != ".glb")
 		throw gp::UsageError("--gltf writes a binary glTF file: name it FILE.glb");
 
 	std::vector<sim::Trace> traces;
