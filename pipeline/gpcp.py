@@ -144,7 +144,7 @@ def main(argv):
     check_collisions(ops, args.force, args.interactive)
     if args.dry_run:
         for op in ops:
-            print(describe(op))
+            print(gpcli.escaped(describe(op)))
         return gpcli.OK
 
     status = gpcli.OK
@@ -166,5 +166,5 @@ def main(argv):
                 status = gpcli.FAILURE
                 continue
         if args.verbose:
-            print(describe(op), flush=True)
+            print(gpcli.escaped(describe(op)), flush=True)
     return status

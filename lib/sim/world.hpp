@@ -32,6 +32,8 @@ struct WorldSettings {
 // Sets up ODE once per process (its message handlers too) and this thread's
 // ODE data; safe to call from any thread, any number of times.
 void init_ode_for_thread();
+// How many "LCP internal error" messages ODE has sent from this thread.
+long ode_lcp_messages();
 
 class World {
 public:
@@ -48,11 +50,16 @@ public:
 
 	// The current angle of a degree of freedom, in radians.
 	double angle(int angle_index) const;
+	// How fast it turns, in radians per second.
+	double angle_rate(int angle_index) const;
 	// Adds one torque per degree of freedom (in CharacterSpec::angles order).
 	void add_torques(const double* torques);
 	void add_force(int body, const double* force);
 	// Whether the body touched the ground in the last step.
+	// Every body's ground contact is noted; the contact sensor offers only
+	// those of (contact ...).
 	bool touching(int body) const { return touching_[size_t(body)] != 0; }
+	const char* touching_flags() const { return touching_.data(); }
 	// False once the simulation has blown up: a non-finite or far-off body.
 	bool sane() const;
 
@@ -82,7 +89,7 @@ private:
 	std::vector<dBodyID> bodies_;
 	std::vector<dGeomID> geoms_;
 	std::vector<dJointID> joints_;
-	std::vector<char> touching_, senses_contact_;
+	std::vector<char> touching_;
 };
 
 }  // namespace sim

@@ -77,6 +77,9 @@ slurm_batch() {
 	eval "set -- $slurm_opts"
 	root=$(data_root)
 	cpus='${SLURM_CPUS_PER_TASK:+-j "$SLURM_CPUS_PER_TASK"}'
+	# The batch's samples (gp-batch --samples), copied into each run.
+	with_samples=
+	[ -f "$conf/samples.sx" ] && with_samples="--samples $(shell_quote "$conf/samples.sx")"
 	# The task: run k, its gp-evolve started as a local lane starts it.
 	# (With --wait, sbatch returns when the array is over, with the
 	# array's worst exit status: the job id tells whether it was taken.)
@@ -88,7 +91,7 @@ k=\$SLURM_ARRAY_TASK_ID
 name=run-\$(printf '%03d' "\$k")
 batch=$(shell_quote "$batch")
 seed=\$(sed -n "\${k}p" $(shell_quote "$conf/seeds.txt"))
-if GP_SHARE=$(shell_quote "$share") $(shell_quote "$prog/gp-evolve") -c $(shell_quote "$conf/run.cfg") -s "\$seed" $cpus \\
+if GP_SHARE=$(shell_quote "$share") $(shell_quote "$prog/gp-evolve") -c $(shell_quote "$conf/run.cfg") -s "\$seed" $cpus $with_samples \\
 	"\$batch/\$name" 2>>"\$batch/\$name.err"; then
 	rm -f "\$batch/\$name.err" "\$batch/\$name/raw/text/errors.txt"
 else

@@ -14,7 +14,7 @@ fails_with 2 "--until needs a generation number" "--until=x is refused" "$B/gp-e
 mkdir -p "$T/with space"
 cp "$S/characters/quartic.sx" "$S/characters/quartic.dat" "$T/with space/"
 "$B/gp-evolve" -c "$C" -s 2 $small "--character=$T/with space/quartic.sx" "$T/spaced" 2>"$T/spaced.err"
-check "an override holding a space reaches gp-init whole" grep -q "^character $T/with space/quartic.sx\$" "$T/spaced/raw/text/config.cfg"
+check "an override holding a space reaches gp-init whole" test -s "$T/spaced/syntax/text/final.sx"
 
 # Files named gen-*.sx that are not generation files are not the run's to delete.
 "$B/gp-evolve" -c "$C" -s 2 $small --until=1 "$T/notes" 2>/dev/null

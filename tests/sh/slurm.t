@@ -157,10 +157,11 @@ fails_with 0 "no run to submit" "a finished batch has nothing to submit" "$B/gp-
 # The same batch locally: the same bytes.
 "$B/gp-batch" -c "$C" -n 3 -j 2 -s 5 -d "on slurm" $small "$addr.batch-002" 2>/dev/null
 check "the local batch finishes" test $? -eq 0
-# Beside the timings (log.txt, started.txt), a run's config names its
-# batch's character by path: that is compared with the batch's name aside.
+# Beside the timings (log.txt, started.txt) and the locks (which hold the
+# pid of a holder killed), a run's config names its batch's character by
+# path: that is compared with the batch's name aside.
 same=yes
-for f in $(cd "$lb" && find . -type f ! -name log.txt ! -name started.txt | sort); do
+for f in $(cd "$lb" && find . -type f ! -name log.txt ! -name started.txt ! -name '*.lock' ! -name 'summary.txt.*' | sort); do
 	case $f in
 	*/raw/text/config.cfg)
 		sed 's/batch-00[12]/X/' "$sb/$f" >"$T/cfg"
@@ -168,7 +169,7 @@ for f in $(cd "$lb" && find . -type f ! -name log.txt ! -name started.txt | sort
 	*) cmp -s "$lb/$f" "$sb/$f" ;;
 	esac || same="no ($f)"
 done
-extra=$(cd "$sb" && find . -type f ! -name log.txt ! -name started.txt ! -path './data/raw/*' | sort | while read -r f; do
+extra=$(cd "$sb" && find . -type f ! -name log.txt ! -name started.txt ! -name 'summary.txt.*' ! -path './data/raw/*' | sort | while read -r f; do
 	[ -e "$lb/$f" ] || printf '%s ' "$f"
 done)
 check "Slurm and local batches hold the same bytes: $same${extra:+; only on Slurm: $extra}" test "$same" = yes -a -z "$extra"

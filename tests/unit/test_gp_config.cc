@@ -60,14 +60,15 @@ InputError load_error(const std::string& text) {
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // Runs run_tool on argv; the body stores the Cli it got.
-int run(std::vector<std::string> args, Cli* got, std::string* err = nullptr) {
+int run(std::vector<std::string> args, Cli* got, std::string* err = nullptr, const char* usage = nullptr) {
 	std::vector<char*> argv;
 	args.insert(args.begin(), "gp-test");
 	for (std::string& a : args) argv.push_back(a.data());
 	argv.push_back(nullptr);
 	testing::internal::CaptureStderr();
 	testing::internal::CaptureStdout();
-	int rc = run_tool("gp-test", "usage: gp-test\n", {{"--best", true}, {"--flag", false}}, int(args.size()),
+	int rc = run_tool("gp-test", usage ? usage : "usage: gp-test [-s SEED] [-g GEN] [-j N] [-v]\n",
+	                  {{"--best", true}, {"--flag", false}}, int(args.size()),
 	                  argv.data(), [&](Cli& cli) {
 		                  *got = cli;
 		                  return 0;
@@ -117,6 +118,17 @@ TEST(ConfigThesis, AppendixB2IsAcceptedAsItIs) {
 	ASSERT_EQ(c.node_switches().size(), 2u);
 	EXPECT_EQ(c.node_switches()[0], std::make_pair(std::string("Sin"), false));
 	EXPECT_EQ(c.node_switches()[1], std::make_pair(std::string("Cos"), false));
+}
+
+TEST(ConfigThesis, BipedStatsIsTheBipedWithFeet) {
+	Config c;
+	ASSERT_NO_THROW(c.load(fixture("thesis.cfg")));
+	EXPECT_EQ(gp::character_alias("BipedStats"), "biped-feet");
+	EXPECT_EQ(gp::character_alias("biped"), "biped");
+	std::string path = gp::find_character(c.str("character"), c.base_dir());
+	ASSERT_FALSE(path.empty());
+	EXPECT_EQ(path.substr(path.rfind('/') + 1), "biped-feet.sx");
+	EXPECT_NE(("\n" + c.dump()).find("\ncharacter biped-feet\n"), std::string::npos);
 }
 
 TEST(ConfigThesis, EveryThesisKeyIsKnown) {
@@ -300,6 +312,17 @@ TEST(ConfigOverride, KeyEqualsValue) {
 	}
 }
 
+TEST(ConfigOverride, SharedOptionsAToolDoesNotUseAreRefused) {
+	Cli cli;
+	std::string err;
+	for (const char* opt : {"-g", "-j", "-s"}) {
+		EXPECT_EQ(run({opt, "3"}, &cli, &err, "usage: gp-test [-v]\n"), 2) << opt;
+		EXPECT_TRUE(contains(err, std::string("unknown option '") + opt + "' (gp-test does not use it)")) << err;
+	}
+	EXPECT_EQ(run({"-v"}, &cli, &err, "usage: gp-test [-g GEN]\n"), 2);
+	EXPECT_EQ(run({"-g", "3", "-v"}, &cli, &err, "usage: gp-test [-g GEN] [-v]\n"), 0) << err;
+}
+
 TEST(ConfigOverride, CommandLineOverridesTheFile) {
 	std::string path = write_temp("cli.cfg", "population 10\nnodeLimit 40\n");
 	Cli cli;
@@ -349,7 +372,7 @@ TEST(ConfigNodes, SwitchesAreKeptInFileOrder) {
 	EXPECT_EQ(c.node_switches()[2], std::make_pair(std::string("Sin"), true));
 	EXPECT_EQ(c.node_switches()[3].first, "Joint");
 	for (const char* n : {"Add", "Sub", "Mul", "Div", "Iflz", "Sin", "Cos", "Max", "Min", "Fmod", "Const", "Joint",
-	                      "Contact", "Balance", "Time", "Set", "Input"})
+	                      "Contact", "Balance", "Time", "Set", "Input", "Osc"})
 		EXPECT_TRUE(is_node_config_name(n)) << n;
 	EXPECT_FALSE(is_node_config_name("sin"));
 	EXPECT_FALSE(is_node_config_name("population"));
