@@ -259,14 +259,15 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 }
 
 // Finds the named trees and compiles them for the step loop: constant
-// subtrees folded, which changes no value, only how many nodes run a step.
-static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names,
+// subtrees folded, which changes no value, only how many nodes run a step;
+// defined nodes replaced by their bodies (gp-nodes(7)).
+static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names, const gp::NodeSet& nodes,
                        std::vector<gp::Program>& out) {
 	out.clear();
 	for (const std::string& n : names) {
 		const gp::Controller* c = ind.controller(n);
 		if (!c || c->tree.nodes.empty()) return false;
-		out.push_back(gp::compile(c->tree));
+		out.push_back(gp::compile(c->tree, nodes));
 	}
 	return true;
 }
@@ -289,9 +290,10 @@ bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
 	measure_ = weight_ = 0;
 	unstable_trees_.clear();
 	std::vector<std::string> base = problem_.base_controller_names();
-	if (!blend) return find_trees(ind, base, trees_);
-	return find_trees(ind, set_controller_names(sets[0], base), trees_) &&
-	       find_trees(ind, set_controller_names(sets[1], base), unstable_trees_);
+	const gp::NodeSet& nodes = problem_.nodes();
+	if (!blend) return find_trees(ind, base, nodes, trees_);
+	return find_trees(ind, set_controller_names(sets[0], base), nodes, trees_) &&
+	       find_trees(ind, set_controller_names(sets[1], base), nodes, unstable_trees_);
 }
 
 gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace,
