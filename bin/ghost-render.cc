@@ -11,8 +11,9 @@
 #include <tuple>
 #include <vector>
 
+#include "gp/address.hpp"
 #include "gp/cli.hpp"
-#include "render/address.hpp"
+#include "gp/rundir.hpp"
 #include "render/gltf.hpp"
 #include "render/movie.hpp"
 #include "render/image.hpp"
@@ -140,20 +141,21 @@ struct Output {
 };
 
 Output resolve_output(const std::string& text, const std::string& name, bool directory) {
-	if (!looks_like_address(text)) {
+	if (!gp::looks_like_address(text)) {
+		gp::confine_path(text);  // refused when a link leads it out of the data root
 		std::string ext = fs::path(text).extension().string();
 		return {text, ext.empty() ? "png" : ext.substr(1)};
 	}
-	std::vector<std::string> levels = parse_address(text);
-	if (levels.size() != level_count)
+	std::vector<std::string> levels = gp::parse_address(text);
+	if (levels.size() != gp::level_count)
 		throw std::runtime_error("address \"" + text + "\" must name all 8 levels, down to Section:Format");
-	std::string dir = address_path(levels);
+	std::string dir = gp::confine(gp::data_root(), gp::address_path(levels));
 	make_directories(dir);
-	return {directory ? dir : dir + "/" + name + "." + levels[Format], levels[Format]};
+	return {directory ? dir : dir + "/" + name + "." + levels[gp::Format], levels[gp::Format]};
 }
 
 std::string address_output(const std::vector<std::string>& run, const std::string& section, const std::string& format) {
-	return format_address(visualisation_address(run, section, format));
+	return gp::format_address(gp::visualisation_address(run, section, format));
 }
 
 ImageMetadata metadata(const std::vector<const sim::Trace*>& traces, const std::string& character,
@@ -189,8 +191,8 @@ int run(gp::Cli& cli) {
 	if (cli.has("--trace") && !cli.args.empty()) throw gp::UsageError("give an INPUT or --trace, not both");
 	if (cli.has("--trace") && req.grid_cols) throw gp::UsageError("--grid draws individuals, not a trace");
 	// Output names checked before the simulation runs.
-	if (cli.has("--movie") && !looks_like_address(cli.get("--movie"))) movie_format(cli.get("--movie"));
-	if (cli.has("--gltf") && !looks_like_address(cli.get("--gltf")) && fs::path(cli.get("--gltf")).extension() != ".glb")
+	if (cli.has("--movie") && !gp::looks_like_address(cli.get("--movie"))) movie_format(cli.get("--movie"));
+	if (cli.has("--gltf") && !gp::looks_like_address(cli.get("--gltf")) && fs::path(cli.get("--gltf")).extension() != ".glb")
 		throw gp::UsageError("--gltf writes a binary glTF file: name it FILE.glb");
 
 	std::vector<sim::Trace> traces;
@@ -266,7 +268,7 @@ int run(gp::Cli& cli) {
 	}
 	if (cli.has("--frames")) {
 		Output out = resolve_output(cli.get("--frames"), name, true);
-		std::string format = looks_like_address(cli.get("--frames")) ? out.format : "png";
+		std::string format = gp::looks_like_address(cli.get("--frames")) ? out.format : "png";
 		int n = write_frame_images(renderer, first, req.view, stride, out.path, format, meta);
 		report(std::to_string(n) + " frames to " + out.path);
 	}

@@ -25,9 +25,6 @@ struct Source {
 	                                                      // (or from best.sx: each record's own)
 };
 
-// The generation file with the highest number in a run, and that number.
-std::pair<std::string, int> last_generation_file(const std::string& run);
-
 // What INPUT names: a record file, '-', a run directory or a run address.
 // For a run: generation N's file when generation > 0; else, when the run
 // has one, its best.sx (the best individual of the run, replayed in its own

@@ -126,7 +126,7 @@ fails_with 2 "one input at most" "two inputs are a usage error" "$B/gp-select" -
 "$B/gp-select" -c "$C" --best 1 "$T/nan.sx" >"$T/nanbest.sx"
 check "a NaN fitness is read and ranked, not a crash" grep -q '(fitness nan)' "$T/nanbest.sx"
 
-for t in gp-init gp-sim gp-select gp-breed gp-blend ghost-render gp-evolve gp-batch gp-plot; do
+for t in gp-init gp-sim gp-select gp-breed gp-blend ghost-render gp-evolve gp-batch gp-plot gp-address; do
 	check "$t --help" sh -c "'$B/$t' --help | grep -q '^usage: $t'"
 	check "$t -h" sh -c "'$B/$t' -h | grep -q '^usage: $t'"
 	check "$t --version" sh -c "'$B/$t' --version | grep -q '^$t (gp toolkit) [0-9]'"
