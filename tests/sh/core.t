@@ -28,7 +28,7 @@ check "rescoring a scored stream changes nothing" cmp -s "$T/s1.sx" "$T/s1b.sx"
 echo '(ind (id a) (gen 1) (ctl (f (+ (* x (* x (* x x))) (+ (* x (* x x)) (+ (* x x) x))))))' |
 	"$B/gp-sim" -c "$C" >"$T/exact.sx"
 check "the exact quartic scores 20 hits" grep -q '(hits 20)' "$T/exact.sx"
-check "the exact quartic's error is rounding only" awk '{ match($0, /\(error [^)]*\)/); e = substr($0, RSTART + 7, RLENGTH - 8); exit !(e + 0 < 1e-12) }' "$T/exact.sx"
+check "the exact quartic's error is rounding only" awk '{ if (!match($0, /\(error [^)]*\)/)) exit 1; e = substr($0, RSTART + 7, RLENGTH - 8); exit !(e != "" && e + 0 < 1e-12) }' "$T/exact.sx"
 echo '(ind (id a) (gen 1) (note "kept as is") (ctl (f x)) (later (1 2)))' | "$B/gp-sim" -c "$C" >"$T/pass.sx"
 check "unknown fields pass through unchanged" grep -q '(note "kept as is") (later (1 2)) (ctl (f x))' "$T/pass.sx"
 printf '(ind (id a)\n ; a comment\n (gen 1)\n (ctl (f\n  (+ x 1))))\n' | "$B/gp-sim" -c "$C" >"$T/multi.sx"

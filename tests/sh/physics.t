@@ -19,7 +19,9 @@ check "creature: five terms, goal first" grep -q '(terms (distance [^)]*) (xmax 
 head -1 "$T/pop.sx" >"$T/one.sx"
 "$B/gp-sim" -c "$C" $quick --trace "$T/trace.txt" "$T/one.sx" >/dev/null
 check "--trace writes a header and one frame a step" sh -c "head -1 '$T/trace.txt' | grep -q '^(trace (id g1.i0)' && test \$(grep -c '^(frame' '$T/trace.txt') -ge 1"
-check "gp-sim writes nothing from ODE to stdout" sh -c "'$B/gp-sim' -c '$C' $quick '$T/pop.sx' 2>/dev/null | grep -v -q '^(ind '; test \$? -eq 1"
+"$B/gp-sim" -c "$C" $quick "$T/pop.sx" 2>/dev/null >"$T/stdout.sx"
+check "gp-sim writes its records and nothing from ODE to stdout" \
+	test "$(grep -c '^(ind .*(fitness ' "$T/stdout.sx")" -eq "$(wc -l <"$T/pop.sx")" -a "$(wc -l <"$T/stdout.sx")" -eq "$(wc -l <"$T/pop.sx")"
 
 # Failures are read from the run itself: a creature whose torso rises over
 # heightLimit fails (a failure score of -1 - 5 phi, far above -1e29), and
@@ -48,14 +50,21 @@ fails_with 1 "$T/neg.cfg:2:1: bad value '-0.01' for stepSize" "and names the con
 fails_with 1 "broke down inside ODE; check the world settings" "an ODE internal error exits 1 with a hint" \
 	"$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --worldCFM=1e-20 "$T/p30.sx"
 
-# Every shipped character evolves with its own config.
+# Every shipped character evolves with its own config: final.sx holds
+# finalGenerationOutput scored records (at most the population).
+evolved=0
 for cfg in "$S"/configs/*.cfg; do
 	name=${cfg##*/}
 	name=${name%.cfg}
 	[ "$name" = quartic ] && continue
 	"$B/gp-evolve" -c "$cfg" -s 1 -j 2 --population=10 --generations=2 --maxSteps=60 "$T/ev-$name" 2>"$T/ev-$name.err"
-	check "$name evolves under gp-evolve with its own config" test -s "$T/ev-$name/syntax/text/final.sx"
+	want=$(awk '$1 == "finalGenerationOutput" { n = $2 } END { print n }' "$T/ev-$name/raw/text/config.cfg")
+	[ "$want" -gt 10 ] 2>/dev/null && want=10
+	check "$name evolves under gp-evolve with its own config" \
+		test "$(grep -c '^(ind (id [^)]*) (gen [0-9]*) .*(fitness [^)]*) (terms ' "$T/ev-$name/syntax/text/final.sx")" -eq "${want:-0}"
+	evolved=$((evolved + 1))
 done
+check "every shipped physics config was evolved ($evolved)" test "$evolved" -eq "$(ls "$S"/configs/*.cfg | grep -vc '/quartic.cfg$')" -a "$evolved" -ge 10
 
 # Machines differ in the maths library variant glibc picks (FMA, AVX2, AVX
 # or plain SSE2 builds of sin, cos, atan2 ...): masking those CPU features
