@@ -115,14 +115,21 @@ take_lock() {
 	if [ -n "${4:-}" ]; then
 		flock -w "$4" "$1" || die "$3 is in use"
 	else
-		_i=0
+		# A pid that changes while we wait is another holder that came
+		# (and may have gone again between two looks): in use, too.
+		_i=0 _first=
 		while ! flock -n "$1"; do
 			_owner=$(head -c 20 "$2" 2>/dev/null | tr -cd 0-9)
-			{ [ -n "$_owner" ] && alive "$_owner"; } || [ "$_i" -ge 20 ] &&
-				die "$3 is in use${_owner:+ by process $_owner}"
+			[ "$_i" -eq 0 ] && _first=$_owner
+			{ [ -n "$_owner" ] && alive "$_owner"; } || [ "$_owner" != "$_first" ] || [ "$_i" -ge 20 ] &&
+				die "$3 is in use by ${_owner:+process $_owner}${_owner:-another process}"
 			_i=$((_i + 1))
 			sleep 0.05
 		done
+		if [ "$_i" -gt 0 ]; then
+			_owner=$(head -c 20 "$2" 2>/dev/null | tr -cd 0-9)
+			[ "$_owner" = "$_first" ] || die "$3 is in use by ${_owner:+process $_owner}${_owner:-another process}"
+		fi
 	fi
 	# The holder's pid, for the messages only; a full disk may refuse it.
 	printf '%s\n' $$ 2>/dev/null >"$2" || :

@@ -38,7 +38,7 @@ while [ "$trial" -le 20 ]; do
 	wait "$p3"; s3=$?
 	wins=0 refused=0
 	for s in $s1 $s2 $s3; do [ "$s" -eq 0 ] && wins=$((wins + 1)); done
-	refused=$(cat "$T/e1" "$T/e2" "$T/e3" | grep -c "is in use by process")
+	refused=$(cat "$T/e1" "$T/e2" "$T/e3" | grep -c "is in use by")
 	same=yes
 	for f in syntax/text/population.sx syntax/text/final.sx statistics/text/penalty.txt statistics/text/table.txt; do
 		cmp -s "$T/ref/$f" "$T/trial/$f" || same=no
