@@ -116,7 +116,7 @@ class ShellTests(gpfixture.RootCase):
         status, out, err = self.sh(script, shell="bash")
         self.assertEqual(status, 0, err)
         lines = out.splitlines()
-        self.assertEqual(lines[0], "[quartic]")            # a shipped config by name
+        self.assertEqual(lines[0], "[quartic-cube][quartic]")   # shipped configs by name
         self.assertEqual(lines[1], "[--population=]")      # config keys
         self.assertEqual(lines[2], "[--stopFitness=]")
         self.assertIn("[--generation]", lines[3])

@@ -52,7 +52,8 @@ while read -r sum t; do
 	[ "$b/data/program/binary/$t" -ef "$root/.binaries/$sum" ] || bad="$bad $t(not linked)"
 done <"$b/data/config/text/binaries.txt"
 check "the batch's binaries are the stored ones (bad:$bad)" test -z "$bad"
-check "six binaries listed" test "$(wc -l <"$b/data/config/text/binaries.txt")" -eq 6
+ntools=$(awk -F'"' '/^batch_tools=/ { print split($2, t, " ") }' "$S/sh/gp-common.sh")
+check "every batch tool listed ($ntools)" test "$(wc -l <"$b/data/config/text/binaries.txt")" -eq "$ntools"
 check "the stored gp-sim runs" "$b/data/program/binary/gp-sim" --version
 GP_DATA_ROOT=$T/ref "$B/gp-batch" -c "$C" -n 2 $small lab:disk:evolution:quartic 2>/dev/null
 check "same bytes as a batch on a roomy disk" cmp -s "$b/run-002/statistics/text/penalty.txt" \
@@ -61,7 +62,7 @@ check "no stray file" test -z "$(find "$b" -name 'failed.*' -o -name '.new*' -o 
 
 # A second batch costs its results: the binaries are links to the store.
 "$B/gp-batch" -c "$C" -n 1 $small lab:disk:evolution:quartic 2>/dev/null
-check "a second batch shares every binary" test "$(ls "$root/.binaries" | grep -c '^[0-9a-f]\{64\}$')" -eq 6
+check "a second batch shares every binary" test "$(ls "$root/.binaries" | grep -c '^[0-9a-f]\{64\}$')" -eq "$ntools"
 check "its gp-sim is the first batch's" test "$b/data/program/binary/gp-sim" -ef \
 	"$root/lab/disk/evolution/quartic/batch-002/data/program/binary/gp-sim"
 strip_size=$(wc -c <"$b/data/program/binary/gp-sim")
