@@ -14,6 +14,23 @@ namespace sim {
 // the quick stepper evaluations take turns to stay deterministic.
 static std::mutex quick_step_turn;
 
+// Whether a record drives a blend, its two sets in sets[]: those its
+// (blend ...) field names, else the character's declared sets when the
+// record carries their controllers.  Throws for a blend on a character that
+// declares no (stability ...) to blend by.
+static bool blend_sets(const gp::Individual& ind, const CharacterSpec& spec, std::string sets[2]) {
+	const StabilitySpec& st = spec.stability;
+	bool blend = blend_field(ind, sets);
+	if (!blend && st.declared && has_set_controllers(ind, st.sets[0])) {
+		blend = true;
+		sets[0] = st.sets[0], sets[1] = st.sets[1];
+	}
+	if (blend && !st.declared)
+		throw std::runtime_error("record " + ind.id + " is a blend, but character '" + spec.name +
+		                         "' declares no (stability ...) to blend by");
+	return blend;
+}
+
 CharacterProblem::CharacterProblem(CharacterSpec spec, WorldSettings world, long max_steps)
     : spec_(std::move(spec)), world_(world), max_steps_(max_steps) {
 	nodes_.add_standard();
@@ -65,18 +82,10 @@ std::vector<std::string> CharacterProblem::controller_names() const {
 
 std::vector<std::string> CharacterProblem::record_controllers(const gp::Individual& ind) const {
 	// The same choice as CharacterEvaluator::choose_trees.
-	const StabilitySpec& st = spec_.stability;
 	std::string sets[2];
-	bool blend = blend_field(ind, sets);
-	if (!blend && st.declared && has_set_controllers(ind, st.sets[0])) {
-		blend = true;
-		sets[0] = st.sets[0], sets[1] = st.sets[1];
-	}
+	bool blend = blend_sets(ind, spec_, sets);
 	std::vector<std::string> base = base_controller_names();
 	if (!blend) return base;
-	if (!st.declared)
-		throw std::runtime_error("record " + ind.id + " is a blend, but character '" + spec_.name +
-		                         "' declares no (stability ...) to blend by");
 	std::vector<std::string> names = set_controller_names(sets[0], base);
 	for (const std::string& n : set_controller_names(sets[1], base)) names.push_back(n);
 	return names;
@@ -295,16 +304,8 @@ static bool find_trees(const gp::Individual& ind, const std::vector<std::string>
 // a blend's two sets (named by its (blend ...) field, else the sets the
 // character's (stability ...) declares).  False when some are missing.
 bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
-	const StabilitySpec& st = spec_.stability;
 	std::string sets[2];
-	bool blend = blend_field(ind, sets);
-	if (!blend && st.declared && has_set_controllers(ind, st.sets[0])) {
-		blend = true;
-		sets[0] = st.sets[0], sets[1] = st.sets[1];
-	}
-	if (blend && !st.declared)
-		throw std::runtime_error("record " + ind.id + " is a blend, but character '" + spec_.name +
-		                         "' declares no (stability ...) to blend by");
+	bool blend = blend_sets(ind, spec_, sets);
 	blending_ = blend;
 	measure_ = weight_ = 0;
 	unstable_trees_.clear();
