@@ -6,15 +6,19 @@
 //              in the last generation
 //   defined    compiled trees with defined nodes against the same trees
 //              with every body written out by hand
+//   records    a scored 500-record quartic population (generation 10)
+//              parsed, checked and written again: ms and MB/s
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <time.h>
 
 #include "gp/evolve.hpp"
 #include "gp/nodes.hpp"
 #include "gp/ops.hpp"
 #include "gp/program.hpp"
+#include "gp/records.hpp"
 #include "gp/score.hpp"
 #include "problems/load.hpp"
 
@@ -22,6 +26,13 @@ using Clock = std::chrono::steady_clock;
 
 static double seconds_since(Clock::time_point t0) {
 	return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// This thread's CPU time in seconds.
+static double cpu_seconds() {
+	timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 static gp::Config quartic_config() {
@@ -193,6 +204,46 @@ static int bench_breed(long n) {
 	return 0;
 }
 
+static int bench_records() {
+	gp::Config cfg = quartic_config();
+	cfg.set_override("seed=1");
+	auto problem = gp::load_problem(cfg);
+	gp::EvalContext ctx;
+	ctx.seed = 1, ctx.generations = int(cfg.integer("generations"));
+	auto pop = gp::init_population(*problem, cfg, nullptr);
+	// Ten generations: trees as large as a run's middle has them.
+	for (int g = 1;; g++) {
+		gp::score_population(pop, *problem, ctx, true, 1, {});
+		if (g == 10) break;
+		pop = gp::breed(gp::tournament_select(pop, cfg, g + 1), *problem, cfg, g + 1);
+	}
+	std::string text;
+	for (const auto& ind : pop) gp::write_individual(text, ind, problem->nodes());
+	// Alternating: read the text, then write what was read; both timed in
+	// the CPU time of this thread, so a loaded machine does not count.
+	double t_read = 0, t_write = 0;
+	long rounds = 0;
+	size_t sink = 0;
+	do {
+		double t0 = cpu_seconds();
+		auto back = gp::parse_population(text, "bench", problem->nodes(), int(cfg.integer("nodeLimit")));
+		gp::check_records(back, *problem, cfg, "bench", true);
+		t_read += cpu_seconds() - t0;
+		t0 = cpu_seconds();
+		std::string out;
+		for (const auto& ind : back) gp::write_individual(out, ind, problem->nodes());
+		t_write += cpu_seconds() - t0;
+		if (out != text) throw std::runtime_error("records bench: written records differ from those read");
+		sink += out.size();
+		rounds++;
+	} while (t_read + t_write < 1.0 || rounds < 10);
+	double r = t_read / rounds, w = t_write / rounds, mb = double(text.size()) / 1e6;
+	std::printf("records	%zu records, %.0f KB: read and checked %.3f ms, written %.3f ms, together %.3f ms, "
+	            "%.0f MB/s (aim <= 1 ms, >= 200 MB/s)\n",
+	            pop.size(), 1e3 * mb, 1e3 * r, 1e3 * w, 1e3 * (r + w), mb / (r + w));
+	return sink ? 0 : 1;
+}
+
 static int bench_quartic(uint64_t seed, const char* elitism) {
 	gp::Config cfg = quartic_config();
 	cfg.set_override("seed=" + std::to_string(seed));
@@ -223,6 +274,7 @@ int main(int argc, char** argv) {
 	try {
 		if (what == "eval") return bench_eval();
 		if (what == "defined") return bench_defined();
+		if (what == "records") return bench_records();
 		if (what == "breed" && argc > 2) return bench_breed(std::atol(argv[2]));
 		if (what == "quartic" && argc > 2)
 			return bench_quartic(std::strtoull(argv[2], nullptr, 10), argc > 3 ? argv[3] : nullptr);
@@ -230,6 +282,6 @@ int main(int argc, char** argv) {
 		std::fprintf(stderr, "gp_bench: %s\n", e.what());
 		return 1;
 	}
-	std::fprintf(stderr, "usage: gp_bench eval | defined | breed N | quartic SEED [ELITISM]\n");
+	std::fprintf(stderr, "usage: gp_bench eval | defined | records | breed N | quartic SEED [ELITISM]\n");
 	return 2;
 }

@@ -1,4 +1,6 @@
 // gp-init: writes generation 1, at random or from samples.
+#include <cstdio>
+
 #include "gp/cli.hpp"
 #include "gp/records.hpp"
 #include "gp/evolve.hpp"
@@ -12,6 +14,11 @@ static const char usage[] =
 int main(int argc, char** argv) {
 	return gp::run_tool("gp-init", usage, {{"--samples", true}}, argc, argv, [](gp::Cli& cli) {
 		if (!cli.args.empty()) throw gp::UsageError("unexpected argument '" + cli.args[0] + "'");
+		// Without -c every key has its default: said, so a forgotten -c
+		// does not pass unnoticed.
+		if (!cli.config_given)
+			std::fprintf(stderr, "gp-init: no -c CFG: every key has its default value (gp-config(5)), character %s\n",
+			             cli.cfg.str("character").c_str());
 		auto problem = gp::load_problem(cli.cfg);
 		std::vector<gp::Individual> samples;
 		if (cli.has("--samples"))

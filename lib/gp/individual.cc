@@ -1,5 +1,6 @@
 #include "gp/individual.hpp"
 
+#include <charconv>
 #include <cmath>
 
 namespace gp {
@@ -33,7 +34,8 @@ bool fitter(const Individual& a, const Individual& b) {
 
 namespace {
 
-// Reading helpers over the token stream of one record.
+// Reading helpers over the token stream of one record.  Field names are
+// views into the text; a string is made only for a message.
 struct RecordReader {
 	Reader& r;
 
@@ -42,28 +44,31 @@ struct RecordReader {
 		if (t.kind != kind) throw r.error(t, std::string("expected ") + what);
 		return t;
 	}
-	void close(const Token& open, const std::string& field) {
+	void close(const Token& open, std::string_view field) {
 		Token t = r.next_token();
+		if (t.kind == Token::Close) return;
 		if (t.kind == Token::End) r.unclosed(open);
-		if (t.kind != Token::Close) throw r.error(t, "field (" + field + " ...) takes one value");
+		throw r.error(t, "field (" + std::string(field) + " ...) takes one value");
 	}
-	std::string atom(const Token& open, const std::string& field) {
+	std::string_view atom(const Token& open, std::string_view field) {
 		Token t = r.next_token();
-		if (t.kind != Token::Atom) throw r.error(t, "field (" + field + " ...) takes one value");
+		if (t.kind != Token::Atom) throw r.error(t, "field (" + std::string(field) + " ...) takes one value");
 		close(open, field);
-		return std::string(t.text);
+		return t.text;
 	}
-	double number(const Token& open, const std::string& field) {
+	double number(const Token& open, std::string_view field) {
 		Token t = r.next_token();
 		double v;
-		if (t.kind != Token::Atom || !parse_number(t.text, v)) throw r.error(t, "(" + field + " ...) is not a number");
+		if (t.kind != Token::Atom || !parse_number(t.text, v))
+			throw r.error(t, "(" + std::string(field) + " ...) is not a number");
 		close(open, field);
 		return v;
 	}
-	int integer(const Token& open, const std::string& field) {
+	int integer(const Token& open, std::string_view field) {
 		Token t = r.peek_token();
 		double v = number(open, field);
-		if (v != std::floor(v) || std::fabs(v) > 1e9) throw r.error(t, "(" + field + " ...) is not an integer");
+		if (v != std::floor(v) || std::fabs(v) > 1e9)
+			throw r.error(t, "(" + std::string(field) + " ...) is not an integer");
 		return int(v);
 	}
 	// Calls item(open) for each "(...)" inside a list until its ')'.
@@ -78,6 +83,20 @@ struct RecordReader {
 		}
 	}
 };
+
+// The fields this toolkit knows, by name.
+enum class Field { Id, Gen, Group, Op, Parents, Fitness, Terms, Ctl, Steps, Failed, Other };
+
+Field field_of(std::string_view h) {
+	switch (h.size()) {
+	case 2: return h == "id" ? Field::Id : h == "op" ? Field::Op : Field::Other;
+	case 3: return h == "gen" ? Field::Gen : h == "ctl" ? Field::Ctl : Field::Other;
+	case 5: return h == "group" ? Field::Group : h == "terms" ? Field::Terms : h == "steps" ? Field::Steps : Field::Other;
+	case 6: return h == "failed" ? Field::Failed : Field::Other;
+	case 7: return h == "parents" ? Field::Parents : h == "fitness" ? Field::Fitness : Field::Other;
+	default: return Field::Other;
+	}
+}
 
 }  // namespace
 
@@ -95,7 +114,9 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		std::string_view name;
 		int line, col;
 	};
-	std::vector<Seen> seen;
+	Seen seen[16];
+	size_t nseen = 0;
+	std::vector<Seen> more;  // records with more than 16 fields
 	for (;;) {
 		Token f = r.next_token();
 		if (f.kind == Token::Close) break;
@@ -103,47 +124,63 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		if (f.kind != Token::Open) throw r.error(f, "expected a field (name value ...)");
 		Token name = r.peek_token();
 		if (name.kind != Token::Atom) throw r.error(name, "expected a field name");
-		for (const Seen& s : seen)
+		auto twice = [&](const Seen& s) {
 			if (s.name == name.text)
 				throw r.error(f, "field (" + std::string(name.text) + " ...) given twice (first at " +
 				                     std::to_string(s.line) + ":" + std::to_string(s.col) + ")");
-		seen.push_back(Seen{name.text, f.line, f.col});
-		std::string h(name.text);
-		if (h == "id" || h == "gen" || h == "group" || h == "op" || h == "parents" || h == "fitness" || h == "terms" ||
-		    h == "ctl" || h == "steps" || h == "failed")
-			r.next_token();
-		if (h == "id") {
+		};
+		for (size_t i = 0; i < nseen; i++) twice(seen[i]);
+		for (const Seen& s : more) twice(s);
+		if (nseen < 16) seen[nseen++] = Seen{name.text, f.line, f.col};
+		else more.push_back(Seen{name.text, f.line, f.col});
+		std::string_view h = name.text;
+		Field field = field_of(h);
+		if (field != Field::Other) r.next_token();
+		switch (field) {
+		case Field::Id:
 			ind.id = rr.atom(f, h), have_id = true;
-		} else if (h == "gen") {
+			break;
+		case Field::Gen: {
 			Token v = r.peek_token();
 			ind.gen = rr.integer(f, h);
 			// 0 stands for "not given" (a blend's generation, say).
 			if (ind.gen < 0)
 				throw r.error(v, "(gen " + std::to_string(ind.gen) + "): generations count from 1 (0 when not given)");
-		} else if (h == "group") {
+			break;
+		}
+		case Field::Group:
 			ind.group = rr.integer(f, h);
-		} else if (h == "op") {
+			break;
+		case Field::Op:
 			ind.op = rr.atom(f, h);
-		} else if (h == "parents") {
+			break;
+		case Field::Parents:
 			for (Token t; (t = r.next_token()).kind != Token::Close;) {
 				if (t.kind == Token::End) r.unclosed(f);
 				if (t.kind != Token::Atom) throw r.error(t, "a parent is an id");
 				ind.parents.emplace_back(t.text);
 			}
-		} else if (h == "fitness") {
+			break;
+		case Field::Fitness:
 			ind.fitness = rr.number(f, h), ind.scored = true;
-		} else if (h == "terms") {
+			break;
+		case Field::Terms:
 			rr.each_list(f, "a term is (name value)", [&](const Token& open) {
-				std::string term(rr.expect(Token::Atom, "a term name").text);
-				ind.terms.emplace_back(term, rr.number(open, term));
+				std::string_view term = rr.expect(Token::Atom, "a term name").text;
+				double v = rr.number(open, term);
+				ind.terms.emplace_back(std::string(term), v);
 			});
-		} else if (h == "steps") {
+			break;
+		case Field::Steps: {
 			double v = rr.number(f, h);
 			if (v != std::floor(v) || v < 0) throw r.error(f, "(steps ...) is not a count");
 			ind.steps = long(v);
-		} else if (h == "failed") {
+			break;
+		}
+		case Field::Failed:
 			ind.failed = rr.integer(f, h) != 0;
-		} else if (h == "ctl") {
+			break;
+		case Field::Ctl:
 			rr.each_list(f, "a controller is (name tree)", [&](const Token& open) {
 				Token n = rr.expect(Token::Atom, "a controller name");
 				for (const Controller& c : ind.controllers)
@@ -157,8 +194,10 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 					                        " nodes, over nodeLimit " + std::to_string(node_limit));
 				ind.controllers.push_back(std::move(ctl));
 			});
-		} else {
+			break;
+		case Field::Other:
 			ind.extra.push_back(r.parse_list(f));
+			break;
 		}
 	}
 	if (!have_id) throw r.error(first, "record has no (id ...)");
@@ -171,11 +210,26 @@ Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::strin
 	return read_individual(r, r.next_token(), nodes, node_limit);
 }
 
+namespace {
+
+void append_integer(std::string& out, long v) {
+	char buf[24];
+	auto r = std::to_chars(buf, buf + sizeof buf, v);
+	out.append(buf, r.ptr);
+}
+
+}  // namespace
+
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes) {
+	// Appended piece by piece into out: no temporary strings.
 	out += "(ind (id ";
 	out += ind.id;
-	out += ") (gen " + std::to_string(ind.gen) + ") (group " + std::to_string(ind.group) + ")";
-	if (!ind.op.empty()) out += " (op " + ind.op + ")";
+	out += ") (gen ";
+	append_integer(out, ind.gen);
+	out += ") (group ";
+	append_integer(out, ind.group);
+	out += ')';
+	if (!ind.op.empty()) out += " (op ", out += ind.op, out += ')';
 	if (!ind.parents.empty()) {
 		out += " (parents";
 		for (const std::string& p : ind.parents) out += ' ', out += p;
@@ -186,18 +240,22 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 		append_number(out, ind.fitness);
 		out += ") (terms";
 		for (const auto& t : ind.terms) {
-			out += " (" + t.first + ' ';
+			out += " (";
+			out += t.first;
+			out += ' ';
 			append_number(out, t.second);
 			out += ')';
 		}
 		out += ')';
-		if (ind.steps >= 0) out += " (steps " + std::to_string(ind.steps) + ')';
+		if (ind.steps >= 0) out += " (steps ", append_integer(out, ind.steps), out += ')';
 		if (ind.failed) out += " (failed 1)";
 	}
 	for (const Sexp& e : ind.extra) out += ' ', write(out, e);
 	out += " (ctl";
 	for (const Controller& c : ind.controllers) {
-		out += " (" + c.name + ' ';
+		out += " (";
+		out += c.name;
+		out += ' ';
 		nodes.write(out, c.tree);
 		out += ')';
 	}
@@ -205,8 +263,12 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 }
 
 std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit) {
-	std::string source = path == "-" ? "<stdin>" : path;
-	Reader r(read_file(path), source);
+	return parse_population(read_file(path), path == "-" ? "<stdin>" : path, nodes, node_limit);
+}
+
+std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
+                                         int node_limit) {
+	Reader r(std::move(text), source);
 	std::vector<Individual> pop;
 	for (Token t; (t = r.next_token()).kind != Token::End;) pop.push_back(read_individual(r, t, nodes, node_limit));
 	if (pop.empty()) throw InputError(source, 0, 0, "no records");

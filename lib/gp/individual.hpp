@@ -45,6 +45,9 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 
 // Reads every record of a file ("-" for standard input).
 std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit);
+// Reads every record of `text`, errors naming `source`.
+std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
+                                         int node_limit);
 
 // "g3.i17" for generation 3, index 17.
 std::string make_id(int gen, long index);

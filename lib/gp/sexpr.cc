@@ -89,18 +89,26 @@ Sexp::~Sexp() {
 Reader::Reader(std::string text, std::string source) : text_(std::move(text)), source_(std::move(source)) {}
 
 void Reader::skip_space() {
-	while (pos_ < text_.size()) {
-		char c = text_[pos_];
-		if (c == ';') {
-			while (pos_ < text_.size() && text_[pos_] != '\n') pos_++, col_++;
+	// On local pointers: the reader's position is written back once.
+	const char* const b = text_.data();
+	const char* const e = b + text_.size();
+	const char* p = b + pos_;
+	int line = line_, col = col_;
+	while (p < e) {
+		char c = *p;
+		if (c == ' ') {
+			p++, col++;
+		} else if (c == ';') {
+			while (p < e && *p != '\n') p++, col++;
 		} else if (c == '\n') {
-			pos_++, line_++, col_ = 1;
-		} else if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
-			pos_++, col_++;
+			p++, line++, col = 1;
+		} else if (c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+			p++, col++;
 		} else {
 			break;
 		}
 	}
+	pos_ = size_t(p - b), line_ = line, col_ = col;
 }
 
 // Characters that end an atom, as a table: the reader's inner loop.
@@ -135,7 +143,11 @@ Token Reader::next_token() {
 		if (pos_ >= text_.size() || text_[pos_] != '"') throw error(line_, col_, "unterminated string");
 		pos_++;
 	} else {
-		while (pos_ < text_.size() && !is_delimiter(text_[pos_])) pos_++;
+		const char* const b = text_.data();
+		const char* const e = b + text_.size();
+		const char* p = b + pos_;
+		while (p < e && !is_delimiter(*p)) p++;
+		pos_ = size_t(p - b);
 	}
 	col_ += int(pos_ - start);
 	t.kind = Token::Atom;
@@ -311,6 +323,15 @@ std::string format_number(double v) {
 
 bool parse_number(std::string_view text, double& out) {
 	if (text.empty()) return false;
+	// Most atoms of a tree are node names: refused at their first
+	// character, before any comparison.  A number starts with a digit, a
+	// sign or a point; "inf", "nan" (any case, as from_chars reads them)
+	// with i or n.
+	switch (text[0]) {
+	case '0': case '1': case '2': case '3': case '4': case '5': case '6': case '7': case '8': case '9':
+	case '+': case '-': case '.': case 'i': case 'I': case 'n': case 'N': break;
+	default: return false;
+	}
 	if (text == "inf" || text == "+inf") { out = INFINITY; return true; }
 	if (text == "-inf") { out = -INFINITY; return true; }
 	if (text == "nan") { out = NAN; return true; }

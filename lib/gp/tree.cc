@@ -19,7 +19,8 @@ bool Tree::operator==(const Tree& o) const {
 void fix_sizes(Tree& t) {
 	// Walk backwards: a node's size is one plus the sizes of its arity children,
 	// which sit on the stack in order.
-	std::vector<uint32_t> stack;
+	static thread_local std::vector<uint32_t> stack;
+	stack.clear();
 	t.side_effects = false;
 	t.locals = 0;
 	for (size_t i = t.nodes.size(); i-- > 0;) {
@@ -49,13 +50,24 @@ void NodeSet::add_standard() {
 
 void NodeSet::add(NodeKind k) {
 	size_t at = kinds_.size();
+	auto entry = [&]() -> Symbol& {
+		for (Symbol& s : symbols_)
+			if (s.name == k.symbol) return s;
+		symbols_.push_back(Symbol{k.symbol, {}, false});
+		return symbols_.back();
+	};
 	if (k.op == Op::Arg) {
-		auto& v = by_symbol_[k.symbol];
-		v.insert(v.begin(), at);
+		Symbol& s = entry();
+		s.kinds.insert(s.kinds.begin(), at);
+		s.takes_param |= !k.param.empty();
 		kinds_.push_back(std::move(k));
 		return;
 	}
-	if (k.op != Op::Const) by_symbol_[k.symbol].push_back(at);
+	if (k.op != Op::Const) {
+		Symbol& s = entry();
+		s.kinds.push_back(at);
+		s.takes_param |= !k.param.empty();
+	}
 	std::vector<int>* slots = k.op == Op::Input ? &by_input_ : k.op == Op::Set ? &by_set_ : k.op == Op::Call ? &by_call_ : nullptr;
 	if (slots) {
 		if (slots->size() <= size_t(k.index)) slots->resize(size_t(k.index) + 1, -1);
@@ -85,11 +97,23 @@ void NodeSet::add_argument(const std::string& name, int index) {
 }
 
 bool NodeSet::takes_param(std::string_view symbol) const {
-	auto it = by_symbol_.find(std::string(symbol));
-	if (it == by_symbol_.end()) return false;
-	for (size_t at : it->second)
-		if (!kinds_[at].param.empty()) return true;
-	return false;
+	const Symbol* s = this->symbol(symbol);
+	return s && s->takes_param;
+}
+
+const NodeSet::Symbol* NodeSet::symbol(std::string_view name) const {
+	if (name.empty()) {
+		for (const Symbol& s : symbols_)
+			if (s.name.empty()) return &s;
+		return nullptr;
+	}
+	// Most symbols are one character ("+", "x"): the first character
+	// decides before any call.
+	for (const Symbol& s : symbols_)
+		if (s.name.size() == name.size() && s.name[0] == name[0] &&
+		    std::memcmp(s.name.data() + 1, name.data() + 1, name.size() - 1) == 0)
+			return &s;
+	return nullptr;
 }
 
 void NodeSet::add_oscillator(const std::string& config_name, const std::string& symbol, int index) {
@@ -154,12 +178,11 @@ const NodeKind* NodeSet::kind_of(const Node& n) const {
 	return at < 0 ? nullptr : &kinds_[size_t(at)];
 }
 
-const NodeKind* NodeSet::lookup(std::string_view symbol, std::string_view param, bool has_param) const {
-	auto it = by_symbol_.find(std::string(symbol));
-	if (it == by_symbol_.end()) return nullptr;
-	for (size_t at : it->second) {
+const NodeKind* NodeSet::lookup(const Symbol* s, std::string_view param, bool has_param) const {
+	if (!s) return nullptr;
+	for (size_t at : s->kinds) {
 		const NodeKind& k = kinds_[at];
-		if (has_param ? k.param == param : k.param.empty()) return &k;
+		if (has_param ? std::string_view(k.param) == param : k.param.empty()) return &k;
 	}
 	return nullptr;
 }
@@ -172,7 +195,13 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 		std::string_view symbol;
 		int arity, remaining;
 	};
-	std::vector<Open> stack;
+	// The open lists, kept from tree to tree: no allocation per tree.
+	static thread_local std::vector<Open> stack;
+	stack.clear();
+	// Nodes gather in a buffer kept from tree to tree, then go into the
+	// tree in one allocation of the exact size.
+	static thread_local std::vector<Node> nodes;
+	nodes.clear();
 	Tree t;
 	Token tok = first;
 	auto inputs_text = [](int n) { return std::to_string(n) + (n == 1 ? " input" : " inputs"); };
@@ -182,37 +211,35 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 			double v;
 			if (parse_number(tok.text, v)) {
 				if (!std::isfinite(v)) throw r.error(tok, "constant '" + std::string(tok.text) + "' is not finite");
-				t.nodes.push_back(Node{Op::Const, 0, 0, 1, v});
+				nodes.push_back(Node{Op::Const, 0, 0, 1, v});
 			} else {
 				const NodeKind* k = lookup(tok.text, "", false);
 				if (!k) throw r.error(tok, "unknown node '" + std::string(tok.text) + "'");
 				if (k->arity != 0)
 					throw r.error(tok, "node '" + std::string(tok.text) + "' takes " + inputs_text(k->arity) +
 					                       "; write it as a list");
-				t.nodes.push_back(Node{k->op, 0, uint16_t(k->index), 1, 0});
+				nodes.push_back(Node{k->op, 0, uint16_t(k->index), 1, 0});
 			}
 		} else if (tok.kind == Token::Open) {
 			Token sym = r.next_token();
 			if (sym.kind != Token::Atom) throw r.error(sym, "expected a node name after '('");
 			const NodeKind* k = nullptr;
-			auto kinds = by_symbol_.find(std::string(sym.text));
-			bool takes_param = false;
-			if (kinds != by_symbol_.end())
-				for (size_t at : kinds->second) takes_param |= !kinds_[at].param.empty();
+			const Symbol* kinds = symbol(sym.text);
+			bool takes_param = kinds && kinds->takes_param;
 			// Only a kind that takes a parameter needs the next token.
 			Token param{Token::End, {}, 0, 0};
 			if (takes_param) {
 				param = r.peek_token();
-				if (param.kind == Token::Atom && (k = lookup(sym.text, param.text, true))) r.next_token();
+				if (param.kind == Token::Atom && (k = lookup(kinds, param.text, true))) r.next_token();
 			}
-			if (!k && kinds != by_symbol_.end()) k = lookup(sym.text, "", false);
+			if (!k && kinds) k = lookup(kinds, "", false);
 			if (!k) {
 				// Name the parameter only for kinds that take one: "(joint ankle.x)".
 				std::string what(sym.text);
 				if (takes_param && param.kind == Token::Atom) what += " " + std::string(param.text);
 				throw r.error(sym, "unknown node '" + what + "'");
 			}
-			t.nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
+			nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
 			stack.push_back(Open{tok, sym.text, k->arity, k->arity});
 		} else if (tok.kind == Token::Close) {
 			throw r.error(tok, "unexpected ')': expected a node");
@@ -245,6 +272,7 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 		}
 		if (tok.kind == Token::End) r.unclosed(stack.back().at);
 	}
+	t.nodes.assign(nodes.begin(), nodes.end());
 	fix_sizes(t);
 	return t;
 }
@@ -257,7 +285,8 @@ Tree NodeSet::parse(const Sexp& s, const std::string& source) const {
 void NodeSet::write(std::string& out, const Tree& t) const {
 	// One pass over the prefix array with a stack of the inputs each open
 	// list still expects, so no depth of tree can overflow the call stack.
-	std::vector<uint32_t> open;
+	static thread_local std::vector<uint32_t> open;
+	open.clear();
 	static const std::string unknown = "?";
 	for (const Node& n : t.nodes) {
 		if (!open.empty()) out += ' ', open.back()--;

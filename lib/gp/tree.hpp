@@ -139,12 +139,24 @@ public:
 	const NodeKind* kind_of(const Node& n) const;
 
 private:
-	const NodeKind* lookup(std::string_view symbol, std::string_view param, bool has_param) const;
+	// The kinds written with one symbol, indexes into kinds_ in the order
+	// lookups try them, and whether any of them takes a parameter.
+	struct Symbol {
+		std::string name;
+		std::vector<size_t> kinds;
+		bool takes_param = false;
+	};
+	const Symbol* symbol(std::string_view name) const;
+	const NodeKind* lookup(const Symbol* s, std::string_view param, bool has_param) const;
+	const NodeKind* lookup(std::string_view symbol, std::string_view param, bool has_param) const {
+		return lookup(this->symbol(symbol), param, has_param);
+	}
 	void add(NodeKind k);
 	std::vector<NodeKind> kinds_;
 	// Indexes into kinds_, so reading and writing large streams does not
-	// scan the kinds for every node.
-	std::unordered_map<std::string, std::vector<size_t>> by_symbol_;
+	// scan the kinds for every node.  Symbols are few (tens): a flat list
+	// compared by length first finds one without hashing or allocating.
+	std::vector<Symbol> symbols_;
 	std::vector<int> by_op_ = std::vector<int>(kOpCount, -1); // functions and Const
 	std::vector<int> by_call_;                                // by definition
 	std::vector<Definition> defs_;

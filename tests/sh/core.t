@@ -10,6 +10,12 @@ check "gp-init writes population records" test "$(wc -l <"$T/p1.sx")" -eq 60
 check "every record is generation 1" test "$(grep -c '^(ind (id g1\.i[0-9]*) (gen 1) ' "$T/p1.sx")" -eq 60
 check "ids are unique" test "$(grep -o '(id [^)]*)' "$T/p1.sx" | sort -u | wc -l)" -eq 60
 "$B/gp-init" -c "$C" -s 7 $small >"$T/p1b.sx"
+# Without -c the defaults are used, and said so on stderr; with -c, nothing.
+"$B/gp-init" -s 7 --population=3 >"$T/nocfg.sx" 2>"$T/nocfg.err"
+check "gp-init without -c says it uses the defaults" grep -q '^gp-init: no -c CFG: every key has its default value' "$T/nocfg.err"
+check "gp-init without -c still writes the records" test "$(wc -l <"$T/nocfg.sx")" -eq 3
+"$B/gp-init" -c "$C" -s 7 --population=3 >/dev/null 2>"$T/cfg.err"
+check "gp-init with -c says nothing on stderr" test ! -s "$T/cfg.err"
 check "same seed, same bytes" cmp -s "$T/p1.sx" "$T/p1b.sx"
 "$B/gp-init" -c "$C" -s 8 $small >"$T/p1c.sx"
 check "another seed, another population" sh -c "! cmp -s '$T/p1.sx' '$T/p1c.sx'"
