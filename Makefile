@@ -1,38 +1,84 @@
-# gp toolkit — plain Makefile.  Parts of the tree add their own rules in mk/*.mk.
+# gp toolkit — the whole build in one file.
+#
+#   make build     the C++ tools (bin/*.cc) and the example node plug-in
+#   make test      build (in parallel), then every test: tests/run
+#   make bench     the benchmarks (bench/run); make census: the gait census
+#   make demo      a demo data root (share/sh/demo)
+#   make install   tools, data and man pages under PREFIX
+#   make deps      the Debian packages below (as root; otherwise prints them)
 
 # The version, for every tool: C++ (GP_VERSION), the sh drivers (through
 # gp-init/gp-address --version) and the Python tools (gppipe reads the file).
-VERSION   := $(shell cat VERSION)
-PREFIX    ?= /usr/local
-BINDIR     = $(PREFIX)/bin
-LIBEXECDIR = $(PREFIX)/libexec/gp
-SHAREDIR   = $(PREFIX)/share/gp
-MANDIR     = $(PREFIX)/share/man
+VERSION    := $(shell cat VERSION)
+PREFIX     ?= /usr/local
+BINDIR      = $(PREFIX)/bin
+SHAREDIR    = $(PREFIX)/share/gp
+MANDIR      = $(PREFIX)/share/man
+INCLUDEDIR  = $(PREFIX)/include
 
-CXX       ?= g++
-CXXFLAGS  ?= -O2 -g
+CXX        ?= g++
+CXXFLAGS   ?= -O2 -g
 # No fused multiply-add contraction: where the target has FMA (arm64), fusing
 # would round differently from x86-64 and break byte-identical results.
-CXXFLAGS  += -std=c++17 -Wall -Wextra -Wno-unused-parameter -pthread -ffp-contract=off
-CPPFLAGS  += -Ilib -DGP_VERSION=\"$(VERSION)\" -DdDOUBLE
-LDLIBS    += -pthread
+CXXFLAGS   += -std=c++17 -Wall -Wextra -Wno-unused-parameter -pthread -ffp-contract=off
+CPPFLAGS   += -Ilib -Ishare/include -DGP_VERSION=\"$(VERSION)\" -DdDOUBLE -MMD -MP
+LDLIBS     += -pthread -ldl
 
-# Debian packages the project needs; each mk/*.mk adds its own.
-DEBS = g++ make gawk libgtest-dev
+# Debian packages: the compiler and libraries; the drivers' tools (GNU
+# parallel, procps; flock and setsid from util-linux; strip and size from
+# binutils); the data-root tools (python3, oiiotool, tmux, zsh for a test);
+# gp-plot (gnuplot); gp-view and its tests (three.js, chromium, ffmpeg);
+# batches on Slurm, whose test starts a single-node Slurm of its own.
+DEBS = g++ make gawk libgtest-dev libode-dev libosmesa6-dev libopenimageio-dev \
+	parallel procps util-linux binutils \
+	python3 openimageio-tools tmux zsh \
+	gnuplot-nox \
+	libjs-three chromium ffmpeg \
+	slurm-wlm munge
 
-# Built programs (bin/NAME from bin/NAME.cc) and scripts; mk/*.mk append.
-PROGRAMS =
-SCRIPTS  =
-MANPAGES =
-UNIT_TESTS =
-BENCHES =
-CLEAN =
+# The library: every C++ program links all of it.
+LIB_SRC    = $(wildcard lib/gp/*.cc lib/problems/*.cc lib/sim/*.cc lib/render/*.cc)
+LIB_OBJ    = $(LIB_SRC:.cc=.o)
+LIBGP      = lib/libgp.a
+LIB_LIBS   = -lode -lOSMesa -lOpenImageIO -lOpenImageIO_Util
+
+# bin/NAME from bin/NAME.cc; GoogleTest binaries from tests/unit/test_*.cc;
+# benchmarks from bench/*.cc; the example node plug-in (share/plugins/README).
+TOOL_SRC   = $(wildcard bin/*.cc)
+PROGRAMS   = $(TOOL_SRC:.cc=)
+TEST_SRC   = $(wildcard tests/unit/test_*.cc)
+UNIT_TESTS = $(TEST_SRC:.cc=)
+BENCH_SRC  = $(wildcard bench/*.cc)
+BENCHES    = $(BENCH_SRC:.cc=)
+NODE_PLUGINS = share/plugins/waves.so
+
+# Scripts installed beside the programs: the sh drivers, gp-plot, and the
+# Python data-root tools (pipeline/).
+SCRIPTS    = bin/gp-evolve bin/gp-batch bin/gp-plot \
+	bin/pls bin/pcp bin/prm bin/gp-tui bin/gp-view
+MANPAGES   = $(wildcard share/man/man1/*.1 share/man/man5/*.5 share/man/man7/*.7)
 
 all: build
 
-include mk/*.mk
+build: $(PROGRAMS) $(NODE_PLUGINS)
 
-build: $(PROGRAMS)
+$(LIBGP): $(LIB_OBJ)
+	rm -f $@
+	ar rcs $@ $(LIB_OBJ)
+
+bin/%: bin/%.o $(LIBGP)
+	$(CXX) $(CXXFLAGS) -o $@ $< $(LIBGP) $(LIB_LIBS) $(LDLIBS)
+
+tests/unit/test_%: tests/unit/test_%.o $(LIBGP)
+	$(CXX) $(CXXFLAGS) -o $@ $< $(LIBGP) -lgtest -lgtest_main $(LIB_LIBS) $(LDLIBS)
+
+bench/%: bench/%.o $(LIBGP)
+	$(CXX) $(CXXFLAGS) -o $@ $< $(LIBGP) $(LIB_LIBS) $(LDLIBS)
+
+share/plugins/%.so: share/plugins/%.c share/include/gp/node-plugin.h
+	$(CC) -shared -fPIC -O2 -ffp-contract=off -Ishare/include -o $@ $< -lm
+
+-include $(LIB_OBJ:.o=.d) $(TOOL_SRC:.cc=.d) $(TEST_SRC:.cc=.d) $(BENCH_SRC:.cc=.d)
 
 deps:
 	@missing=""; for p in $(DEBS); do \
@@ -53,26 +99,46 @@ deps:
 	  echo "make deps: run as root: apt-get install$$missing" >&2; exit 1; \
 	fi
 
+# The build step of test and bench runs one job a core unless make was
+# given -j already; -Otarget keeps each target's commands and messages
+# together, so parallel jobs never interleave their lines.
+JOBS = $(if $(filter -j%,$(MAKEFLAGS)),,-j$$(nproc 2>/dev/null || echo 1))
+SUBMAKE = $(MAKE) --no-print-directory -Otarget $(JOBS)
+
 test: deps
-	@$(MAKE) --no-print-directory build $(UNIT_TESTS)
+	@$(SUBMAKE) build $(UNIT_TESTS)
 	@sh tests/run $(UNIT_TESTS)
 
 bench: deps
-	@$(MAKE) --no-print-directory build $(BENCHES)
+	@$(SUBMAKE) build $(BENCHES)
 	@sh bench/run
 
 demo: deps
-	@$(MAKE) --no-print-directory build
+	@$(SUBMAKE) build
 	@sh share/sh/demo
 
+# The gait census (bench/census): N seeds of biped-walk judged by their
+# replays.  Not part of `make test`: it evolves.  CENSUS passes options,
+# e.g. make census CENSUS='-n 4 --generations=10'.
+CENSUS ?=
+census: deps
+	@$(SUBMAKE) build
+	@sh bench/census $(CENSUS)
+
+# The tools, the data (with the node definitions, the plug-in's source,
+# README and build), the pipeline module, the plug-in header and the man pages.
 install: build
-	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
+	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR)/pipeline $(DESTDIR)$(SHAREDIR)/plugins \
+	  $(DESTDIR)$(INCLUDEDIR)/gp $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
 	for f in $(PROGRAMS) $(SCRIPTS); do cp $$f $(DESTDIR)$(BINDIR)/; done
-	cp -R share/characters share/configs share/blends share/awk share/sh share/view VERSION $(DESTDIR)$(SHAREDIR)/
-	mkdir -p $(DESTDIR)$(SHAREDIR)/pipeline && cp pipeline/*.py $(DESTDIR)$(SHAREDIR)/pipeline/
+	cp -R share/characters share/configs share/blends share/awk share/sh share/view share/nodes VERSION $(DESTDIR)$(SHAREDIR)/
+	cp pipeline/*.py $(DESTDIR)$(SHAREDIR)/pipeline/
+	cp share/plugins/README share/plugins/*.c $(NODE_PLUGINS) $(DESTDIR)$(SHAREDIR)/plugins/
+	cp share/include/gp/node-plugin.h $(DESTDIR)$(INCLUDEDIR)/gp/
 	for m in $(MANPAGES); do s=$${m##*.}; cp $$m $(DESTDIR)$(MANDIR)/man$$s/; done
 
 clean:
-	rm -f $(PROGRAMS) $(UNIT_TESTS) $(BENCHES) $(CLEAN) lib/*/*.o bin/*.o tests/unit/*.o bench/*.o
+	rm -f $(PROGRAMS) $(UNIT_TESTS) $(BENCHES) $(NODE_PLUGINS) $(LIBGP) \
+	  lib/*/*.o lib/*/*.d bin/*.o bin/*.d tests/unit/*.o tests/unit/*.d bench/*.o bench/*.d
 
-.PHONY: all build deps test bench demo install clean
+.PHONY: all build deps test bench demo census install clean
