@@ -32,7 +32,7 @@ const char usage[] =
     "                    [--every STEPS | --spacing DIST] [--size WxH] [--no-ground] [--no-shadows]\n"
     "                    [--camera X,Y,Z] [--look X,Y,Z] [--fov DEG] [--test K] [--obj DIR]\n"
     "                    [--frames DIR] [--movie FILE] [--gltf FILE] [--grid CxR] [--generation N]\n"
-    "                    [--force] [INPUT]\n"
+    "                    [--no-labels] [--force] [INPUT]\n"
     "Re-simulates one individual (a record file, '-', a run directory or a run address)\n"
     "and draws its motion as ghosted stills; --trace draws a recorded trace instead.\n"
     "A run gives its best individual (syntax/text/best.sx), --generation N that\n"
@@ -47,6 +47,7 @@ const char usage[] =
     "  --size WxH      the image's size in pixels (default 1280x720)\n"
     "  --no-ground     no ground plane\n"
     "  --no-shadows    no shadows\n"
+    "  --no-labels     no label (id, fitness, generation, direction of travel) over the image or cells\n"
     "  --camera X,Y,Z  the camera's position\n"
     "  --look X,Y,Z    the point the camera looks at (with --camera)\n"
     "  --fov DEG       the vertical field of view\n"
@@ -61,7 +62,7 @@ const std::vector<gp::ToolOption> options = {
     {"-o", true},         {"--trace", true},  {"--ghosts", true},  {"--every", true},  {"--spacing", true},
     {"--size", true},     {"--no-ground", false}, {"--no-shadows", false}, {"--camera", true}, {"--look", true},
     {"--fov", true},      {"--test", true},   {"--obj", true},     {"--frames", true}, {"--grid", true},
-    {"--generation", true}, {"--force", false}, {"--movie", true},    {"--gltf", true},
+    {"--generation", true}, {"--force", false}, {"--movie", true},    {"--gltf", true}, {"--no-labels", false},
 };
 
 // "1280x720" -> {1280, 720}.
@@ -119,6 +120,7 @@ Request read_request(const gp::Cli& cli) {
 	if (cli.has("--grid")) std::tie(r.grid_cols, r.grid_rows) = parse_pair("--grid", cli.get("--grid"), 8);
 	r.view.scene.ground = !cli.has("--no-ground");
 	r.view.scene.shadows = !cli.has("--no-shadows");
+	r.view.labels = !cli.has("--no-labels");
 	if (cli.has("--camera")) r.view.eye = parse_point("--camera", cli.get("--camera"));
 	if (cli.has("--look")) r.view.look = parse_point("--look", cli.get("--look"));
 	if (cli.has("--look") && !cli.has("--camera")) throw gp::UsageError("--look needs --camera");
@@ -179,12 +181,6 @@ ImageMetadata metadata(const std::vector<const sim::Trace*>& traces, const std::
 	return meta;
 }
 
-std::string fitness_label(int rank, double fitness) {
-	char buf[64];
-	std::snprintf(buf, sizeof buf, "#%d %.6g", rank, fitness);
-	return buf;
-}
-
 int run(gp::Cli& cli) {
 	Request req = read_request(cli);
 	if (cli.args.size() > 1) throw gp::UsageError("one input at most");
@@ -219,6 +215,11 @@ int run(gp::Cli& cli) {
 		size_t count = req.grid_cols ? size_t(req.grid_cols * req.grid_rows) : 1;
 		Replay r = replay(cli, src, count, cli.has("--force"));
 		traces = std::move(r.traces);
+		if (req.grid_cols && traces.size() < count)
+			std::fprintf(stderr,
+			             "ghost-render: warning: %s has %zu individual%s for the %dx%d grid's %zu cells; %zu left empty\n",
+			             src.records.c_str(), traces.size(), traces.size() == 1 ? "" : "s", req.grid_cols, req.grid_rows,
+			             count, count - traces.size());
 		character = r.character;
 		seed = r.seed;
 		run_address = src.run_address;
@@ -252,7 +253,7 @@ int run(gp::Cli& cli) {
 		Image img;
 		if (req.grid_cols) {
 			std::vector<GridCell> cells;
-			for (size_t i = 0; i < traces.size(); i++) cells.push_back({&traces[i], fitness_label(int(i) + 1, traces[i].fitness)});
+			for (size_t i = 0; i < traces.size(); i++) cells.push_back({&traces[i], int(i) + 1});
 			img = renderer.grid_image(cells, req.grid_cols, req.grid_rows, req.view);
 		} else {
 			img = renderer.ghost_image(first, req.view);

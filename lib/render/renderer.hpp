@@ -2,6 +2,7 @@
 // of several motions side by side.
 #pragma once
 #include <memory>
+#include <utility>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,16 +21,39 @@ struct ViewOptions {
 	double fov = 40;             // vertical, degrees
 	SceneOptions scene;
 	GhostOptions ghosts;
+	bool labels = true;          // write the label (id, fitness, generation, travel) over the image
 };
+
+// The label's colours.  Tests look for them.
+constexpr Colour label_text_colour{24, 24, 28};
+constexpr Colour label_arrow_colour{0, 128, 96};
+constexpr Colour label_backdrop{250, 250, 246};
+
+// The lines of a motion's label: "#RANK ID" (the rank when > 0), then
+// "FITNESS F  GEN G" (the generation when known); the arrow row follows.
+std::vector<std::string> label_lines(const sim::Trace& trace, int rank = 0);
+// The label's height in pixels at `scale` (three rows and their padding).
+int label_height(int scale);
+// The label's scale for an image or cell `height` pixels high.
+int label_scale(int height);
+
+// Writes the label of `trace` over the top-left of the region (x, y, w, h)
+// of `img` (top-left origin): the lines, and an arrow in the direction the
+// main body travels as `camera` sees it with how far it went, or
+// "IN PLACE".  Returns the label's bottom-right corner.
+std::pair<int, int> draw_label(Image& img, int x, int y, int w, int h, const sim::Trace& trace,
+                               const std::vector<const sim::TraceFrame*>& frames, const Camera& camera, int rank = 0);
 
 // The camera for one test of a trace: framed, or as given.
 Camera choose_camera(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames,
                      const ViewOptions& view, double aspect);
+Camera choose_camera(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames,
+                     const ViewOptions& view, double aspect, const Margins& margins);
 
-// One cell of a grid: a motion and the label written over it.
+// One cell of a grid: a motion and its rank (from 1) in the label.
 struct GridCell {
 	const sim::Trace* trace = nullptr;
-	std::string label;
+	int rank = 0;
 };
 
 class Renderer {
@@ -42,7 +66,8 @@ public:
 	// One frame alone, seen by `camera`, over the ground of the whole motion.
 	Image frame_image(const sim::Trace& trace, const sim::TraceFrame& frame, const Bounds& motion,
 	                  const Camera& camera, const ViewOptions& view);
-	// Cells laid out row by row, cols x rows, each ghosted and labelled.
+	// Cells laid out row by row, cols x rows, each ghosted and labelled;
+	// cells past the last motion say "EMPTY".
 	Image grid_image(const std::vector<GridCell>& cells, int cols, int rows, const ViewOptions& view);
 
 	int width() const { return width_; }

@@ -234,39 +234,83 @@ Bounds motion_bounds(const sim::Trace& trace, const std::vector<const sim::Trace
 	return b;
 }
 
+Vec3 travel_direction(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames) {
+	size_t main = trace.main_index();
+	if (frames.empty() || frames.front()->poses.size() <= main || frames.back()->poses.size() <= main) return {1, 0, 0};
+	Bounds b = motion_bounds(trace, frames);
+	Vec3 d = position(frames.back()->poses[main]) - position(frames.front()->poses[main]);
+	d.y = 0;
+	if (length(d) > 1e-3 * length(b.max - b.min)) return normalized(d);
+	return {1, 0, 0};
+}
+
+namespace {
+
+// Corners of every body's box (a sphere's cube) in up to `most` frames
+// spread over the motion, the first and last among them.
+std::vector<Vec3> motion_points(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames,
+                                size_t most = 240) {
+	std::vector<Vec3> out;
+	if (frames.empty()) return out;
+	size_t n = frames.size(), take = std::min(n, most);
+	for (size_t k = 0; k < take; k++) {
+		const sim::TraceFrame& f = *frames[take == 1 ? n - 1 : k * (n - 1) / (take - 1)];
+		for (size_t i = 0; i < trace.shapes.size() && i < f.poses.size(); i++) {
+			const sim::Shape& s = trace.shapes[i];
+			double size[3] = {s.size[0], s.size[1], s.size[2]};
+			if (s.kind == sim::Shape::Sphere) size[0] = size[1] = size[2] = 2 * s.size[0];
+			Mat4 m = pose_matrix(f.poses[i]);
+			for (const Vec3& c : box_corners(size)) out.push_back(transform_point(m, c));
+		}
+	}
+	return out;
+}
+
+}  // namespace
+
 Camera frame_motion(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames, double aspect,
-                    double fov) {
+                    double fov, const Margins& margins) {
 	Bounds b = motion_bounds(trace, frames);
 	Vec3 centre = (b.min + b.max) * 0.5;
-	double scene = length(b.max - b.min);
+	std::vector<Vec3> points = motion_points(trace, frames);
+	if (points.empty())
+		for (int i = 0; i < 8; i++) points.push_back({i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z});
 
-	// The main body's horizontal travel decides which way is "side".
-	Vec3 travel{1, 0, 0};
-	size_t main = trace.main_index();
-	if (!frames.empty() && frames.front()->poses.size() > main && frames.back()->poses.size() > main) {
-		Vec3 d = position(frames.back()->poses[main]) - position(frames.front()->poses[main]);
-		d.y = 0;
-		if (length(d) > 1e-3 * scene) travel = normalized(d);
-	}
+	// From the side: the travel runs left to right across the image, seen
+	// a little from in front and above so both legs and the ground show.
+	Vec3 travel = travel_direction(trace, frames);
 	Vec3 side{-travel.z, 0, travel.x};
-	const double azimuth = 30 * M_PI / 180, elevation = 18 * M_PI / 180;
+	const double azimuth = 12 * M_PI / 180, elevation = 12 * M_PI / 180;
 	Vec3 horizontal = side * std::cos(azimuth) + travel * std::sin(azimuth);
 	Vec3 back = horizontal * std::cos(elevation) + Vec3{0, 1, 0} * std::sin(elevation);
-
-	// Distance at which every corner of the bounds lies inside the view.
 	Vec3 forward = back * -1;
 	Vec3 right = normalized(cross(forward, {0, 1, 0}));
 	Vec3 up = cross(right, forward);
+
+	// The eye at centre + right a + up c - forward D sees a point at
+	// (x, y, z) from the centre (in the camera's axes) at x - a across,
+	// z + D deep.  It lies inside the image less the margins when
+	// -TL <= (x - a) / (z + D) <= TR; the least D for which some a
+	// satisfies every point is exact, and the same holds up and down.
 	double tan_v = std::tan(fov * M_PI / 360), tan_h = tan_v * aspect;
-	double distance = 0;
-	for (int i = 0; i < 8; i++) {
-		Vec3 c{i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z};
-		Vec3 d = c - centre;
-		double depth = dot(d, forward);
-		distance = std::max({distance, std::abs(dot(d, right)) / tan_h - depth, std::abs(dot(d, up)) / tan_v - depth});
+	double tl = tan_h * (1 - 2 * margins.left), tr = tan_h * (1 - 2 * margins.right);
+	double tb = tan_v * (1 - 2 * margins.bottom), tt = tan_v * (1 - 2 * margins.top);
+	double hi_x = -HUGE_VAL, lo_x = HUGE_VAL, hi_y = -HUGE_VAL, lo_y = HUGE_VAL, nearest = HUGE_VAL;
+	for (const Vec3& p : points) {
+		Vec3 d = p - centre;
+		double x = dot(d, right), y = dot(d, up), z = dot(d, forward);
+		hi_x = std::max(hi_x, x - tr * z), lo_x = std::min(lo_x, x + tl * z);
+		hi_y = std::max(hi_y, y - tt * z), lo_y = std::min(lo_y, y + tb * z);
+		nearest = std::min(nearest, z);
 	}
-	distance = distance * 1.08 + 1e-6;
-	return {centre + back * distance, centre, fov};
+	double distance = std::max({(hi_x - lo_x) / (tl + tr), (hi_y - lo_y) / (tt + tb), 1e-3 - nearest});
+	double scene = length(b.max - b.min);
+	distance = std::max(distance, -nearest + 0.02 * scene + 1e-6);
+	// The shift across and up: the middle of what fits at that distance.
+	double a = 0.5 * ((hi_x - tr * distance) + (lo_x + tl * distance));
+	double c = 0.5 * ((hi_y - tt * distance) + (lo_y + tb * distance));
+	Vec3 target = centre + right * a + up * c;
+	return {target + back * distance, target, fov};
 }
 
 void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const Bounds& motion, const Camera& camera,

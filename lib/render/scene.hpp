@@ -46,10 +46,21 @@ struct Bounds {
 };
 Bounds motion_bounds(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames);
 
-// A 3/4 view from the side and a little in front of the direction the main
-// body travels, far enough back that the whole motion fits the view.
+// Space kept clear around the framed motion, as fractions of the image's
+// width (left, right) and height (top, bottom).
+struct Margins {
+	double left = 0.05, right = 0.05, top = 0.05, bottom = 0.05;
+};
+
+// A view from the side of the main body's travel (so it moves left to
+// right), a little in front and above, at the distance and offset that fit
+// every body of every frame inside the image less the margins.
 Camera frame_motion(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames, double aspect,
-                    double fov = 40);
+                    double fov = 40, const Margins& margins = {});
+
+// The horizontal direction of the main body's travel (first frame to last);
+// {1, 0, 0} for a motion that stays in place.
+Vec3 travel_direction(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames);
 
 // Draws the stills into the current GL context's viewport (GL pixel
 // coordinates: origin bottom-left), clearing it first.  `motion` is the

@@ -102,6 +102,9 @@ gp::Score CharacterProblem::trace(const gp::Individual& ind, const gp::EvalConte
 		trace->character = spec_.name;
 		trace->dt = world_.step_size;
 		trace->main = spec_.bodies[size_t(spec_.main_body)].name;
+		trace->generation = ctx.generation;
+		trace->phi = ctx.phi();
+		trace->term_names = spec_.fitness.term_names;
 		trace->shapes.clear();
 		trace->frames.clear();
 		for (const BodySpec& b : spec_.bodies) {
@@ -280,6 +283,12 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 		}
 		if (observer) (*observer)(StepView{test, s, inputs_.data(), torques_.data(), world_, measure_, weight_});
 		Verdict v = tracker_.after_step(steps);
+		if (trace) {
+			// The terms as they stand: what the test would score if it ended here.
+			std::vector<double>& t = trace->frames.back().terms;
+			t.resize(terms_.size());
+			tracker_.finish(steps, t.data());
+		}
 		if (v == Verdict::Fail) return Outcome::Fail;
 		if (v == Verdict::Exit) return Outcome::Exit;
 	}

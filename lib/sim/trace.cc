@@ -20,6 +20,13 @@ void write_trace(std::string& out, const Trace& t) {
 	append_number(out, t.dt);
 	out += ')';
 	if (!t.main.empty()) out += " (main " + t.main + ')';
+	if (t.generation > 0) out += " (generation " + std::to_string(t.generation) + ')';
+	if (t.phi != 0) out += " (phi ", append_number(out, t.phi), out += ')';
+	if (!t.term_names.empty()) {
+		out += " (terms";
+		for (const std::string& n : t.term_names) out += ' ' + n;
+		out += ')';
+	}
 	out += " (bodies";
 	for (const Shape& s : t.shapes) {
 		out += " (" + s.body + (s.kind == Shape::Box ? " box" : " sphere");
@@ -32,6 +39,11 @@ void write_trace(std::string& out, const Trace& t) {
 		out += "(frame " + std::to_string(f.step) + " (test " + std::to_string(f.test) + ") (driver " +
 		       std::to_string(f.driver) + ")";
 		if (f.blend != 0) out += " (blend ", append_number(out, f.blend), out += ')';
+		if (!f.terms.empty()) {
+			out += " (terms";
+			for (double v : f.terms) out += ' ', append_number(out, v);
+			out += ')';
+		}
 		for (size_t i = 0; i < f.poses.size() && i < t.shapes.size(); i++) {
 			out += " (" + t.shapes[i].body;
 			for (double v : f.poses[i].pos) out += ' ', append_number(out, v);
@@ -65,6 +77,10 @@ Trace read_trace(const std::string& text, const std::string& source) {
 	if (auto* f = s.find("fitness")) t.fitness = number_at(*f, 1, source);
 	if (auto* f = s.find("dt")) t.dt = number_at(*f, 1, source);
 	if (auto* f = s.find("main")) t.main = atom_at(*f, 1, source);
+	if (auto* f = s.find("generation")) t.generation = int(number_at(*f, 1, source));
+	if (auto* f = s.find("phi")) t.phi = number_at(*f, 1, source);
+	if (auto* f = s.find("terms"))
+		for (size_t i = 1; i < f->items.size(); i++) t.term_names.push_back(atom_at(*f, i, source));
 	const Sexp* bodies = s.find("bodies");
 	if (!bodies) throw gp::InputError(source, s.line, s.col, "trace has no (bodies ...)");
 	for (size_t i = 1; i < bodies->items.size(); i++) {
@@ -92,7 +108,13 @@ Trace read_trace(const std::string& text, const std::string& source) {
 			if (h == "test") f.test = int(number_at(e, 1, source));
 			else if (h == "driver") f.driver = int(number_at(e, 1, source));
 			else if (h == "blend") f.blend = number_at(e, 1, source);
-			else {
+			else if (h == "terms") {
+				for (size_t k = 1; k < e.items.size(); k++) f.terms.push_back(number_at(e, k, source));
+				if (f.terms.size() != t.term_names.size())
+					throw gp::InputError(source, e.line, e.col,
+					                     "frame has " + std::to_string(f.terms.size()) + " terms, header names " +
+					                         std::to_string(t.term_names.size()));
+			} else {
 				Pose p;
 				for (int k = 0; k < 3; k++) p.pos[k] = number_at(e, 1 + k, source);
 				for (int k = 0; k < 4; k++) p.quat[k] = number_at(e, 4 + k, source);

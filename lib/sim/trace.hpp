@@ -10,6 +10,11 @@
 // drove that step (0 unless the individual is a blend); (blend W) is the
 // weight of the second set.  (main BODY) names the body whose travel is the
 // character's (optional; the first body when absent).
+// Optional, for a motion gp-sim replayed: (generation N) in the header, the
+// generation the individual was scored in; (phi F) the phase factor of the
+// fitness; (terms GOAL PENALTY ...) the names of the fitness terms, and then
+// in every frame (terms V ...) their values as they stand after that step
+// (what the test would score if it ended there).
 #pragma once
 #include <string>
 #include <vector>
@@ -32,7 +37,8 @@ struct TraceFrame {
 	long step = 0;
 	int driver = 0;
 	double blend = 0;
-	std::vector<Pose> poses;  // one per shape, in header order
+	std::vector<double> terms;  // one per Trace::term_names, or none
+	std::vector<Pose> poses;    // one per shape, in header order
 };
 
 struct Trace {
@@ -40,6 +46,9 @@ struct Trace {
 	std::string main;  // the main body's name; may be empty
 	double fitness = 0;
 	double dt = 0.01;
+	int generation = 0;                   // 0: not known
+	double phi = 0;                       // 0: not known
+	std::vector<std::string> term_names;  // goal first, then penalties
 	std::vector<Shape> shapes;
 	std::vector<TraceFrame> frames;
 

@@ -25,7 +25,10 @@ check "nothing on stderr when not a terminal and no -v" test ! -s "$T/err"
 "$G" --trace "$F/creature.trace" --size 320x180 -o "$T/b.png"
 check "same trace, same image bytes" cmp -s "$T/a.png" "$T/b.png"
 "$G" --trace "$F/creature.trace" --size 320x180 --ghosts 2 -o "$T/c.png"
-check "fewer ghosts, another image" sh -c "! cmp -s '$T/a.png' '$T/c.png'"
+"$G" --trace "$F/creature.trace" --size 320x180 --ghosts 5 -o "$T/d.png"
+check "fewer ghosts, another image" sh -c "! cmp -s '$T/d.png' '$T/c.png'"
+"$G" --trace "$F/creature.trace" --size 320x180 --no-labels -o "$T/n.png"
+check "--no-labels, another image" sh -c "! cmp -s '$T/a.png' '$T/n.png'"
 check "the image carries the id" sh -c "iinfo -v '$T/a.png' | grep -q 'gp:id: \"g7.i3\"'"
 check "the image carries the fitness" sh -c "iinfo -v '$T/a.png' | grep -q 'gp:fitness: \"3.25\"'"
 check "the image names the software" sh -c "iinfo -v '$T/a.png' | grep -q 'Software: \"ghost-render (gp toolkit) 0.1.0\"'"
@@ -70,6 +73,11 @@ check "-o takes an address whose format names the extension" test -f "$R/job/seq
 "$G" --size 300x200 --grid 2x2 job:seq:evolution:creature.batch-001:run-001 2>"$T/err"
 check "--grid draws the best of the last generation in one image" test "$(size "$vis/grid-gen-002.png")" = 300x200
 check "--grid replays each of the four as gp-sim scored it" sh -c "! grep -q differs '$T/err'"
+check "a grid with a motion for every cell warns of nothing" test ! -s "$T/err"
+"$G" --size 300x300 --grid 3x3 -o "$T/grid9.png" job:seq:evolution:creature.batch-001:run-001 2>"$T/err"
+check "--grid says when it has fewer individuals than cells" \
+	grep -q "^ghost-render: warning: .*gen-002.sx has 4 individuals for the 3x3 grid's 9 cells; 5 left empty" "$T/err"
+check "and still draws the grid" test "$(size "$T/grid9.png")" = 300x300
 fails_with 1 "names a batch, not a run" "a batch address is not a run" "$G" job:seq:evolution:creature.batch-001
 fails_with 2 'cannot leave the data root' "an address cannot climb out of the root (a usage error)" "$G" 'job:..:evolution:creature.batch-001:run-001'
 

@@ -2,6 +2,7 @@
 // metadata and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -263,18 +264,173 @@ TEST(RenderGrid, CellsHoldTheirMotionAndLabel) {
 	Renderer r(400, 200);
 	ViewOptions v;
 	v.scene.ground = false;
-	Image img = r.grid_image({{&cube, "#1 4.31"}, {&slide, "#2 1"}}, 2, 1, v);
+	Image img = r.grid_image({{&cube, 1}, {&slide, 2}}, 2, 1, v);
 	for (int cell = 0; cell < 2; cell++) {
 		int body = 0, text = 0;
 		for (int y = 0; y < 200; y++)
 			for (int x = cell * 200 + 1; x < cell * 200 + 199; x++) {
 				Colour c = img.at(x, y);
 				body += is_body(c);
-				text += near(c, {30, 30, 34}, 0);
+				text += near(c, label_text_colour, 0);
 			}
 		EXPECT_GT(body, 50) << "cell " << cell;
 		EXPECT_GT(text, 10) << "cell " << cell;
 	}
 	// The line between the cells.
 	EXPECT_TRUE(near(img.at(200, 100), {90, 90, 96}, 0));
+}
+
+TEST(RenderGrid, CellsPastTheLastMotionSayEmpty) {
+	sim::Trace cube = fixture("cube.trace");
+	Renderer r(400, 200);
+	ViewOptions v;
+	Image img = r.grid_image({{&cube, 1}}, 2, 1, v);
+	int grey = 0, body = 0;
+	for (int y = 0; y < 200; y++)
+		for (int x = 201; x < 400; x++) grey += near(img.at(x, y), {120, 120, 128}, 0), body += is_body(img.at(x, y));
+	EXPECT_GT(grey, 20) << "the empty cell says so";
+	EXPECT_EQ(body, 0);
+}
+
+namespace {
+
+// Pixels of one colour in a region, and their columns.
+std::vector<int> columns_of(const Image& img, Colour c, int x0, int y0, int x1, int y1) {
+	std::vector<int> xs;
+	for (int y = y0; y < y1; y++)
+		for (int x = x0; x < x1; x++)
+			if (near(img.at(x, y), c, 0)) xs.push_back(x);
+	return xs;
+}
+
+// More of the arrow's pixels in its right third than its left: the head
+// points right.
+int arrow_points(const std::vector<int>& xs) {
+	if (xs.empty()) return 0;
+	int lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
+	int left = 0, right = 0;
+	for (int x : xs) left += x < lo + (hi - lo) / 3, right += x > hi - (hi - lo) / 3;
+	return right > left ? 1 : left > right ? -1 : 0;
+}
+
+// The box around pixels that are not the sky.
+struct Box {
+	int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+};
+Box content_box(const Image& img) {
+	Box b;
+	for (int y = 0; y < img.height; y++)
+		for (int x = 0; x < img.width; x++)
+			if (!near(img.at(x, y), sky_colour, 6))
+				b.x0 = std::min(b.x0, x), b.y0 = std::min(b.y0, y), b.x1 = std::max(b.x1, x), b.y1 = std::max(b.y1, y);
+	return b;
+}
+
+// A cube that stands still for 80 steps, then slides 10 along x in 20.
+sim::Trace slow_start() {
+	sim::Trace t;
+	t.id = "g2.i5";
+	t.fitness = 10;
+	t.shapes.push_back({"cube", sim::Shape::Box, {1, 1, 1}});
+	for (int s = 0; s < 100; s++) {
+		sim::TraceFrame f;
+		f.step = s;
+		sim::Pose p;
+		p.pos[0] = s < 80 ? 0 : 10.0 * (s - 79) / 20;
+		p.pos[1] = 0.5;
+		f.poses.push_back(p);
+		t.frames.push_back(f);
+	}
+	return t;
+}
+
+}  // namespace
+
+TEST(RenderLabels, LinesNameIdFitnessAndGeneration) {
+	sim::Trace t = fixture("creature.trace");
+	EXPECT_EQ(label_lines(t, 0), (std::vector<std::string>{"g7.i3", "FITNESS 3.25"}));
+	t.generation = 15;
+	EXPECT_EQ(label_lines(t, 2), (std::vector<std::string>{"#2 g7.i3", "FITNESS 3.25  GEN 15"}));
+}
+
+TEST(RenderLabels, GhostImageCarriesTextAndAnArrowAlongTheTravel) {
+	sim::Trace t = fixture("slide.trace");
+	Renderer r(640, 360);
+	ViewOptions v;
+	Image img = r.ghost_image(t, v);
+	int h = label_height(label_scale(360));
+	EXPECT_GT(columns_of(img, label_text_colour, 0, 0, 320, h).size(), 100u) << "label text at the top left";
+	std::vector<int> arrow = columns_of(img, label_arrow_colour, 0, 0, 320, h);
+	EXPECT_GT(arrow.size(), 10u) << "an arrow in the label";
+	EXPECT_EQ(arrow_points(arrow), 1) << "the framed side view has the travel going right";
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < 320; x++) ASSERT_FALSE(is_body(img.at(x, y))) << "a body under the label at " << x << "," << y;
+	// Seen from the other side, the travel goes left, and so does the arrow.
+	v.eye = Vec3{5, 0.5, -24};
+	v.look = Vec3{5, 0.5, 0};
+	EXPECT_EQ(arrow_points(columns_of(r.ghost_image(t, v), label_arrow_colour, 0, 0, 320, h)), -1);
+	v.labels = false;
+	EXPECT_TRUE(columns_of(r.ghost_image(t, v), label_text_colour, 0, 0, 640, 360).empty());
+}
+
+TEST(RenderLabels, AMotionInPlaceHasNoArrow) {
+	sim::Trace t = fixture("cube.trace");
+	Renderer r(320, 180);
+	Image img = r.ghost_image(t, ViewOptions{});
+	EXPECT_TRUE(columns_of(img, label_arrow_colour, 0, 0, 320, 180).empty());
+	EXPECT_GT(columns_of(img, label_text_colour, 0, 0, 160, 60).size(), 50u);
+}
+
+TEST(RenderFraming, TheWholeMotionFillsTheImageInsideItsMargins) {
+	for (const char* name : {"slide.trace", "creature.trace"}) {
+		sim::Trace t = fixture(name);
+		for (auto [w, h] : {std::pair{640, 360}, std::pair{300, 400}}) {
+			Renderer r(w, h);
+			ViewOptions v;
+			v.scene.ground = false;
+			v.labels = false;
+			v.ghosts.count = int(test_frames(t, 0).size());  // every frame: the whole motion
+			Box b = content_box(r.ghost_image(t, v));
+			SCOPED_TRACE(std::string(name) + " " + std::to_string(w) + "x" + std::to_string(h));
+			EXPECT_GE(b.x0, w * 3 / 100);
+			EXPECT_GE(b.y0, h * 3 / 100);
+			EXPECT_LE(b.x1, w - w * 3 / 100);
+			EXPECT_LE(b.y1, h - h * 3 / 100);
+			// Tight: one side or the other nearly fills the image.
+			EXPECT_TRUE(b.x1 - b.x0 > w * 80 / 100 || b.y1 - b.y0 > h * 80 / 100)
+			    << b.x0 << "," << b.y0 << " " << b.x1 << "," << b.y1;
+		}
+	}
+}
+
+TEST(RenderFraming, TheCameraLooksAcrossTheTravel) {
+	sim::Trace t = fixture("slide.trace");  // travels along +x
+	Camera cam = frame_motion(t, test_frames(t, 0), 16.0 / 9);
+	Vec3 view = normalized(cam.target - cam.eye);
+	EXPECT_LT(std::abs(view.x), std::sin(15 * M_PI / 180)) << "from the side, not from behind";
+	EXPECT_LT(view.z, 0) << "the travel runs left to right";
+	EXPECT_LT(view.y, 0) << "from a little above";
+	EXPECT_GT(view.y, -std::sin(20 * M_PI / 180));
+}
+
+TEST(RenderGhosts, AMotionThatStartsSlowlyIsSpacedByDistance) {
+	sim::Trace t = slow_start();
+	auto frames = test_frames(t, 0);
+	std::vector<Still> stills = ghost_stills(t, frames, GhostOptions{});
+	ASSERT_GE(stills.size(), 3u);
+	EXPECT_EQ(stills.back().frame, frames.back());
+	for (size_t k = 1; k < stills.size(); k++)
+		EXPECT_GE(stills[k].frame->poses[0].pos[0] - stills[k - 1].frame->poses[0].pos[0], 1.0)
+		    << "stills " << k - 1 << " and " << k << " pile up";
+	// A count asked for is kept, still spaced by distance.
+	GhostOptions o;
+	o.count = 3;
+	EXPECT_EQ(choose_stills(frames, o, 0), (std::vector<size_t>{0, 89, 99}));
+}
+
+TEST(RenderGhosts, AMotionInPlaceIsSpacedByTime) {
+	sim::Trace t = fixture("cube.trace");
+	auto frames = test_frames(t, 0);
+	std::vector<Still> stills = ghost_stills(t, frames, GhostOptions{});
+	EXPECT_EQ(stills.size(), std::min(frames.size(), size_t(default_ghost_count)));
 }

@@ -124,3 +124,34 @@ TEST(SimReplay, TraceNamesTheMainBody) {
 	sim::Trace named = sim::read_trace("(trace (id a) (main c) (bodies (b box 1 1 1) (c box 1 1 1)))\n", "t");
 	EXPECT_EQ(named.main_index(), 1u);
 }
+
+// A trace carries the generation, the phase factor and the fitness terms
+// frame by frame; the last frame of a one-test character holds the terms
+// the score has, so a viewer can draw them over time.
+TEST(SimReplay, TraceCarriesTheTermsStepByStep) {
+	auto p = load_shipped("creature", 60);
+	gp::EvalContext ctx = context();
+	for (const gp::Individual& ind : random_individuals(*p, 4)) {
+		sim::Trace t;
+		gp::Score s = p->trace(ind, ctx, &t);
+		if (s.failed) continue;
+		EXPECT_EQ(t.generation, 2);
+		EXPECT_DOUBLE_EQ(t.phi, ctx.phi());
+		ASSERT_EQ(t.term_names, p->term_names());
+		ASSERT_FALSE(t.frames.empty());
+		for (const sim::TraceFrame& f : t.frames) ASSERT_EQ(f.terms.size(), t.term_names.size());
+		if (p->character().fitness.tests.size() == 1)
+			for (size_t i = 0; i < s.terms.size(); i++) EXPECT_DOUBLE_EQ(t.frames.back().terms[i], s.terms[i]) << i;
+		std::string text;
+		sim::write_trace(text, t);
+		sim::Trace back = sim::read_trace(text, "t");
+		EXPECT_EQ(back.term_names, t.term_names);
+		EXPECT_EQ(back.generation, 2);
+		EXPECT_EQ(back.frames.back().terms, t.frames.back().terms);
+		std::string again;
+		sim::write_trace(again, back);
+		EXPECT_EQ(again, text);
+	}
+	EXPECT_THROW(sim::read_trace("(trace (id a) (terms x y) (bodies (b box 1 1 1)))\n(frame 0 (terms 1) (b 0 0 0 1 0 0 0))\n", "t"),
+	             gp::InputError);
+}
