@@ -56,6 +56,7 @@ ID_RE = re.compile(r"[A-Za-z0-9_.-]{1,80}\Z")
 MAX_BODY = 1 << 20
 MAX_PICKS = 1000
 DIGITS = 5                # decimals kept of a position or quaternion
+MOTION_FORMAT = "2"       # of the cached JSON: 2 has the terms and sets over time
 
 
 def first_existing(*candidates):
@@ -289,7 +290,8 @@ def round_number(text):
 
 
 def trace_to_motion(text):
-    """The JSON form of a gp-sim trace: shapes, then per test the poses."""
+    """The JSON form of a gp-sim trace: shapes, then per test the poses, the
+    driving controller set, the blend weight and the fitness terms step by step."""
     lines = text.splitlines()
     if not lines or not lines[0].startswith("(trace"):
         raise ViewError(500, "gp-sim wrote no trace")
@@ -301,6 +303,9 @@ def trace_to_motion(text):
         words = rest.split()
         shapes.append({"name": name, "kind": words[0], "size": [float(w) for w in words[1:]]})
     names = [s["name"] for s in shapes]
+    head = header[:header.index("(bodies")]
+    head_groups = dict((k, v.split()) for k, v in _GROUP.findall(head))
+    term_names = head_groups.get("terms", [])
     tests = {}
     for line in lines[1:]:
         if not line.startswith("(frame"):
@@ -308,14 +313,20 @@ def trace_to_motion(text):
         step = int(line.split()[1])
         groups = dict((k, v.split()) for k, v in _GROUP.findall(line))
         test = int(groups.get("test", ["0"])[0])
-        t = tests.setdefault(test, {"steps": [], "driver": [], "blend": [], "poses": []})
+        t = tests.setdefault(test, {"steps": [], "driver": [], "blend": [], "poses": [],
+                                    "terms": [[] for _ in term_names]})
         t["steps"].append(step)
         t["driver"].append(int(groups.get("driver", ["0"])[0]))
         t["blend"].append(round_number(groups.get("blend", ["0"])[0]))
+        values = groups.get("terms", [])
+        for i in range(len(term_names)):
+            t["terms"][i].append(round_number(values[i]) if i < len(values) else 0.0)
         for n in names:
             t["poses"] += [round_number(w) for w in groups.get(n, ["0"] * 7)]
+    phi = head_groups.get("phi", ["0"])[0]
     return {"character": fields.get("character", ""), "dt": float(fields.get("dt", "0.01")),
             "main": fields.get("main", names[0] if names else ""), "shapes": shapes,
+            "term_names": term_names, "phi": round_number(phi), "sets": head_groups.get("sets", []),
             "tests": [tests[k] for k in sorted(tests)]}
 
 
@@ -360,7 +371,7 @@ def motion(root, levels, name, ident=None, rank=None):
     if not record["id"] or not ID_RE.match(record["id"]):
         raise ViewError(422, "a record of %s %s has no usable id" % (gppipe.format_address(levels), name))
     command, gen, seed = resimulate(root, levels, name, record)
-    key_text = "\n".join([record["line"], read_text(root, command[2]), str(seed), str(gen)]
+    key_text = "\n".join([MOTION_FORMAT, record["line"], read_text(root, command[2]), str(seed), str(gen)]
                          + command[5:])
     key = hashlib.sha256(key_text.encode("utf-8")).hexdigest()
     vis, file_name = motion_address(levels, name, record["id"])

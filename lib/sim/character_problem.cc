@@ -105,6 +105,9 @@ gp::Score CharacterProblem::trace(const gp::Individual& ind, const gp::EvalConte
 		trace->generation = ctx.generation;
 		trace->phi = ctx.phi();
 		trace->term_names = spec_.fitness.term_names;
+		trace->sets.clear();
+		std::string sets[2];
+		if (blend_sets(ind, spec_, sets)) trace->sets = {sets[0], sets[1]};
 		trace->shapes.clear();
 		trace->frames.clear();
 		for (const BodySpec& b : spec_.bodies) {

@@ -27,6 +27,11 @@ void write_trace(std::string& out, const Trace& t) {
 		for (const std::string& n : t.term_names) out += ' ' + n;
 		out += ')';
 	}
+	if (!t.sets.empty()) {
+		out += " (sets";
+		for (const std::string& n : t.sets) out += ' ' + n;
+		out += ')';
+	}
 	out += " (bodies";
 	for (const Shape& s : t.shapes) {
 		out += " (" + s.body + (s.kind == Shape::Box ? " box" : " sphere");
@@ -81,6 +86,8 @@ Trace read_trace(const std::string& text, const std::string& source) {
 	if (auto* f = s.find("phi")) t.phi = number_at(*f, 1, source);
 	if (auto* f = s.find("terms"))
 		for (size_t i = 1; i < f->items.size(); i++) t.term_names.push_back(atom_at(*f, i, source));
+	if (auto* f = s.find("sets"))
+		for (size_t i = 1; i < f->items.size(); i++) t.sets.push_back(atom_at(*f, i, source));
 	const Sexp* bodies = s.find("bodies");
 	if (!bodies) throw gp::InputError(source, s.line, s.col, "trace has no (bodies ...)");
 	for (size_t i = 1; i < bodies->items.size(); i++) {

@@ -14,7 +14,8 @@
 // generation the individual was scored in; (phi F) the phase factor of the
 // fitness; (terms GOAL PENALTY ...) the names of the fitness terms, and then
 // in every frame (terms V ...) their values as they stand after that step
-// (what the test would score if it ended there).
+// (what the test would score if it ended there); (sets A B) a blend's two
+// controller sets, the ones (driver 0) and (driver 1) name.
 #pragma once
 #include <string>
 #include <vector>
@@ -49,6 +50,7 @@ struct Trace {
 	int generation = 0;                   // 0: not known
 	double phi = 0;                       // 0: not known
 	std::vector<std::string> term_names;  // goal first, then penalties
+	std::vector<std::string> sets;        // a blend's two controller sets, or none
 	std::vector<Shape> shapes;
 	std::vector<TraceFrame> frames;
 

@@ -370,32 +370,101 @@
 		return t;
 	}
 
-	// Over time: the main body's height, and which controller set drove
-	// each step (the blend weight as a line, for blends).
+	var TERM_COLOURS = ['#1f5fbf', '#c0392b', '#2e8b3a', '#8e44ad', '#d68910', '#17a2a2', '#7f5f3f', '#c2185b'];
+	var SET_COLOURS = ['#d0d8e8', '#f0d0a0', '#c8e8c0', '#e8c0c8'];
+
+	// The name of controller set k of a motion: a blend's own names, else "set k".
+	function setName(m, k) {
+		var sets = m.data.sets || [];
+		return sets[k] ? sets[k] + ' (set ' + k + ')' : 'set ' + k;
+	}
+
+	// Over time: which controller set drove each step (the band at the top,
+	// the blend weight as a line), the main body's height, and every fitness
+	// term as it stands after each step with the running fitness
+	// (goal - phi * penalties), each line scaled to its own range.  Below,
+	// a table gives the values at the cursor.
 	function timeChart(motion) {
-		var c = el('canvas', { 'class': 'chart', width: 360, height: 90 });
-		var g = c.getContext('2d'), m = motion, w = c.width, h = c.height;
-		var maxY = 0, heights = [];
-		for (var f = 0; f < m.n; f++) { var y = m.pos(f, m.main).y; heights.push(y); maxY = Math.max(maxY, y); }
+		var m = motion, wrap = el('div', { 'class': 'chartwrap', id: 'over-time' });
+		var names = m.data.term_names || [], terms = m.test.terms || [];
+		var c = el('canvas', { 'class': 'chart', id: 'terms-chart', width: 360, height: 150 });
+		var g = c.getContext('2d'), w = c.width, h = c.height, band = 14;
 		var drivers = m.test.driver, blend = m.test.blend;
-		var colours = ['#d0d8e8', '#f0d0a0', '#c8e8c0', '#e8c0c8'];
-		for (f = 0; f < m.n; f++) {
-			g.fillStyle = colours[(drivers[f] || 0) % colours.length];
-			g.fillRect(f / m.n * w, 0, w / m.n + 1, h);
+		var blended = (m.data.sets || []).length > 0 || blend.some(function (b) { return b; }) ||
+			drivers.some(function (d) { return d; });
+		g.fillStyle = '#ffffff';
+		g.fillRect(0, 0, w, h);
+		for (var f = 0; f < m.n; f++) {
+			g.fillStyle = SET_COLOURS[(drivers[f] || 0) % SET_COLOURS.length];
+			g.fillRect(f / m.n * w, 0, w / m.n + 1, band);
 		}
-		function line(values, scale, colour) {
-			g.strokeStyle = colour; g.beginPath();
-			values.forEach(function (v, i) { var x = i / (m.n - 1 || 1) * w, yy = h - 4 - v / (scale || 1) * (h - 8); if (i) g.lineTo(x, yy); else g.moveTo(x, yy); });
+		function line(values, colour, width, top, bottom) {
+			var lo = Infinity, hi = -Infinity;
+			values.forEach(function (v) { lo = Math.min(lo, v); hi = Math.max(hi, v); });
+			if (!isFinite(lo)) return;
+			var span = hi - lo || 1;
+			g.strokeStyle = colour; g.lineWidth = width || 1.5; g.beginPath();
+			values.forEach(function (v, i) {
+				var x = i / (m.n - 1 || 1) * w, y = bottom - (v - lo) / span * (bottom - top);
+				if (i) g.lineTo(x, y); else g.moveTo(x, y);
+			});
 			g.stroke();
 		}
-		line(heights, maxY, '#203060');
-		if (blend.some(function (b) { return b; })) line(blend, 1, '#a03020');
+		if (blended) line(blend, '#a03020', 1, 1, band - 1);
+		var heights = [];
+		for (f = 0; f < m.n; f++) heights.push(m.pos(f, m.main).y);
+		line(heights, '#b8b8b8', 1, band + 4, h - 4);
+		var phi = Number(m.data.phi || 0), fitness = [];
+		if (terms.length && phi) {
+			for (f = 0; f < m.n; f++) {
+				var pen = 0;
+				for (var k = 1; k < terms.length; k++) pen += terms[k][f];
+				fitness.push(terms[0][f] - phi * pen);
+			}
+			line(fitness, '#000000', 2.5, band + 4, h - 4);
+		}
+		terms.forEach(function (values, k) { line(values, TERM_COLOURS[k % TERM_COLOURS.length], 1.5, band + 4, h - 4); });
 		var cursor = el('div', { 'class': 'cursor' });
-		var wrap = el('div', { 'class': 'chartwrap' });
 		wrap.appendChild(c);
 		wrap.appendChild(cursor);
-		wrap.appendChild(el('div', { 'class': 'legend' }, 'height of ' + m.data.main + ' (blue); background: controller set driving; red: blend weight'));
-		wrap.setTime = function (f) { cursor.style.left = (f / Math.max(1, m.n - 1) * 100) + '%'; };
+
+		var driving = el('div', { id: 'driving', 'class': 'driving' });
+		wrap.appendChild(driving);
+		var table = el('table', { 'class': 'terms-now', id: 'terms-now' });
+		var head = el('tr');
+		['', 'over time', 'at the cursor'].forEach(function (t) { head.appendChild(el('th', {}, t)); });
+		table.appendChild(head);
+		var cells = [];
+		function row(name, colour) {
+			var tr = el('tr', { 'data-term': name });
+			var key = el('td'), swatch = el('span', { 'class': 'swatch' });
+			swatch.style.background = colour;
+			key.appendChild(swatch);
+			tr.appendChild(key);
+			tr.appendChild(el('td', {}, name));
+			var v = el('td', { 'class': 'now' }, '-');
+			tr.appendChild(v);
+			table.appendChild(tr);
+			return v;
+		}
+		if (fitness.length) cells.push({ values: fitness, td: row('fitness', '#000000') });
+		names.forEach(function (n, k) { cells.push({ values: terms[k] || [], td: row(n, TERM_COLOURS[k % TERM_COLOURS.length]) }); });
+		cells.push({ values: heights, td: row('height of ' + m.data.main, '#b8b8b8') });
+		wrap.appendChild(table);
+		if (!names.length) wrap.appendChild(el('div', { 'class': 'legend' }, 'this motion has no fitness terms over time'));
+		wrap.appendChild(el('div', { 'class': 'legend' }, 'top band: the controller set driving' +
+			(blended ? ' (red: the blend weight of set 1)' : '') + '; each line scaled to its own range'));
+		wrap.setTime = function (frame) {
+			cursor.style.left = (frame / Math.max(1, m.n - 1) * 100) + '%';
+			cells.forEach(function (cell) { cell.td.textContent = fmt(cell.values[frame]); });
+			var d = drivers[frame] || 0;
+			var text = blended ? 'driving: ' + setName(m, d) + ', blend weight ' + fmt(blend[frame] || 0)
+				: 'driving: its one controller set';
+			driving.textContent = text;
+			driving.setAttribute('data-driver', d);
+			driving.style.borderLeft = '12px solid ' + SET_COLOURS[d % SET_COLOURS.length];
+		};
+		wrap.setTime(0);
 		return wrap;
 	}
 
@@ -431,6 +500,8 @@
 				info.appendChild(termsTable(m));
 				chart = timeChart(cell.motion);
 				info.appendChild(chart);
+				var r = chart.querySelector('canvas').getBoundingClientRect();
+				document.body.setAttribute('data-chart', [r.left, r.top, r.width, r.height].map(Math.round).join(','));
 			}
 			cell.setMotion(m, Number(OPT.test || 0));
 			showInfo();

@@ -4,12 +4,14 @@ samples export, and the pages in headless Chromium (SwiftShader WebGL)."""
 import http.client
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
 import unittest
 import urllib.parse
+import urllib.request
 
 import browser
 from gpfixture import BIN, TOP
@@ -334,6 +336,89 @@ class TestBrowser(ViewCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn('after "@" comes a generation number', r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "x.html")))
+
+
+BLEND_RUN = "lab:blend:evolution:biped-balance-blend.batch-001:run-001"
+
+
+class TestOverTime(unittest.TestCase):
+    """The viewer draws the fitness terms and the driving controller set over
+    time, here for the shipped blend (share/blends/walk-balance.sx), scored
+    in a run of its own: its second test hands over to the balance set."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="gp-view-blend-")
+        root = os.path.join(cls.tmp, "root")
+        run = os.path.join(root, *BLEND_RUN.replace(".", ":").split(":"))
+        for d in ("raw/text", "syntax/text"):
+            os.makedirs(os.path.join(run, d))
+        cfg = os.path.join(run, "raw", "text", "config.cfg")
+        with open(cfg, "w") as f:
+            subprocess.run([os.path.join(BIN, "gp-init"), "-c", os.path.join(TOP, "share/configs/biped-balance-blend.cfg"),
+                            "-s", "3", "--print-config"], stdout=f, check=True)
+        with open(os.path.join(run, "raw", "text", "seed.txt"), "w") as f:
+            f.write("3\n")
+        with open(os.path.join(run, "syntax", "text", "gen-020.sx"), "w") as f:
+            subprocess.run([os.path.join(BIN, "gp-sim"), "-c", cfg, "-s", "3", "-g", "20",
+                            os.path.join(TOP, "share/blends/walk-balance.sx")], stdout=f, check=True)
+        env = dict(os.environ, GP_DATA_ROOT=root)
+        cls.server = subprocess.Popen([sys.executable, os.path.join(BIN, "gp-view"), "--port", "0", "-q"],
+                                      env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                      universal_newlines=True)
+        cls.url = cls.server.stdout.readline().split(" at ", 1)[1].strip().rstrip("/")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.terminate()
+        cls.server.wait(timeout=10)
+        cls.server.stdout.close()
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def open(self, t, shot=None):
+        q = urllib.parse.urlencode({"run": BLEND_RUN, "test": "1", "t": t, "paused": "1"})
+        dom = browser.chromium(self.url + "/view?" + q, size=(1100, 700), screenshot=shot, dom=True, budget=4000)
+        self.assertIn('data-ready="1"', dom)
+        return dom
+
+    def now(self, dom, term):
+        m = re.search(r'<tr data-term="%s">.*?<td class="now">([^<]*)</td>' % re.escape(term), dom)
+        self.assertIsNotNone(m, "no row for %s at the cursor" % term)
+        return m.group(1)
+
+    def test_terms_and_driving_set_over_time(self):
+        shot = os.path.join(self.tmp, "start.png")
+        start = self.open("0", shot)
+        # The first step of the second test that the balance set drives.
+        with urllib.request.urlopen(self.url + "/api/motion?" + urllib.parse.urlencode({"run": BLEND_RUN}),
+                                    timeout=120) as r:
+            motion = json.loads(r.read().decode("utf-8"))
+        self.assertEqual(motion["sets"], ["walk", "balance"])
+        drivers = motion["tests"][1]["driver"]
+        self.assertIn(1, drivers)
+        late = self.open("%.3f" % ((drivers.index(1) + 0.4) * motion["dt"]))
+        self.assertIn('data-driver="0"', start)
+        self.assertIn("driving: walk (set 0)", start)
+        self.assertIn('data-driver="1"', late)
+        self.assertIn("driving: balance (set 1)", late)
+        # Every fitness term of the character, and the running fitness, at the cursor.
+        for term in ("fitness", "distance", "xmax", "high", "low", "zdir", "ydir", "early", "short"):
+            self.now(start, term)
+        self.assertNotEqual(self.now(start, "fitness"), self.now(late, "fitness"))
+        self.assertNotEqual(self.now(start, "early"), self.now(late, "early"))
+        # The chart's pixels: both sets' colours in its top band, and the lines.
+        x, y, w, h = (int(v) for v in re.search(r'data-chart="([^"]*)"', start).group(1).split(","))
+        width, height, rgb = browser.read_image(shot)
+
+        def at(px, py):
+            i = (py * width + px) * 3
+            return tuple(rgb[i:i + 3])
+        band = {at(px, y + 6) for px in range(x + 2, x + w - 2)}
+        self.assertIn((208, 216, 232), band, "set 0 in the band")
+        self.assertIn((240, 208, 160), band, "set 1 in the band")
+        lines = {at(px, py) for px in range(x + 2, x + w - 2, 2) for py in range(y + 18, y + h - 2, 2)}
+        self.assertGreater(len(lines), 12, "the term lines are drawn")
+        self.assertTrue(any(max(c) < 60 for c in lines), "the running fitness (black) is drawn")
 
 
 if __name__ == "__main__":

@@ -84,7 +84,9 @@ slack g1.i1 -5 >"$T/slack-balance.sx"
 check "the trace shows the walker driving" grep -q '(driver 0)' "$T/fall.trace"
 check "the trace shows the balancer driving" grep -q '(driver 1)' "$T/fall.trace"
 check "the trace shows the torques mixed" grep -q '(blend 0\.[0-9]*)' "$T/fall.trace"
-"$B/ghost-render" -c "$cfg" -g 1 --ghosts 8 --size 320x200 --no-ground -o "$T/fall.png" "$T/fall.sx"
+# Stills evenly in time, a dozen or so (the default spaces them by distance,
+# and the walker's part of a fall barely moves), no label over the colours.
+"$B/ghost-render" -c "$cfg" -g 1 --every 30 --size 320x200 --no-ground --no-labels -o "$T/fall.png" "$T/fall.sx"
 # colours FILE: the counts of orange (walker) and blue (balancer) pixels.
 colours() {
 	oiiotool --dumpdata "$1" | awk '/Pixel/ { r = $4; g = $5; b = $6; if (r > b + 40 && r > g) o++; else if (b > r + 40) u++ }
@@ -93,7 +95,7 @@ colours() {
 set -- $(colours "$T/fall.png")
 check "the ghosts show the walker's colour" test "$1" -ge 20
 check "the ghosts show the balancer's colour" test "$2" -ge 20
-"$B/ghost-render" -c "$cfg" -g 1 --ghosts 8 --size 320x200 --no-ground -o "$T/walk.png" "$T/slack-walk.sx"
+"$B/ghost-render" -c "$cfg" -g 1 --ghosts 8 --size 320x200 --no-ground --no-labels -o "$T/walk.png" "$T/slack-walk.sx"
 set -- $(colours "$T/walk.png")
 check "a plain record is drawn in one colour" test "$1" -ge 20 -a "$2" -eq 0
 

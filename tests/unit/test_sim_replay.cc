@@ -152,6 +152,8 @@ TEST(SimReplay, TraceCarriesTheTermsStepByStep) {
 		sim::write_trace(again, back);
 		EXPECT_EQ(again, text);
 	}
+	sim::Trace named = sim::read_trace("(trace (id a) (sets walk balance) (bodies (b box 1 1 1)))\n", "t");
+	EXPECT_EQ(named.sets, (std::vector<std::string>{"walk", "balance"}));
 	EXPECT_THROW(sim::read_trace("(trace (id a) (terms x y) (bodies (b box 1 1 1)))\n(frame 0 (terms 1) (b 0 0 0 1 0 0 0))\n", "t"),
 	             gp::InputError);
 }
