@@ -1,7 +1,8 @@
 """The numbers bench/view.sh prints; see there."""
 
+import fcntl
+import json
 import os
-import re
 import shutil
 import subprocess
 import sys
@@ -14,23 +15,102 @@ sys.path.insert(0, os.path.join(TOP, "tests", "python"))
 import browser  # noqa: E402
 
 BATCH = "bench:view:evolution:creature.batch-001"
+WALKER_RUN = "bench:view:evolution:biped-walk.batch-001:run-001"
 
 
-def chromium_real_time(url, size, seconds):
-    """The DOM after `seconds` of real time (no virtual time: the clock is the wall's)."""
-    profile = tempfile.mkdtemp(prefix="gp-chromium-")
-    try:
-        command = [browser.CHROMIUM] + browser.FLAGS + ["--user-data-dir=" + profile, "--window-size=%d,%d" % size,
-                                                        "--timeout=%d" % (seconds * 1000), "--dump-dom", url]
-        return subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, timeout=seconds + 120,
-                              universal_newlines=True, env=dict(os.environ, HOME=profile)).stdout
-    finally:
-        shutil.rmtree(profile, ignore_errors=True)
+class Chromium:
+    """Headless chromium driven over its DevTools pipe (--remote-debugging-pipe:
+    JSON messages ended by a NUL byte, in on fd 3, out on fd 4), so the page
+    runs in real time and the bench reads its attributes while it plays."""
+
+    def __init__(self, size):
+        self.profile = tempfile.mkdtemp(prefix="gp-chromium-")
+        to_chrome_r, self.to_chrome = os.pipe()
+        self.from_chrome, from_chrome_w = os.pipe()
+        # Out of the way of fds 3 and 4 before they are set in the child.
+        high = [fcntl.fcntl(fd, fcntl.F_DUPFD, 10) for fd in (to_chrome_r, from_chrome_w)]
+        for fd in (to_chrome_r, from_chrome_w):
+            os.close(fd)
+
+        def child():
+            os.dup2(high[0], 3)
+            os.dup2(high[1], 4)
+        command = [browser.CHROMIUM] + browser.FLAGS + ["--user-data-dir=" + self.profile,
+                                                        "--window-size=%d,%d" % size,
+                                                        "--remote-debugging-pipe", "about:blank"]
+        self.process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.DEVNULL, preexec_fn=child, pass_fds=(3, 4),
+                                        env=dict(os.environ, HOME=self.profile))
+        for fd in high:
+            os.close(fd)
+        self.next_id, self.buffer = 0, b""
+        target = self.call("Target.createTarget", {"url": "about:blank"})["targetId"]
+        self.session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
+
+    def call(self, method, params=None, session=None):
+        self.next_id += 1
+        message = {"id": self.next_id, "method": method, "params": params or {}}
+        if session:
+            message["sessionId"] = session
+        os.write(self.to_chrome, json.dumps(message).encode("utf-8") + b"\0")
+        while True:
+            while b"\0" not in self.buffer:
+                chunk = os.read(self.from_chrome, 1 << 16)
+                if not chunk:
+                    raise RuntimeError("chromium closed its DevTools pipe")
+                self.buffer += chunk
+            text, self.buffer = self.buffer.split(b"\0", 1)
+            reply = json.loads(text.decode("utf-8"))
+            if reply.get("id") == self.next_id:
+                if "error" in reply:
+                    raise RuntimeError("%s: %s" % (method, reply["error"]))
+                return reply.get("result", {})
+
+    def goto(self, url):
+        self.call("Page.navigate", {"url": url}, self.session)
+
+    def attribute(self, name):
+        r = self.call("Runtime.evaluate", {"expression": "document.body ? document.body.getAttribute(%s) : null"
+                                           % json.dumps(name), "returnByValue": True}, self.session)
+        return r.get("result", {}).get("value")
+
+    def wait_for(self, name, seconds):
+        """The body's attribute `name` once it is set, or None after `seconds`."""
+        end = time.time() + seconds
+        while time.time() < end:
+            value = self.attribute(name)
+            if value is not None:
+                return value
+            time.sleep(0.1)
+        return None
+
+    def close(self):
+        self.process.terminate()
+        try:
+            self.process.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        os.close(self.to_chrome)
+        os.close(self.from_chrome)
+        shutil.rmtree(self.profile, ignore_errors=True)
 
 
-def attribute(dom, name):
-    m = re.search(r'%s="([^"]*)"' % name, dom)
-    return m.group(1) if m else None
+def walker_run(root):
+    """A run holding the shipped walker (share/blends/walker.sx) as gp-sim
+    scores it: 1000 steps of biped-walk, replayed by the viewer."""
+    run = os.path.join(root, *WALKER_RUN.replace(".", ":").split(":"))
+    for d in ("raw/text", "syntax/text"):
+        os.makedirs(os.path.join(run, d))
+    cfg = os.path.join(run, "raw", "text", "config.cfg")
+    with open(cfg, "w") as f:
+        subprocess.run([os.path.join(TOP, "bin", "gp-init"), "-c", os.path.join(TOP, "share/configs/biped-walk.cfg"),
+                        "-s", "1", "--print-config"], stdout=f, check=True)
+    with open(os.path.join(run, "raw", "text", "seed.txt"), "w") as f:
+        f.write("1\n")
+    with open(os.path.join(run, "syntax", "text", "gen-040.sx"), "w") as f:
+        subprocess.run([os.path.join(TOP, "bin", "gp-sim"), "-c", cfg, "-s", "1", "-g", "40",
+                        os.path.join(TOP, "share/blends/walker.sx")], stdout=f, check=True)
 
 
 def main():
@@ -43,20 +123,38 @@ def main():
         subprocess.run([os.path.join(TOP, "bin", "gp-batch"), "-c", os.path.join(TOP, "share/configs/creature.cfg"),
                         "-n", "2", "-j", "2", "--population=20", "--generations=1", BATCH], env=env, check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        walker_run(root)
         server = subprocess.Popen([sys.executable, os.path.join(TOP, "bin", "gp-view"), "--port", "0", "-q"],
                                   env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, universal_newlines=True)
         url = server.stdout.readline().split(" at ", 1)[1].strip().rstrip("/")
-        run = BATCH + ":run-001"
+        # gp-sim alone on the same motion, for the share of the first frame it is.
         start = time.time()
-        dom = chromium_real_time(url + "/view?" + urllib.parse.urlencode({"run": run, "paused": "1"}), (800, 500), 20)
-        wall = time.time() - start
-        first = attribute(dom, "data-first-frame")
-        frames = attribute(dom, "data-frames")
-        print("gp-view\tviewer, first frame of a %s-step motion (re-simulated, not cached): %s ms after the "
-              "request (chromium start-up to exit: %.1f s)" % (frames or "?", first or "none", wall))
-        dom = chromium_real_time(url + "/review?" + urllib.parse.urlencode({"batch": BATCH}), (1200, 760), 25)
-        print("gp-view\treview grid, 3x3 motions playing in headless chromium (SwiftShader, 1200x760): "
-              "%s frames/s" % (attribute(dom, "data-fps") or "none"))
+        subprocess.run([os.path.join(TOP, "bin", "gp-sim"), "-c", os.path.join(root, *WALKER_RUN.replace(".", ":").split(":"), "raw", "text", "config.cfg"),
+                        "-s", "1", "-g", "40", "--trace", os.path.join(tmp, "walker.trace"),
+                        os.path.join(TOP, "share/blends/walker.sx")], stdout=subprocess.DEVNULL, check=True)
+        sim = time.time() - start
+        page = Chromium((800, 500))
+        try:
+            page.goto(url + "/view?" + urllib.parse.urlencode({"run": WALKER_RUN, "paused": "1"}))
+            first = page.wait_for("data-first-frame", 120)
+            frames = page.attribute("data-frames")
+            print("gp-view\tviewer, first frame of a %s-step motion (re-simulated, not cached): %s ms after the "
+                  "page was asked for (gp-sim --trace alone: %.0f ms)" % (frames or "?", first or "none", sim * 1000))
+            page.goto(url + "/view?" + urllib.parse.urlencode({"run": WALKER_RUN, "paused": "1", "test": "0"}))
+            print("gp-view\tviewer, the same motion from the cache: first frame %s ms after the page was asked for"
+                  % (page.wait_for("data-first-frame", 60) or "none"))
+        finally:
+            page.close()
+        page = Chromium((1200, 760))
+        try:
+            page.goto(url + "/review?" + urllib.parse.urlencode({"batch": BATCH}))
+            page.wait_for("data-ready", 180)
+            time.sleep(5)
+            fps = page.wait_for("data-fps", 30)
+            print("gp-view\treview grid, 3x3 motions playing in headless chromium (SwiftShader, 1200x760): "
+                  "%s frames/s over the 5 s after all nine were loaded" % (fps or "none"))
+        finally:
+            page.close()
     finally:
         if server:
             server.terminate()

@@ -520,7 +520,7 @@
 	}
 
 	function loop(stage, clock, update, duration) {
-		var start = null;
+		var start = null, readyAt = null, readyFrames = 0;
 		function frame(now) {
 			if (start === null) start = now;
 			clock.tick(now, duration());
@@ -533,9 +533,11 @@
 				if (!document.body.hasAttribute('data-first-frame') && stage.cells.some(function (c) { return c.motion; }))
 					document.body.setAttribute('data-first-frame', performance.now().toFixed(0));
 			}
-			if (now - start > 1000) {
-				document.body.setAttribute('data-fps', (clock.frames * 1000 / (now - start)).toFixed(1));
-			}
+			// Frames per second of playback: counted from when every motion
+			// is loaded (data-ready), over at least a second.
+			if (readyAt === null && document.body.getAttribute('data-ready') === '1') { readyAt = now; readyFrames = clock.frames; }
+			if (readyAt !== null && now - readyAt > 1000)
+				document.body.setAttribute('data-fps', ((clock.frames - readyFrames) * 1000 / (now - readyAt)).toFixed(1));
 			requestAnimationFrame(frame);
 		}
 		requestAnimationFrame(frame);
