@@ -68,7 +68,7 @@ demo: deps
 install: build
 	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
 	for f in $(PROGRAMS) $(SCRIPTS); do cp $$f $(DESTDIR)$(BINDIR)/; done
-	cp -R share/characters share/configs share/blends share/awk share/sh share/view VERSION $(DESTDIR)$(SHAREDIR)/
+	cp -R share/characters share/mocap share/configs share/blends share/awk share/sh share/view VERSION $(DESTDIR)$(SHAREDIR)/
 	mkdir -p $(DESTDIR)$(SHAREDIR)/pipeline && cp pipeline/*.py $(DESTDIR)$(SHAREDIR)/pipeline/
 	for m in $(MANPAGES); do s=$${m##*.}; cp $$m $(DESTDIR)$(MANDIR)/man$$s/; done
 

@@ -91,7 +91,7 @@ const KeyInfo keys[] = {
 };
 
 const char* node_names[] = {"Add", "Sub",   "Mul",     "Div",     "Iflz", "Sin", "Cos", "Max", "Min",
-                            "Fmod", "Const", "Joint",   "Contact", "Balance", "Time", "Set", "Input", "Osc"};
+                            "Fmod", "Const", "Joint",   "Contact", "Balance", "Time", "Set", "Input", "Osc", "Clip"};
 
 const KeyInfo* find_key(const std::string& name) {
 	for (const KeyInfo& k : keys)

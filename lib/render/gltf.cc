@@ -171,7 +171,7 @@ std::string gltf_binary(const sim::Trace& trace, int test, long stride) {
 	for (size_t b = 0; b < trace.shapes.size(); b++) {
 		const sim::Shape& s = trace.shapes[b];
 		bool is_ball = s.kind == sim::Shape::Sphere;
-		Colour c = is_ball ? ball_colour : body_colours[0];
+		Colour c = is_clip_body(s.body) ? clip_colour : is_ball ? ball_colour : body_colours[0];
 		json.materials.push_back("{\"name\":" + quoted(s.body) + ",\"pbrMetallicRoughness\":{\"baseColorFactor\":[" +
 		                         num(c.r / 255.0) + "," + num(c.g / 255.0) + "," + num(c.b / 255.0) +
 		                         ",1],\"metallicFactor\":0,\"roughnessFactor\":0.8}}");

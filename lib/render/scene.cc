@@ -76,7 +76,9 @@ void body_quads(const sim::Shape& shape, const sim::Pose& pose, std::vector<Quad
 // mixes their colours by the weight.
 Rgb still_colour(const sim::Shape& shape, const sim::TraceFrame& frame, double fade) {
 	Rgb base = to_rgb(ball_colour);
-	if (shape.kind != sim::Shape::Sphere) {
+	if (is_clip_body(shape.body)) {
+		base = to_rgb(clip_colour);
+	} else if (shape.kind != sim::Shape::Sphere) {
 		base = to_rgb(body_colours[frame.driver == 0 ? 0 : 1]);
 		if (frame.blend > 0) base = mix(to_rgb(body_colours[0]), to_rgb(body_colours[1]), std::min(frame.blend, 1.0));
 	}

@@ -2,6 +2,7 @@
 // spheres, a checked ground plane with flat shadows, and a camera that
 // frames the motion.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "render/geometry.hpp"
@@ -19,6 +20,10 @@ constexpr Colour shadow_colour{112, 115, 106};
 // blend shows where it switched (as the thesis viewer did).
 constexpr Colour body_colours[] = {{222, 120, 40}, {50, 110, 210}};
 constexpr Colour ball_colour{200, 40, 48};
+// A motion capture clip's skeleton, drawn beside the character (bodies
+// named clip:JOINT in a trace).
+constexpr Colour clip_colour{46, 158, 106};
+inline bool is_clip_body(const std::string& name) { return name.compare(0, 5, "clip:") == 0; }
 
 struct Camera {
 	Vec3 eye{0, 5, 20}, target{0, 0, 0};

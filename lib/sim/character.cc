@@ -363,7 +363,15 @@ void read_stability(const FileReader& r, const Sexp& f, CharacterSpec& c, const 
 	if (st.stable == st.unstable) throw r.error(f, "(stable S) and (unstable U) must differ");
 	std::vector<std::string> names;
 	for (const BodySpec& b : c.bodies) names.push_back(b.name);
-	st.measure = compile_signal(*measure, r.source, names, lookup_config, BalanceBodies{c.main_body, c.feet});
+	ClipNames clip;
+	if (c.mocap.declared) {
+		std::vector<std::string> angle_names;
+		for (const AngleSpec& a : c.angles) angle_names.push_back(a.name);
+		clip.angles = c.mocap.track_names(angle_names);
+		clip.root = c.mocap.root_body >= 0;
+	}
+	st.measure = compile_signal(*measure, r.source, names, lookup_config, BalanceBodies{c.main_body, c.feet},
+	                            c.mocap.declared ? &clip : nullptr);
 }
 
 int angle_ref(const FileReader& r, const CharacterSpec& c, const Sexp& s) {
@@ -436,7 +444,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 	c.source = source;
 	c.name = stem(source);
 	const Sexp *fitness = nullptr, *main = nullptr, *feet = nullptr, *sensors = nullptr, *stability = nullptr,
-	           *symmetry = nullptr;
+	           *symmetry = nullptr, *mocap = nullptr;
 	std::vector<std::string> seen;
 	bool has_contact = false;
 	for (size_t i = 1; i < root.items.size(); i++) {
@@ -477,9 +485,11 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 			stability = &f;
 		} else if (h == "symmetry") {
 			symmetry = &f;
+		} else if (h == "mocap") {
+			mocap = &f;
 		} else {
 			throw r.error(f, "unknown field '" + h + "' in (character ...): expected name, box, sphere, hinge, universal, "
-			                 "contact, feet, main, self-collide, controllers, sensors, stability, symmetry or fitness");
+			                 "contact, feet, main, self-collide, controllers, sensors, stability, symmetry, mocap or fitness");
 		}
 	}
 	if (c.bodies.empty()) throw r.error(root, "a character needs at least one (box ...) or (sphere ...)");
@@ -495,6 +505,15 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 	lookup_config("maxSteps", max_steps);
 	std::vector<std::string> names;
 	for (const BodySpec& b : c.bodies) names.push_back(b.name);
+	// A clip to follow, read before the fitness that may score it.
+	ClipNames clip;
+	if (mocap) {
+		std::vector<std::string> angle_names;
+		for (const AngleSpec& a : c.angles) angle_names.push_back(a.name);
+		c.mocap = parse_mocap(*mocap, source, angle_names, names);
+		clip.angles = c.mocap.track_names(angle_names);
+		clip.root = c.mocap.root_body >= 0;
+	}
 	// The fitness compiler walks expressions recursively: deeper nesting than
 	// any fitness needs is refused where it starts.
 	if (fitness)
@@ -502,7 +521,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 			throw r.error(*deep, "fitness expression nested more than " + std::to_string(kMaxFitnessDepth) +
 			                         " lists deep");
 	c.fitness = fitness ? parse_fitness(*fitness, source, names, lookup_config, long(max_steps),
-	                                    BalanceBodies{c.main_body, c.feet})
+	                                    BalanceBodies{c.main_body, c.feet}, mocap ? &clip : nullptr)
 	                    : default_fitness(c.main_body, long(max_steps));
 	if (stability) read_stability(r, *stability, c, lookup_config);
 	if (symmetry) read_symmetry(r, *symmetry, c);

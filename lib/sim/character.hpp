@@ -7,6 +7,7 @@
 
 #include "gp/sexpr.hpp"
 #include "sim/fitness.hpp"
+#include "sim/mocap.hpp"
 
 namespace sim {
 
@@ -97,6 +98,7 @@ struct CharacterSpec {
 	FitnessSpec fitness;
 	StabilitySpec stability;
 	SymmetrySpec symmetry;
+	MocapSpec mocap;  // a clip to follow, when declared
 
 	int body_index(const std::string& name) const;  // -1 when unknown
 };

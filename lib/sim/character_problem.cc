@@ -58,6 +58,17 @@ CharacterProblem::CharacterProblem(CharacterSpec spec, WorldSettings world, long
 	clock_slot_ = slot;
 	nodes_.add_oscillator("Osc", "osc", slot);
 	input_names_.push_back("clock"), input_names_.push_back("phase offset"), slot += 2;
+	// A clip's targets: (clip ANGLE) reads the clip's angle for the coming step.
+	if (spec_.mocap.declared) {
+		const BodySpec& root = spec_.bodies[size_t(spec_.mocap.root_body >= 0 ? spec_.mocap.root_body : spec_.main_body)];
+		spec_.mocap.prepare(world_.step_size, max_steps_, root.pos);
+		clip_slot_ = slot;
+		for (const MocapTrack& t : spec_.mocap.tracks) {
+			const std::string& name = spec_.angles[size_t(t.angle)].name;
+			nodes_.add_input("Clip", "clip", name, slot);
+			input_names_.push_back("clip " + name), slot++;
+		}
+	}
 	// A mirrored angle takes its mirror's output: no set node of its own.
 	if (spec_.layout == Layout::Single)
 		for (size_t k = 0; k < spec_.angles.size(); k++)
@@ -112,8 +123,15 @@ gp::Score CharacterProblem::trace(const gp::Individual& ind, const gp::EvalConte
 			trace->shapes.push_back(s);
 		}
 	}
+	const MocapSpec& clip = spec_.mocap;
+	if (trace && clip.declared)
+		for (const Shape& s : clip.figure_shapes()) trace->shapes.push_back(s);
 	gp::Score score = e.run(ind, ctx, trace, nullptr);
 	if (trace) trace->fitness = score.fitness;
+	// The clip's skeleton beside the character, at the time of each frame
+	// (the state after its step).
+	if (trace && clip.declared)
+		for (TraceFrame& f : trace->frames) clip.figure_poses(double(f.step + 1) * world_.step_size, f.poses);
 	return score;
 }
 
@@ -147,6 +165,15 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 	for (const AngleSpec& a : spec_.angles) any_servo_ |= a.servo;
 	terms_.assign(spec_.fitness.term_names.size(), 0);
 	term_sum_.assign(spec_.fitness.term_names.size(), 0);
+	if (spec_.mocap.declared) {
+		clip_angles_.assign(spec_.angles.size(), 0);
+		tracker_.watch_clip(&spec_.mocap, clip_angles_.data());
+	}
+}
+
+// The tracked joint angles of the current state, for the fitness's (clip-error).
+void CharacterEvaluator::read_clip_angles() {
+	for (const MocapTrack& t : spec_.mocap.tracks) clip_angles_[size_t(t.angle)] = world_.angle(t.angle);
 }
 
 gp::Score CharacterEvaluator::evaluate(const gp::Individual& ind, const gp::EvalContext& ctx) {
@@ -176,6 +203,10 @@ void CharacterEvaluator::sense(long step) {
 	in[problem_.time_slot()] = double(step + 1);
 	in[problem_.clock_slot()] = double(step + 1) * problem_.world_settings().step_size;
 	in[problem_.clock_slot() + 1] = 0;
+	// The clip's angles for the state after this step.
+	const int clip = problem_.clip_slot();
+	for (size_t k = 0; k < spec_.mocap.tracks.size(); k++)
+		if (used[clip + k]) in[clip + k] = spec_.mocap.angle_target(k, step + 1);
 }
 
 // The state as the mirrored side sees it (SymmetrySpec): paired joint angles
@@ -198,6 +229,14 @@ void CharacterEvaluator::mirror_inputs() {
 	for (const auto& [a, b] : sym.bodies) std::swap(m[slot_of(a)], m[slot_of(b)]);
 	m[problem_.balance_slot()] = -in[problem_.balance_slot()];
 	m[problem_.clock_slot() + 1] = sym.shift;
+	// The clip's targets of paired angles swap as the angles do.
+	const int clip = problem_.clip_slot();
+	for (const SymmetrySpec::AnglePair& p : sym.angles) {
+		int a = spec_.mocap.track_of(p.first), b = spec_.mocap.track_of(p.second);
+		if (a < 0 || b < 0) continue;
+		m[clip + a] = p.sign * in[clip + b];
+		m[clip + b] = p.sign * in[clip + a];
+	}
 }
 
 // Runs one set of controllers into t, each torque clamped to its joint's
@@ -259,6 +298,8 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
                                                          double phi, long& steps, Trace* trace,
                                                          const StepObserver* observer) {
 	world_.reset(start);
+	const bool clip = spec_.mocap.declared;
+	if (clip) read_clip_angles();
 	tracker_.start(phi);
 	const long max_steps = problem_.max_steps();
 	for (long s = 0; s < max_steps; s++) {
@@ -279,6 +320,7 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 			trace->frames.push_back(std::move(f));
 		}
 		if (observer) (*observer)(StepView{test, s, inputs_.data(), torques_.data(), world_, measure_, weight_});
+		if (clip) read_clip_angles();
 		Verdict v = tracker_.after_step(steps);
 		if (v == Verdict::Fail) return Outcome::Fail;
 		if (v == Verdict::Exit) return Outcome::Exit;

@@ -61,6 +61,9 @@ public:
 	int time_slot() const { return time_slot_; }
 	// The oscillators' clock in seconds; the next slot is their phase offset.
 	int clock_slot() const { return clock_slot_; }
+	// The clip's target of each tracked angle for the coming step, one slot
+	// per track from here ((clip ANGLE)); -1 without a (mocap ...).
+	int clip_slot() const { return clip_slot_; }
 
 private:
 	CharacterSpec spec_;
@@ -68,7 +71,7 @@ private:
 	long max_steps_;
 	gp::NodeSet nodes_;
 	std::vector<std::string> input_names_;
-	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1, clock_slot_ = -1;
+	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1, clock_slot_ = -1, clip_slot_ = -1;
 };
 
 // Scores individuals in a world of its own; construct it in the thread that
@@ -105,6 +108,8 @@ private:
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
 	std::vector<int> tree_angle_;                 // the joint angle each per-joint tree drives
 	bool any_servo_ = false;
+	std::vector<double> clip_angles_;             // the tracked angles now, for (clip-error)
+	void read_clip_angles();
 };
 
 }  // namespace sim

@@ -159,6 +159,7 @@ void ExprCompiler::emit(const Sexp& s, ExprContext ctx, Expr& p, int& depth) {
 	if (h == "balance") return emit_balance(s, ctx, p, depth);
 	if (h == "inactive") return emit_inactive(s, ctx, p, depth);
 	if (h == "max-of" || h == "min-of" || h == "mean-of") return emit_reduction(s, ctx, p, depth);
+	if (h == "clip-error" || h == "clip-distance") return emit_clip(s, ctx, p, depth);
 	throw error(s.items[0], "unknown operator '" + h + "' in fitness expression");
 }
 
@@ -206,6 +207,31 @@ void ExprCompiler::emit_reduction(const Sexp& s, ExprContext ctx, Expr& p, int& 
 	push(p, depth, {Op::Reduced, 0, 0, int(tables.reductions.size() - 1)}, 0);
 }
 
+// (clip-error [ANGLE]): how far, in degrees, the tracked joint angles (or
+// the one named) are from the clip's at this step, the mean of their
+// absolute differences; (clip-distance): how far the root body is from the
+// clip root's place.
+void ExprCompiler::emit_clip(const Sexp& s, ExprContext ctx, Expr& p, int& depth) {
+	need_signals(s, ctx);
+	if (!clip) throw error(s, "(" + s.head() + " ...) needs the character's (mocap ...)");
+	if (s.head() == "clip-distance") {
+		arity(s, 0, 0);
+		if (!clip->root) throw error(s, "(clip-distance) needs (root BODY JOINT) in the character's (mocap ...)");
+		return push(p, depth, {Op::ClipDistance}, 0);
+	}
+	arity(s, 0, 1);
+	if (clip->angles.empty()) throw error(s, "(clip-error) needs (angle ...) maps in the character's (mocap ...)");
+	int track = -1;
+	if (s.items.size() == 2) {
+		const Sexp& a = s.items[1];
+		if (!a.is_atom()) throw error(a, "expected a joint angle");
+		auto it = std::find(clip->angles.begin(), clip->angles.end(), a.atom);
+		if (it == clip->angles.end()) throw error(a, "joint angle '" + a.atom + "' follows no channel of the clip");
+		track = int(it - clip->angles.begin());
+	}
+	push(p, depth, {Op::ClipError, 0, 0, track}, 0);
+}
+
 std::string name_at(const Sexp& s, size_t i, const std::string& source, const char* what) {
 	if (i >= s.items.size() || !s.items[i].is_atom())
 		throw InputError(source, s.line, s.col, std::string("expected ") + what + " in (" + s.head() + " ...)");
@@ -230,9 +256,9 @@ double run_constant(const Expr& p, double phi) {
 }
 
 Expr compile_signal(const Sexp& expr, const std::string& source, const std::vector<std::string>& bodies,
-                    const ConfigLookup& config, const BalanceBodies& balance) {
+                    const ConfigLookup& config, const BalanceBodies& balance, const ClipNames* clip) {
 	ExprTables scratch;
-	ExprCompiler c{source, bodies, config, {}, {}, scratch, balance};
+	ExprCompiler c{source, bodies, config, {}, {}, scratch, balance, clip};
 	Expr p = c.compile(expr, ExprContext::Step);
 	if (!scratch.inactive.empty())
 		throw InputError(source, expr.line, expr.col, "(inactive ...) belongs in a fitness's (exit ...) or (fail ...)");

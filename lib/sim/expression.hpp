@@ -24,16 +24,17 @@ namespace sim {
 using ConfigLookup = std::function<bool(const std::string& key, double& value)>;
 
 // An instruction's operation.  Pos, Dot, Distance, Tilt, Touches, Steps,
-// Reduced and Inactive read the simulation; the rest are numbers and operators.
+// Reduced, Inactive, ClipError and ClipDistance read the simulation; the
+// rest are numbers and operators.
 enum class Op : uint8_t {
-	Num, Phi, Steps, Pos, Dot, Distance, Tilt, Touches, Reduced, Inactive,
+	Num, Phi, Steps, Pos, Dot, Distance, Tilt, Touches, Reduced, Inactive, ClipError, ClipDistance,
 	Add, Sub, Mul, Div, Neg, Min, Max, Abs, Map, If, Less, Greater, And, Or, Not,
 };
 
 struct ExprInstr {
 	Op code;
 	uint8_t axis = 0, axis2 = 0;  // Pos: world axis; Dot: local axis, world axis
-	int body = 0, body2 = 0;      // bodies, or the slot of a Reduced/Inactive value
+	int body = 0, body2 = 0;      // bodies, the slot of a Reduced/Inactive value, a ClipError's track (-1 all)
 	double value = 0;             // Num
 };
 
@@ -70,6 +71,14 @@ struct BalanceBodies {
 	std::vector<int> feet;
 };
 
+// What a character's (mocap ...) offers the expressions: (clip-error
+// [ANGLE]) over the tracked angles, in track order, and (clip-distance)
+// when a body follows the clip's root.
+struct ClipNames {
+	std::vector<std::string> angles;
+	bool root = false;
+};
+
 // Where an expression is used decides what it may read.
 enum class ExprContext {
 	Step,      // each step: body signals, steps, (inactive ...)
@@ -87,6 +96,7 @@ struct ExprCompiler {
 	std::vector<std::string> expanding;           // lets being compiled, to catch cycles
 	ExprTables& tables;
 	const BalanceBodies& balance;
+	const ClipNames* clip = nullptr;  // null: the character follows no clip
 
 	Expr compile(const gp::Sexp& s, ExprContext ctx);
 	int body_of(const gp::Sexp& s) const;
@@ -104,12 +114,13 @@ private:
 	void emit_balance(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
 	void emit_inactive(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
 	void emit_reduction(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
+	void emit_clip(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
 };
 
 // Compiles one expression of the state at a step (body signals, steps,
 // numbers, config), outside a fitness: a blend's stability measure.
 Expr compile_signal(const gp::Sexp& expr, const std::string& source, const std::vector<std::string>& bodies,
-                    const ConfigLookup& config, const BalanceBodies& balance);
+                    const ConfigLookup& config, const BalanceBodies& balance, const ClipNames* clip = nullptr);
 
 // The index of the body a name atom names, or InputError at the atom.
 int body_index(const gp::Sexp& s, const std::string& source, const std::vector<std::string>& bodies);

@@ -38,10 +38,11 @@ double FitnessSpec::failure_score(double phi) const {
 }
 
 FitnessSpec parse_fitness(const Sexp& form, const std::string& source, const std::vector<std::string>& bodies,
-                          const ConfigLookup& config, long max_steps, const BalanceBodies& balance) {
+                          const ConfigLookup& config, long max_steps, const BalanceBodies& balance,
+                          const ClipNames* clip) {
 	FitnessSpec f;
 	f.max_steps = max_steps;
-	ExprCompiler c{source, bodies, config, {}, {}, f, balance};
+	ExprCompiler c{source, bodies, config, {}, {}, f, balance, clip};
 	const Sexp* goal = nullptr;
 	const Sexp* failure = nullptr;
 	auto add_term = [&](const Sexp& s) {
@@ -156,10 +157,30 @@ double FitnessTracker::run(const Expr& p) {
 			break;
 		}
 		case Op::Inactive: s[top++] = inactive_[in.body]; break;
+		case Op::ClipError: s[top++] = clip_error(in.body); break;
+		case Op::ClipDistance: s[top++] = clip_distance(); break;
 		default: apply_operator(in.code, s, top); break;
 		}
 	}
 	return s[0];
+}
+
+// The absolute difference of a tracked angle from its target, in degrees,
+// taken the short way round; the mean over every track for -1.
+double FitnessTracker::clip_error(int track) const {
+	const MocapSpec& m = *clip_;
+	size_t lo = track < 0 ? 0 : size_t(track), hi = track < 0 ? m.tracks.size() : lo + 1;
+	double sum = 0;
+	for (size_t k = lo; k < hi; k++) {
+		double d = std::remainder(angles_[m.tracks[k].angle] - m.angle_target(k, steps_), 2 * 3.14159265358979323846);
+		sum += std::fabs(d) * 57.29577951308232;
+	}
+	return sum / double(hi - lo);
+}
+
+double FitnessTracker::clip_distance() const {
+	const double *p = pos_[size_t(clip_->root_body)], *t = clip_->root_target(steps_);
+	return std::sqrt((p[0] - t[0]) * (p[0] - t[0]) + (p[1] - t[1]) * (p[1] - t[1]) + (p[2] - t[2]) * (p[2] - t[2]));
 }
 
 void FitnessTracker::sample() {

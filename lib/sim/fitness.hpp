@@ -11,6 +11,7 @@
 
 #include "gp/sexpr.hpp"
 #include "sim/expression.hpp"
+#include "sim/mocap.hpp"
 #include "sim/scenario.hpp"
 
 namespace sim {
@@ -40,7 +41,8 @@ struct FitnessSpec : ExprTables {
 
 // Reads `(fitness ...)`.  `bodies` are the character's body names, in index order.
 FitnessSpec parse_fitness(const gp::Sexp& form, const std::string& source, const std::vector<std::string>& bodies,
-                          const ConfigLookup& config, long max_steps, const BalanceBodies& balance = {});
+                          const ConfigLookup& config, long max_steps, const BalanceBodies& balance = {},
+                          const ClipNames* clip = nullptr);
 
 // A fitness with no terms but the distance walked along z, for characters
 // that declare none.
@@ -64,14 +66,22 @@ public:
 	void finish(long steps, double* terms);
 	// The value of a signal program (compile_signal) in the current state.
 	double signal(const Expr& p);
+	// Follows a clip: (clip-error) reads the joint angles (radians, one per
+	// character angle, the tracked ones kept current by the caller) and
+	// (clip-distance) the root body's position, against the clip's targets.
+	void watch_clip(const MocapSpec* clip, const double* angles) { clip_ = clip, angles_ = angles; }
 
 private:
 	double run(const Expr& p);
+	double clip_error(int track) const;
+	double clip_distance() const;
 	void sample();
 
 	const FitnessSpec& spec_;
 	std::vector<const double*> pos_, rot_;
 	const char* touching_;
+	const MocapSpec* clip_ = nullptr;
+	const double* angles_ = nullptr;
 	std::vector<double> reduced_, stack_;
 	std::vector<double> anchor_;   // 3 per inactive check
 	std::vector<long> since_;      // step the body last moved

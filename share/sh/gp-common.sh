@@ -169,7 +169,8 @@ on_signal() {
 }
 
 # own_character CFG DIR: copies the character a resolved config names (and
-# the data table of a regression problem) into DIR, as character.sx, and
+# the data table of a regression problem, or the motion capture clip of a
+# (mocap ...), (clip FILE.bvh)) into DIR, as character.sx, and
 # prints CFG naming it relatively ("character character.sx"), so whatever
 # holds DIR is self-contained: edit or remove the original, move the data
 # root, and a resume or a replay computes the same.
@@ -188,6 +189,14 @@ own_character() {
 		sed "s|(table [^)]*)|(table ${_t##*/})|" "$_f" >"$2/character.sx" || die "cannot write $2/character.sx"
 	else
 		cp "$_f" "$2/character.sx" || die "cannot copy $_f into $2"
+	fi
+	# The clip, named relatively to the character's directory; not in comments.
+	_m=$(sed -n 's/^[^;]*(clip \([^)]*\.bvh\)).*/\1/p' "$_f" | head -1)
+	if [ -n "$_m" ]; then
+		case $_m in /*) _mf=$_m ;; *) _mf=$(dirname "$_f")/$_m ;; esac
+		cp "$_mf" "$2/${_m##*/}" || die "cannot copy $_mf into $2"
+		sed "/^[[:space:]]*;/!s|(clip [^)]*\.bvh)|(clip ${_m##*/})|" "$2/character.sx" >"$2/character.tmp" &&
+			mv -f "$2/character.tmp" "$2/character.sx" || die "cannot write $2/character.sx"
 	fi
 	awk '$1 == "character" { print "character character.sx"; next } { print }' "$1" ||
 		die "cannot rewrite $1"

@@ -12,6 +12,9 @@
 	function invalidate() { dirty = true; }
 	window.addEventListener('resize', invalidate);
 	var PALETTE = [0xd9822b, 0x3b7dd8, 0x5aa55a, 0xc04848, 0x8a5ac0, 0xc0a030, 0x40a8a8, 0xb0607a];
+	// A motion capture clip's skeleton (bodies named clip:JOINT) in one colour of its own.
+	var CLIP_COLOUR = 0x2e9e6a;
+	function bodyColour(s, i) { return s.name.indexOf('clip:') === 0 ? CLIP_COLOUR : PALETTE[i % PALETTE.length]; }
 
 	function el(tag, attrs, text) {
 		var e = document.createElement(tag);
@@ -155,7 +158,7 @@
 		discGeometry = discGeometry || new THREE.CircleBufferGeometry(1, 24);
 		var self = this;
 		data.shapes.forEach(function (s, i) {
-			var mesh = new THREE.Mesh(bodyGeometry(s), new THREE.MeshLambertMaterial({ color: PALETTE[i % PALETTE.length] }));
+			var mesh = new THREE.Mesh(bodyGeometry(s), new THREE.MeshLambertMaterial({ color: bodyColour(s, i) }));
 			mesh.scale.copy(shapeScale(s));
 			var frame = new THREE.Group();
 			frame.add(mesh);
@@ -176,7 +179,7 @@
 		var count = 6, frames = ghostFrames(m, count);
 		frames.forEach(function (f) {
 			data.shapes.forEach(function (s, b) {
-				var g = new THREE.Mesh(bodyGeometry(s), new THREE.MeshLambertMaterial({ color: PALETTE[b % PALETTE.length], transparent: true, opacity: 0.25, depthWrite: false }));
+				var g = new THREE.Mesh(bodyGeometry(s), new THREE.MeshLambertMaterial({ color: bodyColour(s, b), transparent: true, opacity: 0.25, depthWrite: false }));
 				g.scale.copy(shapeScale(s));
 				var holder = new THREE.Group();
 				holder.position.copy(m.pos(f, b));
