@@ -1,7 +1,5 @@
 """The numbers bench/view.sh prints; see there."""
 
-import fcntl
-import json
 import os
 import shutil
 import subprocess
@@ -16,84 +14,6 @@ import browser  # noqa: E402
 
 BATCH = "bench:view:evolution:creature.batch-001"
 WALKER_RUN = "bench:view:evolution:biped-walk.batch-001:run-001"
-
-
-class Chromium:
-    """Headless chromium driven over its DevTools pipe (--remote-debugging-pipe:
-    JSON messages ended by a NUL byte, in on fd 3, out on fd 4), so the page
-    runs in real time and the bench reads its attributes while it plays."""
-
-    def __init__(self, size):
-        self.profile = tempfile.mkdtemp(prefix="gp-chromium-")
-        to_chrome_r, self.to_chrome = os.pipe()
-        self.from_chrome, from_chrome_w = os.pipe()
-        # Out of the way of fds 3 and 4 before they are set in the child.
-        high = [fcntl.fcntl(fd, fcntl.F_DUPFD, 10) for fd in (to_chrome_r, from_chrome_w)]
-        for fd in (to_chrome_r, from_chrome_w):
-            os.close(fd)
-
-        def child():
-            os.dup2(high[0], 3)
-            os.dup2(high[1], 4)
-        command = [browser.CHROMIUM] + browser.FLAGS + ["--user-data-dir=" + self.profile,
-                                                        "--window-size=%d,%d" % size,
-                                                        "--remote-debugging-pipe", "about:blank"]
-        self.process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                        stderr=subprocess.DEVNULL, preexec_fn=child, pass_fds=(3, 4),
-                                        env=dict(os.environ, HOME=self.profile))
-        for fd in high:
-            os.close(fd)
-        self.next_id, self.buffer = 0, b""
-        target = self.call("Target.createTarget", {"url": "about:blank"})["targetId"]
-        self.session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
-
-    def call(self, method, params=None, session=None):
-        self.next_id += 1
-        message = {"id": self.next_id, "method": method, "params": params or {}}
-        if session:
-            message["sessionId"] = session
-        os.write(self.to_chrome, json.dumps(message).encode("utf-8") + b"\0")
-        while True:
-            while b"\0" not in self.buffer:
-                chunk = os.read(self.from_chrome, 1 << 16)
-                if not chunk:
-                    raise RuntimeError("chromium closed its DevTools pipe")
-                self.buffer += chunk
-            text, self.buffer = self.buffer.split(b"\0", 1)
-            reply = json.loads(text.decode("utf-8"))
-            if reply.get("id") == self.next_id:
-                if "error" in reply:
-                    raise RuntimeError("%s: %s" % (method, reply["error"]))
-                return reply.get("result", {})
-
-    def goto(self, url):
-        self.call("Page.navigate", {"url": url}, self.session)
-
-    def attribute(self, name):
-        r = self.call("Runtime.evaluate", {"expression": "document.body ? document.body.getAttribute(%s) : null"
-                                           % json.dumps(name), "returnByValue": True}, self.session)
-        return r.get("result", {}).get("value")
-
-    def wait_for(self, name, seconds):
-        """The body's attribute `name` once it is set, or None after `seconds`."""
-        end = time.time() + seconds
-        while time.time() < end:
-            value = self.attribute(name)
-            if value is not None:
-                return value
-            time.sleep(0.1)
-        return None
-
-    def close(self):
-        self.process.terminate()
-        try:
-            self.process.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
-            self.process.wait()
-        os.close(self.to_chrome)
-        os.close(self.from_chrome)
-        shutil.rmtree(self.profile, ignore_errors=True)
 
 
 def walker_run(root):
@@ -133,7 +53,7 @@ def main():
                         "-s", "1", "-g", "40", "--trace", os.path.join(tmp, "walker.trace"),
                         os.path.join(TOP, "share/blends/walker.sx")], stdout=subprocess.DEVNULL, check=True)
         sim = time.time() - start
-        page = Chromium((800, 500))
+        page = browser.Chromium((800, 500))
         try:
             page.goto(url + "/view?" + urllib.parse.urlencode({"run": WALKER_RUN, "paused": "1"}))
             first = page.wait_for("data-first-frame", 120)
@@ -145,7 +65,7 @@ def main():
                   % (page.wait_for("data-first-frame", 60) or "none"))
         finally:
             page.close()
-        page = Chromium((1200, 760))
+        page = browser.Chromium((1200, 760))
         try:
             page.goto(url + "/review?" + urllib.parse.urlencode({"batch": BATCH}))
             page.wait_for("data-ready", 180)

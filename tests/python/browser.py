@@ -3,13 +3,17 @@
 Chromium's own flags do the work: --screenshot and --dump-dom after a
 virtual-time budget (virtual time stops while requests are pending, so
 the budget is spent only once the page has its data).  WebGL goes
-through SwiftShader.
+through SwiftShader.  Chromium (the class) drives a page in real time
+over chromium's DevTools pipe: to click, and to time.
 """
 
+import fcntl
+import json
 import os
 import shutil
 import subprocess
 import tempfile
+import time
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader",
@@ -37,6 +41,94 @@ def chromium(url, size=(800, 500), budget=3000, screenshot=None, dom=False, time
         return result.stdout
     finally:
         shutil.rmtree(profile, ignore_errors=True)
+
+
+class Chromium:
+    """Headless chromium driven over its DevTools pipe (--remote-debugging-pipe:
+    JSON messages ended by a NUL byte, in on fd 3, out on fd 4), so the page
+    runs in real time and the bench reads its attributes while it plays."""
+
+    def __init__(self, size):
+        if CHROMIUM is None:
+            raise RuntimeError("chromium is not installed (Debian package chromium)")
+        self.profile = tempfile.mkdtemp(prefix="gp-chromium-")
+        to_chrome_r, self.to_chrome = os.pipe()
+        self.from_chrome, from_chrome_w = os.pipe()
+        # Out of the way of fds 3 and 4 before they are set in the child.
+        high = [fcntl.fcntl(fd, fcntl.F_DUPFD, 10) for fd in (to_chrome_r, from_chrome_w)]
+        for fd in (to_chrome_r, from_chrome_w):
+            os.close(fd)
+
+        def child():
+            os.dup2(high[0], 3)
+            os.dup2(high[1], 4)
+        command = [CHROMIUM] + FLAGS + ["--user-data-dir=" + self.profile,
+                                                        "--window-size=%d,%d" % size,
+                                                        "--remote-debugging-pipe", "about:blank"]
+        self.process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.DEVNULL, preexec_fn=child, pass_fds=(3, 4),
+                                        env=dict(os.environ, HOME=self.profile))
+        for fd in high:
+            os.close(fd)
+        self.next_id, self.buffer = 0, b""
+        target = self.call("Target.createTarget", {"url": "about:blank"})["targetId"]
+        self.session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
+
+    def call(self, method, params=None, session=None):
+        self.next_id += 1
+        message = {"id": self.next_id, "method": method, "params": params or {}}
+        if session:
+            message["sessionId"] = session
+        os.write(self.to_chrome, json.dumps(message).encode("utf-8") + b"\0")
+        while True:
+            while b"\0" not in self.buffer:
+                chunk = os.read(self.from_chrome, 1 << 16)
+                if not chunk:
+                    raise RuntimeError("chromium closed its DevTools pipe")
+                self.buffer += chunk
+            text, self.buffer = self.buffer.split(b"\0", 1)
+            reply = json.loads(text.decode("utf-8"))
+            if reply.get("id") == self.next_id:
+                if "error" in reply:
+                    raise RuntimeError("%s: %s" % (method, reply["error"]))
+                return reply.get("result", {})
+
+    def goto(self, url):
+        self.call("Page.navigate", {"url": url}, self.session)
+
+    def attribute(self, name):
+        r = self.call("Runtime.evaluate", {"expression": "document.body ? document.body.getAttribute(%s) : null"
+                                           % json.dumps(name), "returnByValue": True}, self.session)
+        return r.get("result", {}).get("value")
+
+    def wait_for(self, name, seconds):
+        """The body's attribute `name` once it is set, or None after `seconds`."""
+        end = time.time() + seconds
+        while time.time() < end:
+            value = self.attribute(name)
+            if value is not None:
+                return value
+            time.sleep(0.1)
+        return None
+
+    def evaluate(self, expression):
+        """The value of a JavaScript expression in the page."""
+        r = self.call("Runtime.evaluate", {"expression": expression, "returnByValue": True,
+                                           "awaitPromise": True}, self.session)
+        if "exceptionDetails" in r:
+            raise RuntimeError("%s: %s" % (expression, r["exceptionDetails"].get("text")))
+        return r.get("result", {}).get("value")
+
+    def close(self):
+        self.process.terminate()
+        try:
+            self.process.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        os.close(self.to_chrome)
+        os.close(self.from_chrome)
+        shutil.rmtree(self.profile, ignore_errors=True)
 
 
 def read_image(path):

@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 import urllib.parse
 import urllib.request
@@ -329,6 +330,41 @@ class TestBrowser(ViewCase):
         self.assertIn('data-ready="1"', dom)
         self.assertGreater(browser.variance(browser.grey(shot, (0, 120, 900, 600), 3)), 20)
 
+    def test_export_clicked_in_the_review_page(self):
+        # Mark two cells and press "export as samples", as a person would.
+        page = browser.Chromium((1200, 760))
+        try:
+            page.goto(self.url + "/review?" + urllib.parse.urlencode({"batch": BATCH, "paused": "1"}))
+            self.assertEqual(page.wait_for("data-ready", 240), "1")
+            ids = page.evaluate("var m = document.querySelectorAll('.mark'); m[0].click(); m[4].click();"
+                                "document.getElementById('export').click();"
+                                "[0, 4].map(function (i) { return document.querySelectorAll('.celllabel span')[i]"
+                                ".textContent.split(' ')[0]; })")
+            end, address = time.time() + 60, None
+            while address is None and time.time() < end:
+                address = page.evaluate("document.getElementById('result').getAttribute('data-address')")
+                time.sleep(0.2)
+            shown = page.evaluate("document.getElementById('result').textContent")
+            name = page.evaluate("document.getElementById('result').getAttribute('data-file')")
+        finally:
+            page.close()
+        self.assertEqual(address, "lab:dev:evolution:creature.batch-001:data:samples:text", shown)
+        self.assertIn(address, shown)
+        self.assertIn("gp-evolve --samples", shown)
+        samples = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/samples/text", name)
+        with open(samples) as f:
+            records = [line for line in f if line.startswith("(ind")]
+        self.assertEqual(len(records), 2)
+        for ident in ids:
+            self.assertTrue(any("(id %s)" % ident in r for r in records), ident)
+        run = os.path.join(self.tmp, "seeded-from-the-page")
+        cfg = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/config/text/run.cfg")
+        r = subprocess.run([os.path.join(BIN, "gp-evolve"), "-c", cfg, "--samples", samples,
+                            "--population=6", "--generations=1", run], env=self.env,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
+                           timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+
     def test_export_bad_address(self):
         r = subprocess.run([sys.executable, os.path.join(BIN, "gp-view"), "--export",
                             os.path.join(self.tmp, "x.html"), BATCH + ":run-001@x"], env=self.env,
@@ -336,6 +372,26 @@ class TestBrowser(ViewCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn('after "@" comes a generation number', r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "x.html")))
+
+
+class TestDocs(unittest.TestCase):
+    def test_man_page_names_every_option(self):
+        with open(os.path.join(TOP, "share/man/man1/gp-view.1")) as f:
+            page = f.read()
+        for option in ("Fl -bind", "Fl -port", "Fl -export", "Fl q"):
+            self.assertIn(option, page)
+        self.assertIn("over time", page)
+
+    def test_readme_shows_the_review_grid_the_test_made(self):
+        with open(os.path.join(TOP, "README.md")) as f:
+            self.assertIn("(share/view/review.png)", f.read())
+        with open(os.path.join(TOP, "share/view/review.png"), "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_demo_ends_by_printing_the_gp_view_command(self):
+        with open(os.path.join(TOP, "share/sh/demo")) as f:
+            lines = [line.strip() for line in f if line.strip() and not line.lstrip().startswith("#")]
+        self.assertRegex(lines[-1], r'^echo ".*bin/gp-view \$batch\.\$b"$')
 
 
 BLEND_RUN = "lab:blend:evolution:biped-balance-blend.batch-001:run-001"
