@@ -2,6 +2,7 @@
 // spheres, a checked ground plane with flat shadows, and a camera that
 // frames the motion.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "render/geometry.hpp"
@@ -19,6 +20,10 @@ constexpr Colour shadow_colour{112, 115, 106};
 // blend shows where it switched (as the thesis viewer did).
 constexpr Colour body_colours[] = {{222, 120, 40}, {50, 110, 210}};
 constexpr Colour ball_colour{200, 40, 48};
+// A motion capture clip's skeleton, drawn beside the character (bodies
+// named clip:JOINT in a trace).
+constexpr Colour clip_colour{46, 158, 106};
+inline bool is_clip_body(const std::string& name) { return name.compare(0, 5, "clip:") == 0; }
 
 struct Camera {
 	Vec3 eye{0, 5, 20}, target{0, 0, 0};
@@ -46,10 +51,21 @@ struct Bounds {
 };
 Bounds motion_bounds(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames);
 
-// A 3/4 view from the side and a little in front of the direction the main
-// body travels, far enough back that the whole motion fits the view.
+// Space kept clear around the framed motion, as fractions of the image's
+// width (left, right) and height (top, bottom).
+struct Margins {
+	double left = 0.05, right = 0.05, top = 0.05, bottom = 0.05;
+};
+
+// A view from the side of the main body's travel (so it moves left to
+// right), a little in front and above, at the distance and offset that fit
+// every body of every frame inside the image less the margins.
 Camera frame_motion(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames, double aspect,
-                    double fov = 40);
+                    double fov = 40, const Margins& margins = {});
+
+// The horizontal direction of the main body's travel (first frame to last);
+// {1, 0, 0} for a motion that stays in place.
+Vec3 travel_direction(const sim::Trace& trace, const std::vector<const sim::TraceFrame*>& frames);
 
 // Draws the stills into the current GL context's viewport (GL pixel
 // coordinates: origin bottom-left), clearing it first.  `motion` is the

@@ -4,12 +4,15 @@ samples export, and the pages in headless Chromium (SwiftShader WebGL)."""
 import http.client
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 import urllib.parse
+import urllib.request
 
 import browser
 from gpfixture import BIN, TOP
@@ -327,6 +330,41 @@ class TestBrowser(ViewCase):
         self.assertIn('data-ready="1"', dom)
         self.assertGreater(browser.variance(browser.grey(shot, (0, 120, 900, 600), 3)), 20)
 
+    def test_export_clicked_in_the_review_page(self):
+        # Mark two cells and press "export as samples", as a person would.
+        page = browser.Chromium((1200, 760))
+        try:
+            page.goto(self.url + "/review?" + urllib.parse.urlencode({"batch": BATCH, "paused": "1"}))
+            self.assertEqual(page.wait_for("data-ready", 240), "1")
+            ids = page.evaluate("var m = document.querySelectorAll('.mark'); m[0].click(); m[4].click();"
+                                "document.getElementById('export').click();"
+                                "[0, 4].map(function (i) { return document.querySelectorAll('.celllabel span')[i]"
+                                ".textContent.split(' ')[0]; })")
+            end, address = time.time() + 60, None
+            while address is None and time.time() < end:
+                address = page.evaluate("document.getElementById('result').getAttribute('data-address')")
+                time.sleep(0.2)
+            shown = page.evaluate("document.getElementById('result').textContent")
+            name = page.evaluate("document.getElementById('result').getAttribute('data-file')")
+        finally:
+            page.close()
+        self.assertEqual(address, "lab:dev:evolution:creature.batch-001:data:samples:text", shown)
+        self.assertIn(address, shown)
+        self.assertIn("gp-evolve --samples", shown)
+        samples = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/samples/text", name)
+        with open(samples) as f:
+            records = [line for line in f if line.startswith("(ind")]
+        self.assertEqual(len(records), 2)
+        for ident in ids:
+            self.assertTrue(any("(id %s)" % ident in r for r in records), ident)
+        run = os.path.join(self.tmp, "seeded-from-the-page")
+        cfg = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/config/text/run.cfg")
+        r = subprocess.run([os.path.join(BIN, "gp-evolve"), "-c", cfg, "--samples", samples,
+                            "--population=6", "--generations=1", run], env=self.env,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
+                           timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+
     def test_export_bad_address(self):
         r = subprocess.run([sys.executable, os.path.join(BIN, "gp-view"), "--export",
                             os.path.join(self.tmp, "x.html"), BATCH + ":run-001@x"], env=self.env,
@@ -334,6 +372,109 @@ class TestBrowser(ViewCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn('after "@" comes a generation number', r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "x.html")))
+
+
+class TestDocs(unittest.TestCase):
+    def test_man_page_names_every_option(self):
+        with open(os.path.join(TOP, "share/man/man1/gp-view.1")) as f:
+            page = f.read()
+        for option in ("Fl -bind", "Fl -port", "Fl -export", "Fl q"):
+            self.assertIn(option, page)
+        self.assertIn("over time", page)
+
+    def test_readme_shows_the_review_grid_the_test_made(self):
+        with open(os.path.join(TOP, "README.md")) as f:
+            self.assertIn("(share/view/review.png)", f.read())
+        with open(os.path.join(TOP, "share/view/review.png"), "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_demo_ends_by_printing_the_gp_view_command(self):
+        with open(os.path.join(TOP, "share/sh/demo")) as f:
+            lines = [line.strip() for line in f if line.strip() and not line.lstrip().startswith("#")]
+        self.assertRegex(lines[-1], r'^echo ".*bin/gp-view \$batch\.\$b"$')
+
+
+BLEND_RUN = "lab:blend:evolution:biped-balance-blend.batch-001:run-001"
+
+
+class TestOverTime(unittest.TestCase):
+    """The viewer draws the fitness terms and the driving controller set over
+    time, here for the shipped blend (share/blends/walk-balance.sx), scored
+    in a run of its own: its second test hands over to the balance set."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="gp-view-blend-")
+        root = os.path.join(cls.tmp, "root")
+        run = os.path.join(root, *BLEND_RUN.replace(".", ":").split(":"))
+        for d in ("raw/text", "syntax/text"):
+            os.makedirs(os.path.join(run, d))
+        cfg = os.path.join(run, "raw", "text", "config.cfg")
+        with open(cfg, "w") as f:
+            subprocess.run([os.path.join(BIN, "gp-init"), "-c", os.path.join(TOP, "share/configs/biped-balance-blend.cfg"),
+                            "-s", "3", "--print-config"], stdout=f, check=True)
+        with open(os.path.join(run, "raw", "text", "seed.txt"), "w") as f:
+            f.write("3\n")
+        with open(os.path.join(run, "syntax", "text", "gen-020.sx"), "w") as f:
+            subprocess.run([os.path.join(BIN, "gp-sim"), "-c", cfg, "-s", "3", "-g", "20",
+                            os.path.join(TOP, "share/blends/walk-balance.sx")], stdout=f, check=True)
+        env = dict(os.environ, GP_DATA_ROOT=root)
+        cls.server = subprocess.Popen([sys.executable, os.path.join(BIN, "gp-view"), "--port", "0", "-q"],
+                                      env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                      universal_newlines=True)
+        cls.url = cls.server.stdout.readline().split(" at ", 1)[1].strip().rstrip("/")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.terminate()
+        cls.server.wait(timeout=10)
+        cls.server.stdout.close()
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def open(self, t, shot=None):
+        q = urllib.parse.urlencode({"run": BLEND_RUN, "test": "1", "t": t, "paused": "1"})
+        dom = browser.chromium(self.url + "/view?" + q, size=(1100, 700), screenshot=shot, dom=True, budget=4000)
+        self.assertIn('data-ready="1"', dom)
+        return dom
+
+    def now(self, dom, term):
+        m = re.search(r'<tr data-term="%s">.*?<td class="now">([^<]*)</td>' % re.escape(term), dom)
+        self.assertIsNotNone(m, "no row for %s at the cursor" % term)
+        return m.group(1)
+
+    def test_terms_and_driving_set_over_time(self):
+        shot = os.path.join(self.tmp, "start.png")
+        start = self.open("0", shot)
+        # The first step of the second test that the balance set drives.
+        with urllib.request.urlopen(self.url + "/api/motion?" + urllib.parse.urlencode({"run": BLEND_RUN}),
+                                    timeout=120) as r:
+            motion = json.loads(r.read().decode("utf-8"))
+        self.assertEqual(motion["sets"], ["walk", "balance"])
+        drivers = motion["tests"][1]["driver"]
+        self.assertIn(1, drivers)
+        late = self.open("%.3f" % ((drivers.index(1) + 0.4) * motion["dt"]))
+        self.assertIn('data-driver="0"', start)
+        self.assertIn("driving: walk (set 0)", start)
+        self.assertIn('data-driver="1"', late)
+        self.assertIn("driving: balance (set 1)", late)
+        # Every fitness term of the character, and the running fitness, at the cursor.
+        for term in ("fitness", "distance", "xmax", "high", "low", "zdir", "ydir", "early", "short"):
+            self.now(start, term)
+        self.assertNotEqual(self.now(start, "fitness"), self.now(late, "fitness"))
+        self.assertNotEqual(self.now(start, "early"), self.now(late, "early"))
+        # The chart's pixels: both sets' colours in its top band, and the lines.
+        x, y, w, h = (int(v) for v in re.search(r'data-chart="([^"]*)"', start).group(1).split(","))
+        width, height, rgb = browser.read_image(shot)
+
+        def at(px, py):
+            i = (py * width + px) * 3
+            return tuple(rgb[i:i + 3])
+        band = {at(px, y + 6) for px in range(x + 2, x + w - 2)}
+        self.assertIn((208, 216, 232), band, "set 0 in the band")
+        self.assertIn((240, 208, 160), band, "set 1 in the band")
+        lines = {at(px, py) for px in range(x + 2, x + w - 2, 2) for py in range(y + 18, y + h - 2, 2)}
+        self.assertGreater(len(lines), 12, "the term lines are drawn")
+        self.assertTrue(any(max(c) < 60 for c in lines), "the running fitness (black) is drawn")
 
 
 if __name__ == "__main__":
