@@ -36,14 +36,21 @@ while [ "$trial" -le 20 ]; do
 	wait "$p1"; s1=$?
 	wait "$p2"; s2=$?
 	wait "$p3"; s3=$?
-	wins=0 refused=0
-	for s in $s1 $s2 $s3; do [ "$s" -eq 0 ] && wins=$((wins + 1)); done
-	refused=$(cat "$T/e1" "$T/e2" "$T/e3" | grep -c "is in use by")
+	# A driver the machine's load started only after the winner had
+	# ended (or after the killed driver had, under load, finished the
+	# run) finds the run complete (exit 0, said on stderr): it ran
+	# nothing, as a refused one.  At most one driver runs generations.
+	wins=0 refused=0 late=0
+	for k in 1 2 3; do
+		eval "s=\$s$k"
+		if grep -q " is complete: " "$T/e$k"; then late=$((late + 1)); elif [ "$s" -eq 0 ]; then wins=$((wins + 1)); fi
+	done
+	refused=$(($(cat "$T/e1" "$T/e2" "$T/e3" | grep -c "is in use by") + late))
 	same=yes
 	for f in syntax/text/population.sx syntax/text/final.sx statistics/text/penalty.txt statistics/text/table.txt; do
 		cmp -s "$T/ref/$f" "$T/trial/$f" || same=no
 	done
-	if [ "$wins" -eq 1 ] && [ "$refused" -eq 2 ] && [ "$same" = yes ] && [ -z "$(stray "$T/trial")" ]; then
+	if [ "$wins" -le 1 ] && [ $((wins + late)) -ge 1 ] && [ $((wins + refused)) -eq 3 ] && [ "$same" = yes ] && [ -z "$(stray "$T/trial")" ]; then
 		good=$((good + 1))
 	else
 		bad="$bad [trial $trial: statuses $s1 $s2 $s3, $refused refused, same bytes $same, stray $(stray "$T/trial")]"
