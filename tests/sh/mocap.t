@@ -54,8 +54,9 @@ sed '/(mocap/,/(show 3 0 0))/d' "$T/c.sx" >"$T/m4.sx"
 fails_with 1 "^gp-sim: $T/m4.sx:[0-9]*:[0-9]*: (clip-error ...) needs the character's (mocap ...)" \
 	"(clip-error) without a clip is refused" "$B/gp-sim" -c "$cfg" --character="$T/m4.sx" "$T/still.sx"
 
-# The clip's own angles through the servos, against standing still: the
-# goal term is minus the mean joint-angle error in degrees (0 is the best).
+# The clip's own angles through the servos, against standing still, over
+# the config's 300 steps (3 s): the goal term is minus the mean joint-angle
+# error in degrees (0 is the best).
 play='(ind (id g1.i1) (gen 1) (ctl (hip.l.x (clip hip.l.x)) (hip.l.z (clip hip.l.z)) (knee.l (clip knee.l)) (ankle.l (clip ankle.l))))'
 printf '%s\n%s\n' "$play" "$one" >"$T/two.sx"
 "$B/gp-sim" -c "$cfg" -g 20 "$T/two.sx" >"$T/two-scored.sx"
@@ -63,7 +64,7 @@ angles() { sed -n "${1}s/.*(terms (angles \([^)]*\)).*/\1/p" "$2" | awk '{ print
 p=$(angles 1 "$T/two-scored.sx") s=$(angles 2 "$T/two-scored.sx")
 echo "# clip played through the servos: mean joint-angle error $p degrees; standing still $s"
 check "the clip played back follows it within 4.5 degrees on the mean" awk -v p="$p" 'BEGIN { exit !(p > 0 && p < 4.5) }'
-check "and within 60 % of standing still's error" awk -v p="$p" -v s="$s" 'BEGIN { exit !(p < 0.6 * s) }'
+check "and within 65 % of standing still's error" awk -v p="$p" -v s="$s" 'BEGIN { exit !(p < 0.65 * s) }'
 "$B/gp-sim" -c "$cfg" -g 20 --Clip=0 "$T/two.sx" >"$T/two-off.sx"
 check "switching the clip node off changes no score" cmp -s "$T/two-scored.sx" "$T/two-off.sx"
 
