@@ -6,6 +6,7 @@
 #   make demo      a demo data root (share/sh/demo)
 #   make install   tools, data and man pages under PREFIX
 #   make deps      the Debian packages below (as root; otherwise prints them)
+#   make fuzz      the readers under libFuzzer, FUZZ_SECONDS a target (clang)
 
 # The version, for every tool: C++ (GP_VERSION), the sh drivers (through
 # gp-init/gp-address --version) and the Python tools (gppipe reads the file).
@@ -51,6 +52,9 @@ UNIT_TESTS = $(TEST_SRC:.cc=)
 BENCH_SRC  = $(wildcard bench/*.cc)
 BENCHES    = $(BENCH_SRC:.cc=)
 NODE_PLUGINS = share/plugins/waves.so
+# Test programs that are no GoogleTest binary: the replay of the kept fuzz
+# inputs (tests/fuzz), run by tests/sh/fuzz.t.
+TEST_TOOLS = tests/fuzz/replay
 
 # Scripts installed beside the programs: the sh drivers, gp-plot, and the
 # Python data-root tools (pipeline/).
@@ -78,7 +82,10 @@ bench/%: bench/%.o $(LIBGP)
 share/plugins/%.so: share/plugins/%.c share/include/gp/node-plugin.h
 	$(CC) -shared -fPIC -O2 -ffp-contract=off -Ishare/include -o $@ $< -lm
 
--include $(LIB_OBJ:.o=.d) $(TOOL_SRC:.cc=.d) $(TEST_SRC:.cc=.d) $(BENCH_SRC:.cc=.d)
+tests/fuzz/replay: tests/fuzz/replay.o tests/fuzz/targets.o $(LIBGP)
+	$(CXX) $(CXXFLAGS) -o $@ tests/fuzz/replay.o tests/fuzz/targets.o $(LIBGP) $(LIB_LIBS) $(LDLIBS)
+
+-include $(LIB_OBJ:.o=.d) $(TOOL_SRC:.cc=.d) $(TEST_SRC:.cc=.d) $(BENCH_SRC:.cc=.d) tests/fuzz/replay.d tests/fuzz/targets.d
 
 deps:
 	@missing=""; for p in $(DEBS); do \
@@ -106,7 +113,7 @@ JOBS = $(if $(filter -j%,$(MAKEFLAGS)),,-j$$(nproc 2>/dev/null || echo 1))
 SUBMAKE = $(MAKE) --no-print-directory -Otarget $(JOBS)
 
 test: deps
-	@$(SUBMAKE) build $(UNIT_TESTS)
+	@$(SUBMAKE) build $(UNIT_TESTS) $(TEST_TOOLS)
 	@sh tests/run $(UNIT_TESTS)
 
 bench: deps
@@ -125,6 +132,71 @@ census: deps
 	@$(SUBMAKE) build
 	@sh bench/census $(CENSUS)
 
+# Fuzzing the readers (tests/fuzz/targets.hpp): the config, character and
+# record readers under libFuzzer with AddressSanitizer and UBSan, built by
+# clang (FUZZ_DEBS, installed by `make fuzz` alone; nothing else needs
+# clang) into fuzz-out/.  `make fuzz` runs each target FUZZ_SECONDS under
+# nice, from the kept inputs (tests/fuzz/corpus/TARGET) and the shipped
+# configs and characters; new inputs go to fuzz-out/TARGET/corpus, a crash,
+# hang, leak or broken round trip to fuzz-out/TARGET/crash-* (timeout-*,
+# leak-* ...), and the command fails.  `make fuzz-keep` merges what was
+# found into the kept inputs, keeping only those that add coverage; the
+# replay of every kept input runs in `make test` (tests/sh/fuzz.t).
+FUZZ_DEBS    = clang libclang-rt-14-dev
+FUZZ_CXX     = clang++
+FUZZ_SECONDS = 60
+FUZZ_TARGETS = config character records
+FUZZ_FLAGS   = -O1 -g -std=c++17 -pthread -ffp-contract=off -fsanitize=address,undefined -fno-sanitize-recover=undefined
+FUZZ_SRC     = $(wildcard lib/gp/*.cc lib/problems/*.cc lib/sim/*.cc) tests/fuzz/targets.cc
+FUZZ_OBJ     = $(patsubst %.cc,fuzz-out/obj/%.o,$(FUZZ_SRC))
+FUZZ_BINS    = $(FUZZ_TARGETS:%=fuzz-out/fuzz-%)
+FUZZ_LIBS    = -lode -ldl -pthread
+FUZZ_RUN     = -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=1024 -max_len=65536 -print_final_stats=1
+
+fuzz-deps:
+	@$(MAKE) --no-print-directory deps DEBS="$(FUZZ_DEBS)"
+
+fuzz-out/obj/%.o: %.cc
+	@mkdir -p $(@D)
+	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link $(CPPFLAGS) -c -o $@ $<
+-include $(FUZZ_OBJ:.o=.d)
+
+fuzz-out/fuzz-%: tests/fuzz/libfuzzer.cc $(FUZZ_OBJ)
+	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer -Ilib -DFUZZ_TARGET=$* -o $@ $< $(FUZZ_OBJ) $(FUZZ_LIBS)
+
+fuzz-build: fuzz-deps
+	@$(MAKE) --no-print-directory $(FUZZ_BINS)
+
+# The seeds: the kept inputs, the kept crashes (tests/fuzz/regress/TARGET)
+# and the shipped configs and characters.
+fuzz: fuzz-build
+	@for t in $(FUZZ_TARGETS); do \
+	  case $$t in config) seeds=share/configs;; character) seeds=share/characters;; records) seeds=;; esac; \
+	  mkdir -p fuzz-out/$$t/corpus; \
+	  echo "make fuzz: $$t for $(FUZZ_SECONDS) s" >&2; \
+	  nice -n 19 ./fuzz-out/fuzz-$$t $(FUZZ_RUN) -artifact_prefix=fuzz-out/$$t/ \
+	    fuzz-out/$$t/corpus tests/fuzz/corpus/$$t tests/fuzz/regress/$$t $$seeds >fuzz-out/$$t.log 2>&1; \
+	  st=$$?; tail -n 12 fuzz-out/$$t.log >&2; \
+	  found=$$(ls fuzz-out/$$t/ | grep -E '^(crash|leak|timeout|oom|slow-unit)-' | sed "s|^|fuzz-out/$$t/|"); \
+	  [ -z "$$found" ] || echo "make fuzz: $$t found: $$found" >&2; \
+	  [ $$st -eq 0 ] || failed="$$failed $$t"; \
+	done; \
+	[ -z "$$failed" ] || { echo "make fuzz: failed:$$failed (see fuzz-out/TARGET.log)" >&2; exit 1; }
+
+# Merges fuzz-out/TARGET/corpus into the kept corpus, keeping the inputs
+# that add coverage (a fresh minimised set replaces the old one).
+fuzz-keep: fuzz-build
+	@for t in $(FUZZ_TARGETS); do \
+	  rm -rf fuzz-out/$$t/min && mkdir -p fuzz-out/$$t/min tests/fuzz/corpus/$$t fuzz-out/$$t/corpus; \
+	  nice -n 19 ./fuzz-out/fuzz-$$t -merge=1 -timeout=10 -rss_limit_mb=1024 -max_len=65536 fuzz-out/$$t/min \
+	    tests/fuzz/corpus/$$t fuzz-out/$$t/corpus >fuzz-out/$$t-merge.log 2>&1 || { tail fuzz-out/$$t-merge.log >&2; exit 1; }; \
+	  rm -f tests/fuzz/corpus/$$t/* && cp fuzz-out/$$t/min/* tests/fuzz/corpus/$$t/; \
+	  echo "make fuzz-keep: $$t: $$(ls tests/fuzz/corpus/$$t | wc -l) inputs, $$(du -sk tests/fuzz/corpus/$$t | cut -f1) KB" >&2; \
+	done
+
+# The instrumented objects are kept between runs.
+.SECONDARY: $(FUZZ_OBJ)
+
 # The tools, the data (with the node definitions, the plug-in's source,
 # README and build), the pipeline module, the plug-in header and the man pages.
 install: build
@@ -139,6 +211,8 @@ install: build
 
 clean:
 	rm -f $(PROGRAMS) $(UNIT_TESTS) $(BENCHES) $(NODE_PLUGINS) $(LIBGP) \
-	  lib/*/*.o lib/*/*.d bin/*.o bin/*.d tests/unit/*.o tests/unit/*.d bench/*.o bench/*.d
+	  lib/*/*.o lib/*/*.d bin/*.o bin/*.d tests/unit/*.o tests/unit/*.d bench/*.o bench/*.d \
+	  $(TEST_TOOLS) tests/fuzz/*.o tests/fuzz/*.d
+	rm -rf fuzz-out/obj $(FUZZ_BINS)
 
-.PHONY: all build deps test bench demo census install clean
+.PHONY: all build deps test bench demo census install clean fuzz fuzz-build fuzz-deps fuzz-keep

@@ -258,7 +258,10 @@ void Config::check() const {
 
 void Config::load(const std::string& path) {
 	// A config is a few lines: a device or a huge file is not one.
-	std::string text = read_file(path, max_config_bytes);
+	load_text(read_file(path, max_config_bytes), path);
+}
+
+void Config::load_text(const std::string& text, const std::string& path) {
 	size_t slash = path.rfind('/');
 	base_dir_ = slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
 	std::istringstream in(text);

@@ -14,6 +14,9 @@ public:
 	// Reads a file; throws InputError at the line of an unknown key or bad
 	// value, suggesting the nearest known key.
 	void load(const std::string& path);
+	// The same for a file's text already read; `path` names it in errors
+	// and gives the directory relative paths start from.
+	void load_text(const std::string& text, const std::string& path);
 	// Applies one "key=value" override given on the command line.
 	void set_override(const std::string& key_value);
 	void set(const std::string& key, const std::string& value, const std::string& source, int line, int col);

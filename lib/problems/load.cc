@@ -13,7 +13,11 @@ std::unique_ptr<Problem> load_problem(const Config& cfg) {
 		throw cfg.error_at("character", "no character '" + name + "': not a regular file, nor a name in " + share_dir() +
 		                                    "/characters");
 	// Characters are small: a file beyond this is not one.
-	Reader r(read_file(path, 64 << 20), path);
+	return load_problem_text(read_file(path, 64 << 20), path, cfg);
+}
+
+std::unique_ptr<Problem> load_problem_text(const std::string& text, const std::string& path, const Config& cfg) {
+	Reader r(text, path);
 	Sexp root;
 	if (!r.next(root)) throw InputError(path, 1, 1, "empty character file");
 	// The character's own node kinds, (nodes (node NAME (args ...) BODY) ...),

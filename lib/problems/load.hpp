@@ -12,5 +12,7 @@ namespace gp {
 // Loads the problem the config's `character` names, with node switches and
 // constant settings applied.  Throws InputError on a bad file.
 std::unique_ptr<Problem> load_problem(const Config& cfg);
+// The same for a character file's text already read from `path`.
+std::unique_ptr<Problem> load_problem_text(const std::string& text, const std::string& path, const Config& cfg);
 
 }  // namespace gp

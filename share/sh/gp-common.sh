@@ -199,7 +199,9 @@ batch_tools="gp-init gp-sim gp-select gp-breed gp-evolve gp-address ghost-render
 # binary_store: where the data root keeps one copy of each distinct tool
 # binary, stripped of debug information and named by its SHA-256; batches
 # hold hard links to it, so a batch costs what its results cost.
-binary_store() { printf '%s/.binaries\n' "$(data_root)"; }
+# store_binaries and check_binaries ask gp-address once (_store_root), not
+# at every use.
+binary_store() { printf '%s/.binaries\n' "${_store_root:-$(data_root)}"; }
 
 # sha FILE: its SHA-256, or nothing.
 sha() { [ -f "$1" ] && sha256sum <"$1" 2>/dev/null | cut -c 1-64; }
@@ -256,6 +258,7 @@ link_tool() {
 # them into DIR, printing "SUM TOOL" lines; exits 1 naming the tools still
 # missing when one of them cannot be stored (a full disk, say).
 store_binaries() {
+	_store_root=$(data_root)
 	mkdir -p "$(binary_store)" || die "cannot create $(binary_store)"
 	take_lock 7 "$(binary_store)/lock" "the binary store $(binary_store)" 60
 	rm -f "$(binary_store)"/.tmp.* || die "cannot tidy $(binary_store)"
@@ -282,6 +285,7 @@ check_binaries() {
 		[ "$(sha "$2/$_t")" = "$_sum" ] || _bad="$_bad $_sum:$_t"
 	done <"$1"
 	[ -n "$_bad" ] || return 0
+	_store_root=$(data_root)
 	mkdir -p "$(binary_store)" || die "cannot create $(binary_store)"
 	take_lock 7 "$(binary_store)/lock" "the binary store $(binary_store)" 60
 	for _b in $_bad; do

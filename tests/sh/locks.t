@@ -18,15 +18,17 @@ stray() {
 P="--population=100 --generations=8"
 "$B/gp-evolve" -c "$C" -s 4 $P "$T/ref" 2>/dev/null
 "$B/gp-evolve" -c "$C" -s 4 $P --until 2 "$T/stale" 2>/dev/null
-setsid "$B/gp-evolve" "$T/stale" 2>/dev/null &
+# Resumed to stop at generation 6 at the latest, so that a kill the load
+# delays still leaves a run to finish.
+setsid "$B/gp-evolve" --until 6 "$T/stale" 2>/dev/null &
 pid=$!
 i=0
 while [ ! -f "$T/stale/syntax/text/gen-003.sx" ] && [ "$i" -lt 400 ]; do sleep 0.01; i=$((i + 1)); done
 kill -9 -- -"$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 mkdir -p "$T/stale/raw/text/lock" && echo $$ >"$T/stale/raw/text/lock/pid"
-check "the killed run left a checkpoint to resume" test -s "$T/stale/syntax/text/population.sx"
-good=0 bad=
+check "the killed run left a checkpoint to resume" test -s "$T/stale/syntax/text/population.sx" -a ! -e "$T/stale/syntax/text/gen-007.sx"
+good=0 bad= contended=0
 trial=1
 while [ "$trial" -le 20 ]; do
 	rm -rf "$T/trial" && cp -a "$T/stale" "$T/trial"
@@ -36,43 +38,57 @@ while [ "$trial" -le 20 ]; do
 	wait "$p1"; s1=$?
 	wait "$p2"; s2=$?
 	wait "$p3"; s3=$?
-	wins=0 refused=0
-	for s in $s1 $s2 $s3; do [ "$s" -eq 0 ] && wins=$((wins + 1)); done
-	refused=$(cat "$T/e1" "$T/e2" "$T/e3" | grep -c "is in use by")
+	# A driver that the load kept from starting until the winner had
+	# finished finds the run complete: it ran nothing, and says so.
+	wins=0 refused=0 late=0
+	for k in 1 2 3; do
+		eval "st=\$s$k"
+		if grep -q "is in use by" "$T/e$k"; then
+			[ "$st" -eq 1 ] && refused=$((refused + 1))
+		elif grep -q "is complete" "$T/e$k"; then
+			[ "$st" -eq 0 ] && late=$((late + 1))
+		elif [ "$st" -eq 0 ]; then
+			wins=$((wins + 1))
+		fi
+	done
 	same=yes
 	for f in syntax/text/population.sx syntax/text/final.sx statistics/text/penalty.txt statistics/text/table.txt; do
 		cmp -s "$T/ref/$f" "$T/trial/$f" || same=no
 	done
-	if [ "$wins" -eq 1 ] && [ "$refused" -eq 2 ] && [ "$same" = yes ] && [ -z "$(stray "$T/trial")" ]; then
+	if [ "$wins" -eq 1 ] && [ $((refused + late)) -eq 2 ] && [ "$same" = yes ] && [ -z "$(stray "$T/trial")" ]; then
 		good=$((good + 1))
+		[ "$refused" -eq 2 ] && contended=$((contended + 1))
 	else
-		bad="$bad [trial $trial: statuses $s1 $s2 $s3, $refused refused, same bytes $same, stray $(stray "$T/trial")]"
+		bad="$bad [trial $trial: statuses $s1 $s2 $s3, $refused refused, $late late, same bytes $same, stray $(stray "$T/trial")]"
 	fi
 	trial=$((trial + 1))
 done
-check "20 trials of three drivers on a killed run: one wins, two are refused, same bytes ($good of 20)$bad" \
-	test "$good" -eq 20
+check "20 trials of three drivers on a killed run: one wins, two are refused, same bytes ($good of 20, $contended with both others refused rather than late)$bad" \
+	test "$good" -eq 20 -a "$contended" -ge 10
 check "the old lock directory is gone" test ! -e "$T/trial/raw/text/lock"
 
 # A batch's process group killed with -9 at random moments (set-up
 # included) and resumed at once: the bytes of an uninterrupted batch, and
-# no file of the killed one left over.
+# no file of the killed one left over.  The ten trials run two at a time
+# (each on its own batch), beside the uninterrupted batch of the SIGTERM
+# check below.
 small="--population=40 --generations=4"
 "$B/gp-batch" -c "$C" -n 2 -j 2 $small lab:dev:evolution:quartic.batch-100 2>/dev/null
 rb=$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-100
-good=0 bad=
-trial=1
-while [ "$trial" -le 10 ]; do
-	kb=lab:dev:evolution:quartic.batch-1$(printf '%02d' "$trial")
-	kd=$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-1$(printf '%02d' "$trial")
+"$B/gp-batch" -c "$C" -n 2 -j 2 --population=300 --generations=8 lab:dev:evolution:quartic.batch-201 2>/dev/null &
+ref201=$!
+# kill_trial N: one trial; its verdict (empty when good) in $T/kill.N.
+kill_trial() {
+	kb=lab:dev:evolution:quartic.batch-1$(printf '%02d' "$1")
+	kd=$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-1$(printf '%02d' "$1")
 	setsid "$B/gp-batch" -c "$C" -n 2 -j 2 $small "$kb" 2>/dev/null &
 	pid=$!
-	sleep "$(awk -v t="$trial" 'BEGIN { srand(t); printf "%.3f", rand() * 0.4 }')"
+	sleep "$(awk -v t="$1" 'BEGIN { srand(t); printf "%.3f", rand() * 0.4 }')"
 	kill -9 -- -"$pid" 2>/dev/null
 	wait "$pid" 2>/dev/null
 	# Started again as it was started (killed before its set-up kept the
 	# request, it is a new batch still).
-	"$B/gp-batch" -c "$C" -n 2 -j 2 $small "$kb" 2>"$T/resume.err"
+	"$B/gp-batch" -c "$C" -n 2 -j 2 $small "$kb" 2>"$T/resume.$1.err"
 	st=$?
 	same=yes
 	for k in 1 2; do
@@ -82,9 +98,23 @@ while [ "$trial" -le 10 ]; do
 	done
 	left=$(stray "$kd")
 	if [ "$st" -eq 0 ] && [ "$same" = yes ] && [ -z "$left" ]; then
+		: >"$T/kill.$1"
+	else
+		echo " [trial $1: status $st ($(head -c 200 "$T/resume.$1.err")), same bytes $same, stray $left]" >"$T/kill.$1"
+	fi
+}
+for lane in 1 2; do
+	(trial=$lane; while [ "$trial" -le 10 ]; do kill_trial "$trial"; trial=$((trial + 2)); done) &
+	eval "lane$lane=\$!"
+done
+wait "$lane1" "$lane2"
+good=0 bad=
+trial=1
+while [ "$trial" -le 10 ]; do
+	if [ -f "$T/kill.$trial" ] && [ ! -s "$T/kill.$trial" ]; then
 		good=$((good + 1))
 	else
-		bad="$bad [trial $trial: status $st ($(head -c 200 "$T/resume.err")), same bytes $same, stray $left]"
+		bad="$bad$(cat "$T/kill.$trial" 2>/dev/null || echo " [trial $trial: no verdict]")"
 	fi
 	trial=$((trial + 1))
 done
@@ -126,7 +156,7 @@ st=$?
 check "gp-batch killed with SIGTERM exits 130 (got $st), this shell lives on" test "$st" -eq 130
 sleep 0.2
 check "and no process of that batch is left" test -z "$(pgrep -f "batch-200" | tr '\n' ' ')"
-"$B/gp-batch" -c "$C" -n 2 -j 2 --population=300 --generations=8 lab:dev:evolution:quartic.batch-201 2>/dev/null
+wait "$ref201"
 "$B/gp-batch" "$tb" 2>/dev/null
 st=$?
 same=yes
