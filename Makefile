@@ -168,13 +168,14 @@ fuzz-build: fuzz-deps
 	@$(MAKE) --no-print-directory $(FUZZ_BINS)
 
 # The seeds: the kept inputs, the kept crashes (tests/fuzz/regress/TARGET)
-# and the shipped configs and characters.
+# and the shipped configs and characters; the words of each format in
+# tests/fuzz/dict/TARGET.dict.
 fuzz: fuzz-build
 	@for t in $(FUZZ_TARGETS); do \
 	  case $$t in config) seeds=share/configs;; character) seeds=share/characters;; records) seeds=;; esac; \
 	  mkdir -p fuzz-out/$$t/corpus; \
 	  echo "make fuzz: $$t for $(FUZZ_SECONDS) s" >&2; \
-	  nice -n 19 ./fuzz-out/fuzz-$$t $(FUZZ_RUN) -artifact_prefix=fuzz-out/$$t/ \
+	  nice -n 19 ./fuzz-out/fuzz-$$t $(FUZZ_RUN) -dict=tests/fuzz/dict/$$t.dict -artifact_prefix=fuzz-out/$$t/ \
 	    fuzz-out/$$t/corpus tests/fuzz/corpus/$$t tests/fuzz/regress/$$t $$seeds >fuzz-out/$$t.log 2>&1; \
 	  st=$$?; tail -n 12 fuzz-out/$$t.log >&2; \
 	  found=$$(ls fuzz-out/$$t/ | grep -E '^(crash|leak|timeout|oom|slow-unit)-' | sed "s|^|fuzz-out/$$t/|"); \
