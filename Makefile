@@ -204,7 +204,7 @@ install: build
 	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR)/pipeline $(DESTDIR)$(SHAREDIR)/plugins \
 	  $(DESTDIR)$(INCLUDEDIR)/gp $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
 	for f in $(PROGRAMS) $(SCRIPTS); do cp $$f $(DESTDIR)$(BINDIR)/; done
-	cp -R share/characters share/configs share/blends share/awk share/sh share/view share/nodes VERSION $(DESTDIR)$(SHAREDIR)/
+	cp -R share/characters share/mocap share/configs share/blends share/awk share/sh share/view share/nodes VERSION $(DESTDIR)$(SHAREDIR)/
 	cp pipeline/*.py $(DESTDIR)$(SHAREDIR)/pipeline/
 	cp share/plugins/README share/plugins/*.c $(NODE_PLUGINS) $(DESTDIR)$(SHAREDIR)/plugins/
 	cp share/include/gp/node-plugin.h $(DESTDIR)$(INCLUDEDIR)/gp/
