@@ -141,7 +141,8 @@ census: deps
 # hang, leak or broken round trip to fuzz-out/TARGET/crash-* (timeout-*,
 # leak-* ...), and the command fails.  `make fuzz-keep` merges what was
 # found into the kept inputs, keeping only those that add coverage; the
-# replay of every kept input runs in `make test` (tests/sh/fuzz.t).
+# replay of every kept input runs in `make test` (tests/sh/fuzz.t).  A
+# crash, once fixed, is kept as it is under tests/fuzz/regress/TARGET/.
 FUZZ_DEBS    = clang libclang-rt-14-dev
 FUZZ_CXX     = clang++
 FUZZ_SECONDS = 60
@@ -167,16 +168,21 @@ fuzz-out/fuzz-%: tests/fuzz/libfuzzer.cc $(FUZZ_OBJ)
 fuzz-build: fuzz-deps
 	@$(MAKE) --no-print-directory $(FUZZ_BINS)
 
-# The seeds: the kept inputs, the kept crashes (tests/fuzz/regress/TARGET)
+# The seeds: the kept inputs (tests/fuzz/corpus/TARGET.tar.gz, unpacked
+# into fuzz-out/TARGET/kept), the kept crashes (tests/fuzz/regress/TARGET)
 # and the shipped configs and characters; the words of each format in
 # tests/fuzz/dict/TARGET.dict.
+FUZZ_SEEDS_config    = share/configs
+FUZZ_SEEDS_character = share/characters
+FUZZ_SEEDS_records   =
 fuzz: fuzz-build
 	@for t in $(FUZZ_TARGETS); do \
-	  case $$t in config) seeds=share/configs;; character) seeds=share/characters;; records) seeds=;; esac; \
-	  mkdir -p fuzz-out/$$t/corpus; \
+	  case $$t in config) seeds="$(FUZZ_SEEDS_config)";; character) seeds="$(FUZZ_SEEDS_character)";; records) seeds="$(FUZZ_SEEDS_records)";; esac; \
+	  rm -rf fuzz-out/$$t/kept && mkdir -p fuzz-out/$$t/corpus fuzz-out/$$t/kept tests/fuzz/regress/$$t && \
+	  { [ ! -f tests/fuzz/corpus/$$t.tar.gz ] || tar -xzf tests/fuzz/corpus/$$t.tar.gz -C fuzz-out/$$t/kept; } || exit 1; \
 	  echo "make fuzz: $$t for $(FUZZ_SECONDS) s" >&2; \
 	  nice -n 19 ./fuzz-out/fuzz-$$t $(FUZZ_RUN) -dict=tests/fuzz/dict/$$t.dict -artifact_prefix=fuzz-out/$$t/ \
-	    fuzz-out/$$t/corpus tests/fuzz/corpus/$$t tests/fuzz/regress/$$t $$seeds >fuzz-out/$$t.log 2>&1; \
+	    fuzz-out/$$t/corpus fuzz-out/$$t/kept tests/fuzz/regress/$$t $$seeds >fuzz-out/$$t.log 2>&1; \
 	  st=$$?; tail -n 12 fuzz-out/$$t.log >&2; \
 	  found=$$(ls fuzz-out/$$t/ | grep -E '^(crash|leak|timeout|oom|slow-unit)-' | sed "s|^|fuzz-out/$$t/|"); \
 	  [ -z "$$found" ] || echo "make fuzz: $$t found: $$found" >&2; \
@@ -184,15 +190,22 @@ fuzz: fuzz-build
 	done; \
 	[ -z "$$failed" ] || { echo "make fuzz: failed:$$failed (see fuzz-out/TARGET.log)" >&2; exit 1; }
 
-# Merges fuzz-out/TARGET/corpus into the kept corpus, keeping the inputs
-# that add coverage (a fresh minimised set replaces the old one).
+# Merges what `make fuzz` found into the kept inputs: of the kept and the
+# new inputs, those that add coverage to the shipped seeds' make a fresh,
+# minimised set, packed (reproducibly) as tests/fuzz/corpus/TARGET.tar.gz.
 fuzz-keep: fuzz-build
 	@for t in $(FUZZ_TARGETS); do \
-	  rm -rf fuzz-out/$$t/min && mkdir -p fuzz-out/$$t/min tests/fuzz/corpus/$$t fuzz-out/$$t/corpus; \
+	  case $$t in config) seeds="$(FUZZ_SEEDS_config)";; character) seeds="$(FUZZ_SEEDS_character)";; records) seeds="$(FUZZ_SEEDS_records)";; esac; \
+	  rm -rf fuzz-out/$$t/min fuzz-out/$$t/kept && mkdir -p fuzz-out/$$t/min fuzz-out/$$t/kept fuzz-out/$$t/corpus && \
+	  { [ ! -f tests/fuzz/corpus/$$t.tar.gz ] || tar -xzf tests/fuzz/corpus/$$t.tar.gz -C fuzz-out/$$t/kept; } || exit 1; \
+	  for f in $$seeds; do cp $$f/* fuzz-out/$$t/min/ || exit 1; done; \
+	  ls fuzz-out/$$t/min >fuzz-out/$$t/seeds.lst; \
 	  nice -n 19 ./fuzz-out/fuzz-$$t -merge=1 -timeout=10 -rss_limit_mb=1024 -max_len=65536 fuzz-out/$$t/min \
-	    tests/fuzz/corpus/$$t fuzz-out/$$t/corpus >fuzz-out/$$t-merge.log 2>&1 || { tail fuzz-out/$$t-merge.log >&2; exit 1; }; \
-	  rm -f tests/fuzz/corpus/$$t/* && cp fuzz-out/$$t/min/* tests/fuzz/corpus/$$t/; \
-	  echo "make fuzz-keep: $$t: $$(ls tests/fuzz/corpus/$$t | wc -l) inputs, $$(du -sk tests/fuzz/corpus/$$t | cut -f1) KB" >&2; \
+	    fuzz-out/$$t/kept fuzz-out/$$t/corpus >fuzz-out/$$t-merge.log 2>&1 || { tail fuzz-out/$$t-merge.log >&2; exit 1; }; \
+	  (cd fuzz-out/$$t/min && xargs rm -f <../seeds.lst) && \
+	  tar --sort=name --mtime=@0 --owner=0 --group=0 --numeric-owner -C fuzz-out/$$t/min -cf - . | gzip -9n \
+	    >tests/fuzz/corpus/$$t.tar.gz || exit 1; \
+	  echo "make fuzz-keep: $$t: $$(ls fuzz-out/$$t/min | wc -l) inputs, $$(wc -c <tests/fuzz/corpus/$$t.tar.gz) bytes packed" >&2; \
 	done
 
 # The instrumented objects are kept between runs.
