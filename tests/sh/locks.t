@@ -15,19 +15,19 @@ stray() {
 # gone with it, its pid-file lock of earlier versions naming a live,
 # unrelated process: this shell): exactly one runs it, the other two are
 # refused, and the run ends with the bytes of an uninterrupted one.
-P="--population=100 --generations=8"
+P="--population=100 --generations=6"
 "$B/gp-evolve" -c "$C" -s 4 $P "$T/ref" 2>/dev/null
 "$B/gp-evolve" -c "$C" -s 4 $P --until 2 "$T/stale" 2>/dev/null
-# Resumed to stop at generation 6 at the latest, so that a kill the load
+# Resumed to stop at generation 4 at the latest, so that a kill the load
 # delays still leaves a run to finish.
-setsid "$B/gp-evolve" --until 6 "$T/stale" 2>/dev/null &
+setsid "$B/gp-evolve" --until 4 "$T/stale" 2>/dev/null &
 pid=$!
 i=0
 while [ ! -f "$T/stale/syntax/text/gen-003.sx" ] && [ "$i" -lt 400 ]; do sleep 0.01; i=$((i + 1)); done
 kill -9 -- -"$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 mkdir -p "$T/stale/raw/text/lock" && echo $$ >"$T/stale/raw/text/lock/pid"
-check "the killed run left a checkpoint to resume" test -s "$T/stale/syntax/text/population.sx" -a ! -e "$T/stale/syntax/text/gen-007.sx"
+check "the killed run left a checkpoint to resume" test -s "$T/stale/syntax/text/population.sx" -a ! -e "$T/stale/syntax/text/gen-005.sx"
 good=0 bad= contended=0
 trial=1
 while [ "$trial" -le 20 ]; do
