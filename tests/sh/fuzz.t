@@ -10,7 +10,8 @@ R=tests/fuzz/replay
 for t in config character records; do
 	mkdir -p "$T/kept/$t"
 	tar -xzf "tests/fuzz/corpus/$t.tar.gz" -C "$T/kept/$t" 2>"$T/err"
-	check "$t: the kept inputs unpack ($(head -c 200 "$T/err"))" test $? -eq 0
+	st=$?
+	check "$t: the kept inputs unpack$( [ -s "$T/err" ] && echo " ($(head -c 200 "$T/err"))")" test "$st" -eq 0
 	case $t in config) seeds=share/configs ;; character) seeds=share/characters ;; records) seeds= ;; esac
 	set --
 	for f in "$T/kept/$t"/* tests/fuzz/regress/$t/* ${seeds:+$seeds/*}; do [ -f "$f" ] && set -- "$@" "$f"; done
