@@ -27,6 +27,8 @@ bool SymmetrySpec::mirrored(int a) const {
 	return false;
 }
 
+MediumSpec::MediumSpec() : surface(kInf) {}
+
 int CharacterSpec::body_index(const std::string& name) const {
 	for (size_t i = 0; i < bodies.size(); i++)
 		if (bodies[i].name == name) return int(i);
@@ -420,6 +422,34 @@ void read_symmetry(const FileReader& r, const Sexp& f, CharacterSpec& c) {
 	if (sym.angles.empty()) throw r.error(f, "(symmetry ...) needs at least one (pair A B) of joint angles");
 }
 
+// (medium (density D) (linear K1) (quadratic K2) (surface Y))
+void read_medium(const FileReader& r, const Sexp& f, CharacterSpec& c) {
+	MediumSpec& m = c.medium;
+	m.declared = true;
+	std::vector<std::string> seen;
+	for (size_t i = 1; i < f.items.size(); i++) {
+		const Sexp& e = f.items[i];
+		r.once(seen, e);
+		const std::string& h = e.head();
+		double v;
+		if (h == "density" || h == "linear" || h == "quadratic") {
+			r.numbers(e, &v, 1);
+			if (h == "density" && !(v > 0 && v <= 1e9)) throw r.error(e.items[1], "the density of a medium must be above 0 and at most 1e9");
+			if (h != "density" && !(v >= 0 && v <= 1e9)) throw r.error(e.items[1], "a drag coefficient must be from 0 to 1e9");
+			(h == "density" ? m.density : h == "linear" ? m.linear : m.quadratic) = v;
+		} else if (h == "surface") {
+			if (e.items.size() != 2) throw r.error(e, "(surface Y) takes 1 number, or infinite");
+			v = r.number(e.items[1]);
+			if (std::isfinite(v) && std::fabs(v) > kWorldReach)
+				throw r.error(e.items[1], "(surface ...): " + e.items[1].atom + " lies outside the world (beyond 10000 from the origin)");
+			if (v == -kInf) throw r.error(e.items[1], "the surface must be a height or infinite");
+			m.surface = v;
+		} else {
+			throw r.error(e, "unknown field '" + h + "' in (medium ...): expected density, linear, quadratic or surface");
+		}
+	}
+}
+
 std::string stem(const std::string& path) {
 	size_t slash = path.find_last_of('/');
 	std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -477,9 +507,11 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 			stability = &f;
 		} else if (h == "symmetry") {
 			symmetry = &f;
+		} else if (h == "medium") {
+			read_medium(r, f, c);
 		} else {
 			throw r.error(f, "unknown field '" + h + "' in (character ...): expected name, box, sphere, hinge, universal, "
-			                 "contact, feet, main, self-collide, controllers, sensors, stability, symmetry or fitness");
+			                 "contact, feet, main, self-collide, controllers, sensors, stability, symmetry, medium or fitness");
 		}
 	}
 	if (c.bodies.empty()) throw r.error(root, "a character needs at least one (box ...) or (sphere ...)");

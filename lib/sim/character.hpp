@@ -82,6 +82,21 @@ struct SymmetrySpec {
 	bool mirrored(int a) const;
 };
 
+// A fluid the character moves in (water): it fills the world below the
+// height `surface` (all of it when infinite).  Each step every body feels
+// buoyancy, density x |gravity| x its submerged volume, upward at its
+// centre, and every face of a box moving into the fluid a drag against its
+// normal of area x (linear u + 1/2 density quadratic u^2), u the face
+// centre's speed along its outward normal; a sphere the same on its cross
+// section, against its velocity.
+struct MediumSpec {
+	bool declared = false;
+	double density = 1;
+	double linear = 0, quadratic = 0;
+	double surface;  // +inf when the fluid fills the world
+	MediumSpec();
+};
+
 struct CharacterSpec {
 	std::string name, source;
 	std::vector<BodySpec> bodies;  // boxes and spheres in file order
@@ -97,6 +112,7 @@ struct CharacterSpec {
 	FitnessSpec fitness;
 	StabilitySpec stability;
 	SymmetrySpec symmetry;
+	MediumSpec medium;
 
 	int body_index(const std::string& name) const;  // -1 when unknown
 };

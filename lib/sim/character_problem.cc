@@ -102,6 +102,8 @@ gp::Score CharacterProblem::trace(const gp::Individual& ind, const gp::EvalConte
 		trace->character = spec_.name;
 		trace->dt = world_.step_size;
 		trace->main = spec_.bodies[size_t(spec_.main_body)].name;
+		trace->water = spec_.medium.declared;
+		trace->surface = spec_.medium.surface;
 		trace->shapes.clear();
 		trace->frames.clear();
 		for (const BodySpec& b : spec_.bodies) {

@@ -1,5 +1,7 @@
 #include "sim/trace.hpp"
 
+#include <cmath>
+
 #include "gp/sexpr.hpp"
 
 namespace sim {
@@ -20,6 +22,12 @@ void write_trace(std::string& out, const Trace& t) {
 	append_number(out, t.dt);
 	out += ')';
 	if (!t.main.empty()) out += " (main " + t.main + ')';
+	if (t.water) {
+		out += " (water ";
+		if (std::isinf(t.surface)) out += "infinite";
+		else append_number(out, t.surface);
+		out += ')';
+	}
 	out += " (bodies";
 	for (const Shape& s : t.shapes) {
 		out += " (" + s.body + (s.kind == Shape::Box ? " box" : " sphere");
@@ -65,6 +73,11 @@ Trace read_trace(const std::string& text, const std::string& source) {
 	if (auto* f = s.find("fitness")) t.fitness = number_at(*f, 1, source);
 	if (auto* f = s.find("dt")) t.dt = number_at(*f, 1, source);
 	if (auto* f = s.find("main")) t.main = atom_at(*f, 1, source);
+	if (auto* f = s.find("water")) {
+		t.water = true;
+		if (f->items.size() == 2 && f->items[1].is_atom() && f->items[1].atom == "infinite") t.surface = HUGE_VAL;
+		else t.surface = number_at(*f, 1, source);
+	}
 	const Sexp* bodies = s.find("bodies");
 	if (!bodies) throw gp::InputError(source, s.line, s.col, "trace has no (bodies ...)");
 	for (size_t i = 1; i < bodies->items.size(); i++) {

@@ -9,7 +9,9 @@
 // orientation quaternion w x y z.  (driver K) names the controller set that
 // drove that step (0 unless the individual is a blend); (blend W) is the
 // weight of the second set.  (main BODY) names the body whose travel is the
-// character's (optional; the first body when absent).
+// character's (optional; the first body when absent).  (water Y) says the
+// character moves in a medium whose surface is at height Y (or `infinite`,
+// all water); absent on land.
 #pragma once
 #include <string>
 #include <vector>
@@ -40,6 +42,8 @@ struct Trace {
 	std::string main;  // the main body's name; may be empty
 	double fitness = 0;
 	double dt = 0.01;
+	bool water = false;    // in a medium (gp-character(5), medium)
+	double surface = 0;    // its surface height; +inf when it fills the world
 	std::vector<Shape> shapes;
 	std::vector<TraceFrame> frames;
 

@@ -140,7 +140,12 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 			dJointSetUniversalAnchor(joint, j.anchor[0], j.anchor[1], j.anchor[2]);
 			// ODE starts a universal joint with axes x and y and checks them as
 			// each is set: set first the one that cannot be parallel to the other's start.
-			if (std::fabs(a.dir[1]) > 0.5) {
+			if (std::fabs(a.dir[1]) > 0.5 && std::fabs(a2.dir[0]) > 0.5) {
+				// Each meets the other's start (y then x): park the second on z first.
+				dJointSetUniversalAxis2(joint, 0, 0, 1);
+				dJointSetUniversalAxis1(joint, a.dir[0], a.dir[1], a.dir[2]);
+				dJointSetUniversalAxis2(joint, a2.dir[0], a2.dir[1], a2.dir[2]);
+			} else if (std::fabs(a.dir[1]) > 0.5) {
 				dJointSetUniversalAxis2(joint, a2.dir[0], a2.dir[1], a2.dir[2]);
 				dJointSetUniversalAxis1(joint, a.dir[0], a.dir[1], a.dir[2]);
 			} else {
@@ -279,7 +284,62 @@ void World::collide_pair(dGeomID a, dGeomID b) {
 	}
 }
 
+// Buoyancy and drag of the medium (gp-character(5), medium), from the state
+// before the step, body by body in file order and face by face in a fixed
+// order, so the forces are the same bytes wherever the world is stepped.
+void World::apply_medium() {
+	const MediumSpec& m = spec_.medium;
+	if (!m.declared) return;
+	const double g = -settings_.gravity;  // buoyancy acts against gravity
+	const double half_rho = 0.5 * m.density;
+	for (size_t i = 0; i < bodies_.size(); i++) {
+		const BodySpec& b = spec_.bodies[i];
+		dBodyID body = bodies_[i];
+		const dReal* p = dBodyGetPosition(body);
+		const dReal* r = dBodyGetRotation(body);
+		double mass = this->mass(int(i));
+		// The submerged fraction, from the body's vertical reach: exact for
+		// a body wholly in or out of the fluid, linear in between.
+		double reach = b.sphere ? b.size[0]
+		                        : 0.5 * (std::fabs(r[4]) * b.size[0] + std::fabs(r[5]) * b.size[1] + std::fabs(r[6]) * b.size[2]);
+		double wet = 1;
+		if (std::isfinite(m.surface)) wet = std::min(1.0, std::max(0.0, (m.surface - (p[1] - reach)) / (2 * reach)));
+		if (wet <= 0) continue;
+		const double kPi = 3.14159265358979323846;
+		double volume = b.sphere ? 4.0 / 3.0 * kPi * b.size[0] * b.size[0] * b.size[0] : b.size[0] * b.size[1] * b.size[2];
+		dBodyAddForce(body, 0, m.density * g * volume * wet, 0);
+		if (m.linear == 0 && m.quadratic == 0) continue;
+		// A drag never does more in a step than stop what it acts on.
+		double stop = mass / settings_.step_size;
+		if (b.sphere) {
+			const dReal* v = dBodyGetLinearVel(body);
+			double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+			if (!(speed > 0)) continue;
+			double area = kPi * b.size[0] * b.size[0] * wet;
+			double f = std::min(area * (m.linear * speed + half_rho * m.quadratic * speed * speed), stop * speed);
+			dBodyAddForce(body, -f * v[0] / speed, -f * v[1] / speed, -f * v[2] / speed);
+			continue;
+		}
+		for (int k = 0; k < 3; k++) {
+			double area = b.size[(k + 1) % 3] * b.size[(k + 2) % 3];
+			double axis[3] = {r[k], r[4 + k], r[8 + k]};  // local axis k in the world
+			for (double sign : {1.0, -1.0}) {
+				double n[3] = {sign * axis[0], sign * axis[1], sign * axis[2]};
+				double c[3] = {p[0] + 0.5 * b.size[k] * n[0], p[1] + 0.5 * b.size[k] * n[1], p[2] + 0.5 * b.size[k] * n[2]};
+				if (c[1] >= m.surface) continue;  // a face out of the fluid
+				dVector3 v;
+				dBodyGetPointVel(body, c[0], c[1], c[2], v);
+				double u = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+				if (!(u > 0)) continue;  // moving away from the fluid ahead of it
+				double f = std::min(area * (m.linear * u + half_rho * m.quadratic * u * u), stop * u);
+				dBodyAddForceAtPos(body, -f * n[0], -f * n[1], -f * n[2], c[0], c[1], c[2]);
+			}
+		}
+	}
+}
+
 void World::step() {
+	apply_medium();
 	for (char& t : touching_) t = 0;
 	dSpaceCollide(space_, this, &World::near_callback);
 	if (settings_.quick) dWorldQuickStep(world_, settings_.step_size);

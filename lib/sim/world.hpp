@@ -45,8 +45,12 @@ public:
 	// Every body back to its starting pose, at rest, with no contacts; then
 	// the test's start applied (a tilt of the whole character, velocities).
 	void reset(const Start& start = Start());
-	// Collides, steps once and notes which bodies touch the ground.
+	// Applies the medium's buoyancy and drag (when the character declares
+	// one), collides, steps once and notes which bodies touch the ground.
 	void step();
+	// Adds the medium's forces on every body for the current state; step()
+	// calls it first.
+	void apply_medium();
 
 	// The current angle of a degree of freedom, in radians.
 	double angle(int angle_index) const;
