@@ -74,13 +74,15 @@ void body_quads(const sim::Shape& shape, const sim::Pose& pose, std::vector<Quad
 
 // The colour of the driving controller set; a weighted blend of two sets
 // mixes their colours by the weight.
-Rgb still_colour(const sim::Shape& shape, const sim::TraceFrame& frame, double fade) {
+Rgb background(const sim::Trace& trace) { return to_rgb(trace.water ? water_background_colour : sky_colour); }
+
+Rgb still_colour(const sim::Shape& shape, const sim::TraceFrame& frame, double fade, Rgb behind) {
 	Rgb base = to_rgb(ball_colour);
 	if (shape.kind != sim::Shape::Sphere) {
 		base = to_rgb(body_colours[frame.driver == 0 ? 0 : 1]);
 		if (frame.blend > 0) base = mix(to_rgb(body_colours[0]), to_rgb(body_colours[1]), std::min(frame.blend, 1.0));
 	}
-	return mix(base, to_rgb(sky_colour), fade);
+	return mix(base, behind, fade);
 }
 
 void set_lights() {
@@ -157,6 +159,24 @@ void draw_ground(const Bounds& b, double far_extent) {
 		}
 	glEnd();
 	glDisable(GL_POLYGON_OFFSET_FILL);
+}
+
+// The water's surface, a translucent plane over the whole view, drawn last
+// and writing no depth, so bodies above and below it both show through.
+void draw_water(double surface, const Bounds& b, double far_extent) {
+	double cx = (b.min.x + b.max.x) / 2, cz = (b.min.z + b.max.z) / 2;
+	Rgb w = to_rgb(water_colour);
+	glDisable(GL_LIGHTING);
+	glEnable(GL_BLEND);
+	glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+	glDepthMask(GL_FALSE);
+	glColor4d(w.r, w.g, w.b, water_opacity);
+	glBegin(GL_QUADS);
+	glVertex3d(cx - far_extent, surface, cz - far_extent), glVertex3d(cx - far_extent, surface, cz + far_extent);
+	glVertex3d(cx + far_extent, surface, cz + far_extent), glVertex3d(cx + far_extent, surface, cz - far_extent);
+	glEnd();
+	glDepthMask(GL_TRUE);
+	glDisable(GL_BLEND);
 }
 
 // Flattens world points onto y = 0 along the key light.
@@ -274,7 +294,7 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 	glViewport(x, y, width, height);
 	glScissor(x, y, width, height);
 	glEnable(GL_SCISSOR_TEST);
-	Rgb sky = to_rgb(sky_colour);
+	Rgb sky = background(trace);
 	glClearColor(float(sky.r), float(sky.g), float(sky.b), 1);
 	glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 	glDisable(GL_DITHER);  // keeps flat colours exact
@@ -303,7 +323,7 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 		const Still& s = stills[k];
 		for (size_t i = 0; i < trace.shapes.size() && i < s.frame->poses.size(); i++) {
 			body_quads(trace.shapes[i], s.frame->poses[i], quads);
-			colours.resize(quads.size(), still_colour(trace.shapes[i], *s.frame, s.fade));
+			colours.resize(quads.size(), still_colour(trace.shapes[i], *s.frame, s.fade, sky));
 			fades.resize(quads.size(), s.fade);
 			still.resize(quads.size(), int(k));
 		}
@@ -314,6 +334,7 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 		if (options.shadows) draw_shadows(quads, still, fades);
 	}
 	draw_bodies(quads, still, colours);
+	if (trace.water && std::isfinite(trace.surface)) draw_water(trace.surface, b, far_extent);
 	glDisable(GL_SCISSOR_TEST);
 }
 

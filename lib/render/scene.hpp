@@ -1,6 +1,6 @@
 // Drawing a traced character with fixed-function OpenGL: lit boxes and
-// spheres, a checked ground plane with flat shadows, and a camera that
-// frames the motion.
+// spheres, a checked ground plane with flat shadows, a water surface for a
+// character in a medium, and a camera that frames the motion.
 #pragma once
 #include <vector>
 
@@ -19,6 +19,11 @@ constexpr Colour shadow_colour{112, 115, 106};
 // blend shows where it switched (as the thesis viewer did).
 constexpr Colour body_colours[] = {{222, 120, 40}, {50, 110, 210}};
 constexpr Colour ball_colour{200, 40, 48};
+// A character in water (a trace with (water Y)): the background is tinted
+// and the surface drawn as a translucent plane of water_colour.
+constexpr Colour water_background_colour{176, 206, 222};
+constexpr Colour water_colour{40, 110, 170};
+constexpr double water_opacity = 0.35;
 
 struct Camera {
 	Vec3 eye{0, 5, 20}, target{0, 0, 0};
