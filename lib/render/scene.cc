@@ -315,6 +315,17 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 	Mat4 view = look_at(camera.eye, camera.target, {0, 1, 0});
 	glLoadMatrixd(view.data());
 
+	// Under water, everything fades into the water's tint with distance,
+	// a third of the way at the point the camera looks at.
+	if (trace.water) {
+		float tint[4] = {float(sky.r), float(sky.g), float(sky.b), 1};
+		glFogi(GL_FOG_MODE, GL_EXP);
+		glFogfv(GL_FOG_COLOR, tint);
+		glFogf(GL_FOG_DENSITY, float(0.4 / std::max(1e-6, length(camera.eye - camera.target))));
+		glHint(GL_FOG_HINT, GL_NICEST);
+		glEnable(GL_FOG);
+	}
+
 	std::vector<Quad> quads;
 	std::vector<Rgb> colours;
 	std::vector<double> fades;
@@ -335,6 +346,7 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 	}
 	draw_bodies(quads, still, colours);
 	if (trace.water && std::isfinite(trace.surface)) draw_water(trace.surface, b, far_extent);
+	glDisable(GL_FOG);
 	glDisable(GL_SCISSOR_TEST);
 }
 
