@@ -2,6 +2,7 @@
 // spheres, a checked ground plane with flat shadows, a water surface for a
 // character in a medium, and a camera that frames the motion.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "render/geometry.hpp"
@@ -24,6 +25,10 @@ constexpr Colour ball_colour{200, 40, 48};
 constexpr Colour water_background_colour{176, 206, 222};
 constexpr Colour water_colour{40, 110, 170};
 constexpr double water_opacity = 0.35;
+// A motion capture clip's skeleton, drawn beside the character (bodies
+// named clip:JOINT in a trace).
+constexpr Colour clip_colour{46, 158, 106};
+inline bool is_clip_body(const std::string& name) { return name.compare(0, 5, "clip:") == 0; }
 
 struct Camera {
 	Vec3 eye{0, 5, 20}, target{0, 0, 0};

@@ -7,6 +7,7 @@
 
 #include "gp/sexpr.hpp"
 #include "sim/fitness.hpp"
+#include "sim/mocap.hpp"
 
 namespace sim {
 
@@ -113,6 +114,7 @@ struct CharacterSpec {
 	StabilitySpec stability;
 	SymmetrySpec symmetry;
 	MediumSpec medium;
+	MocapSpec mocap;  // a clip to follow, when declared
 
 	int body_index(const std::string& name) const;  // -1 when unknown
 };
