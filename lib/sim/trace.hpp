@@ -12,6 +12,12 @@
 // character's (optional; the first body when absent).  (water Y) says the
 // character moves in a medium whose surface is at height Y (or `infinite`,
 // all water); absent on land.
+// Optional, for a motion gp-sim replayed: (generation N) in the header, the
+// generation the individual was scored in; (phi F) the phase factor of the
+// fitness; (terms GOAL PENALTY ...) the names of the fitness terms, and then
+// in every frame (terms V ...) their values as they stand after that step
+// (what the test would score if it ended there); (sets A B) a blend's two
+// controller sets, the ones (driver 0) and (driver 1) name.
 #pragma once
 #include <string>
 #include <vector>
@@ -34,7 +40,8 @@ struct TraceFrame {
 	long step = 0;
 	int driver = 0;
 	double blend = 0;
-	std::vector<Pose> poses;  // one per shape, in header order
+	std::vector<double> terms;  // one per Trace::term_names, or none
+	std::vector<Pose> poses;    // one per shape, in header order
 };
 
 struct Trace {
@@ -44,6 +51,10 @@ struct Trace {
 	double dt = 0.01;
 	bool water = false;    // in a medium (gp-character(5), medium)
 	double surface = 0;    // its surface height; +inf when it fills the world
+	int generation = 0;                   // 0: not known
+	double phi = 0;                       // 0: not known
+	std::vector<std::string> term_names;  // goal first, then penalties
+	std::vector<std::string> sets;        // a blend's two controller sets, or none
 	std::vector<Shape> shapes;
 	std::vector<TraceFrame> frames;
 
