@@ -65,10 +65,11 @@ check "a swimmer's trace names the water's surface" sh -c "head -1 '$T/swim.trac
 "$B/ghost-render" -c swimmer --maxSteps=50 --size 160x90 -o "$T/above.png" --camera 0,30,-20 --look 0,5,0 "$T/swimmer.passive" 2>>"$T/render.err"
 check "ghost-render draws the swimmer" test -s "$T/swim.png" -a -s "$T/above.png" -a ! -s "$T/render.err"
 # Land draws a sky of 236 239 243 and grey-green ground; under water the
-# top row is the water's tint (176 206 222) and the sea floor near the
+# top corner is the water's tint (176 206 222) and the sea floor near the
 # camera is seen through blue water, from below the surface and from above.
 pixel() { oiiotool "$1" --cut "1x1+$2+$3" -d uint8 -o "$T/px.ppm" && od -An -tu1 "$T/px.ppm" | tr -s ' \n' '  ' | awk '{ print $(NF - 2), $(NF - 1), $NF }'; }
-check "the background is the water's tint" test "$(pixel "$T/swim.png" 80 0)" = "176 206 222"
+# (the top right corner: the label stands at the top left)
+check "the background is the water's tint" test "$(pixel "$T/swim.png" 157 2)" = "176 206 222"
 for img in swim above; do
 	set -- $(pixel "$T/$img.png" 80 85)
 	check "the sea floor is seen through water ($img the surface: $*)" test "$3" -gt $(($1 + 10))
