@@ -48,6 +48,9 @@ const KeyInfo keys[] = {
     integer("generations", "50", 1),
     integer("tournamentSize", "7", 1, 1e6),  // larger only slows selection
     integer("nodeLimit", "100", 3),
+    integer("adfs", "0", 0, 16),
+    integer("adfArgs", "2", 0, 16),
+    integer("adfNodeLimit", "30", 1),
     {"crowding", Type::Flag, "0"},
     integer("crowdGenerations", "0", 0),
     {"evolutionType", Type::Choice, "singleGroup", "singleGroup multiGroup"},

@@ -62,7 +62,7 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 			Individual other = *parents[elite + i + 1];
 			Rng rng(seed, gen, child.id, "crossover");
 			// When no pair of points fits, both are copies, and say so.
-			bool crossed = crossover_individuals(child, other, rng, limit);
+			bool crossed = crossover_individuals(child, other, rng, limit, p.nodes());
 			child.op = other.op = crossed ? "crossover" : "copy";
 			if (crossed) child.parents.push_back(parents[elite + i + 1]->id);
 			other.id = make_id(gen, first_index + i + 1);
@@ -125,7 +125,7 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 			const Individual& b = (*samples)[rng.below(samples->size())];
 			Individual other = b;
 			ind = a;
-			bool crossed = crossover_individuals(ind, other, rng, limit);
+			bool crossed = crossover_individuals(ind, other, rng, limit, p.nodes());
 			ind.op = crossed ? "crossover" : "copy";
 			ind.parents = {a.id};
 			if (crossed) ind.parents.push_back(b.id);
@@ -262,7 +262,7 @@ std::vector<Individual> crowd_children(const std::vector<Individual>& pop, const
 		Individual ca = child_of(a, long(out.size())), cb = child_of(b, long(out.size()) + 1);
 		Rng rng(seed, next_gen, ca.id, "crowd");
 		// The pair keeps both parents either way: replacement matches on them.
-		bool crossed = crossover_individuals(ca, cb, rng, limit);
+		bool crossed = crossover_individuals(ca, cb, rng, limit, p.nodes());
 		ca.op = cb.op = crossed ? "crowd-crossover" : "crowd-copy";
 		ca.parents = {a.id, b.id};
 		cb.parents = {b.id, a.id};

@@ -17,7 +17,14 @@ const Controller* Individual::controller(const std::string& name) const {
 size_t Individual::node_count() const {
 	size_t n = 0;
 	for (const Controller& c : controllers) n += c.tree.size();
+	for (const Controller& c : adfs) n += c.tree.size();
 	return n;
+}
+
+std::vector<const Tree*> Individual::adf_trees() const {
+	std::vector<const Tree*> v;
+	for (const Controller& c : adfs) v.push_back(&c.tree);
+	return v;
 }
 
 std::string make_id(int gen, long index) { return "g" + std::to_string(gen) + ".i" + std::to_string(index); }
@@ -110,7 +117,7 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		seen.push_back(Seen{name.text, f.line, f.col});
 		std::string h(name.text);
 		if (h == "id" || h == "gen" || h == "group" || h == "op" || h == "parents" || h == "fitness" || h == "terms" ||
-		    h == "ctl" || h == "steps" || h == "failed")
+		    h == "ctl" || h == "steps" || h == "failed" || (h == "adf" && nodes.adf_count() > 0))
 			r.next_token();
 		if (h == "id") {
 			ind.id = rr.atom(f, h), have_id = true;
@@ -143,6 +150,32 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 			ind.steps = long(v);
 		} else if (h == "failed") {
 			ind.failed = rr.integer(f, h) != 0;
+		} else if (h == "adf" && nodes.adf_count() > 0) {
+			// (adf (adf0 BODY) (adf1 BODY) ...): every ADF of the config, in order.
+			rr.each_list(f, "an ADF is (name tree)", [&](const Token& open) {
+				Token n = rr.expect(Token::Atom, "an ADF name");
+				std::string want = NodeSet::adf_name(int(ind.adfs.size()));
+				if (n.text != want) {
+					if (int(ind.adfs.size()) >= nodes.adf_count())
+						throw r.error(n, "ADF '" + std::string(n.text) + "' is not one of this config's " +
+						                     std::to_string(nodes.adf_count()) + " (adfs)");
+					throw r.error(n, "expected ADF '" + want + "', got '" + std::string(n.text) + "'");
+				}
+				if (int(ind.adfs.size()) >= nodes.adf_count())
+					throw r.error(n, "ADF '" + want + "' is not one of this config's " +
+					                     std::to_string(nodes.adf_count()) + " (adfs)");
+				Controller adf{want, nodes.adf_scope().parse(r, r.next_token())};
+				Token c = r.next_token();
+				if (c.kind == Token::End) r.unclosed(open);
+				if (c.kind != Token::Close) throw r.error(c, "an ADF is (name tree): one tree");
+				if (adf.tree.size() > size_t(nodes.adf_limit()))
+					throw r.error(open, "ADF '" + want + "' has " + std::to_string(adf.tree.size()) +
+					                        " nodes, over adfNodeLimit " + std::to_string(nodes.adf_limit()));
+				ind.adfs.push_back(std::move(adf));
+			});
+			if (int(ind.adfs.size()) != nodes.adf_count())
+				throw r.error(f, "(adf ...) has " + std::to_string(ind.adfs.size()) + " of this config's " +
+				                     std::to_string(nodes.adf_count()) + " ADFs");
 		} else if (h == "ctl") {
 			rr.each_list(f, "a controller is (name tree)", [&](const Token& open) {
 				Token n = rr.expect(Token::Atom, "a controller name");
@@ -163,6 +196,9 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 	}
 	if (!have_id) throw r.error(first, "record has no (id ...)");
 	if (ind.controllers.empty()) throw r.error(first, "record " + ind.id + " has no (ctl ...)");
+	if (nodes.adf_count() > 0 && ind.adfs.empty())
+		throw r.error(first, "record " + ind.id + " has no (adf ...): the config asks for " +
+		                         std::to_string(nodes.adf_count()) + " ADFs (adfs)");
 	return ind;
 }
 
@@ -195,6 +231,15 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 		if (ind.failed) out += " (failed 1)";
 	}
 	for (const Sexp& e : ind.extra) out += ' ', write(out, e);
+	if (!ind.adfs.empty() && nodes.adf_count() > 0) {
+		out += " (adf";
+		for (const Controller& c : ind.adfs) {
+			out += " (" + c.name + ' ';
+			nodes.adf_scope().write(out, c.tree);
+			out += ')';
+		}
+		out += ')';
+	}
 	out += " (ctl";
 	for (const Controller& c : ind.controllers) {
 		out += " (" + c.name + ' ';

@@ -26,12 +26,17 @@ struct Individual {
 	long steps = -1;      // simulation steps (or data points) scored, -1 when not recorded
 	bool failed = false;  // broke a hard constraint or gave a non-finite value when scored
 	std::vector<Controller> controllers;
+	// The bodies of the automatically defined functions, adf0 ... in order
+	// (gp-nodes(7)); empty unless the config asks for ADFs.
+	std::vector<Controller> adfs;
 	std::vector<Sexp> extra;  // fields this toolkit does not know, passed through unchanged
 	int line = 0, col = 0;    // where the record starts in the stream it was read from
 
 	Controller* controller(const std::string& name);
 	const Controller* controller(const std::string& name) const;
 	size_t node_count() const;
+	// The ADF bodies for NodeSet::expand, adfs[k] for adf k.
+	std::vector<const Tree*> adf_trees() const;
 };
 
 // Reads one `(ind ...)` record starting at `first`; `node_limit` > 0

@@ -20,6 +20,7 @@ namespace {
 
 struct Expander {
 	const NodeSet& set;
+	const std::vector<const Tree*>* adfs = nullptr;  // the individual's ADF bodies
 	uint32_t next_slot = 0;
 	using Bindings = std::vector<std::vector<Node>>;
 
@@ -45,6 +46,14 @@ struct Expander {
 			return;
 		}
 		const Definition& d = set.definitions()[n.index];
+		const Tree* body = &d.body;
+		if (d.evolved >= 0) {
+			body = adfs && size_t(d.evolved) < adfs->size() ? (*adfs)[size_t(d.evolved)] : nullptr;
+			if (!body || body->nodes.empty()) {  // no body to run: no value
+				out.push_back(Node{Op::Const, 0, 0, 1, NAN});
+				return;
+			}
+		}
 		Bindings given(n.arity);
 		size_t c = i + 1;
 		for (int k = 0; k < n.arity; k++) run(src, c, given[k], args), c += src.nodes[c].size;
@@ -61,7 +70,7 @@ struct Expander {
 		// free of side effects and used at most once, is written in place;
 		// any other is stored in a local slot first, in argument order.
 		std::vector<int> uses(n.arity, 0);
-		for (const Node& b : d.body.nodes)
+		for (const Node& b : body->nodes)
 			if (b.op == Op::Arg && b.index < uses.size()) uses[b.index]++;
 		Bindings bound(n.arity);
 		std::vector<std::pair<uint16_t, int>> lets;  // slot, argument
@@ -78,7 +87,7 @@ struct Expander {
 			bound[k] = {Node{Op::Local, 0, slot, 1, 0}};
 		}
 		for (size_t l = 0; l < lets.size(); l++) out.push_back(Node{Op::Let, 2, 0, 1, 0});
-		if (!d.body.nodes.empty()) run(d.body, 0, out, &bound);
+		if (!body->nodes.empty()) run(*body, 0, out, &bound);
 		for (size_t l = lets.size(); l-- > 0;) {
 			out.push_back(Node{Op::Store, 1, lets[l].first, 1, 0});
 			const std::vector<Node>& g = given[lets[l].second];
@@ -95,14 +104,41 @@ bool has_calls(const Tree& t) {
 
 }  // namespace
 
-Tree NodeSet::expand(const Tree& t) const {
+Tree NodeSet::expand(const Tree& t) const { return expand(t, {}); }
+
+Tree NodeSet::expand(const Tree& t, const std::vector<const Tree*>& adfs) const {
 	if (defs_.empty() || !has_calls(t)) return t;
-	Expander e{*this};
+	Expander e{*this, &adfs};
 	Tree out;
 	out.nodes.reserve(t.size() * 2);
 	e.run(t, 0, out.nodes, nullptr);
 	fix_sizes(out);
 	return out;
+}
+
+void NodeSet::add_adfs(int count, int arity, int limit) {
+	if (count <= 0) return;
+	if (adf_count_ > 0) throw std::logic_error("add_adfs called twice");
+	if (arity < 0 || arity > kMaxDefinedArity)
+		throw std::runtime_error("adfArgs must be from 0 to " + std::to_string(kMaxDefinedArity));
+	// The bodies' scope: this set as it is (so no ADF calls another), with
+	// no side effects, and the arguments a0 ... as terminals.
+	auto scope = std::make_shared<NodeSet>(*this);
+	for (NodeKind& k : scope->kinds_)
+		if (k.op == Op::Set) k.enabled = false;
+	for (int a = 0; a < arity; a++) scope->add_argument("a" + std::to_string(a), a);
+	if (scope->terminals().empty()) throw std::runtime_error("an ADF body needs a terminal: adfArgs 0 and no terminal on");
+	for (int k = 0; k < count; k++) {
+		Definition d;
+		d.name = adf_name(k);
+		if (find(d.name)) throw std::runtime_error("node '" + d.name + "' is already a node of this problem");
+		d.arity = arity;
+		d.evolved = k;
+		d.origin = "adfs";
+		add_definition(std::move(d));
+	}
+	adf_count_ = count, adf_limit_ = limit;
+	adf_scope_ = std::move(scope);
 }
 
 // ---------------------------------------------------------------------------
@@ -355,6 +391,7 @@ void complete_node_set(NodeSet& set, const Config& cfg, const std::vector<Sexp>&
 			                 "unknown key '" + switches[i].first + "' (did you mean '" + nearest + "'?)");
 		}
 	}
+	set.add_adfs(int(cfg.integer("adfs")), int(cfg.integer("adfArgs")), int(cfg.integer("adfNodeLimit")));
 }
 
 }  // namespace gp

@@ -209,20 +209,35 @@ bool mutate_any(Tree& t, const NodeSet& set, Rng& rng, int limit, Mutation* used
 	return false;
 }
 
-bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit) {
-	std::vector<std::pair<Controller*, Controller*>> shared;
+bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, const NodeSet& set) {
+	// Branch-typed: a controller crosses only with the other's controller
+	// of the same name, an ADF's body only with the same ADF's, so no
+	// crossover splits an ADF (a call moves whole, as one node).
+	struct Pair {
+		Tree *a, *b;
+		int limit;
+	};
+	std::vector<Pair> shared;
 	for (Controller& ca : a.controllers)
-		if (Controller* cb = b.controller(ca.name)) shared.emplace_back(&ca, cb);
+		if (Controller* cb = b.controller(ca.name)) shared.push_back({&ca.tree, &cb->tree, limit});
+	if (set.adf_count() > 0)
+		for (size_t k = 0; k < a.adfs.size() && k < b.adfs.size(); k++)
+			shared.push_back({&a.adfs[k].tree, &b.adfs[k].tree, set.adf_limit()});
 	if (shared.empty()) return false;
-	auto& pick = shared[rng.below(shared.size())];
-	return crossover(pick.first->tree, pick.second->tree, rng, limit);
+	Pair& pick = shared[rng.below(shared.size())];
+	return crossover(*pick.a, *pick.b, rng, pick.limit);
 }
 
 bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op) {
-	if (ind.controllers.empty()) return false;
-	Controller& c = ind.controllers[rng.below(ind.controllers.size())];
+	size_t branches = ind.controllers.size() + (set.adf_count() > 0 ? ind.adfs.size() : 0);
+	if (branches == 0) return false;
+	size_t k = rng.below(branches);
 	Mutation m;
-	if (!mutate_any(c.tree, set, rng, limit, &m)) return false;
+	if (k < ind.controllers.size()) {
+		if (!mutate_any(ind.controllers[k].tree, set, rng, limit, &m)) return false;
+	} else {
+		if (!mutate_any(ind.adfs[k - ind.controllers.size()].tree, set.adf_scope(), rng, set.adf_limit(), &m)) return false;
+	}
 	*op = mutation_name(m);
 	return true;
 }
@@ -233,6 +248,13 @@ Individual random_individual(const NodeSet& set, const std::vector<std::string>&
 	ind.op = full ? "init-full" : "init-grow";
 	for (const std::string& name : controllers)
 		ind.controllers.push_back(Controller{name, full ? full_tree(set, rng, limit) : grow_tree(set, rng, limit)});
+	// The ADF bodies after the controllers, each within adfNodeLimit, the
+	// same way (a config without ADFs draws exactly as before).
+	for (int k = 0; k < set.adf_count(); k++) {
+		const NodeSet& scope = set.adf_scope();
+		ind.adfs.push_back(Controller{NodeSet::adf_name(k), full ? full_tree(scope, rng, set.adf_limit())
+		                                                        : grow_tree(scope, rng, set.adf_limit())});
+	}
 	return ind;
 }
 

@@ -27,12 +27,14 @@ bool mutate(Tree& t, Mutation m, const NodeSet& set, Rng& rng, int limit);
 bool mutate_any(Tree& t, const NodeSet& set, Rng& rng, int limit, Mutation* used);
 
 // Crosses one controller name the two individuals share (only controllers of
-// the same name recombine).
-bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit);
-// Mutates one controller picked at random; the op name is stored in *op.
+// the same name recombine), or one ADF body with the same ADF's (within
+// the set's adfNodeLimit): an ADF is never split.
+bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, const NodeSet& set);
+// Mutates one controller or ADF body picked at random; the op name is stored in *op.
 bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op);
 
-// A random individual with every named controller grown (or full) to `limit`.
+// A random individual with every named controller grown (or full) to
+// `limit`, and the set's ADF bodies to its adfNodeLimit.
 Individual random_individual(const NodeSet& set, const std::vector<std::string>& controllers, Rng& rng, int limit,
                              bool full);
 

@@ -52,6 +52,8 @@ void NodeSet::add(NodeKind k) {
 	if (k.op == Op::Arg) {
 		auto& v = by_symbol_[k.symbol];
 		v.insert(v.begin(), at);
+		if (by_arg_.size() <= size_t(k.index)) by_arg_.resize(size_t(k.index) + 1, -1);
+		if (by_arg_[size_t(k.index)] < 0) by_arg_[size_t(k.index)] = int(at);
 		kinds_.push_back(std::move(k));
 		return;
 	}
@@ -145,8 +147,8 @@ Node NodeSet::make(const NodeKind& k, Rng& rng) const {
 
 const NodeKind* NodeSet::kind_of(const Node& n) const {
 	int at = -1;
-	if (n.op == Op::Input || n.op == Op::Set || n.op == Op::Call) {
-		const std::vector<int>& slots = n.op == Op::Input ? by_input_ : n.op == Op::Set ? by_set_ : by_call_;
+	if (n.op == Op::Input || n.op == Op::Set || n.op == Op::Call || n.op == Op::Arg) {
+		const std::vector<int>& slots = n.op == Op::Input ? by_input_ : n.op == Op::Set ? by_set_ : n.op == Op::Call ? by_call_ : by_arg_;
 		if (n.index < slots.size()) at = slots[n.index];
 	} else {
 		at = by_op_[size_t(n.op)];

@@ -2,6 +2,7 @@
 // (the node factory) that names them.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -78,6 +79,9 @@ struct Definition {
 	NativeFn fn = nullptr;    // plug-in
 	std::vector<int> sensors; // plug-in: sensor slots passed after the arguments
 	std::string origin;       // where it was defined, for messages
+	// An automatically defined function (gp-nodes(7)): the body is each
+	// individual's own, its ADF number `evolved`; `body` stays empty.
+	int evolved = -1;
 };
 
 // The node factory: every kind a problem can use, and which are switched on.
@@ -98,7 +102,20 @@ public:
 	// plug-in call), arguments used more than once computed once: what
 	// evaluation and compilation run.  A tree with no defined node comes back as it is.
 	Tree expand(const Tree& t) const;
+	// The same, with the bodies of the automatically defined functions
+	// taken from `adfs` (adfs[k] for ADF k; a missing one gives NaN).
+	Tree expand(const Tree& t, const std::vector<const Tree*>& adfs) const;
 	bool has_definitions() const { return !defs_.empty(); }
+	// Automatically defined functions (gp-nodes(7)): `count` kinds adf0 ...
+	// of `arity` inputs each, whose bodies every individual evolves, of at
+	// most `limit` nodes, over a copy of the set as it is now (Set nodes
+	// off) with the arguments a0 ... as terminals.  Called once, last.
+	void add_adfs(int count, int arity, int limit);
+	int adf_count() const { return adf_count_; }
+	int adf_limit() const { return adf_limit_; }
+	// The node set of an ADF's body (only when adf_count() > 0).
+	const NodeSet& adf_scope() const { return *adf_scope_; }
+	static std::string adf_name(int k) { return "adf" + std::to_string(k); }
 	// The kind written "symbol" or "(symbol param ...)", or nullptr.
 	const NodeKind* find(std::string_view symbol, std::string_view param = {}) const {
 		return lookup(symbol, param, !param.empty());
@@ -149,6 +166,9 @@ private:
 	std::vector<int> by_call_;                                // by definition
 	std::vector<Definition> defs_;
 	std::vector<int> by_input_, by_set_;                      // by sensor / actuator slot
+	std::vector<int> by_arg_;                                 // by argument number
+	int adf_count_ = 0, adf_limit_ = 0;
+	std::shared_ptr<const NodeSet> adf_scope_;
 };
 
 // Evaluates a tree (an expanded one, when it has defined nodes: see

@@ -51,9 +51,9 @@ public:
 		} else {
 			double error = 0, hits = 0;
 			outputs.resize(target.size());
-			// Defined nodes replaced by their bodies first (only a tree that has some is copied).
+			// Defined nodes (and ADFs) replaced by their bodies first (only a tree that has some is copied).
 			Tree expanded;
-			const Tree& t = set.has_definitions() ? (expanded = set.expand(c->tree)) : c->tree;
+			const Tree& t = set.has_definitions() ? (expanded = set.expand(c->tree, ind.adf_trees())) : c->tree;
 			evaluate_points(t, column_ptrs.data(), column_ptrs.size(), target.size(), outputs.data());
 			for (size_t j = 0; j < target.size(); j++) {
 				double e = std::fabs(outputs[j] - target[j]);

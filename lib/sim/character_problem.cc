@@ -288,14 +288,15 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 
 // Finds the named trees and compiles them for the step loop: constant
 // subtrees folded, which changes no value, only how many nodes run a step;
-// defined nodes replaced by their bodies (gp-nodes(7)).
+// defined nodes replaced by their bodies, ADFs by the individual's own (gp-nodes(7)).
 static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names, const gp::NodeSet& nodes,
                        std::vector<gp::Program>& out) {
 	out.clear();
+	std::vector<const gp::Tree*> adfs = ind.adf_trees();
 	for (const std::string& n : names) {
 		const gp::Controller* c = ind.controller(n);
 		if (!c || c->tree.nodes.empty()) return false;
-		out.push_back(gp::compile(c->tree, nodes));
+		out.push_back(gp::compile(nodes.expand(c->tree, adfs)));
 	}
 	return true;
 }

@@ -116,4 +116,28 @@ fails_with 1 "noeval.so: node plug-in kind 'one' has no evaluation function" "a 
 printf 'character creature\nplugins %s %s\n' "$T/wrun/raw/text/"plugin-*.so "$T/wrun/raw/text/"plugin-*.so >"$P/two.cfg"
 fails_with 1 "node plug-in kind 'wave' clashes" "the same plug-in loaded twice clashes" "$B/gp-init" -c "$P/two.cfg"
 
+# Automatically defined functions: each record's own bodies in (adf ...),
+# through every tool, bred whole, and the same bytes for any -j.
+Q=$S/configs/quartic.cfg
+"$B/gp-init" -c "$Q" -s 5 --adfs=2 --population=60 >"$T/a.sx"
+check "generation 1 carries two ADF bodies in every record" test "$(grep -c ' (adf (adf0 .*(adf1 ' "$T/a.sx")" -eq 60
+check "its controllers call them" grep -q '(ctl (f .*(adf[01] ' "$T/a.sx"
+"$B/gp-sim" -c "$Q" --adfs=2 -j 1 "$T/a.sx" >"$T/a1.sx"
+"$B/gp-sim" -c "$Q" --adfs=2 -j 2 "$T/a.sx" >"$T/a2.sx"
+check "ADF records: gp-sim -j 1 and -j 2 give the same bytes" cmp -s "$T/a1.sx" "$T/a2.sx"
+sed -e 's/ (fitness [^)]*) (terms (error [^)]*) (hits [0-9]*)) (steps [0-9]*)//' -e 's/ (failed 1)//' "$T/a1.sx" >"$T/aun.sx"
+check "gp-sim keeps the ADF bodies as they were" cmp -s "$T/a.sx" "$T/aun.sx"
+"$B/gp-select" -c "$Q" --adfs=2 -g 1 --population=60 "$T/a1.sx" | "$B/gp-breed" -c "$Q" --adfs=2 -g 1 --population=60 >"$T/anext.sx"
+check "children keep both ADF bodies" test "$(grep -c ' (adf (adf0 .*(adf1 ' "$T/anext.sx")" -eq 60
+fails_with 1 "has no (adf ...)" "a record without ADF bodies is refused where the config asks for them" "$B/gp-sim" -c "$Q" --adfs=2 "$T/s1.sx"
+"$B/gp-evolve" -c "$Q" -s 6 --adfs=1 --population=40 --generations=3 "$T/adf1" 2>/dev/null
+"$B/gp-evolve" -c "$Q" -s 6 --adfs=1 --population=40 --generations=3 "$T/adf2" 2>/dev/null
+check "a run with ADFs is the same bytes twice" cmp -s "$T/adf1/syntax/text/final.sx" "$T/adf2/syntax/text/final.sx"
+check "its final generation has ADF bodies" grep -q ' (adf (adf0 ' "$T/adf1/syntax/text/final.sx"
+W=$S/configs/biped-walk-staged.cfg
+"$B/gp-init" -c "$W" -s 2 --adfs=1 --population=6 >"$T/w6.sx"
+"$B/gp-sim" -c "$W" --adfs=1 --maxSteps=100 -j 1 "$T/w6.sx" >"$T/wa1.sx"
+"$B/gp-sim" -c "$W" --adfs=1 --maxSteps=100 -j 2 "$T/w6.sx" >"$T/wa2.sx"
+check "a physics character with ADFs scores the same for -j 1 and -j 2" sh -c "test \"\$(grep -c '(fitness ' '$T/wa1.sx')\" -eq 6 && cmp -s '$T/wa1.sx' '$T/wa2.sx'"
+
 done_testing

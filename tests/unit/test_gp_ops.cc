@@ -301,7 +301,7 @@ TEST(Crossover, OnlyControllersOfTheSameNameRecombine) {
 		a.controllers = {{"knee", only(0, rng)}, {"hip", only(1, rng)}, {"elbow", only(3, rng)}};
 		b.controllers = {{"hip", only(2, rng)}, {"knee", only(3, rng)}, {"wrist", only(0, rng)}};
 		Individual a0 = a, b0 = b;
-		if (!crossover_individuals(a, b, rng, 40)) continue;
+		if (!crossover_individuals(a, b, rng, 40, NodeSet())) continue;
 		EXPECT_TRUE(a.controller("elbow")->tree == a0.controller("elbow")->tree);
 		EXPECT_TRUE(b.controller("wrist")->tree == b0.controller("wrist")->tree);
 		EXPECT_EQ(a.controllers[0].name, "knee");  // order and names kept
@@ -326,7 +326,7 @@ TEST(Crossover, NoSharedControllerName) {
 	a.controllers = {{"left", grow_tree(set, rng, 10)}};
 	b.controllers = {{"right", grow_tree(set, rng, 10)}};
 	Individual a0 = a, b0 = b;
-	EXPECT_FALSE(crossover_individuals(a, b, rng, 10));
+	EXPECT_FALSE(crossover_individuals(a, b, rng, 10, set));
 	EXPECT_TRUE(a.controllers[0].tree == a0.controllers[0].tree);
 	EXPECT_TRUE(b.controllers[0].tree == b0.controllers[0].tree);
 }

@@ -190,7 +190,7 @@ TEST(SimBlend, CrossoverPairsOnlyControllersOfTheSameSet) {
 	for (int k = 0; k < 40; k++) {
 		gp::Individual a = make("1", "2", "a"), b = make("3", "4", "b");
 		gp::Rng rng(7, 1, "x", "cross-" + std::to_string(k));
-		gp::crossover_individuals(a, b, rng, 100);
+		gp::crossover_individuals(a, b, rng, 100, p->nodes());
 		for (const gp::Individual* ind : {&a, &b})
 			for (const gp::Controller& c : ind->controllers)
 				for (const gp::Node& n : c.tree.nodes) {
