@@ -133,4 +133,19 @@ check "and prints the same table" cmp -s "$cen" "$T/census.out"
 check "walker-servo.sx replays its census line on biped-walk-servo" \
 	grep -qx 'g10.i14 0.4640098872360119 1000 yes 6.156 0.869 1.152 -0.589 0 1 0 no' "$T/servo-gait.txt"
 
+# The staged fitness: the census's best replays its census line and its
+# score; a biped that stands still earns nothing, where biped-walk-servo
+# pays it 0.15.
+"$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -s 3 --generations=10 --gait "$S/blends/walker-staged.sx" >"$T/staged-gait.txt"
+check "walker-staged.sx replays its census line on biped-walk-staged" \
+	grep -qx 'g9.i47 0.5482451526447809 518 no 4.998 0.705 3.640 1.236 3 3 0 no' "$T/staged-gait.txt"
+"$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -s 3 -g 9 --generations=10 "$S/blends/walker-staged.sx" >"$T/staged.sx"
+check "and scores as recorded" grep -q '(fitness 0.5482451526447809)' "$T/staged.sx"
+printf '(ind (id g1.i0) (gen 1) (group 0) (ctl (hip.l.x 0) (hip.l.z 0) (knee.l 0) (ankle.l 0)))\n' >"$T/still.sx"
+# (Held straight, this biped stands for 500 steps.)
+"$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -g 40 --maxSteps=500 "$T/still.sx" >"$T/still-staged.sx"
+"$B/gp-sim" -c "$S/configs/biped-walk-servo.cfg" -g 40 --maxSteps=500 "$T/still.sx" >"$T/still-servo.sx"
+check "standing still scores 0 on biped-walk-staged, about 0.15 on biped-walk-servo" \
+	sh -c "grep -q '(fitness 0) .*(steps 500)' '$T/still-staged.sx' && grep -q '(fitness 0.149.*(steps 500)' '$T/still-servo.sx'"
+
 done_testing
