@@ -113,6 +113,12 @@ gp::Score CharacterProblem::trace(const gp::Individual& ind, const gp::EvalConte
 		trace->character = spec_.name;
 		trace->dt = world_.step_size;
 		trace->main = spec_.bodies[size_t(spec_.main_body)].name;
+		trace->generation = ctx.generation;
+		trace->phi = ctx.phi();
+		trace->term_names = spec_.fitness.term_names;
+		trace->sets.clear();
+		std::string sets[2];
+		if (blend_sets(ind, spec_, sets)) trace->sets = {sets[0], sets[1]};
 		trace->shapes.clear();
 		trace->frames.clear();
 		for (const BodySpec& b : spec_.bodies) {
@@ -322,6 +328,12 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 		if (observer) (*observer)(StepView{test, s, inputs_.data(), torques_.data(), world_, measure_, weight_});
 		if (clip) read_clip_angles();
 		Verdict v = tracker_.after_step(steps);
+		if (trace) {
+			// The terms as they stand: what the test would score if it ended here.
+			std::vector<double>& t = trace->frames.back().terms;
+			t.resize(terms_.size());
+			tracker_.finish(steps, t.data());
+		}
 		if (v == Verdict::Fail) return Outcome::Fail;
 		if (v == Verdict::Exit) return Outcome::Exit;
 	}
