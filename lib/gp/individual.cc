@@ -18,7 +18,14 @@ const Controller* Individual::controller(const std::string& name) const {
 size_t Individual::node_count() const {
 	size_t n = 0;
 	for (const Controller& c : controllers) n += c.tree.size();
+	for (const Controller& c : adfs) n += c.tree.size();
 	return n;
+}
+
+std::vector<const Tree*> Individual::adf_trees() const {
+	std::vector<const Tree*> v;
+	for (const Controller& c : adfs) v.push_back(&c.tree);
+	return v;
 }
 
 std::string make_id(int gen, long index) { return "g" + std::to_string(gen) + ".i" + std::to_string(index); }
@@ -85,12 +92,12 @@ struct RecordReader {
 };
 
 // The fields this toolkit knows, by name.
-enum class Field { Id, Gen, Group, Op, Parents, Fitness, Terms, Ctl, Steps, Failed, Other };
+enum class Field { Id, Gen, Group, Op, Parents, Fitness, Terms, Ctl, Steps, Failed, Adf, Other };
 
 Field field_of(std::string_view h) {
 	switch (h.size()) {
 	case 2: return h == "id" ? Field::Id : h == "op" ? Field::Op : Field::Other;
-	case 3: return h == "gen" ? Field::Gen : h == "ctl" ? Field::Ctl : Field::Other;
+	case 3: return h == "gen" ? Field::Gen : h == "ctl" ? Field::Ctl : h == "adf" ? Field::Adf : Field::Other;
 	case 5: return h == "group" ? Field::Group : h == "terms" ? Field::Terms : h == "steps" ? Field::Steps : Field::Other;
 	case 6: return h == "failed" ? Field::Failed : Field::Other;
 	case 7: return h == "parents" ? Field::Parents : h == "fitness" ? Field::Fitness : Field::Other;
@@ -135,6 +142,8 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		else more.push_back(Seen{name.text, f.line, f.col});
 		std::string_view h = name.text;
 		Field field = field_of(h);
+		// (adf ...) is a field of its own only where the config has ADFs.
+		if (field == Field::Adf && nodes.adf_count() == 0) field = Field::Other;
 		if (field != Field::Other) r.next_token();
 		switch (field) {
 		case Field::Id:
@@ -180,6 +189,33 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 		case Field::Failed:
 			ind.failed = rr.integer(f, h) != 0;
 			break;
+		case Field::Adf:
+			// (adf (adf0 BODY) (adf1 BODY) ...): every ADF of the config, in order.
+			rr.each_list(f, "an ADF is (name tree)", [&](const Token& open) {
+				Token n = rr.expect(Token::Atom, "an ADF name");
+				std::string want = NodeSet::adf_name(int(ind.adfs.size()));
+				if (n.text != want) {
+					if (int(ind.adfs.size()) >= nodes.adf_count())
+						throw r.error(n, "ADF '" + std::string(n.text) + "' is not one of this config's " +
+						                     std::to_string(nodes.adf_count()) + " (adfs)");
+					throw r.error(n, "expected ADF '" + want + "', got '" + std::string(n.text) + "'");
+				}
+				if (int(ind.adfs.size()) >= nodes.adf_count())
+					throw r.error(n, "ADF '" + want + "' is not one of this config's " +
+					                     std::to_string(nodes.adf_count()) + " (adfs)");
+				Controller adf{want, nodes.adf_scope().parse(r, r.next_token())};
+				Token c = r.next_token();
+				if (c.kind == Token::End) r.unclosed(open);
+				if (c.kind != Token::Close) throw r.error(c, "an ADF is (name tree): one tree");
+				if (adf.tree.size() > size_t(nodes.adf_limit()))
+					throw r.error(open, "ADF '" + want + "' has " + std::to_string(adf.tree.size()) +
+					                        " nodes, over adfNodeLimit " + std::to_string(nodes.adf_limit()));
+				ind.adfs.push_back(std::move(adf));
+			});
+			if (int(ind.adfs.size()) != nodes.adf_count())
+				throw r.error(f, "(adf ...) has " + std::to_string(ind.adfs.size()) + " of this config's " +
+				                     std::to_string(nodes.adf_count()) + " ADFs");
+			break;
 		case Field::Ctl:
 			rr.each_list(f, "a controller is (name tree)", [&](const Token& open) {
 				Token n = rr.expect(Token::Atom, "a controller name");
@@ -202,6 +238,9 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 	}
 	if (!have_id) throw r.error(first, "record has no (id ...)");
 	if (ind.controllers.empty()) throw r.error(first, "record " + ind.id + " has no (ctl ...)");
+	if (nodes.adf_count() > 0 && ind.adfs.empty())
+		throw r.error(first, "record " + ind.id + " has no (adf ...): the config asks for " +
+		                         std::to_string(nodes.adf_count()) + " ADFs (adfs)");
 	return ind;
 }
 
@@ -251,6 +290,15 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 		if (ind.failed) out += " (failed 1)";
 	}
 	for (const Sexp& e : ind.extra) out += ' ', write(out, e);
+	if (!ind.adfs.empty() && nodes.adf_count() > 0) {
+		out += " (adf";
+		for (const Controller& c : ind.adfs) {
+			out += " (" + c.name + ' ';
+			nodes.adf_scope().write(out, c.tree);
+			out += ')';
+		}
+		out += ')';
+	}
 	out += " (ctl";
 	for (const Controller& c : ind.controllers) {
 		out += " (";
