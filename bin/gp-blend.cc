@@ -2,6 +2,7 @@
 // walker and a balancer, say).  The work is in lib/sim/blend.cc.
 #include "gp/cli.hpp"
 #include "gp/problem.hpp"
+#include "gp/records.hpp"
 #include "problems/load.hpp"
 #include "sim/blend.hpp"
 #include "sim/character_problem.hpp"
@@ -42,10 +43,7 @@ int main(int argc, char** argv) {
 		if (auto* c = dynamic_cast<const sim::CharacterProblem*>(problem.get())) controllers = c->base_controller_names();
 		gp::Individual stable = first_record(cli.args[0], *problem, cli, controllers);
 		gp::Individual unstable = first_record(cli.args[1], *problem, cli, controllers);
-		gp::Individual blend = sim::make_blend(stable, unstable, stable_set, unstable_set, controllers);
-		std::string out;
-		gp::write_individual(out, blend, problem->nodes());
-		gp::write_stdout(out);
+		gp::write_records({sim::make_blend(stable, unstable, stable_set, unstable_set, controllers)}, *problem);
 		return 0;
 	});
 }

@@ -23,20 +23,14 @@ int main(int argc, char** argv) {
 		auto parents = gp::read_records(input, *problem, cli.cfg, cli.has("--crowd"));
 		int gen = cli.generation ? cli.generation : parents[0].gen;
 		if (cli.has("--crowd")) {
-			std::string text;
-			for (const auto& ind : gp::crowd_children(parents, *problem, cli.cfg, gen + 1))
-				gp::write_individual(text, ind, problem->nodes());
-			gp::write_stdout(text);
+			gp::write_records(gp::crowd_children(parents, *problem, cli.cfg, gen + 1), *problem);
 			return 0;
 		}
 		// Parents are reused in turn when there are fewer than `population`.
 		size_t want = size_t(cli.cfg.integer("population")), have = parents.size();
 		for (size_t k = have; k < want; k++) parents.push_back(parents[k % have]);
 		if (parents.size() > want) parents.resize(want);
-		auto children = gp::breed(parents, *problem, cli.cfg, gen + 1);
-		std::string text;
-		for (const auto& ind : children) gp::write_individual(text, ind, problem->nodes());
-		gp::write_stdout(text);
+		gp::write_records(gp::breed(parents, *problem, cli.cfg, gen + 1), *problem);
 		return 0;
 	});
 }

@@ -58,9 +58,7 @@ int main(int argc, char** argv) {
 		} else {
 			out = gp::tournament_select(gp::regroup(pop, cli.cfg, gen), cli.cfg, gen + 1);
 		}
-		std::string text;
-		for (const auto& ind : out) gp::write_individual(text, ind, problem->nodes());
-		gp::write_stdout(text);
+		gp::write_records(out, *problem);
 		return 0;
 	});
 }

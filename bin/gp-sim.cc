@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "gp/cli.hpp"
+#include "gp/file.hpp"
 #include "gp/records.hpp"
 #include "gp/score.hpp"
 #include "gp/sexpr.hpp"
@@ -65,15 +66,14 @@ int main(int argc, char** argv) {
 			tracer->trace(pop[0], ctx, &trace);
 			std::string text;
 			sim::write_trace(text, trace);
-			std::string path = cli.get("--trace"), tmp = path + ".tmp";
-			FILE* f = std::fopen(tmp.c_str(), "w");
-			if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0 ||
-			    std::rename(tmp.c_str(), path.c_str()) != 0)
+			std::string path = cli.get("--trace");
+			try {
+				gp::write_file(path, text);
+			} catch (const std::runtime_error&) {
 				throw std::runtime_error("cannot write trace " + path);
+			}
 		}
-		std::string out;
-		for (const auto& ind : pop) gp::write_individual(out, ind, problem->nodes());
-		gp::write_stdout(out);
+		gp::write_records(pop, *problem);
 		return 0;
 	});
 }

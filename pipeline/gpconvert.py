@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import tempfile
 
+import gpfile
 import gpgltf
 
 # Format level -> file extension written there.
@@ -54,25 +55,6 @@ def need_program(name, package):
                               "(Debian package %s)" % (name, package))
 
 
-def _temporary(target):
-    """A fresh name beside target with the same extension."""
-    folder, name = os.path.split(target)
-    fd, path = tempfile.mkstemp(prefix=".pcp-", suffix="." + extension(name) if
-                                extension(name) else "", dir=folder)
-    os.close(fd)
-    return path
-
-
-def _replace_with(target, write):
-    tmp = _temporary(target)
-    try:
-        write(tmp)
-        os.replace(tmp, target)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
 def _run(command):
     result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             stdin=subprocess.DEVNULL, universal_newlines=True)
@@ -84,7 +66,7 @@ def _run(command):
 
 def convert_image(source, target):
     need_program("oiiotool", "openimageio-tools")
-    _replace_with(target, lambda tmp: _run(["oiiotool", source, "-o", tmp]))
+    gpfile.replace(target, lambda tmp: _run(["oiiotool", source, "-o", tmp]))
 
 
 def make_movie(frames, target, movie_format):
@@ -100,7 +82,7 @@ def make_movie(frames, target, movie_format):
             os.symlink(os.path.abspath(frame),
                        os.path.join(folder, "frame-%06d.%s" % (number, ext)))
         pattern = os.path.join(folder, "frame-%06d." + ext)
-        _replace_with(target, lambda tmp: _run(
+        gpfile.replace(target, lambda tmp: _run(
             ["ffmpeg", "-nostdin", "-loglevel", "error", "-y", "-framerate",
              str(FRAME_RATE), "-i", pattern] + args + ["-threads", "1", tmp]))
 
@@ -114,7 +96,7 @@ def make_gltf(frames, target, name):
             raise ConversionError(str(e))
         with open(tmp, "wb") as out:
             out.write(data)
-    _replace_with(target, write)
+    gpfile.replace(target, write)
 
 
 def _obj_index(token, count, source, line_number):
@@ -193,7 +175,7 @@ def convert_geometry(source, target, geometry_format):
     def write(tmp):
         with open(tmp, "w", encoding="utf-8") as out:
             writer(vertices, faces, out, os.path.basename(source))
-    _replace_with(target, write)
+    gpfile.replace(target, write)
 
 
 def plan(names, from_format, to_format, movie_name):

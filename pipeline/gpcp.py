@@ -5,6 +5,7 @@ import shutil
 
 import gpcli
 import gpconvert
+import gpfile
 import gppipe
 
 DESCRIPTION = """\
@@ -99,14 +100,7 @@ def check_collisions(ops, force, interactive):
 
 
 def copy_file(source, target):
-    folder = os.path.dirname(target)
-    tmp = os.path.join(folder, ".pcp-%d-%s" % (os.getpid(), os.path.basename(target)))
-    try:
-        shutil.copy2(source, tmp)
-        os.replace(tmp, target)
-    finally:
-        if os.path.lexists(tmp):
-            os.unlink(tmp)
+    gpfile.replace(target, lambda tmp: shutil.copy2(source, tmp))
 
 
 def main(argv):

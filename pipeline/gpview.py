@@ -30,6 +30,7 @@ import threading
 import urllib.parse
 
 import gpcli
+import gpfile
 import gppipe
 import gprun
 
@@ -399,10 +400,10 @@ def motion(root, levels, name, ident=None, rank=None):
             "address": gppipe.format_address(vis), "cache": file_name,
         })
         data["match"] = record["fitness"] is None or record["fitness"] == replayed["fitness"]
-        fd, tmp = tempfile.mkstemp(prefix=".motion-", dir=folder)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(data, f, separators=(",", ":"))
-        os.replace(tmp, os.path.join(folder, file_name))
+        def write(tmp):
+            with open(tmp, "w", encoding="utf-8") as f:
+                json.dump(data, f, separators=(",", ":"))
+        gpfile.replace(os.path.join(folder, file_name), write)
         data["cached"] = False
         return data
 
@@ -837,16 +838,12 @@ def export_html(root, specs, out):
     for s in scripts:
         text.append("<script>%s</script>" % s.replace("</script", "<\\/script"))
     text.append("</body></html>")
-    folder = os.path.dirname(os.path.abspath(out))
-    fd, tmp = tempfile.mkstemp(prefix=".gp-view-", suffix=".html", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
+
+    def write(tmp):
+        with open(tmp, "w", encoding="utf-8") as f:
             f.write("".join(text))
         os.chmod(tmp, 0o644)
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    gpfile.replace(os.path.abspath(out), write)
     return picks
 
 

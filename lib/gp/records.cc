@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "gp/cli.hpp"
+
 namespace gp {
 
 namespace {
@@ -55,6 +57,12 @@ std::vector<Individual> read_records(const std::string& path, const Problem& p, 
 	std::vector<Individual> pop = read_population(path, p.nodes(), int(cfg.integer("nodeLimit")));
 	check_records(pop, p, cfg, path == "-" ? "<stdin>" : path, unique_ids);
 	return pop;
+}
+
+void write_records(const std::vector<Individual>& pop, const Problem& p) {
+	std::string text;
+	for (const Individual& ind : pop) write_individual(text, ind, p.nodes());
+	write_stdout(text);
 }
 
 }  // namespace gp

@@ -1,5 +1,6 @@
 // Reading a stream of records checked against the problem and config that
-// will use them: every mismatch refused at the record's line:col.
+// will use them (every mismatch refused at the record's line:col), and
+// writing one.
 #pragma once
 #include <string>
 #include <vector>
@@ -19,5 +20,8 @@ void check_records(const std::vector<Individual>& pop, const Problem& p, const C
 
 // read_population with the config's nodeLimit, then check_records.
 std::vector<Individual> read_records(const std::string& path, const Problem& p, const Config& cfg, bool unique_ids);
+
+// Writes every record to standard output, one a line, in one write.
+void write_records(const std::vector<Individual>& pop, const Problem& p);
 
 }  // namespace gp

@@ -241,6 +241,19 @@ std::vector<Sexp> parse_all(const std::string& text, const std::string& source) 
 	return all;
 }
 
+const std::string& atom_at(const Sexp& s, size_t i, const std::string& source, const char* what) {
+	if (i >= s.items.size() || !s.items[i].is_atom())
+		throw InputError(source, s.line, s.col, std::string("expected ") + what + " in (" + s.head() + " ...)");
+	return s.items[i].atom;
+}
+
+double number_at(const Sexp& s, size_t i, const std::string& source) {
+	double v;
+	if (i >= s.items.size() || !s.items[i].is_atom() || !parse_number(s.items[i].atom, v))
+		throw InputError(source, s.line, s.col, "expected a number in (" + s.head() + " ...)");
+	return v;
+}
+
 const Sexp* deeper_than(const Sexp& s, size_t limit) {
 	if (!s.is_list) return nullptr;
 	if (limit == 0) return &s;

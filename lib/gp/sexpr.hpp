@@ -93,6 +93,13 @@ std::vector<Sexp> parse_all(const std::string& text, const std::string& source);
 // expression recursively refuse deeper input at its line:col.
 const Sexp* deeper_than(const Sexp& s, size_t limit);
 
+// The fields of a form, for the readers of files: item i of list s as a name
+// atom, or as a number atom (also inf and nan).  A missing item, a list, or
+// an atom that is no number is refused at s's line:col as
+// "expected WHAT in (HEAD ...)" (WHAT is "a number" for number_at).
+const std::string& atom_at(const Sexp& s, size_t i, const std::string& source, const char* what = "a name");
+double number_at(const Sexp& s, size_t i, const std::string& source);
+
 // Writes on one line: "(a b (c d))" (without recursion).
 void write(std::string& out, const Sexp& s);
 std::string to_string(const Sexp& s);

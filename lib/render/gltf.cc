@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gp/file.hpp"
 #include "render/geometry.hpp"
-#include "render/image.hpp"
 #include "render/scene.hpp"
 
 namespace render {
@@ -233,7 +233,7 @@ std::string gltf_binary(const sim::Trace& trace, int test, long stride) {
 
 int write_gltf(const sim::Trace& trace, int test, long stride, const std::string& path) {
 	std::string bytes = gltf_binary(trace, test, stride);
-	write_text_file(path, bytes);
+	gp::write_file(path, bytes);
 	uint32_t frames = 0;
 	std::vector<const sim::TraceFrame*> all = test_frames(trace, test);
 	for (size_t i = 0; i < all.size(); i += size_t(std::max(1L, stride))) frames++;

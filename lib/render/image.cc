@@ -1,14 +1,12 @@
 #include "render/image.hpp"
 
 #include <OpenImageIO/imageio.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <stdexcept>
+
+#include "gp/file.hpp"
 
 namespace render {
 
@@ -32,39 +30,22 @@ void Image::paste(const Image& src, int x0, int y0) {
 		for (int x = 0; x < src.width; x++) set(x0 + x, y0 + y, src.at(x, y));
 }
 
-// A temporary name beside `path` that keeps its extension, so OpenImageIO
-// picks the same format for it.
-static std::string temporary_name(const std::string& path) {
-	std::filesystem::path p(path);
-	std::string name = "." + p.stem().string() + ".tmp" + std::to_string(getpid()) + p.extension().string();
-	return (p.parent_path() / name).string();
-}
-
-static void rename_into_place(const std::string& tmp, const std::string& path) {
-	if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-		int err = errno;
-		std::remove(tmp.c_str());
-		throw std::runtime_error(path + ": " + std::strerror(err));
-	}
-}
-
 void write_image(const std::string& path, const Image& img, const ImageMetadata& meta) {
-	std::string tmp = temporary_name(path);
-	auto out = OIIO::ImageOutput::create(tmp);
-	if (!out) throw std::runtime_error(path + ": no image format for this file name (" + OIIO::geterror() + ")");
-	OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
-	// TIFF and EXR writers stamp the current time unless told an empty one;
-	// the same input must give the same bytes.
-	spec.attribute("DateTime", "");
-	for (const auto& [key, value] : meta) spec.attribute(key, value);
-	bool ok = out->open(tmp, spec) && out->write_image(OIIO::TypeDesc::UINT8, img.pixels.data());
-	ok = out->close() && ok;
-	if (!ok) {
-		std::string why = out->geterror();
-		std::remove(tmp.c_str());
-		throw std::runtime_error(path + ": " + (why.empty() ? "cannot write image" : why));
-	}
-	rename_into_place(tmp, path);
+	gp::write_atomically(path, [&](const std::string& tmp) {
+		auto out = OIIO::ImageOutput::create(tmp);
+		if (!out) throw std::runtime_error(path + ": no image format for this file name (" + OIIO::geterror() + ")");
+		OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
+		// TIFF and EXR writers stamp the current time unless told an empty one;
+		// the same input must give the same bytes.
+		spec.attribute("DateTime", "");
+		for (const auto& [key, value] : meta) spec.attribute(key, value);
+		bool ok = out->open(tmp, spec) && out->write_image(OIIO::TypeDesc::UINT8, img.pixels.data());
+		ok = out->close() && ok;
+		if (!ok) {
+			std::string why = out->geterror();
+			throw std::runtime_error(path + ": " + (why.empty() ? "cannot write image" : why));
+		}
+	});
 }
 
 Image read_image(const std::string& path, ImageMetadata* meta) {
@@ -83,19 +64,6 @@ Image read_image(const std::string& path, ImageMetadata* meta) {
 	}
 	in->close();
 	return img;
-}
-
-void write_text_file(const std::string& path, const std::string& text) {
-	std::string tmp = temporary_name(path);
-	FILE* f = std::fopen(tmp.c_str(), "wb");
-	if (!f) throw std::runtime_error(path + ": " + std::strerror(errno));
-	bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-	ok = std::fclose(f) == 0 && ok;
-	if (!ok) {
-		std::remove(tmp.c_str());
-		throw std::runtime_error(path + ": write failed");
-	}
-	rename_into_place(tmp, path);
 }
 
 void make_directories(const std::string& dir) {

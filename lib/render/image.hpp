@@ -29,15 +29,11 @@ struct Image {
 using ImageMetadata = std::vector<std::pair<std::string, std::string>>;
 
 // Writes the image in the format its extension names (png, tif, exr, jpg ...)
-// to a temporary file beside `path`, then renames it, so a reader never sees
-// half an image.  Throws std::runtime_error naming the file.
+// whole or not at all (gp::write_atomically).  Throws std::runtime_error naming the file.
 void write_image(const std::string& path, const Image& img, const ImageMetadata& meta);
 
 // Reads an image back (for tests and checks); converts to 8-bit RGB.
 Image read_image(const std::string& path, ImageMetadata* meta = nullptr);
-
-// Writes `text` to `path` through a temporary file and a rename.
-void write_text_file(const std::string& path, const std::string& text);
 
 // Creates a directory and its parents; throws std::runtime_error.
 void make_directories(const std::string& dir);

@@ -14,6 +14,7 @@
 #include <signal.h>
 #include <stdexcept>
 
+#include "gp/file.hpp"
 #include "render/font.hpp"
 #include "render/scene.hpp"
 
@@ -120,50 +121,40 @@ int write_movie(Renderer& renderer, const sim::Trace& trace, const ViewOptions& 
 	if (frames.empty()) throw std::runtime_error("trace has no frames for test " + std::to_string(view.test));
 	Camera cam = choose_camera(trace, frames, view, double(renderer.width()) / renderer.height());
 	Bounds motion = motion_bounds(trace, frames);
-	fs::path target(path);
-	fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-	std::string tmp = (dir / ("." + target.filename().string() + ".part")).string();
 	char rate[32];
 	std::snprintf(rate, sizeof rate, "%g", fps);
-	std::vector<std::string> args = {"ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo",
-	                                 "-pix_fmt", "rgb24", "-s",
-	                                 std::to_string(renderer.width()) + "x" + std::to_string(renderer.height()),
-	                                 "-r", rate, "-i", "-"};
-	for (const std::string& a : movie_codec_arguments(format)) args.push_back(a);
-	args.push_back("-threads");
-	args.push_back("1");
-	args.push_back(tmp);
-	// A reader that went away must not kill the whole tool.
-	struct sigaction ignore = {}, old = {};
-	ignore.sa_handler = SIG_IGN;
-	sigaction(SIGPIPE, &ignore, &old);
 	int written = 0;
-	bool ok = true;
-	{
-		Encoder enc(args);
-		int scale = std::max(1, renderer.height() / 240);
-		for (size_t i = 0; i < frames.size() && ok; i += size_t(std::max(1L, stride))) {
-			Image img = renderer.frame_image(trace, *frames[i], motion, cam, view);
-			std::string label = frame_label(trace, double(frames[i]->step) * trace.dt);
-			draw_text(img, 4 * scale + scale, 4 * scale + scale, label, Colour{255, 255, 255}, scale);
-			draw_text(img, 4 * scale, 4 * scale, label, Colour{20, 20, 24}, scale);
-			ok = enc.write(img.pixels);
-			written++;
+	gp::write_atomically(path, [&](const std::string& tmp) {
+		std::vector<std::string> args = {"ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo",
+		                                 "-pix_fmt", "rgb24", "-s",
+		                                 std::to_string(renderer.width()) + "x" + std::to_string(renderer.height()),
+		                                 "-r", rate, "-i", "-"};
+		for (const std::string& a : movie_codec_arguments(format)) args.push_back(a);
+		args.push_back("-threads");
+		args.push_back("1");
+		args.push_back(tmp);
+		// A reader that went away must not kill the whole tool.
+		struct sigaction ignore = {}, old = {};
+		ignore.sa_handler = SIG_IGN;
+		sigaction(SIGPIPE, &ignore, &old);
+		bool ok = true;
+		{
+			Encoder enc(args);
+			int scale = std::max(1, renderer.height() / 240);
+			for (size_t i = 0; i < frames.size() && ok; i += size_t(std::max(1L, stride))) {
+				Image img = renderer.frame_image(trace, *frames[i], motion, cam, view);
+				std::string label = frame_label(trace, double(frames[i]->step) * trace.dt);
+				draw_text(img, 4 * scale + scale, 4 * scale + scale, label, Colour{255, 255, 255}, scale);
+				draw_text(img, 4 * scale, 4 * scale, label, Colour{20, 20, 24}, scale);
+				ok = enc.write(img.pixels);
+				written++;
+			}
+			int status = enc.finish();
+			ok = ok && status == 0;
 		}
-		int status = enc.finish();
-		ok = ok && status == 0;
-	}
-	sigaction(SIGPIPE, &old, nullptr);
-	if (!ok) {
-		std::remove(tmp.c_str());
-		throw std::runtime_error(path + ": ffmpeg could not write the movie");
-	}
-	std::error_code ec;
-	fs::rename(tmp, target, ec);
-	if (ec) {
-		std::remove(tmp.c_str());
-		throw std::runtime_error(path + ": " + ec.message());
-	}
+		sigaction(SIGPIPE, &old, nullptr);
+		if (!ok) throw std::runtime_error(path + ": ffmpeg could not write the movie");
+	});
 	return written;
 }
 

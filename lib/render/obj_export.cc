@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "gp/sexpr.hpp"
+#include "gp/file.hpp"
 #include "render/geometry.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
@@ -65,7 +66,7 @@ int write_obj_sequence(const sim::Trace& trace, int test, long stride, const std
 	make_directories(dir);
 	int written = 0;
 	for (size_t i = 0; i < frames.size(); i += size_t(std::max(1L, stride)))
-		write_text_file(dir + "/" + frame_name(++written) + ".obj", frame_obj(trace, *frames[i]));
+		gp::write_file(dir + "/" + frame_name(++written) + ".obj", frame_obj(trace, *frames[i]));
 	return written;
 }
 

@@ -60,11 +60,6 @@ struct FileReader {
 		for (size_t i = 0; i < k; i++) out[i] = finite(f.items[i + 1]);
 	}
 
-	std::string name(const Sexp& s, size_t i, const char* what) const {
-		if (i >= s.items.size() || !s.items[i].is_atom()) throw error(s, std::string("expected ") + what + " in (" + s.head() + " ...)");
-		return s.items[i].atom;
-	}
-
 	// Each field of a form once.
 	void once(std::vector<std::string>& seen, const Sexp& f) const {
 		if (!f.is_list || f.items.empty() || !f.items[0].is_atom()) throw error(f, "expected a (field ...) list");
@@ -139,7 +134,7 @@ void read_rotation(const FileReader& r, const Sexp& f, BodySpec& b, bool& rotate
 BodySpec read_body(const FileReader& r, const Sexp& s) {
 	BodySpec b;
 	b.sphere = s.head() == "sphere";
-	b.name = r.name(s, 1, "a body name");
+	b.name = gp::atom_at(s, 1, r.source, "a body name");
 	std::vector<std::string> seen;
 	bool sized = false, rotated = false;
 	for (size_t i = 2; i < s.items.size(); i++) {
@@ -229,7 +224,7 @@ AngleSpec fresh_angle(const std::string& name) {
 void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 	JointSpec j;
 	j.universal = s.head() == "universal";
-	j.name = r.name(s, 1, "a joint name");
+	j.name = gp::atom_at(s, 1, r.source, "a joint name");
 	for (const JointSpec& o : c.joints)
 		if (o.name == j.name) throw r.error(s.items[1], "duplicate joint name '" + j.name + "'");
 	j.first_angle = int(c.angles.size());
@@ -252,7 +247,7 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 			has_anchor = true;
 		} else if (j.universal && h == "angle") {
 			if (angles.size() == 2) throw r.error(f, "a universal joint has two (angle ...) forms");
-			AngleSpec a = fresh_angle(j.name + "." + r.name(f, 1, "an angle name"));
+			AngleSpec a = fresh_angle(j.name + "." + gp::atom_at(f, 1, r.source, "an angle name"));
 			bool axis = false;
 			std::vector<std::string> angle_seen;
 			for (size_t k = 2; k < f.items.size(); k++) {
@@ -299,12 +294,12 @@ std::vector<int> body_list(const FileReader& r, const CharacterSpec& c, const Se
 }
 
 void read_controllers(const FileReader& r, const Sexp& f, CharacterSpec& c) {
-	std::string mode = r.name(f, 1, "per-joint or single");
+	std::string mode = gp::atom_at(f, 1, r.source, "per-joint or single");
 	if (mode == "per-joint" && f.items.size() == 2) {
 		c.layout = Layout::PerJoint;
 	} else if (mode == "single" && f.items.size() <= 3) {
 		c.layout = Layout::Single;
-		if (f.items.size() == 3) c.single_name = r.name(f, 2, "a controller name");
+		if (f.items.size() == 3) c.single_name = gp::atom_at(f, 2, r.source, "a controller name");
 	} else {
 		throw r.error(f, "expected (controllers per-joint) or (controllers single [NAME])");
 	}
@@ -313,7 +308,7 @@ void read_controllers(const FileReader& r, const Sexp& f, CharacterSpec& c) {
 void read_sensors(const FileReader& r, const Sexp& f, CharacterSpec& c) {
 	c.sense_joint = c.sense_contact = c.sense_balance = c.sense_time = false;
 	for (size_t i = 1; i < f.items.size(); i++) {
-		std::string s = r.name(f, i, "a sensor kind");
+		std::string s = gp::atom_at(f, i, r.source, "a sensor kind");
 		if (s == "joint") c.sense_joint = true;
 		else if (s == "contact") c.sense_contact = true;
 		else if (s == "balance") c.sense_balance = true;
@@ -323,7 +318,7 @@ void read_sensors(const FileReader& r, const Sexp& f, CharacterSpec& c) {
 }
 
 bool read_yes_no(const FileReader& r, const Sexp& f) {
-	std::string v = r.name(f, 1, "yes or no");
+	std::string v = gp::atom_at(f, 1, r.source, "yes or no");
 	if (f.items.size() != 2 || (v != "yes" && v != "no")) throw r.error(f, "expected (" + f.head() + " yes) or (" + f.head() + " no)");
 	return v == "yes";
 }
@@ -342,7 +337,7 @@ void read_stability(const FileReader& r, const Sexp& f, CharacterSpec& c, const 
 		if (h == "sets") {
 			if (e.items.size() != 3) throw r.error(e, "(sets STABLE UNSTABLE) names two controller sets");
 			for (int k = 0; k < 2; k++) {
-				st.sets[k] = r.name(e, size_t(k + 1), "a set name");
+				st.sets[k] = gp::atom_at(e, size_t(k + 1), r.source, "a set name");
 				if (!is_set_name(st.sets[k])) throw r.error(e.items[size_t(k + 1)], "a set name is a plain word (letters, digits, - and _)");
 			}
 			if (st.sets[0] == st.sets[1]) throw r.error(e, "the two sets need different names");
@@ -446,7 +441,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 		bool repeatable = h == "box" || h == "sphere" || h == "hinge" || h == "universal";
 		if (!repeatable) r.once(seen, f);
 		if (h == "name") {
-			c.name = r.name(f, 1, "a name");
+			c.name = gp::atom_at(f, 1, r.source, "a name");
 		} else if (h == "box" || h == "sphere") {
 			BodySpec b = read_body(r, f);
 			if (b.name == "world") throw r.error(f.items[1], "'world' is reserved for joints fixed to the world");

@@ -206,12 +206,6 @@ void ExprCompiler::emit_reduction(const Sexp& s, ExprContext ctx, Expr& p, int& 
 	push(p, depth, {Op::Reduced, 0, 0, int(tables.reductions.size() - 1)}, 0);
 }
 
-std::string name_at(const Sexp& s, size_t i, const std::string& source, const char* what) {
-	if (i >= s.items.size() || !s.items[i].is_atom())
-		throw InputError(source, s.line, s.col, std::string("expected ") + what + " in (" + s.head() + " ...)");
-	return s.items[i].atom;
-}
-
 double run_constant(const Expr& p, double phi) {
 	// A constant program reads nothing but phi.
 	std::vector<double> stack(size_t(std::max(p.depth, 1)));

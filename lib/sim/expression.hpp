@@ -114,9 +114,6 @@ Expr compile_signal(const gp::Sexp& expr, const std::string& source, const std::
 // The index of the body a name atom names, or InputError at the atom.
 int body_index(const gp::Sexp& s, const std::string& source, const std::vector<std::string>& bodies);
 
-// The name atom at item i of a form, or InputError saying `what` was expected.
-std::string name_at(const gp::Sexp& s, size_t i, const std::string& source, const char* what);
-
 // Runs an expression compiled in the Constant context (it reads phi only).
 double run_constant(const Expr& p, double phi);
 

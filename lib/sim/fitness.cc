@@ -45,7 +45,7 @@ FitnessSpec parse_fitness(const Sexp& form, const std::string& source, const std
 	const Sexp* goal = nullptr;
 	const Sexp* failure = nullptr;
 	auto add_term = [&](const Sexp& s) {
-		std::string name = name_at(s, 1, source, "a term name");
+		std::string name = gp::atom_at(s, 1, source, "a term name");
 		if (std::find(f.term_names.begin(), f.term_names.end(), name) != f.term_names.end())
 			throw InputError(source, s.items[1].line, s.items[1].col, "duplicate term name '" + name + "'");
 		if (s.items.size() != 3) throw InputError(source, s.line, s.col, "(" + s.head() + " NAME EXPR) takes a name and one expression");
@@ -56,7 +56,7 @@ FitnessSpec parse_fitness(const Sexp& form, const std::string& source, const std
 		const Sexp& s = form.items[i];
 		const std::string& h = s.head();
 		if (h == "let") {
-			std::string name = name_at(s, 1, source, "a name");
+			std::string name = gp::atom_at(s, 1, source, "a name");
 			if (s.items.size() != 3) throw InputError(source, s.line, s.col, "(let NAME EXPR) takes a name and one expression");
 			if (c.lets.count(name)) throw InputError(source, s.items[1].line, s.items[1].col, "duplicate name '" + name + "'");
 			c.lets[name] = &s.items[2];

@@ -123,7 +123,7 @@ void read_velocity(const Sexp& s, const std::string& source, const std::vector<s
 
 TestSpec read_test(const Sexp& s, const std::string& source, const std::vector<std::string>& bodies) {
 	TestSpec t;
-	t.name = name_at(s, 1, source, "a test name");
+	t.name = gp::atom_at(s, 1, source, "a test name");
 	for (size_t i = 2; i < s.items.size(); i++) {
 		const Sexp& e = s.items[i];
 		const std::string& h = e.head();

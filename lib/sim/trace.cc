@@ -42,41 +42,28 @@ void write_trace(std::string& out, const Trace& t) {
 	}
 }
 
-static double number_at(const Sexp& s, size_t i, const std::string& src) {
-	double v;
-	if (i >= s.items.size() || !s.items[i].is_atom() || !gp::parse_number(s.items[i].atom, v))
-		throw gp::InputError(src, s.line, s.col, "expected a number in (" + s.head() + " ...)");
-	return v;
-}
-
-static std::string atom_at(const Sexp& s, size_t i, const std::string& src) {
-	if (i >= s.items.size() || !s.items[i].is_atom())
-		throw gp::InputError(src, s.line, s.col, "expected a name in (" + s.head() + " ...)");
-	return s.items[i].atom;
-}
-
 Trace read_trace(const std::string& text, const std::string& source) {
 	gp::Reader r(text, source);
 	Trace t;
 	Sexp s;
 	if (!r.next(s) || s.head() != "trace") throw gp::InputError(source, 1, 1, "not a trace: expected (trace ...)");
-	if (auto* f = s.find("id")) t.id = atom_at(*f, 1, source);
-	if (auto* f = s.find("character")) t.character = atom_at(*f, 1, source);
-	if (auto* f = s.find("fitness")) t.fitness = number_at(*f, 1, source);
-	if (auto* f = s.find("dt")) t.dt = number_at(*f, 1, source);
-	if (auto* f = s.find("main")) t.main = atom_at(*f, 1, source);
+	if (auto* f = s.find("id")) t.id = gp::atom_at(*f, 1, source);
+	if (auto* f = s.find("character")) t.character = gp::atom_at(*f, 1, source);
+	if (auto* f = s.find("fitness")) t.fitness = gp::number_at(*f, 1, source);
+	if (auto* f = s.find("dt")) t.dt = gp::number_at(*f, 1, source);
+	if (auto* f = s.find("main")) t.main = gp::atom_at(*f, 1, source);
 	const Sexp* bodies = s.find("bodies");
 	if (!bodies) throw gp::InputError(source, s.line, s.col, "trace has no (bodies ...)");
 	for (size_t i = 1; i < bodies->items.size(); i++) {
 		const Sexp& b = bodies->items[i];
 		Shape sh;
-		sh.body = atom_at(b, 0, source);
-		std::string kind = atom_at(b, 1, source);
+		sh.body = gp::atom_at(b, 0, source);
+		std::string kind = gp::atom_at(b, 1, source);
 		if (kind == "box") {
-			for (int k = 0; k < 3; k++) sh.size[k] = number_at(b, 2 + k, source);
+			for (int k = 0; k < 3; k++) sh.size[k] = gp::number_at(b, 2 + k, source);
 		} else if (kind == "sphere") {
 			sh.kind = Shape::Sphere;
-			sh.size[0] = sh.size[1] = sh.size[2] = number_at(b, 2, source);
+			sh.size[0] = sh.size[1] = sh.size[2] = gp::number_at(b, 2, source);
 		} else {
 			throw gp::InputError(source, b.line, b.col, "unknown shape '" + kind + "'");
 		}
@@ -85,17 +72,17 @@ Trace read_trace(const std::string& text, const std::string& source) {
 	while (r.next(s)) {
 		if (s.head() != "frame") throw gp::InputError(source, s.line, s.col, "expected (frame ...)");
 		TraceFrame f;
-		f.step = long(number_at(s, 1, source));
+		f.step = long(gp::number_at(s, 1, source));
 		for (size_t i = 2; i < s.items.size(); i++) {
 			const Sexp& e = s.items[i];
 			const std::string& h = e.head();
-			if (h == "test") f.test = int(number_at(e, 1, source));
-			else if (h == "driver") f.driver = int(number_at(e, 1, source));
-			else if (h == "blend") f.blend = number_at(e, 1, source);
+			if (h == "test") f.test = int(gp::number_at(e, 1, source));
+			else if (h == "driver") f.driver = int(gp::number_at(e, 1, source));
+			else if (h == "blend") f.blend = gp::number_at(e, 1, source);
 			else {
 				Pose p;
-				for (int k = 0; k < 3; k++) p.pos[k] = number_at(e, 1 + k, source);
-				for (int k = 0; k < 4; k++) p.quat[k] = number_at(e, 4 + k, source);
+				for (int k = 0; k < 3; k++) p.pos[k] = gp::number_at(e, 1 + k, source);
+				for (int k = 0; k < 4; k++) p.quat[k] = gp::number_at(e, 4 + k, source);
 				f.poses.push_back(p);
 			}
 		}

@@ -204,6 +204,23 @@ TEST(SexprErrors, ReadFileNamesAMissingFile) {
 	EXPECT_EQ(e.line, 0);
 }
 
+TEST(SexprFields, AtomAndNumberAtTheirIndex) {
+	Sexp s = parse_all("(body pelvis 1.5 inf (x))", "c.sx")[0];
+	EXPECT_EQ(atom_at(s, 1, "c.sx"), "pelvis");
+	EXPECT_EQ(number_at(s, 2, "c.sx"), 1.5);
+	EXPECT_TRUE(std::isinf(number_at(s, 3, "c.sx")));
+}
+
+TEST(SexprFields, MissingListOrNonNumberIsRefusedAtTheForm) {
+	Sexp s = parse_all("\n  (body pelvis (x))", "c.sx")[0];
+	auto e = error_of([&] { atom_at(s, 2, "c.sx", "a body name"); });
+	EXPECT_EQ(e.where(), "c.sx:2:3");
+	EXPECT_STREQ(e.what(), "expected a body name in (body ...)");
+	EXPECT_STREQ(error_of([&] { atom_at(s, 3, "c.sx"); }).what(), "expected a name in (body ...)");
+	EXPECT_STREQ(error_of([&] { number_at(s, 1, "c.sx"); }).what(), "expected a number in (body ...)");
+	EXPECT_EQ(error_of([&] { number_at(s, 5, "c.sx"); }).where(), "c.sx:2:3");
+}
+
 // ---------------------------------------------------------------------------
 // Deep nesting: reading, writing, copying and freeing use no recursion.
 
