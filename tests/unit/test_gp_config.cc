@@ -57,8 +57,6 @@ InputError load_error(const std::string& text) {
 	return InputError("", 0, 0, "");
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
 // Runs run_tool on argv; the body stores the Cli it got.
 int run(std::vector<std::string> args, Cli* got, std::string* err = nullptr, const char* usage = nullptr) {
 	std::vector<char*> argv;

@@ -1,5 +1,5 @@
-// Population steps: initialisation, tournament selection, breeding, stats
-// lines, and the keyed random numbers they all draw from.
+// Population steps (lib/gp/evolve.cc): initialisation, tournament selection,
+// breeding, stats lines, island groups and deterministic crowding.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,36 +15,11 @@
 #include "gp/rng.hpp"
 #include "gp/score.hpp"
 #include "problems/load.hpp"
+#include "gp_fixture.hpp"
 
 using namespace gp;
 
 namespace {
-
-class TestProblem : public Problem {
-public:
-	NodeSet set;
-	std::vector<std::string> names;
-	explicit TestProblem(std::vector<std::string> controllers = {"f"}) : names(std::move(controllers)) {
-		set.add_standard();
-		set.add_input("Input", "x", "", 0);
-	}
-	const NodeSet& nodes() const override { return set; }
-	std::vector<std::string> controller_names() const override { return names; }
-	std::vector<std::string> term_names() const override { return {"error", "hits"}; }
-	std::unique_ptr<Evaluator> make_evaluator() const override { return nullptr; }
-};
-
-Config config(std::initializer_list<const char*> overrides) {
-	Config c;
-	for (const char* o : overrides) c.set_override(o);
-	return c;
-}
-
-std::string text(const std::vector<Individual>& pop, const NodeSet& set) {
-	std::string out;
-	for (const Individual& ind : pop) write_individual(out, ind, set);
-	return out;
-}
 
 // A scored generation `gen` of n individuals in `groups` groups; fitness
 // values repeat every `distinct` individuals so there are ties.
@@ -80,77 +55,28 @@ std::map<std::string, size_t> ranks(const std::vector<Individual>& pop) {
 
 bool is_mutation(const std::string& op) { return op == "grow" || op == "shrink" || op == "switch" || op == "cycle"; }
 
+// The quartic regression problem, for the island and crowding tests.
+gp::Config quartic_config(const std::vector<std::string>& overrides) {
+	gp::Config cfg;
+	cfg.set_override("character=" + gp::share_dir() + "/characters/quartic.sx");
+	for (const auto& o : overrides) cfg.set_override(o);
+	return cfg;
+}
+
+std::vector<gp::Individual> scored_quartic(const gp::Config& cfg, const gp::Problem& p) {
+	auto pop = gp::init_population(p, cfg, nullptr);
+	gp::score_population(pop, p, gp::EvalContext{}, true, 1, {});
+	return pop;
+}
+
 }  // namespace
-
-// ---------------------------------------------------------------------------
-// Random numbers
-
-TEST(Rng, SplitMixReferenceValue) {
-	uint64_t state = 0;
-	EXPECT_EQ(splitmix64(state), 0xe220a8397b1dcdafULL);
-	EXPECT_EQ(splitmix64(state), 0x6e789e6aa1b965f4ULL);
-}
-
-TEST(Rng, SameKeySameStream) {
-	Rng a(1, 3, "g3.i17", "crossover"), b(1, 3, "g3.i17", "crossover");
-	for (int i = 0; i < 1000; i++) ASSERT_EQ(a.next(), b.next());
-	// Any part of the key changes the stream.
-	uint64_t first = Rng(1, 3, "g3.i17", "crossover").next();
-	EXPECT_NE(Rng(2, 3, "g3.i17", "crossover").next(), first);
-	EXPECT_NE(Rng(1, 4, "g3.i17", "crossover").next(), first);
-	EXPECT_NE(Rng(1, 3, "g3.i18", "crossover").next(), first);
-	EXPECT_NE(Rng(1, 3, "g3.i17", "mutation").next(), first);
-}
-
-TEST(Rng, BelowStaysInRange) {
-	Rng rng(5);
-	EXPECT_EQ(rng.below(0), 0u);
-	EXPECT_EQ(rng.below(1), 0u);
-	for (uint64_t n : {2ULL, 3ULL, 7ULL, 1000ULL, (1ULL << 63) + 1, ~0ULL})
-		for (int i = 0; i < 2000; i++) ASSERT_LT(rng.below(n), n);
-	for (int i = 0; i < 10000; i++) {
-		double u = rng.uniform();
-		ASSERT_GE(u, 0.0);
-		ASSERT_LT(u, 1.0);
-	}
-}
-
-TEST(Rng, BelowIsRoughlyUniform) {
-	Rng rng(6);
-	const int n = 6, draws = 60000;
-	int count[n] = {};
-	for (int i = 0; i < draws; i++) count[rng.below(n)]++;
-	double chi2 = 0;
-	for (int c : count) chi2 += (c - draws / n) * (c - draws / n) / double(draws / n);
-	EXPECT_LT(chi2, 20.5);  // 5 degrees of freedom, p = 0.001
-	// Where plain modulo would be biased: n just over 2^63 makes r % n favour
-	// the low half twice over.
-	uint64_t big = (1ULL << 63) + (1ULL << 62);
-	int low = 0;
-	for (int i = 0; i < 20000; i++) low += rng.below(big) < big / 2;
-	EXPECT_NEAR(low, 10000, 400);
-}
-
-TEST(Rng, NormalDeviates) {
-	Rng rng(7);
-	double sum = 0, sq = 0;
-	const int n = 50000;
-	for (int i = 0; i < n; i++) {
-		double v = rng.normal(-2, 3);
-		ASSERT_TRUE(std::isfinite(v));
-		sum += v, sq += v * v;
-	}
-	double mean = sum / n;
-	EXPECT_NEAR(mean, -2, 0.05);
-	EXPECT_NEAR(std::sqrt(sq / n - mean * mean), 3, 0.05);
-}
 
 // ---------------------------------------------------------------------------
 // Initialisation
 
 TEST(Init, IdsGenerationAndDeterminism) {
 	TestProblem p({"a", "b"});
-	Config cfg = config({"population=40", "nodeLimit=30", "seed=11"});
+	Config cfg = overrides({"population=40", "nodeLimit=30", "seed=11"});
 	auto pop = init_population(p, cfg, nullptr);
 	ASSERT_EQ(pop.size(), 40u);
 	for (size_t k = 0; k < pop.size(); k++) {
@@ -162,18 +88,18 @@ TEST(Init, IdsGenerationAndDeterminism) {
 		EXPECT_EQ(pop[k].controllers[0].name, "a");
 		EXPECT_LE(pop[k].controllers[1].tree.size(), 30u);
 	}
-	EXPECT_EQ(text(init_population(p, cfg, nullptr), p.set), text(pop, p.set));
-	Config other = config({"population=40", "nodeLimit=30", "seed=12"});
-	EXPECT_NE(text(init_population(p, other, nullptr), p.set), text(pop, p.set));
+	EXPECT_EQ(records_text(init_population(p, cfg, nullptr), p.set), records_text(pop, p.set));
+	Config other = overrides({"population=40", "nodeLimit=30", "seed=12"});
+	EXPECT_NE(records_text(init_population(p, other, nullptr), p.set), records_text(pop, p.set));
 }
 
 TEST(Init, GroupsAreDealtInTurn) {
 	TestProblem p;
-	Config cfg = config({"population=12", "evolutionType=multiGroup", "numGroups=3"});
+	Config cfg = overrides({"population=12", "evolutionType=multiGroup", "numGroups=3"});
 	auto pop = init_population(p, cfg, nullptr);
 	for (size_t k = 0; k < pop.size(); k++) EXPECT_EQ(pop[k].group, int(k % 3));
 	// numGroups counts only with multiGroup.
-	for (const Individual& ind : init_population(p, config({"population=12", "numGroups=3"}), nullptr))
+	for (const Individual& ind : init_population(p, overrides({"population=12", "numGroups=3"}), nullptr))
 		EXPECT_EQ(ind.group, 0);
 }
 
@@ -181,7 +107,7 @@ TEST(Init, FromSamples) {
 	TestProblem p;
 	auto samples = scored_population(p, 9, 5);
 	samples[0].extra.push_back(parse_all("(note sample)", "t")[0]);
-	Config cfg = config({"population=50", "initRecombinationFraction=0.6", "initMutationFraction=0.2", "nodeLimit=40"});
+	Config cfg = overrides({"population=50", "initRecombinationFraction=0.6", "initMutationFraction=0.2", "nodeLimit=40"});
 	auto pop = init_population(p, cfg, &samples);
 	ASSERT_EQ(pop.size(), 50u);
 	std::set<std::string> sample_ids;
@@ -213,28 +139,28 @@ TEST(Init, FromSamples) {
 TEST(Tournament, OneWinnerPerMemberAndDeterministic) {
 	TestProblem p;
 	auto pop = scored_population(p, 4, 60);
-	Config cfg = config({"tournamentSize=5", "seed=3"});
+	Config cfg = overrides({"tournamentSize=5", "seed=3"});
 	auto sel = tournament_select(pop, cfg, 5);
 	ASSERT_EQ(sel.size(), 60u);
 	std::set<std::string> ids;
 	for (const Individual& ind : pop) ids.insert(ind.id);
 	for (const Individual& s : sel) EXPECT_TRUE(ids.count(s.id));
-	EXPECT_EQ(text(tournament_select(pop, cfg, 5), p.set), text(sel, p.set));
-	EXPECT_NE(text(tournament_select(pop, cfg, 6), p.set), text(sel, p.set));
-	EXPECT_NE(text(tournament_select(pop, config({"tournamentSize=5", "seed=4"}), 5), p.set), text(sel, p.set));
+	EXPECT_EQ(records_text(tournament_select(pop, cfg, 5), p.set), records_text(sel, p.set));
+	EXPECT_NE(records_text(tournament_select(pop, cfg, 6), p.set), records_text(sel, p.set));
+	EXPECT_NE(records_text(tournament_select(pop, overrides({"tournamentSize=5", "seed=4"}), 5), p.set), records_text(sel, p.set));
 }
 
 TEST(Tournament, InputOrderDoesNotMatter) {
 	TestProblem p;
 	auto pop = scored_population(p, 4, 80, 2, 13);  // ties on fitness too
-	Config cfg = config({"tournamentSize=4", "seed=3", "population=80"});
-	std::string want = text(tournament_select(pop, cfg, 5), p.set);
-	std::string bred = text(breed(tournament_select(pop, cfg, 5), p, cfg, 5), p.set);
+	Config cfg = overrides({"tournamentSize=4", "seed=3", "population=80"});
+	std::string want = records_text(tournament_select(pop, cfg, 5), p.set);
+	std::string bred = records_text(breed(tournament_select(pop, cfg, 5), p, cfg, 5), p.set);
 	for (uint64_t key = 1; key <= 5; key++) {
 		auto mixed = shuffled(pop, key);
-		ASSERT_NE(text(mixed, p.set), text(pop, p.set));
-		EXPECT_EQ(text(tournament_select(mixed, cfg, 5), p.set), want);
-		EXPECT_EQ(text(breed(tournament_select(mixed, cfg, 5), p, cfg, 5), p.set), bred);
+		ASSERT_NE(records_text(mixed, p.set), records_text(pop, p.set));
+		EXPECT_EQ(records_text(tournament_select(mixed, cfg, 5), p.set), want);
+		EXPECT_EQ(records_text(breed(tournament_select(mixed, cfg, 5), p, cfg, 5), p.set), bred);
 	}
 }
 
@@ -243,7 +169,7 @@ TEST(Tournament, SizeSetsThePressure) {
 	auto pop = scored_population(p, 2, 200);
 	auto r = ranks(pop);
 	auto mean_rank = [&](long size) {
-		Config cfg = config({"seed=9"});
+		Config cfg = overrides({"seed=9"});
 		cfg.set_override("tournamentSize=" + std::to_string(size));
 		double sum = 0;
 		auto sel = tournament_select(pop, cfg, 3);
@@ -264,7 +190,7 @@ TEST(Tournament, WithinGroups) {
 	TestProblem p;
 	auto pop = scored_population(p, 3, 90, 3);
 	pop.resize(80);  // groups of 27, 27 and 26
-	Config cfg = config({"tournamentSize=3"});
+	Config cfg = overrides({"tournamentSize=3"});
 	auto sel = tournament_select(shuffled(pop, 4), cfg, 4);
 	ASSERT_EQ(sel.size(), 80u);
 	std::map<std::string, int> group_of;
@@ -285,7 +211,7 @@ TEST(Tournament, WithinGroups) {
 TEST(Tournament, BadSize) {
 	TestProblem p;
 	auto pop = scored_population(p, 1, 5);
-	EXPECT_THROW(tournament_select(pop, config({"tournamentSize=0"}), 2), std::runtime_error);
+	EXPECT_THROW(tournament_select(pop, overrides({"tournamentSize=0"}), 2), std::runtime_error);
 }
 
 TEST(Ranked, BestFirstTiesById) {
@@ -300,7 +226,7 @@ TEST(Ranked, BestFirstTiesById) {
 			ASSERT_LT(r[i - 1].id, r[i].id);
 		}
 	}
-	EXPECT_EQ(text(ranked(shuffled(pop, 3)), p.set), text(r, p.set));
+	EXPECT_EQ(records_text(ranked(shuffled(pop, 3)), p.set), records_text(r, p.set));
 }
 
 // ---------------------------------------------------------------------------
@@ -309,7 +235,7 @@ TEST(Ranked, BestFirstTiesById) {
 TEST(Breed, OperatorCountsFollowTheFractions) {
 	TestProblem p;
 	auto parents = scored_population(p, 7, 100);
-	Config cfg = config({"recombinationFraction=0.8", "mutationFraction=0.1", "nodeLimit=40", "seed=5"});
+	Config cfg = overrides({"recombinationFraction=0.8", "mutationFraction=0.1", "nodeLimit=40", "seed=5"});
 	auto kids = breed(parents, p, cfg, 8);
 	ASSERT_EQ(kids.size(), 100u);
 	int cross = 0, mut = 0, copy = 0;
@@ -332,14 +258,14 @@ TEST(Breed, OperatorCountsFollowTheFractions) {
 TEST(Breed, CrossoverCountIsEven) {
 	TestProblem p;
 	auto parents = scored_population(p, 2, 11);
-	auto kids = breed(parents, p, config({"recombinationFraction=0.5", "mutationFraction=0.3"}), 3);
+	auto kids = breed(parents, p, overrides({"recombinationFraction=0.5", "mutationFraction=0.3"}), 3);
 	int cross = 0, mut = 0;
 	for (const Individual& k : kids) cross += k.op == "crossover", mut += is_mutation(k.op) || k.op == "copy";
 	EXPECT_EQ(cross, 4);  // floor(5.5) rounded down to even
 	EXPECT_EQ(kids[4].parents.size(), 1u);
 	for (size_t i = 4; i < 7; i++) EXPECT_NE(kids[i].op, "crossover");
-	EXPECT_THROW(breed(parents, p, config({"recombinationFraction=0.8", "mutationFraction=0.3"}), 3), std::runtime_error);
-	auto copies = breed(parents, p, config({"recombinationFraction=0", "mutationFraction=0"}), 3);
+	EXPECT_THROW(breed(parents, p, overrides({"recombinationFraction=0.8", "mutationFraction=0.3"}), 3), std::runtime_error);
+	auto copies = breed(parents, p, overrides({"recombinationFraction=0", "mutationFraction=0"}), 3);
 	for (size_t i = 0; i < copies.size(); i++) {
 		EXPECT_EQ(copies[i].op, "copy");
 		EXPECT_EQ(copies[i].controllers[0].tree, parents[i].controllers[0].tree);
@@ -350,7 +276,7 @@ TEST(Breed, RecordsIdsParentsAndOperators) {
 	TestProblem p({"a", "b"});
 	auto parents = scored_population(p, 7, 20);
 	parents[0].extra.push_back(parse_all("(note parent)", "t")[0]);
-	Config cfg = config({"recombinationFraction=0.6", "mutationFraction=0.2", "nodeLimit=40"});
+	Config cfg = overrides({"recombinationFraction=0.6", "mutationFraction=0.2", "nodeLimit=40"});
 	auto kids = breed(parents, p, cfg, 8);
 	ASSERT_EQ(kids.size(), 20u);
 	for (size_t i = 0; i < kids.size(); i++) {
@@ -380,9 +306,9 @@ TEST(Breed, RecordsIdsParentsAndOperators) {
 			EXPECT_EQ(k.controllers[1].tree, parents[i].controllers[1].tree);
 		}
 	}
-	std::string written = text(kids, p.set);
-	EXPECT_EQ(text(breed(parents, p, cfg, 8), p.set), written);
-	EXPECT_NE(text(breed(parents, p, config({"recombinationFraction=0.6", "mutationFraction=0.2", "nodeLimit=40",
+	std::string written = records_text(kids, p.set);
+	EXPECT_EQ(records_text(breed(parents, p, cfg, 8), p.set), written);
+	EXPECT_NE(records_text(breed(parents, p, overrides({"recombinationFraction=0.6", "mutationFraction=0.2", "nodeLimit=40",
 	                                            "seed=2"}),
 	                     8),
 	               p.set),
@@ -391,8 +317,8 @@ TEST(Breed, RecordsIdsParentsAndOperators) {
 
 TEST(Breed, GroupsArePreservedAndIdsRunOn) {
 	TestProblem p;
-	auto parents = tournament_select(scored_population(p, 5, 30, 3), config({"tournamentSize=2"}), 6);
-	auto kids = breed(parents, p, config({"recombinationFraction=0.8", "mutationFraction=0.1"}), 6);
+	auto parents = tournament_select(scored_population(p, 5, 30, 3), overrides({"tournamentSize=2"}), 6);
+	auto kids = breed(parents, p, overrides({"recombinationFraction=0.8", "mutationFraction=0.1"}), 6);
 	ASSERT_EQ(kids.size(), 30u);
 	std::map<std::string, int> group_of;
 	for (const Individual& ind : parents) group_of[ind.id] = ind.group;
@@ -461,7 +387,7 @@ TEST(Stats, StepsAndFailedRoundTripInRecords) {
 TEST(Elitism, BestCopiedUnchangedIntoTheNextGeneration) {
 	TestProblem p;
 	auto pop = scored_population(p, 4, 40, 2);
-	Config cfg = config({"population=40", "elitism=3", "seed=5"});
+	Config cfg = overrides({"population=40", "elitism=3", "seed=5"});
 	auto parents = tournament_select(pop, cfg, 5);
 	auto kids = breed(parents, p, cfg, 5);
 	ASSERT_EQ(kids.size(), 40u);
@@ -484,7 +410,7 @@ TEST(Elitism, BestCopiedUnchangedIntoTheNextGeneration) {
 			EXPECT_EQ(a, b);
 		}
 	}
-	Config none = config({"population=40", "seed=5"});
+	Config none = overrides({"population=40", "seed=5"});
 	auto plain = breed(tournament_select(pop, none, 5), p, none, 5);
 	EXPECT_EQ(std::count_if(plain.begin(), plain.end(), [](const Individual& k) { return k.op == "elite"; }), 0);
 }
@@ -506,40 +432,114 @@ TEST(Stats, CheckScored) {
 	}
 }
 
-TEST(Score, NonFiniteFitnessBecomesAFailure) {
-	Individual ind;
-	Score s;
-	s.fitness = NAN;
-	s.terms = {1};
-	apply_score(ind, s, {"error", "hits"});
-	EXPECT_TRUE(ind.scored);
-	EXPECT_EQ(ind.fitness, kFailedFitness);
-	ASSERT_EQ(ind.terms.size(), 2u);
-	EXPECT_EQ(ind.terms[0], std::make_pair(std::string("error"), 1.0));
-	EXPECT_EQ(ind.terms[1].second, 0);
-	s.fitness = -INFINITY;
-	apply_score(ind, s, {"error"});
-	EXPECT_EQ(ind.fitness, kFailedFitness);
+// ---------------------------------------------------------------------------
+// Island groups and deterministic crowding
+
+TEST(Islands, InitialPopulationIsSpreadOverTheGroups) {
+	auto cfg = quartic_config({"population=40", "evolutionType=multiGroup", "numGroups=4"});
+	auto p = gp::load_problem(cfg);
+	std::map<int, int> count;
+	for (const auto& ind : gp::init_population(*p, cfg, nullptr)) count[ind.group]++;
+	EXPECT_EQ(count, (std::map<int, int>{{0, 10}, {1, 10}, {2, 10}, {3, 10}}));
 }
 
-TEST(Score, QuarticScoresTheSameWithAnyNumberOfThreads) {
-	Config cfg = config({"character=quartic", "population=64", "nodeLimit=40"});
-	auto p = load_problem(cfg);
-	auto pop = init_population(*p, cfg, nullptr);
-	// The exact answer scores zero error and every hit.
-	Individual exact = pop[0];
-	Reader r("(+ x (* x (+ x (* x (+ x (* x x))))))", "t");
-	exact.controllers[0].tree = p->nodes().parse(r, r.next_token());
-	pop.push_back(exact);
-	auto one = pop, four = pop;
-	EvalContext ctx;
-	score_population(one, *p, ctx, true, 1, nullptr);
-	score_population(four, *p, ctx, true, 4, nullptr);
-	EXPECT_EQ(text(one, p->nodes()), text(four, p->nodes()));
-	EXPECT_NEAR(one.back().fitness, 0, 1e-12);
-	EXPECT_EQ(one.back().terms[1].second, 20);
-	for (const Individual& ind : one) {
-		EXPECT_TRUE(ind.scored);
-		EXPECT_TRUE(std::isfinite(ind.fitness));
+TEST(Islands, RegroupOnlyEveryGroupGenerations) {
+	auto cfg = quartic_config({"population=40", "evolutionType=multiGroup", "numGroups=4", "groupGenerations=5"});
+	auto p = gp::load_problem(cfg);
+	auto pop = scored_quartic(cfg, *p);
+	auto same = gp::regroup(pop, cfg, 4);
+	for (size_t i = 0; i < pop.size(); i++) EXPECT_EQ(same[i].group, pop[i].group);
+	auto merged = gp::regroup(pop, cfg, 5);
+	// Dealt out by rank: the k-th best goes to group k mod 4.
+	auto ranked = gp::ranked(merged);
+	for (size_t r = 0; r < ranked.size(); r++) EXPECT_EQ(ranked[r].group, int(r % 4)) << r;
+}
+
+TEST(Islands, SelectionAndBreedingStayInsideGroups) {
+	auto cfg = quartic_config({"population=40", "evolutionType=multiGroup", "numGroups=4", "groupGenerations=5"});
+	auto p = gp::load_problem(cfg);
+	auto pop = scored_quartic(cfg, *p);
+	std::map<std::string, int> group_of;
+	for (const auto& ind : pop) group_of[ind.id] = ind.group;
+	auto parents = gp::tournament_select(pop, cfg, 2);
+	for (const auto& par : parents) EXPECT_EQ(par.group, group_of[par.id]);
+	for (const auto& child : gp::breed(parents, *p, cfg, 2))
+		for (const auto& id : child.parents) EXPECT_EQ(child.group, group_of[id]) << child.id;
+}
+
+TEST(Islands, CycleCountsGroupGenerations) {
+	auto cfg = quartic_config({"evolutionType=multiGroup", "numGroups=2", "groupGenerations=10"});
+	EXPECT_EQ(gp::cycle_of(cfg, 1), 1);
+	EXPECT_EQ(gp::cycle_of(cfg, 10), 1);
+	EXPECT_EQ(gp::cycle_of(cfg, 11), 2);
+	EXPECT_EQ(gp::cycle_of(quartic_config({}), 50), 1);
+}
+
+TEST(Crowding, ChildrenComeInPairsOfTheSameTwoParents) {
+	auto cfg = quartic_config({"population=30"});
+	auto p = gp::load_problem(cfg);
+	auto pop = scored_quartic(cfg, *p);
+	auto children = gp::crowd_children(pop, *p, cfg, 2);
+	ASSERT_EQ(children.size(), pop.size());
+	std::set<std::string> used;
+	for (size_t i = 0; i < children.size(); i += 2) {
+		ASSERT_EQ(children[i].parents.size(), 2u);
+		EXPECT_EQ(children[i].parents[0], children[i + 1].parents[1]);
+		EXPECT_EQ(children[i].parents[1], children[i + 1].parents[0]);
+		used.insert(children[i].parents[0]);
+		used.insert(children[i].parents[1]);
 	}
+	EXPECT_EQ(used.size(), pop.size());  // every individual is a parent once
+}
+
+TEST(Crowding, PairingIgnoresInputOrder) {
+	auto cfg = quartic_config({"population=30"});
+	auto p = gp::load_problem(cfg);
+	auto pop = scored_quartic(cfg, *p);
+	auto a = gp::crowd_children(pop, *p, cfg, 2);
+	std::reverse(pop.begin(), pop.end());
+	auto b = gp::crowd_children(pop, *p, cfg, 2);
+	ASSERT_EQ(a.size(), b.size());
+	for (size_t i = 0; i < a.size(); i++) EXPECT_EQ(a[i].parents, b[i].parents);
+}
+
+gp::Individual scored(const std::string& id, double fitness, std::vector<double> terms,
+                      std::vector<std::string> parents = {}) {
+	gp::Individual ind;
+	ind.id = id;
+	ind.scored = true;
+	ind.fitness = fitness;
+	for (size_t i = 0; i < terms.size(); i++) ind.terms.emplace_back("t" + std::to_string(i), terms[i]);
+	ind.parents = std::move(parents);
+	ind.controllers.push_back(gp::Controller{"f", {}});
+	return ind;
+}
+
+TEST(Crowding, EachChildMeetsTheNearerParentAndTheFitterSurvives) {
+	// Parent A sits at (0, 0), B at (10, 10).  Child 1 is near B, child 2 near A,
+	// so the crossed matching (1-B, 2-A) has the smaller total distance.
+	std::vector<gp::Individual> parents = {scored("A", 5, {0, 0}), scored("B", 1, {10, 10})};
+	std::vector<gp::Individual> children = {scored("c1", 3, {9, 9}, {"A", "B"}), scored("c2", 4, {1, 1}, {"B", "A"})};
+	auto next = gp::crowd_replace(parents, children, 2);
+	ASSERT_EQ(next.size(), 2u);
+	// c1 (3) beats B (1); c2 (4) loses to A (5), which survives in c2's place.
+	EXPECT_EQ(next[0].id, "c1");
+	EXPECT_EQ(next[0].op, "");
+	EXPECT_EQ(next[1].id, "c2");
+	EXPECT_EQ(next[1].op, "survivor");
+	EXPECT_EQ(next[1].fitness, 5);
+	EXPECT_EQ(next[1].parents, std::vector<std::string>{"A"});
+}
+
+TEST(Crowding, TermDistanceIsEuclideanAndFiniteForFailures) {
+	EXPECT_DOUBLE_EQ(gp::term_distance(scored("a", 0, {0, 0}), scored("b", 0, {3, 4})), 5);
+	double d = gp::term_distance(scored("a", 0, {INFINITY, 0}), scored("b", 0, {1, 0}));
+	EXPECT_TRUE(std::isfinite(d));
+	EXPECT_GT(d, 1e14);
+}
+
+TEST(Crowding, MissingParentIsAnError) {
+	std::vector<gp::Individual> parents = {scored("A", 5, {0})};
+	std::vector<gp::Individual> children = {scored("c1", 3, {1}, {"A", "Z"}), scored("c2", 4, {1}, {"Z", "A"})};
+	EXPECT_THROW(gp::crowd_replace(parents, children, 2), std::runtime_error);
 }

@@ -81,7 +81,7 @@ size_t functions_in(const Tree& t) {
 }
 
 // A problem for init_population: the standard set with inputs x and y.
-class TestProblem : public Problem {
+class XYProblem : public Problem {
 public:
 	NodeSet set = standard_xy();
 	std::vector<std::string> names{"f"};
@@ -168,7 +168,7 @@ TEST(Full, OnlyTerminals) {
 }
 
 TEST(Ramp, InitialSizesSpreadFromThreeToTheNodeLimit) {
-	TestProblem p;
+	XYProblem p;
 	Config cfg;
 	cfg.set_override("population=200");
 	cfg.set_override("nodeLimit=60");

@@ -1,4 +1,4 @@
-// The fast paths of evaluation give exactly the values of the plain one:
+// Compiled programs (lib/gp/program.cc) give exactly the values of tree evaluation:
 // the threaded pure evaluator, block evaluation over points, and constant
 // folding.
 #include <gtest/gtest.h>

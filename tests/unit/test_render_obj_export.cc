@@ -1,4 +1,4 @@
-// OBJ sequences and frame images (lib/render/obj_export.cc, renderer.cc).
+// OBJ sequences (lib/render/obj_export.cc).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -55,12 +55,6 @@ ObjCounts parse_obj(const std::string& text) {
 	return c;
 }
 
-std::string temp_dir(const std::string& tag) {
-	fs::path d = fs::temp_directory_path() / ("render-" + tag + "-" + std::to_string(getpid()));
-	fs::remove_all(d);
-	return d.string();
-}
-
 }  // namespace
 
 TEST(RenderObj, BoxesAreEightVerticesAndSixQuads) {
@@ -100,16 +94,5 @@ TEST(RenderObj, SequenceWritesOneFilePerFrame) {
 	int files = 0;
 	for (auto& e : fs::directory_iterator(dir)) files += e.path().extension() == ".obj";
 	EXPECT_EQ(files, 6);
-	fs::remove_all(dir);
-}
-
-TEST(RenderFrames, OneImagePerFrame) {
-	sim::Trace t = fixture("slide.trace");
-	std::string dir = temp_dir("frames");
-	Renderer r(64, 48);
-	EXPECT_EQ(write_frame_images(r, t, ViewOptions{}, 1, dir, "png", {{"gp:id", "g2.i5"}}), 11);
-	Image first = read_image(dir + "/frame-0001.png"), last = read_image(dir + "/frame-0011.png");
-	EXPECT_EQ(first.width, 64);
-	EXPECT_NE(first.pixels, last.pixels) << "the cube moved";
 	fs::remove_all(dir);
 }

@@ -1,5 +1,5 @@
-// Rendering: real pixels of known poses, ghosts, fades, ground, grids,
-// metadata and determinism.
+// The renderer (lib/render/renderer.cc): real pixels of known poses, ghosts,
+// fades, ground, grids, frame images and determinism.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,56 +61,6 @@ ViewOptions side_view() {
 }
 
 }  // namespace
-
-TEST(RenderGeometry, QuaternionTurnsLikeODE) {
-	// 90 degrees about y takes +x to -z.
-	sim::Pose p;
-	double s = std::sqrt(0.5);
-	p.quat[0] = s, p.quat[2] = s;
-	Vec3 v = rotate(p, {1, 0, 0});
-	EXPECT_NEAR(v.x, 0, 1e-12);
-	EXPECT_NEAR(v.z, -1, 1e-12);
-	p.pos[1] = 2;
-	Vec3 q = transform_point(pose_matrix(p), {0, 0, 1});
-	EXPECT_NEAR(q.x, 1, 1e-12);
-	EXPECT_NEAR(q.y, 2, 1e-12);
-}
-
-TEST(RenderGhosts, EvenlySpacedEndsOnTheLastFrame) {
-	sim::Trace t = fixture("slide.trace");
-	auto frames = test_frames(t, 0);
-	GhostOptions o;
-	o.count = 4;
-	EXPECT_EQ(choose_stills(frames, o), (std::vector<size_t>{0, 3, 7, 10}));
-	o.count = 0;
-	EXPECT_EQ(choose_stills(frames, o).size(), size_t(default_ghost_count));
-	o.count = 50;  // more than there are frames
-	EXPECT_EQ(choose_stills(frames, o).size(), frames.size());
-}
-
-TEST(RenderGhosts, EveryCountsStepsBackFromTheEnd) {
-	sim::Trace t = fixture("slide.trace");
-	auto frames = test_frames(t, 0);
-	GhostOptions o;
-	o.every = 4;
-	EXPECT_EQ(choose_stills(frames, o), (std::vector<size_t>{2, 6, 10}));
-	o.count = 2;
-	EXPECT_EQ(choose_stills(frames, o), (std::vector<size_t>{6, 10}));
-}
-
-TEST(RenderGhosts, SpacingFollowsTheDistanceTravelled) {
-	sim::Trace t = fixture("slide.trace");
-	auto frames = test_frames(t, 0);
-	GhostOptions o;
-	o.spacing = 3.5;
-	EXPECT_EQ(choose_stills(frames, o), (std::vector<size_t>{2, 6, 10}));
-}
-
-TEST(RenderGhosts, OlderStillsFadeMoreAndTheLastIsOpaque) {
-	EXPECT_EQ(ghost_fade(4, 5), 0);
-	for (size_t k = 0; k + 1 < 5; k++) EXPECT_GT(ghost_fade(k, 5), ghost_fade(k + 1, 5));
-	EXPECT_EQ(ghost_fade(0, 1), 0);
-}
 
 TEST(RenderPixels, GroundBelowSkyAboveBodyWhereItProjects) {
 	sim::Trace t = fixture("cube.trace");
@@ -219,45 +169,6 @@ TEST(RenderPixels, SecondTestAndBlendDriverColour) {
 	EXPECT_THROW(r.ghost_image(t, v), std::runtime_error);
 }
 
-TEST(RenderImage, MetadataReadsBack) {
-	Image img(8, 4, {10, 20, 30});
-	std::string path = (fs::temp_directory_path() / ("render-meta-" + std::to_string(getpid()) + ".png")).string();
-	write_image(path, img, {{"ImageDescription", "ghosted motion"}, {"gp:id", "g3.i17"}, {"gp:fitness", "4.31"},
-	                        {"gp:seed", "7"}, {"Software", "ghost-render (gp toolkit) 0.1.0"}});
-	ImageMetadata meta;
-	Image back = read_image(path, &meta);
-	std::remove(path.c_str());
-	EXPECT_EQ(back.width, 8);
-	EXPECT_EQ(back.pixels, img.pixels);
-	auto value = [&](const std::string& key) {
-		for (auto& [k, v] : meta)
-			if (k == key) return v;
-		return std::string("(missing)");
-	};
-	EXPECT_EQ(value("gp:id"), "g3.i17");
-	EXPECT_EQ(value("gp:fitness"), "4.31");
-	EXPECT_EQ(value("gp:seed"), "7");
-	EXPECT_EQ(value("ImageDescription"), "ghosted motion");
-	EXPECT_EQ(value("Software"), "ghost-render (gp toolkit) 0.1.0");
-}
-
-TEST(RenderImage, UnknownExtensionIsAnError) {
-	Image img(2, 2);
-	EXPECT_THROW(write_image("/tmp/render-test.nosuchformat", img, {}), std::runtime_error);
-	EXPECT_THROW(write_image("/nonexistent-dir/x.png", img, {}), std::runtime_error);
-}
-
-TEST(RenderFont, GlyphPixelsLandWhereDrawn) {
-	Image img(20, 10, {255, 255, 255});
-	draw_text(img, 1, 1, "1", {0, 0, 0});
-	// "1": the stem is the middle column, the foot the full bottom row 1..3.
-	for (int row = 0; row < 7; row++) EXPECT_EQ(img.at(1 + 2, 1 + row).r, 0) << row;
-	EXPECT_EQ(img.at(1 + 0, 1 + 0).r, 255);
-	EXPECT_EQ(img.at(1 + 1, 1 + 6).r, 0);
-	EXPECT_EQ(img.at(1 + 4, 1 + 6).r, 255);
-	EXPECT_EQ(text_width("12", 2), 24);
-}
-
 TEST(RenderGrid, CellsHoldTheirMotionAndLabel) {
 	sim::Trace cube = fixture("cube.trace"), slide = fixture("slide.trace");
 	Renderer r(400, 200);
@@ -277,4 +188,15 @@ TEST(RenderGrid, CellsHoldTheirMotionAndLabel) {
 	}
 	// The line between the cells.
 	EXPECT_TRUE(near(img.at(200, 100), {90, 90, 96}, 0));
+}
+
+TEST(RenderFrames, OneImagePerFrame) {
+	sim::Trace t = fixture("slide.trace");
+	std::string dir = temp_dir("frames");
+	Renderer r(64, 48);
+	EXPECT_EQ(write_frame_images(r, t, ViewOptions{}, 1, dir, "png", {{"gp:id", "g2.i5"}}), 11);
+	Image first = read_image(dir + "/frame-0001.png"), last = read_image(dir + "/frame-0011.png");
+	EXPECT_EQ(first.width, 64);
+	EXPECT_NE(first.pixels, last.pixels) << "the cube moved";
+	fs::remove_all(dir);
 }

@@ -1,5 +1,5 @@
-// The character file format and the fitness language: what they accept,
-// what they compute, and the errors they give.
+// The character file format (lib/sim/character.cc): what it accepts and the
+// errors it gives.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,25 +39,6 @@ std::string edited(const std::string& from, const std::string& to) {
 	size_t at = s.find(from);
 	EXPECT_NE(at, std::string::npos) << from;
 	return s.replace(at, from.size(), to);
-}
-
-sim::FitnessSpec fitness(const std::string& form) {
-	std::vector<gp::Sexp> all = gp::parse_all(form, "f.sx");
-	sim::ConfigLookup config = [](const std::string& key, double& v) {
-		if (key != "maxSteps") return false;
-		v = 1000;
-		return true;
-	};
-	return sim::parse_fitness(all.at(0), "f.sx", {"pelvis", "ball"}, config, 1000);
-}
-
-std::string fitness_error(const std::string& form) {
-	try {
-		fitness(form);
-	} catch (const gp::InputError& e) {
-		return std::to_string(e.line) + ":" + std::to_string(e.col) + ": " + e.what();
-	}
-	return "";
 }
 
 }  // namespace
@@ -143,96 +124,6 @@ TEST(SimFormat, StructuralErrors) {
 	          std::string::npos);
 	EXPECT_NE(error_of("(character (box a (size 1 1 1)) (controllers sideways))").find("(controllers per-joint)"),
 	          std::string::npos);
-}
-
-TEST(SimFitness, MapIsLinearAndClamped) {
-	// The thesis's own example (6.2.1): Map(4.3, 8, 3, 1, 0) = 0.26.
-	EXPECT_NEAR(sim::map_range(4.3, 8, 3, 1, 0), 0.26, 1e-12);
-	EXPECT_EQ(sim::map_range(9, 8, 3, 1, 0), 1);
-	EXPECT_EQ(sim::map_range(1, 8, 3, 1, 0), 0);
-	// Reversed output ranges: the low-height penalty grows as the height falls.
-	EXPECT_EQ(sim::map_range(5, 5, 3.5, 0, 1), 0);
-	EXPECT_EQ(sim::map_range(3, 5, 3.5, 0, 1), 1);
-	EXPECT_NEAR(sim::map_range(4.25, 5, 3.5, 0, 1), 0.5, 1e-12);
-}
-
-TEST(SimFitness, TermsInDeclaredOrderGoalFirst) {
-	sim::FitnessSpec f = fitness(R"((fitness (let half 0.5) (goal g (map (z pelvis) 10 0 4 0))
-	  (penalty b (* half (map (y pelvis) 1 0 1 0))) (penalty a (map steps 1000 0 0 1))))");
-	EXPECT_EQ(f.term_names, (std::vector<std::string>{"g", "b", "a"}));
-	// Lowest passing: goal 0 minus phi times the largest penalties (0.5 + 1).
-	EXPECT_DOUBLE_EQ(f.lowest_passing(1), -1.5);
-	EXPECT_DOUBLE_EQ(f.lowest_passing(0.25), -0.375);
-	EXPECT_LT(f.failure_score(1), -1.5);
-}
-
-TEST(SimFitness, TrackerReducesOverTheTestAndChecksEachStep) {
-	sim::FitnessSpec f = fitness(R"((fitness
-	  (goal top (max-of (y pelvis)))
-	  (penalty low (min-of (y pelvis)))
-	  (penalty mean (mean-of (y pelvis)))
-	  (penalty end (distance pelvis ball))
-	  (penalty facing (min-of (dot pelvis z z)))
-	  (exit (< (y pelvis) 1))
-	  (fail (> (y pelvis) (+ 5 phi)))
-	  (failure -100)))");
-	double pelvis[3] = {0, 2, 0}, ball[3] = {3, 2, 4};
-	double identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
-	sim::FitnessTracker t(f, {pelvis, ball}, {identity, identity});
-	t.start(0.5);
-	pelvis[1] = 3;
-	EXPECT_EQ(t.after_step(1), sim::Verdict::Go);
-	pelvis[1] = 5.4;  // below 5 + phi
-	EXPECT_EQ(t.after_step(2), sim::Verdict::Go);
-	pelvis[1] = 0.5;
-	EXPECT_EQ(t.after_step(3), sim::Verdict::Exit);
-	double terms[5];
-	t.finish(3, terms);
-	EXPECT_EQ(terms[0], 5.4);
-	EXPECT_EQ(terms[1], 0.5);
-	EXPECT_DOUBLE_EQ(terms[2], (2 + 3 + 5.4 + 0.5) / 4);
-	EXPECT_DOUBLE_EQ(terms[3], std::sqrt(9 + 1.5 * 1.5 + 16));
-	EXPECT_EQ(terms[4], 1);
-	// A hard constraint: too high fails.
-	t.start(0.5);
-	pelvis[1] = 5.6;
-	EXPECT_EQ(t.after_step(1), sim::Verdict::Fail);
-}
-
-TEST(SimFitness, InactiveCheckFiresAfterStillSteps) {
-	sim::FitnessSpec f = fitness("(fitness (goal g (z pelvis)) (exit (inactive pelvis 0.1 3)) (failure -1))");
-	double pelvis[3] = {0, 0, 0}, ball[3] = {0, 0, 0}, r[12] = {};
-	sim::FitnessTracker t(f, {pelvis, ball}, {r, r});
-	t.start(1);
-	pelvis[2] = 0.05;
-	EXPECT_EQ(t.after_step(1), sim::Verdict::Go);
-	EXPECT_EQ(t.after_step(2), sim::Verdict::Go);
-	pelvis[2] = 0.5;  // moved: the count starts again
-	EXPECT_EQ(t.after_step(3), sim::Verdict::Go);
-	EXPECT_EQ(t.after_step(4), sim::Verdict::Go);
-	EXPECT_EQ(t.after_step(5), sim::Verdict::Go);
-	EXPECT_EQ(t.after_step(6), sim::Verdict::Exit);
-}
-
-TEST(SimFitness, LanguageErrors) {
-	EXPECT_EQ(fitness_error("(fitness (penalty p 1))").substr(0, 5), "1:10:");
-	EXPECT_NE(fitness_error("(fitness (goal g (max (y pelvis))))").find("use (max-of ...)"), std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g (z pelvis)) (exit (< (max-of (y pelvis)) 1)))").find("sums up a whole test"),
-	          std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g (map 1 2 3)))").find("takes 5 arguments"), std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g (config nonsense)))").find("unknown config key"), std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g (z pelvis)) (failure steps))").find("cannot be used here"), std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g (z pelvis)))").find("no lower bound"), std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g (map (z pelvis) 1 0 1 0)) (failure 0))").find("is not below the lowest passing"),
-	          std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g 1) (penalty g 2))").find("duplicate term name"), std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (let a b) (let b a) (goal g a))").find("defined in terms of itself"), std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g 1) (test t (push pelvis (force 1))))").find("needs (force F) and (direction"),
-	          std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g 1) (test t (push pelvis (at (random 5 2)) (force 1) (direction 1 0 0))))")
-	              .find("LO <= HI"),
-	          std::string::npos);
-	EXPECT_NE(fitness_error("(fitness (goal g 1) (sparkle))").find("unknown field 'sparkle'"), std::string::npos);
 }
 
 TEST(SimFormat, ManPageExampleLoadsAndScores) {

@@ -1,5 +1,6 @@
-// Physics characters against real ODE: sensors, joints, clamps, pushes,
-// determinism, traces and every shipped character.
+// Physics characters against real ODE (lib/sim/character_problem.cc):
+// sensors, joints, clamps, pushes, determinism, traces and every shipped
+// character.
 #include <gtest/gtest.h>
 
 #include <dirent.h>
@@ -11,23 +12,9 @@
 #include "gp/problem.hpp"
 #include "problems/load.hpp"
 #include "sim/character_problem.hpp"
+#include "sim_fixture.hpp"
 
 namespace {
-
-std::unique_ptr<sim::CharacterProblem> load_text(const std::string& text, const gp::Config& cfg = gp::Config()) {
-	std::vector<gp::Sexp> all = gp::parse_all(text, "test.sx");
-	std::unique_ptr<gp::Problem> p = sim::load_character(all.at(0), "test.sx", cfg);
-	return std::unique_ptr<sim::CharacterProblem>(dynamic_cast<sim::CharacterProblem*>(p.release()));
-}
-
-std::string shipped(const std::string& name) { return gp::share_dir() + "/characters/" + name + ".sx"; }
-
-std::unique_ptr<sim::CharacterProblem> load_shipped(const std::string& name, gp::Config cfg = gp::Config()) {
-	std::string path = shipped(name);
-	std::vector<gp::Sexp> all = gp::parse_all(gp::read_file(path), path);
-	std::unique_ptr<gp::Problem> p = sim::load_character(all.at(0), path, cfg);
-	return std::unique_ptr<sim::CharacterProblem>(dynamic_cast<sim::CharacterProblem*>(p.release()));
-}
 
 // An individual whose every controller is the same tree.
 gp::Individual constant_individual(const sim::CharacterProblem& p, const std::string& tree, const std::string& id = "t1") {

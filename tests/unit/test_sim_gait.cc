@@ -11,14 +11,9 @@
 #include "gp/program.hpp"
 #include "sim/gait.hpp"
 #include "sim/character_problem.hpp"
+#include "sim_fixture.hpp"
 
 namespace {
-
-std::unique_ptr<sim::CharacterProblem> load_text(const std::string& text, const gp::Config& cfg = gp::Config()) {
-	std::vector<gp::Sexp> all = gp::parse_all(text, "test.sx");
-	std::unique_ptr<gp::Problem> p = sim::load_character(all.at(0), "test.sx", cfg);
-	return std::unique_ptr<sim::CharacterProblem>(dynamic_cast<sim::CharacterProblem*>(p.release()));
-}
 
 std::string shipped_text(const std::string& name) { return gp::read_file(gp::share_dir() + "/characters/" + name + ".sx"); }
 

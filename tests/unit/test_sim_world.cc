@@ -1,4 +1,4 @@
-// Replays agree with scoring: an individual scores the same whatever was
+// Worlds and replays (lib/sim/world.cc): an individual scores the same whatever was
 // scored before it in the process, in a reused world or a new one, through
 // an evaluator or a trace.
 #include <gtest/gtest.h>
@@ -9,17 +9,9 @@
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
 #include "sim/character_problem.hpp"
+#include "sim_fixture.hpp"
 
 namespace {
-
-std::unique_ptr<sim::CharacterProblem> load_shipped(const std::string& name, long max_steps) {
-	gp::Config cfg;
-	cfg.set("maxSteps", std::to_string(max_steps), "test", 1, 1);
-	std::string path = gp::share_dir() + "/characters/" + name + ".sx";
-	std::vector<gp::Sexp> all = gp::parse_all(gp::read_file(path), path);
-	std::unique_ptr<gp::Problem> p = sim::load_character(all.at(0), path, cfg);
-	return std::unique_ptr<sim::CharacterProblem>(dynamic_cast<sim::CharacterProblem*>(p.release()));
-}
 
 std::vector<gp::Individual> random_individuals(const sim::CharacterProblem& p, int n) {
 	std::vector<gp::Individual> out;
@@ -57,7 +49,7 @@ std::map<std::string, std::pair<double, long>> scores(const std::vector<gp::Indi
 // new world: here, the order in which its collision space pairs geoms.
 TEST(SimReplay, ResetWorldCollidesInTheOrderOfANewOne) {
 	for (const char* name : {"creature", "biped-feet"}) {
-		auto p = load_shipped(name, 60);
+		auto p = load_shipped(name, max_steps(60));
 		sim::World fresh(p->character(), p->world_settings());
 		sim::World used(p->character(), p->world_settings());
 		std::vector<double> torques(p->character().angles.size(), 7.0);
@@ -72,7 +64,7 @@ TEST(SimReplay, ResetWorldCollidesInTheOrderOfANewOne) {
 
 TEST(SimReplay, EveryWayOfScoringGivesTheSameFitness) {
 	for (const char* name : {"creature", "biped-feet", "biped-balance-random"}) {
-		auto p = load_shipped(name, 150);
+		auto p = load_shipped(name, max_steps(150));
 		std::vector<gp::Individual> inds = random_individuals(*p, 6);
 		std::vector<size_t> forward{0, 1, 2, 3, 4, 5}, backward{5, 4, 3, 2, 1, 0}, shuffled{3, 0, 5, 1, 4, 2};
 
@@ -82,7 +74,7 @@ TEST(SimReplay, EveryWayOfScoringGivesTheSameFitness) {
 		auto backwards = scores(inds, backward, [&](const gp::Individual& i) { return reused2->evaluate(i, context()); });
 		auto fresh = scores(inds, shuffled, [&](const gp::Individual& i) { return p->make_evaluator()->evaluate(i, context()); });
 		auto fresh_problem = scores(inds, backward, [&](const gp::Individual& i) {
-			auto q = load_shipped(name, 150);
+			auto q = load_shipped(name, max_steps(150));
 			return q->make_evaluator()->evaluate(i, context());
 		});
 		auto traced = scores(inds, shuffled, [&](const gp::Individual& i) {
@@ -106,7 +98,7 @@ TEST(SimReplay, EveryWayOfScoringGivesTheSameFitness) {
 }
 
 TEST(SimReplay, TraceNamesTheMainBody) {
-	auto p = load_shipped("biped-feet", 20);
+	auto p = load_shipped("biped-feet", max_steps(20));
 	sim::Trace t;
 	p->trace(random_individuals(*p, 1)[0], context(), &t);
 	EXPECT_EQ(t.main, "pelvis");

@@ -1,0 +1,281 @@
+// Stream records (lib/gp/individual.cc): reading, writing and their errors.
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "gp_fixture.hpp"
+#include "gp/individual.hpp"
+#include "gp/rng.hpp"
+#include "gp/sexpr.hpp"
+#include "gp/tree.hpp"
+
+using namespace gp;
+
+namespace {
+
+uint64_t bits(double v) {
+	uint64_t b;
+	std::memcpy(&b, &v, sizeof b);
+	return b;
+}
+
+NodeSet standard_with_x() {
+	NodeSet s;
+	s.add_standard();
+	s.add_input("Input", "x", "", 0);
+	return s;
+}
+
+Individual read_one(const std::string& text, const NodeSet& set, int limit = 0) {
+	Reader r(text, "in.sx");
+	return read_individual(r, r.next_token(), set, limit);
+}
+
+std::string written(const Individual& ind, const NodeSet& set) {
+	std::string out;
+	write_individual(out, ind, set);
+	return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Records
+
+TEST(Records, KnownFields) {
+	NodeSet set = standard_with_x();
+	Individual ind = read_one(
+	    "(ind (id g3.i17) (gen 3) (group 2) (op crossover) (parents g2.i4 g2.i90) (fitness 4.31)"
+	    " (terms (distance 2.3) (high 0.1)) (ctl (f (+ x 0.5)) (g (iflz x -50 7.2))))",
+	    set);
+	EXPECT_EQ(ind.id, "g3.i17");
+	EXPECT_EQ(ind.gen, 3);
+	EXPECT_EQ(ind.group, 2);
+	EXPECT_EQ(ind.op, "crossover");
+	EXPECT_EQ(ind.parents, (std::vector<std::string>{"g2.i4", "g2.i90"}));
+	EXPECT_TRUE(ind.scored);
+	EXPECT_EQ(ind.fitness, 4.31);
+	ASSERT_EQ(ind.terms.size(), 2u);
+	EXPECT_EQ(ind.terms[0].first, "distance");
+	EXPECT_EQ(ind.terms[1].second, 0.1);
+	ASSERT_EQ(ind.controllers.size(), 2u);
+	EXPECT_EQ(ind.controllers[1].name, "g");
+	EXPECT_EQ(ind.controllers[1].tree.size(), 4u);
+	EXPECT_EQ(ind.node_count(), 7u);
+	ASSERT_NE(ind.controller("g"), nullptr);
+	EXPECT_EQ(ind.controller("h"), nullptr);
+}
+
+TEST(Records, UnscoredRecordsWriteNoFitness) {
+	NodeSet set = standard_with_x();
+	Individual ind = read_one("(ind (id a) (ctl (f x)))", set);
+	EXPECT_FALSE(ind.scored);
+	EXPECT_EQ(written(ind, set), "(ind (id a) (gen 0) (group 0) (ctl (f x)))\n");
+}
+
+TEST(Records, MultiLineInputOneLineOutput) {
+	NodeSet set = standard_with_x();
+	std::string text =
+	    "; a record spread over lines\n"
+	    "(ind\n"
+	    "  (id g1.i0)   ; its id\n"
+	    "  (gen 1)\n"
+	    "  (ctl\n"
+	    "    (f (+ x\n"
+	    "          (* 2 x)))))\n";
+	std::string out = written(read_one(text, set), set);
+	EXPECT_EQ(out, "(ind (id g1.i0) (gen 1) (group 0) (ctl (f (+ x (* 2 x)))))\n");
+	EXPECT_EQ(out.find('\n'), out.size() - 1);
+}
+
+TEST(Records, UnknownFieldsPassThroughUnchangedInOrder) {
+	NodeSet set = standard_with_x();
+	std::string text =
+	    "(ind (zeta 1.50) (id a) (note \"two words; not a comment\")\n"
+	    "  (gen 2) (nested (x (y 3) ()) z) (ctl (f x)) (omega))";
+	Individual ind = read_one(text, set);
+	ASSERT_EQ(ind.extra.size(), 4u);
+	std::string out = written(ind, set);
+	EXPECT_EQ(out,
+	          "(ind (id a) (gen 2) (group 0) (zeta 1.50) (note \"two words; not a comment\") (nested (x (y 3) ()) z)"
+	          " (omega) (ctl (f x)))\n");
+	// A second pass changes nothing.
+	EXPECT_EQ(written(read_one(out, set), set), out);
+}
+
+TEST(Records, RoundTripIsStable) {
+	NodeSet set = standard_with_x();
+	std::string text =
+	    "(ind (id g2.i5) (gen 2) (group 1) (op grow) (parents g1.i3) (fitness -0.25) (terms (error 0.25) (hits 3))"
+	    " (ctl (f (fmod (sin x) (max (min x 1e-07) (cos (/ x -3.5)))))))\n";
+	EXPECT_EQ(written(read_one(text, set), set), text);
+}
+
+TEST(Records, ReadPopulationReadsEveryRecord) {
+	NodeSet set = standard_with_x();
+	std::string path = scratch_path("gp_sexpr_pop.sx");
+	FILE* f = std::fopen(path.c_str(), "w");
+	ASSERT_NE(f, nullptr);
+	std::fputs("(ind (id a) (ctl (f x)))\n; comment\n(ind (id b)\n (ctl (f 1)))", f);
+	std::fclose(f);
+	auto pop = read_population(path, set, 10);
+	ASSERT_EQ(pop.size(), 2u);
+	EXPECT_EQ(pop[1].id, "b");
+
+	f = std::fopen(path.c_str(), "w");
+	std::fputs("; nothing here\n", f);
+	std::fclose(f);
+	auto e = error_of([&] { read_population(path, set, 10); });
+	EXPECT_TRUE(contains(e.what(), "no records"));
+	std::remove(path.c_str());
+}
+
+TEST(Records, NodeLimitRejectsLargerControllers) {
+	NodeSet set = standard_with_x();
+	std::string text = "(ind (id a)\n (ctl (f (+ x (* x x)))))";
+	EXPECT_EQ(read_one(text, set, 5).node_count(), 5u);
+	EXPECT_EQ(read_one(text, set, 0).node_count(), 5u);  // 0: no limit
+	auto e = error_of([&] { read_one(text, set, 4); });
+	EXPECT_EQ(e.where(), "in.sx:2:7");
+	EXPECT_TRUE(contains(e.what(), "controller 'f' has 5 nodes, over nodeLimit 4")) << e.what();
+}
+
+TEST(Records, TooManyInputsNamesTheList) {
+	NodeSet set = standard_with_x();
+	auto e = error_of([&] { read_one("(ind (id a)\n  (ctl (f (+ x (sin x x)))))", set); });
+	EXPECT_EQ(e.where(), "in.sx:2:16");
+	EXPECT_TRUE(contains(e.what(), "node 'sin' takes 1 input, got 2")) << e.what();
+}
+
+TEST(Records, TooFewInputsNamesTheList) {
+	NodeSet set = standard_with_x();
+	auto e = error_of([&] { read_one("(ind (id a) (ctl (f\n (iflz x 1))))", set); });
+	EXPECT_EQ(e.where(), "in.sx:2:2");
+	EXPECT_TRUE(contains(e.what(), "node 'iflz' takes 3 inputs, got 2")) << e.what();
+}
+
+TEST(Records, UnknownNodesNameTheToken) {
+	NodeSet set = standard_with_x();
+	auto e = error_of([&] { read_one("(ind (id a) (ctl (f (+ x\n   (tan x)))))", set); });
+	EXPECT_EQ(e.where(), "in.sx:2:5");
+	EXPECT_TRUE(contains(e.what(), "unknown node 'tan'")) << e.what();
+
+	e = error_of([&] { read_one("(ind (id a) (ctl (f (+ x y))))", set); });
+	EXPECT_EQ(e.where(), "in.sx:1:26");
+	EXPECT_TRUE(contains(e.what(), "unknown node 'y'")) << e.what();
+}
+
+TEST(Records, FunctionWrittenAsAnAtom) {
+	NodeSet set = standard_with_x();
+	auto e = error_of([&] { read_one("(ind (id a) (ctl (f sin)))", set); });
+	EXPECT_EQ(e.where(), "in.sx:1:21");
+	EXPECT_TRUE(contains(e.what(), "takes 1 input")) << e.what();
+}
+
+TEST(Records, NonFiniteConstantsAreRejected) {
+	NodeSet set = standard_with_x();
+	auto e = error_of([&] { read_one("(ind (id a) (ctl (f (+ x inf))))", set); });
+	EXPECT_EQ(e.where(), "in.sx:1:26");
+	EXPECT_TRUE(contains(e.what(), "not finite")) << e.what();
+}
+
+TEST(Records, MalformedRecords) {
+	NodeSet set = standard_with_x();
+	struct Case {
+		const char* text;
+		int line, col;
+		const char* message;
+	} cases[] = {
+	    {"(ind (gen 1) (ctl (f x)))", 1, 1, "no (id"},
+	    {"(ind (id a))", 1, 1, "no (ctl"},
+	    {"(individual (id a))", 1, 2, "expected a record"},
+	    {"x", 1, 1, "expected a record"},
+	    {"(ind (id a) (gen x) (ctl (f x)))", 1, 18, "is not a number"},
+	    {"(ind (id a) (gen 1.5) (ctl (f x)))", 1, 18, "is not an integer"},
+	    {"(ind (id a b) (ctl (f x)))", 1, 12, "takes one value"},
+	    {"(ind (id a) (parents (b)) (ctl (f x)))", 1, 22, "a parent is an id"},
+	    {"(ind (id a) (terms (e x)) (ctl (f x)))", 1, 23, "is not a number"},
+	    {"(ind (id a) (ctl (f x y)))", 1, 23, "one tree"},
+	    {"(ind (id a) (ctl f))", 1, 18, "a controller is (name tree)"},
+	    {"(ind (id a) junk (ctl (f x)))", 1, 13, "expected a field"},
+	    {"(ind (id a) ((x) 1) (ctl (f x)))", 1, 14, "expected a field name"},
+	    {"(ind (id a) (ctl (f x))", 1, 24, "opened at 1:1"},
+	    {")", 1, 1, "unexpected ')'"},
+	};
+	for (const Case& c : cases) {
+		auto e = error_of([&] { read_one(c.text, set); });
+		EXPECT_EQ(e.line, c.line) << c.text;
+		EXPECT_EQ(e.col, c.col) << c.text;
+		EXPECT_TRUE(contains(e.what(), c.message)) << c.text << ": " << e.what();
+	}
+}
+
+TEST(Records, ErrorInALaterRecordOfAStream) {
+	NodeSet set = standard_with_x();
+	std::string path = scratch_path("gp_sexpr_bad.sx");
+	FILE* f = std::fopen(path.c_str(), "w");
+	ASSERT_NE(f, nullptr);
+	std::fputs("(ind (id a) (ctl (f x)))\n(ind (id b) (ctl (f x)))\n(ind (id c) (ctl (f (+ x))))\n", f);
+	std::fclose(f);
+	auto e = error_of([&] { read_population(path, set, 0); });
+	EXPECT_EQ(e.where(), path + ":3:21");
+	std::remove(path.c_str());
+}
+
+TEST(Records, MakeIdAndOrdering) {
+	EXPECT_EQ(make_id(3, 17), "g3.i17");
+	EXPECT_EQ(make_id(100, 0), "g100.i0");
+	Individual a, b;
+	a.id = "g1.i2", b.id = "g1.i1";
+	a.fitness = 2, b.fitness = 1;
+	EXPECT_TRUE(fitter(a, b));
+	EXPECT_FALSE(fitter(b, a));
+	b.fitness = 2;  // a tie goes to the smaller id
+	EXPECT_TRUE(fitter(b, a));
+	EXPECT_FALSE(fitter(a, b));
+	EXPECT_FALSE(fitter(a, a));
+}
+
+TEST(Records, NanFitnessRanksLast) {
+	// A record may carry (fitness nan); ordering must stay a strict weak
+	// order or sorting a population is undefined.
+	Individual a, b, c;
+	a.id = "a", b.id = "b", c.id = "c";
+	a.fitness = NAN, b.fitness = -1e30, c.fitness = NAN;
+	EXPECT_TRUE(fitter(b, a));
+	EXPECT_FALSE(fitter(a, b));
+	EXPECT_TRUE(fitter(a, c));  // two NaNs: by id
+	EXPECT_FALSE(fitter(c, a));
+	EXPECT_FALSE(fitter(a, a));
+}
+
+TEST(Numbers, RoundTripThroughARecord) {
+	NodeSet set = standard_with_x();
+	Individual ind;
+	ind.id = "g1.i0";
+	ind.scored = true;
+	ind.fitness = 1e300;
+	ind.terms = {{"tiny", 4.9406564584124654e-324}, {"tenth", 0.1}, {"third", 1.0 / 3}, {"negzero", -0.0}};
+	Tree t;
+	Rng rng(7);
+	for (int i = 0; i < 5; i++) t.nodes.push_back(Node{Op::Add, 2, 0, 1, 0});
+	for (int i = 0; i < 6; i++) t.nodes.push_back(Node{Op::Const, 0, 0, 1, rng.normal(0, 1e5) * rng.uniform()});
+	fix_sizes(t);
+	ind.controllers.push_back({"f", t});
+	std::string text = written(ind, set);
+	Individual back = read_one(text, set);
+	EXPECT_EQ(bits(back.fitness), bits(1e300));
+	ASSERT_EQ(back.terms.size(), 4u);
+	EXPECT_EQ(bits(back.terms[0].second), bits(4.9406564584124654e-324));
+	EXPECT_EQ(bits(back.terms[1].second), bits(0.1));
+	EXPECT_EQ(bits(back.terms[2].second), bits(1.0 / 3));
+	EXPECT_EQ(bits(back.terms[3].second), bits(0.0));
+	EXPECT_TRUE(back.controllers[0].tree == t);
+	for (size_t i = 0; i < t.size(); i++) EXPECT_EQ(bits(back.controllers[0].tree.nodes[i].value), bits(t.nodes[i].value));
+	EXPECT_EQ(written(back, set), text);
+}
+
