@@ -1,4 +1,4 @@
-// Motion capture: the BVH reader and writer (round trip of the shipped clip,
+// Motion capture (lib/sim/bvh.cc): the BVH reader and writer (round trip of the shipped clip,
 // malformed files refused at line:col), sampling and forward kinematics.
 // Run from the top of the source tree (tests/run does).
 #include <gtest/gtest.h>
