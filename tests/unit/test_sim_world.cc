@@ -121,7 +121,7 @@ TEST(SimReplay, TraceNamesTheMainBody) {
 // frame by frame; the last frame of a one-test character holds the terms
 // the score has, so a viewer can draw them over time.
 TEST(SimReplay, TraceCarriesTheTermsStepByStep) {
-	auto p = load_shipped("creature", 60);
+	auto p = load_shipped("creature", max_steps(60));
 	gp::EvalContext ctx = context();
 	for (const gp::Individual& ind : random_individuals(*p, 4)) {
 		sim::Trace t;
@@ -132,8 +132,9 @@ TEST(SimReplay, TraceCarriesTheTermsStepByStep) {
 		ASSERT_EQ(t.term_names, p->term_names());
 		ASSERT_FALSE(t.frames.empty());
 		for (const sim::TraceFrame& f : t.frames) ASSERT_EQ(f.terms.size(), t.term_names.size());
-		if (p->character().fitness.tests.size() == 1)
+		if (p->character().fitness.tests.size() == 1) {
 			for (size_t i = 0; i < s.terms.size(); i++) EXPECT_DOUBLE_EQ(t.frames.back().terms[i], s.terms[i]) << i;
+		}
 		std::string text;
 		sim::write_trace(text, t);
 		sim::Trace back = sim::read_trace(text, "t");
