@@ -16,7 +16,10 @@ int main(int argc, char** argv) {
 		std::vector<gp::Individual> samples;
 		if (cli.has("--samples"))
 			samples = gp::read_records(cli.get("--samples"), *problem, cli.cfg, true);
-		gp::write_records(gp::init_population(*problem, cli.cfg, cli.has("--samples") ? &samples : nullptr), *problem);
+		auto pop = gp::init_population(*problem, cli.cfg, cli.has("--samples") ? &samples : nullptr);
+		std::string out;
+		for (const auto& ind : pop) gp::write_individual(out, ind, problem->nodes());
+		gp::write_stdout(out);
 		return 0;
 	});
 }
