@@ -74,7 +74,9 @@ void body_quads(const sim::Shape& shape, const sim::Pose& pose, std::vector<Quad
 
 // The colour of the driving controller set; a weighted blend of two sets
 // mixes their colours by the weight.
-Rgb still_colour(const sim::Shape& shape, const sim::TraceFrame& frame, double fade) {
+Rgb background(const sim::Trace& trace) { return to_rgb(trace.water ? water_background_colour : sky_colour); }
+
+Rgb still_colour(const sim::Shape& shape, const sim::TraceFrame& frame, double fade, Rgb behind) {
 	Rgb base = to_rgb(ball_colour);
 	if (is_clip_body(shape.body)) {
 		base = to_rgb(clip_colour);
@@ -82,7 +84,7 @@ Rgb still_colour(const sim::Shape& shape, const sim::TraceFrame& frame, double f
 		base = to_rgb(body_colours[frame.driver == 0 ? 0 : 1]);
 		if (frame.blend > 0) base = mix(to_rgb(body_colours[0]), to_rgb(body_colours[1]), std::min(frame.blend, 1.0));
 	}
-	return mix(base, to_rgb(sky_colour), fade);
+	return mix(base, behind, fade);
 }
 
 void set_lights() {
@@ -159,6 +161,24 @@ void draw_ground(const Bounds& b, double far_extent) {
 		}
 	glEnd();
 	glDisable(GL_POLYGON_OFFSET_FILL);
+}
+
+// The water's surface, a translucent plane over the whole view, drawn last
+// and writing no depth, so bodies above and below it both show through.
+void draw_water(double surface, const Bounds& b, double far_extent) {
+	double cx = (b.min.x + b.max.x) / 2, cz = (b.min.z + b.max.z) / 2;
+	Rgb w = to_rgb(water_colour);
+	glDisable(GL_LIGHTING);
+	glEnable(GL_BLEND);
+	glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+	glDepthMask(GL_FALSE);
+	glColor4d(w.r, w.g, w.b, water_opacity);
+	glBegin(GL_QUADS);
+	glVertex3d(cx - far_extent, surface, cz - far_extent), glVertex3d(cx - far_extent, surface, cz + far_extent);
+	glVertex3d(cx + far_extent, surface, cz + far_extent), glVertex3d(cx + far_extent, surface, cz - far_extent);
+	glEnd();
+	glDepthMask(GL_TRUE);
+	glDisable(GL_BLEND);
 }
 
 // Flattens world points onto y = 0 along the key light.
@@ -320,7 +340,7 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 	glViewport(x, y, width, height);
 	glScissor(x, y, width, height);
 	glEnable(GL_SCISSOR_TEST);
-	Rgb sky = to_rgb(sky_colour);
+	Rgb sky = background(trace);
 	glClearColor(float(sky.r), float(sky.g), float(sky.b), 1);
 	glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 	glDisable(GL_DITHER);  // keeps flat colours exact
@@ -341,6 +361,17 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 	Mat4 view = look_at(camera.eye, camera.target, {0, 1, 0});
 	glLoadMatrixd(view.data());
 
+	// Under water, everything fades into the water's tint with distance,
+	// a third of the way at the point the camera looks at.
+	if (trace.water) {
+		float tint[4] = {float(sky.r), float(sky.g), float(sky.b), 1};
+		glFogi(GL_FOG_MODE, GL_EXP);
+		glFogfv(GL_FOG_COLOR, tint);
+		glFogf(GL_FOG_DENSITY, float(0.4 / std::max(1e-6, length(camera.eye - camera.target))));
+		glHint(GL_FOG_HINT, GL_NICEST);
+		glEnable(GL_FOG);
+	}
+
 	std::vector<Quad> quads;
 	std::vector<Rgb> colours;
 	std::vector<double> fades;
@@ -349,7 +380,7 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 		const Still& s = stills[k];
 		for (size_t i = 0; i < trace.shapes.size() && i < s.frame->poses.size(); i++) {
 			body_quads(trace.shapes[i], s.frame->poses[i], quads);
-			colours.resize(quads.size(), still_colour(trace.shapes[i], *s.frame, s.fade));
+			colours.resize(quads.size(), still_colour(trace.shapes[i], *s.frame, s.fade, sky));
 			fades.resize(quads.size(), s.fade);
 			still.resize(quads.size(), int(k));
 		}
@@ -360,6 +391,8 @@ void draw_scene(const sim::Trace& trace, const std::vector<Still>& stills, const
 		if (options.shadows) draw_shadows(quads, still, fades);
 	}
 	draw_bodies(quads, still, colours);
+	if (trace.water && std::isfinite(trace.surface)) draw_water(trace.surface, b, far_extent);
+	glDisable(GL_FOG);
 	glDisable(GL_SCISSOR_TEST);
 }
 
