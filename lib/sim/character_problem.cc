@@ -113,6 +113,8 @@ gp::Score CharacterProblem::trace(const gp::Individual& ind, const gp::EvalConte
 		trace->character = spec_.name;
 		trace->dt = world_.step_size;
 		trace->main = spec_.bodies[size_t(spec_.main_body)].name;
+		trace->water = spec_.medium.declared;
+		trace->surface = spec_.medium.surface;
 		trace->generation = ctx.generation;
 		trace->phi = ctx.phi();
 		trace->term_names = spec_.fitness.term_names;

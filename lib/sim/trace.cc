@@ -1,5 +1,7 @@
 #include "sim/trace.hpp"
 
+#include <cmath>
+
 #include "gp/sexpr.hpp"
 
 namespace sim {
@@ -20,6 +22,12 @@ void write_trace(std::string& out, const Trace& t) {
 	append_number(out, t.dt);
 	out += ')';
 	if (!t.main.empty()) out += " (main " + t.main + ')';
+	if (t.water) {
+		out += " (water ";
+		if (std::isinf(t.surface)) out += "infinite";
+		else append_number(out, t.surface);
+		out += ')';
+	}
 	if (t.generation > 0) out += " (generation " + std::to_string(t.generation) + ')';
 	if (t.phi != 0) out += " (phi ", append_number(out, t.phi), out += ')';
 	if (!t.term_names.empty()) {
@@ -69,6 +77,11 @@ Trace read_trace(const std::string& text, const std::string& source) {
 	if (auto* f = s.find("fitness")) t.fitness = gp::number_at(*f, 1, source);
 	if (auto* f = s.find("dt")) t.dt = gp::number_at(*f, 1, source);
 	if (auto* f = s.find("main")) t.main = gp::atom_at(*f, 1, source);
+	if (auto* f = s.find("water")) {
+		t.water = true;
+		if (f->items.size() == 2 && f->items[1].is_atom() && f->items[1].atom == "infinite") t.surface = HUGE_VAL;
+		else t.surface = gp::number_at(*f, 1, source);
+	}
 	if (auto* f = s.find("generation")) t.generation = int(gp::number_at(*f, 1, source));
 	if (auto* f = s.find("phi")) t.phi = gp::number_at(*f, 1, source);
 	if (auto* f = s.find("terms"))
