@@ -24,9 +24,7 @@ int main(int argc, char** argv) {
 		if (cli.has("--samples"))
 			samples = gp::read_records(cli.get("--samples"), *problem, cli.cfg, true);
 		auto pop = gp::init_population(*problem, cli.cfg, cli.has("--samples") ? &samples : nullptr);
-		std::string out;
-		for (const auto& ind : pop) gp::write_individual(out, ind, problem->nodes());
-		gp::write_stdout(out);
+		gp::write_records(pop, *problem);
 		return 0;
 	});
 }

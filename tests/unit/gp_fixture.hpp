@@ -1,10 +1,20 @@
 // Shared by the genetic-library tests: node sets, a problem without a
 // simulation, configs, records as text, data roots and scratch files.
 #pragma once
+#include <cstdint>
+#include <cstring>
+
 #include "gp/config.hpp"
 #include "gp/individual.hpp"
 #include "gp/problem.hpp"
 #include "gp/tree.hpp"
+
+// The bit pattern of a double, for byte-exact number checks.
+inline uint64_t bits(double v) {
+	uint64_t b;
+	std::memcpy(&b, &v, sizeof b);
+	return b;
+}
 
 // The standard node set with inputs x (slot 0) and y (slot 1).
 inline gp::NodeSet standard_xy() {

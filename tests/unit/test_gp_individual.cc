@@ -17,12 +17,6 @@ using namespace gp;
 
 namespace {
 
-uint64_t bits(double v) {
-	uint64_t b;
-	std::memcpy(&b, &v, sizeof b);
-	return b;
-}
-
 NodeSet standard_with_x() {
 	NodeSet s;
 	s.add_standard();

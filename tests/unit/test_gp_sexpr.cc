@@ -14,15 +14,6 @@
 
 using namespace gp;
 
-namespace {
-
-uint64_t bits(double v) {
-	uint64_t b;
-	std::memcpy(&b, &v, sizeof b);
-	return b;
-}
-
-}  // namespace
 
 // ---------------------------------------------------------------------------
 // Reading
