@@ -211,8 +211,13 @@ void read_angle_field(const FileReader& r, const Sexp& f, AngleSpec& a, bool& ha
 		r.numbers(f, g, 2);
 		if (g[0] < 0 || g[1] < 0) throw r.error(f, "(servo KP KD): the gains must be 0 or more");
 		a.servo = true, a.kp = g[0], a.kd = g[1];
+	} else if (h == "motor") {
+		double time;
+		r.numbers(f, &time, 1);
+		if (!(time > 0)) throw r.error(f.items[1], "(motor TIME): the time must be more than 0 seconds");
+		a.motor = true, a.motor_time = time;
 	} else {
-		throw r.error(f, "unknown field '" + h + "': expected axis, limit, torque or servo");
+		throw r.error(f, "unknown field '" + h + "': expected axis, limit, torque, servo or motor");
 	}
 }
 
@@ -259,11 +264,11 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 			if (!axis) throw r.error(f, "(angle ...) needs an (axis X Y Z)");
 			if (!angles.empty() && angles[0].name == a.name) throw r.error(f, "duplicate angle name '" + a.name + "'");
 			angles.push_back(a);
-		} else if (!j.universal && (h == "axis" || h == "limit" || h == "torque" || h == "servo")) {
+		} else if (!j.universal && (h == "axis" || h == "limit" || h == "torque" || h == "servo" || h == "motor")) {
 			read_angle_field(r, f, angles[0], has_axis);
 		} else {
 			throw r.error(f, "unknown field '" + h + "' in (" + s.head() + " ...): expected bodies, anchor, " +
-			                     (j.universal ? "angle" : "axis, limit, torque, servo"));
+			                     (j.universal ? "angle" : "axis, limit, torque, servo, motor"));
 		}
 	}
 	if (!has_bodies) throw r.error(s, "(" + s.head() + " " + j.name + " ...) needs (bodies A B)");
@@ -274,6 +279,10 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 		const double *a = angles[0].dir, *b = angles[1].dir;
 		if (std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) > 1e-6)
 			throw r.error(s, "the two axes of universal joint '" + j.name + "' must be perpendicular");
+	}
+	for (const AngleSpec& a : angles) {
+		if (a.motor && a.servo) throw r.error(s, "joint angle '" + a.name + "' has both a (servo ...) and a (motor ...)");
+		if (a.motor && !std::isfinite(a.torque)) throw r.error(s, "the (motor ...) of joint angle '" + a.name + "' needs a (torque T)");
 	}
 	for (size_t k = 0; k < angles.size(); k++) {
 		for (const AngleSpec& o : c.angles)

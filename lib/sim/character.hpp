@@ -38,6 +38,12 @@ struct AngleSpec {
 	// clamped to `torque` like any other.
 	bool servo = false;
 	double kp = 0, kd = 0;
+	// A motor: the controller gives a target angle and ODE's joint motor,
+	// solved with the other constraints of the step, turns the joint toward
+	// it at the speed that would reach it in motor_time seconds, with no
+	// more than `torque` (which must be finite).
+	bool motor = false;
+	double motor_time = 0;
 };
 
 struct JointSpec {

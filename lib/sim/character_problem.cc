@@ -277,7 +277,13 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 		if (!std::isfinite(t[a])) return false;
 		const AngleSpec& spec = spec_.angles[a];
 		// A servo's output is its target angle: PD control toward it.
-		if (spec.servo) t[a] = spec.kp * (t[a] - world_.angle(int(a))) - spec.kd * world_.angle_rate(int(a));
+		if (spec.servo) {
+			t[a] = spec.kp * (t[a] - world_.angle(int(a))) - spec.kd * world_.angle_rate(int(a));
+		} else if (spec.motor) {
+			// A motor's output is the speed toward its target; ODE holds it to the torque.
+			t[a] = (t[a] - world_.angle(int(a))) / spec.motor_time;
+			continue;
+		}
 		double limit = spec.torque;
 		t[a] = std::min(std::max(t[a], -limit), limit);
 	}

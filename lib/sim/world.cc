@@ -192,6 +192,9 @@ void World::restore_collision_order() {
 void World::reset(const Start& start) {
 	dJointGroupEmpty(contacts_);
 	restore_collision_order();
+	// Motors off until the first step drives them.
+	for (const AngleSpec& a : spec_.angles)
+		if (a.motor && size_t(a.joint) < joints_.size()) set_motor(a.joint, a.axis, 0, 0);
 	for (size_t i = 0; i < bodies_.size(); i++) {
 		const BodySpec& b = spec_.bodies[i];
 		dBodyID body = bodies_[i];
@@ -365,8 +368,35 @@ void World::add_torques(const double* torques) {
 	for (size_t k = 0; k < spec_.joints.size(); k++) {
 		const JointSpec& j = spec_.joints[k];
 		const double* t = torques + j.first_angle;
-		if (j.universal) dJointAddUniversalTorques(joints_[k], t[0], t[1]);
-		else dJointAddHingeTorque(joints_[k], t[0]);
+		const AngleSpec* a = &spec_.angles[size_t(j.first_angle)];
+		if (j.universal) {
+			if (a[0].motor) set_motor(int(k), 0, t[0], a[0].torque);
+			if (a[1].motor) set_motor(int(k), 1, t[1], a[1].torque);
+			if (!a[0].motor || !a[1].motor)
+				dJointAddUniversalTorques(joints_[k], a[0].motor ? 0 : t[0], a[1].motor ? 0 : t[1]);
+		} else if (a[0].motor) {
+			set_motor(int(k), 0, t[0], a[0].torque);
+		} else {
+			dJointAddHingeTorque(joints_[k], t[0]);
+		}
+	}
+}
+
+void World::set_motor(int joint, int axis, double speed, double torque) {
+	dJointID j = joints_[size_t(joint)];
+	const JointSpec& js = spec_.joints[size_t(joint)];
+	// ODE swaps the bodies of a joint attached to the world first, and its
+	// motor then turns the other way to the angle it reports.
+	if (js.body1 < 0) speed = -speed;
+	if (!js.universal) {
+		dJointSetHingeParam(j, dParamVel, speed);
+		dJointSetHingeParam(j, dParamFMax, torque);
+	} else if (axis == 0) {
+		dJointSetUniversalParam(j, dParamVel, speed);
+		dJointSetUniversalParam(j, dParamFMax, torque);
+	} else {
+		dJointSetUniversalParam(j, dParamVel2, speed);
+		dJointSetUniversalParam(j, dParamFMax2, torque);
 	}
 }
 

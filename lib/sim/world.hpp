@@ -56,8 +56,12 @@ public:
 	double angle(int angle_index) const;
 	// How fast it turns, in radians per second.
 	double angle_rate(int angle_index) const;
-	// Adds one torque per degree of freedom (in CharacterSpec::angles order).
+	// Adds one torque per degree of freedom (in CharacterSpec::angles order);
+	// for an angle with a (motor ...), its value is the motor's speed.
 	void add_torques(const double* torques);
+	// Drives one axis of a joint with its motor at `speed` (radians per
+	// second), with at most `torque`; a torque of 0 leaves the joint free.
+	void set_motor(int joint, int axis, double speed, double torque);
 	void add_force(int body, const double* force);
 	// Whether the body touched the ground in the last step.
 	// Every body's ground contact is noted; the contact sensor offers only

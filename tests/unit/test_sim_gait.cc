@@ -11,6 +11,7 @@
 #include "gp/program.hpp"
 #include "sim/gait.hpp"
 #include "sim/character_problem.hpp"
+#include "gp_fixture.hpp"
 #include "sim_fixture.hpp"
 
 namespace {
@@ -156,6 +157,133 @@ TEST(SimServo, TorqueStaysWithinTheJointsLimit) {
 TEST(SimServo, BadGainsAreErrors) {
 	for (const char* bad : {"(servo -1 2)", "(servo 1)", "(servo 1 2 3)", "(servo a 2)"})
 		EXPECT_THROW(load_text(pendulum(bad)), gp::InputError) << bad;
+}
+
+// ---------------------------------------------------------------------------
+// Motor joints: ODE's joint motor, solved with the step's constraints
+
+namespace {
+
+const char* kArm = R"((character (name arm)
+  (box arm (size 0.2 2 0.2) (position 0 5 0))
+  (hinge swing (bodies world arm) (anchor 0 6 0) (axis 0 0 1) (limit -90 90) FIELDS)
+  (controllers per-joint)
+  (fitness (goal end (y arm)) (failure -100)))
+)";
+
+std::string arm(const std::string& fields) {
+	std::string t = kArm;
+	t.replace(t.find("FIELDS"), 6, fields);
+	return t;
+}
+
+struct Track {
+	std::vector<double> angle, output;
+};
+
+Track follow(const sim::CharacterProblem& p, const std::string& tree) {
+	Track t;
+	sim::CharacterEvaluator e(p);
+	sim::StepObserver watch = [&](const sim::StepView& v) {
+		t.angle.push_back(v.world.angle(0));
+		t.output.push_back(v.torques[0]);
+	};
+	e.run(with_trees(p, {}, tree), context(), nullptr, &watch);
+	return t;
+}
+
+}  // namespace
+
+TEST(SimMotor, ReachesItsTargetAndHoldsItWhereAServoSags) {
+	std::string reversed = arm("(torque 40) (motor 0.01)");
+	reversed.replace(reversed.find("(bodies world arm)"), 18, "(bodies arm world)");
+	// Either way round: ODE turns a joint fixed to the world first the other way.
+	for (const std::string& text : {arm("(torque 40) (motor 0.01)"), reversed}) {
+		auto p = load_text(text);
+		ASSERT_TRUE(p->character().angles[0].motor);
+		EXPECT_FALSE(p->character().angles[0].servo);
+		for (double target : {0.5, -0.3}) {
+			Track t = follow(*p, gp::format_number(target));
+			ASSERT_FALSE(t.angle.empty());
+			EXPECT_NEAR(t.angle.back(), target, 1e-4) << target;
+			// Its output is the speed asked of the motor, about 0 once there.
+			EXPECT_LT(std::fabs(t.output.back()), 0.01) << target;
+		}
+	}
+	// A PD servo of the same torque holds the arm off its target by its weight.
+	auto servo = load_text(arm("(torque 40) (servo 20 2)"));
+	Track s = follow(*servo, "0.5");
+	EXPECT_GT(std::fabs(s.angle.back() - 0.5), 0.01);
+}
+
+TEST(SimMotor, FollowsAMovingTargetWithinAStep) {
+	// The target moves 0.002 radians a step; motor time one step reaches
+	// each step's target by the end of that step.
+	auto p = load_text(arm("(torque 40) (motor 0.01)"));
+	Track t = follow(*p, "(* 0.002 time)");
+	ASSERT_GT(t.angle.size(), 200u);
+	double worst = 0;
+	for (size_t k = 10; k < 200; k++) worst = std::max(worst, std::fabs(t.angle[k] - 0.002 * double(k + 1)));
+	EXPECT_LT(worst, 1e-4);
+	// A longer motor time closes only part of the gap each step.
+	auto slow = load_text(arm("(torque 40) (motor 0.1)"));
+	Track u = follow(*slow, "(* 0.002 time)");
+	EXPECT_GT(std::fabs(u.angle[150] - 0.002 * 151), 0.01);
+}
+
+TEST(SimMotor, NeverExceedsItsTorque) {
+	// The arm weighs 0.08 with its centre 1 from the hinge: holding it at
+	// 60 degrees takes 0.68; a motor of 0.2 cannot, one of 2 can.
+	auto weak = load_text(arm("(torque 0.2) (motor 0.01)"));
+	Track w = follow(*weak, "1.0471975511965976");
+	EXPECT_LT(w.angle.back(), 0.5);
+	auto strong = load_text(arm("(torque 2) (motor 0.01)"));
+	Track s = follow(*strong, "1.0471975511965976");
+	EXPECT_NEAR(s.angle.back(), 1.0471975511965976, 1e-3);
+}
+
+TEST(SimMotor, ScoresRepeatBitForBitInAReusedWorld) {
+	auto p = load_text(arm("(torque 5) (motor 0.02)"));
+	sim::CharacterEvaluator e(*p);
+	gp::Individual ind = with_trees(*p, {}, "(- 0.7 (* 0.004 time))");
+	gp::Score a = e.evaluate(ind, context());
+	gp::Score other = e.evaluate(with_trees(*p, {}, "-1.2"), context());
+	gp::Score b = e.evaluate(ind, context());
+	EXPECT_EQ(bits(a.fitness), bits(b.fitness));
+	EXPECT_NE(bits(a.fitness), bits(other.fitness));
+	sim::CharacterEvaluator fresh(*p);
+	EXPECT_EQ(bits(fresh.evaluate(ind, context()).fitness), bits(a.fitness));
+}
+
+TEST(SimMotor, UniversalJointsTakeAMotorPerAngle) {
+	// A motor on one angle of a universal joint, a servo on the other.
+	auto p = load_text(R"((character (name u)
+  (box arm (size 0.2 2 0.2) (position 0 5 0))
+  (universal swing (bodies arm world) (anchor 0 6 0)
+    (angle x (axis 1 0 0) (limit -60 60) (torque 40) (motor 0.01))
+    (angle z (axis 0 0 1) (limit -60 60) (torque 40) (servo 200 20)))
+  (controllers per-joint)
+  (fitness (goal end (y arm)) (failure -100))))");
+	sim::CharacterEvaluator e(*p);
+	double x = 0, z = 0;
+	sim::StepObserver watch = [&](const sim::StepView& v) { x = v.world.angle(0), z = v.world.angle(1); };
+	e.run(with_trees(*p, {{"swing.x", "0.4"}, {"swing.z", "-0.2"}}), context(), nullptr, &watch);
+	EXPECT_NEAR(x, 0.4, 1e-4);
+	EXPECT_NEAR(z, -0.2, 0.06);  // the servo sags by the arm's weight
+}
+
+TEST(SimMotor, BadMotorsAreErrors) {
+	for (const char* bad : {"(torque 40) (motor 0)", "(torque 40) (motor -0.01)", "(torque 40) (motor)",
+	                        "(torque 40) (motor 0.01 2)", "(torque 40) (motor a)", "(motor 0.01)",
+	                        "(torque 40) (motor 0.01) (servo 200 20)"})
+		EXPECT_THROW(load_text(arm(bad)), gp::InputError) << bad;
+	try {
+		load_text(arm("(motor 0.01)"));
+		ADD_FAILURE() << "a motor without a torque loaded";
+	} catch (const gp::InputError& e) {
+		EXPECT_EQ(std::to_string(e.line) + ":" + std::to_string(e.col) + ": " + e.what(),
+		          "3:3: the (motor ...) of joint angle 'swing' needs a (torque T)");
+	}
 }
 
 // ---------------------------------------------------------------------------
