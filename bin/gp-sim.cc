@@ -8,14 +8,18 @@
 #include "gp/score.hpp"
 #include "gp/sexpr.hpp"
 #include "problems/load.hpp"
+#include "sim/bvh.hpp"
+#include "sim/clip_record.hpp"
 #include "sim/gait.hpp"
 #include "sim/trace.hpp"
 
 static const char usage[] =
-    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--gait [--gait-height H]] [--KEY=VALUE ...] [FILE|-]\n"
+    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--bvh FILE] [--gait [--gait-height H]] [--KEY=VALUE ...] [FILE|-]\n"
     "Scores every record and writes it back with (fitness X), (terms ...) and\n"
     "(steps N), with (failed 1) when it broke a hard constraint.\n"
     "  --trace FILE    write the first record's motion, a frame a step, to FILE\n"
+    "  --bvh FILE      write the first record's motion in its first test as a BVH\n"
+    "                  clip of the character's (mocap ...) hierarchy, a frame a step\n"
     "  --gait          replay each record instead and write a table of its measured\n"
     "                  gait: upright, rear-foot travel, drift, steps of each foot\n"
     "  --gait-height H the main body's lowest upright height (default 3/4 of its start)\n";
@@ -42,7 +46,7 @@ static int gait_table(const gp::Cli& cli, const gp::Problem& problem, const std:
 }
 
 int main(int argc, char** argv) {
-	return gp::run_tool("gp-sim", usage, {{"--trace", true}, {"--gait", false}, {"--gait-height", true}}, argc, argv, [](gp::Cli& cli) {
+	return gp::run_tool("gp-sim", usage, {{"--trace", true}, {"--bvh", true}, {"--gait", false}, {"--gait-height", true}}, argc, argv, [](gp::Cli& cli) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
@@ -71,6 +75,19 @@ int main(int argc, char** argv) {
 				gp::write_file(path, text);
 			} catch (const std::runtime_error&) {
 				throw std::runtime_error("cannot write trace " + path);
+			}
+		}
+		if (cli.has("--bvh") && !pop.empty()) {
+			auto* character = dynamic_cast<const sim::CharacterProblem*>(problem.get());
+			if (!character || !character->character().mocap.declared)
+				throw std::runtime_error("--bvh needs a character with a (mocap ...) clip");
+			if (cli.generation == 0) ctx.generation = pop[0].gen;
+			std::string text = sim::write_bvh(sim::record_clip(*character, pop[0], ctx));
+			std::string path = cli.get("--bvh");
+			try {
+				gp::write_file(path, text);
+			} catch (const std::runtime_error&) {
+				throw std::runtime_error("cannot write clip " + path);
 			}
 		}
 		gp::write_records(pop, *problem);

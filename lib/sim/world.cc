@@ -157,6 +157,9 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 			if (std::isfinite(a.lo)) dJointSetUniversalParam(joint, dParamLoStop, a.lo);
 			if (std::isfinite(a2.hi)) dJointSetUniversalParam(joint, dParamHiStop2, a2.hi);
 			if (std::isfinite(a2.lo)) dJointSetUniversalParam(joint, dParamLoStop2, a2.lo);
+			// A motor at a stop: ODE's fudge factor (1 by default) makes it jump off.
+			if (a.motor) dJointSetUniversalParam(joint, dParamFudgeFactor, 0);
+			if (a2.motor) dJointSetUniversalParam(joint, dParamFudgeFactor2, 0);
 		} else {
 			joint = dJointCreateHinge(world_, nullptr);
 			dJointAttach(joint, b1, b2);
@@ -164,6 +167,7 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 			dJointSetHingeAxis(joint, a.dir[0], a.dir[1], a.dir[2]);
 			if (std::isfinite(a.hi)) dJointSetHingeParam(joint, dParamHiStop, a.hi);
 			if (std::isfinite(a.lo)) dJointSetHingeParam(joint, dParamLoStop, a.lo);
+			if (a.motor) dJointSetHingeParam(joint, dParamFudgeFactor, 0);
 		}
 		joints_.push_back(joint);
 	}

@@ -54,19 +54,35 @@ sed '/(mocap/,/(show 3 0 0))/d' "$T/c.sx" >"$T/m4.sx"
 fails_with 1 "^gp-sim: $T/m4.sx:[0-9]*:[0-9]*: (clip-error ...) needs the character's (mocap ...)" \
 	"(clip-error) without a clip is refused" "$B/gp-sim" -c "$cfg" --character="$T/m4.sx" "$T/still.sx"
 
-# The clip's own angles through the servos, against standing still, over
+# The clip's own angles through the motors, against standing still, over
 # the config's 300 steps (3 s): the goal term is minus the mean joint-angle
-# error in degrees (0 is the best).
+# error in degrees (0 is the best).  The body lasts the 300 steps; what is
+# left is its balance (the hips' torque), not the motors: held in the air
+# they follow the clip within hundredths of a degree (test_sim_clip_record).
 play='(ind (id g1.i1) (gen 1) (ctl (hip.l.x (clip hip.l.x)) (hip.l.z (clip hip.l.z)) (knee.l (clip knee.l)) (ankle.l (clip ankle.l))))'
 printf '%s\n%s\n' "$play" "$one" >"$T/two.sx"
 "$B/gp-sim" -c "$cfg" -g 20 "$T/two.sx" >"$T/two-scored.sx"
 angles() { sed -n "${1}s/.*(terms (angles \([^)]*\)).*/\1/p" "$2" | awk '{ printf "%.2f\n", -$1 }'; }
 p=$(angles 1 "$T/two-scored.sx") s=$(angles 2 "$T/two-scored.sx")
-echo "# clip played through the servos: mean joint-angle error $p degrees; standing still $s"
-check "the clip played back follows it within 4.5 degrees on the mean" awk -v p="$p" 'BEGIN { exit !(p > 0 && p < 4.5) }'
-check "and within 65 % of standing still's error" awk -v p="$p" -v s="$s" 'BEGIN { exit !(p < 0.65 * s) }'
+echo "# clip played through the motors: mean joint-angle error $p degrees; standing still $s"
+check "the clip played back follows it within 2.5 degrees on the mean" awk -v p="$p" 'BEGIN { exit !(p > 0 && p < 2.5) }'
+check "and within 35 % of standing still's error" awk -v p="$p" -v s="$s" 'BEGIN { exit !(p < 0.35 * s) }'
 "$B/gp-sim" -c "$cfg" -g 20 --Clip=0 "$T/two.sx" >"$T/two-off.sx"
 check "switching the clip node off changes no score" cmp -s "$T/two-scored.sx" "$T/two-off.sx"
+
+# The motion recorded as a clip of the same hierarchy (gp-sim --bvh), and
+# a character that names the recording follows it.
+"$B/gp-sim" -c "$cfg" -g 20 --bvh "$T/own.bvh" "$T/two.sx" >/dev/null
+check "gp-sim --bvh records a frame a step and the start" grep -qx 'Frames: 301' "$T/own.bvh"
+check "at the step size" grep -qx 'Frame Time: 0.01' "$T/own.bvh"
+check "in the clip's hierarchy" test "$(grep -c 'JOINT\|End Site' "$T/own.bvh")" -eq "$(grep -c 'JOINT\|End Site' "$S/mocap/walk.bvh")"
+character "$T/own.bvh"
+"$B/gp-sim" -c "$cfg" -g 20 --character="$T/c.sx" "$T/two.sx" >"$T/own-scored.sx"
+o=$(angles 1 "$T/own-scored.sx")
+echo "# the clip played back, recorded, and that recording played back: $o degrees"
+check "a character naming the recording scores against it" awk -v o="$o" 'BEGIN { exit !(o > 0) }'
+fails_with 1 "^gp-sim: --bvh needs a character with a (mocap ...) clip" "--bvh without a clip is refused" \
+	"$B/gp-sim" -c "$S/configs/biped-walk-servo.cfg" --bvh "$T/none.bvh" "$T/still.sx"
 
 # Deterministic for any -j.
 "$B/gp-init" -c "$cfg" -s 4 --population=12 --maxSteps=150 >"$T/pop.sx"
