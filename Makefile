@@ -87,6 +87,11 @@ tests/fuzz/replay: tests/fuzz/replay.o tests/fuzz/targets.o $(LIBGP)
 
 -include $(LIB_OBJ:.o=.d) $(TOOL_SRC:.cc=.d) $(TEST_SRC:.cc=.d) $(BENCH_SRC:.cc=.d) tests/fuzz/replay.d tests/fuzz/targets.d
 
+# The objects of the tools, tests and benchmarks are kept after linking (make
+# would delete them as intermediate), so a change to the library relinks them
+# without compiling each again.
+.SECONDARY: $(TOOL_SRC:.cc=.o) $(TEST_SRC:.cc=.o) $(BENCH_SRC:.cc=.o)
+
 deps:
 	@missing=""; for p in $(DEBS); do \
 	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
