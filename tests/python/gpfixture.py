@@ -11,6 +11,10 @@ TOP = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))
 BIN = os.path.join(TOP, "bin")
 sys.path.insert(0, os.path.join(TOP, "pipeline"))
 
+# The toolkit's version, as every tool's --version prints it.
+with open(os.path.join(TOP, "VERSION")) as _f:
+    VERSION = _f.read().strip()
+
 BATCH = "motionSynthesis:development:evolution:biped.batch-001"
 
 

@@ -163,7 +163,7 @@ class PlsTests(gpfixture.RootCase):
         self.assertEqual(out, "homejob\n")
 
     def test_version_help_usage(self):
-        self.assertEqual(self.pls("--version")[:2], (0, "pls (gp toolkit) 0.1.0\n"))
+        self.assertEqual(self.pls("--version")[:2], (0, "pls (gp toolkit) %s\n" % gpfixture.VERSION))
         status, out, _ = self.pls("--help")
         self.assertEqual(status, 0)
         self.assertIn("-p", out)

@@ -100,7 +100,7 @@ class PrmTests(gpfixture.RootCase):
         self.assertTrue(self.exists(BATCH + ":run-001:raw:text"))
 
     def test_version(self):
-        self.assertEqual(self.prm("--version")[:2], (0, "prm (gp toolkit) 0.1.0\n"))
+        self.assertEqual(self.prm("--version")[:2], (0, "prm (gp toolkit) %s\n" % gpfixture.VERSION))
 
     def test_whole_batches_are_asked_about(self):
         status, out, err = self.prm(BATCH, stdin="n\n")

@@ -180,7 +180,7 @@ class InstalledLayoutTests(gpfixture.RootCase):
                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                     env=self.env, universal_newlines=True, timeout=30)
             self.assertEqual((result.returncode, result.stdout, result.stderr),
-                             (0, "%s (gp toolkit) 0.1.0\n" % tool, ""))
+                             (0, "%s (gp toolkit) %s\n" % (tool, gpfixture.VERSION), ""))
         # A link to an installed tool works too.
         os.symlink(os.path.join(prefix, "bin", "pls"), os.path.join(self.tmp, "pls"))
         self.make("job")
@@ -203,7 +203,7 @@ class CommonOptionsTests(gpfixture.RootCase):
                 self.assertEqual(result.returncode, 0, tool)
                 self.assertTrue(result.stdout.startswith("usage: " + tool), result.stdout)
             result = run("--version")
-            self.assertEqual((result.returncode, result.stdout), (0, "%s (gp toolkit) 0.1.0\n" % tool))
+            self.assertEqual((result.returncode, result.stdout), (0, "%s (gp toolkit) %s\n" % (tool, gpfixture.VERSION)))
             result = run("--no-such-option")
             self.assertEqual(result.returncode, 2, tool)
             self.assertEqual(result.stdout, "")

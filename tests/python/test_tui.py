@@ -154,7 +154,7 @@ class TuiTests(gpfixture.RootCase):
         status, _, err = self.tool("gp-tui", "ms:dev:evolution:biped.batch-009")
         self.assertEqual(status, 1)
         self.assertIn("no directory matches", err)
-        self.assertEqual(self.tool("gp-tui", "--version")[:2], (0, "gp-tui (gp toolkit) 0.1.0\n"))
+        self.assertEqual(self.tool("gp-tui", "--version")[:2], (0, "gp-tui (gp toolkit) %s\n" % gpfixture.VERSION))
 
 
 class ProgressTests(gpfixture.RootCase):

@@ -9,7 +9,7 @@ L=$S/blends/balancer.sx
 BL=$B/gp-blend
 short=--maxSteps=300
 
-check "--version names the toolkit" sh -c "'$BL' --version | grep -qx 'gp-blend (gp toolkit) 0.1.0'"
+check "--version names the toolkit" sh -c "'$BL' --version | grep -qx 'gp-blend (gp toolkit) $(cat VERSION)'"
 check "--help prints the usage" sh -c "'$BL' --help | grep -q '^usage: gp-blend'"
 fails_with 2 "two files" "one file is bad usage" "$BL" -c "$cfg" "$W"
 fails_with 2 "not a set name" "a set name with a colon is bad usage" "$BL" -c "$cfg" --stable-name a:b "$W" "$L"

@@ -8,7 +8,7 @@ G=$B/ghost-render
 # size FILE: "WxH" of an image, read back through OpenImageIO.
 size() { iinfo "$1" 2>/dev/null | sed -n 's/.* \([0-9]*\) x  *\([0-9]*\),.*/\1x\2/p'; }
 
-check "--version names the toolkit" sh -c "'$G' --version | grep -qx 'ghost-render (gp toolkit) 0.1.0'"
+check "--version names the toolkit" sh -c "'$G' --version | grep -qx 'ghost-render (gp toolkit) $(cat VERSION)'"
 check "--help prints the usage" sh -c "'$G' --help | grep -q '^usage: ghost-render'"
 fails_with 2 "not both" "--every with --spacing is bad usage" "$G" --trace "$F/slide.trace" --every 2 --spacing 1 -o "$T/x.png"
 fails_with 2 "unknown option" "an unknown option is bad usage" "$G" --nope
@@ -31,7 +31,7 @@ check "fewer ghosts, another image" sh -c "! cmp -s '$T/d.png' '$T/c.png'"
 check "--no-labels, another image" sh -c "! cmp -s '$T/a.png' '$T/n.png'"
 check "the image carries the id" sh -c "iinfo -v '$T/a.png' | grep -q 'gp:id: \"g7.i3\"'"
 check "the image carries the fitness" sh -c "iinfo -v '$T/a.png' | grep -q 'gp:fitness: \"3.25\"'"
-check "the image names the software" sh -c "iinfo -v '$T/a.png' | grep -q 'Software: \"ghost-render (gp toolkit) 0.1.0\"'"
+check "the image names the software" sh -c "iinfo -v '$T/a.png' | grep -q 'Software: \"ghost-render (gp toolkit) $(cat VERSION)\"'"
 "$G" --trace "$F/creature.trace" --size 160x90 -o "$T/a.tif"
 check "the extension picks the format" sh -c "iinfo '$T/a.tif' | grep -q tiff"
 "$G" -v --trace "$F/creature.trace" --size 64x36 -o "$T/v.png" 2>"$T/err"
@@ -118,7 +118,7 @@ check "the ground under a falling biped shows its checks" test $? -eq 0
 
 # Plots.
 P=$B/gp-plot
-check "gp-plot --version" sh -c "'$P' --version | grep -qx 'gp-plot (gp toolkit) 0.1.0'"
+check "gp-plot --version" sh -c "'$P' --version | grep -qx 'gp-plot (gp toolkit) $(cat VERSION)'"
 for r in 1 2; do
 	d=$R/job/seq/evolution/creature/batch-002/run-00$r/statistics/text
 	mkdir -p "$d"

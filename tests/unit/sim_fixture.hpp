@@ -71,3 +71,9 @@ inline std::string pendulum(const std::string& joint_extra) {
 	       "  (controllers per-joint)\n"
 	       "  (fitness (goal end (y arm)) (failure -100)))\n";
 }
+
+// One free box (no joints, so a single controller) in a medium.
+inline std::string box_in(double density, const std::string& medium, double y = 5, const std::string& size = "1 1 1") {
+	return "(character (name box) (box b (size " + size + ") (density " + gp::format_number(density) + ") (position 0 " +
+	       gp::format_number(y) + " 0)) (controllers single) " + medium + ")";
+}

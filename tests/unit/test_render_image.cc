@@ -15,7 +15,7 @@ TEST(RenderImage, MetadataReadsBack) {
 	Image img(8, 4, {10, 20, 30});
 	std::string path = (fs::temp_directory_path() / ("render-meta-" + std::to_string(getpid()) + ".png")).string();
 	write_image(path, img, {{"ImageDescription", "ghosted motion"}, {"gp:id", "g3.i17"}, {"gp:fitness", "4.31"},
-	                        {"gp:seed", "7"}, {"Software", "ghost-render (gp toolkit) 0.1.0"}});
+	                        {"gp:seed", "7"}, {"Software", "ghost-render (gp toolkit) " GP_VERSION}});
 	ImageMetadata meta;
 	Image back = read_image(path, &meta);
 	std::remove(path.c_str());
@@ -30,7 +30,7 @@ TEST(RenderImage, MetadataReadsBack) {
 	EXPECT_EQ(value("gp:fitness"), "4.31");
 	EXPECT_EQ(value("gp:seed"), "7");
 	EXPECT_EQ(value("ImageDescription"), "ghosted motion");
-	EXPECT_EQ(value("Software"), "ghost-render (gp toolkit) 0.1.0");
+	EXPECT_EQ(value("Software"), "ghost-render (gp toolkit) " GP_VERSION);
 }
 
 TEST(RenderImage, UnknownExtensionIsAnError) {

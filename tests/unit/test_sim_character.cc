@@ -1,11 +1,12 @@
 // The character file format (lib/sim/character.cc): what it accepts and the
-// errors it gives.
+// errors it gives, (medium ...) among them.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "gp/problem.hpp"
 #include "sim/character_problem.hpp"
+#include "sim_fixture.hpp"
 
 namespace {
 
@@ -145,4 +146,21 @@ TEST(SimFormat, ManPageExampleLoadsAndScores) {
 	gp::Score s = p->make_evaluator()->evaluate(ind, ctx);
 	EXPECT_FALSE(s.failed);
 	EXPECT_GT(s.terms[0], 0.5);  // it swung up
+}
+
+TEST(SimMedium, ErrorsAtTheirPlace) {
+	auto fails = [](const std::string& medium, const std::string& what) {
+		try {
+			load_text(box_in(1, medium));
+			ADD_FAILURE() << medium << " was accepted";
+		} catch (const gp::InputError& e) {
+			EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+		}
+	};
+	fails("(medium (density 0))", "the density of a medium must be above 0");
+	fails("(medium (linear -1))", "a drag coefficient must be from 0 to 1e9");
+	fails("(medium (viscosity 1))", "unknown field 'viscosity' in (medium ...)");
+	fails("(medium (density 1) (density 2))", "duplicate field 'density'");
+	fails("(medium (surface 20000))", "lies outside the world");
+	fails("(medium)\n (medium)", "duplicate field 'medium'");
 }
