@@ -1,5 +1,6 @@
-// Shared by the genetic-library tests: node sets, a problem without a
-// simulation, configs, records as text, data roots and scratch files.
+// Shared by the genetic-library tests: node sets (with ADFs), a problem
+// without a simulation, configs, records as text, data roots and scratch
+// files.
 #pragma once
 #include <cstdint>
 #include <cstring>
@@ -7,6 +8,7 @@
 #include "gp/config.hpp"
 #include "gp/individual.hpp"
 #include "gp/problem.hpp"
+#include "gp/sexpr.hpp"
 #include "gp/tree.hpp"
 
 // The bit pattern of a double, for byte-exact number checks.
@@ -23,6 +25,31 @@ inline gp::NodeSet standard_xy() {
 	s.add_input("Input", "x", "", 0);
 	s.add_input("Input", "y", "", 1);
 	return s;
+}
+
+// standard_xy with `count` ADFs of `arity` arguments, bodies of at most
+// `limit` nodes (gp-nodes(7)).
+inline gp::NodeSet adf_xy(int count = 2, int arity = 2, int limit = 12) {
+	gp::NodeSet s = standard_xy();
+	s.add_adfs(count, arity, limit);
+	return s;
+}
+
+// One record as the stream writes it, and read back from text.
+inline std::string adf_text(const gp::NodeSet& s, const gp::Individual& ind) {
+	std::string out;
+	gp::write_individual(out, ind, s);
+	return out;
+}
+inline gp::Individual adf_record(const gp::NodeSet& s, const std::string& text, int limit = 40) {
+	gp::Reader r(text, "test.sx");
+	return gp::read_individual(r, r.next_token(), s, limit);
+}
+
+inline bool has_op(const gp::Tree& t, gp::Op op) {
+	for (const gp::Node& n : t.nodes)
+		if (n.op == op) return true;
+	return false;
 }
 
 #include <stdlib.h>

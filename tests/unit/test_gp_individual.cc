@@ -1,4 +1,5 @@
-// Stream records (lib/gp/individual.cc): reading, writing and their errors.
+// Stream records (lib/gp/individual.cc): reading, writing and their errors,
+// the (adf ...) field of ADF bodies among them.
 #include <gtest/gtest.h>
 
 #include <cfloat>
@@ -9,6 +10,7 @@
 
 #include "gp_fixture.hpp"
 #include "gp/individual.hpp"
+#include "gp/ops.hpp"
 #include "gp/rng.hpp"
 #include "gp/sexpr.hpp"
 #include "gp/tree.hpp"
@@ -273,3 +275,73 @@ TEST(Numbers, RoundTripThroughARecord) {
 	EXPECT_EQ(written(back, set), text);
 }
 
+// ---------------------------------------------------------------------------
+// ADF bodies: the record's (adf ...) field
+
+namespace {
+
+std::string adf_read_error(const NodeSet& s, const std::string& text) {
+	try {
+		adf_record(s, text);
+	} catch (const InputError& e) {
+		return e.what();
+	}
+	return "";
+}
+
+}  // namespace
+
+TEST(Adf, RandomIndividualsRoundTripByteForByte) {
+	NodeSet s = adf_xy();
+	for (uint64_t seed = 0; seed < 50; seed++) {
+		gp::Rng rng(seed);
+		Individual ind = gp::random_individual(s, {"f", "g"}, rng, 30, seed % 2);
+		ind.id = gp::make_id(1, long(seed));
+		ASSERT_EQ(ind.adfs.size(), 2u);
+		for (const gp::Controller& a : ind.adfs) {
+			EXPECT_LE(a.tree.size(), 12u);
+			EXPECT_FALSE(has_op(a.tree, Op::Call));  // no ADF calls another
+		}
+		for (const gp::Controller& c : ind.controllers) EXPECT_FALSE(has_op(c.tree, Op::Arg));
+		std::string text = adf_text(s, ind);
+		EXPECT_NE(text.find(" (adf (adf0 "), std::string::npos) << text;
+		Individual back = adf_record(s, text);
+		EXPECT_EQ(adf_text(s, back), text);
+		ASSERT_EQ(back.adfs.size(), 2u);
+		EXPECT_TRUE(back.adfs[1].tree == ind.adfs[1].tree);
+	}
+}
+
+TEST(Adf, RecordsWithoutAdfsAreUnchanged) {
+	NodeSet s = standard_xy();
+	gp::Rng rng(3);
+	Individual ind = gp::random_individual(s, {"f"}, rng, 20, false);
+	ind.id = "g1.i0";
+	EXPECT_TRUE(ind.adfs.empty());
+	EXPECT_EQ(adf_text(s, ind).find("(adf"), std::string::npos);
+}
+
+TEST(Adf, ReadErrorsNameThePlace) {
+	NodeSet s = adf_xy(2, 2, 5);
+	EXPECT_NE(adf_read_error(s, "(ind (id a) (ctl (f (adf0 x y))))").find("has no (adf ...)"), std::string::npos);
+	EXPECT_NE(adf_read_error(s, "(ind (id a) (adf (adf0 a0)) (ctl (f x)))").find("has 1 of this config's 2 ADFs"),
+	          std::string::npos);
+	EXPECT_NE(adf_read_error(s, "(ind (id a) (adf (adf1 a0) (adf0 a1)) (ctl (f x)))").find("expected ADF 'adf0'"),
+	          std::string::npos);
+	EXPECT_NE(adf_read_error(s, "(ind (id a) (adf (adf0 a0) (adf1 a1) (adf2 x)) (ctl (f x)))").find("not one of"),
+	          std::string::npos);
+	EXPECT_NE(adf_read_error(s, "(ind (id a) (adf (adf0 (+ a0 (+ a1 (+ x y)))) (adf1 a1)) (ctl (f x)))")
+	              .find("over adfNodeLimit 5"),
+	          std::string::npos);
+	// An argument is a terminal of the bodies only; an ADF a node of the controllers only.
+	EXPECT_NE(adf_read_error(s, "(ind (id a) (adf (adf0 a0) (adf1 a1)) (ctl (f a0)))").find("unknown node 'a0'"),
+	          std::string::npos);
+	EXPECT_NE(adf_read_error(s, "(ind (id a) (adf (adf0 (adf1 x y)) (adf1 a1)) (ctl (f x)))").find("unknown node"),
+	          std::string::npos);
+	EXPECT_EQ(adf_read_error(s, "(ind (id a) (adf (adf0 a0) (adf1 a1)) (ctl (f x)))"), "") << "a good record reads";
+	// Where the config has no ADFs the field passes through as any unknown one.
+	NodeSet plain = standard_xy();
+	Individual p = adf_record(plain, "(ind (id a) (adf (adf0 a0)) (ctl (f x)))");
+	EXPECT_TRUE(p.adfs.empty());
+	EXPECT_EQ(p.extra.size(), 1u);
+}

@@ -1,6 +1,8 @@
-// Node kinds defined as data: reading definitions and their errors, storing
-// and breeding defined nodes by name, and evaluating them (expanded,
-// compiled, over points) exactly as their bodies written out by hand.
+// Node kinds defined as data (lib/gp/nodes.cc): reading definitions and
+// their errors, storing and breeding defined nodes by name, and evaluating
+// them (expanded, compiled, over points) exactly as their bodies written out
+// by hand; ADFs (gp-nodes(7)): their kinds, the bodies' scope, and calls
+// expanded into each individual's own bodies.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +19,7 @@
 
 namespace {
 
+using gp::Individual;
 using gp::InputError;
 using gp::NodeSet;
 using gp::Op;
@@ -362,4 +365,47 @@ TEST(DefinedNodes, InsideTheCharacterFile) {
 		EXPECT_EQ(e.line, 2);
 		EXPECT_NE(std::string(e.what()).find("unknown node 'b'"), std::string::npos) << e.what();
 	}
+}
+
+// ---------------------------------------------------------------------------
+// ADFs
+
+TEST(Adf, KindsAndScope) {
+	NodeSet s = adf_xy(2, 3, 12);
+	EXPECT_EQ(s.adf_count(), 2);
+	EXPECT_EQ(s.adf_limit(), 12);
+	const gp::NodeKind* k = s.find("adf1");
+	ASSERT_NE(k, nullptr);
+	EXPECT_EQ(k->arity, 3);
+	// The bodies' scope has the arguments and no ADF.
+	EXPECT_NE(s.adf_scope().find("a2"), nullptr);
+	EXPECT_EQ(s.adf_scope().find("adf0"), nullptr);
+	EXPECT_EQ(s.find("a0"), nullptr);
+	// Without ADFs the set is as it was.
+	NodeSet plain = standard_xy();
+	plain.add_adfs(0, 2, 12);
+	EXPECT_EQ(plain.adf_count(), 0);
+	EXPECT_EQ(plain.kinds().size(), standard_xy().kinds().size());
+}
+
+TEST(Adf, EvaluatedAsTheBodyWrittenOutByHand) {
+	NodeSet s = adf_xy(2, 2, 12);
+	Individual ind = adf_record(s, "(ind (id a) (adf (adf0 (* a0 (+ a1 a1))) (adf1 (- a1 a0))) (ctl (f (adf0 x (adf1 y x)))))");
+	Tree expanded = s.expand(ind.controllers[0].tree, ind.adf_trees());
+	EXPECT_FALSE(has_op(expanded, Op::Call));
+	Tree by_hand = parse(s, "(* x (+ (- x y) (- x y)))");
+	gp::Program pe = gp::compile(expanded), ph = gp::compile(by_hand);
+	for (double x : {-2.0, 0.5, 3.0})
+		for (double y : {-1.0, 0.0, 4.0}) {
+			double in[2] = {x, y};
+			EXPECT_EQ(gp::evaluate(expanded, in, nullptr), gp::evaluate(by_hand, in, nullptr));
+			EXPECT_EQ(gp::run(pe, in, nullptr), gp::run(ph, in, nullptr));
+			EXPECT_EQ(gp::evaluate(expanded, in, nullptr), x * ((x - y) + (x - y)));
+		}
+	// The same controller with another individual's bodies computes another function.
+	Individual other = adf_record(s, "(ind (id b) (adf (adf0 (+ a0 a1)) (adf1 a0)) (ctl (f (adf0 x (adf1 y x)))))");
+	double in[2] = {2, 5};
+	EXPECT_EQ(gp::evaluate(s.expand(other.controllers[0].tree, other.adf_trees()), in, nullptr), 7);
+	// With no bodies given there is no value.
+	EXPECT_TRUE(std::isnan(gp::evaluate(s.expand(ind.controllers[0].tree), in, nullptr)));
 }

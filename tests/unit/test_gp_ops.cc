@@ -1,5 +1,6 @@
-// Tree generation (grow, full, the ramp) and the genetic operators:
-// crossover and the four mutations of the thesis, all within a node limit.
+// Tree generation (grow, full, the ramp) and the genetic operators
+// (lib/gp/ops.cc): crossover and the four mutations of the thesis, all within
+// a node limit; with ADFs, one branch bred at a time and no ADF split.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -565,4 +566,82 @@ TEST(RandomIndividual, OneTreePerControllerInOrder) {
 	Individual f = random_individual(set, {"knee.l", "hip.l.x"}, rng, 40, true);
 	EXPECT_EQ(f.op, "init-full");
 	for (const Controller& c : f.controllers) EXPECT_EQ(c.tree.size(), 40u);
+}
+
+// ---------------------------------------------------------------------------
+// ADFs
+
+TEST(Adf, BreedingKeepsThemWhole) {
+	NodeSet s = adf_xy(2, 2, 12);
+	int crossed_adf = 0, crossed_ctl = 0, mutated_adf = 0;
+	for (uint64_t seed = 0; seed < 400; seed++) {
+		gp::Rng rng(seed);
+		// adf0 bodies read only x, adf1 only y: a body that crosses with
+		// the other ADF would show the other input.
+		auto make = [&](const char* id, const char* ctl) {
+			Individual i = adf_record(s, std::string("(ind (id ") + id + ") (adf (adf0 (+ x (* a0 x))) (adf1 (- y (* a1 y)))) " + ctl + ")");
+			for (int k = 0; k < 2; k++) {
+				gp::Mutation m;
+				gp::mutate_any(i.adfs[size_t(k)].tree, s.adf_scope(), rng, s.adf_limit(), &m);
+			}
+			// Keep each ADF's input apart.
+			for (gp::Node& n : i.adfs[0].tree.nodes)
+				if (n.op == Op::Input) n.index = 0;
+			for (gp::Node& n : i.adfs[1].tree.nodes)
+				if (n.op == Op::Input) n.index = 1;
+			return i;
+		};
+		Individual a = make("a", "(ctl (f (adf0 x y)) (g (adf1 y x)))");
+		Individual b = make("b", "(ctl (f (sin (adf1 (* x y) (cos y)))) (g (- (adf0 x x) (adf1 (+ y y) y))))");
+		Individual a0 = a, b0 = b;
+		if (seed % 2 == 0) {
+			if (!gp::crossover_individuals(a, b, rng, 30, s)) continue;
+		} else {
+			std::string op;
+			if (!gp::mutate_individual(a, s, rng, 30, &op)) continue;
+		}
+		for (const Individual* ind : {&a, &b}) {
+			ASSERT_EQ(ind->adfs.size(), 2u);
+			EXPECT_EQ(ind->adfs[0].name, "adf0");
+			for (int k = 0; k < 2; k++) {
+				const Tree& t = ind->adfs[size_t(k)].tree;
+				EXPECT_LE(t.size(), 12u);
+				EXPECT_FALSE(has_op(t, Op::Call));
+				if (seed % 2 == 0)
+					for (const gp::Node& n : t.nodes)
+						if (n.op == Op::Input) {
+							EXPECT_EQ(n.index, k) << "adf" << k << " crossed with another ADF";
+						}
+			}
+			for (const gp::Controller& c : ind->controllers) {
+				EXPECT_FALSE(has_op(c.tree, Op::Arg));
+				EXPECT_LE(c.tree.size(), 30u);
+			}
+			// Whatever changed, the record reads back as it is written.
+			Individual copy = *ind;
+			copy.id = "c";
+			EXPECT_EQ(adf_text(s, adf_record(s, adf_text(s, copy))), adf_text(s, copy));
+		}
+		bool adf_changed = !(a.adfs[0].tree == a0.adfs[0].tree) || !(a.adfs[1].tree == a0.adfs[1].tree);
+		bool ctl_changed = !(a.controllers[0].tree == a0.controllers[0].tree) ||
+		                   !(a.controllers[1].tree == a0.controllers[1].tree);
+		EXPECT_FALSE(adf_changed && ctl_changed) << "one branch per operation";
+		if (seed % 2 == 0) {
+			crossed_adf += adf_changed;
+			crossed_ctl += ctl_changed;
+		} else {
+			mutated_adf += adf_changed;
+		}
+	}
+	EXPECT_GT(crossed_adf, 50);
+	EXPECT_GT(crossed_ctl, 50);
+	EXPECT_GT(mutated_adf, 30);
+}
+
+TEST(Adf, DeterministicDraws) {
+	NodeSet s = adf_xy();
+	gp::Rng r1(11), r2(11);
+	Individual a = gp::random_individual(s, {"f"}, r1, 25, true);
+	Individual b = gp::random_individual(s, {"f"}, r2, 25, true);
+	EXPECT_EQ(adf_text(s, a), adf_text(s, b));
 }
