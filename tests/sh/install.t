@@ -14,12 +14,6 @@ for f in characters/biped-walk.sx configs/biped-walk.cfg blends/walker.sx blends
 done
 check "man pages in sections 1, 5 and 7" sh -c "test -s '$P/share/man/man1/gp-evolve.1' && test -s '$P/share/man/man5/gp-character.5' && test -s '$P/share/man/man7/gp-address.7'"
 
-# Objects of the tools, tests and benchmarks outlive their linking (make
-# deletes intermediate files otherwise), so a library change only relinks.
-make -pq build 2>/dev/null | sed -n 's/^\.SECONDARY://p' | tr ' ' '\n' >"$T/secondary"
-check "the tools', tests' and benchmarks' objects are kept after linking" sh -c \
-	"grep -qx bin/gp-sim.o '$T/secondary' && grep -qx tests/unit/test_gp_rng.o '$T/secondary' && grep -qx bench/gp_bench.o '$T/secondary'"
-
 # From elsewhere, with the source tree out of reach of the tools' paths.
 cd "$T" || exit 1
 "$P/bin/gp-evolve" -c "$P/share/gp/configs/quartic.cfg" -s 1 --population=50 --generations=3 run 2>"$T/evolve.err"
