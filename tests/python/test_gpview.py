@@ -99,6 +99,18 @@ class ViewCase(unittest.TestCase):
     def get(self, path, **query):
         return self.request("GET", path + ("?" + urllib.parse.urlencode(query) if query else ""))
 
+    def evolve_from(self, samples, name):
+        """One generation of the batch's own config seeded from SAMPLES, as
+        gp-evolve --samples takes an export; the run's directory."""
+        run = os.path.join(self.tmp, name)
+        cfg = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/config/text/run.cfg")
+        r = subprocess.run([os.path.join(BIN, "gp-evolve"), "-c", cfg, "--samples", samples,
+                            "--population=6", "--generations=1", run], env=self.env,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
+                           timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return run
+
     def export(self, picks):
         return self.request("POST", "/api/export", json.dumps({"picks": picks}),
                             {"Content-Type": "application/json"})
@@ -260,13 +272,7 @@ class TestExport(ViewCase):
         status, text = self.export(self.picks(1))
         self.assertEqual(json.loads(text)["file"], "samples-003.sx")
         # gp-evolve takes it as it is.
-        run = os.path.join(self.tmp, "seeded")
-        cfg = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/config/text/run.cfg")
-        r = subprocess.run([os.path.join(BIN, "gp-evolve"), "-c", cfg, "--samples", samples,
-                            "--population=6", "--generations=1", run], env=self.env,
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
-                           timeout=120)
-        self.assertEqual(r.returncode, 0, r.stderr)
+        run = self.evolve_from(samples, "seeded")
         with open(os.path.join(run, "raw", "text", "samples.sx")) as f:
             self.assertEqual(len(f.readlines()), 3)
 
@@ -357,13 +363,7 @@ class TestBrowser(ViewCase):
         self.assertEqual(len(records), 2)
         for ident in ids:
             self.assertTrue(any("(id %s)" % ident in r for r in records), ident)
-        run = os.path.join(self.tmp, "seeded-from-the-page")
-        cfg = os.path.join(self.root, "lab/dev/evolution/creature/batch-001/data/config/text/run.cfg")
-        r = subprocess.run([os.path.join(BIN, "gp-evolve"), "-c", cfg, "--samples", samples,
-                            "--population=6", "--generations=1", run], env=self.env,
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
-                           timeout=120)
-        self.assertEqual(r.returncode, 0, r.stderr)
+        self.evolve_from(samples, "seeded-from-the-page")
 
     def test_export_bad_address(self):
         r = subprocess.run([sys.executable, os.path.join(BIN, "gp-view"), "--export",
