@@ -30,6 +30,9 @@ fails_with 2 "for a file of records give -g" "--generation needs a run" "$G" --g
 bg=$(sed -n '1s/.*(gen \([0-9]*\)).*/\1/p' "$run/syntax/text/best.sx")
 check "--grid draws the generation best.sx came from" test -f "$vis/grid-gen-$(printf %03d "$bg").png"
 check "--grid replays without a warning" test ! -s "$T/err4"
+# What tells best.sx from the last generation's best in the checks above:
+# this run's best ever is from before its last generation.
+check "(the best ever is from generation $bg, before the last, 3)" test "${bg:-3}" -lt 3
 
 # A record whose fitness does not replay: exit 1, unless --force.
 cp "$run/syntax/text/best.sx" "$T/best.orig"
