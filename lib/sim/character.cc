@@ -12,6 +12,7 @@ using gp::InputError;
 using gp::Sexp;
 
 static const double kInf = std::numeric_limits<double>::infinity();
+static const double kMiddleLimit = 85 * 3.14159265358979323846 / 180;
 static const double kPi = 3.14159265358979323846;
 static const size_t kMaxFitnessDepth = 1000;
 
@@ -231,6 +232,10 @@ AngleSpec fresh_angle(const std::string& name) {
 void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 	JointSpec j;
 	j.universal = s.head() == "universal";
+	j.ball = s.head() == "ball";
+	// Universal and ball joints give their angles in (angle ...) forms.
+	const bool multi = j.universal || j.ball;
+	const size_t wanted = j.ball ? 3 : 2;
 	j.name = gp::atom_at(s, 1, r.source, "a joint name");
 	for (const JointSpec& o : c.joints)
 		if (o.name == j.name) throw r.error(s.items[1], "duplicate joint name '" + j.name + "'");
@@ -238,7 +243,7 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 	std::vector<std::string> seen;
 	std::vector<AngleSpec> angles;
 	bool has_bodies = false, has_anchor = false, has_axis = false;
-	if (!j.universal) angles.push_back(fresh_angle(j.name));
+	if (!multi) angles.push_back(fresh_angle(j.name));
 	for (size_t i = 2; i < s.items.size(); i++) {
 		const Sexp& f = s.items[i];
 		const std::string& h = f.head();
@@ -252,8 +257,9 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 		} else if (h == "anchor") {
 			r.place(f, j.anchor, 3);
 			has_anchor = true;
-		} else if (j.universal && h == "angle") {
-			if (angles.size() == 2) throw r.error(f, "a universal joint has two (angle ...) forms");
+		} else if (multi && h == "angle") {
+			if (angles.size() == wanted)
+				throw r.error(f, j.ball ? "a ball joint has three (angle ...) forms" : "a universal joint has two (angle ...) forms");
 			AngleSpec a = fresh_angle(j.name + "." + gp::atom_at(f, 1, r.source, "an angle name"));
 			bool axis = false;
 			std::vector<std::string> angle_seen;
@@ -261,24 +267,44 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 				r.once(angle_seen, f.items[k]);
 				read_angle_field(r, f.items[k], a, axis);
 			}
-			if (!axis) throw r.error(f, "(angle ...) needs an (axis X Y Z)");
-			if (!angles.empty() && angles[0].name == a.name) throw r.error(f, "duplicate angle name '" + a.name + "'");
+			if (j.ball && angles.size() == 1) {
+				// The middle angle of a ball joint turns about the cross product of the others.
+				if (axis) throw r.error(f, "the middle (angle ...) of a ball joint takes no axis: it is perpendicular to the other two");
+				if (std::isfinite(a.lo) && (a.lo < -kMiddleLimit - 1e-12 || a.hi > kMiddleLimit + 1e-12))
+					throw r.error(f, "the middle angle of a ball joint stays within -85 and 85 degrees");
+				if (!std::isfinite(a.lo)) a.lo = -kMiddleLimit, a.hi = kMiddleLimit;
+			} else if (!axis) {
+				throw r.error(f, "(angle ...) needs an (axis X Y Z)");
+			}
+			for (const AngleSpec& o : angles)
+				if (o.name == a.name) throw r.error(f, "duplicate angle name '" + a.name + "'");
 			angles.push_back(a);
-		} else if (!j.universal && (h == "axis" || h == "limit" || h == "torque" || h == "servo" || h == "motor")) {
+		} else if (!multi && (h == "axis" || h == "limit" || h == "torque" || h == "servo" || h == "motor")) {
 			read_angle_field(r, f, angles[0], has_axis);
 		} else {
 			throw r.error(f, "unknown field '" + h + "' in (" + s.head() + " ...): expected bodies, anchor, " +
-			                     (j.universal ? "angle" : "axis, limit, torque, servo, motor"));
+			                     (multi ? "angle" : "axis, limit, torque, servo, motor"));
 		}
 	}
 	if (!has_bodies) throw r.error(s, "(" + s.head() + " " + j.name + " ...) needs (bodies A B)");
 	if (!has_anchor) throw r.error(s, "(" + s.head() + " " + j.name + " ...) needs (anchor X Y Z)");
-	if (!j.universal && !has_axis) throw r.error(s, "(hinge " + j.name + " ...) needs (axis X Y Z)");
+	if (!multi && !has_axis) throw r.error(s, "(hinge " + j.name + " ...) needs (axis X Y Z)");
 	if (j.universal) {
 		if (angles.size() != 2) throw r.error(s, "(universal " + j.name + " ...) needs two (angle NAME (axis X Y Z) ...) forms");
 		const double *a = angles[0].dir, *b = angles[1].dir;
 		if (std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) > 1e-6)
 			throw r.error(s, "the two axes of universal joint '" + j.name + "' must be perpendicular");
+	}
+	if (j.ball) {
+		if (angles.size() != 3)
+			throw r.error(s, "(ball " + j.name + " ...) needs three (angle NAME ...) forms, the first and last with (axis X Y Z)");
+		if (j.body1 < 0) throw r.error(s, "a ball joint's first body cannot be world: name world second");
+		const double *a = angles[0].dir, *b = angles[2].dir;
+		if (std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) > 1e-6)
+			throw r.error(s, "the first and last axes of ball joint '" + j.name + "' must be perpendicular");
+		// The middle axis at the starting pose: last x first, as ODE's Euler mode has it.
+		double* m = angles[1].dir;
+		m[0] = b[1] * a[2] - b[2] * a[1], m[1] = b[2] * a[0] - b[0] * a[2], m[2] = b[0] * a[1] - b[1] * a[0];
 	}
 	for (const AngleSpec& a : angles) {
 		if (a.motor && a.servo) throw r.error(s, "joint angle '" + a.name + "' has both a (servo ...) and a (motor ...)");
@@ -485,7 +511,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 		const Sexp& f = root.items[i];
 		if (!f.is_list || f.items.empty() || !f.items[0].is_atom()) throw r.error(f, "expected a (field ...) list");
 		const std::string& h = f.head();
-		bool repeatable = h == "box" || h == "sphere" || h == "hinge" || h == "universal";
+		bool repeatable = h == "box" || h == "sphere" || h == "hinge" || h == "universal" || h == "ball";
 		if (!repeatable) r.once(seen, f);
 		if (h == "name") {
 			c.name = gp::atom_at(f, 1, r.source, "a name");
@@ -495,7 +521,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 			if (c.body_index(b.name) >= 0) throw r.error(f.items[1], "duplicate body name '" + b.name + "'");
 			if (!c.joints.empty()) throw r.error(f, "declare bodies before the joints");
 			c.bodies.push_back(b);
-		} else if (h == "hinge" || h == "universal") {
+		} else if (h == "hinge" || h == "universal" || h == "ball") {
 			read_joint(r, f, c);
 		} else if (h == "contact") {
 			c.contact_bodies = body_list(r, c, f);
@@ -524,7 +550,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 		} else if (h == "mocap") {
 			mocap = &f;
 		} else {
-			throw r.error(f, "unknown field '" + h + "' in (character ...): expected name, box, sphere, hinge, universal, "
+			throw r.error(f, "unknown field '" + h + "' in (character ...): expected name, box, sphere, hinge, universal, ball, "
 			                 "contact, feet, main, self-collide, controllers, sensors, stability, symmetry, medium, mocap or fitness");
 		}
 	}

@@ -25,7 +25,8 @@ struct BodySpec {
 	double quat[4] = {1, 0, 0, 0};  // w x y z
 };
 
-// One degree of freedom: a hinge, or one of the two axes of a universal joint.
+// One degree of freedom: a hinge, one of the two axes of a universal joint
+// or one of the three of a ball joint.
 struct AngleSpec {
 	std::string name;  // "knee.l", "hip.l.x"
 	int joint = 0;     // index into CharacterSpec::joints
@@ -49,9 +50,14 @@ struct AngleSpec {
 struct JointSpec {
 	std::string name;
 	bool universal = false;
+	// A ball joint: three angles (ODE's ball joint with an angular motor in
+	// Euler mode): the first axis fixed in the first body, the third in the
+	// second, the middle one perpendicular to both.
+	bool ball = false;
+	int angle_count() const { return ball ? 3 : universal ? 2 : 1; }
 	int body1 = -1, body2 = -1;  // -1 is the world
 	double anchor[3] = {0, 0, 0};
-	int first_angle = 0;  // its angles are [first_angle, first_angle + (universal ? 2 : 1))
+	int first_angle = 0;  // its angles are [first_angle, first_angle + angle_count())
 };
 
 enum class Layout { PerJoint, Single };

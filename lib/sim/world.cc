@@ -133,7 +133,49 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		dBodyID b2 = j.body2 < 0 ? nullptr : bodies_[size_t(j.body2)];
 		const AngleSpec& a = spec_.angles[size_t(j.first_angle)];
 		dJointID joint;
-		if (j.universal) {
+		dJointID motor = nullptr;
+		if (j.ball) {
+			const AngleSpec* a = &spec_.angles[size_t(j.first_angle)];
+			joint = dJointCreateBall(world_, nullptr);
+			dJointAttach(joint, b1, b2);
+			dJointSetBallAnchor(joint, j.anchor[0], j.anchor[1], j.anchor[2]);
+			// The angles: an angular motor in Euler mode, axis 0 fixed in the
+			// first body, axis 2 in the second, axis 1 their cross product.
+			motor = dJointCreateAMotor(world_, nullptr);
+			dJointAttach(motor, b1, b2);
+			dJointSetAMotorMode(motor, dAMotorEuler);
+			dJointSetAMotorNumAxes(motor, 3);
+			dJointSetAMotorAxis(motor, 0, 1, a[0].dir[0], a[0].dir[1], a[0].dir[2]);
+			dJointSetAMotorAxis(motor, 2, 2, a[2].dir[0], a[2].dir[1], a[2].dir[2]);
+			static const int hi[3] = {dParamHiStop, dParamHiStop2, dParamHiStop3};
+			static const int lo[3] = {dParamLoStop, dParamLoStop2, dParamLoStop3};
+			static const int fudge[3] = {dParamFudgeFactor, dParamFudgeFactor2, dParamFudgeFactor3};
+			for (int k = 0; k < 3; k++) {
+				if (std::isfinite(a[k].hi)) dJointSetAMotorParam(motor, hi[k], a[k].hi);
+				if (std::isfinite(a[k].lo)) dJointSetAMotorParam(motor, lo[k], a[k].lo);
+				if (a[k].motor) dJointSetAMotorParam(motor, fudge[k], 0);
+			}
+			// ODE reports the Euler angles it found at the start of the last
+			// step; the sensors read them from the bodies as they are now
+			// (ball_angle), from the axes and reference vectors ODE takes:
+			// axis 0 and the first reference (axis 2 at the start) in the
+			// first body, axis 2 and the second (axis 0 at the start) in the second.
+			BallFrame f;
+			auto to_body = [](dBodyID b, const double* v, double* out) {
+				if (!b) {
+					std::copy(v, v + 3, out);
+					return;
+				}
+				const dReal* r = dBodyGetRotation(b);
+				for (int i = 0; i < 3; i++) out[i] = r[i] * v[0] + r[4 + i] * v[1] + r[8 + i] * v[2];
+			};
+			to_body(b1, a[0].dir, f.axis0);
+			to_body(b1, a[2].dir, f.ref1);
+			to_body(b2, a[2].dir, f.axis2);
+			to_body(b2, a[0].dir, f.ref2);
+			ball_frames_.resize(spec_.joints.size());
+			ball_frames_[size_t(&j - spec_.joints.data())] = f;
+		} else if (j.universal) {
 			const AngleSpec& a2 = spec_.angles[size_t(j.first_angle + 1)];
 			joint = dJointCreateUniversal(world_, nullptr);
 			dJointAttach(joint, b1, b2);
@@ -170,6 +212,7 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 			if (a.motor) dJointSetHingeParam(joint, dParamFudgeFactor, 0);
 		}
 		joints_.push_back(joint);
+		amotors_.push_back(motor);
 	}
 }
 
@@ -357,15 +400,57 @@ void World::step() {
 double World::angle(int angle_index) const {
 	const AngleSpec& a = spec_.angles[size_t(angle_index)];
 	dJointID j = joints_[size_t(a.joint)];
-	if (!spec_.joints[size_t(a.joint)].universal) return dJointGetHingeAngle(j);
+	const JointSpec& js = spec_.joints[size_t(a.joint)];
+	if (js.ball) return ball_angle(a.joint, a.axis);
+	if (!js.universal) return dJointGetHingeAngle(j);
 	return a.axis == 0 ? dJointGetUniversalAngle1(j) : dJointGetUniversalAngle2(j);
 }
 
 double World::angle_rate(int angle_index) const {
 	const AngleSpec& a = spec_.angles[size_t(angle_index)];
 	dJointID j = joints_[size_t(a.joint)];
-	if (!spec_.joints[size_t(a.joint)].universal) return dJointGetHingeAngleRate(j);
+	const JointSpec& js = spec_.joints[size_t(a.joint)];
+	if (js.ball) return dJointGetAMotorAngleRate(amotors_[size_t(a.joint)], a.axis);
+	if (!js.universal) return dJointGetHingeAngleRate(j);
 	return a.axis == 0 ? dJointGetUniversalAngle1Rate(j) : dJointGetUniversalAngle2Rate(j);
+}
+
+// ODE's Euler angles of a ball joint (its computeEulerAngles), from the
+// bodies' current orientations.
+double World::ball_angle(int joint, int axis) const {
+	const JointSpec& j = spec_.joints[size_t(joint)];
+	const BallFrame& f = ball_frames_[size_t(joint)];
+	auto to_world = [&](int body, const double* v, double* out) {
+		if (body < 0) {
+			std::copy(v, v + 3, out);
+			return;
+		}
+		const dReal* r = dBodyGetRotation(bodies_[size_t(body)]);
+		for (int i = 0; i < 3; i++) out[i] = r[i * 4] * v[0] + r[i * 4 + 1] * v[1] + r[i * 4 + 2] * v[2];
+	};
+	auto cross = [](const double* a, const double* b, double* out) {
+		out[0] = a[1] * b[2] - a[2] * b[1], out[1] = a[2] * b[0] - a[0] * b[2], out[2] = a[0] * b[1] - a[1] * b[0];
+	};
+	auto dot = [](const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+	double ax0[3], ax2[3], ax1[3], ref1[3], ref2[3], q[3];
+	to_world(j.body1, f.axis0, ax0);
+	to_world(j.body2, f.axis2, ax2);
+	to_world(j.body1, f.ref1, ref1);
+	to_world(j.body2, f.ref2, ref2);
+	cross(ax2, ax0, ax1);
+	double n = std::sqrt(dot(ax1, ax1));
+	if (n > 0)
+		for (double& v : ax1) v /= n;
+	if (axis == 0) {
+		cross(ax0, ref1, q);
+		return -std::atan2(dot(ax2, q), dot(ax2, ref1));
+	}
+	if (axis == 1) {
+		cross(ax0, ax1, q);
+		return -std::atan2(dot(ax2, ax0), dot(ax2, q));
+	}
+	cross(ax1, ax2, q);
+	return -std::atan2(dot(ref2, ax1), dot(ref2, q));
 }
 
 void World::add_torques(const double* torques) {
@@ -373,7 +458,11 @@ void World::add_torques(const double* torques) {
 		const JointSpec& j = spec_.joints[k];
 		const double* t = torques + j.first_angle;
 		const AngleSpec* a = &spec_.angles[size_t(j.first_angle)];
-		if (j.universal) {
+		if (j.ball) {
+			for (int x = 0; x < 3; x++)
+				if (a[x].motor) set_motor(int(k), x, t[x], a[x].torque);
+			dJointAddAMotorTorques(amotors_[k], a[0].motor ? 0 : t[0], a[1].motor ? 0 : t[1], a[2].motor ? 0 : t[2]);
+		} else if (j.universal) {
 			if (a[0].motor) set_motor(int(k), 0, t[0], a[0].torque);
 			if (a[1].motor) set_motor(int(k), 1, t[1], a[1].torque);
 			if (!a[0].motor || !a[1].motor)
@@ -392,7 +481,12 @@ void World::set_motor(int joint, int axis, double speed, double torque) {
 	// ODE swaps the bodies of a joint attached to the world first, and its
 	// motor then turns the other way to the angle it reports.
 	if (js.body1 < 0) speed = -speed;
-	if (!js.universal) {
+	if (js.ball) {
+		static const int vel[3] = {dParamVel, dParamVel2, dParamVel3};
+		static const int fmax[3] = {dParamFMax, dParamFMax2, dParamFMax3};
+		dJointSetAMotorParam(amotors_[size_t(joint)], vel[axis], speed);
+		dJointSetAMotorParam(amotors_[size_t(joint)], fmax[axis], torque);
+	} else if (!js.universal) {
 		dJointSetHingeParam(j, dParamVel, speed);
 		dJointSetHingeParam(j, dParamFMax, torque);
 	} else if (axis == 0) {

@@ -113,6 +113,63 @@ TEST(SimFormat, ErrorsNameTheLineAndColumn) {
 	}
 }
 
+TEST(SimFormat, BallJointNamesItsThreeAnglesAndFindsTheMiddleAxis) {
+	auto p = load(edited("(hinge j (bodies a b) (anchor 1 0.5 0) (axis 0 0 1) (limit -10 20) (torque 5))",
+	                     "(ball hip (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0) (limit -5 5)) "
+	                     "(angle y (torque 2)) (angle z (axis 0 0 1) (servo 10 1)))"));
+	EXPECT_EQ(p->controller_names(), (std::vector<std::string>{"hip.x", "hip.y", "hip.z"}));
+	const sim::CharacterSpec& c = dynamic_cast<sim::CharacterProblem*>(p.get())->character();
+	ASSERT_EQ(c.joints.size(), 1u);
+	EXPECT_TRUE(c.joints[0].ball);
+	EXPECT_EQ(c.joints[0].angle_count(), 3);
+	// The middle axis is the last x the first: z x x = y; its stops default to +-85 degrees.
+	EXPECT_EQ(c.angles[1].dir[0], 0);
+	EXPECT_EQ(c.angles[1].dir[1], 1);
+	EXPECT_EQ(c.angles[1].dir[2], 0);
+	EXPECT_NEAR(c.angles[1].lo, -85 * M_PI / 180, 1e-12);
+	EXPECT_NEAR(c.angles[1].hi, 85 * M_PI / 180, 1e-12);
+	EXPECT_EQ(c.angles[1].torque, 2);
+	EXPECT_TRUE(c.angles[2].servo);
+}
+
+TEST(SimFormat, BallJointErrorsAtTheirPlace) {
+	const std::string hinge = "(hinge j (bodies a b) (anchor 1 0.5 0) (axis 0 0 1) (limit -10 20) (torque 5))";
+	struct Case {
+		std::string ball, marker, message;
+	};
+	const Case cases[] = {
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle y) (angle z (axis 1 1 0)))", "(ball s",
+	     "the first and last axes of ball joint 's' must be perpendicular"},
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle y (axis 0 1 0)) (angle z (axis 0 0 1)))",
+	     "(angle y", "the middle (angle ...) of a ball joint takes no axis"},
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle y (limit -90 10)) (angle z (axis 0 0 1)))",
+	     "(angle y", "the middle angle of a ball joint stays within -85 and 85 degrees"},
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle y))", "(ball s",
+	     "(ball s ...) needs three (angle NAME ...) forms"},
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle y) (angle z (axis 0 0 1)) (angle w (axis 0 0 1)))",
+	     "(angle w", "a ball joint has three (angle ...) forms"},
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (angle x) (angle y) (angle z (axis 0 0 1)))", "(angle x)",
+	     "(angle ...) needs an (axis X Y Z)"},
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle x) (angle z (axis 0 0 1)))", "(angle x)",
+	     "duplicate angle name 's.x'"},
+	    {"(ball s (bodies world b) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle y) (angle z (axis 0 0 1)))", "(ball s",
+	     "a ball joint's first body cannot be world: name world second"},
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (axis 1 0 0))", "(axis 1 0 0)",
+	     "unknown field 'axis' in (ball ...): expected bodies, anchor, angle"},
+	    {"(ball s (bodies a b) (anchor 1 0.5 0) (angle x (axis 1 0 0) (motor 0.01)) (angle y) (angle z (axis 0 0 1)))",
+	     "(ball s", "the (motor ...) of joint angle 's.x' needs a (torque T)"},
+	    {"(ball s (bodies a world) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle y (limit -80 80) (torque 1) (motor 0.02)) "
+	     "(angle z (axis 0 0 1)))",
+	     "", ""},
+	};
+	for (const Case& c : cases) {
+		std::string text = edited(hinge, c.ball), got = error_of(text);
+		std::string want = c.message.empty() ? "" : place_of(text, c.marker) + ": " + c.message;
+		if (want.empty()) EXPECT_EQ(got, "") << "for " << c.ball;
+		else EXPECT_EQ(got.substr(0, want.size()), want) << "for " << c.ball << "\n got: " << got;
+	}
+}
+
 TEST(SimFormat, StructuralErrors) {
 	EXPECT_NE(error_of("(character (name x))").find("at least one (box ...)"), std::string::npos);
 	EXPECT_NE(error_of(R"((character (box a (size 1 1 1)) (box b (size 1 1 1))

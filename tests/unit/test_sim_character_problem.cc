@@ -6,6 +6,7 @@
 
 #include <dirent.h>
 
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -582,6 +583,91 @@ TEST(SimMotor, BadMotorsAreErrors) {
 		EXPECT_EQ(std::to_string(e.line) + ":" + std::to_string(e.col) + ": " + e.what(),
 		          "3:3: the (motor ...) of joint angle 'swing' needs a (torque T)");
 	}
+}
+
+// ---------------------------------------------------------------------------
+// Ball joints: three angles about one point (ODE ball joint, angular motor in Euler mode)
+
+namespace {
+
+// An arm hanging from the world by a ball joint at its top; FIELDS go in
+// every angle.
+std::string ball_arm(const std::string& x, const std::string& y, const std::string& z) {
+	return "(character (name ball)\n"
+	       "  (box arm (size 0.2 2 0.4) (position 0 5 0))\n"
+	       "  (ball shoulder (bodies arm world) (anchor 0 6 0)\n"
+	       "    (angle x (axis 1 0 0) " + x + ")\n"
+	       "    (angle y " + y + ")\n"
+	       "    (angle z (axis 0 0 1) " + z + "))\n"
+	       "  (controllers per-joint)\n"
+	       "  (fitness (goal end (y arm)) (failure -100)))\n";
+}
+
+// The three angles after every step.
+std::vector<std::array<double, 3>> ball_angles(const sim::CharacterProblem& p, const std::map<std::string, std::string>& trees) {
+	std::vector<std::array<double, 3>> out;
+	sim::StepObserver watch = [&](const sim::StepView& v) { out.push_back({v.world.angle(0), v.world.angle(1), v.world.angle(2)}); };
+	sim::CharacterEvaluator e(p);
+	e.run(with_trees(p, trees), late(), nullptr, &watch);
+	return out;
+}
+
+}  // namespace
+
+TEST(SimBall, EachAngleReachesItsTarget) {
+	// Motors reach each target exactly, servos within their sag under the
+	// arm's weight (the twist about the arm's own length, y, turns so small
+	// an inertia that it gets a motor either way).
+	struct Drive {
+		std::string xz, y;
+	};
+	for (const Drive& d : {Drive{"(torque 500) (motor 0.05)", "(torque 500) (motor 0.05)"},
+	                       Drive{"(torque 50) (servo 20 2)", "(torque 5) (motor 0.05)"}}) {
+		const std::string drive = d.xz;
+		auto p = load_text(ball_arm(d.xz, "(limit -60 60) " + d.y, d.xz));
+		EXPECT_EQ(p->controller_names(), (std::vector<std::string>{"shoulder.x", "shoulder.y", "shoulder.z"}));
+		auto a = ball_angles(*p, {{"shoulder.x", "0.4"}, {"shoulder.y", "-0.3"}, {"shoulder.z", "0.5"}});
+		ASSERT_EQ(a.size(), 1000u);
+		double tolerance = drive.find("motor") != std::string::npos ? 1e-4 : 0.05;
+		EXPECT_NEAR(a.back()[0], 0.4, tolerance) << drive;
+		EXPECT_NEAR(a.back()[1], -0.3, tolerance) << drive;
+		EXPECT_NEAR(a.back()[2], 0.5, tolerance) << drive;
+	}
+}
+
+TEST(SimBall, LimitsHoldAgainstTorque) {
+	// A raw torque of 20 on each angle, stops at 30, 20 and 25 degrees: each
+	// settles on its stop (ODE's stops may be passed briefly, so the last
+	// half of the test is checked, within a degree).
+	auto p = load_text(ball_arm("(limit -30 30)", "(limit -20 20)", "(limit -25 25)"));
+	auto a = ball_angles(*p, {{"shoulder.x", "20"}, {"shoulder.y", "20"}, {"shoulder.z", "-20"}});
+	ASSERT_EQ(a.size(), 1000u);
+	const double deg = M_PI / 180;
+	for (size_t k = 500; k < a.size(); k++) {
+		EXPECT_LE(std::fabs(a[k][0]), 31 * deg) << k;
+		EXPECT_LE(std::fabs(a[k][1]), 21 * deg) << k;
+		EXPECT_LE(std::fabs(a[k][2]), 26 * deg) << k;
+	}
+	EXPECT_NEAR(std::fabs(a.back()[0]), 30 * deg, 1 * deg);
+	EXPECT_NEAR(std::fabs(a.back()[1]), 20 * deg, 1 * deg);
+	EXPECT_NEAR(std::fabs(a.back()[2]), 25 * deg, 1 * deg);
+	// Without the stops the same torques turn it further.
+	auto free = load_text(ball_arm("", "", ""));
+	auto b = ball_angles(*free, {{"shoulder.x", "20"}, {"shoulder.y", "20"}, {"shoulder.z", "-20"}});
+	EXPECT_GT(std::fabs(b[300][0]) + std::fabs(b[300][2]), 60 * deg);
+}
+
+TEST(SimBall, ScoresRepeatBitForBit) {
+	auto p = load_text(ball_arm("(torque 5) (servo 30 2)", "(limit -50 50) (torque 5) (servo 30 2)", "(torque 5) (motor 0.02)"));
+	gp::Individual ind = with_trees(*p, {{"shoulder.x", "(* 0.001 time)"}, {"shoulder.y", "-0.4"}, {"shoulder.z", "0.3"}});
+	sim::CharacterEvaluator e(*p);
+	gp::Score a = e.evaluate(ind, late());
+	e.evaluate(with_trees(*p, {}, "1"), late());
+	gp::Score b = e.evaluate(ind, late());
+	expect_same(a, b);
+	EXPECT_EQ(bits(a.fitness), bits(b.fitness));
+	sim::CharacterEvaluator fresh(*p);
+	EXPECT_EQ(bits(fresh.evaluate(ind, late()).fitness), bits(a.fitness));
 }
 
 // ---------------------------------------------------------------------------
