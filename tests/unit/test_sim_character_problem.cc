@@ -648,9 +648,10 @@ TEST(SimBall, LimitsHoldAgainstTorque) {
 		EXPECT_LE(std::fabs(a[k][1]), 21 * deg) << k;
 		EXPECT_LE(std::fabs(a[k][2]), 26 * deg) << k;
 	}
-	EXPECT_NEAR(std::fabs(a.back()[0]), 30 * deg, 1 * deg);
-	EXPECT_NEAR(std::fabs(a.back()[1]), 20 * deg, 1 * deg);
-	EXPECT_NEAR(std::fabs(a.back()[2]), 25 * deg, 1 * deg);
+	// Each reads positive the way a positive torque turns it.
+	EXPECT_NEAR(a.back()[0], 30 * deg, 1 * deg);
+	EXPECT_NEAR(a.back()[1], 20 * deg, 1 * deg);
+	EXPECT_NEAR(a.back()[2], -25 * deg, 1 * deg);
 	// Without the stops the same torques turn it further.
 	auto free = load_text(ball_arm("", "", ""));
 	auto b = ball_angles(*free, {{"shoulder.x", "20"}, {"shoulder.y", "20"}, {"shoulder.z", "-20"}});
