@@ -12,12 +12,13 @@
 #include "sim/trace.hpp"
 
 static const char usage[] =
-    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--gait [--gait-height H]] [--KEY=VALUE ...] [FILE|-]\n"
+    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--gait [--tests] [--gait-height H]] [--KEY=VALUE ...] [FILE|-]\n"
     "Scores every record and writes it back with (fitness X), (terms ...) and\n"
     "(steps N), with (failed 1) when it broke a hard constraint.\n"
     "  --trace FILE    write the first record's motion, a frame a step, to FILE\n"
     "  --gait          replay each record instead and write a table of its measured\n"
     "                  gait: upright, rear-foot travel, drift, steps of each foot\n"
+    "  --tests         with --gait: a line for every test of the fitness, not only the first\n"
     "  --gait-height H the main body's lowest upright height (default 3/4 of its start)\n";
 
 // --gait: one line per record of what its replay shows (sim/gait.hpp).
@@ -32,17 +33,23 @@ static int gait_table(const gp::Cli& cli, const gp::Problem& problem, const std:
 			throw gp::UsageError("--gait-height needs a height of 0 or more");
 		rules.min_height = h;
 	}
-	std::string out = sim::gait_header() + "\n";
+	bool each = cli.has("--tests");
+	std::string out = (each ? sim::gait_tests_header() : sim::gait_header()) + "\n";
 	for (const gp::Individual& ind : pop) {
 		if (cli.generation == 0) ctx.generation = ind.gen;
-		out += sim::gait_line(ind.id, sim::measure_gait(*character, ind, ctx, rules)) + "\n";
+		if (!each) {
+			out += sim::gait_line(ind.id, sim::measure_gait(*character, ind, ctx, rules)) + "\n";
+			continue;
+		}
+		for (const sim::GaitFacts& g : sim::measure_gait_tests(*character, ind, ctx, rules))
+			out += sim::gait_line(ind.id, g, true) + "\n";
 	}
 	gp::write_stdout(out);
 	return 0;
 }
 
 int main(int argc, char** argv) {
-	return gp::run_tool("gp-sim", usage, {{"--trace", true}, {"--gait", false}, {"--gait-height", true}}, argc, argv, [](gp::Cli& cli) {
+	return gp::run_tool("gp-sim", usage, {{"--trace", true}, {"--gait", false}, {"--gait-height", true}, {"--tests", false}}, argc, argv, [](gp::Cli& cli) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
@@ -53,6 +60,7 @@ int main(int argc, char** argv) {
 		ctx.generation = cli.generation;
 		if (cli.has("--gait")) return gait_table(cli, *problem, pop, ctx);
 		if (cli.has("--gait-height")) throw gp::UsageError("--gait-height goes with --gait");
+		if (cli.has("--tests")) throw gp::UsageError("--tests goes with --gait");
 		std::function<void(size_t)> progress;
 		if (cli.show_progress())
 			progress = [&](size_t done) { std::fprintf(stderr, "\rgp-sim: %zu/%zu scored", done, pop.size()); };

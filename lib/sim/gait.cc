@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "gp/sexpr.hpp"
 
@@ -23,8 +24,8 @@ struct FootWatch {
 
 }  // namespace
 
-GaitFacts measure_gait(const CharacterProblem& problem, const gp::Individual& ind, const gp::EvalContext& ctx,
-                       const GaitRules& rules) {
+std::vector<GaitFacts> measure_gait_tests(const CharacterProblem& problem, const gp::Individual& ind,
+                                          const gp::EvalContext& ctx, const GaitRules& rules) {
 	const CharacterSpec& c = problem.character();
 	if (c.feet.size() != 2) throw std::runtime_error("character '" + c.name + "' needs (feet A B) to measure a gait");
 	const int foot[2] = {c.feet[0], c.feet[1]};
@@ -32,29 +33,46 @@ GaitFacts measure_gait(const CharacterProblem& problem, const gp::Individual& in
 		if (std::find(c.contact_bodies.begin(), c.contact_bodies.end(), f) == c.contact_bodies.end())
 			throw std::runtime_error("character '" + c.name + "': foot " + c.bodies[size_t(f)].name +
 			                         " is not in (contact ...), so its steps cannot be seen");
-	GaitFacts g;
-	g.max_steps = problem.max_steps();
 	const BodySpec& main = c.bodies[size_t(c.main_body)];
-	g.height = rules.min_height >= 0 ? rules.min_height : 0.75 * main.pos[1];
-	g.min_height = g.min_up = std::numeric_limits<double>::infinity();
 	const double rear0 = std::min(c.bodies[size_t(foot[0])].pos[2], c.bodies[size_t(foot[1])].pos[2]);
 	const double x0 = main.pos[0];
-	FootWatch w[2];
-	int last = -1;  // the foot of the last step counted
-	double rear = rear0, x = x0;
+	// What one test's replay has shown so far.
+	struct Watch {
+		GaitFacts g;
+		FootWatch w[2];
+		int last = -1;  // the foot of the last step counted
+		double rear = 0, x = 0;
+		long lcp = 0;
+	};
+	const std::vector<TestSpec>& specs = c.fitness.tests;
+	std::vector<Watch> tests(specs.size());
+	for (size_t k = 0; k < tests.size(); k++) {
+		GaitFacts& g = tests[k].g;
+		g.test = specs[k].name;
+		g.max_steps = problem.max_steps();
+		g.height = rules.min_height >= 0 ? rules.min_height : 0.75 * main.pos[1];
+		g.min_height = g.min_up = std::numeric_limits<double>::infinity();
+		tests[k].rear = rear0, tests[k].x = x0;
+	}
+	// ODE's messages of a step come before its observer call: counted for that step's test.
+	long seen = ode_lcp_messages();
 
 	StepObserver watch = [&](const StepView& v) {
-		if (v.test != 0) return;
+		if (v.test < 0 || size_t(v.test) >= tests.size()) return;
+		Watch& t = tests[size_t(v.test)];
+		long now = ode_lcp_messages();
+		t.lcp += now - seen, seen = now;
+		GaitFacts& g = t.g;
 		const World& world = v.world;
 		g.steps = v.step + 1;
 		const double* p = world.position(c.main_body);
 		const double* r = world.rotation(c.main_body);
 		g.min_height = std::min(g.min_height, p[1]);
 		g.min_up = std::min(g.min_up, r[5]);  // row 1, column 1: local y along world y
-		x = p[0];
+		t.x = p[0];
 		bool touching[2] = {world.touching(foot[0]), world.touching(foot[1])};
 		for (int k = 0; k < 2; k++) {
-			FootWatch& f = w[k];
+			FootWatch& f = t.w[k];
 			double z = world.position(foot[k])[2];
 			if (!touching[k]) {
 				if (f.down) f.down = false, f.air = 0, f.other_down = 0, f.lift_z = z;
@@ -63,38 +81,53 @@ GaitFacts measure_gait(const CharacterProblem& problem, const gp::Individual& in
 			} else if (!f.down) {
 				f.down = true;
 				if (f.air >= rules.min_flight && 2 * f.other_down >= f.air && z - f.lift_z >= rules.min_stride &&
-				    last != k) {
+				    t.last != k) {
 					g.foot_steps[k]++;
-					last = k;
+					t.last = k;
 				}
 			}
 		}
-		rear = std::min(world.position(foot[0])[2], world.position(foot[1])[2]);
+		t.rear = std::min(world.position(foot[0])[2], world.position(foot[1])[2]);
 	};
 
 	CharacterEvaluator e(problem);
-	long before = ode_lcp_messages();
 	gp::Score s = e.run(ind, ctx, nullptr, &watch);
-	g.lcp = ode_lcp_messages() - before;
-	g.fitness = s.fitness;
-	g.rear = rear - rear0;
-	g.drift = x - x0;
-	if (g.steps == 0) g.min_height = main.pos[1], g.min_up = 1;
-	g.upright = g.steps == g.max_steps && g.min_height >= g.height && g.min_up >= rules.min_up;
-	return g;
+	std::vector<GaitFacts> out;
+	for (Watch& t : tests) {
+		GaitFacts& g = t.g;
+		g.fitness = s.fitness;
+		g.lcp = t.lcp;
+		g.rear = t.rear - rear0;
+		g.drift = t.x - x0;
+		if (g.steps == 0) g.min_height = main.pos[1], g.min_up = 1;
+		g.upright = g.steps == g.max_steps && g.min_height >= g.height && g.min_up >= rules.min_up;
+		out.push_back(g);
+	}
+	return out;
+}
+
+GaitFacts measure_gait(const CharacterProblem& problem, const gp::Individual& ind, const gp::EvalContext& ctx,
+                       const GaitRules& rules) {
+	return measure_gait_tests(problem, ind, ctx, rules).at(0);
 }
 
 std::string gait_header() {
 	return "id fitness steps upright min_height min_up rear drift steps_1 steps_2 lcp walks";
 }
 
-std::string gait_line(const std::string& id, const GaitFacts& g) {
+std::string gait_tests_header() {
+	std::string h = gait_header();
+	return h.insert(h.find(' '), " test");
+}
+
+std::string gait_line(const std::string& id, const GaitFacts& g, bool with_test) {
 	auto num = [](double v) {
 		char b[32];
 		std::snprintf(b, sizeof b, "%.3f", std::fabs(v) < 5e-4 ? 0.0 : v);
 		return std::string(b);
 	};
 	std::string out = id;
+	if (with_test) out += ' ' + g.test;
 	out += ' ' + gp::format_number(g.fitness);
 	out += ' ' + std::to_string(g.steps);
 	out += g.upright ? " yes" : " no";

@@ -3,6 +3,7 @@
 // `gp-sim --gait` and the census (bench/census).
 #pragma once
 #include <string>
+#include <vector>
 
 #include "gp/individual.hpp"
 #include "gp/problem.hpp"
@@ -19,8 +20,9 @@ struct GaitRules {
 };
 
 struct GaitFacts {
-	double fitness = 0;
-	long steps = 0, max_steps = 0;  // steps simulated in the first test, of max_steps
+	std::string test;               // the test replayed (its name in the fitness)
+	double fitness = 0;             // the record's, over all its tests
+	long steps = 0, max_steps = 0;  // steps simulated in the test, of max_steps
 	double height = 0;              // threshold used: the main body's lowest allowed height
 	double min_height = 0, min_up = 0;  // lowest main-body height and uprightness seen
 	double rear = 0;                // forward (z) travel of the rear foot, end against start
@@ -40,9 +42,18 @@ struct GaitFacts {
 GaitFacts measure_gait(const CharacterProblem& problem, const gp::Individual& ind, const gp::EvalContext& ctx,
                        const GaitRules& rules = GaitRules());
 
-// The column names of gait_line, space-separated.
+// Replays every test of `ind` as it is scored (one simulation, as gp-sim
+// scores it) and measures each: one GaitFacts a test, in the fitness's
+// order.  Tests after a failed one are not run; their facts say 0 steps.
+std::vector<GaitFacts> measure_gait_tests(const CharacterProblem& problem, const gp::Individual& ind,
+                                          const gp::EvalContext& ctx, const GaitRules& rules = GaitRules());
+
+// The column names of gait_line, space-separated; gait_tests_header adds
+// the column "test" after "id".
 std::string gait_header();
-// One whitespace-separated line (no newline): id then the facts.
-std::string gait_line(const std::string& id, const GaitFacts& g);
+std::string gait_tests_header();
+// One whitespace-separated line (no newline): id, the test's name when
+// with_test, then the facts.
+std::string gait_line(const std::string& id, const GaitFacts& g, bool with_test = false);
 
 }  // namespace sim
