@@ -148,4 +148,30 @@ printf '(ind (id g1.i0) (gen 1) (group 0) (ctl (hip.l.x 0) (hip.l.z 0) (knee.l 0
 check "standing still scores 0 on biped-walk-staged, about 0.15 on biped-walk-servo" \
 	sh -c "grep -q '(fitness 0) .*(steps 500)' '$T/still-staged.sx' && grep -q '(fitness 0.149.*(steps 500)' '$T/still-servo.sx'"
 
+# The balance study (share/blends/README): the hand-written and the evolved
+# balancer stand through all four pushes of biped-balance-push, as their
+# test lines say; the blend replays its own.
+BP=$S/configs/biped-balance-push.cfg
+"$B/gp-sim" -c "$BP" -s 1 --generations=15 --gait --tests "$S/blends/balancer-push.sx" >"$T/bal-push.txt"
+check "balancer-push.sx replays its four test lines, upright in each" sh -c "
+	grep -qx 'id test fitness steps upright min_height min_up rear drift steps_1 steps_2 lcp walks' '$T/bal-push.txt' &&
+	grep -qx 'g15.i91 front 3.9047952911939086 1000 yes 6.143 0.982 0.034 -0.002 0 0 0 no' '$T/bal-push.txt' &&
+	grep -qx 'g15.i91 back 3.9047952911939086 1000 yes 6.143 0.978 0.034 -0.002 0 0 0 no' '$T/bal-push.txt' &&
+	grep -qx 'g15.i91 left 3.9047952911939086 1000 yes 6.142 0.982 0.040 0.007 0 0 0 no' '$T/bal-push.txt' &&
+	grep -qx 'g15.i91 right 3.9047952911939086 1000 yes 6.143 0.982 0.035 -0.002 0 0 0 no' '$T/bal-push.txt' &&
+	test \$(wc -l <'$T/bal-push.txt') -eq 5"
+"$B/gp-sim" -c "$BP" -s 1 -g 15 --generations=15 "$S/blends/balancer-push.sx" >"$T/bal-push.sx"
+check "and scores as recorded" grep -q '(fitness 3.9047952911939086)' "$T/bal-push.sx"
+"$B/gp-sim" -c "$BP" -s 1 --generations=15 --gait --tests "$S/blends/balancer-hand.sx" >"$T/bal-hand.txt"
+check "balancer-hand.sx stands through all four pushes" \
+	test "$(grep -c '^hand [a-z]* 3.9796493191858913 1000 yes ' "$T/bal-hand.txt")" -eq 4
+"$B/gp-sim" -c "$S/configs/biped-walk-balance.cfg" -s 1 -g 1 --gait --tests "$S/blends/walk-balance-push.sx" >"$T/wb.txt"
+check "walk-balance-push.sx replays its test lines" sh -c "
+	grep -qx 'g0.i0 front 0.17292687502866252 485 no 4.848 0.635 2.037 -6.639 1 1 0 no' '$T/wb.txt' &&
+	grep -qx 'g0.i0 right 0.17292687502866252 492 no 4.874 0.581 3.641 1.269 2 3 0 no' '$T/wb.txt'"
+"$B/gp-blend" -c "$S/configs/biped-walk-balance.cfg" "$S/blends/walker-staged.sx" "$S/blends/balancer-push.sx" >"$T/wb.sx"
+check "and is gp-blend's blend of walker-staged.sx and balancer-push.sx" cmp -s "$T/wb.sx" "$S/blends/walk-balance-push.sx"
+"$B/gp-sim" -c "$BP" --tests "$S/blends/balancer-hand.sx" >/dev/null 2>&1
+check "gp-sim --tests without --gait is a usage error" test $? -eq 2
+
 done_testing

@@ -85,3 +85,49 @@ TEST(SimGait, NeedsTwoFeetThatSenseContact) {
 	auto p = load_text(pendulum(""));
 	EXPECT_THROW(sim::measure_gait(*p, with_trees(*p, {}), context()), std::runtime_error);
 }
+
+// Every test of a fitness measured on its own: the balance study's four
+// pushes, each test's facts checked against that test's frames in the trace
+// of the same record, the first the same as measure_gait's.
+TEST(SimGait, EveryTestMeasuredOnItsOwnFrames) {
+	// 300 steps: every push comes in the first 80.
+	gp::Config cfg = shipped_config("biped-balance-push");
+	cfg.set("maxSteps", "300", "test", 1, 1);
+	auto p = load_text(shipped_text("biped-balance-push"), cfg);
+	// A standing posture controller (share/blends/balancer-hand.sx); and
+	// one that holds every joint straight, without feedback.
+	for (bool feedback : {true, false}) {
+		gp::Individual ind = feedback ? with_trees(*p, {{"hip.l.x", "0.3"},
+		                                                {"hip.l.z", "(* -3 (balance x))"},
+		                                                {"knee.l", "-0.6"},
+		                                                {"ankle.l", "(+ 0.25 (* -3 (+ (balance z) 0.3)))"}})
+		                              : with_trees(*p, {});
+		std::vector<sim::GaitFacts> all = sim::measure_gait_tests(*p, ind, context());
+		sim::Trace trace;
+		gp::Score s = p->trace(ind, context(), &trace);
+		ASSERT_EQ(all.size(), 4u);
+		const char* names[] = {"front", "back", "left", "right"};
+		const int pelvis = p->character().main_body;
+		for (int k = 0; k < 4; k++) {
+			const sim::GaitFacts& g = all[size_t(k)];
+			EXPECT_EQ(g.test, names[k]);
+			EXPECT_EQ(g.fitness, s.fitness);
+			long steps = 0;
+			double low = 1e9, x = 0;
+			for (const sim::TraceFrame& f : trace.frames)
+				if (f.test == k) steps++, low = std::min(low, f.poses[size_t(pelvis)].pos[1]), x = f.poses[size_t(pelvis)].pos[0];
+			EXPECT_EQ(g.steps, steps) << names[k];
+			EXPECT_DOUBLE_EQ(g.min_height, low) << names[k];
+			EXPECT_DOUBLE_EQ(g.drift, x) << names[k];
+			EXPECT_EQ(g.upright, steps == 300 && low >= 0.75 * 6.5 && g.min_up >= 0.5) << names[k];
+		}
+		EXPECT_EQ(sim::gait_line("x", all[0]), sim::gait_line("x", sim::measure_gait(*p, ind, context())));
+		EXPECT_EQ(sim::gait_line("x", all[1], true).substr(0, 7), "x back ");
+		// The posture controller stands through all four pushes; held straight, the body does not.
+		int upright = 0;
+		for (const sim::GaitFacts& g : all) upright += g.upright;
+		if (feedback) EXPECT_EQ(upright, 4);
+		else EXPECT_LT(upright, 4);
+	}
+	EXPECT_EQ(sim::gait_tests_header().substr(0, 8), "id test ");
+}

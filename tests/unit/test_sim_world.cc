@@ -150,3 +150,28 @@ TEST(SimReplay, TraceCarriesTheTermsStepByStep) {
 	EXPECT_THROW(sim::read_trace("(trace (id a) (terms x y) (bodies (b box 1 1 1)))\n(frame 0 (terms 1) (b 0 0 0 1 0 0 0))\n", "t"),
 	             gp::InputError);
 }
+
+// The friction model of gp-character(5): with cMu infinite a body resting on
+// the ground cannot slide, however it is pushed short of tipping; with a
+// finite cMu it slides once the push passes cMu times its weight.
+TEST(SimReplay, InfiniteFrictionHoldsABodyAtRestWhereItIs) {
+	// A slab of mass 2 (weight 19.62) with a limp knob on top, pushed along
+	// +z at its centre by 30 for 2 s: tipping it would take about 78.
+	const std::string slab =
+	    "(character (name slab)\n"
+	    "  (box slab (size 2 0.5 2) (density 1) (position 0 0.25 0))\n"
+	    "  (box knob (size 0.2 0.2 0.2) (density 1) (position 0 0.6 0))\n"
+	    "  (hinge h (bodies slab knob) (anchor 0 0.5 0) (axis 1 0 0) (torque 0))\n"
+	    "  (fitness (goal z (z slab)) (failure -100) (test pushed (push slab (at 50) (force 30) (direction 0 0 1) (duration 200)))))\n";
+	auto travel = [&](const std::string& mu) {
+		gp::Config cfg = max_steps(300);
+		cfg.set("cMu", mu, "test", 1, 1);
+		auto p = load_text(slab, cfg);
+		sim::Trace trace;
+		p->trace(with_trees(*p, {}), context(), &trace);
+		return trace.frames.back().poses[0].pos[2];
+	};
+	EXPECT_NEAR(travel("infinite"), 0, 1e-3);
+	EXPECT_NEAR(travel("100"), 0, 1e-3);   // 100 x 19.62 is far more than 30
+	EXPECT_GT(travel("0.5"), 1.0);         // 0.5 x 19.62 = 9.8 < 30: it slides
+}
