@@ -51,11 +51,21 @@ humanoid-walk 40 3 200
 swimmer 30 3 1000
 RUNS
 
-# A joint angle of the humanoid for each the brief names: 13 bodies, 20 angles.
+# A joint angle of the humanoid for each the brief names: 13 bodies, 24 angles.
 check "the humanoid has a head, torso, pelvis, two arms and two legs with feet" sh -c "
 	for b in pelvis torso head upperarm.l forearm.l upperarm.r forearm.r thigh.l shin.l foot.l thigh.r shin.r foot.r; do
 		grep -q \"(box \$b \" '$S/characters/humanoid-walk.sx' || exit 1
 	done"
+
+# Ball joints where a human has them: shoulders and hips, three angles
+# each (bend, twist, sideways), controllers for all of them.
+check "the humanoid's shoulders and hips are ball joints" sh -c "
+	for c in humanoid-walk humanoid-balance; do
+		test \$(grep -c '^  (ball \(shoulder\|hip\)\.[lr] ' '$S/characters/'\$c.sx) -eq 4 || exit 1
+	done"
+check "each with a controller per angle" sh -c "
+	for a in shoulder.l.x shoulder.l.y shoulder.l.z hip.r.x hip.r.y hip.r.z; do grep -q \"(\$a 0)\" '$T/humanoid-balance.passive' || exit 1; done
+	for a in shoulder.l.y hip.l.y; do grep -q \"(\$a 0)\" '$T/humanoid-walk.passive' || exit 1; done"
 
 # Under water: the swimmer's trace carries the surface, and its ghost image
 # is drawn on the water's tint under the translucent surface.
