@@ -204,6 +204,33 @@ std::string gltf_binary(const sim::Trace& trace, int test, long stride) {
 			                        ",\"target\":{\"node\":" + std::to_string(node) + ",\"path\":\"" + path + "\"}}");
 		}
 	}
+	// Water: its surface as one translucent, two-sided square over the whole
+	// motion and 20 beyond, as ghost images draw it.
+	if (trace.water && std::isfinite(trace.surface)) {
+		double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+		for (const sim::TraceFrame* f : frames)
+			for (const sim::Pose& p : f->poses)
+				for (int k = 0; k < 2; k++) {
+					lo[k] = std::min(lo[k], p.pos[k * 2]);
+					hi[k] = std::max(hi[k], p.pos[k * 2]);
+				}
+		if (!(lo[0] <= hi[0])) lo[0] = hi[0] = lo[1] = hi[1] = 0;
+		const std::vector<float> quad = {-0.5f, 0, -0.5f, 0.5f, 0, -0.5f, 0.5f, 0, 0.5f, -0.5f, 0, 0.5f};
+		const std::vector<float> up = {0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0};
+		const std::vector<uint16_t> tris = {0, 2, 1, 0, 3, 2};
+		std::string square = mesh_primitive(json, bin, quad, up, tris);
+		json.materials.push_back("{\"name\":\"water\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[" +
+		                         num(water_colour.r / 255.0) + "," + num(water_colour.g / 255.0) + "," +
+		                         num(water_colour.b / 255.0) + "," + num(water_opacity) +
+		                         "],\"metallicFactor\":0,\"roughnessFactor\":0.2},\"alphaMode\":\"BLEND\",\"doubleSided\":true}");
+		json.meshes.push_back("{\"name\":\"water\",\"primitives\":[{" + square +
+		                      ",\"material\":" + std::to_string(json.materials.size() - 1) + "}]}");
+		scene_nodes.push_back(std::to_string(json.nodes.size()));
+		json.nodes.push_back("{\"name\":\"water\",\"mesh\":" + std::to_string(json.meshes.size() - 1) + ",\"scale\":[" +
+		                     num(hi[0] - lo[0] + 40) + ",1," + num(hi[1] - lo[1] + 40) + "],\"translation\":[" +
+		                     num(0.5 * (lo[0] + hi[0])) + "," + num(trace.surface) + "," + num(0.5 * (lo[1] + hi[1])) +
+		                     "]}");
+	}
 	bin.align();
 	std::string name = trace.id.empty() ? "motion" : trace.id;
 	char extras[256];

@@ -1,7 +1,9 @@
 // glTF 2.0 export of a traced motion as one binary .glb file: one node per
 // body (a unit box or sphere mesh scaled to the body), animated by one
 // translation and one rotation channel per body, so Blender, Houdini and
-// three.js play the motion as the simulation ran it.
+// three.js play the motion as the simulation ran it.  A motion in water
+// also has a node named "water": its surface, a translucent two-sided
+// square 20 beyond the motion on every side.
 #pragma once
 #include <string>
 
