@@ -325,7 +325,12 @@ def trace_to_motion(text):
         for n in names:
             t["poses"] += [round_number(w) for w in groups.get(n, ["0"] * 7)]
     phi = head_groups.get("phi", ["0"])[0]
+    # In water: the surface's height, or None when the water fills the world.
+    water = "water" in fields
+    surface = fields.get("water", "infinite")
+    surface = None if not water or surface == "infinite" else round_number(surface)
     return {"character": fields.get("character", ""), "dt": float(fields.get("dt", "0.01")),
+            "water": water, "surface": surface,
             "main": fields.get("main", names[0] if names else ""), "shapes": shapes,
             "term_names": term_names, "phi": round_number(phi), "sets": head_groups.get("sets", []),
             "tests": [tests[k] for k in sorted(tests)]}

@@ -142,12 +142,32 @@
 		this.ghostsOn = !!(OPT.ghosts && OPT.ghosts !== '0');
 		this.radius = 10;
 	}
+	// Water, as ghost images draw it: the water's tint behind everything and
+	// as a fog with distance, and its surface a translucent plane.
+	var SKY = 0xdfe6ee, WATER_TINT = 0xb0cede, WATER_COLOUR = 0x286eaa, WATER_OPACITY = 0.35;
 	Cell.prototype.clear = function () {
 		if (this.group) this.scene.remove(this.group);
 		if (this.ghosts) this.scene.remove(this.ghosts);
 		if (this.arrow) this.scene.remove(this.arrow);
-		this.group = this.ghosts = this.arrow = null;
+		if (this.water) this.scene.remove(this.water);
+		this.group = this.ghosts = this.arrow = this.water = null;
+		this.scene.background = new THREE.Color(SKY);
+		this.scene.fog = null;
 		this.motion = null;
+	};
+	Cell.prototype.setWater = function (data) {
+		if (!data.water) return;
+		this.scene.background = new THREE.Color(WATER_TINT);
+		this.scene.fog = new THREE.FogExp2(WATER_TINT, 0.02);
+		if (data.surface === null || data.surface === undefined) return;
+		this.water = new THREE.Mesh(new THREE.PlaneBufferGeometry(2000, 2000),
+			new THREE.MeshBasicMaterial({ color: WATER_COLOUR, transparent: true, opacity: WATER_OPACITY,
+				side: THREE.DoubleSide, depthWrite: false }));
+		this.water.name = 'water';
+		this.water.rotation.x = -Math.PI / 2;
+		this.water.position.y = data.surface;
+		this.water.renderOrder = 1;
+		this.scene.add(this.water);
 	};
 	Cell.prototype.setMotion = function (data, test) {
 		this.clear();
@@ -173,6 +193,7 @@
 			self.shadows.push(shadow);
 		});
 		this.scene.add(this.group);
+		this.setWater(data);
 		// Ghosts: copies at evenly spaced distances along the path (or times,
 		// for a motion that stays in place), so a slow motion does not pile up.
 		this.ghosts = new THREE.Group();
@@ -239,6 +260,9 @@
 		this.camera.near = Math.max(0.01, dist / 500);
 		this.camera.far = dist * 50;
 		this.camera.updateProjectionMatrix();
+		// The fog a third of the way at the point looked at, as ghost-render's
+		// (three.js squares density times distance; OpenGL's GL_EXP does not).
+		if (this.scene.fog) this.scene.fog.density = Math.sqrt(0.4) / Math.max(1e-6, dist);
 		this.controls.update();
 	};
 	Cell.prototype.setTime = function (t) {
