@@ -219,16 +219,24 @@ static int bench_records() {
 	}
 	std::string text;
 	for (const auto& ind : pop) gp::write_individual(text, ind, problem->nodes());
+	if (const char* dump = std::getenv("GP_BENCH_RECORDS")) {
+		FILE* f = std::fopen(dump, "w");
+		if (f) std::fwrite(text.data(), 1, text.size(), f), std::fclose(f);
+	}
 	// Alternating: read the text, then write what was read; both timed in
 	// the CPU time of this thread, so a loaded machine does not count.
-	double t_read = 0, t_write = 0;
+	double t_read = 0, t_check = 0, t_write = 0;
 	long rounds = 0;
 	size_t sink = 0;
+	int limit = int(cfg.integer("nodeLimit"));
 	do {
+		std::string copy = text;  // parse_population takes its text
 		double t0 = cpu_seconds();
-		auto back = gp::parse_population(text, "bench", problem->nodes(), int(cfg.integer("nodeLimit")));
+		auto back = gp::parse_population(std::move(copy), "bench", problem->nodes(), limit);
+		double t1 = cpu_seconds();
 		gp::check_records(back, *problem, cfg, "bench", true);
-		t_read += cpu_seconds() - t0;
+		t_check += cpu_seconds() - t1;
+		t_read += t1 - t0;
 		t0 = cpu_seconds();
 		std::string out;
 		for (const auto& ind : back) gp::write_individual(out, ind, problem->nodes());
@@ -236,11 +244,11 @@ static int bench_records() {
 		if (out != text) throw std::runtime_error("records bench: written records differ from those read");
 		sink += out.size();
 		rounds++;
-	} while (t_read + t_write < 1.0 || rounds < 10);
-	double r = t_read / rounds, w = t_write / rounds, mb = double(text.size()) / 1e6;
-	std::printf("records	%zu records, %.0f KB: read and checked %.3f ms, written %.3f ms, together %.3f ms, "
+	} while (t_read + t_check + t_write < 1.0 || rounds < 10);
+	double r = t_read / rounds, c = t_check / rounds, w = t_write / rounds, mb = double(text.size()) / 1e6;
+	std::printf("records	%zu records, %.0f KB: read %.3f ms, checked %.3f ms, written %.3f ms, together %.3f ms, "
 	            "%.0f MB/s (aim <= 1 ms, >= 200 MB/s)\n",
-	            pop.size(), 1e3 * mb, 1e3 * r, 1e3 * w, 1e3 * (r + w), mb / (r + w));
+	            pop.size(), 1e3 * mb, 1e3 * r, 1e3 * c, 1e3 * w, 1e3 * (r + c + w), mb / (r + c + w));
 	return sink ? 0 : 1;
 }
 

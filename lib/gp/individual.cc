@@ -1,7 +1,9 @@
 #include "gp/individual.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 
 namespace gp {
 
@@ -116,35 +118,39 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 	Individual ind;
 	ind.line = first.line, ind.col = first.col;
 	bool have_id = false;
-	// Every field once: the first place of each name read so far.
+	// Every field once: the first place of each known field read so far,
+	// and of each other name.
 	struct Seen {
 		std::string_view name;
 		int line, col;
 	};
-	Seen seen[16];
-	size_t nseen = 0;
-	std::vector<Seen> more;  // records with more than 16 fields
+	Seen known[int(Field::Other)];
+	unsigned known_seen = 0;
+	std::vector<Seen> others;
 	for (;;) {
 		Token f = r.next_token();
 		if (f.kind == Token::Close) break;
 		if (f.kind == Token::End) r.unclosed(first);
 		if (f.kind != Token::Open) throw r.error(f, "expected a field (name value ...)");
-		Token name = r.peek_token();
+		Token name = r.next_token();
 		if (name.kind != Token::Atom) throw r.error(name, "expected a field name");
-		auto twice = [&](const Seen& s) {
-			if (s.name == name.text)
-				throw r.error(f, "field (" + std::string(name.text) + " ...) given twice (first at " +
-				                     std::to_string(s.line) + ":" + std::to_string(s.col) + ")");
-		};
-		for (size_t i = 0; i < nseen; i++) twice(seen[i]);
-		for (const Seen& s : more) twice(s);
-		if (nseen < 16) seen[nseen++] = Seen{name.text, f.line, f.col};
-		else more.push_back(Seen{name.text, f.line, f.col});
 		std::string_view h = name.text;
 		Field field = field_of(h);
 		// (adf ...) is a field of its own only where the config has ADFs.
 		if (field == Field::Adf && nodes.adf_count() == 0) field = Field::Other;
-		if (field != Field::Other) r.next_token();
+		auto twice = [&](const Seen& s) {
+			throw r.error(f, "field (" + std::string(name.text) + " ...) given twice (first at " +
+			                     std::to_string(s.line) + ":" + std::to_string(s.col) + ")");
+		};
+		if (field != Field::Other) {
+			unsigned bit = 1u << unsigned(field);
+			if (known_seen & bit) twice(known[int(field)]);
+			known_seen |= bit, known[int(field)] = Seen{h, f.line, f.col};
+		} else {
+			for (const Seen& s : others)
+				if (s.name == h) twice(s);
+			others.push_back(Seen{h, f.line, f.col});
+		}
 		switch (field) {
 		case Field::Id:
 			ind.id = rr.atom(f, h), have_id = true;
@@ -164,6 +170,7 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 			ind.op = rr.atom(f, h);
 			break;
 		case Field::Parents:
+			ind.parents.reserve(2);
 			for (Token t; (t = r.next_token()).kind != Token::Close;) {
 				if (t.kind == Token::End) r.unclosed(f);
 				if (t.kind != Token::Atom) throw r.error(t, "a parent is an id");
@@ -174,6 +181,7 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 			ind.fitness = rr.number(f, h), ind.scored = true;
 			break;
 		case Field::Terms:
+			ind.terms.reserve(4);
 			rr.each_list(f, "a term is (name value)", [&](const Token& open) {
 				std::string_view term = rr.expect(Token::Atom, "a term name").text;
 				double v = rr.number(open, term);
@@ -217,6 +225,7 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 				                     std::to_string(nodes.adf_count()) + " ADFs");
 			break;
 		case Field::Ctl:
+			ind.controllers.reserve(1);
 			rr.each_list(f, "a controller is (name tree)", [&](const Token& open) {
 				Token n = rr.expect(Token::Atom, "a controller name");
 				for (const Controller& c : ind.controllers)
@@ -232,7 +241,7 @@ Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, 
 			});
 			break;
 		case Field::Other:
-			ind.extra.push_back(r.parse_list(f));
+			ind.extra.push_back(r.parse_rest(f, name));
 			break;
 		}
 	}
@@ -251,44 +260,60 @@ Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::strin
 
 namespace {
 
-void append_integer(std::string& out, long v) {
-	char buf[24];
-	auto r = std::to_chars(buf, buf + sizeof buf, v);
-	out.append(buf, r.ptr);
+template <size_t N>
+inline char* put(char* p, const char (&text)[N]) {
+	std::memcpy(p, text, N - 1);
+	return p + N - 1;
 }
+
+inline char* put(char* p, const std::string& text) {
+	std::memcpy(p, text.data(), text.size());
+	return p + text.size();
+}
+
+inline char* put_integer(char* p, long v) { return std::to_chars(p, p + 24, v).ptr; }
 
 }  // namespace
 
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes) {
-	// Appended piece by piece into out: no temporary strings.
-	out += "(ind (id ";
-	out += ind.id;
-	out += ") (gen ";
-	append_integer(out, ind.gen);
-	out += ") (group ";
-	append_integer(out, ind.group);
-	out += ')';
-	if (!ind.op.empty()) out += " (op ", out += ind.op, out += ')';
+	// The fields before the trees go straight into out, in room reserved
+	// for the longest they can be; the trees append themselves.
+	size_t room = 160 + ind.id.size() + ind.op.size() + kMaxNumberText;
+	for (const std::string& parent : ind.parents) room += parent.size() + 1;
+	for (const auto& t : ind.terms) room += t.first.size() + kMaxNumberText + 4;
+	size_t at = out.size();
+	out.resize(at + room);
+	char* const b = &out[at];
+	char* p = b;
+	p = put(p, "(ind (id ");
+	p = put(p, ind.id);
+	p = put(p, ") (gen ");
+	p = put_integer(p, ind.gen);
+	p = put(p, ") (group ");
+	p = put_integer(p, ind.group);
+	*p++ = ')';
+	if (!ind.op.empty()) p = put(p, " (op "), p = put(p, ind.op), *p++ = ')';
 	if (!ind.parents.empty()) {
-		out += " (parents";
-		for (const std::string& p : ind.parents) out += ' ', out += p;
-		out += ')';
+		p = put(p, " (parents");
+		for (const std::string& parent : ind.parents) *p++ = ' ', p = put(p, parent);
+		*p++ = ')';
 	}
 	if (ind.scored) {
-		out += " (fitness ";
-		append_number(out, ind.fitness);
-		out += ") (terms";
+		p = put(p, " (fitness ");
+		p = put_number(p, ind.fitness);
+		p = put(p, ") (terms");
 		for (const auto& t : ind.terms) {
-			out += " (";
-			out += t.first;
-			out += ' ';
-			append_number(out, t.second);
-			out += ')';
+			p = put(p, " (");
+			p = put(p, t.first);
+			*p++ = ' ';
+			p = put_number(p, t.second);
+			*p++ = ')';
 		}
-		out += ')';
-		if (ind.steps >= 0) out += " (steps ", append_integer(out, ind.steps), out += ')';
-		if (ind.failed) out += " (failed 1)";
+		*p++ = ')';
+		if (ind.steps >= 0) p = put(p, " (steps "), p = put_integer(p, ind.steps), *p++ = ')';
+		if (ind.failed) p = put(p, " (failed 1)");
 	}
+	out.resize(at + size_t(p - b));
 	for (const Sexp& e : ind.extra) out += ' ', write(out, e);
 	if (!ind.adfs.empty() && nodes.adf_count() > 0) {
 		out += " (adf";
@@ -316,8 +341,13 @@ std::vector<Individual> read_population(const std::string& path, const NodeSet& 
 
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
                                          int node_limit) {
+	// One record a line, as the tools write them: the lines give the room.
+	size_t lines = 1;
+	for (const char *p = text.data(), *e = p + text.size(); (p = static_cast<const char*>(std::memchr(p, '\n', size_t(e - p))));)
+		p++, lines++;
 	Reader r(std::move(text), source);
 	std::vector<Individual> pop;
+	pop.reserve(std::min(lines, r.size() / 24 + 1));  // no record is shorter than "(ind (id a) (ctl (f x)))"
 	for (Token t; (t = r.next_token()).kind != Token::End;) pop.push_back(read_individual(r, t, nodes, node_limit));
 	if (pop.empty()) throw InputError(source, 0, 0, "no records");
 	return pop;

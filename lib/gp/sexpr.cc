@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <utility>
 
@@ -88,93 +89,44 @@ Sexp::~Sexp() {
 
 Reader::Reader(std::string text, std::string source) : text_(std::move(text)), source_(std::move(source)) {}
 
-void Reader::skip_space() {
-	// On local pointers: the reader's position is written back once.
-	const char* const b = text_.data();
-	const char* const e = b + text_.size();
-	const char* p = b + pos_;
-	int line = line_, col = col_;
-	while (p < e) {
-		char c = *p;
-		if (c == ' ') {
-			p++, col++;
-		} else if (c == ';') {
-			while (p < e && *p != '\n') p++, col++;
-		} else if (c == '\n') {
-			p++, line++, col = 1;
-		} else if (c == '\t' || c == '\r' || c == '\f' || c == '\v') {
-			p++, col++;
-		} else {
-			break;
-		}
-	}
-	pos_ = size_t(p - b), line_ = line, col_ = col;
-}
+const CharClass char_class;
 
-// Characters that end an atom, as a table: the reader's inner loop.
-struct Delimiters {
-	bool is[256] = {};
-	Delimiters() {
-		for (unsigned char c : {'(', ')', ';', ' ', '\t', '\n', '\r', '\f', '\v'}) is[c] = true;
-	}
-};
-static const Delimiters delimiters;
-
-static inline bool is_delimiter(char c) { return delimiters.is[static_cast<unsigned char>(c)]; }
-
-Token Reader::next_token() {
-	skip_space();
-	Token t{Token::End, {}, line_, col_};
-	if (pos_ >= text_.size()) return t;
-	char c = text_[pos_];
-	if (c == '(' || c == ')') {
-		t.kind = c == '(' ? Token::Open : Token::Close;
-		pos_++, col_++;
-		return t;
-	}
-	size_t start = pos_;
-	if (c == '"') {
-		// Quoted atoms keep their quotes so they pass through unchanged.
-		pos_++;
-		// A backslash escapes the next character, but never a newline: a
-		// string stays on one line.
-		while (pos_ < text_.size() && text_[pos_] != '"' && text_[pos_] != '\n')
-			pos_ += text_[pos_] == '\\' && pos_ + 1 < text_.size() && text_[pos_ + 1] != '\n' ? 2 : 1;
-		if (pos_ >= text_.size() || text_[pos_] != '"') throw error(line_, col_, "unterminated string");
-		pos_++;
-	} else {
-		const char* const b = text_.data();
-		const char* const e = b + text_.size();
-		const char* p = b + pos_;
-		while (p < e && !is_delimiter(*p)) p++;
-		pos_ = size_t(p - b);
-	}
-	col_ += int(pos_ - start);
-	t.kind = Token::Atom;
-	t.text = std::string_view(text_).substr(start, pos_ - start);
-	return t;
-}
-
-Token Reader::peek_token() {
-	size_t pos = pos_;
-	int line = line_, col = col_;
-	Token t = next_token();
-	pos_ = pos, line_ = line, col_ = col;
+Token Reader::quoted(size_t start) {
+	// Quoted atoms keep their quotes so they pass through unchanged.  A
+	// backslash escapes the next character, but never a newline: a string
+	// stays on one line.
+	Token t{Token::Atom, {}, line_, col_at(start)};
+	size_t pos = start + 1;
+	while (pos < text_.size() && text_[pos] != '"' && text_[pos] != '\n')
+		pos += text_[pos] == '\\' && pos + 1 < text_.size() && text_[pos + 1] != '\n' ? 2 : 1;
+	if (pos >= text_.size() || text_[pos] != '"') throw error(t, "unterminated string");
+	pos++;
+	t.text = std::string_view(text_).substr(start, pos - start);
+	pos_ = pos;
 	return t;
 }
 
 void Reader::unclosed(const Token& open) {
 	skip_space();
-	throw error(line_, col_, "unexpected end of input: '(' opened at " + std::to_string(open.line) + ":" +
+	throw error(line_, col_at(pos_), "unexpected end of input: '(' opened at " + std::to_string(open.line) + ":" +
 	                             std::to_string(open.col) + " is not closed");
 }
 
-Sexp Reader::parse_list(const Token& open) {
+Sexp Reader::parse_rest(const Token& open, const Token& head) { return parse_list(open, &head); }
+
+Sexp Reader::parse_list(const Token& open) { return parse_list(open, nullptr); }
+
+Sexp Reader::parse_list(const Token& open, const Token* head) {
 	// Iterative, so a deeply nested (or hostile) input cannot overflow the stack.
 	std::vector<Sexp> stack;
 	std::vector<Token> opens{open};
 	Sexp first = Sexp::make_list();
 	first.line = open.line, first.col = open.col;
+	if (head) {
+		Sexp a = Sexp::make_atom(std::string(head->text));
+		a.line = head->line, a.col = head->col;
+		first.items.push_back(std::move(a));
+	}
 	stack.push_back(std::move(first));
 	for (;;) {
 		Token t = next_token();
@@ -319,13 +271,23 @@ std::string to_string(const Sexp& s) {
 	return out;
 }
 
+char* put_number(char* p, double v) {
+	if (std::isnan(v)) return std::memcpy(p, "nan", 3), p + 3;
+	if (std::isinf(v)) return v < 0 ? (std::memcpy(p, "-inf", 4), p + 4) : (std::memcpy(p, "inf", 3), p + 3);
+	if (v == 0) return *p = '0', p + 1;  // no "-0"
+	// Small whole numbers (counts, most terms) are written as integers,
+	// the same digits the shortest form gives: below 1e5 no exponent form
+	// ("1e+05") is shorter, and a tie goes to the plain digits.
+	if (v > -1e5 && v < 1e5) {
+		long n = long(v);
+		if (double(n) == v) return std::to_chars(p, p + kMaxNumberText, n).ptr;
+	}
+	return std::to_chars(p, p + kMaxNumberText, v).ptr;
+}
+
 void append_number(std::string& out, double v) {
-	if (std::isnan(v)) { out += "nan"; return; }
-	if (std::isinf(v)) { out += v < 0 ? "-inf" : "inf"; return; }
-	if (v == 0) v = 0;  // no "-0"
-	char buf[32];
-	auto r = std::to_chars(buf, buf + sizeof buf, v);
-	out.append(buf, r.ptr);
+	char buf[kMaxNumberText];
+	out.append(buf, put_number(buf, v));
 }
 
 std::string format_number(double v) {
@@ -344,6 +306,17 @@ bool parse_number(std::string_view text, double& out) {
 	case '0': case '1': case '2': case '3': case '4': case '5': case '6': case '7': case '8': case '9':
 	case '+': case '-': case '.': case 'i': case 'I': case 'n': case 'N': break;
 	default: return false;
+	}
+	// Counts ("(gen 10)", "(hits 20)") in a loop of their own: up to 15
+	// digits an integer is exactly the double from_chars would give.
+	if (text.size() <= 15) {
+		uint64_t n = 0;
+		size_t i = 0;
+		for (; i < text.size() && unsigned(text[i] - '0') < 10; i++) n = n * 10 + uint64_t(text[i] - '0');
+		if (i == text.size()) {
+			out = double(n);
+			return true;
+		}
 	}
 	if (text == "inf" || text == "+inf") { out = INFINITY; return true; }
 	if (text == "-inf") { out = -INFINITY; return true; }

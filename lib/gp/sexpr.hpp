@@ -62,22 +62,87 @@ public:
 	InputError error(const Token& at, const std::string& msg) const { return error(at.line, at.col, msg); }
 
 	// The token level, for readers that build their own structures (trees)
-	// without going through Sexp.
-	Token next_token();
-	Token peek_token();
+	// without going through Sexp.  Inline: the record readers call it once a
+	// node.
+	inline Token next_token();
+	inline Token peek_token();
 	// Builds the rest of a list whose '(' was just read.
 	Sexp parse_list(const Token& open);
+	// The same when its first item, the atom `head`, was read too.
+	Sexp parse_rest(const Token& open, const Token& head);
+	size_t size() const { return text_.size(); }
 	// Builds one expression starting with `first`.
 	Sexp parse_from(const Token& first);
 	// Throws the error for input that ends inside a list opened at `open`.
 	[[noreturn]] void unclosed(const Token& open);
 
 private:
-	void skip_space();
+	inline void skip_space();
+	Token quoted(size_t start);
+	Sexp parse_list(const Token& open, const Token* head);
+	int col_at(size_t pos) const { return int(pos - line_start_) + 1; }
 	std::string text_, source_;
 	size_t pos_ = 0;
-	int line_ = 1, col_ = 1;
+	// The line of pos_ and where it starts: a column is its distance from
+	// there, so no character but a newline updates the place.
+	int line_ = 1;
+	size_t line_start_ = 0;
 };
+
+// Characters that end an atom, and those that are space.
+struct CharClass {
+	bool delimiter[256] = {};
+	bool space[256] = {};
+	CharClass() {
+		for (unsigned char c : {'(', ')', ';', ' ', '\t', '\n', '\r', '\f', '\v'}) delimiter[c] = true;
+		for (unsigned char c : {' ', '\t', '\n', '\r', '\f', '\v', ';'}) space[c] = true;
+	}
+};
+extern const CharClass char_class;
+
+inline void Reader::skip_space() {
+	const char* const b = text_.data();
+	const char* const e = b + text_.size();
+	const char* p = b + pos_;
+	while (p < e && char_class.space[static_cast<unsigned char>(*p)]) {
+		char c = *p++;
+		if (c == '\n') {
+			line_++, line_start_ = size_t(p - b);
+		} else if (c == ';') {
+			while (p < e && *p != '\n') p++;
+		}
+	}
+	pos_ = size_t(p - b);
+}
+
+inline Token Reader::next_token() {
+	skip_space();
+	Token t{Token::End, {}, line_, col_at(pos_)};
+	if (pos_ >= text_.size()) return t;
+	const char* const b = text_.data();
+	char c = b[pos_];
+	if (c == '(' || c == ')') {
+		t.kind = c == '(' ? Token::Open : Token::Close;
+		pos_++;
+		return t;
+	}
+	if (c == '"') return quoted(pos_);
+	const char* const e = b + text_.size();
+	const char* p = b + pos_ + 1;
+	while (p < e && !char_class.delimiter[static_cast<unsigned char>(*p)]) p++;
+	t.kind = Token::Atom;
+	t.text = std::string_view(b + pos_, size_t(p - (b + pos_)));
+	pos_ = size_t(p - b);
+	return t;
+}
+
+inline Token Reader::peek_token() {
+	size_t pos = pos_, line_start = line_start_;
+	int line = line_;
+	Token t = next_token();
+	pos_ = pos, line_ = line, line_start_ = line_start;
+	return t;
+}
 
 // Reads a whole file ("-" is standard input) into a string; throws
 // InputError naming the file when it cannot be read.
@@ -107,6 +172,9 @@ std::string to_string(const Sexp& s);
 // Shortest decimal form that reads back to the same double.
 std::string format_number(double v);
 void append_number(std::string& out, double v);
+// The same written at p (room for kMaxNumberText characters); returns the end.
+constexpr size_t kMaxNumberText = 32;
+char* put_number(char* p, double v);
 // Parses a number atom (also "inf", "-inf", "nan"); false when not a number.
 bool parse_number(std::string_view text, double& out);
 

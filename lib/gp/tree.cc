@@ -63,6 +63,7 @@ void NodeSet::add(NodeKind k) {
 		if (by_arg_.size() <= size_t(k.index)) by_arg_.resize(size_t(k.index) + 1, -1);
 		if (by_arg_[size_t(k.index)] < 0) by_arg_[size_t(k.index)] = int(at);
 		kinds_.push_back(std::move(k));
+		index_symbols();
 		return;
 	}
 	if (k.op != Op::Const) {
@@ -78,6 +79,31 @@ void NodeSet::add(NodeKind k) {
 		by_op_[size_t(k.op)] = int(at);
 	}
 	kinds_.push_back(std::move(k));
+	index_symbols();
+}
+
+void NodeSet::index_symbols() {
+	one_char_.fill(0);
+	for (size_t i = 0; i < symbols_.size(); i++) {
+		Symbol& s = symbols_[i];
+		s.plain = -1;
+		for (size_t at : s.kinds)
+			if (kinds_[at].param.empty()) {
+				s.plain = int(at);
+				break;
+			}
+		if (s.name.size() == 1 && i < 255) one_char_[static_cast<unsigned char>(s.name[0])] = uint8_t(i + 1);
+	}
+	written_.resize(kinds_.size());
+	longest_written_ = 0;
+	for (size_t at = 0; at < kinds_.size(); at++) {
+		const NodeKind& k = kinds_[at];
+		std::string& w = written_[at];
+		if (k.op == Op::Const) w.clear();
+		else if (k.arity == 0 && k.param.empty()) w = k.symbol;
+		else w = "(" + k.symbol + (k.param.empty() ? "" : " " + k.param) + (k.arity == 0 ? ")" : "");
+		longest_written_ = std::max(longest_written_, w.size());
+	}
 }
 
 void NodeSet::add_input(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
@@ -103,14 +129,12 @@ bool NodeSet::takes_param(std::string_view symbol) const {
 	return s && s->takes_param;
 }
 
-const NodeSet::Symbol* NodeSet::symbol(std::string_view name) const {
+const NodeSet::Symbol* NodeSet::find_symbol(std::string_view name) const {
 	if (name.empty()) {
 		for (const Symbol& s : symbols_)
 			if (s.name.empty()) return &s;
 		return nullptr;
 	}
-	// Most symbols are one character ("+", "x"): the first character
-	// decides before any call.
 	for (const Symbol& s : symbols_)
 		if (s.name.size() == name.size() && s.name[0] == name[0] &&
 		    std::memcmp(s.name.data() + 1, name.data() + 1, name.size() - 1) == 0)
@@ -170,6 +194,11 @@ Node NodeSet::make(const NodeKind& k, Rng& rng) const {
 }
 
 const NodeKind* NodeSet::kind_of(const Node& n) const {
+	int at = kind_index(n);
+	return at < 0 ? nullptr : &kinds_[size_t(at)];
+}
+
+int NodeSet::kind_index(const Node& n) const {
 	int at = -1;
 	if (n.op == Op::Input || n.op == Op::Set || n.op == Op::Call || n.op == Op::Arg) {
 		const std::vector<int>& slots = n.op == Op::Input ? by_input_ : n.op == Op::Set ? by_set_ : n.op == Op::Call ? by_call_ : by_arg_;
@@ -177,14 +206,13 @@ const NodeKind* NodeSet::kind_of(const Node& n) const {
 	} else {
 		at = by_op_[size_t(n.op)];
 	}
-	return at < 0 ? nullptr : &kinds_[size_t(at)];
+	return at;
 }
 
-const NodeKind* NodeSet::lookup(const Symbol* s, std::string_view param, bool has_param) const {
-	if (!s) return nullptr;
+const NodeKind* NodeSet::lookup_param(const Symbol* s, std::string_view param) const {
 	for (size_t at : s->kinds) {
 		const NodeKind& k = kinds_[at];
-		if (has_param ? std::string_view(k.param) == param : k.param.empty()) return &k;
+		if (std::string_view(k.param) == param) return &k;
 	}
 	return nullptr;
 }
@@ -196,6 +224,7 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 		Token at;
 		std::string_view symbol;
 		int arity, remaining;
+		uint32_t start;  // its node's place: its size is known at its ')'
 	};
 	// The open lists, kept from tree to tree: no allocation per tree.
 	static thread_local std::vector<Open> stack;
@@ -205,6 +234,7 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 	static thread_local std::vector<Node> nodes;
 	nodes.clear();
 	Tree t;
+	t.side_effects = false;
 	Token tok = first;
 	auto inputs_text = [](int n) { return std::to_string(n) + (n == 1 ? " input" : " inputs"); };
 	for (;;) {
@@ -241,8 +271,9 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 				if (takes_param && param.kind == Token::Atom) what += " " + std::string(param.text);
 				throw r.error(sym, "unknown node '" + what + "'");
 			}
+			t.side_effects |= k->op == Op::Set;
+			stack.push_back(Open{tok, sym.text, k->arity, k->arity, uint32_t(nodes.size())});
 			nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
-			stack.push_back(Open{tok, sym.text, k->arity, k->arity});
 		} else if (tok.kind == Token::Close) {
 			throw r.error(tok, "unexpected ')': expected a node");
 		} else {
@@ -263,6 +294,7 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 				throw r.error(o.at, "node '" + std::string(o.symbol) + "' takes " + inputs_text(o.arity) + ", got " +
 				                        std::to_string(given));
 			}
+			nodes[o.start].size = uint32_t(nodes.size() - o.start);
 			stack.pop_back();
 		}
 		if (stack.empty()) break;
@@ -274,8 +306,9 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 		}
 		if (tok.kind == Token::End) r.unclosed(stack.back().at);
 	}
+	// Sizes and side_effects were set on the way; parsed trees have no
+	// Store nodes, so no locals.
 	t.nodes.assign(nodes.begin(), nodes.end());
-	fix_sizes(t);
 	return t;
 }
 
@@ -287,29 +320,36 @@ Tree NodeSet::parse(const Sexp& s, const std::string& source) const {
 void NodeSet::write(std::string& out, const Tree& t) const {
 	// One pass over the prefix array with a stack of the inputs each open
 	// list still expects, so no depth of tree can overflow the call stack.
+	// The text gathers in a buffer large enough for any node (a space, its
+	// text or a number, its closing parentheses come after the tree's last
+	// node at most once per node) and joins out in one append.
 	static thread_local std::vector<uint32_t> open;
+	static thread_local std::vector<char> buf;
 	open.clear();
-	static const std::string unknown = "?";
+	size_t per_node = std::max(longest_written_, kMaxNumberText) + 2;
+	if (buf.size() < t.nodes.size() * per_node) buf.resize(t.nodes.size() * per_node);
+	char* const b = buf.data();
+	char* p = b;
 	for (const Node& n : t.nodes) {
-		if (!open.empty()) out += ' ', open.back()--;
+		if (!open.empty()) *p++ = ' ', open.back()--;
 		if (n.op == Op::Const) {
-			append_number(out, n.value);
+			p = put_number(p, n.value);
 		} else {
-			const NodeKind* k = kind_of(n);
-			const std::string& sym = k ? k->symbol : unknown;
-			bool param = k && !k->param.empty();
-			if (n.arity == 0 && !param) {
-				out += sym;
+			int at = kind_index(n);
+			if (at < 0) {
+				// Not a kind of this set: "?" in its place.
+				if (n.arity > 0) *p++ = '(';
+				*p++ = '?';
 			} else {
-				out += '(';
-				out += sym;
-				if (param) out += ' ', out += k->param;
-				if (n.arity == 0) out += ')';
-				else open.push_back(n.arity);
+				const std::string& w = written_[size_t(at)];
+				std::memcpy(p, w.data(), w.size());
+				p += w.size();
 			}
+			if (n.arity > 0) open.push_back(n.arity);
 		}
-		while (!open.empty() && open.back() == 0) out += ')', open.pop_back();
+		while (!open.empty() && open.back() == 0) *p++ = ')', open.pop_back();
 	}
+	out.append(b, size_t(p - b));
 }
 
 Sexp NodeSet::to_sexp(const Tree& t) const {

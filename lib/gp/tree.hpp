@@ -1,6 +1,7 @@
 // GP trees: a contiguous prefix-order array of plain nodes, and the node set
 // (the node factory) that names them.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -154,6 +155,8 @@ public:
 	// A fresh node of this kind (constants draw their value).
 	Node make(const NodeKind& k, Rng& rng) const;
 	const NodeKind* kind_of(const Node& n) const;
+	// The place of kind_of(n) in kinds(), or -1.
+	int kind_index(const Node& n) const;
 
 private:
 	// The kinds written with one symbol, indexes into kinds_ in the order
@@ -162,9 +165,23 @@ private:
 		std::string name;
 		std::vector<size_t> kinds;
 		bool takes_param = false;
+		int plain = -1;  // the first of kinds without a parameter, or -1
 	};
-	const Symbol* symbol(std::string_view name) const;
-	const NodeKind* lookup(const Symbol* s, std::string_view param, bool has_param) const;
+	// Most symbols are one character ("+", "x"): found in a table.
+	const Symbol* symbol(std::string_view name) const {
+		if (name.size() == 1 && symbols_.size() < 255) {
+			uint8_t i = one_char_[static_cast<unsigned char>(name[0])];
+			return i ? &symbols_[i - 1] : nullptr;
+		}
+		return find_symbol(name);
+	}
+	const Symbol* find_symbol(std::string_view name) const;
+	const NodeKind* lookup(const Symbol* s, std::string_view param, bool has_param) const {
+		if (!s) return nullptr;
+		if (!has_param) return s->plain < 0 ? nullptr : &kinds_[size_t(s->plain)];
+		return lookup_param(s, param);
+	}
+	const NodeKind* lookup_param(const Symbol* s, std::string_view param) const;
 	const NodeKind* lookup(std::string_view symbol, std::string_view param, bool has_param) const {
 		return lookup(this->symbol(symbol), param, has_param);
 	}
@@ -174,6 +191,13 @@ private:
 	// scan the kinds for every node.  Symbols are few (tens): a flat list
 	// compared by length first finds one without hashing or allocating.
 	std::vector<Symbol> symbols_;
+	// symbols_[one_char_[c] - 1] is the symbol spelt with the one character
+	// c, 0 when there is none: most nodes ("+", "x") are found in one read.
+	std::array<uint8_t, 256> one_char_{};
+	// How each kind is written (writer_[k]): "x", "(+", "(joint knee.l)".
+	std::vector<std::string> written_;
+	size_t longest_written_ = 0;
+	void index_symbols();
 	std::vector<int> by_op_ = std::vector<int>(kOpCount, -1); // functions and Const
 	std::vector<int> by_call_;                                // by definition
 	std::vector<Definition> defs_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cfloat>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -300,4 +301,36 @@ TEST(Numbers, ParseAcceptsAndRejects) {
 	EXPECT_EQ(v, -0.5);
 	for (const char* bad : {"", "+", "-", "1x", "x1", "abc", " 1", "1 ", "--1", "+-1", "-+1", "1e", "0x10", "1,5"})
 		EXPECT_FALSE(parse_number(bad, v)) << "'" << bad << "'";
+}
+
+// The writer's own path for whole numbers gives the digits of the shortest
+// form (std::to_chars) for every one, and the reader's own path for digit
+// strings the double std::from_chars gives, leading zeros and all.
+TEST(Numbers, WholeNumbersAsTheShortestFormWritesThem) {
+	auto shortest = [](double v) {
+		char buf[64];
+		return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+	};
+	for (long n = -120000; n <= 120000; n++) ASSERT_EQ(format_number(double(n)), shortest(double(n))) << n;
+	for (double v : {1e5, 1e6, 1e15, 1e16, -1e5, 99999.5, 123456789.0, 4503599627370496.0})
+		EXPECT_EQ(format_number(v), shortest(v)) << v;
+	char buf[kMaxNumberText + 1];
+	for (double v : {-1.2345678901234567e-308, -DBL_MAX, -DBL_MIN, -5e-324}) {
+		char* end = put_number(buf, v);
+		EXPECT_LE(size_t(end - buf), kMaxNumberText);
+		EXPECT_EQ(std::string(buf, end), shortest(v));
+	}
+}
+
+TEST(Numbers, DigitStringsReadAsFromCharsReadsThem) {
+	Rng rng(5, 1, "digits", "test");
+	for (int i = 0; i < 20000; i++) {
+		int len = 1 + int(rng.below(17));
+		std::string s;
+		for (int k = 0; k < len; k++) s += char('0' + rng.below(10));
+		double got, want;
+		ASSERT_TRUE(parse_number(s, got)) << s;
+		std::from_chars(s.data(), s.data() + s.size(), want);
+		ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << s;
+	}
 }
