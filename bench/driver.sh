@@ -6,7 +6,9 @@ cd "$(dirname "$0")/.." || exit 1
 tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
 share() {
-	awk -v what="$1" '/scoring/ { s += $(NF - 4); t += $(NF - 1) } END {
+	# "generation G of N: best fitness F (scoring S s of T s, K steps, R steps/s)"
+	awk -v what="$1" '/^generation .*\(scoring / { for (i = 1; i < NF; i++) if ($i == "(scoring") { s += $(i + 1); t += $(i + 4) } } END {
+		if (t <= 0) { printf "driver\t%s: no timed generation in the log\n", what; exit }
 		printf "driver\t%s: %.1f %% of a generation outside gp-sim (%.3f s scoring of %.3f s)\n", what, 100 * (t - s) / t, s, t }' "$2"
 }
 bin/gp-evolve -c share/configs/quartic.cfg -s 1 -j 2 "$tmp/q" 2>/dev/null
