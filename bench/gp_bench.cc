@@ -7,7 +7,9 @@
 //   defined    compiled trees with defined nodes against the same trees
 //              with every body written out by hand
 //   records    a scored 500-record quartic population (generation 10)
-//              parsed, checked and written again: ms and MB/s
+//              parsed, checked and written again: each in ms (CPU time of
+//              this thread), together in MB/s; GP_BENCH_RECORDS=FILE also
+//              writes the population to FILE
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
