@@ -10,9 +10,12 @@
 #include <cstring>
 #include <map>
 
+#include <ode/ode.h>
+
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
 #include "sim/character_problem.hpp"
+#include "sim/world.hpp"
 #include "sim_fixture.hpp"
 
 namespace {
@@ -264,4 +267,20 @@ TEST(SimMedium, TheForcesAreTheSameBytesEveryRun) {
 	EXPECT_EQ(std::memcmp(end[0], end[1], sizeof end[0]), 0);
 	EXPECT_LT(end[0][0].quat[0], 0.9999);  // the body turned
 	EXPECT_GT(std::fabs(end[0][0].pos[0]) + std::fabs(end[0][0].pos[2]), 0.01);  // and moved
+}
+
+// ODE's "LCP internal error" messages (gp-character(5)): each one that ODE
+// sends through its message handler is written to stderr and counted for the
+// thread, which is what gp-sim --gait's lcp column reads; other messages are
+// written but not counted.
+TEST(SimReplay, LcpMessagesAreCountedAndWritten) {
+	sim::init_ode_for_thread();
+	long before = sim::ode_lcp_messages();
+	testing::internal::CaptureStderr();
+	dMessage(d_ERR_LCP, "LCP internal error, s <= 0 (s=%.4e)", -1.5e-9);
+	dMessage(d_ERR_UASSERT + 100, "something else");
+	std::string err = testing::internal::GetCapturedStderr();
+	EXPECT_EQ(sim::ode_lcp_messages(), before + 1);
+	EXPECT_NE(err.find(": ode: LCP internal error, s <= 0 (s=-1.5000e-09)\n"), std::string::npos) << err;
+	EXPECT_NE(err.find(": ode: something else\n"), std::string::npos) << err;
 }
