@@ -2,7 +2,7 @@
 //   eval       node evaluations per second of compiled trees
 //   breed N    selection + breeding seconds per generation at population N
 //   quartic S [E]  one in-process quartic run with seed S (elitism E, default
-//              the shipped config's): solved?, seconds, best error ever and
+//              the shipped config's): solved?, CPU seconds, best error ever and
 //              in the last generation
 //   defined    compiled trees with defined nodes against the same trees
 //              with every body written out by hand
@@ -28,6 +28,13 @@ using Clock = std::chrono::steady_clock;
 
 static double seconds_since(Clock::time_point t0) {
 	return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// This process's CPU time in seconds.
+static double process_cpu_seconds() {
+	timespec ts;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 // This thread's CPU time in seconds.
@@ -258,7 +265,7 @@ static int bench_quartic(uint64_t seed, const char* elitism) {
 	gp::Config cfg = quartic_config();
 	cfg.set_override("seed=" + std::to_string(seed));
 	if (elitism) cfg.set_override(std::string("elitism=") + elitism);
-	auto t0 = Clock::now();
+	double t0 = process_cpu_seconds();
 	auto problem = gp::load_problem(cfg);
 	int gens = int(cfg.integer("generations"));
 	gp::EvalContext ctx;
@@ -274,7 +281,7 @@ static int bench_quartic(uint64_t seed, const char* elitism) {
 		pop = gp::breed(gp::tournament_select(pop, cfg, g + 1), *problem, cfg, g + 1);
 	}
 	std::printf("quartic\t%llu\t%s\t%.4f s\tbest error %.3g\tlast generation %.3g\telitism %ld\n",
-	            (unsigned long long)seed, best_error <= 0.2 ? "solved" : "unsolved", seconds_since(t0), best_error,
+	            (unsigned long long)seed, best_error <= 0.2 ? "solved" : "unsolved", process_cpu_seconds() - t0, best_error,
 	            last_error, cfg.integer("elitism"));
 	return 0;
 }

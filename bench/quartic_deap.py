@@ -2,7 +2,8 @@
 """The quartic with DEAP, with the settings of the toolkit's quartic bench:
 population 500, 50 generations, tournament 7, crossover 0.8, mutation 0.1,
 at most 100 nodes, Koza's sets: + - * / and x.  Prints one
-line per seed: "deap SEED solved|unsolved SECONDS best error E"."""
+line per seed: "deap SEED solved|unsolved SECONDS best error E", SECONDS the CPU time
+of the run (time.process_time), so a loaded machine does not count."""
 import math
 import operator
 import random
@@ -52,13 +53,13 @@ def run(seed):
     limit = gp.staticLimit(key=len, max_value=100)
     tb.decorate("mate", limit)
     tb.decorate("mutate", limit)
-    start = time.perf_counter()
+    start = time.process_time()
     pop = tb.population(n=500)
     hof = tools.HallOfFame(1)
     algorithms.eaSimple(pop, tb, 0.8, 0.1, 49, halloffame=hof, verbose=False)
     best = hof[0].fitness.values[0]
     print("deap\t%d\t%s\t%.4f s\tbest error %.3g" % (seed, "solved" if best <= 0.2 else "unsolved",
-                                                     time.perf_counter() - start, best))
+                                                     time.process_time() - start, best))
 
 
 for s in sys.argv[1:] or ["1"]:
