@@ -1,28 +1,36 @@
 #!/bin/sh
 # The cost of a generation outside scoring: everything gp-evolve does in a
 # generation besides gp-sim (selection, breeding, the stats and the
-# checkpoint, the processes and the records they read and write), from the
-# timings in the run's log, at three population sizes of the quartic (whose
-# scoring is cheap, so the rest shows).  The median over the generations
-# after the first (generation 1 is made by gp-init, not bred).
+# checkpoint, the processes and the records they read and write), at three
+# population sizes of the quartic (whose scoring is cheap, so the rest
+# shows).  In CPU time, so the load of a shared machine does not count: a
+# run of G generations less a run of F (the same first F generations),
+# over G - F, is a bred generation; less the CPU time of scoring its last
+# population again with gp-sim, the rest.  The shell's times gives the CPU
+# time of every process a command started.
 cd "$(dirname "$0")/.." || exit 1
 tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
-for spec in "500 12" "5000 6" "50000 4"; do
+cfg=share/configs/quartic.cfg
+cpu() { awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, p, "m"); t += 60 * p[1] + p[2] } printf "%.3f", t }' "$1"; }
+for spec in "500 10 4" "5000 5 2" "50000 3 1"; do
 	set -- $spec
-	bin/gp-evolve -c share/configs/quartic.cfg -s 1 --population="$1" --generations="$2" "$tmp/p$1" 2>/dev/null ||
+	times >"$tmp/t0"
+	bin/gp-evolve -c "$cfg" -s 1 --population="$1" --generations="$3" "$tmp/f$1" 2>/dev/null &&
+		{ times >"$tmp/t1"; bin/gp-evolve -c "$cfg" -s 1 --population="$1" --generations="$2" "$tmp/p$1" 2>/dev/null; } ||
 		{ echo "generation	population $1: gp-evolve failed"; continue; }
-	gawk -v n="$1" '
-		match($0, /^generation ([0-9]+) .*scoring ([0-9.]+) s of ([0-9.]+) s/, m) && m[1] > 1 {
-			k++; out[k] = 1000 * (m[3] - m[2]); sc[k] = 1000 * m[2]
-		}
-		END {
-			if (!k) { printf "generation\tpopulation %d: no bred generation in the log\n", n; exit }
-			asort(out); asort(sc)
-			o = out[int((k + 1) / 2)]; s = sc[int((k + 1) / 2)]
-			printf "generation\tpopulation %d: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; median of %d)\n",
-				n, o, 1000 * o / n, s, k
-		}' "$tmp/p$1/raw/text/log.txt"
+	times >"$tmp/t2"
+	bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/p$1/syntax/text/population.sx" >/dev/null ||
+		{ echo "generation	population $1: gp-sim failed"; continue; }
+	times >"$tmp/t3"
+	awk -v n="$1" -v g="$2" -v f="$3" -v t0="$(cpu "$tmp/t0")" -v t1="$(cpu "$tmp/t1")" -v t2="$(cpu "$tmp/t2")" \
+		-v t3="$(cpu "$tmp/t3")" 'BEGIN {
+		gen = ((t2 - t1) - (t1 - t0)) / (g - f)
+		s = t3 - t2
+		o = 1000 * (gen - s)
+		printf "generation\tpopulation %d: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; CPU time, %d bred generations)\n",
+			n, o, 1000 * o / n, 1000 * s, g - f
+	}'
 done
 # The processes gp-evolve starts a generation: every process (fork) of a
 # run of 5 generations less those of a run of 3, halved, by the program it
