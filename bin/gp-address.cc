@@ -26,8 +26,6 @@ static const char usage[] =
 static void print(const std::string& line) { gp::write_stdout(line + "\n"); }
 
 static int body(gp::Cli& cli) {
-	if (cli.config_given || !cli.overrides.empty() || cli.generation || cli.jobs != 1)
-		throw gp::UsageError("-c, -s, -g, -j and --KEY=VALUE mean nothing here");
 	int modes = 0;
 	for (const char* m : {"-a", "-p", "--root", "--share", "--failed-fitness", "--passing-floor", "--layout",
 	                      "--generation", "--visualisation", "--last-generation"})

@@ -38,17 +38,23 @@ static std::string printable(const std::string& text) {
 	return out;
 }
 
-// The options every tool reads, listed after its own in --help.
-static const char common_help[] =
-    "  -c CFG          config file, or a shipped config's name (quartic, creature ...)\n"
-    "  -s SEED         the run seed (the config's seed key)\n"
-    "  -g GEN          the generation (phi's g, and the ids of new records)\n"
-    "  -j N            threads for scoring\n"
-    "  -v              progress on stderr\n"
-    "  --print-config  print the resolved config, every key, and exit\n"
-    "  --KEY=VALUE     set a config key (see gp-config(5))\n"
-    "  -h, --help      this help\n"
-    "  --version       the toolkit's version\n";
+// The options every tool reads, listed after its own in --help: each line
+// with the option it is about (a tool lists only those its usage names).
+struct CommonOption {
+	const char* option;
+	const char* help;
+};
+static const CommonOption common_help[] = {
+    {"-c", "  -c CFG          config file, or a shipped config's name (quartic, creature ...)\n"},
+    {"-s", "  -s SEED         the run seed (the config's seed key)\n"},
+    {"-g", "  -g GEN          the generation (phi's g, and the ids of new records)\n"},
+    {"-j", "  -j N            threads for scoring\n"},
+    {"-v", "  -v              progress on stderr\n"},
+    {"-c", "  --print-config  print the resolved config, every key, and exit\n"},
+    {"-c", "  --KEY=VALUE     set a config key (see gp-config(5))\n"},
+    {nullptr, "  -h, --help      this help\n"},
+    {nullptr, "  --version       the toolkit's version\n"},
+};
 
 bool Cli::show_progress() const { return verbose || isatty(2); }
 
@@ -57,11 +63,19 @@ void write_stdout(const std::string& s) {
 		throw std::runtime_error(std::string("write error: ") + std::strerror(errno));
 }
 
-// Whether a tool's usage line names a shared option ("[-g GEN]", "[-v]"):
-// an option a tool does not use is refused, not silently ignored.
+// Whether a tool's usage line names a shared option ("[-g GEN]", "[-v]",
+// "-c CFG"): an option a tool does not use is refused, not silently ignored,
+// and not listed in its --help.
 static bool uses(const char* usage, const std::string& opt) {
 	std::string u(usage);
-	return u.find("[" + opt + " ") != std::string::npos || u.find("[" + opt + "]") != std::string::npos;
+	return u.find("[" + opt + " ") != std::string::npos || u.find("[" + opt + "]") != std::string::npos ||
+	       u.find(" " + opt + " ") != std::string::npos;
+}
+
+static void print_help(const char* usage) {
+	std::printf("%s", usage);
+	for (const CommonOption& o : common_help)
+		if (!o.option || uses(usage, o.option)) std::printf("%s", o.help);
 }
 
 int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>& own, int argc, char** argv,
@@ -79,7 +93,7 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 				return argv[++i];
 			};
 			if (a == "-h" || a == "--help") {
-				std::printf("%s%s", usage, common_help);
+				print_help(usage);
 				return 0;
 			}
 			if (a == "--version") {
@@ -100,8 +114,11 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 					match = &o, inline_value = a.substr(n.size() + 1), has_inline = true;
 				if (match) break;
 			}
-			if ((a == "-s" || a == "-g" || a == "-j" || a == "-v") && !uses(usage, a))
+			if ((a == "-c" || a == "-s" || a == "-g" || a == "-j" || a == "-v") && !uses(usage, a))
 				throw UsageError("unknown option '" + a + "' (" + tool + " does not use it)");
+			if (!match && !uses(usage, "-c") && a.compare(0, 2, "--") == 0 &&
+			    (a == "--print-config" || a.find('=') != std::string::npos))
+				throw UsageError("unknown option '" + a + "' (" + tool + " reads no config)");
 			if (match) {
 				cli.options[match->name] = match->takes_value ? (has_inline ? inline_value : value(a)) : "1";
 			} else if (a == "-c") {
