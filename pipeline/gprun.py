@@ -106,7 +106,7 @@ def table_progress(path):
 
 def is_complete(run_dir):
     """True when the run ended early, at its stopFitness (raw/text/complete.txt)."""
-    return os.path.isfile(os.path.join(run_dir, "raw", "text", "complete.txt"))
+    return os.path.isfile(gppipe.run_file(run_dir, "complete"))
 
 
 def run_progress(run_dir):

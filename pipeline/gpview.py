@@ -177,7 +177,7 @@ def run_path(root, levels):
 
 def generation_files(root, levels):
     """The record files of a run: best.sx first, then gen-NNN.sx by number."""
-    folder = os.path.join(run_path(root, levels), "syntax", "text")
+    folder = gppipe.run_file(run_path(root, levels), "syntax")
     try:
         inside_root(root, folder)
         names = os.listdir(folder)
@@ -203,7 +203,7 @@ def check_file(name):
 
 
 def records_of(root, levels, name):
-    return read_records(root, os.path.join(run_path(root, levels), "syntax", "text",
+    return read_records(root, os.path.join(gppipe.run_file(run_path(root, levels), "syntax"),
                                            check_file(name)))
 
 
@@ -338,11 +338,11 @@ def tool(name):
 def resimulate(root, levels, name, record):
     """Run gp-sim --trace on one record with its run's config and seed."""
     run = run_path(root, levels)
-    config = os.path.join(run, "raw", "text", "config.cfg")
+    config = gppipe.run_file(run, "config")
     if not os.path.isfile(inside_root(root, config)):
         raise ViewError(404, "run %s has no raw:text config.cfg to replay with"
                         % gppipe.format_address(levels))
-    seed_file = os.path.join(run, "raw", "text", "seed.txt")
+    seed_file = gppipe.run_file(run, "seed")
     seed = None
     if os.path.isfile(inside_root(root, seed_file)):
         words = read_text(root, seed_file, 4096).split()
@@ -353,7 +353,7 @@ def resimulate(root, levels, name, record):
         command += ["-s", seed]
     # The batch's copy of the character, when there is one, so a moved data
     # root still replays.
-    for copy in (os.path.join(run, "raw", "text", "character.sx"),
+    for copy in (gppipe.run_file(run, "character"),
                  os.path.join(os.path.dirname(run), gprun.DATA_RUN, "config", "text", "character.sx")):
         if os.path.isfile(copy):
             command.append("--character=" + inside_root(root, copy))
@@ -498,7 +498,7 @@ def batch_choices(root, batch_text):
 
 
 def count_records(root, levels, name):
-    path = os.path.join(root, *levels, "syntax", "text", name)
+    path = os.path.join(gppipe.run_file(os.path.join(root, *levels), "syntax"), name)
     try:
         with open(inside_root(root, path), "rb") as f:
             return sum(1 for line in f if line.startswith(b"(ind"))

@@ -23,6 +23,8 @@ const std::vector<RunFile>& run_layout() {
 	    {"table", "statistics/text/table.txt"},
 	    {"config", "raw/text/config.cfg"},
 	    {"seed", "raw/text/seed.txt"},
+	    {"character", "raw/text/character.sx"},
+	    {"complete", "raw/text/complete.txt"},
 	    {"log", "raw/text/log.txt"},
 	    {"samples", "raw/text/samples.sx"},
 	    {"errors", "raw/text/errors.txt"},
