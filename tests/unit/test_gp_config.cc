@@ -58,22 +58,24 @@ InputError load_error(const std::string& text) {
 }
 
 // Runs run_tool on argv; the body stores the Cli it got.
-int run(std::vector<std::string> args, Cli* got, std::string* err = nullptr, const char* usage = nullptr) {
+int run(std::vector<std::string> args, Cli* got, std::string* err = nullptr, const char* usage = nullptr,
+        std::string* out = nullptr) {
 	std::vector<char*> argv;
 	args.insert(args.begin(), "gp-test");
 	for (std::string& a : args) argv.push_back(a.data());
 	argv.push_back(nullptr);
 	testing::internal::CaptureStderr();
 	testing::internal::CaptureStdout();
-	int rc = run_tool("gp-test", usage ? usage : "usage: gp-test [-s SEED] [-g GEN] [-j N] [-v]\n",
+	int rc = run_tool("gp-test", usage ? usage : "usage: gp-test -c CFG [-s SEED] [-g GEN] [-j N] [-v]\n",
 	                  {{"--best", true}, {"--flag", false}}, int(args.size()),
 	                  argv.data(), [&](Cli& cli) {
 		                  *got = cli;
 		                  return 0;
 	                  });
-	testing::internal::GetCapturedStdout();
+	std::string o = testing::internal::GetCapturedStdout();
 	std::string e = testing::internal::GetCapturedStderr();
 	if (err) *err = e;
+	if (out) *out = o;
 	return rc;
 }
 
@@ -321,6 +323,27 @@ TEST(ConfigOverride, SharedOptionsAToolDoesNotUseAreRefused) {
 	}
 	EXPECT_EQ(run({"-v"}, &cli, &err, "usage: gp-test [-g GEN]\n"), 2);
 	EXPECT_EQ(run({"-g", "3", "-v"}, &cli, &err, "usage: gp-test [-g GEN] [-v]\n"), 0) << err;
+}
+
+TEST(ConfigOverride, AToolThatReadsNoConfigRefusesAndDoesNotListConfigOptions) {
+	Cli cli;
+	std::string err, out;
+	EXPECT_EQ(run({"-c", "quartic"}, &cli, &err, "usage: gp-test [-v]\n"), 2);
+	EXPECT_TRUE(contains(err, "unknown option '-c' (gp-test does not use it)")) << err;
+	for (const char* opt : {"--print-config", "--population=3"}) {
+		EXPECT_EQ(run({opt}, &cli, &err, "usage: gp-test [-v]\n"), 2) << opt;
+		EXPECT_TRUE(contains(err, std::string("unknown option '") + opt + "' (gp-test reads no config)")) << err;
+	}
+	// An own option's inline value is not a config key.
+	EXPECT_EQ(run({"--best=3"}, &cli, &err, "usage: gp-test [-v]\n"), 0) << err;
+	ASSERT_EQ(run({"--help"}, &cli, &err, "usage: gp-test [-v]\n", &out), 0);
+	EXPECT_TRUE(contains(out, "  -v ")) << out;
+	EXPECT_TRUE(contains(out, "--version")) << out;
+	for (const char* listed : {"-c CFG", "-s SEED", "-g GEN", "-j N", "--print-config", "--KEY=VALUE"})
+		EXPECT_FALSE(contains(out, listed)) << listed << " in " << out;
+	ASSERT_EQ(run({"--help"}, &cli, &err, nullptr, &out), 0);
+	for (const char* listed : {"-c CFG", "-s SEED", "-g GEN", "-j N", "-v ", "--print-config", "--KEY=VALUE"})
+		EXPECT_TRUE(contains(out, listed)) << listed << " not in " << out;
 }
 
 TEST(ConfigOverride, CommandLineOverridesTheFile) {
