@@ -308,14 +308,15 @@ void read_controllers(const FileReader& r, const Sexp& f, CharacterSpec& c) {
 }
 
 void read_sensors(const FileReader& r, const Sexp& f, CharacterSpec& c) {
-	c.sense_joint = c.sense_contact = c.sense_balance = c.sense_time = false;
+	c.sense_joint = c.sense_contact = c.sense_balance = c.sense_time = c.sense_body = false;
 	for (size_t i = 1; i < f.items.size(); i++) {
 		std::string s = gp::atom_at(f, i, r.source, "a sensor kind");
 		if (s == "joint") c.sense_joint = true;
 		else if (s == "contact") c.sense_contact = true;
 		else if (s == "balance") c.sense_balance = true;
 		else if (s == "time") c.sense_time = true;
-		else throw r.error(f.items[i], "unknown sensor '" + s + "': expected joint, contact, balance or time");
+		else if (s == "body") c.sense_body = true;
+		else throw r.error(f.items[i], "unknown sensor '" + s + "': expected joint, contact, balance, time or body");
 	}
 }
 

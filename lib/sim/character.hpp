@@ -110,6 +110,8 @@ struct CharacterSpec {
 	Layout layout = Layout::PerJoint;
 	std::string single_name = "body";  // the controller's name in single mode
 	bool sense_joint = true, sense_contact = true, sense_balance = false, sense_time = true;
+	// (body pitch) ... of the main body: off unless (sensors ... body).
+	bool sense_body = false;
 	FitnessSpec fitness;
 	StabilitySpec stability;
 	SymmetrySpec symmetry;

@@ -14,6 +14,10 @@ namespace sim {
 // the quick stepper evaluations take turns to stay deterministic.
 static std::mutex quick_step_turn;
 
+const char* const body_sensor_names[body_sensor_count] = {"pitch",      "roll",    "yaw",      "pitch-rate",
+                                                          "roll-rate", "forward", "sideways", "height"};
+const bool body_sensor_mirrored[body_sensor_count] = {false, true, true, false, true, false, true, false};
+
 // Whether a record drives a blend, its two sets in sets[]: those its
 // (blend ...) field names, else the character's declared sets when the
 // record carries their controllers.  Throws for a blend on a character that
@@ -68,6 +72,12 @@ CharacterProblem::CharacterProblem(CharacterSpec spec, WorldSettings world, long
 			nodes_.add_input("Clip", "clip", name, slot);
 			input_names_.push_back("clip " + name), slot++;
 		}
+	}
+	// The main body's motion: slots only, unless (sensors ... body).
+	body_slot_ = slot;
+	for (int k = 0; k < body_sensor_count; k++) {
+		if (spec_.sense_body) nodes_.add_input("Body", "body", body_sensor_names[k], slot);
+		input_names_.push_back(std::string("body ") + body_sensor_names[k]), slot++;
 	}
 	// A mirrored angle takes its mirror's output: no set node of its own.
 	if (spec_.layout == Layout::Single)
@@ -207,6 +217,25 @@ void CharacterEvaluator::sense(long step) {
 		in[balance] = centre[0] - mean_x / n;
 		in[balance + 1] = centre[2] - mean_z / n;
 	}
+	const int body = problem_.body_slot();
+	bool any_body = false;
+	for (int k = 0; k < body_sensor_count; k++) any_body |= used[body + k] != 0;
+	if (any_body) {
+		const int m = spec_.main_body;
+		const double* R = world_.rotation(m);
+		const double* v = world_.velocity(m);
+		const double* w = world_.angular_velocity(m);
+		// The body's up (local y) and forward (local z) axes in the world.
+		const double up[3] = {R[1], R[5], R[9]}, fwd[3] = {R[2], R[6], R[10]};
+		in[body + 0] = std::atan2(up[2], up[1]);   // pitch: leaning toward +z
+		in[body + 1] = std::atan2(up[0], up[1]);   // roll: leaning toward +x (left)
+		in[body + 2] = std::atan2(fwd[0], fwd[2]); // yaw: turned toward +x
+		in[body + 3] = w[0];                       // turning +z over: about +x
+		in[body + 4] = -w[2];                      // rolling toward +x: about -z
+		in[body + 5] = v[2];
+		in[body + 6] = v[0];
+		in[body + 7] = world_.position(m)[1];
+	}
 	// The time counter goes up by one at each evaluation of the controllers.
 	in[problem_.time_slot()] = double(step + 1);
 	in[problem_.clock_slot()] = double(step + 1) * problem_.world_settings().step_size;
@@ -236,6 +265,8 @@ void CharacterEvaluator::mirror_inputs() {
 	};
 	for (const auto& [a, b] : sym.bodies) std::swap(m[slot_of(a)], m[slot_of(b)]);
 	m[problem_.balance_slot()] = -in[problem_.balance_slot()];
+	for (int k = 0; k < body_sensor_count; k++)
+		if (body_sensor_mirrored[k]) m[problem_.body_slot() + k] = -in[problem_.body_slot() + k];
 	m[problem_.clock_slot() + 1] = sym.shift;
 	// The clip's targets of paired angles swap as the angles do.
 	const int clip = problem_.clip_slot();

@@ -33,6 +33,15 @@ struct StepView {
 };
 using StepObserver = std::function<void(const StepView&)>;
 
+// The main body's motion as (body NAME) terminals (gp-nodes(7)): its lean
+// forward and to the left and its turn to the left (radians), how fast it
+// pitches forward and rolls to the left (radians per second), its velocity
+// forward and to the left, and its height.
+constexpr int body_sensor_count = 8;
+extern const char* const body_sensor_names[body_sensor_count];
+// Which of them the left/right mirror negates.
+extern const bool body_sensor_mirrored[body_sensor_count];
+
 class CharacterProblem : public gp::Problem, public TracingProblem {
 public:
 	CharacterProblem(CharacterSpec spec, WorldSettings world, long max_steps);
@@ -64,6 +73,9 @@ public:
 	// The clip's target of each tracked angle for the coming step, one slot
 	// per track from here ((clip ANGLE)); -1 without a (mocap ...).
 	int clip_slot() const { return clip_slot_; }
+	// The main body's motion sensors ((body pitch) ...), body_sensor_count
+	// slots from here in body_sensor_names order.
+	int body_slot() const { return body_slot_; }
 
 private:
 	CharacterSpec spec_;
@@ -71,7 +83,7 @@ private:
 	long max_steps_;
 	gp::NodeSet nodes_;
 	std::vector<std::string> input_names_;
-	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1, clock_slot_ = -1, clip_slot_ = -1;
+	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1, clock_slot_ = -1, clip_slot_ = -1, body_slot_ = -1;
 };
 
 // Scores individuals in a world of its own; construct it in the thread that

@@ -385,6 +385,8 @@ bool World::sane() const {
 
 const double* World::position(int body) const { return dBodyGetPosition(bodies_[size_t(body)]); }
 const double* World::rotation(int body) const { return dBodyGetRotation(bodies_[size_t(body)]); }
+const double* World::velocity(int body) const { return dBodyGetLinearVel(bodies_[size_t(body)]); }
+const double* World::angular_velocity(int body) const { return dBodyGetAngularVel(bodies_[size_t(body)]); }
 
 Pose World::pose(int body) const {
 	Pose p;

@@ -69,6 +69,8 @@ public:
 
 	const double* position(int body) const;
 	const double* rotation(int body) const;  // 3 rows of 4, as ODE
+	const double* velocity(int body) const;          // of its centre, world frame
+	const double* angular_velocity(int body) const;  // world frame, radians per second
 	Pose pose(int body) const;
 	double mass(int body) const;
 	size_t body_count() const { return bodies_.size(); }

@@ -54,6 +54,38 @@ const char* kPendulum = R"((character (name pendulum)
   (fitness (goal end (y arm)) (failure -100)))
 )";
 
+// A two-legged body with the (body ...) sensors, raw torques, the right hip
+// the mirror of the left; `test` is its one scenario.
+std::string body_sensor_character(const std::string& test) {
+	return R"((character (name lean)
+  (box pelvis (size 2 1 1) (position 0 4 0))
+  (box leg.l (size 0.5 3 0.5) (position 0.7 1.5 0))
+  (box leg.r (size 0.5 3 0.5) (position -0.7 1.5 0))
+  (hinge hip.l (bodies pelvis leg.l) (anchor 0.7 3.5 0) (axis 1 0 0) (torque 1000))
+  (hinge hip.r (bodies pelvis leg.r) (anchor -0.7 3.5 0) (axis 1 0 0) (torque 1000))
+  (main pelvis)
+  (symmetry (pair hip.l hip.r))
+  (sensors joint body)
+  (fitness (goal up (y pelvis)) (failure -100) )" + test + "))";
+}
+
+// The first step's sensors and torques of a constant tree on that body.
+struct FirstStep {
+	std::vector<double> in;
+	double left = 0, right = 0;
+};
+FirstStep first_step(const sim::CharacterProblem& p, const std::string& tree) {
+	sim::CharacterEvaluator e(p);
+	FirstStep f;
+	sim::StepObserver watch = [&](const sim::StepView& v) {
+		if (v.step != 0) return;
+		f.in.assign(v.inputs, v.inputs + p.input_names().size());
+		f.left = v.torques[0], f.right = v.torques[1];
+	};
+	e.run(constant_individual(p, tree), context(), nullptr, &watch);
+	return f;
+}
+
 }  // namespace
 
 TEST(SimCharacter, PassiveBipedFallsAndExitsEarly) {
@@ -363,6 +395,72 @@ TEST(SimNodes, BalanceAndTimeSensorsRead) {
 	// Pelvis centred over the feet in x, behind their centres in z (feet at z 0.3).
 	EXPECT_NEAR(bx[0], 0, 1e-9);
 	EXPECT_NEAR(bz[0], -0.3, 1e-9);
+}
+
+TEST(SimNodes, BodySensorsOnlyWhenDeclared) {
+	std::map<std::string, int> kinds;
+	for (const gp::NodeKind& k : load_shipped("biped-walk-staged")->nodes().kinds()) kinds[k.config_name]++;
+	EXPECT_EQ(kinds["Body"], 0);
+	auto p = load_text(body_sensor_character("(test still)"));
+	kinds.clear();
+	for (const gp::NodeKind& k : p->nodes().kinds()) kinds[k.config_name]++;
+	EXPECT_EQ(kinds["Body"], sim::body_sensor_count);
+	for (int k = 0; k < sim::body_sensor_count; k++)
+		EXPECT_EQ(p->input_names()[size_t(p->body_slot() + k)], std::string("body ") + sim::body_sensor_names[k]);
+	// The tree is read by name, as records store it.
+	gp::Tree t = p->nodes().parse(gp::parse_all("(+ (body pitch) (body pitch-rate))", "tree")[0], "tree");
+	EXPECT_EQ(t.nodes.size(), 3u);
+}
+
+TEST(SimNodes, BodySensorsReadLeanTurnAndVelocity) {
+	const double deg = 3.14159265358979323846 / 180;
+	// Leaning 10 degrees forward (heading 0, toward +z).
+	auto fwd = load_text(body_sensor_character("(test lean (tilt (heading 0) (angle 10)))"));
+	FirstStep f = first_step(*fwd, "0");
+	int b = fwd->body_slot();
+	EXPECT_NEAR(f.in[size_t(b + 0)], 10 * deg, 0.02);  // pitch
+	EXPECT_NEAR(f.in[size_t(b + 1)], 0, 1e-6);         // roll
+	EXPECT_NEAR(f.in[size_t(b + 2)], 0, 1e-6);         // yaw
+	EXPECT_GT(f.in[size_t(b + 7)], 3);                 // height
+	EXPECT_LT(f.in[size_t(b + 7)], 4);
+	// Leaning 10 degrees to the left (+x).
+	auto left = load_text(body_sensor_character("(test lean (tilt (heading 90) (angle 10)))"));
+	f = first_step(*left, "0");
+	EXPECT_NEAR(f.in[size_t(b + 0)], 0, 0.02);
+	EXPECT_NEAR(f.in[size_t(b + 1)], 10 * deg, 0.02);
+	// Moving forward at 2 and to the left at 1, turning over forward.
+	auto moving = load_text(body_sensor_character("(test go (velocity pelvis 1 0 2))"));
+	f = first_step(*moving, "0");
+	EXPECT_NEAR(f.in[size_t(b + 5)], 2, 0.3);
+	EXPECT_NEAR(f.in[size_t(b + 6)], 1, 0.3);
+	// The pelvis falling forward pitches forward: the rate is the pitch's derivative.
+	auto fall = load_text(body_sensor_character("(test lean (tilt (heading 0) (angle 20)))"));
+	sim::CharacterEvaluator e(*fall);
+	std::vector<double> pitch, rate;
+	sim::StepObserver watch = [&](const sim::StepView& v) {
+		pitch.push_back(v.inputs[fall->body_slot()]);
+		rate.push_back(v.inputs[fall->body_slot() + 3]);
+	};
+	e.run(constant_individual(*fall, "0"), context(), nullptr, &watch);
+	ASSERT_GT(pitch.size(), 40u);
+	EXPECT_GT(pitch[40], pitch[0]);
+	EXPECT_NEAR(rate[30], (pitch[31] - pitch[29]) / 0.02, 0.05 + 0.1 * std::fabs(rate[30]));
+}
+
+TEST(SimNodes, BodySensorsMirrorLeftAndRight) {
+	auto p = load_text(body_sensor_character("(test lean (tilt (heading 90) (angle 10)) (velocity pelvis 1 0 2))"));
+	// Roll and sideways speed change sign in the mirror, pitch and forward speed do not.
+	FirstStep roll = first_step(*p, "(body roll)");
+	EXPECT_GT(roll.left, 0.1);
+	EXPECT_NEAR(roll.right, -roll.left, 1e-12);
+	FirstStep side = first_step(*p, "(body sideways)");
+	EXPECT_GT(side.left, 0.5);
+	EXPECT_NEAR(side.right, -side.left, 1e-12);
+	FirstStep ahead = first_step(*p, "(body forward)");
+	EXPECT_GT(ahead.left, 1);
+	EXPECT_EQ(ahead.right, ahead.left);
+	FirstStep up = first_step(*p, "(body height)");
+	EXPECT_EQ(up.right, up.left);
 }
 
 TEST(SimShipped, EveryCharacterLoadsSimulatesAndScores) {
