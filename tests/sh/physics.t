@@ -148,4 +148,17 @@ printf '(ind (id g1.i0) (gen 1) (group 0) (ctl (hip.l.x 0) (hip.l.z 0) (knee.l 0
 check "standing still scores 0 on biped-walk-staged, about 0.15 on biped-walk-servo" \
 	sh -c "grep -q '(fitness 0) .*(steps 500)' '$T/still-staged.sx' && grep -q '(fitness 0.149.*(steps 500)' '$T/still-servo.sx'"
 
+# The hand-written walker (share/blends/README) needs the body sensors: it
+# replays its census line on biped-walk-body, upright all 1000 steps with
+# four and five alternating steps; without (sensors ... body) the
+# character cannot read its trees.
+"$B/gp-sim" -c "$S/configs/biped-walk-body.cfg" --gait "$S/blends/walker-hand.sx" >"$T/hand-gait.txt"
+check "walker-hand.sx replays its census line on biped-walk-body" \
+	grep -qx 'hand.walker 0.6819673625616675 1000 yes 5.961 0.611 4.696 0.148 4 5 0 no' "$T/hand-gait.txt"
+sed 's/(sensors joint contact balance time body)/(sensors joint contact balance time)/' \
+	"$S/characters/biped-walk-body.sx" >"$T/no-body.sx"
+sed "s|^character .*|character $T/no-body.sx|" "$S/configs/biped-walk-body.cfg" >"$T/no-body.cfg"
+fails_with 1 "unknown node 'body'" "and is refused where the body sensors are off" \
+	"$B/gp-sim" -c "$T/no-body.cfg" --gait "$S/blends/walker-hand.sx"
+
 done_testing

@@ -401,7 +401,8 @@ TEST(SimNodes, BalanceAndTimeSensorsRead) {
 
 TEST(SimNodes, BodySensorsOnlyWhenDeclared) {
 	std::map<std::string, int> kinds;
-	for (const gp::NodeKind& k : load_shipped("biped-walk-staged")->nodes().kinds()) kinds[k.config_name]++;
+	auto staged = load_shipped("biped-walk-staged");
+	for (const gp::NodeKind& k : staged->nodes().kinds()) kinds[k.config_name]++;
 	EXPECT_EQ(kinds["Body"], 0);
 	auto p = load_text(body_sensor_character("(test still)"));
 	kinds.clear();
