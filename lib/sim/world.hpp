@@ -56,8 +56,12 @@ public:
 	double angle(int angle_index) const;
 	// How fast it turns, in radians per second.
 	double angle_rate(int angle_index) const;
-	// Adds one torque per degree of freedom (in CharacterSpec::angles order).
+	// Adds one torque per degree of freedom (in CharacterSpec::angles order);
+	// for an angle with a (motor ...), its value is the motor's speed.
 	void add_torques(const double* torques);
+	// Drives one axis of a joint with its motor at `speed` (radians per
+	// second), with at most `torque`; a torque of 0 leaves the joint free.
+	void set_motor(int joint, int axis, double speed, double torque);
 	void add_force(int body, const double* force);
 	// Whether the body touched the ground in the last step.
 	// Every body's ground contact is noted; the contact sensor offers only
@@ -95,6 +99,14 @@ private:
 	std::vector<dBodyID> bodies_;
 	std::vector<dGeomID> geoms_;
 	std::vector<dJointID> joints_;
+	std::vector<dJointID> amotors_;  // a ball joint's angular motor, per joint (null for the others)
+	// A ball joint's axes and reference vectors in its bodies' frames (the
+	// world's for the world), as ODE's Euler mode keeps them.
+	struct BallFrame {
+		double axis0[3], ref1[3], axis2[3], ref2[3];
+	};
+	std::vector<BallFrame> ball_frames_;
+	double ball_angle(int joint, int axis) const;
 	std::vector<char> touching_;
 };
 
