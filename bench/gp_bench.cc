@@ -2,12 +2,14 @@
 //   eval       node evaluations per second of compiled trees
 //   breed N    selection + breeding seconds per generation at population N
 //   quartic S [E]  one in-process quartic run with seed S (elitism E, default
-//              the shipped config's): solved?, seconds, best error ever and
+//              the shipped config's): solved?, CPU seconds, best error ever and
 //              in the last generation
 //   defined    compiled trees with defined nodes against the same trees
 //              with every body written out by hand
 //   records    a scored 500-record quartic population (generation 10)
-//              parsed, checked and written again: ms and MB/s
+//              parsed, checked and written again: each in ms (CPU time of
+//              this thread), together in MB/s; GP_BENCH_RECORDS=FILE also
+//              writes the population to FILE
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +28,13 @@ using Clock = std::chrono::steady_clock;
 
 static double seconds_since(Clock::time_point t0) {
 	return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// This process's CPU time in seconds.
+static double process_cpu_seconds() {
+	timespec ts;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 // This thread's CPU time in seconds.
@@ -219,16 +228,24 @@ static int bench_records() {
 	}
 	std::string text;
 	for (const auto& ind : pop) gp::write_individual(text, ind, problem->nodes());
+	if (const char* dump = std::getenv("GP_BENCH_RECORDS")) {
+		FILE* f = std::fopen(dump, "w");
+		if (f) std::fwrite(text.data(), 1, text.size(), f), std::fclose(f);
+	}
 	// Alternating: read the text, then write what was read; both timed in
 	// the CPU time of this thread, so a loaded machine does not count.
-	double t_read = 0, t_write = 0;
+	double t_read = 0, t_check = 0, t_write = 0;
 	long rounds = 0;
 	size_t sink = 0;
+	int limit = int(cfg.integer("nodeLimit"));
 	do {
+		std::string copy = text;  // parse_population takes its text
 		double t0 = cpu_seconds();
-		auto back = gp::parse_population(text, "bench", problem->nodes(), int(cfg.integer("nodeLimit")));
+		auto back = gp::parse_population(std::move(copy), "bench", problem->nodes(), limit);
+		double t1 = cpu_seconds();
 		gp::check_records(back, *problem, cfg, "bench", true);
-		t_read += cpu_seconds() - t0;
+		t_check += cpu_seconds() - t1;
+		t_read += t1 - t0;
 		t0 = cpu_seconds();
 		std::string out;
 		for (const auto& ind : back) gp::write_individual(out, ind, problem->nodes());
@@ -236,11 +253,11 @@ static int bench_records() {
 		if (out != text) throw std::runtime_error("records bench: written records differ from those read");
 		sink += out.size();
 		rounds++;
-	} while (t_read + t_write < 1.0 || rounds < 10);
-	double r = t_read / rounds, w = t_write / rounds, mb = double(text.size()) / 1e6;
-	std::printf("records	%zu records, %.0f KB: read and checked %.3f ms, written %.3f ms, together %.3f ms, "
+	} while (t_read + t_check + t_write < 1.0 || rounds < 10);
+	double r = t_read / rounds, c = t_check / rounds, w = t_write / rounds, mb = double(text.size()) / 1e6;
+	std::printf("records	%zu records, %.0f KB: read %.3f ms, checked %.3f ms, written %.3f ms, together %.3f ms, "
 	            "%.0f MB/s (aim <= 1 ms, >= 200 MB/s)\n",
-	            pop.size(), 1e3 * mb, 1e3 * r, 1e3 * w, 1e3 * (r + w), mb / (r + w));
+	            pop.size(), 1e3 * mb, 1e3 * r, 1e3 * c, 1e3 * w, 1e3 * (r + c + w), mb / (r + c + w));
 	return sink ? 0 : 1;
 }
 
@@ -248,7 +265,7 @@ static int bench_quartic(uint64_t seed, const char* elitism) {
 	gp::Config cfg = quartic_config();
 	cfg.set_override("seed=" + std::to_string(seed));
 	if (elitism) cfg.set_override(std::string("elitism=") + elitism);
-	auto t0 = Clock::now();
+	double t0 = process_cpu_seconds();
 	auto problem = gp::load_problem(cfg);
 	int gens = int(cfg.integer("generations"));
 	gp::EvalContext ctx;
@@ -264,7 +281,7 @@ static int bench_quartic(uint64_t seed, const char* elitism) {
 		pop = gp::breed(gp::tournament_select(pop, cfg, g + 1), *problem, cfg, g + 1);
 	}
 	std::printf("quartic\t%llu\t%s\t%.4f s\tbest error %.3g\tlast generation %.3g\telitism %ld\n",
-	            (unsigned long long)seed, best_error <= 0.2 ? "solved" : "unsolved", seconds_since(t0), best_error,
+	            (unsigned long long)seed, best_error <= 0.2 ? "solved" : "unsolved", process_cpu_seconds() - t0, best_error,
 	            last_error, cfg.integer("elitism"));
 	return 0;
 }
