@@ -148,6 +148,11 @@ printf '(ind (id g1.i0) (gen 1) (group 0) (ctl (hip.l.x 0) (hip.l.z 0) (knee.l 0
 check "standing still scores 0 on biped-walk-staged, about 0.15 on biped-walk-servo" \
 	sh -c "grep -q '(fitness 0) .*(steps 500)' '$T/still-staged.sx' && grep -q '(fitness 0.149.*(steps 500)' '$T/still-servo.sx'"
 
+# The census's best at the full budget (300 x 40 x 1000) replays its line.
+"$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -s 1 --gait "$S/blends/walker-full.sx" >"$T/full-gait.txt"
+check "walker-full.sx replays its census line on biped-walk-staged" \
+	grep -qx 'g40.i264 3.911837180082076 1000 yes 6.109 0.905 7.824 -0.291 1 0 0 no' "$T/full-gait.txt"
+
 # The hand-written walker (share/blends/README) needs the body sensors: it
 # replays its census line on biped-walk-body, upright all 1000 steps with
 # four and five alternating steps; without (sensors ... body) the
