@@ -5,6 +5,7 @@
 // Run from the top of the source tree (tests/run does).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <string>
@@ -35,13 +36,16 @@ void mul(const double* a, const double* b, double* out) {
 		for (int c = 0; c < 3; c++) out[r * 3 + c] = a[r * 3] * b[c] + a[r * 3 + 1] * b[3 + c] + a[r * 3 + 2] * b[6 + c];
 }
 
+// The matrix of three rotations in channel order, the first outermost:
+// m = R(axes[0]) R(axes[1]) R(axes[2]), as a BVH file composes them.
 void compose(const int* axes, const double* deg, double* m) {
-	double a[9], b[9], c[9], ab[9];
-	axis_rotation(axes[0], deg[0], a);
-	axis_rotation(axes[1], deg[1], b);
-	axis_rotation(axes[2], deg[2], c);
-	mul(a, b, ab);
-	mul(ab, c, m);
+	double r[9], t[9];
+	axis_rotation(axes[0], deg[0], m);
+	for (int k = 1; k < 3; k++) {
+		axis_rotation(axes[k], deg[k], r);
+		mul(m, r, t);
+		std::copy(t, t + 9, m);
+	}
 }
 
 const BvhChannel kRot[3] = {BvhChannel::Xrotation, BvhChannel::Yrotation, BvhChannel::Zrotation};
