@@ -109,7 +109,136 @@ Field field_of(std::string_view h) {
 
 }  // namespace
 
+size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind) {
+	// Every check of read_tokens is made here too, but a record that fails
+	// one gives 0 without a message: read_tokens reads it again and words
+	// the error at its place.
+	if (nodes.adf_count() > 0) return 0;
+	const char* const b = text.data();
+	const char* const e = b + text.size();
+	const char* p = b;
+	const bool* const delimiter = char_class.delimiter;
+	// The atom at p, p moved past it; empty when there is none (or it is
+	// quoted: read_tokens's).
+	auto atom = [&]() {
+		const char* s = p;
+		if (s < e && *s == '"') return std::string_view();
+		while (p < e && !delimiter[static_cast<unsigned char>(*p)]) p++;
+		return std::string_view(s, size_t(p - s));
+	};
+	auto is = [&](char c) { return p < e && *p == c ? (p++, true) : false; };
+	// " VALUE)" of a field.
+	auto value = [&]() {
+		std::string_view v = is(' ') ? atom() : std::string_view();
+		return is(')') ? v : std::string_view();
+	};
+	auto number = [&](double& v) { return parse_number(value(), v); };
+	auto integer = [&](int& n) {
+		double v;
+		if (!number(v) || v != std::floor(v) || std::fabs(v) > 1e9) return false;
+		return n = int(v), true;
+	};
+	if (atom() != "ind") return 0;
+	bool have_id = false;
+	unsigned seen = 0;
+	while (!is(')')) {
+		if (!is(' ') || !is('(')) return 0;
+		Field field = field_of(atom());
+		if (field == Field::Other || field == Field::Adf) return 0;
+		unsigned bit = 1u << unsigned(field);
+		if (seen & bit) return 0;
+		seen |= bit;
+		switch (field) {
+		case Field::Id: {
+			std::string_view v = value();
+			if (v.empty()) return 0;
+			ind.id = v, have_id = true;
+			break;
+		}
+		case Field::Op: {
+			std::string_view v = value();
+			if (v.empty()) return 0;
+			ind.op = v;
+			break;
+		}
+		case Field::Gen:
+			if (!integer(ind.gen) || ind.gen < 0) return 0;
+			break;
+		case Field::Group:
+			if (!integer(ind.group)) return 0;
+			break;
+		case Field::Failed: {
+			int n;
+			if (!integer(n)) return 0;
+			ind.failed = n != 0;
+			break;
+		}
+		case Field::Fitness:
+			if (!number(ind.fitness)) return 0;
+			ind.scored = true;
+			break;
+		case Field::Steps: {
+			double v;
+			if (!number(v) || v != std::floor(v) || v < 0) return 0;
+			ind.steps = long(v);
+			break;
+		}
+		case Field::Parents:
+			ind.parents.reserve(2);
+			while (!is(')')) {
+				std::string_view v = is(' ') ? atom() : std::string_view();
+				if (v.empty()) return 0;
+				ind.parents.emplace_back(v);
+			}
+			break;
+		case Field::Terms:
+			ind.terms.reserve(4);
+			while (!is(')')) {
+				if (!is(' ') || !is('(')) return 0;
+				std::string_view term = atom();
+				double v;
+				if (term.empty() || !number(v)) return 0;
+				ind.terms.emplace_back(std::string(term), v);
+			}
+			break;
+		case Field::Ctl:
+			ind.controllers.reserve(1);
+			while (!is(')')) {
+				if (!is(' ') || !is('(')) return 0;
+				std::string_view name = atom();
+				if (name.empty() || !is(' ')) return 0;
+				for (const Controller& c : ind.controllers)
+					if (c.name == name) return 0;
+				Tree tree;
+				if (!nodes.parse_written(p, e, tree) || !is(')')) return 0;
+				if (node_limit > 0 && tree.size() > size_t(node_limit)) return 0;
+				ind.controllers.push_back(Controller{std::string(name), std::move(tree)});
+			}
+			break;
+		case Field::Adf:
+		case Field::Other:
+			return 0;
+		}
+	}
+	if (!have_id || ind.controllers.empty()) return 0;
+	return size_t(p - b);
+}
+
 Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit) {
+	// Records as the tools write them are read from the characters; any
+	// other (and any error) token by token.
+	if (first.kind == Token::Open) {
+		Individual ind;
+		if (size_t n = read_written(r.rest(), nodes, node_limit, ind)) {
+			ind.line = first.line, ind.col = first.col;
+			r.skip(n);
+			return ind;
+		}
+	}
+	return read_tokens(r, first, nodes, node_limit);
+}
+
+Individual read_tokens(Reader& r, const Token& first, const NodeSet& nodes, int node_limit) {
 	RecordReader rr{r};
 	if (first.kind == Token::Close) throw r.error(first, "unexpected ')'");
 	if (first.kind != Token::Open) throw r.error(first, "expected a record (ind ...)");

@@ -45,6 +45,15 @@ struct Individual {
 Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit);
 // The same from an already parsed expression.
 Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::string& source, int node_limit);
+// The two ways read_individual reads, for the tests that hold them to each
+// other.  read_written takes a record laid out as write_individual writes
+// it (known fields only, one space between items, no ADFs) straight from
+// the characters after its '(': it fills ind and returns how many it read,
+// or returns 0 for anything else — another layout, or a record
+// read_tokens would refuse.  read_tokens reads any record token by token
+// and words every error.
+size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind);
+Individual read_tokens(Reader& r, const Token& first, const NodeSet& nodes, int node_limit);
 // Writes one record on one line, with a trailing newline.
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes);
 

@@ -296,6 +296,57 @@ std::string format_number(double v) {
 	return s;
 }
 
+// 10^0 ... 10^22: every one an exact double.
+static const double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+bool exact_decimal(const char* p, const char* e, double& out) {
+	// [-]DIGITS[.DIGITS][(e|E)[+|-]DIGITS] is W * 10^X, W the digits without
+	// leading zeros.  When W <= 2^53 and |X| <= 22 both are exact doubles, so
+	// W * 10^X (or W / 10^-X) is one correctly rounded operation: the double
+	// nearest the decimal, which from_chars gives too (Clinger's fast path).
+	// Anything else — other syntax, more digits, a larger power — is left
+	// to from_chars.
+	bool negative = p < e && *p == '-';
+	p += negative;
+	auto is_digit = [](char c) { return unsigned(c - '0') < 10; };
+	const char* start = p;
+	while (p < e && *p == '0') p++;  // leading zeros
+	uint64_t w = 0;
+	const char* first = p;  // the first significant digit, while w is 0
+	while (p < e && is_digit(*p)) w = w * 10 + unsigned(*p++ - '0');
+	long digits = p - first, x = 0;
+	bool any = p > start;
+	if (p < e && *p == '.') {
+		const char* fraction = ++p;
+		if (w == 0)
+			while (p < e && *p == '0') p++;
+		const char* significant = p;
+		while (p < e && is_digit(*p)) w = w * 10 + unsigned(*p++ - '0');
+		digits += p - significant, x = -(p - fraction);
+		any |= p > fraction;
+	}
+	// More than 19 digits may have wrapped w: from_chars's.
+	if (!any || digits > 19) return false;
+	if (p < e && (*p == 'e' || *p == 'E')) {
+		p++;
+		bool down = p < e && *p == '-';
+		if (p < e && (*p == '-' || *p == '+')) p++;
+		if (p == e) return false;
+		long n = 0;
+		for (; p < e && is_digit(*p); p++)
+			if ((n = n * 10 + (*p - '0')) > 10000) return false;
+		x += down ? -n : n;
+	}
+	if (p != e) return false;
+	double v;
+	if (w == 0) v = 0;
+	else if (w > (uint64_t(1) << 53) || x < -22 || x > 22) return false;
+	else v = x < 0 ? double(w) / kPowersOfTen[-x] : double(w) * kPowersOfTen[x];
+	out = negative ? -v : v;
+	return true;
+}
+
 bool parse_number(std::string_view text, double& out) {
 	if (text.empty()) return false;
 	// Most atoms of a tree are node names: refused at their first
@@ -324,6 +375,7 @@ bool parse_number(std::string_view text, double& out) {
 	const char* b = text.data();
 	const char* e = b + text.size();
 	if (*b == '+' && ++b != e && *b == '-') return false;  // "+-1"
+	if (exact_decimal(b, e, out)) return true;
 	auto r = std::from_chars(b, e, out);
 	return r.ec == std::errc() && r.ptr == e;
 }

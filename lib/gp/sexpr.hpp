@@ -75,6 +75,11 @@ public:
 	Sexp parse_from(const Token& first);
 	// Throws the error for input that ends inside a list opened at `open`.
 	[[noreturn]] void unclosed(const Token& open);
+	// The text from the reading place on, and a move past n characters of
+	// it that hold no newline: for readers that scan a layout they know
+	// straight from the characters (read_individual).
+	std::string_view rest() const { return std::string_view(text_).substr(pos_); }
+	void skip(size_t n) { pos_ += n; }
 
 private:
 	inline void skip_space();
@@ -177,5 +182,10 @@ constexpr size_t kMaxNumberText = 32;
 char* put_number(char* p, double v);
 // Parses a number atom (also "inf", "-inf", "nan"); false when not a number.
 bool parse_number(std::string_view text, double& out);
+// Its exact path for short decimals: true, with the double from_chars gives,
+// for "[-]digits[.digits][e[+-]digits]" of at most 19 significant digits
+// that make at most 2^53, times a power of ten up to 10^±22; false (out
+// untouched) for anything else, which from_chars reads.
+bool exact_decimal(const char* begin, const char* end, double& out);
 
 }  // namespace gp

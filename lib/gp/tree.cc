@@ -312,6 +312,90 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 	return t;
 }
 
+bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t) const {
+	// The layout only: any other character, and any input parse() would
+	// refuse, gives false before a message is made, so parse() words every
+	// error as it always has.
+	const bool* const delimiter = char_class.delimiter;
+	auto atom_end = [&](const char* p) {
+		while (p < e && !delimiter[static_cast<unsigned char>(*p)]) p++;
+		return p;
+	};
+	struct Open {
+		uint32_t start;
+		int remaining;
+	};
+	static thread_local std::vector<Open> stack;
+	static thread_local std::vector<Node> nodes;
+	stack.clear();
+	nodes.clear();
+	bool side_effects = false;
+	const char* p = pp;
+	for (;;) {
+		// One node at p.
+		if (p >= e) return false;
+		if (*p == '(') {
+			const char* s = ++p;
+			p = atom_end(p);
+			// "(" followed by a name and a space: "(x)" and the like are parse()'s.
+			if (p == s || *s == '"' || p >= e || *p != ' ') return false;
+			const Symbol* kinds = symbol(std::string_view(s, size_t(p - s)));
+			if (!kinds) return false;
+			const NodeKind* k = nullptr;
+			if (kinds->takes_param) {
+				const char* q = atom_end(p + 1);
+				if (q > p + 1 && p[1] != '"' && (k = lookup(kinds, std::string_view(p + 1, size_t(q - p - 1)), true)))
+					p = q;
+			}
+			if (!k && !(k = lookup(kinds, "", false))) return false;
+			side_effects |= k->op == Op::Set;
+			nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
+			if (k->arity > 0) {
+				if (p >= e || *p != ' ') return false;
+				p++;
+				stack.push_back(Open{uint32_t(nodes.size() - 1), k->arity});
+				continue;
+			}
+			if (p >= e || *p != ')') return false;
+			p++;
+		} else {
+			const char* s = p;
+			p = atom_end(p);
+			if (p == s || *s == '"') return false;
+			std::string_view text(s, size_t(p - s));
+			double v;
+			if (parse_number(text, v)) {
+				if (!std::isfinite(v)) return false;
+				nodes.push_back(Node{Op::Const, 0, 0, 1, v});
+			} else {
+				const NodeKind* k = lookup(text, "", false);
+				if (!k || k->arity != 0) return false;
+				nodes.push_back(Node{k->op, 0, uint16_t(k->index), 1, 0});
+			}
+		}
+		// A node is complete: close each list whose inputs are all read.
+		for (;;) {
+			if (stack.empty()) {
+				t.nodes.assign(nodes.begin(), nodes.end());
+				t.side_effects = side_effects;
+				t.locals = 0;
+				pp = p;
+				return true;
+			}
+			Open& o = stack.back();
+			if (--o.remaining > 0) {
+				if (p >= e || *p != ' ') return false;
+				p++;
+				break;
+			}
+			if (p >= e || *p != ')') return false;
+			p++;
+			nodes[o.start].size = uint32_t(nodes.size() - o.start);
+			stack.pop_back();
+		}
+	}
+}
+
 Tree NodeSet::parse(const Sexp& s, const std::string& source) const {
 	Reader r(to_string(s), source);
 	return parse(r, r.next_token());

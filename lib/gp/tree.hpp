@@ -149,6 +149,11 @@ public:
 	Tree parse(Reader& r, const Token& first) const;
 	// Reads a tree from an already parsed expression.
 	Tree parse(const Sexp& s, const std::string& source) const;
+	// Reads a tree written as write() writes it (one space between items,
+	// nothing else), straight from the characters at p: the tree parse()
+	// would read, and p moved past it; false, with t and p left unspecified,
+	// for anything else (another layout, an error), which parse() then reads.
+	bool parse_written(const char*& p, const char* end, Tree& t) const;
 	Sexp to_sexp(const Tree& t) const;
 	void write(std::string& out, const Tree& t) const;
 

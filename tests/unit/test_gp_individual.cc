@@ -345,3 +345,105 @@ TEST(Adf, ReadErrorsNameThePlace) {
 	EXPECT_TRUE(p.adfs.empty());
 	EXPECT_EQ(p.extra.size(), 1u);
 }
+
+// ---------------------------------------------------------------------------
+// The two ways of reading: records as written, from the characters
+// (read_written), and any record token by token (read_tokens)
+
+namespace {
+
+// A node set with every kind of node the readers meet: the standard set,
+// inputs with and without a parameter ("(joint knee.l)"), and Set nodes.
+NodeSet every_kind() {
+	NodeSet s = standard_xy();
+	s.add_input("Joint", "joint", "knee.l", 2);
+	s.add_input("Joint", "joint", "knee.r", 3);
+	s.add_set("Set", "set", "hip.l", 0);
+	return s;
+}
+
+// Everything a record holds, fields, trees and the trees' flags.
+std::string held(const Individual& ind, const NodeSet& set) {
+	std::string s = written(ind, set);
+	for (const Controller& c : ind.controllers) {
+		s += c.tree.side_effects ? " se" : " pure";
+		s += " " + std::to_string(c.tree.locals);
+		for (const Node& n : c.tree.nodes) s += " " + std::to_string(n.size);
+	}
+	return s;
+}
+
+// read_tokens's record, or its message.
+std::string by_tokens(const std::string& text, const NodeSet& set, int limit) {
+	try {
+		Reader r(text, "in.sx");
+		return held(read_tokens(r, r.next_token(), set, limit), set);
+	} catch (const InputError& e) {
+		return std::string("error ") + e.what();
+	}
+}
+
+}  // namespace
+
+TEST(Records, WrittenRecordsReadFromTheCharactersAsByTokens) {
+	NodeSet set = every_kind();
+	Rng rng(21, 1, "records", "test");
+	long accepted = 0, declined = 0;
+	for (int i = 0; i < 400; i++) {
+		Individual ind = random_individual(set, {"f", "g"}, rng, 40, i % 2);
+		ind.id = make_id(3, i), ind.gen = 3, ind.group = int(rng.below(3)), ind.op = i % 3 ? "crossover" : "";
+		if (i % 4) ind.parents = {make_id(2, i), make_id(2, i + 1)};
+		if (i % 5) {
+			ind.scored = true, ind.fitness = rng.normal(0, 10);
+			ind.terms = {{"error", -ind.fitness}, {"hits", double(rng.below(20))}};
+			ind.steps = i % 7 ? long(rng.below(1000)) : -1, ind.failed = i % 11 == 0;
+		}
+		std::string text = written(ind, set);
+		// As written: read from the characters, the same record as by tokens.
+		Individual fast;
+		ASSERT_EQ(read_written(std::string_view(text).substr(1), set, 0, fast), text.size() - 2) << text;
+		ASSERT_EQ(held(fast, set), by_tokens(text, set, 0)) << text;
+		ASSERT_EQ(held(fast, set), held(ind, set));
+		// Changed by a character: either the same record as by tokens, or
+		// left to them (every error is theirs).
+		for (int k = 0; k < 20; k++) {
+			std::string t = text;
+			size_t at = 1 + rng.below(t.size() - 2);
+			const char some[] = "() x1.-e\"\t;\nag";
+			switch (rng.below(3)) {
+			case 0: t.erase(at, 1); break;
+			case 1: t.insert(at, 1, some[rng.below(sizeof some - 1)]); break;
+			default: t[at] = some[rng.below(sizeof some - 1)]; break;
+			}
+			int limit = k % 2 ? 0 : 30;
+			Individual f;
+			size_t n = read_written(std::string_view(t).substr(1), set, limit, f);
+			if (n == 0) {
+				declined++;
+				continue;
+			}
+			accepted++;
+			ASSERT_EQ(held(f, set), by_tokens(t.substr(0, 1 + n), set, limit)) << t;
+		}
+	}
+	EXPECT_GT(accepted, 400);
+	EXPECT_GT(declined, 4000);
+}
+
+TEST(Records, OtherLayoutsAreReadByTokens) {
+	NodeSet set = every_kind();
+	Individual ind;
+	for (const char* text : {"(ind  (id a) (ctl (f x)))", "(ind (id a) (ctl (f x))) ", "(ind (id a)\n (ctl (f x)))",
+	                         "(ind (id a) (ctl (f (x))))", "(ind (id a) (zz 1) (ctl (f x)))", "(ind (id \"a\") (ctl (f x)))",
+	                         "(ind (id a) (ctl (f ( + x y))))", "(ind (id a) (ctl (f x)) ;c\n)"}) {
+		std::string t = text;
+		size_t n = read_written(std::string_view(t).substr(1), set, 0, ind);
+		if (n) {
+			EXPECT_EQ(t.substr(1 + n), " ") << t;  // the record itself was as written
+		}
+		EXPECT_EQ(read_one(t, set).id, t.find("\"a\"") == std::string::npos ? "a" : "\"a\"") << t;
+	}
+	Individual plain;
+	EXPECT_EQ(read_written("ind (id a) (ctl (f (joint knee.r))))", set, 0, plain), 36u);
+	EXPECT_EQ(plain.controllers[0].tree.nodes[0].index, 3);
+}

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cfloat>
+#include <cstdio>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -333,4 +334,64 @@ TEST(Numbers, DigitStringsReadAsFromCharsReadsThem) {
 		std::from_chars(s.data(), s.data() + s.size(), want);
 		ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << s;
 	}
+}
+
+// The exact path for short decimals (exact_decimal) gives the double
+// std::from_chars gives, and parse_number accepts exactly what from_chars
+// accepts, over the shortest forms of random doubles, their 15- and
+// 17-digit forms, and random decimal strings with points, signs and
+// exponents; the path itself serves the short ones.
+TEST(Numbers, ShortDecimalsReadAsFromCharsReadsThem) {
+	auto same = [](const std::string& s, long& fast) {
+		const char* b = s.data();
+		const char* e = b + s.size();
+		double want = 0, got = 0;
+		auto r = std::from_chars(b, e, want);
+		bool ok = r.ec == std::errc() && r.ptr == e;
+		double direct;
+		if (exact_decimal(b, e, direct)) {
+			fast++;
+			ASSERT_TRUE(ok) << s;
+			ASSERT_EQ(std::memcmp(&direct, &want, sizeof want), 0) << s;
+		}
+		if (s[0] == '+' || s[0] == 'i' || s[0] == 'I' || s[0] == 'n' || s[0] == 'N') return;
+		ASSERT_EQ(parse_number(s, got), ok) << s;
+		if (ok) {
+			ASSERT_EQ(std::memcmp(&got, &want, sizeof want), 0) << s;
+		}
+	};
+	Rng rng(11, 1, "decimals", "test");
+	long fast = 0, tried = 0;
+	char buf[64];
+	for (int i = 0; i < 100000; i++) {
+		uint64_t u = rng.next();
+		double v;
+		std::memcpy(&v, &u, sizeof v);
+		if (i % 2) v = rng.normal(0, 1) * std::pow(10.0, double(int(rng.below(40)) - 20));
+		if (!std::isfinite(v)) continue;
+		for (const char* fmt : {"%.15g", "%.17g", "%.3e", "%.6f"}) {
+			std::snprintf(buf, sizeof buf, fmt, v);
+			same(buf, fast), tried++;
+		}
+		same(std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr), fast), tried++;
+	}
+	const char alphabet[] = "0123456789012345678901234567890123456789..--+eE";
+	for (int i = 0; i < 200000; i++) {
+		int len = 1 + int(rng.below(24));
+		std::string s;
+		for (int k = 0; k < len; k++) s += alphabet[rng.below(sizeof alphabet - 1)];
+		same(s, fast), tried++;
+	}
+	for (const char* s : {"0", "-0", "-0.0", "0.", ".5", "5.", "-.5", "9007199254740992", "9007199254740993",
+	                      "1e22", "1e23", "1e-22", "1e-23", "123456789012345678e-5", "1234567890123456789",
+	                      "0.000000000000000000000000001", "4.9406564584124654e-324", "1.7976931348623157e308",
+	                      "8.4665", "-11.681443489504302", "2.635312978000001", "1e", "1e+", "e5", ".", "-", "1e5x"})
+		same(s, fast), tried++;
+	EXPECT_GT(fast, tried / 4);
+	double v = 0;
+	EXPECT_TRUE(exact_decimal("8.4665", "8.4665" + 6, v));
+	EXPECT_EQ(v, 8.4665);
+	EXPECT_TRUE(exact_decimal("-2.5e-3", "-2.5e-3" + 7, v));
+	EXPECT_EQ(v, -2.5e-3);
+	EXPECT_FALSE(exact_decimal("9007199254740993", "9007199254740993" + 16, v));  // > 2^53: from_chars's
 }
