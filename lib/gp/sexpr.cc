@@ -300,6 +300,33 @@ std::string format_number(double v) {
 static const double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
+// Eight digits at p, when all eight are, appended to w (w * 10^8 + their
+// value) in a few operations on one 64-bit word (little-endian machines).
+static inline bool eight_digits(const char* p, uint64_t& w) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+	uint64_t c;
+	std::memcpy(&c, p, 8);
+	// Every byte in '0'...'9': its high half is 3, and adding 6 keeps it 3.
+	if ((c & 0xF0F0F0F0F0F0F0F0) != 0x3030303030303030 ||
+	    ((c + 0x0606060606060606) & 0xF0F0F0F0F0F0F0F0) != 0x3030303030303030)
+		return false;
+	c -= 0x3030303030303030;
+	c = c * 10 + (c >> 8);  // pairs of digits
+	c = ((c & 0x000000FF000000FF) * (100 + (1000000ULL << 32)) +
+	     ((c >> 16) & 0x000000FF000000FF) * (1 + (10000ULL << 32))) >> 32;
+	w = w * 100000000 + c;
+	return true;
+#else
+	return false;
+#endif
+}
+
+// Digits at p into w, p moved past them.
+static inline void digits_into(const char*& p, const char* e, uint64_t& w) {
+	while (e - p >= 8 && eight_digits(p, w)) p += 8;
+	while (p < e && unsigned(*p - '0') < 10) w = w * 10 + unsigned(*p++ - '0');
+}
+
 bool exact_decimal(const char* p, const char* e, double& out) {
 	// [-]DIGITS[.DIGITS][(e|E)[+|-]DIGITS] is W * 10^X, W the digits without
 	// leading zeros.  When W <= 2^53 and |X| <= 22 both are exact doubles, so
@@ -314,7 +341,7 @@ bool exact_decimal(const char* p, const char* e, double& out) {
 	while (p < e && *p == '0') p++;  // leading zeros
 	uint64_t w = 0;
 	const char* first = p;  // the first significant digit, while w is 0
-	while (p < e && is_digit(*p)) w = w * 10 + unsigned(*p++ - '0');
+	digits_into(p, e, w);
 	long digits = p - first, x = 0;
 	bool any = p > start;
 	if (p < e && *p == '.') {
@@ -322,7 +349,7 @@ bool exact_decimal(const char* p, const char* e, double& out) {
 		if (w == 0)
 			while (p < e && *p == '0') p++;
 		const char* significant = p;
-		while (p < e && is_digit(*p)) w = w * 10 + unsigned(*p++ - '0');
+		digits_into(p, e, w);
 		digits += p - significant, x = -(p - fraction);
 		any |= p > fraction;
 	}

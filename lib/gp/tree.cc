@@ -94,6 +94,15 @@ void NodeSet::index_symbols() {
 			}
 		if (s.name.size() == 1 && i < 255) one_char_[static_cast<unsigned char>(s.name[0])] = uint8_t(i + 1);
 	}
+	for (size_t c = 0; c < 256; c++) {
+		Node& n = one_char_node_[c];
+		n = Node{Op::Const, 255, 0, 1, 0};
+		const Symbol* s = symbols_.size() < 255 && one_char_[c] ? &symbols_[one_char_[c] - 1] : nullptr;
+		if (s && !s->takes_param && s->plain >= 0 && kinds_[size_t(s->plain)].arity < 255) {
+			const NodeKind& k = kinds_[size_t(s->plain)];
+			n = Node{k.op, uint8_t(k.arity), uint16_t(k.index), 1, 0};
+		}
+	}
 	written_.resize(kinds_.size());
 	longest_written_ = 0;
 	for (size_t at = 0; at < kinds_.size(); at++) {
@@ -104,6 +113,14 @@ void NodeSet::index_symbols() {
 		else w = "(" + k.symbol + (k.param.empty() ? "" : " " + k.param) + (k.arity == 0 ? ")" : "");
 		longest_written_ = std::max(longest_written_, w.size());
 	}
+	short_written_.clear();
+	if (longest_written_ <= sizeof(Written::text))
+		for (const std::string& w : written_) {
+			Written& s = short_written_.emplace_back();
+			std::memset(s.text, 0, sizeof s.text);
+			std::memcpy(s.text, w.data(), w.size());
+			s.size = w.size();
+		}
 }
 
 void NodeSet::add_input(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
@@ -325,10 +342,20 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t) const
 		uint32_t start;
 		int remaining;
 	};
-	static thread_local std::vector<Open> stack;
-	static thread_local std::vector<Node> nodes;
-	stack.clear();
-	nodes.clear();
+	// Buffers kept from tree to tree, doubled when full: no allocation a tree.
+	static thread_local std::vector<Open> open_buffer(64);
+	static thread_local std::vector<Node> node_buffer(256);
+	Open* stack = open_buffer.data();
+	Node* nodes = node_buffer.data();
+	size_t depth = 0, count = 0;
+	auto push_node = [&](const Node& n) {
+		if (count == node_buffer.size()) node_buffer.resize(2 * count), nodes = node_buffer.data();
+		nodes[count++] = n;
+	};
+	auto push_open = [&](const Open& o) {
+		if (depth == open_buffer.size()) open_buffer.resize(2 * depth), stack = open_buffer.data();
+		stack[depth++] = o;
+	};
 	bool side_effects = false;
 	const char* p = pp;
 	for (;;) {
@@ -339,6 +366,18 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t) const
 			p = atom_end(p);
 			// "(" followed by a name and a space: "(x)" and the like are parse()'s.
 			if (p == s || *s == '"' || p >= e || *p != ' ') return false;
+			if (p == s + 1) {
+				const Node& n = one_char_node_[static_cast<unsigned char>(*s)];
+				if (n.arity != 255) {
+					// "(+ ": a function of one character (a terminal here is "(x)": parse()'s).
+					if (n.arity == 0) return false;
+					side_effects |= n.op == Op::Set;
+					push_node(n);
+					push_open(Open{uint32_t(count - 1), n.arity});
+					p++;
+					continue;
+				}
+			}
 			const Symbol* kinds = symbol(std::string_view(s, size_t(p - s)));
 			if (!kinds) return false;
 			const NodeKind* k = nullptr;
@@ -349,11 +388,11 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t) const
 			}
 			if (!k && !(k = lookup(kinds, "", false))) return false;
 			side_effects |= k->op == Op::Set;
-			nodes.push_back(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
+			push_node(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
 			if (k->arity > 0) {
 				if (p >= e || *p != ' ') return false;
 				p++;
-				stack.push_back(Open{uint32_t(nodes.size() - 1), k->arity});
+				push_open(Open{uint32_t(count - 1), k->arity});
 				continue;
 			}
 			if (p >= e || *p != ')') return false;
@@ -362,27 +401,36 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t) const
 			const char* s = p;
 			p = atom_end(p);
 			if (p == s || *s == '"') return false;
+			if (p == s + 1) {
+				const Node& n = one_char_node_[static_cast<unsigned char>(*s)];
+				if (n.arity == 0 && unsigned(*s - '0') >= 10) {
+					// "x": a terminal of one character that is no digit.
+					push_node(n);
+					goto complete;
+				}
+			}
 			std::string_view text(s, size_t(p - s));
 			double v;
 			if (parse_number(text, v)) {
 				if (!std::isfinite(v)) return false;
-				nodes.push_back(Node{Op::Const, 0, 0, 1, v});
+				push_node(Node{Op::Const, 0, 0, 1, v});
 			} else {
 				const NodeKind* k = lookup(text, "", false);
 				if (!k || k->arity != 0) return false;
-				nodes.push_back(Node{k->op, 0, uint16_t(k->index), 1, 0});
+				push_node(Node{k->op, 0, uint16_t(k->index), 1, 0});
 			}
 		}
+	complete:
 		// A node is complete: close each list whose inputs are all read.
 		for (;;) {
-			if (stack.empty()) {
-				t.nodes.assign(nodes.begin(), nodes.end());
+			if (depth == 0) {
+				t.nodes.assign(nodes, nodes + count);
 				t.side_effects = side_effects;
 				t.locals = 0;
 				pp = p;
 				return true;
 			}
-			Open& o = stack.back();
+			Open& o = stack[depth - 1];
 			if (--o.remaining > 0) {
 				if (p >= e || *p != ' ') return false;
 				p++;
@@ -390,8 +438,8 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t) const
 			}
 			if (p >= e || *p != ')') return false;
 			p++;
-			nodes[o.start].size = uint32_t(nodes.size() - o.start);
-			stack.pop_back();
+			nodes[o.start].size = uint32_t(count - o.start);
+			depth--;
 		}
 	}
 }
@@ -407,31 +455,57 @@ void NodeSet::write(std::string& out, const Tree& t) const {
 	// The text gathers in a buffer large enough for any node (a space, its
 	// text or a number, its closing parentheses come after the tree's last
 	// node at most once per node) and joins out in one append.
-	static thread_local std::vector<uint32_t> open;
+	static thread_local std::vector<uint32_t> open_buffer;
 	static thread_local std::vector<char> buf;
-	open.clear();
 	size_t per_node = std::max(longest_written_, kMaxNumberText) + 2;
 	if (buf.size() < t.nodes.size() * per_node) buf.resize(t.nodes.size() * per_node);
+	if (open_buffer.size() < t.nodes.size() + 1) open_buffer.resize(t.nodes.size() + 1);
+	// The kind of a node in two reads, without a branch on its op: each
+	// op's slots (sensors, actuators, definitions, arguments) read at its
+	// index, every other op's one entry of by_op_ at 0.
+	struct Kinds {
+		const int* at;
+		size_t size;
+		uint16_t mask;
+	} kinds[kOpCount];
+	for (int op = 0; op < kOpCount; op++) kinds[op] = Kinds{&by_op_[size_t(op)], 1, 0};
+	kinds[int(Op::Input)] = Kinds{by_input_.data(), by_input_.size(), 0xFFFF};
+	kinds[int(Op::Set)] = Kinds{by_set_.data(), by_set_.size(), 0xFFFF};
+	kinds[int(Op::Call)] = Kinds{by_call_.data(), by_call_.size(), 0xFFFF};
+	kinds[int(Op::Arg)] = Kinds{by_arg_.data(), by_arg_.size(), 0xFFFF};
+	uint32_t* const open = open_buffer.data();
+	size_t depth = 0;  // open[0] is a guard: never 0, never written
+	open[0] = 1;
 	char* const b = buf.data();
 	char* p = b;
 	for (const Node& n : t.nodes) {
-		if (!open.empty()) *p++ = ' ', open.back()--;
+		*p = ' ';
+		p += depth > 0;
+		open[depth] -= depth > 0;
 		if (n.op == Op::Const) {
 			p = put_number(p, n.value);
 		} else {
-			int at = kind_index(n);
+			const Kinds& k = kinds[size_t(n.op)];
+			size_t i = n.index & k.mask;
+			int at = i < k.size ? k.at[i] : -1;
 			if (at < 0) {
 				// Not a kind of this set: "?" in its place.
 				if (n.arity > 0) *p++ = '(';
 				*p++ = '?';
+			} else if (!short_written_.empty()) {
+				// The buffer has room: per_node is more than the block.
+				const Written& w = short_written_[size_t(at)];
+				std::memcpy(p, w.text, sizeof w.text);
+				p += w.size;
 			} else {
 				const std::string& w = written_[size_t(at)];
 				std::memcpy(p, w.data(), w.size());
 				p += w.size();
 			}
-			if (n.arity > 0) open.push_back(n.arity);
+			depth += n.arity > 0;
+			open[depth] = n.arity > 0 ? n.arity : open[depth];
 		}
-		while (!open.empty() && open.back() == 0) *p++ = ')', open.pop_back();
+		while (depth > 0 && open[depth] == 0) *p++ = ')', depth--;
 	}
 	out.append(b, size_t(p - b));
 }

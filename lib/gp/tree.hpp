@@ -199,9 +199,20 @@ private:
 	// symbols_[one_char_[c] - 1] is the symbol spelt with the one character
 	// c, 0 when there is none: most nodes ("+", "x") are found in one read.
 	std::array<uint8_t, 256> one_char_{};
+	// For parse_written: the node a one-character symbol with no
+	// parameterised kind reads as (its plain kind), arity 255 when there is
+	// none, so "+" and "x" are read from one table entry.
+	std::array<Node, 256> one_char_node_{};
 	// How each kind is written (writer_[k]): "x", "(+", "(joint knee.l)".
 	std::vector<std::string> written_;
 	size_t longest_written_ = 0;
+	// The same in blocks of one size, when every one fits: copied whole
+	// (one fixed-size move), the pointer then moved by its length.
+	struct Written {
+		char text[16];
+		size_t size;
+	};
+	std::vector<Written> short_written_;
 	void index_symbols();
 	std::vector<int> by_op_ = std::vector<int>(kOpCount, -1); // functions and Const
 	std::vector<int> by_call_;                                // by definition
