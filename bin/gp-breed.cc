@@ -1,36 +1,65 @@
 // gp-breed: makes the next generation from selected parents.
 #include "gp/cli.hpp"
-#include "gp/records.hpp"
 #include "gp/evolve.hpp"
+#include "gp/generations.hpp"
+#include "gp/records.hpp"
 #include "problems/load.hpp"
 
 static const char usage[] =
-    "usage: gp-breed -c CFG [-s SEED] [-g GEN] [--crowd] [--KEY=VALUE ...] [FILE|-]\n"
+    "usage: gp-breed -c CFG [-s SEED] [-g GEN] [--crowd] [--serve] [--KEY=VALUE ...] [FILE|-]\n"
     "Breeds generation GEN+1 (GEN defaults to the parents' generation) by\n"
     "crossover, mutation and copying; each child records its parents and op.\n"
     "With --crowd the input is the whole scored population, paired at random\n"
     "for deterministic crowding (see gp-select --crowd).  With the elitism key\n"
     "the first N parents of each group are copied unchanged (op elite).\n"
-    "  --crowd         pair the scored population for deterministic crowding\n";
+    "  --crowd         pair the scored population for deterministic crowding\n"
+    "  --serve         breed every generation of a stream of generations on standard\n"
+    "                  input (gp-stream(5)): the parents of GEN, ended by\n"
+    "                  '; end generation GEN', answered by generation GEN+1 and its\n"
+    "                  end line (by crowding where the config crowds GEN+1)\n";
+
+// Generation gen+1 from parents (repeats allowed) or, crowding, from the
+// whole population.
+static std::vector<gp::Individual> children(std::vector<gp::Individual> parents, const gp::Problem& problem,
+                                            const gp::Config& cfg, int gen, bool crowd) {
+	if (crowd) return gp::crowd_children(parents, problem, cfg, gen + 1);
+	// Parents are reused in turn when there are fewer than `population`.
+	size_t want = size_t(cfg.integer("population")), have = parents.size();
+	for (size_t k = have; k < want; k++) parents.push_back(parents[k % have]);
+	if (parents.size() > want) parents.resize(want);
+	return gp::breed(parents, problem, cfg, gen + 1);
+}
+
+static int serve(const gp::Cli& cli, const gp::Problem& problem) {
+	if (cli.has("--crowd") || cli.generation) throw gp::UsageError("--serve takes the generation and crowding from the stream and the config");
+	gp::GenerationReader in(0);
+	gp::GenerationText g;
+	while (in.next(g)) {
+		bool crowd = gp::crowding_generation(cli.cfg, g.generation + 1);
+		// Selected parents repeat (one record may win many tournaments); a
+		// population for crowding does not.
+		auto parents = gp::read_generation(g, in.source(), problem, cli.cfg, crowd);
+		if (parents.empty()) throw gp::InputError(in.source(), int(g.first_line), 1, "generation " + std::to_string(g.generation) + " has no parents");
+		auto pop = children(std::move(parents), problem, cli.cfg, g.generation, crowd);
+		std::string text;
+		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
+		gp::write_stdout(text + gp::generation_end(g.generation + 1));
+	}
+	return 0;
+}
 
 int main(int argc, char** argv) {
-	return gp::run_tool("gp-breed", usage, {{"--crowd", false}}, argc, argv, [](gp::Cli& cli) {
+	return gp::run_tool("gp-breed", usage, {{"--crowd", false}, {"--serve", false}}, argc, argv, [](gp::Cli& cli) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
-		// Selected parents repeat (one record may win many tournaments); a
-		// population for crowding does not.
+		if (cli.has("--serve")) {
+			if (input != "-") throw gp::UsageError("--serve reads standard input");
+			return serve(cli, *problem);
+		}
 		auto parents = gp::read_records(input, *problem, cli.cfg, cli.has("--crowd"));
 		int gen = cli.generation ? cli.generation : parents[0].gen;
-		if (cli.has("--crowd")) {
-			gp::write_records(gp::crowd_children(parents, *problem, cli.cfg, gen + 1), *problem);
-			return 0;
-		}
-		// Parents are reused in turn when there are fewer than `population`.
-		size_t want = size_t(cli.cfg.integer("population")), have = parents.size();
-		for (size_t k = have; k < want; k++) parents.push_back(parents[k % have]);
-		if (parents.size() > want) parents.resize(want);
-		gp::write_records(gp::breed(parents, *problem, cli.cfg, gen + 1), *problem);
+		gp::write_records(children(std::move(parents), *problem, cli.cfg, gen, cli.has("--crowd")), *problem);
 		return 0;
 	});
 }

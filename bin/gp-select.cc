@@ -5,10 +5,13 @@
 #include "gp/cli.hpp"
 #include "gp/records.hpp"
 #include "gp/evolve.hpp"
+#include "gp/generations.hpp"
+#include "gp/runbook.hpp"
 #include "problems/load.hpp"
 
 static const char usage[] =
     "usage: gp-select -c CFG [-s SEED] [-g GEN] [--best N | --crowd PARENTS] [--stats FILE] [--KEY=VALUE ...] [FILE|-]\n"
+    "       gp-select -c CFG --serve RUN_DIR [--until GEN] [-v] [--KEY=VALUE ...]\n"
     "Writes the parents of the next generation chosen by tournament (within\n"
     "island groups, merged and dealt out again every groupGenerations), or\n"
     "with --best N the N fittest, best first.  With --crowd PARENTS the input\n"
@@ -19,7 +22,13 @@ static const char usage[] =
     "elitism key the first N parents of each group are its N best.\n"
     "  --best N        the N fittest, best first\n"
     "  --crowd PARENTS deterministic crowding: children (the input) against PARENTS\n"
-    "  --stats FILE    append Penalty and Stats lines to FILE\n";
+    "  --stats FILE    append Penalty and Stats lines to FILE\n"
+    "  --serve RUN_DIR keep the run RUN_DIR as gp-evolve(1) does, a generation at a\n"
+    "                  time: read each scored generation from a stream of\n"
+    "                  generations (gp-stream(5)) on standard input, write its\n"
+    "                  files and checkpoint, and answer with the parents of the\n"
+    "                  next (the population itself where the config crowds it)\n"
+    "  --until GEN     with --serve: stop after generation GEN\n";
 
 static void append_stats(const std::string& path, const std::vector<gp::Individual>& pop,
                          const std::vector<std::string>& terms, int cycle) {
@@ -31,8 +40,55 @@ static void append_stats(const std::string& path, const std::vector<gp::Individu
 		throw std::runtime_error("cannot append stats to " + path);
 }
 
+// The stream to breed generation next from: the parents chosen from the
+// population of next - 1, or that population where next is crowded.
+static void answer(const gp::RunBook& book, const gp::Config& cfg, const gp::Problem& problem, int next) {
+	const std::vector<gp::Individual>& pop = book.population();
+	int gen = next - 1;
+	std::string text;
+	if (gp::crowding_generation(cfg, next)) {
+		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
+	} else {
+		for (const gp::Individual& ind : gp::tournament_select(gp::regroup(pop, cfg, gen), cfg, next))
+			gp::write_individual(text, ind, problem.nodes());
+	}
+	gp::write_stdout(text + gp::generation_end(gen));
+}
+
+// --serve RUN_DIR: the bookkeeping of every generation of a run.
+static int serve(const gp::Cli& cli) {
+	for (const char* o : {"--best", "--stats", "--crowd"})
+		if (cli.has(o)) throw gp::UsageError(std::string(o) + " does not go with --serve");
+	if (cli.generation) throw gp::UsageError("--serve takes each generation from the stream, not -g");
+	if (!cli.args.empty()) throw gp::UsageError("--serve reads standard input");
+	long until = cli.has("--until") ? cli.get_int("--until") : 0;
+	if (until < 0) throw gp::UsageError("--until needs a generation number");
+	auto problem = gp::load_problem(cli.cfg);
+	auto terms = problem->term_names();
+	gp::RunBook book(cli.get("--serve"), cli.cfg, *problem, int(until), cli.show_progress());
+	int g = book.done() + 1;
+	if (book.done() > 0) answer(book, cli.cfg, *problem, g);
+	gp::GenerationReader in(0);
+	gp::GenerationText chunk;
+	for (;; g++) {
+		if (!in.next(chunk))
+			throw std::runtime_error("the stream ended before generation " + std::to_string(g) + " was scored");
+		if (chunk.generation != g)
+			throw gp::InputError(in.source(), int(chunk.first_line), 1,
+			                     "generation " + std::to_string(chunk.generation) + " where generation " +
+			                         std::to_string(g) + " was due");
+		auto scored = gp::read_generation(chunk, in.source(), *problem, cli.cfg, true);
+		gp::check_scored(scored, terms, in.source());
+		if (gp::crowding_generation(cli.cfg, g)) scored = gp::crowd_replace(book.population(), scored, g);
+		if (!book.keep(g, std::move(scored), chunk.arrived)) return 0;
+		answer(book, cli.cfg, *problem, g + 1);
+	}
+}
+
 int main(int argc, char** argv) {
-	return gp::run_tool("gp-select", usage, {{"--best", true}, {"--stats", true}, {"--crowd", true}}, argc, argv, [](gp::Cli& cli) {
+	return gp::run_tool("gp-select", usage, {{"--best", true}, {"--stats", true}, {"--crowd", true}, {"--serve", true}, {"--until", true}}, argc, argv, [](gp::Cli& cli) {
+		if (cli.has("--serve")) return serve(cli);
+		if (cli.has("--until")) throw gp::UsageError("--until goes with --serve");
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);

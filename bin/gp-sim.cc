@@ -4,6 +4,7 @@
 
 #include "gp/cli.hpp"
 #include "gp/file.hpp"
+#include "gp/generations.hpp"
 #include "gp/records.hpp"
 #include "gp/score.hpp"
 #include "gp/sexpr.hpp"
@@ -14,7 +15,7 @@
 #include "sim/trace.hpp"
 
 static const char usage[] =
-    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--bvh FILE] [--gait [--tests] [--gait-height H]] [--KEY=VALUE ...] [FILE|-]\n"
+    "usage: gp-sim -c CFG [-s SEED] [-g GEN] [-j N] [-v] [--trace FILE] [--bvh FILE] [--gait [--tests] [--gait-height H]] [--serve] [--KEY=VALUE ...] [FILE|-]\n"
     "Scores every record and writes it back with (fitness X), (terms ...) and\n"
     "(steps N), with (failed 1) when it broke a hard constraint.\n"
     "  --trace FILE    write the first record's motion, a frame a step, to FILE\n"
@@ -23,7 +24,11 @@ static const char usage[] =
     "  --gait          replay each record instead and write a table of its measured\n"
     "                  gait: upright, rear-foot travel, drift, steps of each foot\n"
     "  --tests         with --gait: a line for every test of the fitness, not only the first\n"
-    "  --gait-height H the main body's lowest upright height (default 3/4 of its start)\n";
+    "  --gait-height H the main body's lowest upright height (default 3/4 of its start)\n"
+    "  --serve         score every generation of a stream of generations on standard\n"
+    "                  input (gp-stream(5)), each at the generation its\n"
+    "                  '; end generation G' line names, answered by\n"
+    "                  '; scoring generation G', its scored records and its end line\n";
 
 // --gait: one line per record of what its replay shows (sim/gait.hpp).
 static int gait_table(const gp::Cli& cli, const gp::Problem& problem, const std::vector<gp::Individual>& pop,
@@ -52,16 +57,46 @@ static int gait_table(const gp::Cli& cli, const gp::Problem& problem, const std:
 	return 0;
 }
 
+// --serve: a generation at a time, each answered before the next is read.
+static int serve(const gp::Cli& cli, const gp::Problem& problem, gp::EvalContext ctx) {
+	for (const char* o : {"--trace", "--bvh", "--gait", "--gait-height", "--tests"})
+		if (cli.has(o)) throw gp::UsageError(std::string(o) + " does not go with --serve");
+	if (cli.generation) throw gp::UsageError("--serve takes each generation from the stream, not -g");
+	gp::GenerationReader in(0);
+	gp::GenerationText g;
+	while (in.next(g)) {
+		auto pop = gp::read_generation(g, in.source(), problem, cli.cfg, true);
+		// Said before the work, so the reader can time it.
+		gp::write_stdout("; scoring generation " + std::to_string(g.generation) + "\n");
+		ctx.generation = g.generation;
+		std::function<void(size_t)> progress;
+		if (cli.show_progress())
+			progress = [&](size_t done) {
+				std::fprintf(stderr, "\rgp-sim: generation %d: %zu/%zu scored", g.generation, done, pop.size());
+			};
+		gp::score_population(pop, problem, ctx, false, cli.jobs, progress);
+		if (progress) std::fprintf(stderr, "\n");
+		std::string text;
+		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
+		gp::write_stdout(text + gp::generation_end(g.generation));
+	}
+	return 0;
+}
+
 int main(int argc, char** argv) {
-	return gp::run_tool("gp-sim", usage, {{"--trace", true}, {"--bvh", true}, {"--gait", false}, {"--gait-height", true}, {"--tests", false}}, argc, argv, [](gp::Cli& cli) {
+	return gp::run_tool("gp-sim", usage, {{"--serve", false}, {"--trace", true}, {"--bvh", true}, {"--gait", false}, {"--gait-height", true}, {"--tests", false}}, argc, argv, [](gp::Cli& cli) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
-		auto pop = gp::read_records(input, *problem, cli.cfg, true);
 		gp::EvalContext ctx;
 		ctx.seed = uint64_t(cli.cfg.integer("seed"));
 		ctx.generations = int(cli.cfg.integer("generations"));
 		ctx.generation = cli.generation;
+		if (cli.has("--serve")) {
+			if (input != "-") throw gp::UsageError("--serve reads standard input");
+			return serve(cli, *problem, ctx);
+		}
+		auto pop = gp::read_records(input, *problem, cli.cfg, true);
 		if (cli.has("--gait")) return gait_table(cli, *problem, pop, ctx);
 		if (cli.has("--gait-height")) throw gp::UsageError("--gait-height goes with --gait");
 		if (cli.has("--tests")) throw gp::UsageError("--tests goes with --gait");

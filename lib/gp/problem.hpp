@@ -54,6 +54,10 @@ public:
 	// Terms written in (terms ...) and stats lines, goal first.
 	virtual std::vector<std::string> term_names() const = 0;
 	virtual std::unique_ptr<Evaluator> make_evaluator() const = 0;
+	// Whether a record may score differently in another generation (a
+	// physics fitness weighs by phi and draws its tests per generation); a
+	// regression's does not, so its best need not be scored again.
+	virtual bool scores_by_generation() const { return true; }
 };
 
 // The directory holding characters/, configs/, awk/, sh/: $GP_SHARE, else

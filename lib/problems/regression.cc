@@ -42,6 +42,7 @@ public:
 	std::vector<std::string> controller_names() const override { return {controller}; }
 	std::vector<std::string> term_names() const override { return {"error", "hits"}; }
 	std::unique_ptr<Evaluator> make_evaluator() const override { return std::make_unique<Regression>(*this); }
+	bool scores_by_generation() const override { return false; }
 
 	Score evaluate(const Individual& ind, const EvalContext&) override {
 		Score s;

@@ -1,0 +1,134 @@
+#include "gp/generations.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "gp/records.hpp"
+#include "gp/sexpr.hpp"
+
+namespace gp {
+
+namespace {
+
+const char kEnd[] = "; end generation ";
+const size_t kEndSize = sizeof kEnd - 1;
+
+long count_lines(const std::string& s, size_t from, size_t to) {
+	long n = 0;
+	for (const char* p = s.data() + from; (p = static_cast<const char*>(std::memchr(p, '\n', s.data() + to - p)));) {
+		n++;
+		p++;
+	}
+	return n;
+}
+
+// Whether s[from, to) holds only white space and ; comments.
+bool blank(const std::string& s, size_t from, size_t to) {
+	bool comment = false;
+	for (size_t i = from; i < to; i++) {
+		char c = s[i];
+		if (comment) {
+			if (c == '\n') comment = false;
+		} else if (c == ';') {
+			comment = true;
+		} else if (c != ' ' && c != '\t' && c != '\n' && c != '\r' && c != '\f' && c != '\v') {
+			return false;
+		}
+	}
+	return true;
+}
+
+}  // namespace
+
+GenerationReader::GenerationReader(int fd, std::string source) : fd_(fd), source_(std::move(source)) {}
+
+bool GenerationReader::fill() {
+	if (eof_) return false;
+	if (start_ > 0 && start_ >= buf_.size() / 2) {
+		buf_.erase(0, start_);
+		scan_ -= start_;
+		start_ = 0;
+	}
+	size_t have = buf_.size();
+	buf_.resize(have + (1 << 16));
+	for (;;) {
+		ssize_t n = ::read(fd_, &buf_[have], buf_.size() - have);
+		if (n < 0 && errno == EINTR) continue;
+		if (n < 0) {
+			buf_.resize(have);
+			throw std::runtime_error(source_ + ": read error: " + std::strerror(errno));
+		}
+		buf_.resize(have + size_t(n));
+		if (n == 0) eof_ = true;
+		else if (!arrived_) arrived_ = true, first_bytes_ = std::chrono::steady_clock::now();
+		return n > 0;
+	}
+}
+
+bool GenerationReader::next(GenerationText& out) {
+	for (;;) {
+		// An end line starts a line: at start_ or after a newline.
+		size_t at = std::string::npos;
+		while (scan_ < buf_.size()) {
+			size_t p = buf_.find(kEnd, scan_, kEndSize);
+			if (p == std::string::npos) {
+				// Keep looking from where a split end line could begin.
+				scan_ = buf_.size() > kEndSize ? std::max(scan_, buf_.size() - kEndSize) : scan_;
+				break;
+			}
+			if (p == start_ || buf_[p - 1] == '\n') {
+				at = p;
+				break;
+			}
+			scan_ = p + 1;
+		}
+		size_t eol = at == std::string::npos ? std::string::npos : buf_.find('\n', at);
+		if (eol != std::string::npos) {
+			long lines = count_lines(buf_, start_, at);
+			std::string num = buf_.substr(at + kEndSize, eol - at - kEndSize);
+			if (!num.empty() && num.back() == '\r') num.pop_back();
+			long g = 0;
+			bool ok = !num.empty() && num.size() < 10;
+			for (char c : num) ok = ok && c >= '0' && c <= '9', g = g * 10 + (c - '0');
+			if (!ok || g < 1)
+				throw InputError(source_, int(line_ + lines), 1,
+				                 "the end of a generation names no generation: '" + buf_.substr(at, eol - at) + "'");
+			out.text.assign(buf_, start_, at - start_);
+			out.generation = int(g);
+			out.first_line = line_;
+			out.arrived = first_bytes_;
+			line_ += lines + 1;
+			start_ = scan_ = eol + 1;
+			arrived_ = start_ < buf_.size();
+			if (arrived_) first_bytes_ = std::chrono::steady_clock::now();
+			return true;
+		}
+		if (!fill()) {
+			if (blank(buf_, start_, buf_.size())) return false;
+			long lines = count_lines(buf_, start_, buf_.size());
+			throw InputError(source_, int(line_ + lines), 1,
+			                 "the stream ends inside a generation: no '; end generation N' line after its records");
+		}
+	}
+}
+
+bool crowding_generation(const Config& cfg, int g) {
+	return cfg.flag("crowding") && g > 1 && g <= cfg.integer("crowdGenerations");
+}
+
+std::string generation_end(int g) { return kEnd + std::to_string(g) + "\n"; }
+
+std::vector<Individual> read_generation(const GenerationText& g, const std::string& source, const Problem& p,
+                                        const Config& cfg, bool unique_ids) {
+	// The lines before it as empty lines, so every place the reader names
+	// (a record's, an error's, one an error quotes) is the whole stream's.
+	std::string text(size_t(g.first_line - 1), '\n');
+	text += g.text;
+	std::vector<Individual> pop = parse_population(std::move(text), source, p.nodes(), int(cfg.integer("nodeLimit")));
+	check_records(pop, p, cfg, source, unique_ids);
+	return pop;
+}
+
+}  // namespace gp

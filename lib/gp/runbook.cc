@@ -1,0 +1,316 @@
+#include "gp/runbook.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <sys/stat.h>
+#include <tuple>
+#include <unistd.h>
+
+#include "gp/evolve.hpp"
+#include "gp/records.hpp"
+#include "gp/rundir.hpp"
+#include "gp/score.hpp"
+#include "gp/sexpr.hpp"
+
+namespace gp {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+bool file_exists(const std::string& path, off_t* size = nullptr) {
+	struct stat st;
+	if (stat(path.c_str(), &st) != 0) return false;
+	if (size) *size = st.st_size;
+	return true;
+}
+
+// Whitespace-separated fields, as awk splits a line.
+std::vector<std::string> fields(const std::string& line) {
+	std::vector<std::string> out;
+	size_t i = 0;
+	while (i < line.size()) {
+		while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) i++;
+		size_t j = i;
+		while (j < line.size() && line[j] != ' ' && line[j] != '\t') j++;
+		if (j > i) out.push_back(line.substr(i, j - i));
+		i = j;
+	}
+	return out;
+}
+
+std::string lower(std::string s) {
+	for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+	return s;
+}
+
+bool has_nan(const std::string& s) { return lower(s).find("nan") != std::string::npos; }
+
+// clock(t) of gp-evolve's progress lines: M:SS, or H:MM:SS from an hour.
+std::string clock_text(double t) {
+	long s = long(t + 0.5);
+	char buf[48];
+	if (s >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s % 3600 / 60, s % 60);
+	else std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+	return buf;
+}
+
+std::string fitness_text(const Individual& ind) { return ind.scored ? format_number(ind.fitness) : ""; }
+
+}  // namespace
+
+double awk_number(const std::string& text) {
+	const char* s = text.c_str();
+	while (*s == ' ' || *s == '\t' || *s == '\n') s++;
+	std::string l = lower(s);
+	if (l.compare(0, 4, "+inf") == 0) return HUGE_VAL;
+	if (l.compare(0, 4, "-inf") == 0) return -HUGE_VAL;
+	if (l.compare(0, 4, "+nan") == 0) return std::nan("");
+	if (l.compare(0, 4, "-nan") == 0) return -std::nan("");
+	// Only decimal numbers: what strtod takes besides (inf, nan, hex) is 0.
+	size_t k = (l[0] == '+' || l[0] == '-') ? 1 : 0;
+	if (!(std::isdigit(static_cast<unsigned char>(l[k])) || l[k] == '.')) return 0;
+	if (l[k] == '0' && l[k + 1] == 'x') return 0;
+	return std::strtod(s, nullptr);
+}
+
+std::string awk_g6(double v) {
+	if (std::isnan(v)) return std::signbit(v) ? "-nan" : "+nan";
+	if (std::isinf(v)) return v < 0 ? "-inf" : "+inf";
+	char buf[64];
+	std::snprintf(buf, sizeof buf, "%.6g", v);
+	return buf;
+}
+
+std::string table_header(const std::string& penalty_header) {
+	std::vector<std::string> f = fields(penalty_header);
+	std::string line = "Gen";
+	for (size_t i = 5; i < f.size(); i++)
+		line += "\tMax." + f[i] + "\tMin." + f[i] + "\tMean." + f[i] + "\tMedian." + f[i] + "\tStd." + f[i];
+	return line + "\tCount\tFailed";
+}
+
+std::string table_row(const std::string& stats, int g) {
+	// The failures first, from the Stats lines (table.awk's first pass).
+	std::map<std::tuple<std::string, std::string, std::string>, bool> failed;
+	std::vector<std::vector<std::string>> lines;
+	size_t ncols = 0;
+	for (size_t i = 0; i < stats.size();) {
+		size_t e = stats.find('\n', i);
+		if (e == std::string::npos) e = stats.size();
+		std::vector<std::string> f = fields(stats.substr(i, e - i));
+		i = e + 1;
+		if (f.empty()) continue;
+		if (f[0] == "Stats" && f.size() >= 8 && f[1] != "cycle") {
+			if (awk_number(f[6]) == 1) failed[{f[2], f[3], f[4]}] = true;
+		} else if (f[0] == "Penalty") {
+			if (f[1] == "cycle") {
+				if (!ncols) ncols = f.size();
+			} else if (awk_number(f[3]) == g) {
+				lines.push_back(std::move(f));
+			}
+		}
+	}
+	const size_t first = 5;
+	std::vector<std::vector<double>> vals(ncols > first ? ncols - first : 0);
+	long n = 0, nfailed = 0;
+	for (const auto& f : lines) {
+		if (f.size() != ncols) continue;
+		bool usable = !failed.count({f[2], f[3], f[4]});
+		for (size_t i = first; i < f.size() && usable; i++) {
+			std::string v = lower(f[i]);
+			if (v.find("nan") != std::string::npos || v.find("inf") != std::string::npos) usable = false;
+		}
+		if (!usable) {
+			nfailed++;
+			continue;
+		}
+		n++;
+		for (size_t i = first; i < f.size(); i++) vals[i - first].push_back(awk_number(f[i]));
+	}
+	std::string line = std::to_string(g);
+	for (std::vector<double>& v : vals) {
+		if (!n) {
+			line += "\t-\t-\t-\t-\t-";
+			continue;
+		}
+		double sum = 0;
+		for (double x : v) sum += x;
+		double mean = sum / double(n), var = 0;
+		for (double x : v) var += (x - mean) * (x - mean);
+		std::sort(v.begin(), v.end());
+		double m = n % 2 ? v[size_t(n - 1) / 2] : (v[size_t(n) / 2 - 1] + v[size_t(n) / 2]) / 2;
+		line += "\t" + awk_g6(v.back()) + "\t" + awk_g6(v.front()) + "\t" + awk_g6(mean) + "\t" + awk_g6(m) + "\t" +
+		        awk_g6(std::sqrt(var / double(n)));
+	}
+	return line + "\t" + std::to_string(n) + "\t" + std::to_string(nfailed);
+}
+
+bool beats(const std::string& f, const std::string& was, bool have) {
+	if (f.empty() || has_nan(f)) return false;
+	return !have || has_nan(was) || awk_number(f) > awk_number(was);
+}
+
+RunBook::RunBook(std::string run, const Config& cfg, const Problem& p, int last, bool tell)
+    : run_(std::move(run)), cfg_(cfg), p_(p), terms_(p.term_names()), last_(last),
+      gens_(int(cfg.integer("generations"))), per_gen_(cfg.integer("perGenerationOutput")),
+      final_(cfg.integer("finalGenerationOutput")), stop_(cfg.str("stopFitness")), tell_(tell) {
+	t_run_ = t_start_ = Clock::now();
+	off_t size = 0;
+	if (file_exists(path("population"), &size) && size > 0) {
+		pop_ = read_records(path("population"), p_, cfg_, true);
+		if (pop_.empty()) throw std::runtime_error(path("population") + ": no record");
+		check_scored(pop_, terms_, path("population"));
+		done_ = pop_[0].gen;
+	}
+	if (file_exists(path("best"), &size) && size > 0) {
+		auto best = read_records(path("best"), p_, cfg_, true);
+		if (!best.empty()) best_ = std::make_unique<Individual>(std::move(best[0]));
+	}
+	if (file_exists(path("table"))) table_ = read_file(path("table"));
+	have_penalty_ = file_exists(path("penalty"), &size) && size > 0;
+	first_ = done_ + 1;
+	if (last_ > gens_ || last_ < 1) last_ = gens_;
+}
+
+std::string RunBook::path(const char* name) const { return run_ + "/" + run_file(name); }
+
+// Written in the run's tmp directory and renamed into place, as gp-evolve's
+// own files are: a reader sees the old file or the new, and a killed run
+// leaves nothing beside them (gp-evolve clears tmp).
+void RunBook::replace(const std::string& file, const std::string& text) const {
+	std::string tmp = path("tmp"), base = file.substr(file.rfind('/') + 1);
+	if (!file_exists(tmp) && mkdir(tmp.c_str(), 0777) != 0 && errno != EEXIST)
+		throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
+	std::string t = tmp + "/" + base;
+	FILE* f = std::fopen(t.c_str(), "w");
+	bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+	if (f && std::fclose(f) != 0) ok = false;
+	if (!ok || std::rename(t.c_str(), file.c_str()) != 0) {
+		std::string why = std::strerror(errno);
+		std::remove(t.c_str());
+		throw std::runtime_error("cannot write " + file + ": " + why);
+	}
+}
+
+void RunBook::append(const std::string& file, const std::string& text) const {
+	FILE* f = std::fopen(file.c_str(), "a");
+	bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+	if (f && std::fclose(f) != 0) ok = false;
+	if (!ok) throw std::runtime_error("cannot append to " + file);
+}
+
+std::string RunBook::records(const std::vector<Individual>& pop, size_t n) const {
+	std::string out;
+	for (size_t i = 0; i < pop.size() && i < n; i++) write_individual(out, pop[i], p_.nodes());
+	return out;
+}
+
+bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scoring_started) {
+	Clock::time_point t_scored = Clock::now();
+	if (scored.empty()) throw std::runtime_error("generation " + std::to_string(g) + " has no record");
+	std::vector<Individual> best_first = ranked(scored);
+	// The generation file: its perGenerationOutput best, best first.
+	char nnn[16];
+	std::snprintf(nnn, sizeof nnn, "%03d", g);
+	replace(run_ + "/" + generation_file(g), records(best_first, size_t(std::max(per_gen_, 0L))));
+	// The stats lines of the generation (their headers only once).
+	int cycle = cycle_of(cfg_, g);
+	std::string stats = stats_lines(scored, terms_, cycle, !have_penalty_) + measure_lines(scored, cycle, !have_penalty_);
+	double steps = 0;
+	for (const Individual& ind : scored) steps += double(ind.steps < 0 ? 0 : ind.steps);
+	// The table row (table.awk over this generation's lines).
+	std::string header = stats_lines({}, terms_, cycle, true);
+	header.pop_back();
+	std::string head_row = table_header(header), row = table_row(header + "\n" + stats, g);
+	Clock::time_point t_end = Clock::now();
+	// The best ever: this generation's best when it beats best.sx scored
+	// again in this generation (a regression scores the same in every
+	// generation: no need).
+	const Individual& top = best_first[0];
+	bool had_best = best_ != nullptr, new_best = false;
+	std::string was;
+	if (had_best) {
+		if (p_.scores_by_generation()) {
+			std::vector<Individual> now{*best_};
+			EvalContext ctx;
+			ctx.seed = uint64_t(cfg_.integer("seed"));
+			ctx.generations = gens_;
+			ctx.generation = g;
+			score_population(now, p_, ctx, false, 1, {});
+			was = fitness_text(now[0]);
+		} else {
+			was = fitness_text(*best_);
+		}
+	}
+	if (beats(fitness_text(top), was, had_best)) {
+		replace(path("best"), records(best_first, 1));
+		best_ = std::make_unique<Individual>(top);
+		new_best = true;
+	}
+	(void)new_best;
+	append(path("penalty"), stats);
+	have_penalty_ = true;
+	// The table: its rows before this generation, then this one's (all of
+	// it again from the header when it had other columns, or none).
+	std::string table;
+	size_t eol = table_.find('\n');
+	if (!table_.empty() && table_.compare(0, eol, head_row) == 0) {
+		for (size_t i = 0; i < table_.size();) {
+			size_t e = table_.find('\n', i);
+			if (e == std::string::npos) e = table_.size();
+			std::string line = table_.substr(i, e - i);
+			if (i == 0 || awk_number(fields(line).empty() ? "" : fields(line)[0]) < g) table += line + "\n";
+			i = e + 1;
+		}
+	} else {
+		table = head_row + "\n";
+	}
+	table += row + "\n";
+	replace(path("table"), table);
+	table_ = std::move(table);
+	// The log line, and the progress line.
+	std::string b = fitness_text(top), ever = best_ ? fitness_text(*best_) : "";
+	double took = seconds(scoring_started, t_scored);
+	char line[512];
+	std::snprintf(line, sizeof line, "generation %d of %d: best fitness %s (scoring %.3f s of %.3f s, %.0f steps, %.0f steps/s)\n",
+	              g, gens_, b.c_str(), took, seconds(t_start_, t_end), steps, took > 0 ? steps / took : 0.0);
+	append(path("log"), line);
+	if (tell_) {
+		double el = seconds(t_run_, t_end);
+		std::string ever_gen = best_ ? std::to_string(best_->gen) : "";
+		std::fprintf(stderr, "gp-evolve: generation %d/%d best %s, best ever %s (generation %s), elapsed %s, ETA %s\n", g,
+		             gens_, b.c_str(), ever.c_str(), ever_gen.c_str(), clock_text(el).c_str(),
+		             clock_text(el * (last_ - g) / (g - first_ + 1)).c_str());
+		std::fflush(stderr);
+	}
+	bool stop = !stop_.empty() && !ever.empty() && !has_nan(ever) && awk_number(ever) >= awk_number(stop_);
+	// The checkpoint comes last: once it is in place, generation g is done.
+	replace(path("population"), records(scored, scored.size()));
+	pop_ = std::move(scored);
+	done_ = g;
+	t_start_ = t_end;
+	if (stop) {
+		replace(path("final"), records(best_first, size_t(std::max(final_, 0L))));
+		std::string why = "stopped after generation " + std::to_string(g) + " of " + std::to_string(gens_) +
+		                  ": best fitness " + ever + " reached stopFitness " + stop_ + "\n";
+		append(path("log"), why);
+		replace(path("complete"), why);
+		return false;
+	}
+	if (g >= last_) {
+		if (g == gens_) replace(path("final"), records(best_first, size_t(std::max(final_, 0L))));
+		return false;
+	}
+	return true;
+}
+
+}  // namespace gp
