@@ -69,7 +69,7 @@ setsid "$B/gp-evolve" $k "$R/killed" 2>/dev/null &
 pid=$!
 i=0
 while [ ! -s "$R/killed/syntax/text/gen-002.sx" ] && [ "$i" -lt 600 ]; do sleep 0.1; i=$((i + 1)); done
-kill -KILL -- "-$pid" 2>/dev/null
+kill -s KILL -- "-$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 gen=$(sed -n '1s/.*(gen \([0-9]*\)).*/\1/p' "$R/killed/syntax/text/population.sx" 2>/dev/null)
 check "the kill came before the run's end" test "${gen:-0}" -ge 1 -a "${gen:-0}" -lt 5
