@@ -13,49 +13,61 @@ tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
 cfg=share/configs/quartic.cfg
 cpu() { awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, p, "m"); t += 60 * p[1] + p[2] } printf "%.3f", t }' "$1"; }
+# Both ways gp-evolve runs: served (one gp-breed, gp-sim, gp-select for
+# the run) and --per-generation (the tools started every generation).
 for spec in "500 10 4" "5000 5 2" "50000 3 1"; do
 	set -- $spec
-	times >"$tmp/t0"
-	bin/gp-evolve -c "$cfg" -s 1 --population="$1" --generations="$3" "$tmp/f$1" 2>/dev/null &&
-		{ times >"$tmp/t1"; bin/gp-evolve -c "$cfg" -s 1 --population="$1" --generations="$2" "$tmp/p$1" 2>/dev/null; } ||
-		{ echo "generation	population $1: gp-evolve failed"; continue; }
-	times >"$tmp/t2"
-	bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/p$1/syntax/text/population.sx" >/dev/null ||
-		{ echo "generation	population $1: gp-sim failed"; continue; }
-	times >"$tmp/t3"
-	awk -v n="$1" -v g="$2" -v f="$3" -v t0="$(cpu "$tmp/t0")" -v t1="$(cpu "$tmp/t1")" -v t2="$(cpu "$tmp/t2")" \
-		-v t3="$(cpu "$tmp/t3")" 'BEGIN {
-		gen = ((t2 - t1) - (t1 - t0)) / (g - f)
-		s = t3 - t2
-		o = 1000 * (gen - s)
-		printf "generation\tpopulation %d: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; CPU time, %d bred generations)\n",
-			n, o, 1000 * o / n, 1000 * s, g - f
-	}'
+	for way in served per-generation; do
+		opt=
+		[ "$way" = served ] || opt=--per-generation
+		rm -rf "$tmp/f$1" "$tmp/p$1"
+		times >"$tmp/t0"
+		bin/gp-evolve $opt -c "$cfg" -s 1 --population="$1" --generations="$3" "$tmp/f$1" 2>/dev/null &&
+			{ times >"$tmp/t1"; bin/gp-evolve $opt -c "$cfg" -s 1 --population="$1" --generations="$2" "$tmp/p$1" 2>/dev/null; } ||
+			{ echo "generation	population $1, $way: gp-evolve failed"; continue; }
+		times >"$tmp/t2"
+		bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/p$1/syntax/text/population.sx" >/dev/null ||
+			{ echo "generation	population $1: gp-sim failed"; continue; }
+		times >"$tmp/t3"
+		awk -v n="$1" -v g="$2" -v f="$3" -v way="$way" -v t0="$(cpu "$tmp/t0")" -v t1="$(cpu "$tmp/t1")" -v t2="$(cpu "$tmp/t2")" \
+			-v t3="$(cpu "$tmp/t3")" 'BEGIN {
+			gen = ((t2 - t1) - (t1 - t0)) / (g - f)
+			s = t3 - t2
+			o = 1000 * (gen - s)
+			printf "generation\tpopulation %d, %s: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; CPU time, %d bred generations)\n",
+				n, way, o, 1000 * o / n, 1000 * s, g - f
+		}'
+	done
 done
 # The processes gp-evolve starts a generation: every process (fork) of a
 # run of 5 generations less those of a run of 3, halved, by the program it
 # ran (a fork that runs no program is a subshell of the driver).
 if command -v strace >/dev/null 2>&1; then
-	for g in 3 5; do
-		mkdir -p "$tmp/st$g"
-		strace -f -ff -qq -e trace=execve -e status=successful -o "$tmp/st$g/p" \
-			bin/gp-evolve -c share/configs/quartic.cfg -s 1 --population=500 --generations="$g" "$tmp/f$g" 2>/dev/null
-		for f in "$tmp/st$g"/p.*; do
-			prog=$(sed -n 's/^execve("\([^"]*\)".*/\1/p' "$f" | tail -1)
-			echo "${prog:-(subshell)}"
-		done | sed 's,.*/,,' | sort | uniq -c >"$tmp/forks$g"
+	for way in served per-generation; do
+		opt=
+		[ "$way" = served ] || opt=--per-generation
+		for g in 3 5; do
+			rm -rf "$tmp/st$g" "$tmp/f$g"
+			mkdir -p "$tmp/st$g"
+			strace -f -ff -qq -e trace=execve -e status=successful -o "$tmp/st$g/p" \
+				bin/gp-evolve $opt -c share/configs/quartic.cfg -s 1 --population=500 --generations="$g" "$tmp/f$g" 2>/dev/null
+			for f in "$tmp/st$g"/p.*; do
+				prog=$(sed -n 's/^execve("\([^"]*\)".*/\1/p' "$f" | tail -1)
+				echo "${prog:-(subshell)}"
+			done | sed 's,.*/,,' | sort | uniq -c >"$tmp/forks$g"
+		done
+		gawk -v way="$way" 'FNR == 1 { k++ } { n[k, $2] += $1; names[$2] = 1 }
+			END {
+				for (p in names) {
+					d = (n[2, p] - n[1, p]) / 2
+					if (d <= 0) continue
+					all += d
+					if (p ~ /^gp-(init|select|breed|sim)$/) tools += d
+					else other = other sprintf(" %s %g", p, d)
+				}
+				printf "forks\tquartic, population 500, %s: %g processes a generation, %g of them the tools; the rest:%s\n", way, all, tools, (other == "" ? " none" : other)
+			}' "$tmp/forks3" "$tmp/forks5"
 	done
-	gawk 'FNR == 1 { k++ } { n[k, $2] += $1; names[$2] = 1 }
-		END {
-			for (p in names) {
-				d = (n[2, p] - n[1, p]) / 2
-				if (d <= 0) continue
-				all += d
-				if (p ~ /^gp-(init|select|breed|sim)$/) tools += d
-				else other = other sprintf(" %s %g", p, d)
-			}
-			printf "forks\tquartic, population 500: %g processes a generation, %g of them the tools; the rest:%s\n", all, tools, other
-		}' "$tmp/forks3" "$tmp/forks5"
 else
 	echo "forks	strace not installed: not counted"
 fi
