@@ -291,6 +291,9 @@ void read_joint(const FileReader& r, const Sexp& s, CharacterSpec& c) {
 	if (!multi && !has_axis) throw r.error(s, "(hinge " + j.name + " ...) needs (axis X Y Z)");
 	if (j.universal) {
 		if (angles.size() != 2) throw r.error(s, "(universal " + j.name + " ...) needs two (angle NAME (axis X Y Z) ...) forms");
+		// ODE's universal joint cannot take world as its first body (its axes
+		// would be set on a missing body: "zero length vector in dRFrom2Axes").
+		if (j.body1 < 0) throw r.error(s, "a universal joint's first body cannot be world: name world second");
 		const double *a = angles[0].dir, *b = angles[1].dir;
 		if (std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) > 1e-6)
 			throw r.error(s, "the two axes of universal joint '" + j.name + "' must be perpendicular");

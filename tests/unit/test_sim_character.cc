@@ -170,6 +170,17 @@ TEST(SimFormat, BallJointErrorsAtTheirPlace) {
 	}
 }
 
+// ODE's universal joint with world first complains of a zero-length vector
+// and simulates nonsense; the file is refused at the joint instead, and
+// world second loads.
+TEST(SimFormat, UniversalJointRefusesWorldFirst) {
+	const std::string hinge = "(hinge j (bodies a b) (anchor 1 0.5 0) (axis 0 0 1) (limit -10 20) (torque 5))";
+	const std::string first = "(universal u (bodies world b) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle z (axis 0 0 1)))";
+	std::string text = edited(hinge, first);
+	EXPECT_EQ(error_of(text), place_of(text, "(universal u") + ": a universal joint's first body cannot be world: name world second");
+	EXPECT_EQ(error_of(edited(hinge, "(universal u (bodies b world) (anchor 1 0.5 0) (angle x (axis 1 0 0)) (angle z (axis 0 0 1)))")), "");
+}
+
 TEST(SimFormat, StructuralErrors) {
 	EXPECT_NE(error_of("(character (name x))").find("at least one (box ...)"), std::string::npos);
 	EXPECT_NE(error_of(R"((character (box a (size 1 1 1)) (box b (size 1 1 1))
