@@ -1,19 +1,24 @@
 #!/bin/sh
-# Motion capture targets, run as a user would: the shipped clip is what its
-# script makes, malformed clips and mappings are refused at file:line:col,
-# the clip's own angles played through the servos follow it closely, a short
-# run evolves toward it (its mean joint-angle error reported in degrees),
-# runs keep the clip, and traces and images show its skeleton.
+# Motion capture targets, run as a user would: the shipped clips are what
+# their scripts make, malformed clips and mappings are refused at
+# file:line:col, the recorded walk's own angles played through the motors
+# follow it to within hundredths of a degree (the made walk, which the body
+# cannot do, only to within degrees), a short run evolves toward it (its
+# mean joint-angle error reported in degrees), runs keep the clip, and
+# traces and images show its skeleton.
 . tests/sh/tap.sh
 cfg=$S/configs/biped-mocap.cfg
 far=$S/configs/biped-mocap-far.cfg
 
 "$S/mocap/make-walk" >"$T/walk.bvh"
 check "the shipped clip is what share/mocap/make-walk writes" cmp -s "$T/walk.bvh" "$S/mocap/walk.bvh"
+"$S/mocap/record-walk" >"$T/walker-hand.bvh"
+check "the shipped recording is what share/mocap/record-walk writes" cmp -s "$T/walker-hand.bvh" "$S/mocap/walker-hand.bvh"
+check "a frame a step of the walker's 1000" grep -qx 'Frames: 1001' "$S/mocap/walker-hand.bvh"
 
 # A character of the shipped body that names a clip of our own.
 character() {
-	sed "s|(clip ../mocap/walk.bvh)|(clip $1)|" "$S/characters/biped-mocap.sx" >"$T/c.sx"
+	sed "s|(clip ../mocap/walker-hand.bvh)|(clip $1)|" "$S/characters/biped-mocap.sx" >"$T/c.sx"
 }
 one='(ind (id g1.i0) (gen 1) (ctl (hip.l.x 0) (hip.l.z 0) (knee.l 0) (ankle.l 0)))'
 echo "$one" >"$T/still.sx"
@@ -56,26 +61,39 @@ fails_with 1 "^gp-sim: $T/m4.sx:[0-9]*:[0-9]*: (clip-error ...) needs the charac
 
 # The clip's own angles through the motors, against standing still, over
 # the config's 300 steps (3 s): the goal term is minus the mean joint-angle
-# error in degrees (0 is the best).  The body lasts the 300 steps; what is
-# left is its balance (the hips' torque), not the motors: held in the air
-# they follow the clip within hundredths of a degree (test_sim_clip_record).
+# error in degrees (0 is the best).  The shipped clip is a walk this body did
+# (record-walk), so played back it is done again, balance and all (0.0015
+# degrees; 0.018 over all 1000 steps).
 play='(ind (id g1.i1) (gen 1) (ctl (hip.l.x (clip hip.l.x)) (hip.l.z (clip hip.l.z)) (knee.l (clip knee.l)) (ankle.l (clip ankle.l))))'
 printf '%s\n%s\n' "$play" "$one" >"$T/two.sx"
 "$B/gp-sim" -c "$cfg" -g 20 "$T/two.sx" >"$T/two-scored.sx"
-angles() { sed -n "${1}s/.*(terms (angles \([^)]*\)).*/\1/p" "$2" | awk '{ printf "%.2f\n", -$1 }'; }
-p=$(angles 1 "$T/two-scored.sx") s=$(angles 2 "$T/two-scored.sx")
-echo "# clip played through the motors: mean joint-angle error $p degrees; standing still $s"
-check "the clip played back follows it within 2.5 degrees on the mean" awk -v p="$p" 'BEGIN { exit !(p > 0 && p < 2.5) }'
-check "and within 35 % of standing still's error" awk -v p="$p" -v s="$s" 'BEGIN { exit !(p < 0.35 * s) }'
+angles() { sed -n "${1}s/.*(terms (angles \([^)]*\)).*/\1/p" "$2" | awk '{ printf "%.4f\n", -$1 }'; }
+root() { sed -n "${1}s/.*(root \([^)]*\)).*/\1/p" "$2"; }
+p=$(angles 1 "$T/two-scored.sx") s=$(angles 2 "$T/two-scored.sx") r=$(root 1 "$T/two-scored.sx")
+echo "# the recorded walk played through the motors: mean joint-angle error $p degrees, root penalty $r; standing still $s"
+check "the recorded walk played back follows it within 0.01 degrees on the mean" awk -v p="$p" 'BEGIN { exit !(p > 0 && p < 0.01) }'
+check "its pelvis keeps to the clip's path (penalty $r < 0.02, 0.01 from it)" awk -v r="$r" 'BEGIN { exit !(r >= 0 && r < 0.02) }'
+check "standing still is degrees off ($s)" awk -v s="$s" 'BEGIN { exit !(s > 5) }'
 "$B/gp-sim" -c "$cfg" -g 20 --Clip=0 "$T/two.sx" >"$T/two-off.sx"
 check "switching the clip node off changes no score" cmp -s "$T/two-scored.sx" "$T/two-off.sx"
+
+# The made walk (make-walk) is not one the body can do: it never sways the
+# pelvis over the stance foot and drags the swing toe, so played back the
+# body drifts from it and the error's floor is degrees, not hundredths.
+character "$S/mocap/walk.bvh"
+"$B/gp-sim" -c "$cfg" -g 20 --character="$T/c.sx" "$T/two.sx" >"$T/made-scored.sx"
+m=$(angles 1 "$T/made-scored.sx") ms=$(angles 2 "$T/made-scored.sx")
+echo "# the made walk played through the motors: $m degrees; standing still $ms"
+check "the made walk played back follows it within 2.5 degrees on the mean" awk -v p="$m" 'BEGIN { exit !(p > 0 && p < 2.5) }'
+check "and within 35 % of standing still's error" awk -v p="$m" -v s="$ms" 'BEGIN { exit !(p < 0.35 * s) }'
+check "a hundred times the recorded walk's" awk -v p="$p" -v m="$m" 'BEGIN { exit !(m > 100 * p) }'
 
 # The motion recorded as a clip of the same hierarchy (gp-sim --bvh), and
 # a character that names the recording follows it.
 "$B/gp-sim" -c "$cfg" -g 20 --bvh "$T/own.bvh" "$T/two.sx" >/dev/null
 check "gp-sim --bvh records a frame a step and the start" grep -qx 'Frames: 301' "$T/own.bvh"
 check "at the step size" grep -qx 'Frame Time: 0.01' "$T/own.bvh"
-check "in the clip's hierarchy" test "$(grep -c 'JOINT\|End Site' "$T/own.bvh")" -eq "$(grep -c 'JOINT\|End Site' "$S/mocap/walk.bvh")"
+check "in the clip's hierarchy" test "$(grep -c 'JOINT\|End Site' "$T/own.bvh")" -eq "$(grep -c 'JOINT\|End Site' "$S/mocap/walker-hand.bvh")"
 character "$T/own.bvh"
 "$B/gp-sim" -c "$cfg" -g 20 --character="$T/c.sx" "$T/two.sx" >"$T/own-scored.sx"
 o=$(angles 1 "$T/own-scored.sx")
@@ -97,10 +115,10 @@ check "a short run toward the clip completes" test -s "$T/run/syntax/text/best.s
 e=$(angles 1 "$T/run/syntax/text/best.sx") s200=$(angles 2 "$T/two-200.sx") p200=$(angles 1 "$T/two-200.sx")
 echo "# evolved (40 x 4, 200 steps): mean joint-angle error $e degrees; standing still $s200; the clip played back $p200"
 check "the evolved match beats standing still on the joint angles" awk -v e="$e" -v s="$s200" 'BEGIN { exit !(e > 0 && e < s) }'
-check "the run keeps its own copy of the clip" test -s "$T/run/raw/text/walk.bvh"
-check "its character names the copy" grep -q '(clip walk.bvh)' "$T/run/raw/text/character.sx"
+check "the run keeps its own copy of the clip" cmp -s "$T/run/raw/text/walker-hand.bvh" "$S/mocap/walker-hand.bvh"
+check "its character names the copy" grep -q '(clip walker-hand.bvh)' "$T/run/raw/text/character.sx"
 check "its character is otherwise the shipped one" sh -c \
-	"sed 's|(clip walk.bvh)|(clip ../mocap/walk.bvh)|' '$T/run/raw/text/character.sx' | cmp -s - '$S/characters/biped-mocap.sx'"
+	"sed 's|(clip walker-hand.bvh)|(clip ../mocap/walker-hand.bvh)|' '$T/run/raw/text/character.sx' | cmp -s - '$S/characters/biped-mocap.sx'"
 
 # Varied from the match: a run on biped-mocap-far starts from its records.
 "$B/gp-evolve" -c "$far" -s 3 -j 2 --population=20 --generations=2 --maxSteps=150 \

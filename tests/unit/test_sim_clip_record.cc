@@ -59,10 +59,12 @@ const char* kPlayback =
     "(ind (id g1.i1) (gen 1) (ctl (hip.l.x (clip hip.l.x)) (hip.l.z (clip hip.l.z)) (knee.l (clip knee.l)) "
     "(ankle.l (clip ankle.l))))";
 
-// The shipped biped-mocap character with its clip named by its full path.
+// The shipped biped-mocap character following the made clip walk.bvh (its
+// own is a recording of the same hierarchy), named by its full path.
 std::string shipped_mocap() {
 	std::string t = gp::read_file(shipped("biped-mocap"));
-	t.replace(t.find("(clip ../mocap/walk.bvh)"), 24, "(clip " + gp::share_dir() + "/mocap/walk.bvh)");
+	const std::string clip = "(clip ../mocap/walker-hand.bvh)";
+	t.replace(t.find(clip), clip.size(), "(clip " + gp::share_dir() + "/mocap/walk.bvh)");
 	return t;
 }
 
