@@ -29,8 +29,13 @@ check "the installed ghost-render replays the installed walker without a warning
 mkdir -p "$T/vroot"
 GP_DATA_ROOT=$T/vroot "$P/bin/gp-view" --port 0 -q >"$T/view.out" 2>&1 &
 vpid=$!
-sleep 2
-url=$(sed -n 's/^gp-view: serving .* at //p' "$T/view.out")
+# It prints its URL once it listens: up to 30 s on a loaded machine.
+url=
+for _ in $(seq 60); do
+	url=$(sed -n 's/^gp-view: serving .* at //p' "$T/view.out")
+	[ -n "$url" ] && break
+	sleep 0.5
+done
 check "the installed gp-view starts and prints its URL" test -n "$url"
 check "and serves its page script and three.js" python3 -c "import sys, urllib.request as u
 sys.exit(not (b'gp-data' in u.urlopen(sys.argv[1] + 'static/view.js').read() and b'REVISION' in u.urlopen(sys.argv[1] + 'three/three.min.js').read()))" "$url"
