@@ -49,8 +49,11 @@ static void answer(const gp::RunBook& book, const gp::Config& cfg, const gp::Pro
 	if (gp::crowding_generation(cfg, next)) {
 		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
 	} else {
-		for (const gp::Individual& ind : gp::tournament_select(gp::regroup(pop, cfg, gen), cfg, next))
-			gp::write_individual(text, ind, problem.nodes());
+		// Pointers into the population (or its regrouped copy): no copy of each parent.
+		std::vector<gp::Individual> regrouped;
+		if (gp::regroups(cfg, gen)) regrouped = gp::regroup(pop, cfg, gen);
+		for (const gp::Individual* ind : gp::tournament_picks(regrouped.empty() ? pop : regrouped, cfg, next))
+			gp::write_individual(text, *ind, problem.nodes());
 	}
 	gp::write_stdout(text + gp::generation_end(gen));
 }
@@ -112,7 +115,11 @@ int main(int argc, char** argv) {
 			out = gp::ranked(std::move(pop));
 			if (long(out.size()) > n) out.resize(n);
 		} else {
-			out = gp::tournament_select(gp::regroup(pop, cli.cfg, gen), cli.cfg, gen + 1);
+			// The parents as pointers into the (regrouped) population: each
+			// written without a copy.
+			out = gp::regroup(std::move(pop), cli.cfg, gen);
+			gp::write_records(gp::tournament_picks(out, cli.cfg, gen + 1), *problem);
+			return 0;
 		}
 		gp::write_records(out, *problem);
 		return 0;

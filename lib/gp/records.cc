@@ -59,10 +59,29 @@ std::vector<Individual> read_records(const std::string& path, const Problem& p, 
 	return pop;
 }
 
-void write_records(const std::vector<Individual>& pop, const Problem& p) {
+namespace {
+
+constexpr size_t kChunk = 1 << 20;
+
+template <class Each>
+void write_chunked(size_t n, Each record, const Problem& p) {
 	std::string text;
-	for (const Individual& ind : pop) write_individual(text, ind, p.nodes());
-	write_stdout(text);
+	text.reserve(kChunk + (kChunk >> 2));
+	for (size_t i = 0; i < n; i++) {
+		write_individual(text, record(i), p.nodes());
+		if (text.size() >= kChunk) write_stdout(text), text.clear();
+	}
+	if (!text.empty() || n == 0) write_stdout(text);
+}
+
+}  // namespace
+
+void write_records(const std::vector<Individual>& pop, const Problem& p) {
+	write_chunked(pop.size(), [&](size_t i) -> const Individual& { return pop[i]; }, p);
+}
+
+void write_records(const std::vector<const Individual*>& pop, const Problem& p) {
+	write_chunked(pop.size(), [&](size_t i) -> const Individual& { return *pop[i]; }, p);
 }
 
 }  // namespace gp

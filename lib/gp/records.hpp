@@ -21,7 +21,9 @@ void check_records(const std::vector<Individual>& pop, const Problem& p, const C
 // read_population with the config's nodeLimit, then check_records.
 std::vector<Individual> read_records(const std::string& path, const Problem& p, const Config& cfg, bool unique_ids);
 
-// Writes every record to standard output, one a line, in one write.
+// Writes every record to standard output, one a line, in writes of about
+// a megabyte (a large population is never held twice, once as text).
 void write_records(const std::vector<Individual>& pop, const Problem& p);
+void write_records(const std::vector<const Individual*>& pop, const Problem& p);
 
 }  // namespace gp
