@@ -8,8 +8,9 @@
 //              with every body written out by hand
 //   records    a scored 500-record quartic population (generation 10)
 //              parsed, checked and written again: each in ms (CPU time of
-//              this thread), together in MB/s; GP_BENCH_RECORDS=FILE also
-//              writes the population to FILE
+//              this thread), together in MB/s, and the same read token by
+//              token (any other layout) against it; GP_BENCH_RECORDS=FILE
+//              also writes the population to FILE
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -234,7 +235,7 @@ static int bench_records() {
 	}
 	// Alternating: read the text, then write what was read; both timed in
 	// the CPU time of this thread, so a loaded machine does not count.
-	double t_read = 0, t_check = 0, t_write = 0;
+	double t_read = 0, t_check = 0, t_write = 0, t_tokens = 0;
 	long rounds = 0;
 	size_t sink = 0;
 	int limit = int(cfg.integer("nodeLimit"));
@@ -251,6 +252,16 @@ static int bench_records() {
 		for (const auto& ind : back) gp::write_individual(out, ind, problem->nodes());
 		t_write += cpu_seconds() - t0;
 		if (out != text) throw std::runtime_error("records bench: written records differ from those read");
+		// The same text token by token (the reader of any other layout, and
+		// the one every record went through before the written layout had its own).
+		t0 = cpu_seconds();
+		gp::Reader tokens(text, "bench");
+		std::vector<gp::Individual> slow;
+		slow.reserve(back.size());
+		for (gp::Token t; (t = tokens.next_token()).kind != gp::Token::End;)
+			slow.push_back(gp::read_tokens(tokens, t, problem->nodes(), limit));
+		t_tokens += cpu_seconds() - t0;
+		if (slow.size() != back.size()) throw std::runtime_error("records bench: the token reader read another count");
 		sink += out.size();
 		rounds++;
 	} while (t_read + t_check + t_write < 1.0 || rounds < 10);
@@ -258,6 +269,8 @@ static int bench_records() {
 	std::printf("records	%zu records, %.0f KB: read %.3f ms, checked %.3f ms, written %.3f ms, together %.3f ms, "
 	            "%.0f MB/s (aim <= 1 ms, >= 200 MB/s)\n",
 	            pop.size(), 1e3 * mb, 1e3 * r, 1e3 * c, 1e3 * w, 1e3 * (r + c + w), mb / (r + c + w));
+	std::printf("records	the same read token by token (any other layout): %.3f ms, %.2f times the written layout's read\n",
+	            1e3 * t_tokens / rounds, t_tokens / t_read);
 	return sink ? 0 : 1;
 }
 
