@@ -98,7 +98,7 @@ character "$T/own.bvh"
 "$B/gp-sim" -c "$cfg" -g 20 --character="$T/c.sx" "$T/two.sx" >"$T/own-scored.sx"
 o=$(angles 1 "$T/own-scored.sx")
 echo "# the clip played back, recorded, and that recording played back: $o degrees"
-check "a character naming the recording scores against it" awk -v o="$o" 'BEGIN { exit !(o > 0) }'
+check "a character naming the recording follows it within 0.01 degrees" awk -v o="$o" 'BEGIN { exit !(o > 0 && o < 0.01) }'
 fails_with 1 "^gp-sim: --bvh needs a character with a (mocap ...) clip" "--bvh without a clip is refused" \
 	"$B/gp-sim" -c "$S/configs/biped-walk-servo.cfg" --bvh "$T/none.bvh" "$T/still.sx"
 
@@ -124,6 +124,19 @@ check "its character is otherwise the shipped one" sh -c \
 "$B/gp-evolve" -c "$far" -s 3 -j 2 --population=20 --generations=2 --maxSteps=150 \
 	--samples "$T/run/syntax/text/best.sx" "$T/far" 2>"$T/far.err"
 check "gp-evolve --samples varies the matched walk on biped-mocap-far" test -s "$T/far/syntax/text/best.sx"
+
+# The shipped evolved records (share/mocap/README) replay to their fitness.
+fit() { sed -n 's/.*(fitness \([^)]*\)).*/\1/p' "$1"; }
+"$B/gp-sim" -c "$cfg" -s 1 -g 5 --generations=40 "$S/mocap/match-clip.sx" >"$T/match-clip.sx"
+check "match-clip.sx replays to its fitness" test "$(fit "$T/match-clip.sx")" = "$(fit "$S/mocap/match-clip.sx")"
+mc=$(angles 1 "$T/match-clip.sx")
+check "evolved with the clip's angles as building blocks, it follows the clip within 0.01 degrees ($mc)" \
+	awk -v e="$mc" 'BEGIN { exit !(e > 0 && e < 0.01) }'
+"$B/gp-sim" -c "$far" -s 1 -g 2 "$S/mocap/far.sx" >"$T/far.sx"
+check "far.sx replays to its fitness" test "$(fit "$T/far.sx")" = "$(fit "$S/mocap/far.sx")"
+"$B/gp-sim" -c "$far" -s 1 -g 2 "$S/mocap/match-clip.sx" >"$T/far-match.sx"
+check "and varied from the match it goes further than the match ($(fit "$T/far.sx") > $(fit "$T/far-match.sx"))" \
+	awk -v a="$(fit "$T/far.sx")" -v b="$(fit "$T/far-match.sx")" 'BEGIN { exit !(a > b) }'
 
 # The clip's skeleton beside the character in traces and pictures.
 "$B/gp-sim" -c "$cfg" -g 20 --maxSteps=100 --trace "$T/play.trace" "$T/two.sx" >/dev/null
