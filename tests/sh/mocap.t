@@ -132,6 +132,11 @@ check "match-clip.sx replays to its fitness" test "$(fit "$T/match-clip.sx")" = 
 mc=$(angles 1 "$T/match-clip.sx")
 check "evolved with the clip's angles as building blocks, it follows the clip within 0.01 degrees ($mc)" \
 	awk -v e="$mc" 'BEGIN { exit !(e > 0 && e < 0.01) }'
+"$B/gp-sim" -c "$cfg" -s 1 -g 40 --generations=40 "$S/mocap/match.sx" >"$T/match.sx"
+check "match.sx replays to its fitness" test "$(fit "$T/match.sx")" = "$(fit "$S/mocap/match.sx")"
+m0=$(angles 1 "$T/match.sx")
+check "evolved without them, 3.20 degrees off ($m0), nearer than standing straight" \
+	awk -v e="$m0" -v s="$s" 'BEGIN { exit !(e > 3.19 && e < 3.21 && e < s) }'
 "$B/gp-sim" -c "$far" -s 1 -g 2 "$S/mocap/far.sx" >"$T/far.sx"
 check "far.sx replays to its fitness" test "$(fit "$T/far.sx")" = "$(fit "$S/mocap/far.sx")"
 "$B/gp-sim" -c "$far" -s 1 -g 2 "$S/mocap/match-clip.sx" >"$T/far-match.sx"
