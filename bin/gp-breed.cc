@@ -43,7 +43,8 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem) {
 		auto pop = children(std::move(parents), problem, cli.cfg, g.generation, crowd);
 		std::string text;
 		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
-		gp::write_stdout(text + gp::generation_end(g.generation + 1));
+		text += gp::generation_end(g.generation + 1);
+		gp::write_stdout(text);
 	}
 	return 0;
 }

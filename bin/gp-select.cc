@@ -43,16 +43,16 @@ static void append_stats(const std::string& path, const std::vector<gp::Individu
 // The stream to breed generation next from: the parents chosen from the
 // population of next - 1, or that population where next is crowded.
 static void answer(const gp::RunBook& book, const gp::Config& cfg, const gp::Problem& problem, int next) {
-	const std::vector<gp::Individual>& pop = book.population();
 	int gen = next - 1;
-	std::string text;
+	std::string end = gp::generation_end(gen);
 	if (gp::crowding_generation(cfg, next)) {
-		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
-	} else {
-		for (const gp::Individual& ind : gp::tournament_select(gp::regroup(pop, cfg, gen), cfg, next))
-			gp::write_individual(text, ind, problem.nodes());
+		gp::write_stdout(book.population_text());
+		gp::write_stdout(end);
+		return;
 	}
-	gp::write_stdout(text + gp::generation_end(gen));
+	std::string text = book.records_of(gp::tournament_select(gp::regroup(book.population(), cfg, gen), cfg, next));
+	text += end;
+	gp::write_stdout(text);
 }
 
 // --serve RUN_DIR: the bookkeeping of every generation of a run.

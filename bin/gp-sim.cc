@@ -78,7 +78,8 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem, gp::EvalContext
 		if (progress) std::fprintf(stderr, "\n");
 		std::string text;
 		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
-		gp::write_stdout(text + gp::generation_end(g.generation));
+		text += gp::generation_end(g.generation);
+		gp::write_stdout(text);
 	}
 	return 0;
 }

@@ -95,7 +95,8 @@ bool GenerationReader::next(GenerationText& out) {
 			if (!ok || g < 1)
 				throw InputError(source_, int(line_ + lines), 1,
 				                 "the end of a generation names no generation: '" + buf_.substr(at, eol - at) + "'");
-			out.text.assign(buf_, start_, at - start_);
+			out.text.assign(size_t(line_ - 1), '\n');
+			out.text.append(buf_, start_, at - start_);
 			out.generation = int(g);
 			out.first_line = line_;
 			out.arrived = first_bytes_;
@@ -120,13 +121,12 @@ bool crowding_generation(const Config& cfg, int g) {
 
 std::string generation_end(int g) { return kEnd + std::to_string(g) + "\n"; }
 
-std::vector<Individual> read_generation(const GenerationText& g, const std::string& source, const Problem& p,
+std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
                                         const Config& cfg, bool unique_ids) {
-	// The lines before it as empty lines, so every place the reader names
-	// (a record's, an error's, one an error quotes) is the whole stream's.
-	std::string text(size_t(g.first_line - 1), '\n');
-	text += g.text;
-	std::vector<Individual> pop = parse_population(std::move(text), source, p.nodes(), int(cfg.integer("nodeLimit")));
+	// The lines before it are there as empty lines, so every place the
+	// reader names (a record's, an error's, one an error quotes) is the
+	// whole stream's.
+	std::vector<Individual> pop = parse_population(std::move(g.text), source, p.nodes(), int(cfg.integer("nodeLimit")));
 	check_records(pop, p, cfg, source, unique_ids);
 	return pop;
 }

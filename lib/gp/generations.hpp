@@ -15,9 +15,11 @@
 
 namespace gp {
 
-// One generation's text as it came: its records, the generation its end
-// line names, the stream line its text starts on, and when its first bytes
-// came (so a reader can time the writer's work).
+// One generation's text as it came: its records (after as many empty lines
+// as come before them in the stream, so that a reader's lines are the
+// stream's), the generation its end line names, the stream line its records
+// start on, and when its first bytes came (so a reader can time the
+// writer's work).
 struct GenerationText {
 	std::string text;
 	int generation = 0;
@@ -56,8 +58,8 @@ bool crowding_generation(const Config& cfg, int g);
 // The line that ends generation g, with its newline.
 std::string generation_end(int g);
 // A generation's records, read and checked as read_records does, errors and
-// records placed at their lines in the whole stream.
-std::vector<Individual> read_generation(const GenerationText& g, const std::string& source, const Problem& p,
+// records placed at their lines in the whole stream (g.text is consumed).
+std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
                                         const Config& cfg, bool unique_ids);
 
 }  // namespace gp

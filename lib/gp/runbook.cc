@@ -98,43 +98,25 @@ std::string table_header(const std::string& penalty_header) {
 	return line + "\tCount\tFailed";
 }
 
-std::string table_row(const std::string& stats, int g) {
-	// The failures first, from the Stats lines (table.awk's first pass).
-	std::map<std::tuple<std::string, std::string, std::string>, bool> failed;
-	std::vector<std::vector<std::string>> lines;
-	size_t ncols = 0;
-	for (size_t i = 0; i < stats.size();) {
-		size_t e = stats.find('\n', i);
-		if (e == std::string::npos) e = stats.size();
-		std::vector<std::string> f = fields(stats.substr(i, e - i));
-		i = e + 1;
-		if (f.empty()) continue;
-		if (f[0] == "Stats" && f.size() >= 8 && f[1] != "cycle") {
-			if (awk_number(f[6]) == 1) failed[{f[2], f[3], f[4]}] = true;
-		} else if (f[0] == "Penalty") {
-			if (f[1] == "cycle") {
-				if (!ncols) ncols = f.size();
-			} else if (awk_number(f[3]) == g) {
-				lines.push_back(std::move(f));
-			}
-		}
-	}
-	const size_t first = 5;
-	std::vector<std::vector<double>> vals(ncols > first ? ncols - first : 0);
+std::string table_row(const std::vector<Individual>& pop, const std::vector<size_t>& order, int g) {
+	size_t ncols = pop.empty() ? 0 : pop[order[0]].terms.size() + 1;
+	std::vector<std::vector<double>> vals(ncols);
 	long n = 0, nfailed = 0;
-	for (const auto& f : lines) {
-		if (f.size() != ncols) continue;
-		bool usable = !failed.count({f[2], f[3], f[4]});
-		for (size_t i = first; i < f.size() && usable; i++) {
-			std::string v = lower(f[i]);
-			if (v.find("nan") != std::string::npos || v.find("inf") != std::string::npos) usable = false;
-		}
+	for (size_t k : order) {
+		const Individual& ind = pop[k];
+		if (ind.gen != g || ind.terms.size() + 1 != ncols) continue;
+		// A value that is not finite is written inf or nan, which leaves the
+		// individual out, as failing does.
+		bool usable = !ind.failed && std::isfinite(ind.fitness);
+		for (const auto& t : ind.terms) usable = usable && std::isfinite(t.second);
 		if (!usable) {
 			nfailed++;
 			continue;
 		}
 		n++;
-		for (size_t i = first; i < f.size(); i++) vals[i - first].push_back(awk_number(f[i]));
+		// As written and read back: shortest round trip, negative zero as 0.
+		for (size_t i = 0; i + 1 < ncols; i++) vals[i].push_back(ind.terms[i].second == 0 ? 0.0 : ind.terms[i].second);
+		vals[ncols - 1].push_back(ind.fitness == 0 ? 0.0 : ind.fitness);
 	}
 	std::string line = std::to_string(g);
 	for (std::vector<double>& v : vals) {
@@ -170,6 +152,7 @@ RunBook::RunBook(std::string run, const Config& cfg, const Problem& p, int last,
 		if (pop_.empty()) throw std::runtime_error(path("population") + ": no record");
 		check_scored(pop_, terms_, path("population"));
 		done_ = pop_[0].gen;
+		index_population();
 	}
 	if (file_exists(path("best"), &size) && size > 0) {
 		auto best = read_records(path("best"), p_, cfg_, true);
@@ -208,34 +191,68 @@ void RunBook::append(const std::string& file, const std::string& text) const {
 	if (!ok) throw std::runtime_error("cannot append to " + file);
 }
 
-std::string RunBook::records(const std::vector<Individual>& pop, size_t n) const {
+void RunBook::index_population() {
+	pop_text_.clear();
+	pop_at_.clear();
+	pop_index_.clear();
+	pop_index_.reserve(pop_.size());
+	for (size_t k = 0; k < pop_.size(); k++) {
+		pop_at_.push_back(pop_text_.size());
+		write_individual(pop_text_, pop_[k], p_.nodes());
+		pop_index_.emplace(pop_[k].id, k);
+	}
+	pop_at_.push_back(pop_text_.size());
+}
+
+std::string RunBook::slices(const std::vector<size_t>& which, size_t n) const {
 	std::string out;
-	for (size_t i = 0; i < pop.size() && i < n; i++) write_individual(out, pop[i], p_.nodes());
+	for (size_t i = 0; i < which.size() && i < n; i++)
+		out.append(pop_text_, pop_at_[which[i]], pop_at_[which[i] + 1] - pop_at_[which[i]]);
+	return out;
+}
+
+std::string RunBook::records_of(const std::vector<Individual>& chosen) const {
+	std::string out;
+	out.reserve(pop_text_.size() + pop_text_.size() / 8);
+	for (const Individual& ind : chosen) {
+		auto at = pop_index_.find(ind.id);
+		if (at != pop_index_.end() && pop_[at->second].group == ind.group) {
+			size_t k = at->second;
+			out.append(pop_text_, pop_at_[k], pop_at_[k + 1] - pop_at_[k]);
+		} else {
+			write_individual(out, ind, p_.nodes());
+		}
+	}
 	return out;
 }
 
 bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scoring_started) {
 	Clock::time_point t_scored = Clock::now();
 	if (scored.empty()) throw std::runtime_error("generation " + std::to_string(g) + " has no record");
-	std::vector<Individual> best_first = ranked(scored);
+	// The generation as population.sx will have it, and its records best
+	// first (fitter is a total order: ties go by id).
+	pop_ = std::move(scored);
+	index_population();
+	const std::vector<Individual>& scored_ = pop_;
+	std::vector<size_t> best_first(pop_.size());
+	for (size_t k = 0; k < best_first.size(); k++) best_first[k] = k;
+	std::sort(best_first.begin(), best_first.end(), [&](size_t a, size_t b) { return fitter(pop_[a], pop_[b]); });
 	// The generation file: its perGenerationOutput best, best first.
-	char nnn[16];
-	std::snprintf(nnn, sizeof nnn, "%03d", g);
-	replace(run_ + "/" + generation_file(g), records(best_first, size_t(std::max(per_gen_, 0L))));
+	replace(run_ + "/" + generation_file(g), slices(best_first, size_t(std::max(per_gen_, 0L))));
 	// The stats lines of the generation (their headers only once).
 	int cycle = cycle_of(cfg_, g);
-	std::string stats = stats_lines(scored, terms_, cycle, !have_penalty_) + measure_lines(scored, cycle, !have_penalty_);
+	std::string stats = stats_lines(scored_, terms_, cycle, !have_penalty_) + measure_lines(scored_, cycle, !have_penalty_);
 	double steps = 0;
-	for (const Individual& ind : scored) steps += double(ind.steps < 0 ? 0 : ind.steps);
+	for (const Individual& ind : scored_) steps += double(ind.steps < 0 ? 0 : ind.steps);
 	// The table row (table.awk over this generation's lines).
 	std::string header = stats_lines({}, terms_, cycle, true);
 	header.pop_back();
-	std::string head_row = table_header(header), row = table_row(header + "\n" + stats, g);
+	std::string head_row = table_header(header), row = table_row(pop_, best_first, g);
 	Clock::time_point t_end = Clock::now();
 	// The best ever: this generation's best when it beats best.sx scored
 	// again in this generation (a regression scores the same in every
 	// generation: no need).
-	const Individual& top = best_first[0];
+	const Individual& top = pop_[best_first[0]];
 	bool had_best = best_ != nullptr, new_best = false;
 	std::string was;
 	if (had_best) {
@@ -252,7 +269,7 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 		}
 	}
 	if (beats(fitness_text(top), was, had_best)) {
-		replace(path("best"), records(best_first, 1));
+		replace(path("best"), slices(best_first, 1));
 		best_ = std::make_unique<Individual>(top);
 		new_best = true;
 	}
@@ -294,12 +311,11 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 	}
 	bool stop = !stop_.empty() && !ever.empty() && !has_nan(ever) && awk_number(ever) >= awk_number(stop_);
 	// The checkpoint comes last: once it is in place, generation g is done.
-	replace(path("population"), records(scored, scored.size()));
-	pop_ = std::move(scored);
+	replace(path("population"), pop_text_);
 	done_ = g;
 	t_start_ = t_end;
 	if (stop) {
-		replace(path("final"), records(best_first, size_t(std::max(final_, 0L))));
+		replace(path("final"), slices(best_first, size_t(std::max(final_, 0L))));
 		std::string why = "stopped after generation " + std::to_string(g) + " of " + std::to_string(gens_) +
 		                  ": best fitness " + ever + " reached stopFitness " + stop_ + "\n";
 		append(path("log"), why);
@@ -307,7 +323,7 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 		return false;
 	}
 	if (g >= last_) {
-		if (g == gens_) replace(path("final"), records(best_first, size_t(std::max(final_, 0L))));
+		if (g == gens_) replace(path("final"), slices(best_first, size_t(std::max(final_, 0L))));
 		return false;
 	}
 	return true;

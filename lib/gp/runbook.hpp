@@ -8,6 +8,8 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "gp/config.hpp"
@@ -22,12 +24,14 @@ double awk_number(const std::string& text);
 // A number as gawk's printf "%.6g" prints it (infinities "+inf", "-inf").
 std::string awk_g6(double v);
 
-// The table.awk header and the row of generation g from stats lines (those
-// of one generation, with their Stats lines, after a Penalty header): for every column after the
-// rank, Max Min Mean Median Std over the individuals that did not fail and
-// whose values are finite, then Count and Failed.
+// The table.awk header from a Penalty header line, and the row of
+// generation g as table.awk makes it from the generation's stats lines:
+// for every column after the rank (the terms, then fitness), Max Min Mean
+// Median Std over the individuals that did not fail and whose values are
+// finite, then Count and Failed.  The individuals are taken in the order
+// of their Penalty lines (`order`, best first), as the sums are.
 std::string table_header(const std::string& penalty_header);
-std::string table_row(const std::string& stats, int g);
+std::string table_row(const std::vector<Individual>& pop, const std::vector<size_t>& order, int g);
 
 // The rule best.sx follows (share/awk/best.awk): fitness text f replaces
 // best.sx, whose record scored again in this generation has fitness text
@@ -47,12 +51,19 @@ public:
 	// Returns false when the run is to end after it (its last generation,
 	// or stopFitness reached; final.sx and complete.txt are then written).
 	bool keep(int g, std::vector<Individual> scored, std::chrono::steady_clock::time_point scoring_started);
+	// The records of these, written as their copies in the checkpoint were
+	// (a record differing only in its group is written anew): the parents
+	// chosen from it.
+	std::string records_of(const std::vector<Individual>& chosen) const;
+	// The checkpoint's records as population.sx has them.
+	const std::string& population_text() const { return pop_text_; }
 
 private:
 	std::string path(const char* name) const;
 	void replace(const std::string& file, const std::string& text) const;
 	void append(const std::string& file, const std::string& text) const;
-	std::string records(const std::vector<Individual>& pop, size_t n) const;
+	void index_population();  // pop_text_, pop_at_ and pop_index_ from pop_
+	std::string slices(const std::vector<size_t>& which, size_t n) const;
 
 	std::string run_;
 	const Config& cfg_;
@@ -64,6 +75,9 @@ private:
 	bool tell_;
 	int done_ = 0;
 	std::vector<Individual> pop_;
+	std::string pop_text_;                              // pop_ written
+	std::vector<size_t> pop_at_;                        // where record k's line starts in it, then its end
+	std::unordered_map<std::string_view, size_t> pop_index_;  // record k by id
 	std::unique_ptr<Individual> best_;  // best.sx's record, when there is one
 	std::string table_;                 // table.txt as it is
 	bool have_penalty_ = false;

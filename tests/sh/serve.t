@@ -52,6 +52,15 @@ both creature -c creature -s 2 --population=16 --generations=3 --maxSteps=100 --
 check "creature with elitism: served = per generation" same "$R/creature" "$R/creature-each"
 both biped -c biped-feet -s 1 --population=10 --generations=2 --maxSteps=80 -j 2
 check "biped, -j 2: served = per generation" same "$R/biped" "$R/biped-each"
+# Progress with -v: gp-sim's count of each generation through the filter,
+# and a line a generation, served as per generation.
+"$B/gp-evolve" -v $q -s 7 --generations=3 "$R/verbose" 2>"$T/verbose.err"
+"$B/gp-evolve" --per-generation -v $q -s 7 --generations=3 "$R/verbose-each" 2>"$T/verbose-each.err"
+check "-v served: a progress line a generation, as per generation" \
+	sh -c "grep '^gp-evolve: generation [0-9]/3 best' '$T/verbose.err' | sed 's/, elapsed.*//' >'$T/v1' && grep '^gp-evolve: generation [0-9]/3 best' '$T/verbose-each.err' | sed 's/, elapsed.*//' >'$T/v2' && test \$(wc -l <'$T/v1') -eq 3 && cmp -s '$T/v1' '$T/v2'"
+check "-v served: nothing but progress on stderr" sh -c "! grep -v '^gp-evolve: generation [0-9]/3' '$T/verbose.err'"
+check "-v served: the log has a line a generation, for gp-batch, gp-tui and pls" \
+	test "$(grep -c '^generation [0-9] of 3: best fitness' "$R/verbose/raw/text/log.txt")" -eq 3
 # Slices: --until 2 served then resumed per generation, and the other way
 # round, against the whole run.
 "$B/gp-evolve" $q -s 3 --until 2 "$R/slice1" 2>/dev/null && "$B/gp-evolve" --per-generation --until 4 "$R/slice1" 2>/dev/null &&
