@@ -15,7 +15,7 @@ cfg=share/configs/quartic.cfg
 cpu() { awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, p, "m"); t += 60 * p[1] + p[2] } printf "%.3f", t }' "$1"; }
 # Both ways gp-evolve runs: served (one gp-breed, gp-sim, gp-select for
 # the run) and --per-generation (the tools started every generation).
-for spec in "500 10 4" "5000 5 2" "50000 3 1"; do
+for spec in "500 24 4" "5000 8 2" "50000 3 1"; do
 	set -- $spec
 	for way in served per-generation; do
 		opt=

@@ -52,6 +52,15 @@ both creature -c creature -s 2 --population=16 --generations=3 --maxSteps=100 --
 check "creature with elitism: served = per generation" same "$R/creature" "$R/creature-each"
 both biped -c biped-feet -s 1 --population=10 --generations=2 --maxSteps=80 -j 2
 check "biped, -j 2: served = per generation" same "$R/biped" "$R/biped-each"
+# Scoring fanned out by GNU parallel takes the per-generation path: the
+# same records and statistics as the served run.
+if command -v parallel >/dev/null 2>&1; then
+	"$B/gp-evolve" $q -s 3 --parallelJobs=2 "$R/fanned" 2>/dev/null
+	check "parallelJobs (per generation, GNU parallel) = served" \
+		sh -c "diff -r '$R/fanned/syntax' '$R/quartic/syntax' && diff -r '$R/fanned/statistics' '$R/quartic/statistics'"
+else
+	ok "# SKIP GNU parallel not installed"
+fi
 # Progress with -v: gp-sim's count of each generation through the filter,
 # and a line a generation, served as per generation.
 "$B/gp-evolve" -v $q -s 7 --generations=3 "$R/verbose" 2>"$T/verbose.err"
