@@ -50,7 +50,15 @@ static void answer(const gp::RunBook& book, const gp::Config& cfg, const gp::Pro
 		gp::write_stdout(end);
 		return;
 	}
-	std::string text = book.records_of(gp::tournament_select(gp::regroup(book.population(), cfg, gen), cfg, next));
+	// Winners are pointers: the population is large to copy (and is only
+	// copied, with its new groups, where the groups merge).
+	std::string text;
+	if (gp::regroups(cfg, gen)) {
+		std::vector<gp::Individual> dealt = gp::regroup(book.population(), cfg, gen);
+		text = book.records_of(gp::tournament_winners(dealt, cfg, next));
+	} else {
+		text = book.records_of(gp::tournament_winners(book.population(), cfg, next));
+	}
 	text += end;
 	gp::write_stdout(text);
 }

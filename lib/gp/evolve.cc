@@ -155,6 +155,13 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 }
 
 std::vector<Individual> tournament_select(const std::vector<Individual>& scored, const Config& cfg, int next_gen) {
+	std::vector<Individual> out;
+	out.reserve(scored.size());
+	for (const Individual* w : tournament_winners(scored, cfg, next_gen)) out.push_back(*w);
+	return out;
+}
+
+std::vector<const Individual*> tournament_winners(const std::vector<Individual>& scored, const Config& cfg, int next_gen) {
 	long size = cfg.integer("tournamentSize");
 	if (size < 1) throw std::runtime_error("tournamentSize must be at least 1");
 	uint64_t seed = uint64_t(cfg.integer("seed"));
@@ -162,7 +169,7 @@ std::vector<Individual> tournament_select(const std::vector<Individual>& scored,
 	auto groups = by_group(scored);
 	for (auto& [group, members] : groups)
 		std::sort(members.begin(), members.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
-	std::vector<Individual> out;
+	std::vector<const Individual*> out;
 	out.reserve(scored.size());
 	size_t elite = size_t(std::max(0L, cfg.integer("elitism")));
 	long slot = 0;
@@ -170,7 +177,7 @@ std::vector<Individual> tournament_select(const std::vector<Individual>& scored,
 		for (size_t i = 0; i < members.size(); i++, slot++) {
 			// Elitism: the group's first slots hold its best, in rank order.
 			if (i < elite) {
-				out.push_back(*members[i]);
+				out.push_back(members[i]);
 				continue;
 			}
 			Rng rng(seed, next_gen, make_id(next_gen, slot), "tournament");
@@ -179,7 +186,7 @@ std::vector<Individual> tournament_select(const std::vector<Individual>& scored,
 			// Once the best member is drawn no draw can change the winner, and
 			// each slot has its own generator: stopping there keeps the bytes.
 			for (long t = 0; t < size && best != 0; t++) best = std::min(best, size_t(rng.below(members.size())));
-			out.push_back(*members[best]);
+			out.push_back(members[best]);
 		}
 	}
 	return out;
@@ -202,10 +209,15 @@ int cycle_of(const Config& cfg, int gen) {
 	return int((gen - 1) / every + 1);
 }
 
-std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen) {
+bool regroups(const Config& cfg, int gen) {
 	long groups = cfg.str("evolutionType") == "multiGroup" ? std::max(1L, cfg.integer("numGroups")) : 1;
 	long every = std::max(1L, cfg.integer("groupGenerations"));
-	if (groups == 1 || gen % every != 0) return scored;
+	return groups > 1 && gen % every == 0;
+}
+
+std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen) {
+	long groups = cfg.str("evolutionType") == "multiGroup" ? std::max(1L, cfg.integer("numGroups")) : 1;
+	if (!regroups(cfg, gen)) return scored;
 	std::vector<Individual> out = ranked(scored);
 	for (size_t r = 0; r < out.size(); r++) out[r].group = int(r % groups);
 	return out;

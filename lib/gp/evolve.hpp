@@ -17,6 +17,8 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 // parents as the group has members.  Slot k's draws are keyed by the id of
 // the child it will become in generation next_gen.
 std::vector<Individual> tournament_select(const std::vector<Individual>& scored, const Config& cfg, int next_gen);
+// The same winners, in the same order, as pointers into scored.
+std::vector<const Individual*> tournament_winners(const std::vector<Individual>& scored, const Config& cfg, int next_gen);
 
 // Breeds generation next_gen from selected parents: crossover
 // (recombinationFraction), mutation (mutationFraction), copies for the rest.
@@ -27,6 +29,8 @@ std::vector<Individual> breed(const std::vector<Individual>& parents, const Prob
 // of the best.  Returns the population with its new groups (unchanged when
 // this is not a merging generation or there is one group).
 std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen);
+// Whether generation gen is one that merges and deals out the groups again.
+bool regroups(const Config& cfg, int gen);
 // The cycle a generation belongs to (1 for a single group).
 int cycle_of(const Config& cfg, int gen);
 

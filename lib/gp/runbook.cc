@@ -211,16 +211,16 @@ std::string RunBook::slices(const std::vector<size_t>& which, size_t n) const {
 	return out;
 }
 
-std::string RunBook::records_of(const std::vector<Individual>& chosen) const {
+std::string RunBook::records_of(const std::vector<const Individual*>& chosen) const {
 	std::string out;
 	out.reserve(pop_text_.size() + pop_text_.size() / 8);
-	for (const Individual& ind : chosen) {
-		auto at = pop_index_.find(ind.id);
-		if (at != pop_index_.end() && pop_[at->second].group == ind.group) {
+	for (const Individual* ind : chosen) {
+		auto at = pop_index_.find(ind->id);
+		if (at != pop_index_.end() && pop_[at->second].group == ind->group) {
 			size_t k = at->second;
 			out.append(pop_text_, pop_at_[k], pop_at_[k + 1] - pop_at_[k]);
 		} else {
-			write_individual(out, ind, p_.nodes());
+			write_individual(out, *ind, p_.nodes());
 		}
 	}
 	return out;

@@ -54,7 +54,7 @@ public:
 	// The records of these, written as their copies in the checkpoint were
 	// (a record differing only in its group is written anew): the parents
 	// chosen from it.
-	std::string records_of(const std::vector<Individual>& chosen) const;
+	std::string records_of(const std::vector<const Individual*>& chosen) const;
 	// The checkpoint's records as population.sx has them.
 	const std::string& population_text() const { return pop_text_; }
 
