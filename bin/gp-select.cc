@@ -43,19 +43,24 @@ static void append_stats(const std::string& path, const std::vector<gp::Individu
 // The stream to breed generation next from: the parents chosen from the
 // population of next - 1, or that population where next is crowded.
 static void answer(const gp::RunBook& book, const gp::Config& cfg, const gp::Problem& problem, int next) {
-	const std::vector<gp::Individual>& pop = book.population();
 	int gen = next - 1;
-	std::string text;
+	std::string end = gp::generation_end(gen);
 	if (gp::crowding_generation(cfg, next)) {
-		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
-	} else {
-		// Pointers into the population (or its regrouped copy): no copy of each parent.
-		std::vector<gp::Individual> regrouped;
-		if (gp::regroups(cfg, gen)) regrouped = gp::regroup(pop, cfg, gen);
-		for (const gp::Individual* ind : gp::tournament_picks(regrouped.empty() ? pop : regrouped, cfg, next))
-			gp::write_individual(text, *ind, problem.nodes());
+		gp::write_stdout(book.population_text());
+		gp::write_stdout(end);
+		return;
 	}
-	gp::write_stdout(text + gp::generation_end(gen));
+	// Winners are pointers: the population is large to copy (and is only
+	// copied, with its new groups, where the groups merge).
+	std::string text;
+	if (gp::regroups(cfg, gen)) {
+		std::vector<gp::Individual> dealt = gp::regroup(book.population(), cfg, gen);
+		text = book.records_of(gp::tournament_winners(dealt, cfg, next));
+	} else {
+		text = book.records_of(gp::tournament_winners(book.population(), cfg, next));
+	}
+	text += end;
+	gp::write_stdout(text);
 }
 
 // --serve RUN_DIR: the bookkeeping of every generation of a run.
@@ -115,10 +120,10 @@ int main(int argc, char** argv) {
 			out = gp::ranked(std::move(pop));
 			if (long(out.size()) > n) out.resize(n);
 		} else {
-			// The parents as pointers into the (regrouped) population: each
-			// written without a copy.
-			out = gp::regroup(std::move(pop), cli.cfg, gen);
-			gp::write_records(gp::tournament_picks(out, cli.cfg, gen + 1), *problem);
+			// The parents as pointers into the population (a copy with its
+			// new groups only where the groups merge): each written without a copy.
+			if (gp::regroups(cli.cfg, gen)) pop = gp::regroup(pop, cli.cfg, gen);
+			gp::write_records(gp::tournament_winners(pop, cli.cfg, gen + 1), *problem);
 			return 0;
 		}
 		gp::write_records(out, *problem);

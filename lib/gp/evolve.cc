@@ -157,11 +157,11 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 std::vector<Individual> tournament_select(const std::vector<Individual>& scored, const Config& cfg, int next_gen) {
 	std::vector<Individual> out;
 	out.reserve(scored.size());
-	for (const Individual* ind : tournament_picks(scored, cfg, next_gen)) out.push_back(*ind);
+	for (const Individual* w : tournament_winners(scored, cfg, next_gen)) out.push_back(*w);
 	return out;
 }
 
-std::vector<const Individual*> tournament_picks(const std::vector<Individual>& scored, const Config& cfg, int next_gen) {
+std::vector<const Individual*> tournament_winners(const std::vector<Individual>& scored, const Config& cfg, int next_gen) {
 	long size = cfg.integer("tournamentSize");
 	if (size < 1) throw std::runtime_error("tournamentSize must be at least 1");
 	uint64_t seed = uint64_t(cfg.integer("seed"));
@@ -215,10 +215,10 @@ bool regroups(const Config& cfg, int gen) {
 	return groups > 1 && gen % every == 0;
 }
 
-std::vector<Individual> regroup(std::vector<Individual> scored, const Config& cfg, int gen) {
+std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen) {
+	long groups = cfg.str("evolutionType") == "multiGroup" ? std::max(1L, cfg.integer("numGroups")) : 1;
 	if (!regroups(cfg, gen)) return scored;
-	long groups = std::max(1L, cfg.integer("numGroups"));
-	std::vector<Individual> out = ranked(std::move(scored));
+	std::vector<Individual> out = ranked(scored);
 	for (size_t r = 0; r < out.size(); r++) out[r].group = int(r % groups);
 	return out;
 }
