@@ -159,6 +159,7 @@ void ExprCompiler::emit(const Sexp& s, ExprContext ctx, Expr& p, int& depth) {
 	if (h == "balance") return emit_balance(s, ctx, p, depth);
 	if (h == "inactive") return emit_inactive(s, ctx, p, depth);
 	if (h == "max-of" || h == "min-of" || h == "mean-of") return emit_reduction(s, ctx, p, depth);
+	if (h == "gait-steps") return emit_gait_steps(s, ctx, p, depth);
 	if (h == "clip-error" || h == "clip-distance") return emit_clip(s, ctx, p, depth);
 	throw error(s.items[0], "unknown operator '" + h + "' in fitness expression");
 }
@@ -205,6 +206,18 @@ void ExprCompiler::emit_reduction(const Sexp& s, ExprContext ctx, Expr& p, int& 
 	r.arg = compile(s.items[1], ExprContext::Step);
 	tables.reductions.push_back(std::move(r));
 	push(p, depth, {Op::Reduced, 0, 0, int(tables.reductions.size() - 1)}, 0);
+}
+
+// (gait-steps A B): how many steps feet A and B took in turn during the
+// test, counted as the census counts them (steps.hpp).
+void ExprCompiler::emit_gait_steps(const Sexp& s, ExprContext ctx, Expr& p, int& depth) {
+	if (ctx != ExprContext::Test)
+		throw error(s, "(gait-steps ...) sums up a whole test: use it in (goal ...) or (penalty ...)");
+	arity(s, 2, 2);
+	StepCount c{{body_of(s.items[1]), body_of(s.items[2])}};
+	if (c.feet[0] == c.feet[1]) throw error(s.items[2], "(gait-steps A B) needs two different feet");
+	tables.step_counts.push_back(c);
+	push(p, depth, {Op::GaitSteps, 0, 0, int(tables.step_counts.size() - 1)}, 0);
 }
 
 // (clip-error [ANGLE]): how far, in degrees, the tracked joint angles (or

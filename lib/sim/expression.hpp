@@ -4,7 +4,8 @@
 // (character.hpp) are written in it:
 //
 // body signals ((y pelvis), (dot pelvis z z), (distance a b), (tilt pelvis),
-// (balance x), (touches pelvis)), reductions over a test ((max-of e), (min-of e), (mean-of e)),
+// (balance x), (touches pelvis)), reductions over a test ((max-of e), (min-of e), (mean-of e),
+// (gait-steps foot.l foot.r)),
 // `steps`, `phi`, (config KEY), arithmetic, (map v pmax pmin outmax outmin),
 // comparisons and (let NAME EXPR) names.  See gp-character(5).
 #pragma once
@@ -24,17 +25,17 @@ namespace sim {
 using ConfigLookup = std::function<bool(const std::string& key, double& value)>;
 
 // An instruction's operation.  Pos, Dot, Distance, Tilt, Touches, Steps,
-// Reduced, Inactive, ClipError and ClipDistance read the simulation; the
-// rest are numbers and operators.
+// Reduced, Inactive, ClipError, ClipDistance and GaitSteps read the
+// simulation; the rest are numbers and operators.
 enum class Op : uint8_t {
-	Num, Phi, Steps, Pos, Dot, Distance, Tilt, Touches, Reduced, Inactive, ClipError, ClipDistance,
+	Num, Phi, Steps, Pos, Dot, Distance, Tilt, Touches, Reduced, Inactive, ClipError, ClipDistance, GaitSteps,
 	Add, Sub, Mul, Div, Neg, Min, Max, Abs, Map, If, Less, Greater, And, Or, Not,
 };
 
 struct ExprInstr {
 	Op code;
 	uint8_t axis = 0, axis2 = 0;  // Pos: world axis; Dot: local axis, world axis
-	int body = 0, body2 = 0;      // bodies, the slot of a Reduced/Inactive value, a ClipError's track (-1 all)
+	int body = 0, body2 = 0;      // bodies, the slot of a Reduced/Inactive/GaitSteps value, a ClipError's track (-1 all)
 	double value = 0;             // Num
 };
 
@@ -49,6 +50,11 @@ struct Reduction {
 	Expr arg;
 };
 
+// (gait-steps A B): the steps feet A and B take in turn (steps.hpp).
+struct StepCount {
+	int feet[2];
+};
+
 struct InactiveCheck {
 	int body;
 	double distance;
@@ -61,6 +67,7 @@ struct InactiveCheck {
 struct ExprTables {
 	std::vector<Reduction> reductions;
 	std::vector<InactiveCheck> inactive;
+	std::vector<StepCount> step_counts;
 	int depth = 1;
 };
 
@@ -114,6 +121,7 @@ private:
 	void emit_balance(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
 	void emit_inactive(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
 	void emit_reduction(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
+	void emit_gait_steps(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
 	void emit_clip(const gp::Sexp& s, ExprContext ctx, Expr& p, int& depth);
 };
 

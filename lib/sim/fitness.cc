@@ -159,6 +159,7 @@ double FitnessTracker::run(const Expr& p) {
 		case Op::Inactive: s[top++] = inactive_[in.body]; break;
 		case Op::ClipError: s[top++] = clip_error(in.body); break;
 		case Op::ClipDistance: s[top++] = clip_distance(); break;
+		case Op::GaitSteps: s[top++] = double(feet_[size_t(in.body)].total()); break;
 		default: apply_operator(in.code, s, top); break;
 		}
 	}
@@ -206,6 +207,7 @@ void FitnessTracker::start(double phi) {
 		since_[i] = 0;
 		inactive_[i] = 0;
 	}
+	feet_.assign(spec_.step_counts.size(), StepCounter());
 	sample();
 }
 
@@ -221,6 +223,12 @@ Verdict FitnessTracker::after_step(long steps) {
 			since_[i] = steps;
 		}
 		inactive_[i] = steps - since_[i] >= c.steps;
+	}
+	for (size_t i = 0; i < feet_.size(); i++) {
+		const int* f = spec_.step_counts[i].feet;
+		const bool touching[2] = {touching_ && touching_[f[0]], touching_ && touching_[f[1]]};
+		const double z[2] = {pos_[size_t(f[0])][2], pos_[size_t(f[1])][2]};
+		feet_[i].observe(touching, z, StepRule());
 	}
 	sample();
 	// A hard constraint outranks a plain exit in the same step.

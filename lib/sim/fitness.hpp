@@ -13,6 +13,7 @@
 #include "sim/expression.hpp"
 #include "sim/mocap.hpp"
 #include "sim/scenario.hpp"
+#include "sim/steps.hpp"
 
 namespace sim {
 
@@ -86,6 +87,7 @@ private:
 	std::vector<double> anchor_;   // 3 per inactive check
 	std::vector<long> since_;      // step the body last moved
 	std::vector<double> inactive_; // 1 when inactive
+	std::vector<StepCounter> feet_; // one per (gait-steps A B)
 	double phi_ = 0;
 	long steps_ = 0, samples_ = 0;
 };

@@ -8,21 +8,9 @@
 #include <vector>
 
 #include "gp/sexpr.hpp"
+#include "sim/steps.hpp"
 
 namespace sim {
-
-namespace {
-
-// One foot's ground contacts, turned into steps: a lift-off, at least
-// min_flight steps in the air while the other foot bears weight for at
-// least half of them, and a touch-down at least min_stride further forward.
-struct FootWatch {
-	bool down = true;  // the character starts standing
-	long air = 0, other_down = 0;
-	double lift_z = 0;
-};
-
-}  // namespace
 
 std::vector<GaitFacts> measure_gait_tests(const CharacterProblem& problem, const gp::Individual& ind,
                                           const gp::EvalContext& ctx, const GaitRules& rules) {
@@ -39,8 +27,7 @@ std::vector<GaitFacts> measure_gait_tests(const CharacterProblem& problem, const
 	// What one test's replay has shown so far.
 	struct Watch {
 		GaitFacts g;
-		FootWatch w[2];
-		int last = -1;  // the foot of the last step counted
+		StepCounter feet;
 		double rear = 0, x = 0;
 		long lcp = 0;
 	};
@@ -56,6 +43,8 @@ std::vector<GaitFacts> measure_gait_tests(const CharacterProblem& problem, const
 	}
 	// ODE's messages of a step come before its observer call: counted for that step's test.
 	long seen = ode_lcp_messages();
+	StepRule step_rule;
+	step_rule.min_stride = rules.min_stride, step_rule.min_flight = rules.min_flight;
 
 	StepObserver watch = [&](const StepView& v) {
 		if (v.test < 0 || size_t(v.test) >= tests.size()) return;
@@ -70,23 +59,9 @@ std::vector<GaitFacts> measure_gait_tests(const CharacterProblem& problem, const
 		g.min_height = std::min(g.min_height, p[1]);
 		g.min_up = std::min(g.min_up, r[5]);  // row 1, column 1: local y along world y
 		t.x = p[0];
-		bool touching[2] = {world.touching(foot[0]), world.touching(foot[1])};
-		for (int k = 0; k < 2; k++) {
-			FootWatch& f = t.w[k];
-			double z = world.position(foot[k])[2];
-			if (!touching[k]) {
-				if (f.down) f.down = false, f.air = 0, f.other_down = 0, f.lift_z = z;
-				f.air++;
-				if (touching[1 - k]) f.other_down++;
-			} else if (!f.down) {
-				f.down = true;
-				if (f.air >= rules.min_flight && 2 * f.other_down >= f.air && z - f.lift_z >= rules.min_stride &&
-				    t.last != k) {
-					g.foot_steps[k]++;
-					t.last = k;
-				}
-			}
-		}
+		const bool touching[2] = {world.touching(foot[0]), world.touching(foot[1])};
+		const double z[2] = {world.position(foot[0])[2], world.position(foot[1])[2]};
+		t.feet.observe(touching, z, step_rule);
 		t.rear = std::min(world.position(foot[0])[2], world.position(foot[1])[2]);
 	};
 
@@ -97,6 +72,7 @@ std::vector<GaitFacts> measure_gait_tests(const CharacterProblem& problem, const
 		GaitFacts& g = t.g;
 		g.fitness = s.fitness;
 		g.lcp = t.lcp;
+		g.foot_steps[0] = t.feet.steps(0), g.foot_steps[1] = t.feet.steps(1);
 		g.rear = t.rear - rear0;
 		g.drift = t.x - x0;
 		if (g.steps == 0) g.min_height = main.pos[1], g.min_up = 1;

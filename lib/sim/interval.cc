@@ -36,6 +36,7 @@ Interval range_of(const Expr& p, const ExprTables& f, long max_steps, double phi
 		case Op::Inactive: st.push_back(boolean); break;
 		case Op::ClipError: st.push_back({0, 180}); break;
 		case Op::ClipDistance: st.push_back({0, kInf}); break;
+		case Op::GaitSteps: st.push_back({0, double(max_steps)}); break;
 		case Op::Add: { Interval b = pop(), a = pop(); st.push_back({a.lo + b.lo, a.hi + b.hi}); break; }
 		case Op::Sub: { Interval b = pop(), a = pop(); st.push_back({a.lo - b.hi, a.hi - b.lo}); break; }
 		case Op::Mul: { Interval b = pop(), a = pop(); st.push_back(mul(a, b)); break; }

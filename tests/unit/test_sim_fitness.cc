@@ -99,6 +99,53 @@ TEST(SimFitness, InactiveCheckFiresAfterStillSteps) {
 	EXPECT_EQ(t.after_step(6), sim::Verdict::Exit);
 }
 
+// (gait-steps A B) counts what the census counts: a lift-off, 3 steps or
+// more in the air over the other foot, a touch-down 0.5 or more forward,
+// the feet in turn.
+TEST(SimFitness, GaitStepsCountStepsInTurn) {
+	sim::FitnessSpec f = fitness("(fitness (goal g (gait-steps pelvis ball)) (failure -1))");
+	double a[3] = {0, 0, 0}, b[3] = {0, 0, 0}, r[12] = {};
+	char touching[2] = {1, 1};
+	sim::FitnessTracker t(f, {a, b}, {r, r}, touching);
+	long n = 0;
+	t.start(1);
+	// Foot k in the air for `air` steps, landing `ahead` further forward.
+	auto step = [&](int k, int air, double ahead) {
+		double* z = k == 0 ? &a[2] : &b[2];
+		touching[k] = 0;
+		for (int i = 0; i < air; i++) EXPECT_EQ(t.after_step(++n), sim::Verdict::Go);
+		*z += ahead;
+		touching[k] = 1;
+		EXPECT_EQ(t.after_step(++n), sim::Verdict::Go);
+	};
+	double g = -1;
+	auto count = [&] {
+		t.finish(n, &g);
+		return g;
+	};
+	step(0, 3, 1);
+	EXPECT_EQ(count(), 1);
+	step(0, 3, 1);  // the same foot again: a hop forward, not a step
+	EXPECT_EQ(count(), 1);
+	step(1, 2, 1);  // too short in the air
+	EXPECT_EQ(count(), 1);
+	step(1, 5, 0.4);  // too short a stride
+	EXPECT_EQ(count(), 1);
+	step(1, 4, 0.6);
+	EXPECT_EQ(count(), 2);
+	touching[1] = 0;  // both feet up: no weight on the other foot
+	step(0, 4, 1);
+	touching[1] = 1;
+	EXPECT_EQ(count(), 2);
+	step(0, 4, 1);
+	step(1, 4, 1);
+	EXPECT_EQ(count(), 4);
+	// A new test starts the count again.
+	t.start(1);
+	t.finish(0, &g);
+	EXPECT_EQ(g, 0);
+}
+
 TEST(SimFitness, LanguageErrors) {
 	EXPECT_EQ(fitness_error("(fitness (penalty p 1))").substr(0, 5), "1:10:");
 	EXPECT_NE(fitness_error("(fitness (goal g (max (y pelvis))))").find("use (max-of ...)"), std::string::npos);
@@ -116,6 +163,12 @@ TEST(SimFitness, LanguageErrors) {
 	          std::string::npos);
 	EXPECT_NE(fitness_error("(fitness (goal g 1) (test t (push pelvis (at (random 5 2)) (force 1) (direction 1 0 0))))")
 	              .find("LO <= HI"),
+	          std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g 1) (exit (> (gait-steps pelvis ball) 2)) (failure -1))").find("sums up a whole test"),
+	          std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g (gait-steps pelvis pelvis)) (failure -1))").find("two different feet"),
+	          std::string::npos);
+	EXPECT_NE(fitness_error("(fitness (goal g (gait-steps pelvis)) (failure -1))").find("takes 2 arguments"),
 	          std::string::npos);
 	EXPECT_NE(fitness_error("(fitness (goal g 1) (sparkle))").find("unknown field 'sparkle'"), std::string::npos);
 }
