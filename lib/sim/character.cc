@@ -343,7 +343,7 @@ void read_controllers(const FileReader& r, const Sexp& f, CharacterSpec& c) {
 }
 
 void read_sensors(const FileReader& r, const Sexp& f, CharacterSpec& c) {
-	c.sense_joint = c.sense_contact = c.sense_balance = c.sense_time = c.sense_body = false;
+	c.sense_joint = c.sense_contact = c.sense_balance = c.sense_time = c.sense_body = c.sense_cycle = false;
 	for (size_t i = 1; i < f.items.size(); i++) {
 		std::string s = gp::atom_at(f, i, r.source, "a sensor kind");
 		if (s == "joint") c.sense_joint = true;
@@ -351,7 +351,8 @@ void read_sensors(const FileReader& r, const Sexp& f, CharacterSpec& c) {
 		else if (s == "balance") c.sense_balance = true;
 		else if (s == "time") c.sense_time = true;
 		else if (s == "body") c.sense_body = true;
-		else throw r.error(f.items[i], "unknown sensor '" + s + "': expected joint, contact, balance, time or body");
+		else if (s == "cycle") c.sense_cycle = true;
+		else throw r.error(f.items[i], "unknown sensor '" + s + "': expected joint, contact, balance, time, body or cycle");
 	}
 }
 
@@ -540,6 +541,12 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 			read_controllers(r, f, c);
 		} else if (h == "sensors") {
 			sensors = &f;
+		} else if (h == "cycle") {
+			double p;
+			if (f.items.size() != 2 || !f.items[1].is_atom() || !gp::parse_number(f.items[1].atom, p) || !(p > 0) ||
+			    !std::isfinite(p))
+				throw r.error(f, "expected (cycle PERIOD), a period in seconds > 0");
+			c.cycle_period = p;
 		} else if (h == "fitness") {
 			fitness = &f;
 		} else if (h == "stability") {
@@ -552,7 +559,7 @@ CharacterSpec parse_character(const Sexp& root, const std::string& source, const
 			mocap = &f;
 		} else {
 			throw r.error(f, "unknown field '" + h + "' in (character ...): expected name, box, sphere, hinge, universal, ball, "
-			                 "contact, feet, main, self-collide, controllers, sensors, stability, symmetry, medium, mocap or fitness");
+			                 "contact, feet, main, self-collide, controllers, sensors, cycle, stability, symmetry, medium, mocap or fitness");
 		}
 	}
 	if (c.bodies.empty()) throw r.error(root, "a character needs at least one (box ...) or (sphere ...)");

@@ -124,6 +124,10 @@ struct CharacterSpec {
 	bool sense_joint = true, sense_contact = true, sense_balance = false, sense_time = true;
 	// (body pitch) ... of the main body: off unless (sensors ... body).
 	bool sense_body = false;
+	// (cycle sin) and (cycle cos), a clock of period cycle_period seconds
+	// shared by every controller: off unless (sensors ... cycle).
+	bool sense_cycle = false;
+	double cycle_period = 1;
 	FitnessSpec fitness;
 	StabilitySpec stability;
 	SymmetrySpec symmetry;

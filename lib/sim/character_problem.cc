@@ -79,6 +79,14 @@ CharacterProblem::CharacterProblem(CharacterSpec spec, WorldSettings world, long
 		if (spec_.sense_body) nodes_.add_input("Body", "body", body_sensor_names[k], slot);
 		input_names_.push_back(std::string("body ") + body_sensor_names[k]), slot++;
 	}
+	// The shared gait clock: (cycle sin), (cycle cos); slots only, unless
+	// (sensors ... cycle).
+	cycle_slot_ = slot;
+	if (spec_.sense_cycle) {
+		nodes_.add_input("Cycle", "cycle", "sin", slot);
+		nodes_.add_input("Cycle", "cycle", "cos", slot + 1);
+	}
+	input_names_.push_back("cycle sin"), input_names_.push_back("cycle cos"), slot += 2;
 	// A mirrored angle takes its mirror's output: no set node of its own.
 	if (spec_.layout == Layout::Single)
 		for (size_t k = 0; k < spec_.angles.size(); k++)
@@ -240,6 +248,11 @@ void CharacterEvaluator::sense(long step) {
 	in[problem_.time_slot()] = double(step + 1);
 	in[problem_.clock_slot()] = double(step + 1) * problem_.world_settings().step_size;
 	in[problem_.clock_slot() + 1] = 0;
+	if (spec_.sense_cycle) {
+		double a = 6.283185307179586 * (in[problem_.clock_slot()] / spec_.cycle_period);
+		in[problem_.cycle_slot()] = std::sin(a);
+		in[problem_.cycle_slot() + 1] = std::cos(a);
+	}
 	// The clip's angles for the state after this step.
 	const int clip = problem_.clip_slot();
 	for (size_t k = 0; k < spec_.mocap.tracks.size(); k++)
@@ -268,6 +281,12 @@ void CharacterEvaluator::mirror_inputs() {
 	for (int k = 0; k < body_sensor_count; k++)
 		if (body_sensor_mirrored[k]) m[problem_.body_slot() + k] = -in[problem_.body_slot() + k];
 	m[problem_.clock_slot() + 1] = sym.shift;
+	if (spec_.sense_cycle) {
+		// The mirrored side's clock runs the symmetry's shift of a period ahead.
+		double a = 6.283185307179586 * (in[problem_.clock_slot()] / spec_.cycle_period + sym.shift);
+		m[problem_.cycle_slot()] = std::sin(a);
+		m[problem_.cycle_slot() + 1] = std::cos(a);
+	}
 	// The clip's targets of paired angles swap as the angles do.
 	const int clip = problem_.clip_slot();
 	for (const SymmetrySpec::AnglePair& p : sym.angles) {

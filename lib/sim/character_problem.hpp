@@ -76,6 +76,8 @@ public:
 	// The main body's motion sensors ((body pitch) ...), body_sensor_count
 	// slots from here in body_sensor_names order.
 	int body_slot() const { return body_slot_; }
+	// (cycle sin) and (cycle cos): two slots from here.
+	int cycle_slot() const { return cycle_slot_; }
 
 private:
 	CharacterSpec spec_;
@@ -83,7 +85,7 @@ private:
 	long max_steps_;
 	gp::NodeSet nodes_;
 	std::vector<std::string> input_names_;
-	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1, clock_slot_ = -1, clip_slot_ = -1, body_slot_ = -1;
+	int contact_slot_ = -1, balance_slot_ = -1, time_slot_ = -1, clock_slot_ = -1, clip_slot_ = -1, body_slot_ = -1, cycle_slot_ = -1;
 };
 
 // Scores individuals in a world of its own; construct it in the thread that

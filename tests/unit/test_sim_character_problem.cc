@@ -829,6 +829,49 @@ std::string with_symmetry(std::string text, const std::string& layout = "") {
 
 }  // namespace
 
+// The gait clock (cycle sin), (cycle cos): one period for every controller,
+// the mirrored side half a period later, off unless declared.
+std::string cycle_character(const std::string& extra) {
+	std::string c = body_sensor_character("");
+	size_t at = c.find("(sensors joint body)");
+	return c.replace(at, 20, "(sensors joint body cycle) " + extra);
+}
+
+TEST(SimNodes, CycleClockIsSharedAndMirroredHalfAPeriodOn) {
+	std::map<std::string, int> kinds;
+	auto plain = load_text(body_sensor_character(""));
+	for (const gp::NodeKind& k : plain->nodes().kinds()) kinds[k.config_name]++;
+	EXPECT_EQ(kinds["Cycle"], 0);
+	auto p = load_text(cycle_character("(cycle 0.8)"));
+	kinds.clear();
+	for (const gp::NodeKind& k : p->nodes().kinds()) kinds[k.config_name]++;
+	EXPECT_EQ(kinds["Cycle"], 2);
+	EXPECT_EQ(p->input_names()[size_t(p->cycle_slot())], "cycle sin");
+	EXPECT_EQ(p->input_names()[size_t(p->cycle_slot() + 1)], "cycle cos");
+	const double two_pi = 6.283185307179586;
+	sim::CharacterEvaluator e(*p);
+	std::vector<double> s, c, left, right;
+	sim::StepObserver watch = [&](const sim::StepView& v) {
+		s.push_back(v.inputs[p->cycle_slot()]), c.push_back(v.inputs[p->cycle_slot() + 1]);
+		left.push_back(v.torques[0]), right.push_back(v.torques[1]);
+	};
+	e.run(constant_individual(*p, "(* 100 (cycle sin))"), context(), nullptr, &watch);
+	ASSERT_GT(s.size(), 100u);
+	for (size_t k : {0, 19, 57, 99}) {
+		double t = 0.01 * double(k + 1);
+		EXPECT_NEAR(s[k], std::sin(two_pi * t / 0.8), 1e-12) << k;
+		EXPECT_NEAR(c[k], std::cos(two_pi * t / 0.8), 1e-12) << k;
+		EXPECT_NEAR(left[k], 100 * std::sin(two_pi * t / 0.8), 1e-9) << k;
+		EXPECT_NEAR(right[k], -left[k], 1e-9) << k;  // half a period on: the sine's sign flips
+	}
+	// The default period is 1 s.
+	auto one = load_text(cycle_character(""));
+	FirstStep f = first_step(*one, "(cycle cos)");
+	EXPECT_NEAR(f.in[size_t(one->cycle_slot())], std::sin(two_pi * 0.01), 1e-12);
+	for (const char* bad : {"(cycle 0)", "(cycle -1)", "(cycle x)", "(cycle 1 2)"})
+		EXPECT_THROW(load_text(cycle_character(bad)), gp::InputError) << bad;
+}
+
 TEST(SimSymmetry, RightSideHasNoControllerOfItsOwn) {
 	auto p = load_text(with_symmetry(shipped_text("biped-walk")));
 	EXPECT_EQ(p->controller_names(), (std::vector<std::string>{"hip.l.x", "hip.l.z", "knee.l", "ankle.l"}));
