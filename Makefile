@@ -129,7 +129,7 @@ demo: deps
 	@$(SUBMAKE) build
 	@sh share/sh/demo
 
-# The gait census (bench/census): N seeds of biped-walk judged by their
+# The gait census (bench/census): N seeds of biped-stride judged by their
 # replays.  Not part of `make test`: it evolves.  CENSUS passes options,
 # e.g. make census CENSUS='-n 4 --generations=10'.
 CENSUS ?=

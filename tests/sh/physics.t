@@ -121,7 +121,7 @@ fails_with 2 "gait-height goes with --gait" "gp-sim: --gait-height alone is a us
 	"$B/gp-sim" -c "$wcfg" --gait-height 4 "$W"
 fails_with 1 "needs (feet A B)" "gp-sim --gait: a character without feet is an error" \
 	"$B/gp-sim" -c "$C" --gait "$T/one.sx"
-sh bench/census -n 2 -s 3 --population=8 --generations=1 --maxSteps=40 lab:census:evolution:biped-walk.batch-001 \
+sh bench/census -c "$S/configs/biped-walk.cfg" -n 2 -s 3 --population=8 --generations=1 --maxSteps=40 lab:census:evolution:biped-walk.batch-001 \
 	>"$T/census.out" 2>"$T/census.err"
 cen=$GP_DATA_ROOT/lab/census/evolution/biped-walk/batch-001/data/statistics/text/census.txt
 check "bench/census: seeds 3 and 4 judged, the totals and the budget in its table" \
@@ -165,6 +165,23 @@ sed 's/(sensors joint contact balance time body)/(sensors joint contact balance 
 sed "s|^character .*|character $T/no-body.sx|" "$S/configs/biped-walk-body.cfg" >"$T/no-body.cfg"
 fails_with 1 "unknown node 'body'" "and is refused where the body sensors are off" \
 	"$B/gp-sim" -c "$T/no-body.cfg" --gait "$S/blends/walker-hand.sx"
+
+# biped-stride, the census's biped (a human leg's ranges, the gait clock,
+# a fitness of counted steps): its evolved best and its hand-tuned walker
+# replay their census lines; the hand-tuned one walks by the census.
+"$B/gp-sim" -c "$S/configs/biped-stride.cfg" -s 1 --gait "$S/blends/walker-stride.sx" >"$T/stride-gait.txt"
+check "walker-stride.sx replays its census line on biped-stride" \
+	grep -qx 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "$T/stride-gait.txt"
+"$B/gp-sim" -c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-stride-hand.sx" >"$T/stride-hand.txt"
+check "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
+	grep -qx 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "$T/stride-hand.txt"
+# (gait-steps foot.l foot.r) as the whole goal scores the steps the census
+# counts for the same replay.
+sed 's/(goal distance .*/(goal distance (gait-steps foot.l foot.r))/' "$S/characters/biped-stride.sx" >"$T/steps.sx"
+sed "s|^character .*|character $T/steps.sx|" "$S/configs/biped-stride.cfg" >"$T/steps.cfg"
+"$B/gp-sim" -c "$T/steps.cfg" "$S/blends/walker-stride-hand.sx" >"$T/steps-scored.sx"
+check "(gait-steps foot.l foot.r) scores the steps gp-sim --gait counts" \
+	awk -v f="$(grep -o '(fitness [^)]*)' "$T/steps-scored.sx")" 'NR == 2 { exit !(f == "(fitness " $10 + $11 ")" && $10 + $11 >= 6) }' "$T/stride-hand.txt"
 
 # The balance study (share/blends/README): the hand-written and the evolved
 # balancer stand through all four pushes of biped-balance-push, as their
