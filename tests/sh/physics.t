@@ -181,7 +181,7 @@ sed 's/(goal distance .*/(goal distance (gait-steps foot.l foot.r))/' "$S/charac
 sed "s|^character .*|character $T/steps.sx|" "$S/configs/biped-stride.cfg" >"$T/steps.cfg"
 "$B/gp-sim" -c "$T/steps.cfg" "$S/blends/walker-stride-hand.sx" >"$T/steps-scored.sx"
 check "(gait-steps foot.l foot.r) scores the steps gp-sim --gait counts" \
-	awk -v f="$(grep -o '(fitness [^)]*)' "$T/steps-scored.sx")" 'NR == 2 { exit !(f == "(fitness " $10 + $11 ")" && $10 + $11 >= 6) }' "$T/stride-hand.txt"
+	awk -v f="$(grep -o '(fitness [^)]*)' "$T/steps-scored.sx")" 'NR == 2 { n = $9 + $10; exit !(f == "(fitness " n ")" && n >= 6) }' "$T/stride-hand.txt"
 
 # The balance study (share/blends/README): the hand-written and the evolved
 # balancer stand through all four pushes of biped-balance-push, as their
