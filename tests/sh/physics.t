@@ -113,6 +113,15 @@ check "its populations were made by crowding" grep -q '(op \(crowd-\|survivor\)'
 check "the thesis config runs as a batch" test $? -eq 0 -a -s "$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/run-001/syntax/text/final.sx"
 check "with its tournament size and node limit" sh -c "grep -qx 'tournamentSize 12' '$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/data/config/text/run.cfg' && grep -qx 'nodeLimit 150' '$GP_DATA_ROOT/lab/thesis/evolution/biped-feet/batch-001/data/config/text/run.cfg'"
 
+# replays FILE LINE NAME ARGS...: gp-sim ARGS (a --gait replay) into
+# $T/FILE, whose line for the record must be LINE.
+replays() {
+	r_file=$1 r_line=$2 r_name=$3
+	shift 3
+	"$B/gp-sim" "$@" >"$T/$r_file"
+	check "$r_name" grep -qx "$r_line" "$T/$r_file"
+}
+
 # The gait census: gp-sim --gait measures a replay, bench/census a batch.
 "$B/gp-sim" -c "$wcfg" --gait "$W" >"$T/gait.txt"
 check "gp-sim --gait: a header and one line for the walker, upright all 1000 steps" \
@@ -129,16 +138,14 @@ check "bench/census: seeds 3 and 4 judged, the totals and the budget in its tabl
 check "and prints the same table" cmp -s "$cen" "$T/census.out"
 
 # The census's best with the means for walking replays as recorded.
-"$B/gp-sim" -c "$S/configs/biped-walk-servo.cfg" -s 4 --generations=10 --gait "$S/blends/walker-servo.sx" >"$T/servo-gait.txt"
-check "walker-servo.sx replays its census line on biped-walk-servo" \
-	grep -qx 'g10.i14 0.4640098872360119 1000 yes 6.156 0.869 1.152 -0.589 0 1 0 no' "$T/servo-gait.txt"
+replays servo-gait.txt 'g10.i14 0.4640098872360119 1000 yes 6.156 0.869 1.152 -0.589 0 1 0 no' "walker-servo.sx replays its census line on biped-walk-servo" \
+	-c "$S/configs/biped-walk-servo.cfg" -s 4 --generations=10 --gait "$S/blends/walker-servo.sx"
 
 # The staged fitness: the census's best replays its census line and its
 # score; a biped that stands still earns nothing, where biped-walk-servo
 # pays it 0.15.
-"$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -s 3 --generations=10 --gait "$S/blends/walker-staged.sx" >"$T/staged-gait.txt"
-check "walker-staged.sx replays its census line on biped-walk-staged" \
-	grep -qx 'g9.i47 0.5482451526447809 518 no 4.998 0.705 3.640 1.236 3 3 0 no' "$T/staged-gait.txt"
+replays staged-gait.txt 'g9.i47 0.5482451526447809 518 no 4.998 0.705 3.640 1.236 3 3 0 no' "walker-staged.sx replays its census line on biped-walk-staged" \
+	-c "$S/configs/biped-walk-staged.cfg" -s 3 --generations=10 --gait "$S/blends/walker-staged.sx"
 "$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -s 3 -g 9 --generations=10 "$S/blends/walker-staged.sx" >"$T/staged.sx"
 check "and scores as recorded" grep -q '(fitness 0.5482451526447809)' "$T/staged.sx"
 printf '(ind (id g1.i0) (gen 1) (group 0) (ctl (hip.l.x 0) (hip.l.z 0) (knee.l 0) (ankle.l 0)))\n' >"$T/still.sx"
@@ -149,17 +156,15 @@ check "standing still scores 0 on biped-walk-staged, about 0.15 on biped-walk-se
 	sh -c "grep -q '(fitness 0) .*(steps 500)' '$T/still-staged.sx' && grep -q '(fitness 0.149.*(steps 500)' '$T/still-servo.sx'"
 
 # The census's best at the full budget (300 x 40 x 1000) replays its line.
-"$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -s 1 --gait "$S/blends/walker-full.sx" >"$T/full-gait.txt"
-check "walker-full.sx replays its census line on biped-walk-staged" \
-	grep -qx 'g40.i264 3.911837180082076 1000 yes 6.109 0.905 7.824 -0.291 1 0 0 no' "$T/full-gait.txt"
+replays full-gait.txt 'g40.i264 3.911837180082076 1000 yes 6.109 0.905 7.824 -0.291 1 0 0 no' "walker-full.sx replays its census line on biped-walk-staged" \
+	-c "$S/configs/biped-walk-staged.cfg" -s 1 --gait "$S/blends/walker-full.sx"
 
 # The hand-written walker (share/blends/README) needs the body sensors: it
 # replays its census line on biped-walk-body, upright all 1000 steps with
 # four and five alternating steps; without (sensors ... body) the
 # character cannot read its trees.
-"$B/gp-sim" -c "$S/configs/biped-walk-body.cfg" --gait "$S/blends/walker-hand.sx" >"$T/hand-gait.txt"
-check "walker-hand.sx replays its census line on biped-walk-body" \
-	grep -qx 'hand.walker 0.6819673625616675 1000 yes 5.961 0.611 4.696 0.148 4 5 0 no' "$T/hand-gait.txt"
+replays hand-gait.txt 'hand.walker 0.6819673625616675 1000 yes 5.961 0.611 4.696 0.148 4 5 0 no' "walker-hand.sx replays its census line on biped-walk-body" \
+	-c "$S/configs/biped-walk-body.cfg" --gait "$S/blends/walker-hand.sx"
 sed 's/(sensors joint contact balance time body)/(sensors joint contact balance time)/' \
 	"$S/characters/biped-walk-body.sx" >"$T/no-body.sx"
 sed "s|^character .*|character $T/no-body.sx|" "$S/configs/biped-walk-body.cfg" >"$T/no-body.cfg"
@@ -169,12 +174,10 @@ fails_with 1 "unknown node 'body'" "and is refused where the body sensors are of
 # biped-stride, the census's biped (a human leg's ranges, the gait clock,
 # a fitness of counted steps): its evolved best and its hand-tuned walker
 # replay their census lines; the hand-tuned one walks by the census.
-"$B/gp-sim" -c "$S/configs/biped-stride.cfg" -s 1 --gait "$S/blends/walker-stride.sx" >"$T/stride-gait.txt"
-check "walker-stride.sx replays its census line on biped-stride" \
-	grep -qx 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "$T/stride-gait.txt"
-"$B/gp-sim" -c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-stride-hand.sx" >"$T/stride-hand.txt"
-check "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
-	grep -qx 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "$T/stride-hand.txt"
+replays stride-gait.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "walker-stride.sx replays its census line on biped-stride" \
+	-c "$S/configs/biped-stride.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
+replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
+	-c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-stride-hand.sx"
 # (gait-steps foot.l foot.r) as the whole goal scores the steps the census
 # counts for the same replay.
 sed 's/(goal distance .*/(goal distance (gait-steps foot.l foot.r))/' "$S/characters/biped-stride.sx" >"$T/steps.sx"
