@@ -233,7 +233,6 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 	// first (fitter is a total order: ties go by id).
 	pop_ = std::move(scored);
 	index_population();
-	const std::vector<Individual>& scored_ = pop_;
 	std::vector<size_t> best_first(pop_.size());
 	for (size_t k = 0; k < best_first.size(); k++) best_first[k] = k;
 	std::sort(best_first.begin(), best_first.end(), [&](size_t a, size_t b) { return fitter(pop_[a], pop_[b]); });
@@ -241,9 +240,9 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 	replace(run_ + "/" + generation_file(g), slices(best_first, size_t(std::max(per_gen_, 0L))));
 	// The stats lines of the generation (their headers only once).
 	int cycle = cycle_of(cfg_, g);
-	std::string stats = stats_lines(scored_, terms_, cycle, !have_penalty_) + measure_lines(scored_, cycle, !have_penalty_);
+	std::string stats = stats_lines(pop_, terms_, cycle, !have_penalty_) + measure_lines(pop_, cycle, !have_penalty_);
 	double steps = 0;
-	for (const Individual& ind : scored_) steps += double(ind.steps < 0 ? 0 : ind.steps);
+	for (const Individual& ind : pop_) steps += double(ind.steps < 0 ? 0 : ind.steps);
 	// The table row (table.awk over this generation's lines).
 	std::string header = stats_lines({}, terms_, cycle, true);
 	header.pop_back();
@@ -253,7 +252,7 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 	// again in this generation (a regression scores the same in every
 	// generation: no need).
 	const Individual& top = pop_[best_first[0]];
-	bool had_best = best_ != nullptr, new_best = false;
+	bool had_best = best_ != nullptr;
 	std::string was;
 	if (had_best) {
 		if (p_.scores_by_generation()) {
@@ -271,9 +270,7 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 	if (beats(fitness_text(top), was, had_best)) {
 		replace(path("best"), slices(best_first, 1));
 		best_ = std::make_unique<Individual>(top);
-		new_best = true;
 	}
-	(void)new_best;
 	append(path("penalty"), stats);
 	have_penalty_ = true;
 	// The table: its rows before this generation, then this one's (all of
@@ -285,7 +282,8 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 			size_t e = table_.find('\n', i);
 			if (e == std::string::npos) e = table_.size();
 			std::string line = table_.substr(i, e - i);
-			if (i == 0 || awk_number(fields(line).empty() ? "" : fields(line)[0]) < g) table += line + "\n";
+			std::vector<std::string> f = fields(line);
+			if (i == 0 || awk_number(f.empty() ? "" : f[0]) < g) table += line + "\n";
 			i = e + 1;
 		}
 	} else {
