@@ -58,6 +58,9 @@ const KeyInfo keys[] = {
     integer("numGroups", "1", 1, 1e6),
     fraction("mutationFraction", "0.1"),
     fraction("recombinationFraction", "0.8"),
+    // Constant mutation: the part of the children that only perturb constants.
+    fraction("constMutationFraction", "0"),
+    number("constMutationDeviation", "0.1", 0, 1e300),
     fraction("initMutationFraction", "0.2"),
     fraction("initRecombinationFraction", "0.6"),
     integer("perGenerationOutput", "9", 0),
@@ -256,6 +259,14 @@ void Config::check() const {
 			throw error_at(key, std::string(a) + " " + str(a) + " and " + b + " " + str(b) + " sum to " +
 			                        format_number(sum) + ", more than 1 (every child is made one way)");
 		}
+	}
+	if (number("constMutationFraction") > 0) {
+		double sum = number("recombinationFraction") + number("mutationFraction") + number("constMutationFraction");
+		if (sum > 1 + 1e-12)
+			throw error_at("constMutationFraction",
+			               "recombinationFraction " + str("recombinationFraction") + ", mutationFraction " +
+			                   str("mutationFraction") + " and constMutationFraction " + str("constMutationFraction") +
+			                   " sum to " + format_number(sum) + ", more than 1 (every child is made one way)");
 	}
 }
 

@@ -37,6 +37,11 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 	long elite = std::min(n, std::max(0L, cfg.integer("elitism")));
 	long n_cross, n_mut;
 	split_counts(n - elite, cfg.number("recombinationFraction"), cfg.number("mutationFraction"), &n_cross, &n_mut);
+	// After the mutants, the children whose constants alone change (none
+	// unless constMutationFraction is set, so older configs breed as before).
+	double const_dev = cfg.number("constMutationDeviation");
+	long n_const = std::min(n - elite - n_cross - n_mut,
+	                        long(std::llround(double(n - elite) * cfg.number("constMutationFraction"))));
 	for (long k = 0; k < elite; k++) {
 		Individual child = *parents[k];
 		child.id = make_id(gen, first_index + k);
@@ -79,6 +84,9 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 		if (i < n_cross + n_mut) {
 			Rng rng(seed, gen, child.id, "mutation");
 			if (!mutate_individual(child, p.nodes(), rng, limit, &child.op)) child.op = "copy";
+		} else if (i < n_cross + n_mut + n_const) {
+			Rng rng(seed, gen, child.id, "constant");
+			child.op = perturb_constants(child, rng, const_dev) ? "constant" : "copy";
 		} else {
 			child.op = "copy";
 		}

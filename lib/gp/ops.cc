@@ -242,6 +242,26 @@ bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit,
 	return true;
 }
 
+bool perturb_constants(Individual& ind, Rng& rng, double dev) {
+	// The constants in the order the record writes them: controllers, then
+	// ADF bodies, each in prefix order.
+	std::vector<double*> consts;
+	for (std::vector<Controller>* branches : {&ind.controllers, &ind.adfs})
+		for (Controller& c : *branches)
+			for (Node& n : c.tree.nodes)
+				if (n.op == Op::Const) consts.push_back(&n.value);
+	if (consts.empty()) return false;
+	// Like a hill climb on constants: a few coordinates at a time.
+	size_t k = 1 + rng.below(std::min<size_t>(4, consts.size()));
+	for (size_t i = 0; i < k; i++) {
+		// A partial shuffle: the first k are k distinct constants.
+		size_t j = i + rng.below(consts.size() - i);
+		std::swap(consts[i], consts[j]);
+		*consts[i] += rng.normal(0, dev);
+	}
+	return true;
+}
+
 Individual random_individual(const NodeSet& set, const std::vector<std::string>& controllers, Rng& rng, int limit,
                              bool full) {
 	Individual ind;

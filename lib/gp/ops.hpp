@@ -33,6 +33,12 @@ bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, co
 // Mutates one controller or ADF body picked at random; the op name is stored in *op.
 bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op);
 
+// Constant mutation: adds a normal step of deviation `dev` to between one
+// and four (at most all) of the ephemeral constants of the individual's
+// controllers and ADF bodies, picked at random; nothing else changes.
+// False when the individual has no constant.
+bool perturb_constants(Individual& ind, Rng& rng, double dev);
+
 // A random individual with every named controller grown (or full) to
 // `limit`, and the set's ADF bodies to its adfNodeLimit.
 Individual random_individual(const NodeSet& set, const std::vector<std::string>& controllers, Rng& rng, int limit,

@@ -133,8 +133,8 @@ fails_with 1 "needs (feet A B)" "gp-sim --gait: a character without feet is an e
 sh bench/census -c "$S/configs/biped-walk.cfg" -n 2 -s 3 --population=8 --generations=1 --maxSteps=40 lab:census:evolution:biped-walk.batch-001 \
 	>"$T/census.out" 2>"$T/census.err"
 cen=$GP_DATA_ROOT/lab/census/evolution/biped-walk/batch-001/data/statistics/text/census.txt
-check "bench/census: seeds 3 and 4 judged, the totals and the budget in its table" \
-	awk '$1 == "3" || $1 == "4" { n++ } /^# total: [0-9]+ of 2 walk/ { t = 1 } /population 8 x generations 1 x maxSteps 40/ { b = 1 } END { exit !(n == 2 && t && b) }' "$cen"
+check "bench/census: seeds 3 and 4 judged, the totals and the budget (wall and CPU seconds) in its table" \
+	awk '$1 == "3" || $1 == "4" { n++ } /^# total: [0-9]+ of 2 walk/ { t = 1 } /population 8 x generations 1 x maxSteps 40 steps; wall [0-9]+ s, [0-9]+ CPU s,/ { b = 1 } END { exit !(n == 2 && t && b) }' "$cen"
 check "and prints the same table" cmp -s "$cen" "$T/census.out"
 
 # The census's best with the means for walking replays as recorded.

@@ -228,6 +228,8 @@ TEST(ConfigErrors, NearestKeys) {
 	EXPECT_EQ(Config::nearest_key("popluation"), "population");
 	EXPECT_EQ(Config::nearest_key("generation"), "generations");
 	EXPECT_EQ(Config::nearest_key("mutationFractoin"), "mutationFraction");
+	EXPECT_EQ(Config::nearest_key("constMutationFractoin"), "constMutationFraction");
+	EXPECT_EQ(Config::nearest_key("constMutationDeviaton"), "constMutationDeviation");
 	EXPECT_EQ(Config::nearest_key("initMutationFrac"), "initMutationFraction");
 	EXPECT_EQ(Config::nearest_key("worldcfm"), "worldCFM");
 	EXPECT_EQ(Config::nearest_key("sin"), "Sin");
@@ -401,6 +403,20 @@ TEST(ConfigCheck, FractionsSummingPastOneAreRefusedAtTheLaterLine) {
 	EXPECT_EQ(run({"-c", fine}, &cli, &err), 0) << err;
 	EXPECT_EQ(run({"-c", fine, "--mutationFraction=0.3"}, &cli, &err), 1);
 	EXPECT_TRUE(contains(err, "gp-test: command line: recombinationFraction 0.8 and mutationFraction 0.3")) << err;
+}
+
+TEST(ConfigCheck, ConstantMutantsCountInTheSum) {
+	std::string path = write_temp("sum4.cfg", "recombinationFraction 0.8\nmutationFraction 0.1\nconstMutationFraction 0.2\n");
+	Cli cli;
+	std::string err;
+	EXPECT_EQ(run({"-c", path}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "gp-test: " + path +
+	                              ":3:1: recombinationFraction 0.8, mutationFraction 0.1 and constMutationFraction 0.2 "
+	                              "sum to 1.1, more than 1"))
+	    << err;
+	EXPECT_EQ(run({"-c", path, "--constMutationFraction=0.1"}, &cli, &err), 0) << err;
+	EXPECT_EQ(run({"-c", path, "--constMutationDeviation=-1"}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "constMutationDeviation")) << err;
 }
 
 TEST(ConfigCheck, ADeviceIsNotAConfig) {

@@ -255,6 +255,46 @@ TEST(Breed, OperatorCountsFollowTheFractions) {
 	EXPECT_EQ(cross + mut + copy, 100);
 }
 
+TEST(Breed, ConstantMutantsFollowTheMutants) {
+	TestProblem p;
+	auto parents = scored_population(p, 7, 100);
+	Config cfg = overrides({"recombinationFraction=0.6", "mutationFraction=0.1", "constMutationFraction=0.2",
+	                        "constMutationDeviation=0.05", "nodeLimit=40", "seed=5"});
+	auto kids = breed(parents, p, cfg, 8);
+	ASSERT_EQ(kids.size(), 100u);
+	int constant = 0;
+	for (size_t i = 0; i < kids.size(); i++) {
+		const std::string& op = kids[i].op;
+		if (i < 60) EXPECT_EQ(op, "crossover") << i;
+		else if (i < 70) EXPECT_TRUE(is_mutation(op) || op == "copy") << i << " " << op;
+		else if (i < 90) EXPECT_TRUE(op == "constant" || op == "copy") << i << " " << op;
+		else EXPECT_EQ(op, "copy") << i;
+		if (op != "constant") continue;
+		constant++;
+		// The parent's tree with other constants: same shape, same nodes.
+		const Tree &t = kids[i].controllers[0].tree, &t0 = parents[i].controllers[0].tree;
+		ASSERT_EQ(kids[i].parents, std::vector<std::string>{parents[i].id});
+		ASSERT_EQ(t.size(), t0.size());
+		bool differs = false;
+		for (size_t j = 0; j < t.size(); j++) {
+			EXPECT_EQ(t.nodes[j].op, t0.nodes[j].op);
+			if (t.nodes[j].op == Op::Const) differs |= t.nodes[j].value != t0.nodes[j].value;
+			else EXPECT_EQ(t.nodes[j].index, t0.nodes[j].index);
+		}
+		EXPECT_TRUE(differs) << i;
+	}
+	EXPECT_GE(constant, 10);
+	// Deterministic from seed, generation and id, whatever the input order.
+	EXPECT_EQ(records_text(breed(parents, p, cfg, 8), p.set), records_text(kids, p.set));
+	Config other = overrides({"recombinationFraction=0.6", "mutationFraction=0.1", "constMutationFraction=0.2",
+	                          "constMutationDeviation=0.05", "nodeLimit=40", "seed=6"});
+	EXPECT_NE(records_text(breed(parents, p, other, 8), p.set), records_text(kids, p.set));
+	// Off (the default), those children are copies, as before the key.
+	auto plain = breed(parents, p, overrides({"recombinationFraction=0.6", "mutationFraction=0.1", "nodeLimit=40",
+	                                          "seed=5"}), 8);
+	for (size_t i = 70; i < 100; i++) EXPECT_EQ(plain[i].op, "copy") << i;
+}
+
 TEST(Breed, CrossoverCountIsEven) {
 	TestProblem p;
 	auto parents = scored_population(p, 2, 11);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
@@ -644,4 +645,65 @@ TEST(Adf, DeterministicDraws) {
 	Individual a = gp::random_individual(s, {"f"}, r1, 25, true);
 	Individual b = gp::random_individual(s, {"f"}, r2, 25, true);
 	EXPECT_EQ(adf_text(s, a), adf_text(s, b));
+}
+
+// ---------------------------------------------------------------------------
+// Constant mutation
+
+TEST(ConstantMutation, ChangesOnlyOneToFourConstants) {
+	NodeSet set = standard_xy();
+	int with_consts = 0;
+	std::map<int, int> changed_counts;
+	for (uint64_t seed = 0; seed < 300; seed++) {
+		Rng rng(seed);
+		Individual ind = random_individual(set, {"a", "b"}, rng, 25, true);
+		Individual before = ind;
+		size_t consts = 0;
+		for (const Controller& c : ind.controllers)
+			for (const Node& n : c.tree.nodes) consts += n.op == Op::Const;
+		bool done = perturb_constants(ind, rng, 0.1);
+		ASSERT_EQ(done, consts > 0) << seed;
+		if (!done) {
+			for (size_t c = 0; c < 2; c++) EXPECT_EQ(ind.controllers[c].tree, before.controllers[c].tree);
+			continue;
+		}
+		with_consts++;
+		int changed = 0;
+		for (size_t c = 0; c < 2; c++) {
+			const Tree &t = ind.controllers[c].tree, &t0 = before.controllers[c].tree;
+			ASSERT_EQ(t.size(), t0.size());
+			for (size_t i = 0; i < t.size(); i++) {
+				ASSERT_EQ(t.nodes[i].op, t0.nodes[i].op);
+				ASSERT_EQ(t.nodes[i].arity, t0.nodes[i].arity);
+				ASSERT_EQ(t.nodes[i].index, t0.nodes[i].index);
+				ASSERT_EQ(t.nodes[i].size, t0.nodes[i].size);
+				if (t.nodes[i].op != Op::Const) continue;
+				if (t.nodes[i].value != t0.nodes[i].value) {
+					changed++;
+					EXPECT_LT(std::abs(t.nodes[i].value - t0.nodes[i].value), 1.0);  // ten deviations
+				}
+			}
+		}
+		EXPECT_GE(changed, 1);
+		EXPECT_LE(changed, int(std::min<size_t>(4, consts)));
+		changed_counts[changed]++;
+	}
+	EXPECT_GT(with_consts, 200);
+	for (int k = 1; k <= 4; k++) EXPECT_GT(changed_counts[k], 10) << k;
+}
+
+TEST(ConstantMutation, ReachesTheAdfBodiesAndIsDeterministic) {
+	NodeSet set = adf_xy(1, 2, 20);
+	bool adf_changed = false;
+	for (uint64_t seed = 0; seed < 200; seed++) {
+		Rng r0(seed);
+		Individual ind = random_individual(set, {"a"}, r0, 15, true);
+		Individual a = ind, b = ind;
+		Rng ra(seed, 4, "g4.i1", "constant"), rb(seed, 4, "g4.i1", "constant");
+		ASSERT_EQ(perturb_constants(a, ra, 0.3), perturb_constants(b, rb, 0.3));
+		ASSERT_EQ(a.controllers[0].tree, b.controllers[0].tree);
+		ASSERT_EQ(a.adfs[0].tree, b.adfs[0].tree);
+		adf_changed |= !(a.adfs[0].tree == ind.adfs[0].tree);
+	}
+	EXPECT_TRUE(adf_changed);
 }
