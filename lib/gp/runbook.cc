@@ -1,6 +1,7 @@
 #include "gp/runbook.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -22,9 +23,9 @@ namespace gp {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double steady_seconds() {
+	return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 bool file_exists(const std::string& path, off_t* size = nullptr) {
 	struct stat st;
@@ -145,7 +146,7 @@ RunBook::RunBook(std::string run, const Config& cfg, const Problem& p, int last,
     : run_(std::move(run)), cfg_(cfg), p_(p), terms_(p.term_names()), last_(last),
       gens_(int(cfg.integer("generations"))), per_gen_(cfg.integer("perGenerationOutput")),
       final_(cfg.integer("finalGenerationOutput")), stop_(cfg.str("stopFitness")), tell_(tell) {
-	t_run_ = t_start_ = Clock::now();
+	t_run_ = t_start_ = steady_seconds();
 	off_t size = 0;
 	if (file_exists(path("population"), &size) && size > 0) {
 		pop_ = read_records(path("population"), p_, cfg_, true);
@@ -162,6 +163,18 @@ RunBook::RunBook(std::string run, const Config& cfg, const Problem& p, int last,
 	have_penalty_ = file_exists(path("penalty"), &size) && size > 0;
 	first_ = done_ + 1;
 	if (last_ > gens_ || last_ < 1) last_ = gens_;
+}
+
+void RunBook::wall_clock(double run_began, int first, double gen_began) {
+	wall_ = true;
+	t_run_ = run_began;
+	first_ = first;
+	t_start_ = gen_began;
+}
+
+double RunBook::now() const {
+	if (!wall_) return steady_seconds();
+	return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 std::string RunBook::path(const char* name) const { return run_ + "/" + run_file(name); }
@@ -226,8 +239,7 @@ std::string RunBook::records_of(const std::vector<const Individual*>& chosen) co
 	return out;
 }
 
-bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scoring_started) {
-	Clock::time_point t_scored = Clock::now();
+bool RunBook::keep(int g, std::vector<Individual> scored, double scoring_started, double t_scored) {
 	if (scored.empty()) throw std::runtime_error("generation " + std::to_string(g) + " has no record");
 	// The generation as population.sx will have it, and its records best
 	// first (fitter is a total order: ties go by id).
@@ -247,26 +259,13 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 	std::string header = stats_lines({}, terms_, cycle, true);
 	header.pop_back();
 	std::string head_row = table_header(header), row = table_row(pop_, best_first, g);
-	Clock::time_point t_end = Clock::now();
+	double t_end = now();
 	// The best ever: this generation's best when it beats best.sx scored
 	// again in this generation (a regression scores the same in every
 	// generation: no need).
 	const Individual& top = pop_[best_first[0]];
 	bool had_best = best_ != nullptr;
-	std::string was;
-	if (had_best) {
-		if (p_.scores_by_generation()) {
-			std::vector<Individual> now{*best_};
-			EvalContext ctx;
-			ctx.seed = uint64_t(cfg_.integer("seed"));
-			ctx.generations = gens_;
-			ctx.generation = g;
-			score_population(now, p_, ctx, false, 1, {});
-			was = fitness_text(now[0]);
-		} else {
-			was = fitness_text(*best_);
-		}
-	}
+	std::string was = had_best ? best_fitness_at(g) : "";
 	if (beats(fitness_text(top), was, had_best)) {
 		replace(path("best"), slices(best_first, 1));
 		best_ = std::make_unique<Individual>(top);
@@ -294,13 +293,13 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 	table_ = std::move(table);
 	// The log line, and the progress line.
 	std::string b = fitness_text(top), ever = best_ ? fitness_text(*best_) : "";
-	double took = seconds(scoring_started, t_scored);
+	double took = t_scored - scoring_started;
 	char line[512];
 	std::snprintf(line, sizeof line, "generation %d of %d: best fitness %s (scoring %.3f s of %.3f s, %.0f steps, %.0f steps/s)\n",
-	              g, gens_, b.c_str(), took, seconds(t_start_, t_end), steps, took > 0 ? steps / took : 0.0);
+	              g, gens_, b.c_str(), took, t_end - t_start_, steps, took > 0 ? steps / took : 0.0);
 	append(path("log"), line);
 	if (tell_) {
-		double el = seconds(t_run_, t_end);
+		double el = t_end - t_run_;
 		std::string ever_gen = best_ ? std::to_string(best_->gen) : "";
 		std::fprintf(stderr, "gp-evolve: generation %d/%d best %s, best ever %s (generation %s), elapsed %s, ETA %s\n", g,
 		             gens_, b.c_str(), ever.c_str(), ever_gen.c_str(), clock_text(el).c_str(),
@@ -325,6 +324,36 @@ bool RunBook::keep(int g, std::vector<Individual> scored, Clock::time_point scor
 		return false;
 	}
 	return true;
+}
+
+std::string RunBook::best_fitness_at(int g) const {
+	if (!p_.scores_by_generation()) return fitness_text(*best_);
+	std::vector<Individual> now{*best_};
+	EvalContext ctx;
+	ctx.seed = uint64_t(cfg_.integer("seed"));
+	ctx.generations = gens_;
+	ctx.generation = g;
+	score_population(now, p_, ctx, false, 1, {});
+	return fitness_text(now[0]);
+}
+
+void RunBook::recover() {
+	best_.reset();
+	std::string best_text;
+	for (int g = 1; g <= done_; g++) {
+		std::string file = run_ + "/" + generation_file(g);
+		off_t size = 0;
+		if (!file_exists(file, &size) || size == 0) continue;
+		std::vector<Individual> top = read_records(file, p_, cfg_, true);
+		if (top.empty()) continue;
+		bool had = best_ != nullptr;
+		if (beats(fitness_text(top[0]), had ? best_fitness_at(g) : "", had)) {
+			std::string text = read_file(file);
+			best_text = text.substr(0, text.find('\n') + 1);
+			best_ = std::make_unique<Individual>(std::move(top[0]));
+		}
+	}
+	if (best_) replace(path("best"), best_text);
 }
 
 }  // namespace gp

@@ -1,11 +1,10 @@
 // A run's bookkeeping after each scored generation, as gp-evolve(1) keeps
 // it: the generation file, best.sx, the stats lines, the table, the log
 // line, the stop test and, last, the checkpoint.  gp-select --serve keeps it
-// in one process for a whole run; the per-generation path keeps the same
-// files with gp-select, gawk (share/awk/table.awk, best.awk) and mv, and
-// both give the same bytes.
+// in one process for a whole run, gp-select --keep for one generation (the
+// per-generation path), and gp-select --recover mends best.sx when a run
+// resumes.  share/awk/table.awk makes the same table from the stats lines.
 #pragma once
-#include <chrono>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -33,7 +32,7 @@ std::string awk_g6(double v);
 std::string table_header(const std::string& penalty_header);
 std::string table_row(const std::vector<Individual>& pop, const std::vector<size_t>& order, int g);
 
-// The rule best.sx follows (share/awk/best.awk): fitness text f replaces
+// The rule best.sx follows: fitness text f replaces
 // best.sx, whose record scored again in this generation has fitness text
 // was (have false: no best.sx yet).
 bool beats(const std::string& f, const std::string& was, bool have);
@@ -42,15 +41,27 @@ class RunBook {
 public:
 	// The run directory (absolute), its config and problem; last: the
 	// generation to stop after; tell: a progress line a generation on stderr.
+	// Times are seconds on the steady clock, from the book's making.
 	RunBook(std::string run, const Config& cfg, const Problem& p, int last, bool tell);
+	// Times are seconds since the epoch instead, as date +%s.%N gives them:
+	// the run (this resumption of it) began at run_began with generation
+	// first, and the generation to be kept began at gen_began.
+	void wall_clock(double run_began, int first, double gen_began);
 	// The checkpoint's generation (0 for a new run) and population.
 	int done() const { return done_; }
 	const std::vector<Individual>& population() const { return pop_; }
 	// Keeps scored generation g (after any crowding replacement): its
-	// files, then the checkpoint.  scoring_started: when its scoring began.
+	// files, then the checkpoint.  Its scoring ran from scoring_started to
+	// scoring_ended (on the book's clock); now() is the time on that clock.
 	// Returns false when the run is to end after it (its last generation,
 	// or stopFitness reached; final.sx and complete.txt are then written).
-	bool keep(int g, std::vector<Individual> scored, std::chrono::steady_clock::time_point scoring_started);
+	bool keep(int g, std::vector<Individual> scored, double scoring_started, double scoring_ended);
+	double now() const;
+	// best.sx again from the generation files up to the checkpoint's, in
+	// order: each generation's best replaces the best so far when it beats
+	// it scored again in that generation.  A killed generation may have
+	// written best.sx past the checkpoint; this takes it back.
+	void recover();
 	// The records of these, written as their copies in the checkpoint were
 	// (a record differing only in its group is written anew): the parents
 	// chosen from it.
@@ -64,6 +75,7 @@ private:
 	void append(const std::string& file, const std::string& text) const;
 	void index_population();  // pop_text_, pop_at_ and pop_index_ from pop_
 	std::string slices(const std::vector<size_t>& which, size_t n) const;
+	std::string best_fitness_at(int g) const;  // best.sx's fitness scored in generation g
 
 	std::string run_;
 	const Config& cfg_;
@@ -81,7 +93,8 @@ private:
 	std::unique_ptr<Individual> best_;  // best.sx's record, when there is one
 	std::string table_;                 // table.txt as it is
 	bool have_penalty_ = false;
-	std::chrono::steady_clock::time_point t_run_, t_start_;
+	bool wall_ = false;
+	double t_run_, t_start_;
 };
 
 }  // namespace gp

@@ -74,5 +74,23 @@ check "a run resumed after generation 2 ends with the same best.sx" cmp -s "$T/s
 awk 'FNR == 1 { f = $0; sub(/.*\(fitness /, "", f); sub(/\).*/, "", f); if (!have || f + 0 > b) { b = f + 0; rec = $0; have = 1 } nextfile }
 	END { print rec }' "$T/q"/syntax/text/gen-*.sx >"$T/fittest.sx"
 check "quartic: best.sx is the fittest record of all generation files" cmp -s "$T/fittest.sx" "$T/q/syntax/text/best.sx"
+# A generation killed after it wrote best.sx but before its checkpoint left
+# a best.sx the checkpoint does not know (here one claiming fitness 99): a
+# resumed run takes it back from the generation files, served and per
+# generation alike, and gp-select --recover alone does the same.
+for how in served per-generation; do
+	flag=
+	[ "$how" = served ] || flag=--per-generation
+	"$B/gp-evolve" -c quartic -s 2 --generations=8 --until 4 "$T/q-$how" 2>/dev/null
+	sed 's/(fitness [^)]*)/(fitness 99)/' "$T/q-$how/syntax/text/best.sx" >"$T/fake.sx" &&
+		cp "$T/fake.sx" "$T/q-$how/syntax/text/best.sx"
+	"$B/gp-evolve" $flag "$T/q-$how" 2>/dev/null
+	check "$how: a resumed run's best.sx is the whole run's, not a killed generation's" cmp -s "$T/q/syntax/text/best.sx" "$T/q-$how/syntax/text/best.sx"
+done
+cp "$T/fake.sx" "$T/q-served/syntax/text/best.sx"
+"$B/gp-select" -c "$T/q-served/raw/text/config.cfg" --recover "$T/q-served" 2>"$T/recover.err"
+check "gp-select --recover: best.sx from the generation files" cmp -s "$T/q/syntax/text/best.sx" "$T/q-served/syntax/text/best.sx"
+"$B/gp-select" -c "$T/q-served/raw/text/config.cfg" -g 3 --keep "$T/q-served" "$T/q-served/syntax/text/population.sx" 2>"$T/keep.err"
+check "gp-select --keep refuses a generation that does not follow the checkpoint" grep -q "^gp-select: generation 3 does not follow the checkpoint's, 8" "$T/keep.err"
 
 done_testing
