@@ -38,7 +38,8 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem) {
 		bool crowd = gp::crowding_generation(cli.cfg, g.generation + 1);
 		// Selected parents repeat (one record may win many tournaments); a
 		// population for crowding does not.
-		auto parents = gp::read_generation(g, in.source(), problem, cli.cfg, crowd);
+		// A parent chosen k times is on the stream k times: read once.
+		auto parents = gp::read_generation(g, in.source(), problem, cli.cfg, crowd, false, !crowd);
 		if (parents.empty()) throw gp::InputError(in.source(), int(g.first_line), 1, "generation " + std::to_string(g.generation) + " has no parents");
 		auto pop = children(std::move(parents), problem, cli.cfg, g.generation, crowd);
 		std::string text;

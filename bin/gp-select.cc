@@ -85,7 +85,8 @@ static int serve(const gp::Cli& cli) {
 			throw gp::InputError(in.source(), int(chunk.first_line), 1,
 			                     "generation " + std::to_string(chunk.generation) + " where generation " +
 			                         std::to_string(g) + " was due");
-		auto scored = gp::read_generation(chunk, in.source(), *problem, cli.cfg, true);
+		// Selection changes no tree: each record's (ctl ...) text is written as read.
+		auto scored = gp::read_generation(chunk, in.source(), *problem, cli.cfg, true, true);
 		gp::check_scored(scored, terms, in.source());
 		if (gp::crowding_generation(cli.cfg, g)) scored = gp::crowd_replace(book.population(), scored, g);
 		if (!book.keep(g, std::move(scored), chunk.arrived)) return 0;

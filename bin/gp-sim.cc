@@ -65,7 +65,8 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem, gp::EvalContext
 	gp::GenerationReader in(0);
 	gp::GenerationText g;
 	while (in.next(g)) {
-		auto pop = gp::read_generation(g, in.source(), problem, cli.cfg, true);
+		// Scoring changes no tree: each record's (ctl ...) text is written as read.
+		auto pop = gp::read_generation(g, in.source(), problem, cli.cfg, true, true);
 		// Said before the work, so the reader can time it.
 		gp::write_stdout("; scoring generation " + std::to_string(g.generation) + "\n");
 		ctx.generation = g.generation;
@@ -97,7 +98,7 @@ int main(int argc, char** argv) {
 			if (input != "-") throw gp::UsageError("--serve reads standard input");
 			return serve(cli, *problem, ctx);
 		}
-		auto pop = gp::read_records(input, *problem, cli.cfg, true);
+		auto pop = gp::read_records(input, *problem, cli.cfg, true, true);
 		if (cli.has("--gait")) return gait_table(cli, *problem, pop, ctx);
 		if (cli.has("--gait-height")) throw gp::UsageError("--gait-height goes with --gait");
 		if (cli.has("--tests")) throw gp::UsageError("--tests goes with --gait");

@@ -1,7 +1,9 @@
 #include "gp/evolve.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 
@@ -353,9 +355,14 @@ std::vector<std::pair<long, const Individual*>> group_ranks(const std::vector<In
 	return out;
 }
 
-std::string line_start(const char* tag, int cycle, const Individual& ind, long rank) {
-	return std::string(tag) + ' ' + std::to_string(cycle) + ' ' + std::to_string(ind.group) + ' ' +
-	       std::to_string(ind.gen) + ' ' + std::to_string(rank);
+// "TAG CYCLE GROUP GEN RANK" appended to out.
+void line_start(std::string& out, const char* tag, int cycle, const Individual& ind, long rank) {
+	char buf[128];
+	size_t n = std::strlen(tag);
+	std::memcpy(buf, tag, n);
+	char* p = buf + n;
+	for (long v : {long(cycle), long(ind.group), long(ind.gen), rank}) *p++ = ' ', p = std::to_chars(p, p + 24, v).ptr;
+	out.append(buf, size_t(p - buf));
 }
 
 }  // namespace
@@ -369,7 +376,7 @@ std::string stats_lines(const std::vector<Individual>& pop, const std::vector<st
 		out += " fitness\n";
 	}
 	for (const auto& [rank, p] : group_ranks(pop)) {
-		out += line_start("Penalty", cycle, *p, rank);
+		line_start(out, "Penalty", cycle, *p, rank);
 		for (const auto& t : p->terms) out += ' ', append_number(out, t.second);
 		out += ' ';
 		append_number(out, p->fitness);
@@ -382,8 +389,12 @@ std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool he
 	std::string out;
 	if (header) out += "Stats cycle group generation rank steps failed fitness\n";
 	for (const auto& [rank, p] : group_ranks(pop)) {
-		out += line_start("Stats", cycle, *p, rank);
-		out += ' ' + std::to_string(p->steps < 0 ? 0 : p->steps) + (p->failed ? " 1 " : " 0 ");
+		line_start(out, "Stats", cycle, *p, rank);
+		char buf[32];
+		buf[0] = ' ';
+		char* e = std::to_chars(buf + 1, buf + sizeof buf, p->steps < 0 ? 0 : p->steps).ptr;
+		out.append(buf, size_t(e - buf));
+		out += p->failed ? " 1 " : " 0 ";
 		append_number(out, p->fitness);
 		out += '\n';
 	}

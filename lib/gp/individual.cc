@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <unordered_map>
 
 namespace gp {
 
@@ -109,7 +110,7 @@ Field field_of(std::string_view h) {
 
 }  // namespace
 
-size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind) {
+size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind, bool keep_ctl_text) {
 	// Every check of read_tokens is made here too, but a record that fails
 	// one gives 0 without a message: read_tokens reads it again and words
 	// the error at its place.
@@ -142,6 +143,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	bool have_id = false;
 	unsigned seen = 0;
 	while (!is(')')) {
+		const char* field_at = p;
 		if (!is(' ') || !is('(')) return 0;
 		Field field = field_of(atom());
 		if (field == Field::Other || field == Field::Adf) return 0;
@@ -201,8 +203,11 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 				ind.terms.emplace_back(std::string(term), v);
 			}
 			break;
-		case Field::Ctl:
+		case Field::Ctl: {
 			ind.controllers.reserve(1);
+			// As written unless a number in a tree is written another way
+			// ("1.50" for 1.5): the names and the layout are checked on the way.
+			bool as_written = keep_ctl_text;
 			while (!is(')')) {
 				if (!is(' ') || !is('(')) return 0;
 				std::string_view name = atom();
@@ -210,11 +215,13 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 				for (const Controller& c : ind.controllers)
 					if (c.name == name) return 0;
 				Tree tree;
-				if (!nodes.parse_written(p, e, tree) || !is(')')) return 0;
+				if (!nodes.parse_written(p, e, tree, keep_ctl_text ? &as_written : nullptr) || !is(')')) return 0;
 				if (node_limit > 0 && tree.size() > size_t(node_limit)) return 0;
 				ind.controllers.push_back(Controller{std::string(name), std::move(tree)});
 			}
+			if (as_written) ind.ctl_text.assign(field_at, size_t(p - field_at));
 			break;
+		}
 		case Field::Adf:
 		case Field::Other:
 			return 0;
@@ -224,12 +231,12 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	return size_t(p - b);
 }
 
-Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit) {
+Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit, bool keep_ctl_text) {
 	// Records as the tools write them are read from the characters; any
 	// other (and any error) token by token.
 	if (first.kind == Token::Open) {
 		Individual ind;
-		if (size_t n = read_written(r.rest(), nodes, node_limit, ind)) {
+		if (size_t n = read_written(r.rest(), nodes, node_limit, ind, keep_ctl_text)) {
 			ind.line = first.line, ind.col = first.col;
 			r.skip(n);
 			return ind;
@@ -453,6 +460,11 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 		}
 		out += ')';
 	}
+	if (!ind.ctl_text.empty()) {
+		out += ind.ctl_text;
+		out += ")\n";
+		return;
+	}
 	out += " (ctl";
 	for (const Controller& c : ind.controllers) {
 		out += " (";
@@ -464,12 +476,13 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 	out += "))\n";
 }
 
-std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit) {
-	return parse_population(read_file(path), path == "-" ? "<stdin>" : path, nodes, node_limit);
+std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit,
+                                        bool keep_ctl_text) {
+	return parse_population(read_file(path), path == "-" ? "<stdin>" : path, nodes, node_limit, keep_ctl_text);
 }
 
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
-                                         int node_limit) {
+                                         int node_limit, bool keep_ctl_text, bool share_repeats) {
 	// One record a line, as the tools write them: the lines give the room.
 	size_t lines = 1;
 	for (const char *p = text.data(), *e = p + text.size(); (p = static_cast<const char*>(std::memchr(p, '\n', size_t(e - p))));)
@@ -477,7 +490,33 @@ std::vector<Individual> parse_population(std::string text, const std::string& so
 	Reader r(std::move(text), source);
 	std::vector<Individual> pop;
 	pop.reserve(std::min(lines, r.size() / 24 + 1));  // no record is shorter than "(ind (id a) (ctl (f x)))"
-	for (Token t; (t = r.next_token()).kind != Token::End;) pop.push_back(read_individual(r, t, nodes, node_limit));
+	// Lines already read as whole records, and where in pop they are.
+	std::unordered_map<std::string_view, size_t> lines_read;
+	for (Token t; (t = r.next_token()).kind != Token::End;) {
+		if (!share_repeats || t.kind != Token::Open || t.col != 1) {
+			pop.push_back(read_individual(r, t, nodes, node_limit, keep_ctl_text));
+			continue;
+		}
+		// The line after the record's '(' (views into r's text, kept to the end).
+		std::string_view rest = r.rest();
+		std::string_view line = rest.substr(0, std::min(rest.find('\n'), rest.size()));
+		auto at = lines_read.find(line);
+		if (at != lines_read.end()) {
+			pop.push_back(pop[at->second]);
+			pop.back().line = t.line, pop.back().col = t.col;
+			r.skip(line.size());
+			continue;
+		}
+		Individual ind;
+		if (size_t n = read_written(rest, nodes, node_limit, ind, keep_ctl_text)) {
+			ind.line = t.line, ind.col = t.col;
+			r.skip(n);
+			if (n == line.size()) lines_read.emplace(line, pop.size());
+			pop.push_back(std::move(ind));
+		} else {
+			pop.push_back(read_tokens(r, t, nodes, node_limit));
+		}
+	}
 	if (pop.empty()) throw InputError(source, 0, 0, "no records");
 	return pop;
 }

@@ -30,6 +30,13 @@ struct Individual {
 	// (gp-nodes(7)); empty unless the config asks for ADFs.
 	std::vector<Controller> adfs;
 	std::vector<Sexp> extra;  // fields this toolkit does not know, passed through unchanged
+	// The record's " (ctl ...)" field exactly as it was read, when a reader
+	// was asked to keep it and it is character for character what
+	// write_individual writes for these controllers; write_individual then
+	// copies it instead of writing the trees again.  Empty otherwise.  Only
+	// tools that change no tree keep it (gp-sim, gp-select): whatever
+	// changes a controller clears it.
+	std::string ctl_text;
 	int line = 0, col = 0;    // where the record starts in the stream it was read from
 
 	Controller* controller(const std::string& name);
@@ -42,7 +49,8 @@ struct Individual {
 // Reads one `(ind ...)` record starting at `first`; `node_limit` > 0
 // rejects larger controllers.  A field given twice, a controller given
 // twice and a negative (gen N) are refused at their line:col.
-Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit);
+Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit,
+                           bool keep_ctl_text = false);
 // The same from an already parsed expression.
 Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::string& source, int node_limit);
 // The two ways read_individual reads, for the tests that hold them to each
@@ -52,16 +60,25 @@ Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::strin
 // or returns 0 for anything else — another layout, or a record
 // read_tokens would refuse.  read_tokens reads any record token by token
 // and words every error.
-size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind);
+// With keep_ctl_text, ind.ctl_text is set where the (ctl ...) field is as
+// written.
+size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind,
+                    bool keep_ctl_text = false);
 Individual read_tokens(Reader& r, const Token& first, const NodeSet& nodes, int node_limit);
 // Writes one record on one line, with a trailing newline.
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes);
 
 // Reads every record of a file ("-" for standard input).
-std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit);
+std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit,
+                                        bool keep_ctl_text = false);
 // Reads every record of `text`, errors naming `source`.
+// keep_ctl_text: each record keeps its (ctl ...) text where it is as written
+// (Individual::ctl_text), for tools that change no tree.  share_repeats:
+// a record on a line of its own that repeats an earlier such line character
+// for character (a parent chosen several times) is a copy of the record read
+// there, placed at its own line:col.
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
-                                         int node_limit);
+                                         int node_limit, bool keep_ctl_text = false, bool share_repeats = false);
 
 // "g3.i17" for generation 3, index 17.
 std::string make_id(int gen, long index);

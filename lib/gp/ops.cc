@@ -224,6 +224,7 @@ bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, co
 		for (size_t k = 0; k < a.adfs.size() && k < b.adfs.size(); k++)
 			shared.push_back({&a.adfs[k].tree, &b.adfs[k].tree, set.adf_limit()});
 	if (shared.empty()) return false;
+	a.ctl_text.clear(), b.ctl_text.clear();
 	Pair& pick = shared[rng.below(shared.size())];
 	return crossover(*pick.a, *pick.b, rng, pick.limit);
 }
@@ -231,6 +232,7 @@ bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, co
 bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op) {
 	size_t branches = ind.controllers.size() + (set.adf_count() > 0 ? ind.adfs.size() : 0);
 	if (branches == 0) return false;
+	ind.ctl_text.clear();
 	size_t k = rng.below(branches);
 	Mutation m;
 	if (k < ind.controllers.size()) {

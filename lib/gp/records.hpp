@@ -18,8 +18,10 @@ namespace gp {
 void check_records(const std::vector<Individual>& pop, const Problem& p, const Config& cfg, const std::string& source,
                    bool unique_ids);
 
-// read_population with the config's nodeLimit, then check_records.
-std::vector<Individual> read_records(const std::string& path, const Problem& p, const Config& cfg, bool unique_ids);
+// read_population with the config's nodeLimit, then check_records;
+// keep_ctl_text as for parse_population.
+std::vector<Individual> read_records(const std::string& path, const Problem& p, const Config& cfg, bool unique_ids,
+                                     bool keep_ctl_text = false);
 
 // Writes every record to standard output, one a line, in writes of about
 // a megabyte (a large population is never held twice, once as text).

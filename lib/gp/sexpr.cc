@@ -282,7 +282,27 @@ char* put_number(char* p, double v) {
 		long n = long(v);
 		if (double(n) == v) return std::to_chars(p, p + kMaxNumberText, n).ptr;
 	}
-	return std::to_chars(p, p + kMaxNumberText, v).ptr;
+	// The shortest form costs hundreds of instructions and the same values
+	// come back (a fitness in its record, its Penalty and Stats lines; a
+	// constant in a parent and its children): the forms last made, by the
+	// double's bits.  The text is the same either way.  0 marks an empty
+	// slot (0 was written above).
+	struct Made {
+		uint64_t bits;
+		uint32_t size;
+		char text[28];
+	};
+	static_assert(sizeof(Made::text) >= 25, "room for the longest shortest form of a double");
+	static thread_local Made made[1024];
+	uint64_t bits;
+	std::memcpy(&bits, &v, sizeof bits);
+	Made& m = made[(bits * 0x9E3779B97F4A7C15ull) >> 54];
+	if (m.bits != bits) {
+		m.size = uint32_t(std::to_chars(m.text, m.text + sizeof m.text, v).ptr - m.text);
+		m.bits = bits;
+	}
+	std::memcpy(p, m.text, sizeof m.text);
+	return p + m.size;
 }
 
 void append_number(std::string& out, double v) {

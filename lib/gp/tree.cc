@@ -329,7 +329,7 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 	return t;
 }
 
-bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t) const {
+bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool* as_written) const {
 	// The layout only: any other character, and any input parse() would
 	// refuse, gives false before a message is made, so parse() words every
 	// error as it always has.
@@ -413,6 +413,11 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t) const
 			double v;
 			if (parse_number(text, v)) {
 				if (!std::isfinite(v)) return false;
+				if (as_written && *as_written) {
+					char w[kMaxNumberText];
+					size_t n = size_t(put_number(w, v) - w);
+					*as_written = n == text.size() && std::memcmp(w, text.data(), n) == 0;
+				}
 				push_node(Node{Op::Const, 0, 0, 1, v});
 			} else {
 				const NodeKind* k = lookup(text, "", false);
@@ -717,7 +722,13 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 	}
 	// Blocks of points, so each node's loop is short and vectorises.
 	constexpr size_t B = 32;
-	std::vector<double> stack(t.size() * B), loc(size_t(t.locals) * B);
+	// Kept from call to call and never cleared: every slot is written
+	// before it is read, so a tree costs its evaluation and no fill.
+	static thread_local std::vector<double> stack_buffer, loc_buffer;
+	if (stack_buffer.size() < t.size() * B) stack_buffer.resize(t.size() * B);
+	if (loc_buffer.size() < size_t(t.locals) * B) loc_buffer.resize(size_t(t.locals) * B);
+	std::vector<double>& stack = stack_buffer;
+	std::vector<double>& loc = loc_buffer;
 	for (size_t base = 0; base < n; base += B) {
 		size_t m = std::min(B, n - base);
 		double* sp = stack.data();

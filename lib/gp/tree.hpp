@@ -153,7 +153,9 @@ public:
 	// nothing else), straight from the characters at p: the tree parse()
 	// would read, and p moved past it; false, with t and p left unspecified,
 	// for anything else (another layout, an error), which parse() then reads.
-	bool parse_written(const char*& p, const char* end, Tree& t) const;
+	// With as_written, *as_written is made false when a number of the tree
+	// is not written as write() writes it ("1.50", "1e0").
+	bool parse_written(const char*& p, const char* end, Tree& t, bool* as_written = nullptr) const;
 	Sexp to_sexp(const Tree& t) const;
 	void write(std::string& out, const Tree& t) const;
 

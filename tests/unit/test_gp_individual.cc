@@ -447,3 +447,127 @@ TEST(Records, OtherLayoutsAreReadByTokens) {
 	EXPECT_EQ(read_written("ind (id a) (ctl (f (joint knee.r))))", set, 0, plain), 36u);
 	EXPECT_EQ(plain.controllers[0].tree.nodes[0].index, 3);
 }
+
+// ---------------------------------------------------------------------------
+// The (ctl ...) text kept by tools that change no tree, and records read
+// once for every line that repeats them
+
+namespace {
+
+std::string ctl_field(const std::string& record) {
+	size_t at = record.find(" (ctl ");
+	return record.substr(at, record.size() - 2 - at);  // without the record's ")\n"
+}
+
+}  // namespace
+
+TEST(Records, KeptControllerTextIsWhatTheWriterWrites) {
+	NodeSet set = every_kind();
+	Rng rng(22, 1, "ctl-text", "test");
+	long kept = 0, changed = 0;
+	for (int i = 0; i < 400; i++) {
+		Individual ind = random_individual(set, {"f", "g"}, rng, 40, i % 2);
+		ind.id = make_id(3, i), ind.gen = 3;
+		std::string text = written(ind, set);
+		Individual f;
+		ASSERT_EQ(read_written(std::string_view(text).substr(1), set, 0, f, true), text.size() - 2) << text;
+		ASSERT_EQ(f.ctl_text, ctl_field(text)) << text;
+		ASSERT_EQ(written(f, set), text);
+		Individual plain;
+		ASSERT_EQ(read_written(std::string_view(text).substr(1), set, 0, plain), text.size() - 2);
+		EXPECT_TRUE(plain.ctl_text.empty());
+		// Changed by a character: whatever is kept is what the writer writes.
+		for (int k = 0; k < 20; k++) {
+			std::string t = text;
+			size_t at = t.find(" (ctl ") + 1 + rng.below(t.size() - t.find(" (ctl ") - 3);
+			const char some[] = "() x1.-e05+";
+			switch (rng.below(3)) {
+			case 0: t.erase(at, 1); break;
+			case 1: t.insert(at, 1, some[rng.below(sizeof some - 1)]); break;
+			default: t[at] = some[rng.below(sizeof some - 1)]; break;
+			}
+			Individual g;
+			if (!read_written(std::string_view(t).substr(1), set, 0, g, true)) continue;
+			std::string as_kept = written(g, set);
+			g.ctl_text.clear();
+			ASSERT_EQ(as_kept, written(g, set)) << t;
+			(as_kept == t ? kept : changed)++;
+		}
+	}
+	EXPECT_GT(kept, 100);
+	EXPECT_GT(changed, 10);  // numbers such as "1.50": written again, not copied
+}
+
+TEST(Records, NumbersWrittenAnotherWayAreWrittenAgain) {
+	NodeSet set = standard_with_x();
+	for (const char* tree : {"1.50", "-0", "1e0", "+2", "0.1e1", "007"}) {
+		std::string text = std::string("(ind (id a) (gen 1) (group 0) (ctl (f (+ x ")+ tree + "))))\n";
+		Individual ind;
+		ASSERT_GT(read_written(std::string_view(text).substr(1), set, 0, ind, true), 0u) << text;
+		EXPECT_TRUE(ind.ctl_text.empty()) << text;
+		EXPECT_NE(written(ind, set), text);
+	}
+	std::string text = "(ind (id a) (gen 1) (group 0) (ctl (f (+ x 1.5))))\n";
+	Individual ind;
+	ASSERT_GT(read_written(std::string_view(text).substr(1), set, 0, ind, true), 0u);
+	EXPECT_EQ(ind.ctl_text, " (ctl (f (+ x 1.5)))");
+	EXPECT_EQ(written(ind, set), text);
+}
+
+TEST(Records, ChangingATreeDropsTheKeptText) {
+	NodeSet set = standard_with_x();
+	Rng rng(23, 1, "ctl-text", "ops");
+	std::string text = "(ind (id a) (gen 1) (group 0) (ctl (f (+ (* x x) (- x (/ x x))))))\n";
+	Individual a = parse_population(text, "in.sx", set, 0, true)[0];
+	ASSERT_FALSE(a.ctl_text.empty());
+	Individual b = a, c = a;
+	for (int i = 0; i < 50 && written(b, set) == text; i++) {
+		b = a, c = a;
+		crossover_individuals(b, c, rng, 100, set);
+	}
+	EXPECT_TRUE(b.ctl_text.empty());
+	EXPECT_TRUE(c.ctl_text.empty());
+	Individual m = a;
+	std::string op;
+	ASSERT_TRUE(mutate_individual(m, set, rng, 100, &op));
+	EXPECT_TRUE(m.ctl_text.empty());
+	EXPECT_NE(written(m, set), text);
+}
+
+TEST(Records, RepeatedLinesAreReadOnceAndPlacedAtTheirOwnLines) {
+	NodeSet set = every_kind();
+	Rng rng(24, 1, "repeats", "test");
+	std::vector<std::string> lines;
+	for (int i = 0; i < 30; i++) {
+		Individual ind = random_individual(set, {"f", "g"}, rng, 30, i % 2);
+		ind.id = make_id(2, i), ind.gen = 2, ind.scored = true, ind.fitness = rng.normal(0, 5);
+		ind.terms = {{"error", -ind.fitness}};
+		lines.push_back(written(ind, set));
+	}
+	std::string text;
+	for (int i = 0; i < 200; i++) {
+		std::string l = lines[rng.below(lines.size())];
+		if (i % 17 == 0) l = "  " + l;                              // not at column 1
+		if (i % 23 == 0) l.insert(l.size() - 1, " ; note");          // more on the line
+		if (i % 29 == 0) l.replace(l.find(" (gen"), 1, "\n");         // over two lines
+		text += l;
+	}
+	auto shared = parse_population(text, "in.sx", set, 0, false, true);
+	auto plain = parse_population(text, "in.sx", set, 0);
+	ASSERT_EQ(shared.size(), plain.size());
+	for (size_t i = 0; i < plain.size(); i++) {
+		ASSERT_EQ(held(shared[i], set), held(plain[i], set)) << i;
+		ASSERT_EQ(shared[i].line, plain[i].line) << i;
+		ASSERT_EQ(shared[i].col, plain[i].col) << i;
+	}
+	// A repeated bad line is refused at the first of them, as without sharing.
+	std::string bad = lines[0].substr(0, lines[0].size() - 3) + " 7))\n";
+	for (bool share : {false, true}) {
+		try {
+			parse_population(lines[1] + bad + bad, "in.sx", set, 0, false, share);
+			FAIL() << "accepted";
+		} catch (const InputError& e) {
+			EXPECT_EQ(e.line, 2) << e.where() << ": " << e.what();
+		}
+	}
+}

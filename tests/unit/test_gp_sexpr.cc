@@ -395,3 +395,28 @@ TEST(Numbers, ShortDecimalsReadAsFromCharsReadsThem) {
 	EXPECT_EQ(v, -2.5e-3);
 	EXPECT_FALSE(exact_decimal("9007199254740993", "9007199254740993" + 16, v));  // > 2^53: from_chars's
 }
+
+TEST(Numbers, WrittenAgainTheSameAsTheFirstTime) {
+	// put_number keeps the forms it made: a value written again, after
+	// others that take its place, has the text std::to_chars gives it.
+	Rng rng(777);
+	std::vector<double> values;
+	for (int i = 0; i < 5000; i++) {
+		uint64_t b = rng.next();
+		double v;
+		std::memcpy(&v, &b, sizeof v);
+		if (std::isfinite(v)) values.push_back(v);
+		values.push_back(rng.normal(0, 100));
+	}
+	for (int round = 0; round < 3; round++)
+		for (size_t i = 0; i < values.size(); i++) {
+			double v = values[(i * 7919 + size_t(round) * 13) % values.size()];
+			char got[kMaxNumberText], want[kMaxNumberText];
+			size_t n = size_t(put_number(got, v) - got);
+			long whole = long(v);
+			size_t m = v > -1e5 && v < 1e5 && double(whole) == v ? size_t(std::to_chars(want, want + sizeof want, whole).ptr - want)
+			                                                     : size_t(std::to_chars(want, want + sizeof want, v).ptr - want);
+			if (v == 0) want[0] = '0', m = 1;
+			ASSERT_EQ(std::string(got, n), std::string(want, m)) << v;
+		}
+}
