@@ -235,7 +235,7 @@ static int bench_records() {
 	}
 	// Alternating: read the text, then write what was read; both timed in
 	// the CPU time of this thread, so a loaded machine does not count.
-	double t_read = 0, t_check = 0, t_write = 0, t_tokens = 0;
+	double t_read = 0, t_check = 0, t_write = 0, t_tokens = 0, t_kept_read = 0, t_kept_write = 0;
 	long rounds = 0;
 	size_t sink = 0;
 	int limit = int(cfg.integer("nodeLimit"));
@@ -262,6 +262,17 @@ static int bench_records() {
 			slow.push_back(gp::read_tokens(tokens, t, problem->nodes(), limit));
 		t_tokens += cpu_seconds() - t0;
 		if (slow.size() != back.size()) throw std::runtime_error("records bench: the token reader read another count");
+		// As the tools that change no tree read and write them (gp-sim,
+		// gp-select): each record's (ctl ...) text kept and copied.
+		copy = text;
+		t0 = cpu_seconds();
+		auto kept = gp::parse_population(std::move(copy), "bench", problem->nodes(), limit, true);
+		t1 = cpu_seconds();
+		std::string out_kept;
+		for (const auto& ind : kept) gp::write_individual(out_kept, ind, problem->nodes());
+		t_kept_write += cpu_seconds() - t1;
+		t_kept_read += t1 - t0;
+		if (out_kept != text) throw std::runtime_error("records bench: records written from their kept text differ");
 		sink += out.size();
 		rounds++;
 	} while (t_read + t_check + t_write < 1.0 || rounds < 10);
@@ -271,6 +282,10 @@ static int bench_records() {
 	            pop.size(), 1e3 * mb, 1e3 * r, 1e3 * c, 1e3 * w, 1e3 * (r + c + w), mb / (r + c + w));
 	std::printf("records	the same read token by token (any other layout): %.3f ms, %.2f times the written layout's read\n",
 	            1e3 * t_tokens / rounds, t_tokens / t_read);
+	double kr = t_kept_read / rounds, kw = t_kept_write / rounds;
+	std::printf("records	as gp-sim and gp-select read and write them ((ctl ...) text kept): read %.3f ms, checked %.3f ms, "
+	            "written %.3f ms, together %.3f ms, %.0f MB/s\n",
+	            1e3 * kr, 1e3 * c, 1e3 * kw, 1e3 * (kr + c + kw), mb / (kr + c + kw));
 	return sink ? 0 : 1;
 }
 
