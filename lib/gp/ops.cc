@@ -253,6 +253,7 @@ bool perturb_constants(Individual& ind, Rng& rng, double dev) {
 			for (Node& n : c.tree.nodes)
 				if (n.op == Op::Const) consts.push_back(&n.value);
 	if (consts.empty()) return false;
+	ind.ctl_text.clear();  // the trees change: the text as read is stale
 	// Like a hill climb on constants: a few coordinates at a time.
 	size_t k = 1 + rng.below(std::min<size_t>(4, consts.size()));
 	for (size_t i = 0; i < k; i++) {

@@ -657,6 +657,7 @@ TEST(ConstantMutation, ChangesOnlyOneToFourConstants) {
 	for (uint64_t seed = 0; seed < 300; seed++) {
 		Rng rng(seed);
 		Individual ind = random_individual(set, {"a", "b"}, rng, 25, true);
+		ind.ctl_text = " (ctl stale)";  // as a reader that kept the text would leave it
 		Individual before = ind;
 		size_t consts = 0;
 		for (const Controller& c : ind.controllers)
@@ -668,6 +669,7 @@ TEST(ConstantMutation, ChangesOnlyOneToFourConstants) {
 			continue;
 		}
 		with_consts++;
+		EXPECT_EQ(ind.ctl_text, "");  // written from the trees, not as read
 		int changed = 0;
 		for (size_t c = 0; c < 2; c++) {
 			const Tree &t = ind.controllers[c].tree, &t0 = before.controllers[c].tree;
