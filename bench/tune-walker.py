@@ -12,11 +12,17 @@ higher:
     (steps / maxSteps)^2 * max(rear, 0) * min(1, 0.2 + 0.8 * min(steps_1, steps_2) / 3)
     + 5 if upright for every step
 
-The same template, config, count and seed give the same record (Python's
-random.Random and a deterministic gp-sim).  Prints each improvement to
-stderr and the best record to stdout.
+With --tests the replay is `gp-sim --gait --tests` and a try's score is
+the sum of that score over every test line (a character's pushed tests,
+say); with --seeds A,B,... it is replayed once with each run seed (-s A,
+-s B, ...: the seed draws the pushes' times) and the scores are summed.
 
-usage: bench/tune-walker.py [--gp-sim PATH] TEMPLATE CFG TRIES SEED
+The same template, config, count, seed and options give the same record
+(Python's random.Random and a deterministic gp-sim).  Prints each
+improvement to stderr and the best record to stdout.
+
+usage: bench/tune-walker.py [--gp-sim PATH] [--tests] [--seeds A,B,...]
+                            TEMPLATE CFG TRIES SEED
 """
 import os
 import random
@@ -30,7 +36,8 @@ NUMBER = re.compile(r"@([A-Za-z_][A-Za-z0-9_]*)(?::([-+0-9.eE]+)~([-+0-9.eE]+))?
 def usage(msg=None):
     if msg:
         sys.stderr.write("tune-walker: %s\n" % msg)
-    sys.stderr.write("usage: bench/tune-walker.py [--gp-sim PATH] TEMPLATE CFG TRIES SEED\n")
+    sys.stderr.write("usage: bench/tune-walker.py [--gp-sim PATH] [--tests] [--seeds A,B,...]\n"
+                     "                            TEMPLATE CFG TRIES SEED\n")
     sys.exit(2)
 
 
@@ -41,8 +48,20 @@ def main(argv):
     if args and args[0] in ("-h", "--help"):
         sys.stdout.write(__doc__)
         return 0
-    if len(args) >= 2 and args[0] == "--gp-sim":
-        sim, args = args[1], args[2:]
+    tests, seeds = False, [None]
+    while args and args[0].startswith("--"):
+        if args[0] == "--gp-sim" and len(args) >= 2:
+            sim, args = args[1], args[2:]
+        elif args[0] == "--tests":
+            tests, args = True, args[1:]
+        elif args[0] == "--seeds" and len(args) >= 2:
+            try:
+                seeds = [int(x) for x in args[1].split(",")]
+            except ValueError:
+                usage("--seeds takes whole numbers separated by commas")
+            args = args[2:]
+        else:
+            usage("unknown option %s" % args[0])
     if len(args) != 4:
         usage("expected TEMPLATE CFG TRIES SEED")
     template, cfg, tries, seed = args
@@ -82,19 +101,33 @@ def main(argv):
     def record(v):
         return "".join(p + (repr(v[uses[i]]) if i < len(uses) else "") for i, p in enumerate(parts))
 
-    def score(v):
-        out = subprocess.run([sim, "-c", cfg, "--gait", "-"], input=record(v) + "\n",
-                             capture_output=True, text=True)
-        lines = out.stdout.splitlines()
-        if out.returncode != 0 or len(lines) < 2:
-            sys.stderr.write(out.stderr)
-            raise SystemExit(1)
-        head, line = lines[0].split(), lines[1].split()
-        col = {k: line[i] for i, k in enumerate(head)}
+    def line_score(col):
         steps = int(col["steps"]) / 1000.0
         each = min(int(col["steps_1"]), int(col["steps_2"]))
         f = steps * steps * max(float(col["rear"]), 0) * min(1, 0.2 + 0.8 * each / 3.0)
-        return f + (5 if col["upright"] == "yes" else 0), lines[1]
+        return f + (5 if col["upright"] == "yes" else 0)
+
+    def score(v):
+        total, shown = 0.0, []
+        for s in seeds:
+            cmd = [sim, "-c", cfg, "--gait"] + (["--tests"] if tests else [])
+            cmd += ["-s", str(s)] if s is not None else []
+            out = subprocess.run(cmd + ["-"], input=record(v) + "\n",
+                                 capture_output=True, text=True)
+            lines = out.stdout.splitlines()
+            if out.returncode != 0 or len(lines) < 2:
+                sys.stderr.write(out.stderr)
+                raise SystemExit(1)
+            head = lines[0].split()
+            for line in lines[1:]:
+                col = dict(zip(head, line.split()))
+                total += line_score(col)
+                shown.append(line)
+        if not tests and seeds == [None]:
+            return total, shown[0]
+        ups = sum(1 for line in shown if dict(zip(head, line.split()))["upright"] == "yes")
+        walks = sum(1 for line in shown if dict(zip(head, line.split()))["walks"] == "yes")
+        return total, "%d/%d upright, %d walk" % (ups, len(shown), walks)
 
     rng = random.Random(seed)
     best = start
