@@ -12,7 +12,8 @@ higher:
     (steps / maxSteps)^2 * max(rear, 0) * min(1, 0.2 + 0.8 * min(steps_1, steps_2) / 3)
     + 5 if upright for every step
 
-With --tests the replay is `gp-sim --gait --tests` and a try's score is
+With --walks a line that walks by the census's rule (its walks column) earns 5
+more.  With --tests the replay is `gp-sim --gait --tests` and a try's score is
 the sum of that score over every test line (a character's pushed tests,
 say); with --seeds A,B,... it is replayed once with each run seed (-s A,
 -s B, ...: the seed draws the pushes' times) and the scores are summed.
@@ -21,7 +22,7 @@ The same template, config, count, seed and options give the same record
 (Python's random.Random and a deterministic gp-sim).  Prints each
 improvement to stderr and the best record to stdout.
 
-usage: bench/tune-walker.py [--gp-sim PATH] [--tests] [--seeds A,B,...]
+usage: bench/tune-walker.py [--gp-sim PATH] [--tests] [--seeds A,B,...] [--walks]
                             TEMPLATE CFG TRIES SEED
 """
 import os
@@ -36,7 +37,7 @@ NUMBER = re.compile(r"@([A-Za-z_][A-Za-z0-9_]*)(?::([-+0-9.eE]+)~([-+0-9.eE]+))?
 def usage(msg=None):
     if msg:
         sys.stderr.write("tune-walker: %s\n" % msg)
-    sys.stderr.write("usage: bench/tune-walker.py [--gp-sim PATH] [--tests] [--seeds A,B,...]\n"
+    sys.stderr.write("usage: bench/tune-walker.py [--gp-sim PATH] [--tests] [--seeds A,B,...] [--walks]\n"
                      "                            TEMPLATE CFG TRIES SEED\n")
     sys.exit(2)
 
@@ -48,12 +49,14 @@ def main(argv):
     if args and args[0] in ("-h", "--help"):
         sys.stdout.write(__doc__)
         return 0
-    tests, seeds = False, [None]
+    tests, seeds, walks = False, [None], False
     while args and args[0].startswith("--"):
         if args[0] == "--gp-sim" and len(args) >= 2:
             sim, args = args[1], args[2:]
         elif args[0] == "--tests":
             tests, args = True, args[1:]
+        elif args[0] == "--walks":
+            walks, args = True, args[1:]
         elif args[0] == "--seeds" and len(args) >= 2:
             try:
                 seeds = [int(x) for x in args[1].split(",")]
@@ -105,7 +108,8 @@ def main(argv):
         steps = int(col["steps"]) / 1000.0
         each = min(int(col["steps_1"]), int(col["steps_2"]))
         f = steps * steps * max(float(col["rear"]), 0) * min(1, 0.2 + 0.8 * each / 3.0)
-        return f + (5 if col["upright"] == "yes" else 0)
+        f += 5 if col["upright"] == "yes" else 0
+        return f + (5 if walks and col["walks"] == "yes" else 0)
 
     def score(v):
         total, shown = 0.0, []

@@ -99,4 +99,61 @@ check "the ghosts show the balancer's colour" test "$2" -ge 20
 set -- $(colours "$T/walk.png")
 check "a plain record is drawn in one colour" test "$1" -ge 20 -a "$2" -eq 0
 
+# biped-stride, the walking census's biped, pushed: the balance study
+# (150 for 3 steps standing) and the goal of the thesis's 7.1.1 (walk 10 or
+# more, upright after pushes of 100 from four directions in 3 of 4 tests).
+# lines FILE EXPECTED NAME ARGS...: gp-sim --gait --tests ARGS gives EXPECTED.
+lines() {
+	l_file=$1 l_want=$2 l_name=$3
+	shift 3
+	"$B/gp-sim" --gait --tests "$@" >"$T/$l_file"
+	printf '%s\n' "$l_want" >"$T/$l_file.want"
+	check "$l_name" cmp -s "$T/$l_file" "$T/$l_file.want"
+}
+head='id test fitness steps upright min_height min_up rear drift steps_1 steps_2 lcp walks'
+lines bal-stride.txt "$head
+g15.i98 front 3.9798693807217327 1000 yes 6.475 0.974 -0.417 0.088 0 0 0 no
+g15.i98 back 3.9798693807217327 1000 yes 6.466 0.984 -0.179 0.028 0 0 0 no
+g15.i98 left 3.9798693807217327 1000 yes 6.486 0.981 -0.016 -0.043 0 0 0 no
+g15.i98 right 3.9798693807217327 1000 yes 6.488 0.980 -0.078 0.074 0 0 0 no" \
+	"balancer-stride.sx replays its test lines: upright after all four pushes of 150" \
+	-c "$S/configs/biped-stride-balance.cfg" -s 1 --generations=15 "$S/blends/balancer-stride.sx"
+pcfg=$S/configs/biped-stride-push.cfg
+lines walk-push.txt "$head
+hand.push2 front 6.252551856470661 1000 yes 6.320 0.832 9.151 -0.388 5 4 0 no
+hand.push2 back 6.252551856470661 1000 yes 6.236 0.757 9.679 -1.418 6 5 0 no
+hand.push2 left 6.252551856470661 1000 yes 6.317 0.810 10.150 -1.692 8 7 0 yes
+hand.push2 right 6.252551856470661 283 no 6.128 0.625 0.920 0.686 0 1 0 no" \
+	"walk-balance-stride.sx replays its pushed test lines on biped-stride-push" \
+	-c "$pcfg" "$S/blends/walk-balance-stride.sx"
+"$B/gp-sim" -c "$S/configs/biped-stride.cfg" --gait "$S/blends/walk-balance-stride.sx" >"$T/walk-unpushed.txt"
+check "walk-balance-stride.sx unpushed is a walker by the census" \
+	grep -qx 'hand.push2 10.442324186108472 1000 yes 6.322 0.824 10.195 0.859 8 7 0 yes' "$T/walk-unpushed.txt"
+"$B/gp-sim" -c "$pcfg" --gait --tests "$S/blends/walker-stride-hand.sx" >"$T/hand-push.txt"
+check "walker-stride-hand.sx, tuned unpushed, is upright in none of the pushed tests" \
+	awk 'NR > 1 && $5 == "yes" { u++ } END { exit !(NR == 5 && u == 0) }' "$T/hand-push.txt"
+bcfg=$S/configs/biped-stride-blend.cfg
+"$BL" -c "$bcfg" "$S/blends/walk-balance-stride.sx" "$S/blends/balancer-stride.sx" >"$T/stride-blend.sx"
+check "the shipped stride blend is gp-blend's of the pushed walker and balancer-stride.sx" \
+	cmp -s "$T/stride-blend.sx" "$S/blends/walk-balance-stride-blend.sx"
+lines blend-push.txt "$head
+g0.i0 front 10.264568519091853 1000 yes 6.322 0.873 9.663 0.255 7 6 0 no
+g0.i0 back 10.264568519091853 1000 yes 6.318 0.654 10.599 0.238 7 6 0 yes
+g0.i0 left 10.264568519091853 1000 yes 6.327 0.861 10.279 1.425 8 7 0 yes
+g0.i0 right 10.264568519091853 1000 yes 6.322 0.811 10.860 -0.574 8 7 0 yes" \
+	"walk-balance-stride-blend.sx replays its test lines: upright in 4 and walking in 3 of 4 pushed tests" \
+	-c "$bcfg" "$S/blends/walk-balance-stride-blend.sx"
+check "the blend walks in at least 3 of 4 pushed tests" \
+	awk 'NR > 1 && $5 == "yes" && $8 >= 10 && $13 == "yes" { w++ } END { exit !(w >= 3) }' "$T/blend-push.txt"
+
+# bench/tune-walker.py scores a try over the pushed tests of several seeds.
+tw=bench/tune-walker.py
+fails_with 2 "unknown option --nope" "tune-walker: an unknown option is bad usage" python3 "$tw" --nope a b 1 1
+fails_with 2 "whole numbers separated by commas" "tune-walker: --seeds wants numbers" python3 "$tw" --seeds 1,x a b 1 1
+python3 "$tw" --tests --seeds 1,2 "$S/blends/walk-balance-stride.tmpl" "$pcfg" 0 1 >"$T/tw0.sx" 2>"$T/tw0.err"
+check "tune-walker --tests --seeds sums over 8 test lines" grep -q '^start [0-9.]* [0-9]/8 upright, [0-9] walk$' "$T/tw0.err"
+python3 "$tw" --tests --seeds 1,2 --walks "$S/blends/walk-balance-stride.tmpl" "$pcfg" 0 1 2>"$T/tw1.err" >/dev/null
+check "--walks adds 5 for each walking line" awk -v a="$(cut -d' ' -f2 "$T/tw0.err")" -v b="$(cut -d' ' -f2 "$T/tw1.err")" \
+	-v w="$(sed 's/.*, \([0-9]*\) walk$/\1/' "$T/tw0.err")" 'BEGIN { exit !(w > 0 && b - a > 5 * w - 0.01 && b - a < 5 * w + 0.01) }'
+
 done_testing
