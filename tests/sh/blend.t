@@ -146,6 +146,16 @@ g0.i0 right 10.264568519091853 1000 yes 6.322 0.811 10.860 -0.574 8 7 0 yes" \
 check "the blend walks in at least 3 of 4 pushed tests" \
 	awk 'NR > 1 && $5 == "yes" && $8 >= 10 && $13 == "yes" { w++ } END { exit !(w >= 3) }' "$T/blend-push.txt"
 
+lines evolved-push.txt "$head
+g10.i12 front 12.586011096715763 1000 yes 6.298 0.856 12.477 0.049 8 8 0 yes
+g10.i12 back 12.586011096715763 1000 yes 6.314 0.673 13.528 -0.804 8 8 0 yes
+g10.i12 left 12.586011096715763 1000 yes 6.310 0.849 13.474 1.238 8 8 0 yes
+g10.i12 right 12.586011096715763 1000 yes 6.318 0.851 13.613 1.368 8 8 0 yes" \
+	"walk-balance-stride-evolved.sx replays its test lines: upright and walking after all four pushes" \
+	-c "$bcfg" -s 1 --generations=10 "$S/blends/walk-balance-stride-evolved.sx"
+check "the evolved blend walks 12 or more in every pushed test" \
+	awk 'NR > 1 && $5 == "yes" && $8 >= 12 && $13 == "yes" { w++ } END { exit !(w == 4) }' "$T/evolved-push.txt"
+
 # bench/tune-walker.py scores a try over the pushed tests of several seeds.
 tw=bench/tune-walker.py
 fails_with 2 "unknown option --nope" "tune-walker: an unknown option is bad usage" python3 "$tw" --nope a b 1 1
