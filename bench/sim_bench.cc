@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,13 @@
 using Clock = std::chrono::steady_clock;
 
 static double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// CPU time of this thread: what the scored and bare loops are compared by,
+// so a loaded machine's other work does not count.
+static double cpu_seconds() {
+	timespec t;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+	return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 // The character with its shipped config's node set and world settings.
 static std::unique_ptr<sim::CharacterProblem> load(const std::string& name) {
@@ -41,7 +49,7 @@ static double bare_steps_per_second(const sim::CharacterProblem& p, const std::v
 	sim::World world(p.character(), p.world_settings());
 	const size_t n = p.character().angles.size();
 	long steps = 0;
-	auto t0 = Clock::now();
+	double t0 = cpu_seconds();
 	for (const std::vector<double>& torques : runs) {
 		world.reset();
 		for (size_t at = 0; at + n <= torques.size(); at += n) {
@@ -50,7 +58,7 @@ static double bare_steps_per_second(const sim::CharacterProblem& p, const std::v
 			steps++;
 		}
 	}
-	return double(steps) / seconds_since(t0);
+	return double(steps) / (cpu_seconds() - t0);
 }
 
 int main(int argc, char** argv) {
@@ -79,9 +87,9 @@ int main(int argc, char** argv) {
 	const int rounds = 5;
 	std::vector<double> scored(rounds), bare(rounds), ratio(rounds);
 	for (int k = 0; k < rounds; k++) {
-		auto t0 = Clock::now();
+		double t0 = cpu_seconds();
 		for (const gp::Individual& ind : inds) e.evaluate(ind, ctx);
-		scored[k] = double(steps) / seconds_since(t0);
+		scored[k] = double(steps) / (cpu_seconds() - t0);
 		bare[k] = bare_steps_per_second(*p, runs);
 		ratio[k] = scored[k] / bare[k];
 	}
@@ -92,7 +100,7 @@ int main(int argc, char** argv) {
 	std::printf("sim.steps_per_second.scored %.0f\n", median(scored));
 	std::printf("sim.steps_per_second.bare %.0f\n", median(bare));
 	std::printf("sim.nodes_per_individual %.0f\n", double(nodes) / double(inds.size()));
-	std::printf("sim.scored_over_bare %.3f (median of %d rounds, %.3f to %.3f; aim >= 0.95)\n", median(ratio), rounds,
+	std::printf("sim.scored_over_bare %.3f (CPU time, median of %d rounds, %.3f to %.3f; aim >= 0.95)\n", median(ratio), rounds,
 	            *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
 
 	// A random generation 0: how far its individuals get before early exit.

@@ -412,14 +412,15 @@ inline char* put_integer(char* p, long v) { return std::to_chars(p, p + 24, v).p
 }  // namespace
 
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes) {
-	// The fields before the trees go straight into out, in room reserved
-	// for the longest they can be; the trees append themselves.
+	// The fields before the trees gather in a buffer kept from record to
+	// record, room for the longest they can be, and join out in one append
+	// (no fill of room they do not use); the trees append themselves.
 	size_t room = 160 + ind.id.size() + ind.op.size() + kMaxNumberText;
 	for (const std::string& parent : ind.parents) room += parent.size() + 1;
 	for (const auto& t : ind.terms) room += t.first.size() + kMaxNumberText + 4;
-	size_t at = out.size();
-	out.resize(at + room);
-	char* const b = &out[at];
+	static thread_local std::vector<char> head(1024);
+	if (head.size() < room) head.resize(room);
+	char* const b = head.data();
 	char* p = b;
 	p = put(p, "(ind (id ");
 	p = put(p, ind.id);
@@ -449,7 +450,7 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 		if (ind.steps >= 0) p = put(p, " (steps "), p = put_integer(p, ind.steps), *p++ = ')';
 		if (ind.failed) p = put(p, " (failed 1)");
 	}
-	out.resize(at + size_t(p - b));
+	out.append(b, size_t(p - b));
 	for (const Sexp& e : ind.extra) out += ' ', write(out, e);
 	if (!ind.adfs.empty() && nodes.adf_count() > 0) {
 		out += " (adf";
