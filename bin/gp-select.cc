@@ -144,7 +144,7 @@ static int keep(const gp::Cli& cli) {
 		                         std::to_string(book.done()));
 	double scoring = book.now(), scored = scoring;
 	if (cli.has("--times")) set_times(book, cli.get("--times"), g, &scoring, &scored);
-	auto pop = gp::read_records(input, *problem, cli.cfg, true);
+	auto pop = gp::read_records(input, *problem, cli.cfg, true, true);
 	gp::check_scored(pop, problem->term_names(), input == "-" ? "<stdin>" : input);
 	if (gp::crowding_generation(cli.cfg, g)) pop = gp::crowd_replace(book.population(), pop, g);
 	book.keep(g, std::move(pop), scoring, scored);
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
-		auto pop = gp::read_records(input, *problem, cli.cfg, true);
+		auto pop = gp::read_records(input, *problem, cli.cfg, true, true);
 		auto terms = problem->term_names();
 		gp::check_scored(pop, terms, input == "-" ? "<stdin>" : input);
 		int gen = cli.generation ? cli.generation : pop[0].gen;

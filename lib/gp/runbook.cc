@@ -149,7 +149,7 @@ RunBook::RunBook(std::string run, const Config& cfg, const Problem& p, int last,
 	t_run_ = t_start_ = steady_seconds();
 	off_t size = 0;
 	if (file_exists(path("population"), &size) && size > 0) {
-		pop_ = read_records(path("population"), p_, cfg_, true);
+		pop_ = read_records(path("population"), p_, cfg_, true, true);
 		if (pop_.empty()) throw std::runtime_error(path("population") + ": no record");
 		check_scored(pop_, terms_, path("population"));
 		done_ = pop_[0].gen;
