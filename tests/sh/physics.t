@@ -181,9 +181,9 @@ replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.
 # biped-stride-drift's drift term (cost only past 2 to the side) ranks the
 # hand-tuned walker, drifting 3.3, above the evolved stepper (4.05).
 replays stride-drift.txt 'hand.stride 8.438353355762228 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx on biped-stride-drift scores above walker-stride.sx" \
-	-c "$S/configs/biped-stride-const.cfg" --gait "$S/blends/walker-stride-hand.sx"
+	-c "$S/configs/biped-stride-drift.cfg" --gait "$S/blends/walker-stride-hand.sx"
 replays stride-drift-stepper.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "and walker-stride.sx scores as on biped-stride (it drifts 0.3)" \
-	-c "$S/configs/biped-stride-const.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
+	-c "$S/configs/biped-stride-drift.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
 # (gait-steps foot.l foot.r) as the whole goal scores the steps the census
 # counts for the same replay.
 sed 's/(goal distance .*/(goal distance (gait-steps foot.l foot.r))/' "$S/characters/biped-stride.sx" >"$T/steps.sx"
