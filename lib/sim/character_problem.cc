@@ -206,8 +206,9 @@ gp::Score CharacterEvaluator::evaluate(const gp::Individual& ind, const gp::Eval
 	return run(ind, ctx, nullptr, nullptr);
 }
 
-// Reads the sensors the individual's trees use (reading a joint angle costs
-// ODE some trigonometry, so unused ones are skipped).
+// Reads the sensors the individual's trees use and the angles its servos
+// and motors drive (reading a joint angle costs ODE some trigonometry, so
+// unused ones are skipped, and none is read twice a step).
 void CharacterEvaluator::sense(long step) {
 	double* in = inputs_.data();
 	const char* used = used_.data();
@@ -328,10 +329,10 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 		const AngleSpec& spec = spec_.angles[a];
 		// A servo's output is its target angle: PD control toward it.
 		if (spec.servo) {
-			t[a] = spec.kp * (t[a] - world_.angle(int(a))) - spec.kd * world_.angle_rate(int(a));
+			t[a] = spec.kp * (t[a] - inputs_[a]) - spec.kd * world_.angle_rate(int(a));
 		} else if (spec.motor) {
 			// A motor's output is the speed toward its target; ODE holds it to the torque.
-			t[a] = (t[a] - world_.angle(int(a))) / spec.motor_time;
+			t[a] = (t[a] - inputs_[a]) / spec.motor_time;
 			continue;
 		}
 		double limit = spec.torque;
@@ -448,6 +449,9 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		for (const gp::Program& p : *set)
 			for (const gp::Node& n : p.tree.nodes)
 				if (n.op == gp::Op::Input && n.index < used_.size()) used_[n.index] = 1;
+	// A servo or motor needs its angle every step: read once, in sense().
+	for (size_t a = 0; a < spec_.angles.size(); a++)
+		if (spec_.angles[a].servo || spec_.angles[a].motor) used_[a] = 1;
 	std::unique_lock<std::mutex> turn(quick_step_turn, std::defer_lock);
 	if (problem_.world_settings().quick) turn.lock();
 
