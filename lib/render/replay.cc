@@ -123,7 +123,9 @@ Replay replay(const gp::Cli& cli, const Source& src, size_t count, bool force) {
 		gp::EvalContext ctx;
 		ctx.seed = r.seed;
 		ctx.generations = int(cfg.integer("generations"));
-		ctx.generation = cli.generation > 0 ? cli.generation : src.generation > 0 ? src.generation : std::max(1, ind.gen);
+		// As gp-sim scores a record: in its own generation (0 for one written by
+		// hand or by gp-blend) unless -g names another.
+		ctx.generation = cli.generation > 0 ? cli.generation : src.generation > 0 ? src.generation : ind.gen;
 		if (cli.show_progress()) std::fprintf(stderr, "ghost-render: replaying %s\n", ind.id.c_str());
 		sim::Trace trace;
 		gp::Score score = tracer->trace(ind, ctx, &trace);

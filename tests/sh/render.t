@@ -140,4 +140,10 @@ check "gp-plot -o takes a visualisation address" test -s "$R/job/seq/visualisati
 check "gp-plot --help" sh -c "'$P' --help | grep -q '^usage: gp-plot'"
 check "gp-plot runs under dash" dash "$P" --size 200x100 -o "$T/dash.png" job:seq:evolution:creature.batch-002
 
+# A record of generation 0 (written by hand or by gp-blend) replays as
+# gp-sim scored it, in its own generation: the same phi and pushes.
+"$B/gp-sim" -c biped-stride-blend --maxSteps=300 share/blends/walk-balance-stride-blend.sx >"$T/gen0.sx" 2>/dev/null
+"$G" -c biped-stride-blend --maxSteps=300 --size 160x120 -o "$T/gen0.png" "$T/gen0.sx" 2>"$T/gen0.err"
+check "a generation-0 record replays with its scored fitness" sh -c "test -s '$T/gen0.png' && test ! -s '$T/gen0.err'"
+
 done_testing
