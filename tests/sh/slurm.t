@@ -111,7 +111,10 @@ gen_of() { sed -n '1s/.*(gen \([0-9][0-9]*\)).*/\1/p' "$1/syntax/text/population
 past_gen() { g=$(gen_of "$1"); [ -n "$g" ] && [ "$g" -ge "$2" ]; }
 
 addr=lab:dev:evolution:quartic
-small="--population=200 --generations=20"
+# Enough generations that a task is still running when the test cancels or
+# requeues it (a served quartic generation of 200 takes milliseconds).
+gens=300
+small="--population=200 --generations=$gens"
 base=$GP_DATA_ROOT/lab/dev/evolution/quartic
 sb=$base/batch-001 lb=$base/batch-002
 
@@ -133,7 +136,7 @@ check "task 1 can be requeued mid-run (at generation $requeued_at)" test $? -eq 
 # Slurm holds a requeued job back for two minutes; the test does not wait.
 pending() { [ "$(squeue -h -j "$1" -o %t)" = PD ]; }
 wait_for 10 pending "${job}_1" && scontrol update JobId="${job}_1" StartTime=now
-wait_for 30 queue_empty
+wait_for 120 queue_empty
 check "the array and its finishing job end" queue_empty
 check "the cancelled run did not finish" test ! -e "$sb/run-002/syntax/text/final.sx"
 head -n "${requeued_at:-0}" "$sb/run-001/raw/text/log.txt" | cmp -s - "$T/log.requeued"
@@ -150,7 +153,7 @@ check "resubmitted with --wait, gp-batch exits 0 once the batch is done" test $?
 check "the resubmission is of run 2 alone" grep -q "^array [0-9]* runs 2 " "$sb/data/raw/text/slurm-jobs.txt"
 head -n "$cancelled_at" "$sb/run-002/raw/text/log.txt" | cmp -s - "$T/log.cancelled"
 check "run 2 resumed after generation $cancelled_at: its log keeps the lines (and timings) from before" test $? -eq 0
-check "and goes on to generation 20" grep -q '^generation 20 of 20' "$sb/run-002/raw/text/log.txt"
+check "and goes on to generation $gens" grep -q "^generation $gens of $gens" "$sb/run-002/raw/text/log.txt"
 check "no error log is left on a finished run" test ! -e "$sb/run-002/raw/text/errors.txt" -a ! -e "$sb/run-002.err"
 fails_with 0 "no run to submit" "a finished batch has nothing to submit" "$B/gp-batch" --slurm "$addr.batch-001"
 
