@@ -91,6 +91,8 @@ cp "$T/fake.sx" "$T/q-served/syntax/text/best.sx"
 "$B/gp-select" -c "$T/q-served/raw/text/config.cfg" --recover "$T/q-served" 2>"$T/recover.err"
 check "gp-select --recover: best.sx from the generation files" cmp -s "$T/q/syntax/text/best.sx" "$T/q-served/syntax/text/best.sx"
 "$B/gp-select" -c "$T/q-served/raw/text/config.cfg" -g 3 --keep "$T/q-served" "$T/q-served/syntax/text/population.sx" 2>"$T/keep.err"
+fails_with 2 "^gp-select: --times needs RUN,FIRST,BEGAN,SCORING,SCORED: five numbers" "gp-select --times refuses what is not five numbers" \
+	"$B/gp-select" -c "$T/q-served/raw/text/config.cfg" -g 9 --keep "$T/q-served" --times 1,2,3 "$T/q-served/syntax/text/population.sx"
 check "gp-select --keep refuses a generation that does not follow the checkpoint" grep -q "^gp-select: generation 3 does not follow the checkpoint's, 8" "$T/keep.err"
 
 done_testing
