@@ -61,8 +61,12 @@ const KeyInfo keys[] = {
     // Constant mutation: the part of the children that only perturb constants.
     fraction("constMutationFraction", "0"),
     number("constMutationDeviation", "0.1", 0, 1e300),
+    // Climbing: the part of the children that are the elite with constants moved.
+    fraction("climbFraction", "0"),
     fraction("initMutationFraction", "0.2"),
     fraction("initRecombinationFraction", "0.6"),
+    // The part of generation 1's random controllers rooted at (iflz CLOCK ...).
+    fraction("initClockFraction", "0"),
     integer("perGenerationOutput", "9", 0),
     integer("finalGenerationOutput", "20", 0),
     number("heightLimit", "10", -INFINITY, INFINITY, false, true),
@@ -268,6 +272,9 @@ void Config::check() const {
 			                   str("mutationFraction") + " and constMutationFraction " + str("constMutationFraction") +
 			                   " sum to " + format_number(sum) + ", more than 1 (every child is made one way)");
 	}
+	if (number("climbFraction") > 0 && integer("elitism") < 1)
+		throw error_at("climbFraction", "climbFraction " + str("climbFraction") +
+		                                    " needs elitism of at least 1 (climbing starts from the elite)");
 }
 
 void Config::load(const std::string& path) {

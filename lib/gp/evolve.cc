@@ -37,13 +37,18 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 	// The first `elite` parents are the group's best (see tournament_select):
 	// their children are plain copies, the rest are bred as usual.
 	long elite = std::min(n, std::max(0L, cfg.integer("elitism")));
+	// Climbing: after the elite, children that are the elite again with a
+	// few constants moved (a hill climb on the best's constants, one elite
+	// after another); none unless climbFraction is set, so older configs
+	// breed as before.  The other fractions share out the rest.
+	long n_climb = elite > 0 ? std::min(n - elite, long(std::llround(double(n - elite) * cfg.number("climbFraction")))) : 0;
+	double const_dev = cfg.number("constMutationDeviation");
+	long bred = n - elite - n_climb;
 	long n_cross, n_mut;
-	split_counts(n - elite, cfg.number("recombinationFraction"), cfg.number("mutationFraction"), &n_cross, &n_mut);
+	split_counts(bred, cfg.number("recombinationFraction"), cfg.number("mutationFraction"), &n_cross, &n_mut);
 	// After the mutants, the children whose constants alone change (none
 	// unless constMutationFraction is set, so older configs breed as before).
-	double const_dev = cfg.number("constMutationDeviation");
-	long n_const = std::min(n - elite - n_cross - n_mut,
-	                        long(std::llround(double(n - elite) * cfg.number("constMutationFraction"))));
+	long n_const = std::min(bred - n_cross - n_mut, long(std::llround(double(bred) * cfg.number("constMutationFraction"))));
 	for (long k = 0; k < elite; k++) {
 		Individual child = *parents[k];
 		child.id = make_id(gen, first_index + k);
@@ -55,8 +60,21 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 		child.op = "elite";
 		out.push_back(std::move(child));
 	}
-	first_index += elite;
-	for (long i = 0; i < n - elite; i++) {
+	for (long k = 0; k < n_climb; k++) {
+		Individual child = *parents[k % elite];
+		child.id = make_id(gen, first_index + elite + k);
+		child.gen = gen;
+		child.parents = {parents[k % elite]->id};
+		child.scored = false;
+		child.terms.clear();
+		child.extra.clear();
+		Rng rng(seed, gen, child.id, "climb");
+		child.op = perturb_constants(child, rng, const_dev) ? "climb" : "copy";
+		out.push_back(std::move(child));
+	}
+	first_index += elite + n_climb;
+	elite += n_climb;  // the climbers take the places of as many winners
+	for (long i = 0; i < bred; i++) {
 		Individual child = *parents[elite + i];
 		child.id = make_id(gen, first_index + i);
 		child.gen = gen;
@@ -123,6 +141,8 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 		split_counts(n, cfg.number("initRecombinationFraction"), cfg.number("initMutationFraction"), &n_cross, &n_mut);
 	long n_random = n - n_cross - n_mut;
 	long half = (n_random + 1) / 2;  // grown ones; the others are full
+	// The part of the random controllers rooted at a clock switch.
+	double clocked = cfg.number("initClockFraction");
 
 	std::vector<Individual> pop;
 	pop.reserve(n);
@@ -151,7 +171,7 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 			bool full = r % 2 == 1;
 			long slot = r / 2, slots = full ? n_random - half : half;
 			int l = slots > 1 ? int(3 + std::llround(double(limit - 3) * slot / double(slots - 1))) : limit;
-			ind = random_individual(p.nodes(), names, rng, l, full);
+			ind = random_individual(p.nodes(), names, rng, l, full, clocked);
 		}
 		ind.id = id;
 		ind.gen = 1;

@@ -265,12 +265,50 @@ bool perturb_constants(Individual& ind, Rng& rng, double dev) {
 	return true;
 }
 
+Tree clocked_tree(const NodeSet& set, Rng& rng, int limit, bool full) {
+	const NodeKind *iflz = nullptr, *osc = nullptr, *constant = nullptr;
+	std::vector<const NodeKind*> cycles;
+	for (const NodeKind& k : set.kinds()) {
+		if (!k.enabled) continue;
+		if (k.op == Op::Iflz) iflz = &k;
+		if (k.op == Op::Osc && !osc) osc = &k;
+		if (k.op == Op::Const && !constant) constant = &k;
+		if (k.op == Op::Input && k.symbol == "cycle") cycles.push_back(&k);
+	}
+	// The clock: one of the gait clock's terminals, else an oscillator of
+	// constant period and phase.
+	std::vector<Node> clock;
+	if (!cycles.empty()) {
+		clock.push_back(set.make(*cycles[rng.below(cycles.size())], rng));
+	} else if (osc && constant) {
+		clock.push_back(set.make(*osc, rng));
+		clock.push_back(set.make(*constant, rng));
+		clock.push_back(set.make(*constant, rng));
+	}
+	int branch = (limit - 1 - int(clock.size())) / 2;
+	if (!iflz || clock.empty() || branch < 1) return full ? full_tree(set, rng, limit) : grow_tree(set, rng, limit);
+	Tree t;
+	t.nodes.push_back(set.make(*iflz, rng));
+	t.nodes.insert(t.nodes.end(), clock.begin(), clock.end());
+	for (int k = 0; k < 2; k++) {
+		Tree b = full ? full_tree(set, rng, branch) : grow_tree(set, rng, branch);
+		t.nodes.insert(t.nodes.end(), b.nodes.begin(), b.nodes.end());
+	}
+	fix_sizes(t);
+	return t;
+}
+
 Individual random_individual(const NodeSet& set, const std::vector<std::string>& controllers, Rng& rng, int limit,
-                             bool full) {
+                             bool full, double clocked) {
 	Individual ind;
 	ind.op = full ? "init-full" : "init-grow";
-	for (const std::string& name : controllers)
-		ind.controllers.push_back(Controller{name, full ? full_tree(set, rng, limit) : grow_tree(set, rng, limit)});
+	for (const std::string& name : controllers) {
+		// Drawn only when asked for, so other configs draw as before.
+		if (clocked > 0 && rng.chance(clocked))
+			ind.controllers.push_back(Controller{name, clocked_tree(set, rng, limit, full)});
+		else
+			ind.controllers.push_back(Controller{name, full ? full_tree(set, rng, limit) : grow_tree(set, rng, limit)});
+	}
 	// The ADF bodies after the controllers, each within adfNodeLimit, the
 	// same way (a config without ADFs draws exactly as before).
 	for (int k = 0; k < set.adf_count(); k++) {

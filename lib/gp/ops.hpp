@@ -39,9 +39,18 @@ bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit,
 // False when the individual has no constant.
 bool perturb_constants(Individual& ind, Rng& rng, double dev);
 
+// A tree that switches on a clock: (iflz CLOCK A B), CLOCK one of the gait
+// clock's terminals ((cycle sin) ...) where the set has them, else
+// (osc C1 C2) with two constants; A and B grown (or full) to half of what
+// is left of `limit` each.  Without Iflz or a clock, or when the limit
+// leaves no room, a plain grown (or full) tree.
+Tree clocked_tree(const NodeSet& set, Rng& rng, int limit, bool full);
+
 // A random individual with every named controller grown (or full) to
-// `limit`, and the set's ADF bodies to its adfNodeLimit.
+// `limit`, and the set's ADF bodies to its adfNodeLimit.  Each controller
+// is a clocked_tree with probability `clocked` (none when 0, and then no
+// draw is made for it).
 Individual random_individual(const NodeSet& set, const std::vector<std::string>& controllers, Rng& rng, int limit,
-                             bool full);
+                             bool full, double clocked = 0);
 
 }  // namespace gp

@@ -230,6 +230,8 @@ TEST(ConfigErrors, NearestKeys) {
 	EXPECT_EQ(Config::nearest_key("mutationFractoin"), "mutationFraction");
 	EXPECT_EQ(Config::nearest_key("constMutationFractoin"), "constMutationFraction");
 	EXPECT_EQ(Config::nearest_key("constMutationDeviaton"), "constMutationDeviation");
+	EXPECT_EQ(Config::nearest_key("climbFractoin"), "climbFraction");
+	EXPECT_EQ(Config::nearest_key("initClockFrac"), "initClockFraction");
 	EXPECT_EQ(Config::nearest_key("initMutationFrac"), "initMutationFraction");
 	EXPECT_EQ(Config::nearest_key("worldcfm"), "worldCFM");
 	EXPECT_EQ(Config::nearest_key("sin"), "Sin");
@@ -417,6 +419,19 @@ TEST(ConfigCheck, ConstantMutantsCountInTheSum) {
 	EXPECT_EQ(run({"-c", path, "--constMutationFraction=0.1"}, &cli, &err), 0) << err;
 	EXPECT_EQ(run({"-c", path, "--constMutationDeviation=-1"}, &cli, &err), 1);
 	EXPECT_TRUE(contains(err, "constMutationDeviation")) << err;
+}
+
+TEST(ConfigCheck, ClimbingNeedsTheElite) {
+	std::string path = write_temp("climb.cfg", "population 10\nclimbFraction 0.2\n");
+	Cli cli;
+	std::string err;
+	EXPECT_EQ(run({"-c", path}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "gp-test: " + path + ":2:1: climbFraction 0.2 needs elitism of at least 1")) << err;
+	EXPECT_EQ(run({"-c", path, "--elitism=1"}, &cli, &err), 0) << err;
+	EXPECT_EQ(run({"-c", path, "--climbFraction=1.5", "--elitism=1"}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "climbFraction")) << err;
+	EXPECT_EQ(run({"-c", path, "--initClockFraction=-0.1"}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "initClockFraction")) << err;
 }
 
 TEST(ConfigCheck, ADeviceIsNotAConfig) {

@@ -583,3 +583,84 @@ TEST(Crowding, MissingParentIsAnError) {
 	std::vector<gp::Individual> children = {scored("c1", 3, {1}, {"A", "Z"}), scored("c2", 4, {1}, {"Z", "A"})};
 	EXPECT_THROW(gp::crowd_replace(parents, children, 2), std::runtime_error);
 }
+
+TEST(Climb, TheEliteAgainWithConstantsMovedAfterTheCopies) {
+	TestProblem p;
+	auto pop = scored_population(p, 4, 40, 2);
+	Config cfg = overrides({"population=40", "elitism=2", "climbFraction=0.25", "constMutationDeviation=0.05",
+	                        "recombinationFraction=0.6", "seed=5"});
+	auto parents = tournament_select(pop, cfg, 5);
+	auto kids = breed(parents, p, cfg, 5);
+	ASSERT_EQ(kids.size(), 40u);
+	// Each group of 20: 2 copies, then round(18 * 0.25) = 5 climbers, the
+	// two elite in turn, then the other 13 bred: 6 by crossover, 1 mutant.
+	int climbed = 0;
+	for (int group = 0; group < 2; group++) {
+		std::vector<const Individual*> g, elite;
+		for (const Individual& k : kids)
+			if (k.group == group) g.push_back(&k);
+		for (const Individual& ind : parents)
+			if (ind.group == group && elite.size() < 2) elite.push_back(&ind);
+		ASSERT_EQ(g.size(), 20u);
+		for (size_t i = 0; i < 2; i++) EXPECT_EQ(g[i]->op, "elite") << i;
+		for (size_t i = 2; i < 7; i++) {
+			const Individual& from = *elite[(i - 2) % 2];
+			EXPECT_TRUE(g[i]->op == "climb" || g[i]->op == "copy") << i << " " << g[i]->op;
+			ASSERT_EQ(g[i]->parents, std::vector<std::string>{from.id}) << i;
+			const Tree &t = g[i]->controllers[0].tree, &t0 = from.controllers[0].tree;
+			ASSERT_EQ(t.size(), t0.size());
+			bool differs = false;
+			for (size_t j = 0; j < t.size(); j++) {
+				EXPECT_EQ(t.nodes[j].op, t0.nodes[j].op);
+				if (t.nodes[j].op == Op::Const) differs |= t.nodes[j].value != t0.nodes[j].value;
+			}
+			EXPECT_EQ(differs, g[i]->op == "climb") << i;
+			climbed += g[i]->op == "climb";
+		}
+		for (size_t i = 7; i < 13; i++) EXPECT_TRUE(g[i]->op == "crossover" || g[i]->op == "copy") << i << " " << g[i]->op;
+		EXPECT_TRUE(is_mutation(g[13]->op) || g[13]->op == "copy") << g[13]->op;
+		for (size_t i = 14; i < 20; i++) EXPECT_EQ(g[i]->op, "copy") << i;
+	}
+	EXPECT_GE(climbed, 1);
+	// Ids run on in order across the group.
+	for (size_t i = 0; i < kids.size(); i++) EXPECT_EQ(kids[i].id, make_id(5, long(i)));
+	// Deterministic; and off (the default) the bytes are elitism's alone.
+	EXPECT_EQ(records_text(breed(parents, p, cfg, 5), p.set), records_text(kids, p.set));
+	Config off = overrides({"population=40", "elitism=2", "recombinationFraction=0.6", "seed=5"});
+	Config zero = overrides({"population=40", "elitism=2", "climbFraction=0", "recombinationFraction=0.6", "seed=5"});
+	auto plain = breed(parents, p, off, 5);
+	EXPECT_EQ(records_text(breed(parents, p, zero, 5), p.set), records_text(plain, p.set));
+	EXPECT_EQ(std::count_if(plain.begin(), plain.end(), [](const Individual& k) { return k.op == "climb"; }), 0);
+}
+
+TEST(Init, ClockFractionRootsControllersAtAClockSwitch) {
+	TestProblem p({"a", "b"});
+	p.set.add_oscillator("Osc", "osc", 1);
+	p.set.enable("Osc", true);
+	Config cfg = overrides({"population=60", "nodeLimit=30", "seed=3", "initClockFraction=0.5"});
+	auto pop = init_population(p, cfg, nullptr);
+	int clocked = 0, total = 0;
+	for (const Individual& ind : pop)
+		for (const Controller& c : ind.controllers) {
+			total++;
+			ASSERT_LE(c.tree.size(), 30u);
+			const auto& n = c.tree.nodes;
+			if (n.size() >= 6 && n[0].op == Op::Iflz && n[1].op == Op::Osc && n[2].op == Op::Const &&
+			    n[3].op == Op::Const)
+				clocked++;
+		}
+	// About half (and the smallest limits leave no room for one).
+	EXPECT_GT(clocked, total / 4);
+	EXPECT_LT(clocked, total * 3 / 4);
+	EXPECT_EQ(records_text(init_population(p, cfg, nullptr), p.set), records_text(pop, p.set));
+	// At 0 (the default) generation 1 is what it was without the key.
+	Config zero = overrides({"population=60", "nodeLimit=30", "seed=3", "initClockFraction=0"});
+	Config none = overrides({"population=60", "nodeLimit=30", "seed=3"});
+	EXPECT_EQ(records_text(init_population(p, zero, nullptr), p.set),
+	          records_text(init_population(p, none, nullptr), p.set));
+	Config all = overrides({"population=60", "nodeLimit=30", "seed=3", "initClockFraction=1"});
+	int rooted = 0;
+	for (const Individual& ind : init_population(p, all, nullptr))
+		for (const Controller& c : ind.controllers) rooted += c.tree.nodes[0].op == Op::Iflz;
+	EXPECT_GT(rooted, total * 3 / 4);
+}
