@@ -56,6 +56,8 @@ const KeyInfo keys[] = {
     {"evolutionType", Type::Choice, "singleGroup", "singleGroup multiGroup"},
     integer("groupGenerations", "10", 1),
     integer("numGroups", "1", 1, 1e6),
+    // With multiGroup: the best of each group that replace the next group's worst, instead of a merge.
+    integer("migrants", "0", 0, 1e8),
     fraction("mutationFraction", "0.1"),
     fraction("recombinationFraction", "0.8"),
     // Constant mutation: the part of the children that only perturb constants.

@@ -248,6 +248,31 @@ bool regroups(const Config& cfg, int gen) {
 std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen) {
 	long groups = cfg.str("evolutionType") == "multiGroup" ? std::max(1L, cfg.integer("numGroups")) : 1;
 	if (!regroups(cfg, gen)) return scored;
+	long migrants = cfg.integer("migrants");
+	if (migrants > 0) {
+		// Migration on a ring instead of a merge: the best `migrants` of
+		// each group, copied, take the places of the worst of the next
+		// group, all at once (a group's emigrants are its best before any
+		// arrive), and the groups stay apart.
+		std::map<int, std::vector<size_t>> members;
+		for (size_t i = 0; i < scored.size(); i++) members[scored[i].group].push_back(i);
+		for (auto& [group, m] : members)
+			std::sort(m.begin(), m.end(), [&](size_t a, size_t b) { return fitter(scored[a], scored[b]); });
+		std::vector<Individual> out = scored;
+		for (auto it = members.begin(); it != members.end(); ++it) {
+			auto next = std::next(it) == members.end() ? members.begin() : std::next(it);
+			if (next == it) break;
+			const std::vector<size_t>& from = it->second;
+			const std::vector<size_t>& to = next->second;
+			size_t n = std::min({size_t(migrants), from.size(), to.size()});
+			for (size_t k = 0; k < n; k++) {
+				size_t worst = to[to.size() - 1 - k];
+				out[worst] = scored[from[k]];
+				out[worst].group = next->first;
+			}
+		}
+		return out;
+	}
 	std::vector<Individual> out = ranked(scored);
 	for (size_t r = 0; r < out.size(); r++) out[r].group = int(r % groups);
 	return out;

@@ -27,7 +27,10 @@ std::vector<Individual> breed(const std::vector<Individual>& parents, const Prob
 // Island groups: every groupGenerations generations the groups are merged,
 // and the ranked population is dealt out again so each group gets its share
 // of the best.  Returns the population with its new groups (unchanged when
-// this is not a merging generation or there is one group).
+// this is not a merging generation or there is one group).  With
+// migrants N above 0 the groups are not merged: the N best of each group,
+// copied, replace the N worst of the next group (the last group's go to
+// the first).
 std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen);
 // Whether generation gen is one that merges and deals out the groups again.
 bool regroups(const Config& cfg, int gen);

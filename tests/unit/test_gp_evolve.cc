@@ -664,3 +664,36 @@ TEST(Init, ClockFractionRootsControllersAtAClockSwitch) {
 		for (const Controller& c : ind.controllers) rooted += c.tree.nodes[0].op == Op::Iflz;
 	EXPECT_GT(rooted, total * 3 / 4);
 }
+
+TEST(Islands, MigrantsMoveTheBestAlongARingInsteadOfMerging) {
+	auto cfg = quartic_config({"population=40", "evolutionType=multiGroup", "numGroups=4", "groupGenerations=5",
+	                           "migrants=2"});
+	auto p = gp::load_problem(cfg);
+	auto pop = scored_quartic(cfg, *p);
+	// Not a regrouping generation: unchanged.
+	auto same = gp::regroup(pop, cfg, 4);
+	for (size_t i = 0; i < pop.size(); i++) EXPECT_EQ(same[i].group, pop[i].group);
+	auto moved = gp::regroup(pop, cfg, 5);
+	ASSERT_EQ(moved.size(), pop.size());
+	auto in_group = [](const std::vector<gp::Individual>& v, int g) {
+		std::vector<gp::Individual> m;
+		for (const auto& ind : v)
+			if (ind.group == g) m.push_back(ind);
+		return gp::ranked(m);
+	};
+	for (int g = 0; g < 4; g++) {
+		auto before = in_group(pop, g), after = in_group(moved, g), from = in_group(pop, (g + 3) % 4);
+		ASSERT_EQ(after.size(), 10u) << g;
+		std::multiset<std::string> want, got;
+		// Its own best 8 stay, its worst 2 give way to the previous group's best 2.
+		for (size_t k = 0; k < 8; k++) want.insert(before[k].id);
+		for (size_t k = 0; k < 2; k++) want.insert(from[k].id);
+		for (const auto& ind : after) got.insert(ind.id);
+		EXPECT_EQ(got, want) << "group " << g;
+	}
+	// Without migrants the groups merge and are dealt out, as before.
+	auto dealt = gp::regroup(pop, quartic_config({"population=40", "evolutionType=multiGroup", "numGroups=4",
+	                                              "groupGenerations=5"}), 5);
+	auto r = gp::ranked(dealt);
+	for (size_t k = 0; k < r.size(); k++) EXPECT_EQ(r[k].group, int(k % 4)) << k;
+}
