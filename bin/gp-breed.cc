@@ -32,8 +32,10 @@ static std::vector<gp::Individual> children(std::vector<gp::Individual> parents,
 
 static int serve(const gp::Cli& cli, const gp::Problem& problem) {
 	if (cli.has("--crowd") || cli.generation) throw gp::UsageError("--serve takes the generation and crowding from the stream and the config");
+	gp::serving();
 	gp::GenerationReader in(0);
 	gp::GenerationText g;
+	std::string text;  // room kept from generation to generation
 	while (in.next(g)) {
 		bool crowd = gp::crowding_generation(cli.cfg, g.generation + 1);
 		// Selected parents repeat (one record may win many tournaments); a
@@ -42,7 +44,7 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem) {
 		auto parents = gp::read_generation(g, in.source(), problem, cli.cfg, crowd, false, !crowd);
 		if (parents.empty()) throw gp::InputError(in.source(), int(g.first_line), 1, "generation " + std::to_string(g.generation) + " has no parents");
 		auto pop = children(std::move(parents), problem, cli.cfg, g.generation, crowd);
-		std::string text;
+		text.clear();
 		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
 		text += gp::generation_end(g.generation + 1);
 		gp::write_stdout(text);

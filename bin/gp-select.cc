@@ -90,6 +90,7 @@ static int serve(const gp::Cli& cli) {
 	gp::RunBook book(cli.get("--serve"), cli.cfg, *problem, int(until), cli.show_progress());
 	int g = book.done() + 1;
 	if (book.done() > 0) answer(book, cli.cfg, *problem, g);
+	gp::serving();
 	gp::GenerationReader in(0);
 	gp::GenerationText chunk;
 	for (;; g++) {

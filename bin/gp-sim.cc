@@ -62,8 +62,10 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem, gp::EvalContext
 	for (const char* o : {"--trace", "--bvh", "--gait", "--gait-height", "--tests"})
 		if (cli.has(o)) throw gp::UsageError(std::string(o) + " does not go with --serve");
 	if (cli.generation) throw gp::UsageError("--serve takes each generation from the stream, not -g");
+	gp::serving();
 	gp::GenerationReader in(0);
 	gp::GenerationText g;
+	std::string text;  // room kept from generation to generation
 	while (in.next(g)) {
 		// Scoring changes no tree: each record's (ctl ...) text is written as read.
 		auto pop = gp::read_generation(g, in.source(), problem, cli.cfg, true, true);
@@ -77,7 +79,7 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem, gp::EvalContext
 			};
 		gp::score_population(pop, problem, ctx, false, cli.jobs, progress);
 		if (progress) std::fprintf(stderr, "\n");
-		std::string text;
+		text.clear();
 		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
 		text += gp::generation_end(g.generation);
 		gp::write_stdout(text);

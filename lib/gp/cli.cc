@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include "gp/problem.hpp"
@@ -61,6 +63,17 @@ bool Cli::show_progress() const { return verbose || isatty(2); }
 void write_stdout(const std::string& s) {
 	if (std::fwrite(s.data(), 1, s.size(), stdout) != s.size() || std::fflush(stdout) != 0)
 		throw std::runtime_error(std::string("write error: ") + std::strerror(errno));
+}
+
+void serving() {
+	// A generation's text and records are made and freed again every
+	// generation: below these sizes malloc keeps them in its heap.
+	mallopt(M_MMAP_THRESHOLD, 32 << 20);
+	mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#ifdef F_SETPIPE_SZ
+	// Where a descriptor is no pipe, or the system refuses, it stays as it is.
+	for (int fd : {0, 1}) (void)fcntl(fd, F_SETPIPE_SZ, 1 << 20);
+#endif
 }
 
 // Whether a tool's usage line names a shared option ("[-g GEN]", "[-v]",

@@ -50,4 +50,10 @@ int run_tool(const char* tool, const char* usage, const std::vector<ToolOption>&
 // Writes all of s to stdout; throws on a write error (a closed pipe, a full disk).
 void write_stdout(const std::string& s);
 
+// For a tool that serves a stream of generations (--serve): memory freed
+// after one generation is kept for the next rather than handed back to the
+// system and faulted in again, and where standard input or output is a
+// pipe it holds a megabyte, so a generation passes in a few writes.
+void serving();
+
 }  // namespace gp

@@ -95,8 +95,7 @@ bool GenerationReader::next(GenerationText& out) {
 			if (!ok || g < 1)
 				throw InputError(source_, int(line_ + lines), 1,
 				                 "the end of a generation names no generation: '" + buf_.substr(at, eol - at) + "'");
-			out.text.assign(size_t(line_ - 1), '\n');
-			out.text.append(buf_, start_, at - start_);
+			out.text.assign(buf_, start_, at - start_);
 			out.generation = int(g);
 			out.first_line = line_;
 			out.arrived = first_bytes_;
@@ -123,11 +122,11 @@ std::string generation_end(int g) { return kEnd + std::to_string(g) + "\n"; }
 
 std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
                                         const Config& cfg, bool unique_ids, bool keep_ctl_text, bool share_repeats) {
-	// The lines before it are there as empty lines, so every place the
-	// reader names (a record's, an error's, one an error quotes) is the
-	// whole stream's.
+	// Lines counted from the generation's first in the stream, so every
+	// place the reader names (a record's, an error's, one an error quotes)
+	// is the whole stream's.
 	std::vector<Individual> pop = parse_population(std::move(g.text), source, p.nodes(), int(cfg.integer("nodeLimit")),
-	                                                keep_ctl_text, share_repeats);
+	                                                keep_ctl_text, share_repeats, int(g.first_line));
 	check_records(pop, p, cfg, source, unique_ids);
 	return pop;
 }

@@ -15,11 +15,10 @@
 
 namespace gp {
 
-// One generation's text as it came: its records (after as many empty lines
-// as come before them in the stream, so that a reader's lines are the
-// stream's), the generation its end line names, the stream line its records
-// start on, and when its first bytes came (so a reader can time the
-// writer's work).
+// One generation's text as it came: its records, the generation its end
+// line names, the stream line its text starts on (a reader counts its lines
+// from there, so that they are the stream's), and when its first bytes came
+// (so a reader can time the writer's work).
 struct GenerationText {
 	std::string text;
 	int generation = 0;

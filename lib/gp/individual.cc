@@ -483,16 +483,24 @@ std::vector<Individual> read_population(const std::string& path, const NodeSet& 
 }
 
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
-                                         int node_limit, bool keep_ctl_text, bool share_repeats) {
+                                         int node_limit, bool keep_ctl_text, bool share_repeats, int first_line) {
 	// One record a line, as the tools write them: the lines give the room.
 	size_t lines = 1;
 	for (const char *p = text.data(), *e = p + text.size(); (p = static_cast<const char*>(std::memchr(p, '\n', size_t(e - p))));)
 		p++, lines++;
-	Reader r(std::move(text), source);
+	Reader r(std::move(text), source, first_line);
 	std::vector<Individual> pop;
 	pop.reserve(std::min(lines, r.size() / 24 + 1));  // no record is shorter than "(ind (id a) (ctl (f x)))"
 	// Lines already read as whole records, and where in pop they are.
-	std::unordered_map<std::string_view, size_t> lines_read;
+	// Hashed by their length and first characters, which hold the id (the
+	// lines are compared whole when the hashes meet): a line's hash costs
+	// the same whatever the size of its trees.
+	struct LineHash {
+		size_t operator()(std::string_view line) const {
+			return std::hash<std::string_view>()(line.substr(0, 40)) ^ (line.size() * 0x9E3779B97F4A7C15ull);
+		}
+	};
+	std::unordered_map<std::string_view, size_t, LineHash> lines_read;
 	for (Token t; (t = r.next_token()).kind != Token::End;) {
 		if (!share_repeats || t.kind != Token::Open || t.col != 1) {
 			pop.push_back(read_individual(r, t, nodes, node_limit, keep_ctl_text));

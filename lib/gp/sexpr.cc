@@ -87,7 +87,8 @@ Sexp::~Sexp() {
 	}
 }
 
-Reader::Reader(std::string text, std::string source) : text_(std::move(text)), source_(std::move(source)) {}
+Reader::Reader(std::string text, std::string source, int first_line)
+    : text_(std::move(text)), source_(std::move(source)), line_(first_line) {}
 
 const CharClass char_class;
 
@@ -275,6 +276,10 @@ char* put_number(char* p, double v) {
 	if (std::isnan(v)) return std::memcpy(p, "nan", 3), p + 3;
 	if (std::isinf(v)) return v < 0 ? (std::memcpy(p, "-inf", 4), p + 4) : (std::memcpy(p, "inf", 3), p + 3);
 	if (v == 0) return *p = '0', p + 1;  // no "-0"
+	// A negative number is its magnitude's shortest form after a '-' (the
+	// shortest forms of v and -v differ only in the sign), so a fitness and
+	// its error term share one entry below.
+	if (v < 0) *p++ = '-', v = -v;
 	// Small whole numbers (counts, most terms) are written as integers,
 	// the same digits the shortest form gives: below 1e5 no exponent form
 	// ("1e+05") is shorter, and a tie goes to the plain digits.
@@ -423,8 +428,31 @@ bool parse_number(std::string_view text, double& out) {
 	const char* e = b + text.size();
 	if (*b == '+' && ++b != e && *b == '-') return false;  // "+-1"
 	if (exact_decimal(b, e, out)) return true;
+	// Long forms (a fitness of 17 digits) come in pairs: a record's fitness
+	// and its error term are one number of two signs.  The magnitude of the
+	// last one read, by its digits: a number and its negation round alike,
+	// so the double is the one from_chars gives.
+	struct Last {
+		char text[40];
+		size_t size = 0;
+		double value;
+	};
+	static thread_local Last last;
+	bool negative = *b == '-';
+	const char* m = b + negative;
+	size_t n = size_t(e - m);
+	if (n == last.size && std::memcmp(m, last.text, n) == 0) {
+		out = negative ? -last.value : last.value;
+		return true;
+	}
 	auto r = std::from_chars(b, e, out);
-	return r.ec == std::errc() && r.ptr == e;
+	if (r.ec != std::errc() || r.ptr != e) return false;
+	if (n <= sizeof last.text && *m != '-' && *m != '+') {
+		std::memcpy(last.text, m, n);
+		last.size = n;
+		last.value = negative ? -out : out;
+	}
+	return true;
 }
 
 }  // namespace gp

@@ -54,7 +54,9 @@ struct Token {
 
 class Reader {
 public:
-	Reader(std::string text, std::string source);
+	// first_line: the line the text starts on in its source (a generation
+	// read from a longer stream), so every place named is the source's.
+	Reader(std::string text, std::string source, int first_line = 1);
 	// Reads the next top-level expression; false at the end of input.
 	bool next(Sexp& out);
 	const std::string& source() const { return source_; }

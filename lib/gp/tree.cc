@@ -98,7 +98,10 @@ void NodeSet::index_symbols() {
 		Node& n = one_char_node_[c];
 		n = Node{Op::Const, 255, 0, 1, 0};
 		const Symbol* s = symbols_.size() < 255 && one_char_[c] ? &symbols_[one_char_[c] - 1] : nullptr;
-		if (s && !s->takes_param && s->plain >= 0 && kinds_[size_t(s->plain)].arity < 255) {
+		// A character that ends an atom, or starts a quoted one, is no
+		// symbol's: parse_written reads the table at any character.
+		bool atom_char = !char_class.delimiter[c] && c != '"';
+		if (s && atom_char && !s->takes_param && s->plain >= 0 && kinds_[size_t(s->plain)].arity < 255) {
 			const NodeKind& k = kinds_[size_t(s->plain)];
 			n = Node{k.op, uint8_t(k.arity), uint16_t(k.index), 1, 0};
 		}
@@ -359,7 +362,28 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool*
 	bool side_effects = false;
 	const char* p = pp;
 	for (;;) {
-		// One node at p.
+		// One node at p.  Most are one character: "(+ " opens a function,
+		// "x" followed by a delimiter is a terminal, each read from the
+		// table in a few operations; anything else below.
+		if (e - p >= 3) {
+			if (p[0] == '(') {
+				const Node& n = one_char_node_[static_cast<unsigned char>(p[1])];
+				if (p[2] == ' ' && n.arity != 255 && n.arity != 0) {
+					side_effects |= n.op == Op::Set;
+					push_node(n);
+					push_open(Open{uint32_t(count - 1), n.arity});
+					p += 3;
+					continue;
+				}
+			} else if (delimiter[static_cast<unsigned char>(p[1])]) {
+				const Node& n = one_char_node_[static_cast<unsigned char>(p[0])];
+				if (n.arity == 0 && unsigned(p[0] - '0') >= 10) {
+					push_node(n);
+					p++;
+					goto complete;
+				}
+			}
+		}
 		if (p >= e) return false;
 		if (*p == '(') {
 			const char* s = ++p;
