@@ -18,16 +18,35 @@ static const char usage[] =
     "                  '; end generation GEN', answered by generation GEN+1 and its\n"
     "                  end line (by crowding where the config crowds GEN+1)\n";
 
-// Generation gen+1 from parents (repeats allowed) or, crowding, from the
-// whole population.
-static std::vector<gp::Individual> children(std::vector<gp::Individual> parents, const gp::Problem& problem,
-                                            const gp::Config& cfg, int gen, bool crowd) {
-	if (crowd) return gp::crowd_children(parents, problem, cfg, gen + 1);
+// Children written as they are made, a megabyte at a time: a large
+// generation is never held whole, as records or as text.
+struct ChildWriter {
+	const gp::NodeSet& nodes;
+	std::string& text;
+	void operator()(gp::Individual&& child) {
+		gp::write_individual(text, child, nodes);
+		if (text.size() >= (1 << 20)) gp::write_stdout(text), text.clear();
+	}
+};
+
+// Generation gen+1 from parents (repeats allowed; `order` lists the records
+// read, each once, in their order on the input) or, crowding, from the
+// whole population; written after what `text` holds.
+static void children(const std::vector<gp::Individual>& read, const std::vector<size_t>& order,
+                     const gp::Problem& problem, const gp::Config& cfg, int gen, bool crowd, std::string& text) {
+	ChildWriter out{problem.nodes(), text};
+	if (crowd) {
+		for (gp::Individual& child : gp::crowd_children(read, problem, cfg, gen + 1)) out(std::move(child));
+		return;
+	}
 	// Parents are reused in turn when there are fewer than `population`.
-	size_t want = size_t(cfg.integer("population")), have = parents.size();
+	size_t want = size_t(cfg.integer("population")), have = order.size();
+	std::vector<const gp::Individual*> parents;
+	parents.reserve(std::max(want, have));
+	for (size_t k : order) parents.push_back(&read[k]);
 	for (size_t k = have; k < want; k++) parents.push_back(parents[k % have]);
 	if (parents.size() > want) parents.resize(want);
-	return gp::breed(parents, problem, cfg, gen + 1);
+	gp::breed(parents, problem, cfg, gen + 1, out);
 }
 
 static int serve(const gp::Cli& cli, const gp::Problem& problem) {
@@ -36,16 +55,16 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem) {
 	gp::GenerationReader in(0);
 	gp::GenerationText g;
 	std::string text;  // room kept from generation to generation
+	std::vector<size_t> order;
 	while (in.next(g)) {
 		bool crowd = gp::crowding_generation(cli.cfg, g.generation + 1);
 		// Selected parents repeat (one record may win many tournaments); a
 		// population for crowding does not.
 		// A parent chosen k times is on the stream k times: read once.
-		auto parents = gp::read_generation(g, in.source(), problem, cli.cfg, crowd, false, !crowd);
+		auto parents = gp::read_generation(g, in.source(), problem, cli.cfg, crowd, false, !crowd, &order);
 		if (parents.empty()) throw gp::InputError(in.source(), int(g.first_line), 1, "generation " + std::to_string(g.generation) + " has no parents");
-		auto pop = children(std::move(parents), problem, cli.cfg, g.generation, crowd);
 		text.clear();
-		for (const gp::Individual& ind : pop) gp::write_individual(text, ind, problem.nodes());
+		children(parents, order, problem, cli.cfg, g.generation, crowd, text);
 		text += gp::generation_end(g.generation + 1);
 		gp::write_stdout(text);
 	}
@@ -61,9 +80,18 @@ int main(int argc, char** argv) {
 			if (input != "-") throw gp::UsageError("--serve reads standard input");
 			return serve(cli, *problem);
 		}
-		auto parents = gp::read_records(input, *problem, cli.cfg, cli.has("--crowd"));
-		int gen = cli.generation ? cli.generation : parents[0].gen;
-		gp::write_records(children(std::move(parents), *problem, cli.cfg, gen, cli.has("--crowd")), *problem);
+		// A parent chosen k times (selection's repeats) is read once and
+		// held once; a population for crowding has no repeats.
+		bool crowd = cli.has("--crowd");
+		std::string source = input == "-" ? "<stdin>" : input;
+		std::vector<size_t> order;
+		auto parents = gp::parse_population(gp::read_file(input), source, problem->nodes(),
+		                                    int(cli.cfg.integer("nodeLimit")), false, !crowd, 1, &order);
+		gp::check_records(parents, *problem, cli.cfg, source, crowd);
+		int gen = cli.generation ? cli.generation : parents[order[0]].gen;
+		std::string text;
+		children(parents, order, *problem, cli.cfg, gen, crowd, text);
+		gp::write_stdout(text);
 		return 0;
 	});
 }

@@ -30,7 +30,7 @@ void split_counts(long n, double recombination, double mutation, long* n_cross, 
 // Makes children [first, first + count) of `out` from `parents` (one
 // group's), child i of the group using the operator its index falls in.
 void breed_group(const std::vector<const Individual*>& parents, const Problem& p, const Config& cfg, int gen,
-                 long first_index, std::vector<Individual>& out) {
+                 long first_index, const std::function<void(Individual&&)>& emit) {
 	uint64_t seed = uint64_t(cfg.integer("seed"));
 	int limit = node_limit(cfg);
 	long n = long(parents.size());
@@ -53,10 +53,11 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 		child.terms.clear();
 		child.extra.clear();
 		child.op = "elite";
-		out.push_back(std::move(child));
+		emit(std::move(child));
 	}
 	first_index += elite;
 	for (long i = 0; i < n - elite; i++) {
+		if (i < n_cross && i % 2 == 1) continue;  // made with its partner
 		Individual child = *parents[elite + i];
 		child.id = make_id(gen, first_index + i);
 		child.gen = gen;
@@ -65,7 +66,6 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 		child.terms.clear();
 		child.extra.clear();
 		if (i < n_cross) {
-			if (i % 2 == 1) continue;  // made with its partner below
 			Individual other = *parents[elite + i + 1];
 			Rng rng(seed, gen, child.id, "crossover");
 			// When no pair of points fits, both are copies, and say so.
@@ -79,8 +79,8 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 			other.scored = false;
 			other.terms.clear();
 			other.extra.clear();
-			out.push_back(std::move(child));
-			out.push_back(std::move(other));
+			emit(std::move(child));
+			emit(std::move(other));
 			continue;
 		}
 		if (i < n_cross + n_mut) {
@@ -92,7 +92,7 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 		} else {
 			child.op = "copy";
 		}
-		out.push_back(std::move(child));
+		emit(std::move(child));
 	}
 }
 
@@ -203,14 +203,25 @@ std::vector<const Individual*> tournament_winners(const std::vector<Individual>&
 }
 
 std::vector<Individual> breed(const std::vector<Individual>& parents, const Problem& p, const Config& cfg, int next_gen) {
+	std::vector<const Individual*> each_parent;
+	each_parent.reserve(parents.size());
+	for (const Individual& ind : parents) each_parent.push_back(&ind);
 	std::vector<Individual> out;
 	out.reserve(parents.size());
+	breed(each_parent, p, cfg, next_gen, [&](Individual&& child) { out.push_back(std::move(child)); });
+	return out;
+}
+
+void breed(const std::vector<const Individual*>& parents, const Problem& p, const Config& cfg, int next_gen,
+           const std::function<void(Individual&&)>& each) {
+	// By group, in the order of the groups, each group's parents in their order.
+	std::map<int, std::vector<const Individual*>> groups;
+	for (const Individual* ind : parents) groups[ind->group].push_back(ind);
 	long first = 0;
-	for (auto& [group, members] : by_group(parents)) {
-		breed_group(members, p, cfg, next_gen, first, out);
+	for (auto& [group, members] : groups) {
+		breed_group(members, p, cfg, next_gen, first, each);
 		first += long(members.size());
 	}
-	return out;
 }
 
 int cycle_of(const Config& cfg, int gen) {

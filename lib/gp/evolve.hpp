@@ -1,5 +1,6 @@
 // Population-level steps: initialise, select, breed, and stats lines.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ std::vector<const Individual*> tournament_winners(const std::vector<Individual>&
 // Breeds generation next_gen from selected parents: crossover
 // (recombinationFraction), mutation (mutationFraction), copies for the rest.
 std::vector<Individual> breed(const std::vector<Individual>& parents, const Problem& p, const Config& cfg, int next_gen);
+// The same children, in the same order, from parents given as pointers (a
+// parent chosen many times held once), each handed to `each` as it is made
+// and not kept: a large generation is never held whole.
+void breed(const std::vector<const Individual*>& parents, const Problem& p, const Config& cfg, int next_gen,
+           const std::function<void(Individual&&)>& each);
 
 // Island groups: every groupGenerations generations the groups are merged,
 // and the ranked population is dealt out again so each group gets its share

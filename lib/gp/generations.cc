@@ -121,12 +121,13 @@ bool crowding_generation(const Config& cfg, int g) {
 std::string generation_end(int g) { return kEnd + std::to_string(g) + "\n"; }
 
 std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
-                                        const Config& cfg, bool unique_ids, bool keep_ctl_text, bool share_repeats) {
+                                        const Config& cfg, bool unique_ids, bool keep_ctl_text, bool share_repeats,
+                                        std::vector<size_t>* order) {
 	// Lines counted from the generation's first in the stream, so every
 	// place the reader names (a record's, an error's, one an error quotes)
 	// is the whole stream's.
 	std::vector<Individual> pop = parse_population(std::move(g.text), source, p.nodes(), int(cfg.integer("nodeLimit")),
-	                                                keep_ctl_text, share_repeats, int(g.first_line));
+	                                                keep_ctl_text, share_repeats, int(g.first_line), order);
 	check_records(pop, p, cfg, source, unique_ids);
 	return pop;
 }

@@ -58,9 +58,9 @@ bool crowding_generation(const Config& cfg, int g);
 std::string generation_end(int g);
 // A generation's records, read and checked as read_records does, errors and
 // records placed at their lines in the whole stream (g.text is consumed);
-// keep_ctl_text and share_repeats as for parse_population.
+// keep_ctl_text, share_repeats and order as for parse_population.
 std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
                                         const Config& cfg, bool unique_ids, bool keep_ctl_text = false,
-                                        bool share_repeats = false);
+                                        bool share_repeats = false, std::vector<size_t>* order = nullptr);
 
 }  // namespace gp

@@ -483,7 +483,8 @@ std::vector<Individual> read_population(const std::string& path, const NodeSet& 
 }
 
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
-                                         int node_limit, bool keep_ctl_text, bool share_repeats, int first_line) {
+                                         int node_limit, bool keep_ctl_text, bool share_repeats, int first_line,
+                                         std::vector<size_t>* order) {
 	// One record a line, as the tools write them: the lines give the room.
 	size_t lines = 1;
 	for (const char *p = text.data(), *e = p + text.size(); (p = static_cast<const char*>(std::memchr(p, '\n', size_t(e - p))));)
@@ -501,7 +502,9 @@ std::vector<Individual> parse_population(std::string text, const std::string& so
 		}
 	};
 	std::unordered_map<std::string_view, size_t, LineHash> lines_read;
+	if (order) order->clear(), order->reserve(pop.capacity());
 	for (Token t; (t = r.next_token()).kind != Token::End;) {
+		if (order) order->push_back(pop.size());
 		if (!share_repeats || t.kind != Token::Open || t.col != 1) {
 			pop.push_back(read_individual(r, t, nodes, node_limit, keep_ctl_text));
 			continue;
@@ -511,9 +514,13 @@ std::vector<Individual> parse_population(std::string text, const std::string& so
 		std::string_view line = rest.substr(0, std::min(rest.find('\n'), rest.size()));
 		auto at = lines_read.find(line);
 		if (at != lines_read.end()) {
+			r.skip(line.size());
+			if (order) {
+				order->back() = at->second;
+				continue;
+			}
 			pop.push_back(pop[at->second]);
 			pop.back().line = t.line, pop.back().col = t.col;
-			r.skip(line.size());
 			continue;
 		}
 		Individual ind;

@@ -77,10 +77,12 @@ std::vector<Individual> read_population(const std::string& path, const NodeSet& 
 // a record on a line of its own that repeats an earlier such line character
 // for character (a parent chosen several times) is a copy of the record read
 // there, placed at its own line:col.  first_line: the line of `source` the
-// text starts on.
+// text starts on.  With `order`, a repeat is not copied: the records come
+// back once each, and *order lists, record by record as read, the place of
+// each in the result.
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
                                          int node_limit, bool keep_ctl_text = false, bool share_repeats = false,
-                                         int first_line = 1);
+                                         int first_line = 1, std::vector<size_t>* order = nullptr);
 
 // "g3.i17" for generation 3, index 17.
 std::string make_id(int gen, long index);
