@@ -583,3 +583,27 @@ TEST(Crowding, MissingParentIsAnError) {
 	std::vector<gp::Individual> children = {scored("c1", 3, {1}, {"A", "Z"}), scored("c2", 4, {1}, {"Z", "A"})};
 	EXPECT_THROW(gp::crowd_replace(parents, children, 2), std::runtime_error);
 }
+
+// Breeding from parents given as pointers, each child handed on as it is
+// made, gives the children of the same parents as records, in order; a
+// parent chosen many times (one record pointed to again) breeds as its
+// copies do.  Over groups and elitism, so every path of breed_group runs.
+TEST(Breed, FromPointersOneChildAtATimeAsFromRecords) {
+	TestProblem p;
+	for (int groups : {1, 3}) {
+		auto pop = scored_population(p, 4, 60, groups);
+		Config cfg = overrides({"recombinationFraction=0.7", "mutationFraction=0.2", "nodeLimit=40", "seed=9", "elitism=2"});
+		if (groups > 1) cfg.set_override("evolutionType=multiGroup"), cfg.set_override("numGroups=" + std::to_string(groups));
+		std::vector<const Individual*> chosen;
+		std::vector<Individual> copies;
+		Rng rng(5, 4, "chosen", "test");
+		for (int k = 0; k < 90; k++) chosen.push_back(&pop[rng.below(pop.size())]);
+		for (const Individual* ind : chosen) copies.push_back(*ind);
+		std::string want = records_text(breed(copies, p, cfg, 5), p.set);
+		std::string got;
+		size_t n = 0;
+		breed(chosen, p, cfg, 5, [&](Individual&& child) { write_individual(got, child, p.set), n++; });
+		EXPECT_EQ(n, chosen.size());
+		EXPECT_EQ(got, want) << groups << " groups";
+	}
+}

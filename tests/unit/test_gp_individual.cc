@@ -571,3 +571,50 @@ TEST(Records, RepeatedLinesAreReadOnceAndPlacedAtTheirOwnLines) {
 		}
 	}
 }
+
+// With an order list, a repeated line is not copied: the records come back
+// once each and the list places every record read; the records it names are
+// those read with copies, placed at the first line of each.  A text that
+// starts further down its source counts its lines from there.
+TEST(Records, RepeatsHeldOnceInReadingOrder) {
+	NodeSet set = every_kind();
+	Rng rng(31, 1, "order", "test");
+	std::vector<std::string> lines;
+	for (int i = 0; i < 20; i++) {
+		Individual ind = random_individual(set, {"f", "g"}, rng, 25, i % 2);
+		ind.id = make_id(3, i), ind.gen = 3;
+		lines.push_back(written(ind, set));
+	}
+	std::string text;
+	for (int i = 0; i < 150; i++) {
+		std::string l = lines[rng.below(lines.size())];
+		if (i % 19 == 0) l = " " + l;  // not at column 1: read again
+		text += l;
+	}
+	std::vector<size_t> order;
+	auto once = parse_population(text, "in.sx", set, 0, false, true, 1, &order);
+	auto copies = parse_population(text, "in.sx", set, 0, false, true);
+	ASSERT_EQ(order.size(), copies.size());
+	EXPECT_LT(once.size(), copies.size());
+	std::vector<bool> used(once.size());
+	for (size_t i = 0; i < order.size(); i++) {
+		ASSERT_LT(order[i], once.size());
+		used[order[i]] = true;
+		ASSERT_EQ(held(once[order[i]], set), held(copies[i], set)) << i;
+	}
+	for (size_t k = 0; k < once.size(); k++) EXPECT_TRUE(used[k]) << k;
+	// Lines from 41 on: every record and every error 40 lines down.
+	auto later = parse_population(text, "in.sx", set, 0, false, false, 41);
+	auto first = parse_population(text, "in.sx", set, 0);
+	ASSERT_EQ(later.size(), first.size());
+	for (size_t i = 0; i < first.size(); i++) {
+		ASSERT_EQ(later[i].line, first[i].line + 40) << i;
+		ASSERT_EQ(later[i].col, first[i].col) << i;
+	}
+	try {
+		parse_population(lines[0] + lines[1] + "(ind (id x) (ctl (f (+ x))))\n", "in.sx", set, 0, false, true, 41);
+		FAIL() << "accepted";
+	} catch (const InputError& e) {
+		EXPECT_EQ(e.line, 43) << e.where() << ": " << e.what();
+	}
+}

@@ -420,3 +420,46 @@ TEST(Numbers, WrittenAgainTheSameAsTheFirstTime) {
 			ASSERT_EQ(std::string(got, n), std::string(want, m)) << v;
 		}
 }
+
+// A number and its negation: written as the shortest form std::to_chars
+// gives each, and read back as std::from_chars reads each, in any order and
+// after any others (the writer keeps a magnitude's form for both signs, the
+// reader the last long form it read), over a million random doubles.
+TEST(Numbers, BothSignsWrittenAndReadAsAlone) {
+	Rng rng(4242, 1, "signs", "test");
+	char got[kMaxNumberText], want[64];
+	long pairs = 0;
+	for (int i = 0; i < 1000000; i++) {
+		double v;
+		if (i % 3 == 0) {
+			uint64_t u = rng.next();
+			std::memcpy(&v, &u, sizeof v);
+			if (!std::isfinite(v)) continue;
+		} else {
+			v = rng.normal(0, 1) * std::pow(10.0, double(int(rng.below(30)) - 15));
+		}
+		for (double w : {v, -v, v, -v}) {
+			if (rng.chance(0.1)) w = rng.normal(0, 50);  // another in between
+			size_t n = size_t(put_number(got, w) - got);
+			long whole = long(w);
+			size_t m = w > -1e5 && w < 1e5 && double(whole) == w ? size_t(std::to_chars(want, want + sizeof want, whole).ptr - want)
+			                                                     : size_t(std::to_chars(want, want + sizeof want, w).ptr - want);
+			if (w == 0) want[0] = '0', m = 1;
+			ASSERT_EQ(std::string(got, n), std::string(want, m)) << w;
+			double back, from;
+			ASSERT_TRUE(parse_number(std::string_view(want, m), back)) << want;
+			std::from_chars(want, want + m, from);
+			ASSERT_EQ(std::memcmp(&back, &from, sizeof back), 0) << std::string(want, m);
+		}
+		pairs++;
+	}
+	EXPECT_GT(pairs, 900000);
+	// Read as alone after a long form of the other sign, and refused alike.
+	double a, b;
+	ASSERT_TRUE(parse_number("-11.681443489504302", a));
+	ASSERT_TRUE(parse_number("11.681443489504302", b));
+	EXPECT_EQ(b, -a);
+	EXPECT_FALSE(parse_number("--11.681443489504302", b));
+	EXPECT_FALSE(parse_number("+-11.681443489504302", b));
+	EXPECT_FALSE(parse_number("11.681443489504302x", b));
+}
