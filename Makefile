@@ -2,7 +2,8 @@
 #
 #   make build     the C++ tools (bin/*.cc) and the example node plug-in
 #   make test      build (in parallel), then every test: tests/run
-#   make bench     the benchmarks (bench/run); make census: the gait census
+#   make bench     the benchmarks (bench/run); make census: the gait census;
+#                  make ablate: the ablation table of the means for walking
 #   make demo      a demo data root (share/sh/demo)
 #   make install   tools, data and man pages under PREFIX
 #   make deps      the Debian packages below (as root; otherwise prints them)
@@ -137,6 +138,15 @@ census: deps
 	@$(SUBMAKE) build
 	@sh bench/census $(CENSUS)
 
+# The ablation table (bench/ablate): the census of the baseline and of one
+# variant a means for walking (bench/ablation/variants), at one budget.
+# Not part of `make test`.  ABLATE passes options; the default is the
+# closing note's budget, population 150 x 20 generations, 4 seeds, -j 1.
+ABLATE ?= -n 4 -j 1 --population=150 --generations=20
+ablate: deps
+	@$(SUBMAKE) build
+	@sh bench/ablate $(ABLATE)
+
 # Fuzzing the readers (tests/fuzz/targets.hpp): the config, character and
 # record readers under libFuzzer with AddressSanitizer and UBSan, built by
 # clang (FUZZ_DEBS, installed by `make fuzz` alone; nothing else needs
@@ -234,4 +244,4 @@ clean:
 	  $(TEST_TOOLS) tests/fuzz/*.o tests/fuzz/*.d
 	rm -rf fuzz-out/obj $(FUZZ_BINS)
 
-.PHONY: all build deps test bench demo census install clean fuzz fuzz-build fuzz-deps fuzz-keep
+.PHONY: all build deps test bench demo census ablate install clean fuzz fuzz-build fuzz-deps fuzz-keep
