@@ -178,6 +178,10 @@ replays stride-gait.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0
 	-c "$S/configs/biped-stride.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
 replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
 	-c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-stride-hand.sx"
+# The census's best of biped-stride-single (one tree for every joint)
+# replays its census line: upright, 3.95 forward, two steps a foot.
+replays stride-single.txt 'g11.i25 2.9173751209206267 1000 yes 6.422 0.825 3.954 0.229 2 2 0 no' "walker-stride-single.sx replays its census line on biped-stride-single" \
+	-c "$S/configs/biped-stride-single.cfg" -s 1 --generations=20 --gait "$S/blends/walker-stride-single.sx"
 # biped-stride-drift's drift term (cost only past 2 to the side) ranks the
 # hand-tuned walker, drifting 3.3, above the evolved stepper (4.05).
 replays stride-drift.txt 'hand.stride 8.438353355762228 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx on biped-stride-drift scores above walker-stride.sx" \
