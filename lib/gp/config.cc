@@ -47,6 +47,8 @@ const KeyInfo keys[] = {
     integer("population", "500", 1, 1e8),
     integer("generations", "50", 1),
     integer("tournamentSize", "7", 1, 1e6),  // larger only slows selection
+    // 1: of the individuals with one fitness only the first (by id) is ranked by it in tournaments.
+    {"uniqueFitness", Type::Flag, "0"},
     integer("nodeLimit", "100", 3),
     integer("adfs", "0", 0, 16),
     integer("adfArgs", "2", 0, 16),

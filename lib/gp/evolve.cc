@@ -197,8 +197,25 @@ std::vector<const Individual*> tournament_winners(const std::vector<Individual>&
 	uint64_t seed = uint64_t(cfg.integer("seed"));
 	// Rank pointers, not records: a population is large to copy.
 	auto groups = by_group(scored);
-	for (auto& [group, members] : groups)
+	bool unique = cfg.integer("uniqueFitness") != 0;
+	for (auto& [group, members] : groups) {
 		std::sort(members.begin(), members.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
+		// With uniqueFitness, the first (by id) of each fitness keeps its
+		// rank and the others with the same fitness (clones, mostly, or
+		// trees that differ only where nothing runs) go below every
+		// distinct fitness, in their order.
+		if (unique) {
+			std::vector<const Individual*> firsts, repeats;
+			for (size_t i = 0; i < members.size(); i++) {
+				const Individual* m = members[i];
+				bool same = i > 0 && (m->fitness == members[i - 1]->fitness ||
+				                      (std::isnan(m->fitness) && std::isnan(members[i - 1]->fitness)));
+				(same ? repeats : firsts).push_back(m);
+			}
+			firsts.insert(firsts.end(), repeats.begin(), repeats.end());
+			members.swap(firsts);
+		}
+	}
 	std::vector<const Individual*> out;
 	out.reserve(scored.size());
 	size_t elite = size_t(std::max(0L, cfg.integer("elitism")));

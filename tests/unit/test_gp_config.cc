@@ -233,6 +233,7 @@ TEST(ConfigErrors, NearestKeys) {
 	EXPECT_EQ(Config::nearest_key("climbFractoin"), "climbFraction");
 	EXPECT_EQ(Config::nearest_key("initClockFrac"), "initClockFraction");
 	EXPECT_EQ(Config::nearest_key("migrant"), "migrants");
+	EXPECT_EQ(Config::nearest_key("uniqueFitnes"), "uniqueFitness");
 	EXPECT_EQ(Config::nearest_key("initMutationFrac"), "initMutationFraction");
 	EXPECT_EQ(Config::nearest_key("worldcfm"), "worldCFM");
 	EXPECT_EQ(Config::nearest_key("sin"), "Sin");

@@ -721,3 +721,34 @@ TEST(Breed, FromPointersOneChildAtATimeAsFromRecords) {
 		EXPECT_EQ(got, want) << groups << " groups";
 	}
 }
+
+TEST(Tournament, UniqueFitnessRanksRepeatsBelowEveryDistinctFitness) {
+	TestProblem p;
+	// 60 individuals with 6 fitness values: 10 of each.
+	auto pop = scored_population(p, 3, 60, 1, 6);
+	auto best = ranked(pop);
+	std::set<double> seen;
+	std::vector<std::string> firsts;
+	for (const Individual& ind : best)
+		if (seen.insert(ind.fitness).second) firsts.push_back(ind.id);
+	ASSERT_EQ(firsts.size(), 6u);
+	Config elite = overrides({"population=60", "seed=2", "uniqueFitness=1", "elitism=6"});
+	// The elite slots take the group's first six: one of each fitness.
+	auto w = tournament_winners(pop, elite, 4);
+	for (size_t k = 0; k < 6; k++) EXPECT_EQ(w[k]->id, firsts[k]) << k;
+	// A tournament's winner is the best distinct fitness drawn: no
+	// winner outside the elite is a repeat unless only repeats were drawn,
+	// so the six firsts win far more often than without the key.
+	Config elite_plain = overrides({"population=60", "seed=2", "elitism=6"});
+	auto v = tournament_winners(pop, elite_plain, 4);
+	for (size_t k = 0; k < 6; k++) EXPECT_EQ(v[k]->id, best[k].id) << k;
+	EXPECT_EQ(v[1]->fitness, v[0]->fitness);  // without it, clones of the best
+	auto wins = [&](const Config& cfg) {
+		int n = 0;
+		for (const Individual* x : tournament_winners(pop, cfg, 4))
+			n += std::find(firsts.begin(), firsts.end(), x->id) != firsts.end();
+		return n;
+	};
+	EXPECT_GT(wins(overrides({"population=60", "seed=2", "uniqueFitness=1"})),
+	          2 * wins(overrides({"population=60", "seed=2"})));
+}
