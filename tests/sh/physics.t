@@ -188,6 +188,12 @@ replays stride-drift.txt 'hand.stride 8.438353355762228 1000 yes 6.084 0.663 12.
 	-c "$S/configs/biped-stride-drift.cfg" --gait "$S/blends/walker-stride-hand.sx"
 replays stride-drift-stepper.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "and walker-stride.sx scores as on biped-stride (it drifts 0.3)" \
 	-c "$S/configs/biped-stride-drift.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
+# biped-stride-staged pays survival first: standing for the whole test
+# is 1, the walkers score 1 and more.
+replays stride-staged.txt 'hand.stride 9.438353355762228 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "biped-stride-staged: the hand-tuned walker scores 1 + its paid distance" \
+	-c "$S/configs/biped-stride-staged.cfg" --gait "$S/blends/walker-stride-hand.sx"
+replays stride-staged-stepper.txt 'g10.i255 5.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "and walker-stride.sx 1 more than on biped-stride" \
+	-c "$S/configs/biped-stride-staged.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
 # (gait-steps foot.l foot.r) as the whole goal scores the steps the census
 # counts for the same replay.
 sed 's/(goal distance .*/(goal distance (gait-steps foot.l foot.r))/' "$S/characters/biped-stride.sx" >"$T/steps.sx"
