@@ -141,8 +141,9 @@ census: deps
 # The ablation table (bench/ablate): the census of the baseline and of one
 # variant a means for walking (bench/ablation/variants), at one budget.
 # Not part of `make test`.  ABLATE passes options; the default is the
-# closing note's budget, population 150 x 20 generations, 4 seeds, -j 1.
-ABLATE ?= -n 4 -j 1 --population=150 --generations=20
+# budget of the table in README.md, population 150 x 15 generations x
+# 1000 steps, 4 seeds, -j 1 (about 40 CPU minutes).
+ABLATE ?= -n 4 -j 1 --population=150 --generations=15
 ablate: deps
 	@$(SUBMAKE) build
 	@sh bench/ablate $(ABLATE)
