@@ -15,11 +15,10 @@
 
 namespace gp {
 
-// One generation's text as it came: its records (after as many empty lines
-// as come before them in the stream, so that a reader's lines are the
-// stream's), the generation its end line names, the stream line its records
-// start on, and when its first bytes came (so a reader can time the
-// writer's work).
+// One generation's text as it came: its records, the generation its end
+// line names, the stream line its text starts on (a reader counts its lines
+// from there, so that they are the stream's), and when its first bytes came
+// (so a reader can time the writer's work).
 struct GenerationText {
 	std::string text;
 	int generation = 0;
@@ -59,9 +58,9 @@ bool crowding_generation(const Config& cfg, int g);
 std::string generation_end(int g);
 // A generation's records, read and checked as read_records does, errors and
 // records placed at their lines in the whole stream (g.text is consumed);
-// keep_ctl_text and share_repeats as for parse_population.
+// keep_ctl_text, share_repeats and order as for parse_population.
 std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
                                         const Config& cfg, bool unique_ids, bool keep_ctl_text = false,
-                                        bool share_repeats = false);
+                                        bool share_repeats = false, std::vector<size_t>* order = nullptr);
 
 }  // namespace gp
