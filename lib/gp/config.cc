@@ -47,6 +47,8 @@ const KeyInfo keys[] = {
     integer("population", "500", 1, 1e8),
     integer("generations", "50", 1),
     integer("tournamentSize", "7", 1, 1e6),  // larger only slows selection
+    // 1: of the individuals with one fitness only the first (by id) is ranked by it in tournaments.
+    {"uniqueFitness", Type::Flag, "0"},
     integer("nodeLimit", "100", 3),
     integer("adfs", "0", 0, 16),
     integer("adfArgs", "2", 0, 16),
@@ -56,13 +58,19 @@ const KeyInfo keys[] = {
     {"evolutionType", Type::Choice, "singleGroup", "singleGroup multiGroup"},
     integer("groupGenerations", "10", 1),
     integer("numGroups", "1", 1, 1e6),
+    // With multiGroup: the best of each group that replace the next group's worst, instead of a merge.
+    integer("migrants", "0", 0, 1e8),
     fraction("mutationFraction", "0.1"),
     fraction("recombinationFraction", "0.8"),
     // Constant mutation: the part of the children that only perturb constants.
     fraction("constMutationFraction", "0"),
     number("constMutationDeviation", "0.1", 0, 1e300),
+    // Climbing: the part of the children that are the elite with constants moved.
+    fraction("climbFraction", "0"),
     fraction("initMutationFraction", "0.2"),
     fraction("initRecombinationFraction", "0.6"),
+    // The part of generation 1's random controllers rooted at (iflz CLOCK ...).
+    fraction("initClockFraction", "0"),
     integer("perGenerationOutput", "9", 0),
     integer("finalGenerationOutput", "20", 0),
     number("heightLimit", "10", -INFINITY, INFINITY, false, true),
@@ -268,6 +276,9 @@ void Config::check() const {
 			                   str("mutationFraction") + " and constMutationFraction " + str("constMutationFraction") +
 			                   " sum to " + format_number(sum) + ", more than 1 (every child is made one way)");
 	}
+	if (number("climbFraction") > 0 && integer("elitism") < 1)
+		throw error_at("climbFraction", "climbFraction " + str("climbFraction") +
+		                                    " needs elitism of at least 1 (climbing starts from the elite)");
 }
 
 void Config::load(const std::string& path) {

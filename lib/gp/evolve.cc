@@ -37,13 +37,18 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 	// The first `elite` parents are the group's best (see tournament_select):
 	// their children are plain copies, the rest are bred as usual.
 	long elite = std::min(n, std::max(0L, cfg.integer("elitism")));
+	// Climbing: after the elite, children that are the elite again with a
+	// few constants moved (a hill climb on the best's constants, one elite
+	// after another); none unless climbFraction is set, so older configs
+	// breed as before.  The other fractions share out the rest.
+	long n_climb = elite > 0 ? std::min(n - elite, long(std::llround(double(n - elite) * cfg.number("climbFraction")))) : 0;
+	double const_dev = cfg.number("constMutationDeviation");
+	long bred = n - elite - n_climb;
 	long n_cross, n_mut;
-	split_counts(n - elite, cfg.number("recombinationFraction"), cfg.number("mutationFraction"), &n_cross, &n_mut);
+	split_counts(bred, cfg.number("recombinationFraction"), cfg.number("mutationFraction"), &n_cross, &n_mut);
 	// After the mutants, the children whose constants alone change (none
 	// unless constMutationFraction is set, so older configs breed as before).
-	double const_dev = cfg.number("constMutationDeviation");
-	long n_const = std::min(n - elite - n_cross - n_mut,
-	                        long(std::llround(double(n - elite) * cfg.number("constMutationFraction"))));
+	long n_const = std::min(bred - n_cross - n_mut, long(std::llround(double(bred) * cfg.number("constMutationFraction"))));
 	for (long k = 0; k < elite; k++) {
 		Individual child = *parents[k];
 		child.id = make_id(gen, first_index + k);
@@ -55,8 +60,21 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 		child.op = "elite";
 		emit(std::move(child));
 	}
-	first_index += elite;
-	for (long i = 0; i < n - elite; i++) {
+	for (long k = 0; k < n_climb; k++) {
+		Individual child = *parents[k % elite];
+		child.id = make_id(gen, first_index + elite + k);
+		child.gen = gen;
+		child.parents = {parents[k % elite]->id};
+		child.scored = false;
+		child.terms.clear();
+		child.extra.clear();
+		Rng rng(seed, gen, child.id, "climb");
+		child.op = perturb_constants(child, rng, const_dev) ? "climb" : "copy";
+		emit(std::move(child));
+	}
+	first_index += elite + n_climb;
+	elite += n_climb;  // the climbers take the places of as many winners
+	for (long i = 0; i < bred; i++) {
 		if (i < n_cross && i % 2 == 1) continue;  // made with its partner
 		Individual child = *parents[elite + i];
 		child.id = make_id(gen, first_index + i);
@@ -123,6 +141,8 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 		split_counts(n, cfg.number("initRecombinationFraction"), cfg.number("initMutationFraction"), &n_cross, &n_mut);
 	long n_random = n - n_cross - n_mut;
 	long half = (n_random + 1) / 2;  // grown ones; the others are full
+	// The part of the random controllers rooted at a clock switch.
+	double clocked = cfg.number("initClockFraction");
 
 	std::vector<Individual> pop;
 	pop.reserve(n);
@@ -151,7 +171,7 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 			bool full = r % 2 == 1;
 			long slot = r / 2, slots = full ? n_random - half : half;
 			int l = slots > 1 ? int(3 + std::llround(double(limit - 3) * slot / double(slots - 1))) : limit;
-			ind = random_individual(p.nodes(), names, rng, l, full);
+			ind = random_individual(p.nodes(), names, rng, l, full, clocked);
 		}
 		ind.id = id;
 		ind.gen = 1;
@@ -177,8 +197,25 @@ std::vector<const Individual*> tournament_winners(const std::vector<Individual>&
 	uint64_t seed = uint64_t(cfg.integer("seed"));
 	// Rank pointers, not records: a population is large to copy.
 	auto groups = by_group(scored);
-	for (auto& [group, members] : groups)
+	bool unique = cfg.integer("uniqueFitness") != 0;
+	for (auto& [group, members] : groups) {
 		std::sort(members.begin(), members.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
+		// With uniqueFitness, the first (by id) of each fitness keeps its
+		// rank and the others with the same fitness (clones, mostly, or
+		// trees that differ only where nothing runs) go below every
+		// distinct fitness, in their order.
+		if (unique) {
+			std::vector<const Individual*> firsts, repeats;
+			for (size_t i = 0; i < members.size(); i++) {
+				const Individual* m = members[i];
+				bool same = i > 0 && (m->fitness == members[i - 1]->fitness ||
+				                      (std::isnan(m->fitness) && std::isnan(members[i - 1]->fitness)));
+				(same ? repeats : firsts).push_back(m);
+			}
+			firsts.insert(firsts.end(), repeats.begin(), repeats.end());
+			members.swap(firsts);
+		}
+	}
 	std::vector<const Individual*> out;
 	out.reserve(scored.size());
 	size_t elite = size_t(std::max(0L, cfg.integer("elitism")));
@@ -239,6 +276,31 @@ bool regroups(const Config& cfg, int gen) {
 std::vector<Individual> regroup(const std::vector<Individual>& scored, const Config& cfg, int gen) {
 	long groups = cfg.str("evolutionType") == "multiGroup" ? std::max(1L, cfg.integer("numGroups")) : 1;
 	if (!regroups(cfg, gen)) return scored;
+	long migrants = cfg.integer("migrants");
+	if (migrants > 0) {
+		// Migration on a ring instead of a merge: the best `migrants` of
+		// each group, copied, take the places of the worst of the next
+		// group, all at once (a group's emigrants are its best before any
+		// arrive), and the groups stay apart.
+		std::map<int, std::vector<size_t>> members;
+		for (size_t i = 0; i < scored.size(); i++) members[scored[i].group].push_back(i);
+		for (auto& [group, m] : members)
+			std::sort(m.begin(), m.end(), [&](size_t a, size_t b) { return fitter(scored[a], scored[b]); });
+		std::vector<Individual> out = scored;
+		for (auto it = members.begin(); it != members.end(); ++it) {
+			auto next = std::next(it) == members.end() ? members.begin() : std::next(it);
+			if (next == it) break;
+			const std::vector<size_t>& from = it->second;
+			const std::vector<size_t>& to = next->second;
+			size_t n = std::min({size_t(migrants), from.size(), to.size()});
+			for (size_t k = 0; k < n; k++) {
+				size_t worst = to[to.size() - 1 - k];
+				out[worst] = scored[from[k]];
+				out[worst].group = next->first;
+			}
+		}
+		return out;
+	}
 	std::vector<Individual> out = ranked(scored);
 	for (size_t r = 0; r < out.size(); r++) out[r].group = int(r % groups);
 	return out;
