@@ -534,16 +534,27 @@ TEST(Records, ChangingATreeDropsTheKeptText) {
 	EXPECT_NE(written(m, set), text);
 }
 
+// N random records of generation GEN with controllers f and g of at most
+// NODES nodes, written as the tools write them; SCORED gives each a fitness
+// and its error term.
+static std::vector<std::string> random_lines(const NodeSet& set, Rng& rng, int n, int gen, int nodes, bool scored) {
+	std::vector<std::string> lines;
+	for (int i = 0; i < n; i++) {
+		Individual ind = random_individual(set, {"f", "g"}, rng, nodes, i % 2);
+		ind.id = make_id(gen, i), ind.gen = gen;
+		if (scored) {
+			ind.scored = true, ind.fitness = rng.normal(0, 5);
+			ind.terms = {{"error", -ind.fitness}};
+		}
+		lines.push_back(written(ind, set));
+	}
+	return lines;
+}
+
 TEST(Records, RepeatedLinesAreReadOnceAndPlacedAtTheirOwnLines) {
 	NodeSet set = every_kind();
 	Rng rng(24, 1, "repeats", "test");
-	std::vector<std::string> lines;
-	for (int i = 0; i < 30; i++) {
-		Individual ind = random_individual(set, {"f", "g"}, rng, 30, i % 2);
-		ind.id = make_id(2, i), ind.gen = 2, ind.scored = true, ind.fitness = rng.normal(0, 5);
-		ind.terms = {{"error", -ind.fitness}};
-		lines.push_back(written(ind, set));
-	}
+	std::vector<std::string> lines = random_lines(set, rng, 30, 2, 30, true);
 	std::string text;
 	for (int i = 0; i < 200; i++) {
 		std::string l = lines[rng.below(lines.size())];
@@ -579,12 +590,7 @@ TEST(Records, RepeatedLinesAreReadOnceAndPlacedAtTheirOwnLines) {
 TEST(Records, RepeatsHeldOnceInReadingOrder) {
 	NodeSet set = every_kind();
 	Rng rng(31, 1, "order", "test");
-	std::vector<std::string> lines;
-	for (int i = 0; i < 20; i++) {
-		Individual ind = random_individual(set, {"f", "g"}, rng, 25, i % 2);
-		ind.id = make_id(3, i), ind.gen = 3;
-		lines.push_back(written(ind, set));
-	}
+	std::vector<std::string> lines = random_lines(set, rng, 20, 3, 25, false);
 	std::string text;
 	for (int i = 0; i < 150; i++) {
 		std::string l = lines[rng.below(lines.size())];

@@ -228,6 +228,17 @@ TEST(SexprDeep, WideListsToo) {
 // ---------------------------------------------------------------------------
 // Numbers
 
+// What the number writer must give for V: a whole number below 1e5 as an
+// integer, anything else as std::to_chars's shortest form, zero as "0".
+static std::string charconv_text(double v) {
+	char buf[64];
+	if (v == 0) return "0";
+	long whole = long(v);
+	bool integral = v > -1e5 && v < 1e5 && double(whole) == v;
+	char* end = integral ? std::to_chars(buf, buf + sizeof buf, whole).ptr : std::to_chars(buf, buf + sizeof buf, v).ptr;
+	return std::string(buf, end);
+}
+
 TEST(Numbers, RandomDoublesRoundTripBitForBit) {
 	Rng rng(12345);
 	for (int i = 0; i < 100000; i++) {
@@ -411,13 +422,9 @@ TEST(Numbers, WrittenAgainTheSameAsTheFirstTime) {
 	for (int round = 0; round < 3; round++)
 		for (size_t i = 0; i < values.size(); i++) {
 			double v = values[(i * 7919 + size_t(round) * 13) % values.size()];
-			char got[kMaxNumberText], want[kMaxNumberText];
+			char got[kMaxNumberText];
 			size_t n = size_t(put_number(got, v) - got);
-			long whole = long(v);
-			size_t m = v > -1e5 && v < 1e5 && double(whole) == v ? size_t(std::to_chars(want, want + sizeof want, whole).ptr - want)
-			                                                     : size_t(std::to_chars(want, want + sizeof want, v).ptr - want);
-			if (v == 0) want[0] = '0', m = 1;
-			ASSERT_EQ(std::string(got, n), std::string(want, m)) << v;
+			ASSERT_EQ(std::string(got, n), charconv_text(v)) << v;
 		}
 }
 
@@ -427,7 +434,7 @@ TEST(Numbers, WrittenAgainTheSameAsTheFirstTime) {
 // reader the last long form it read), over a million random doubles.
 TEST(Numbers, BothSignsWrittenAndReadAsAlone) {
 	Rng rng(4242, 1, "signs", "test");
-	char got[kMaxNumberText], want[64];
+	char got[kMaxNumberText];
 	long pairs = 0;
 	for (int i = 0; i < 1000000; i++) {
 		double v;
@@ -441,15 +448,12 @@ TEST(Numbers, BothSignsWrittenAndReadAsAlone) {
 		for (double w : {v, -v, v, -v}) {
 			if (rng.chance(0.1)) w = rng.normal(0, 50);  // another in between
 			size_t n = size_t(put_number(got, w) - got);
-			long whole = long(w);
-			size_t m = w > -1e5 && w < 1e5 && double(whole) == w ? size_t(std::to_chars(want, want + sizeof want, whole).ptr - want)
-			                                                     : size_t(std::to_chars(want, want + sizeof want, w).ptr - want);
-			if (w == 0) want[0] = '0', m = 1;
-			ASSERT_EQ(std::string(got, n), std::string(want, m)) << w;
+			std::string want = charconv_text(w);
+			ASSERT_EQ(std::string(got, n), want) << w;
 			double back, from;
-			ASSERT_TRUE(parse_number(std::string_view(want, m), back)) << want;
-			std::from_chars(want, want + m, from);
-			ASSERT_EQ(std::memcmp(&back, &from, sizeof back), 0) << std::string(want, m);
+			ASSERT_TRUE(parse_number(want, back)) << want;
+			std::from_chars(want.data(), want.data() + want.size(), from);
+			ASSERT_EQ(std::memcmp(&back, &from, sizeof back), 0) << want;
 		}
 		pairs++;
 	}
