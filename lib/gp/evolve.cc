@@ -27,6 +27,19 @@ void split_counts(long n, double recombination, double mutation, long* n_cross, 
 	*n_mut = std::min(n - *n_cross, long(std::llround(n * mutation)));
 }
 
+// A child of PARENT, the INDEX-th of generation GEN: its trees, its own
+// id, the parent named, not yet scored.
+Individual offspring(const Individual& parent, int gen, long index) {
+	Individual child = parent;
+	child.id = make_id(gen, index);
+	child.gen = gen;
+	child.parents = {parent.id};
+	child.scored = false;
+	child.terms.clear();
+	child.extra.clear();
+	return child;
+}
+
 // Makes children [first, first + count) of `out` from `parents` (one
 // group's), child i of the group using the operator its index falls in.
 void breed_group(const std::vector<const Individual*>& parents, const Problem& p, const Config& cfg, int gen,
@@ -50,24 +63,12 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 	// unless constMutationFraction is set, so older configs breed as before).
 	long n_const = std::min(bred - n_cross - n_mut, long(std::llround(double(bred) * cfg.number("constMutationFraction"))));
 	for (long k = 0; k < elite; k++) {
-		Individual child = *parents[k];
-		child.id = make_id(gen, first_index + k);
-		child.gen = gen;
-		child.parents = {parents[k]->id};
-		child.scored = false;
-		child.terms.clear();
-		child.extra.clear();
+		Individual child = offspring(*parents[k], gen, first_index + k);
 		child.op = "elite";
 		emit(std::move(child));
 	}
 	for (long k = 0; k < n_climb; k++) {
-		Individual child = *parents[k % elite];
-		child.id = make_id(gen, first_index + elite + k);
-		child.gen = gen;
-		child.parents = {parents[k % elite]->id};
-		child.scored = false;
-		child.terms.clear();
-		child.extra.clear();
+		Individual child = offspring(*parents[k % elite], gen, first_index + elite + k);
 		Rng rng(seed, gen, child.id, "climb");
 		child.op = perturb_constants(child, rng, const_dev) ? "climb" : "copy";
 		emit(std::move(child));
@@ -76,27 +77,15 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 	elite += n_climb;  // the climbers take the places of as many winners
 	for (long i = 0; i < bred; i++) {
 		if (i < n_cross && i % 2 == 1) continue;  // made with its partner
-		Individual child = *parents[elite + i];
-		child.id = make_id(gen, first_index + i);
-		child.gen = gen;
-		child.parents = {parents[elite + i]->id};
-		child.scored = false;
-		child.terms.clear();
-		child.extra.clear();
+		Individual child = offspring(*parents[elite + i], gen, first_index + i);
 		if (i < n_cross) {
-			Individual other = *parents[elite + i + 1];
+			Individual other = offspring(*parents[elite + i + 1], gen, first_index + i + 1);
 			Rng rng(seed, gen, child.id, "crossover");
 			// When no pair of points fits, both are copies, and say so.
 			bool crossed = crossover_individuals(child, other, rng, limit, p.nodes());
 			child.op = other.op = crossed ? "crossover" : "copy";
 			if (crossed) child.parents.push_back(parents[elite + i + 1]->id);
-			other.id = make_id(gen, first_index + i + 1);
-			other.gen = gen;
-			other.parents = {parents[elite + i + 1]->id};
 			if (crossed) other.parents.push_back(parents[elite + i]->id);
-			other.scored = false;
-			other.terms.clear();
-			other.extra.clear();
 			emit(std::move(child));
 			emit(std::move(other));
 			continue;
