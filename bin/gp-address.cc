@@ -2,7 +2,9 @@
 // awk, as the C++ tools read them (lib/gp/address, lib/gp/rundir), so that
 // no script parses an address or spells a run's file names itself.
 #include <cstdio>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 #include "gp/address.hpp"
 #include "gp/cli.hpp"
@@ -17,6 +19,8 @@ static const char usage[] =
     "       gp-address --visualisation SECTION:FORMAT RUN_ADDRESS\n"
     "                                                a run's visualisation address\n"
     "       gp-address --layout [RUN]                the run layout, NAME PATH per line\n"
+    "       gp-address --run RUN|RUN_ADDRESS         a driver's start: the run's directories made,\n"
+    "                                                then share, run and the layout, NAME PATH per line\n"
     "       gp-address --last-generation RUN         a run's last gen-NNN.sx and NNN\n"
     "       gp-address --generation NAME...          NNN of each gen-NNN.sx name\n"
     "       gp-address --root | --share | --failed-fitness | --passing-floor\n"
@@ -28,7 +32,7 @@ static void print(const std::string& line) { gp::write_stdout(line + "\n"); }
 static int body(gp::Cli& cli) {
 	int modes = 0;
 	for (const char* m : {"-a", "-p", "--root", "--share", "--failed-fitness", "--passing-floor", "--layout",
-	                      "--generation", "--visualisation", "--last-generation"})
+	                      "--generation", "--visualisation", "--last-generation", "--run"})
 		modes += cli.has(m);
 	if (modes > 1) throw gp::UsageError("one mode at a time");
 	auto no_args = [&] {
@@ -46,6 +50,25 @@ static int body(gp::Cli& cli) {
 		if (cli.args.size() > 1) throw gp::UsageError("one run at most");
 		std::string run = cli.args.empty() ? "" : gp::confine_path(cli.args[0]) + "/";
 		for (const gp::RunFile& f : gp::run_layout()) print(std::string(f.name) + " " + run + f.path);
+		return 0;
+	}
+	// Everything gp-evolve needs to begin, in one process: the run (a path
+	// or an address), resolved and confined; its directories of records,
+	// statistics and raw files and the work directory, made; the share
+	// directory, the run and every layout name, absolute.
+	if (cli.has("--run")) {
+		const std::string& given = one_arg("run");
+		std::string run = gp::looks_like_address(given)
+		                      ? gp::confine(gp::data_root(), gp::address_path(gp::parse_address(given)))
+		                      : gp::confine_path(given);
+		for (const char* dir : {"syntax", "statistics", "raw", "tmp"}) {
+			std::error_code ec;
+			std::filesystem::create_directories(run + "/" + gp::run_file(dir), ec);
+			if (ec) throw std::runtime_error("cannot create " + run);
+		}
+		print("share " + gp::share_dir());
+		print("run " + run);
+		for (const gp::RunFile& f : gp::run_layout()) print(std::string(f.name) + " " + run + "/" + f.path);
 		return 0;
 	}
 	if (cli.has("--last-generation")) {
@@ -90,6 +113,6 @@ int main(int argc, char** argv) {
 	return gp::run_tool("gp-address", usage,
 	                    {{"-a", false}, {"-p", false}, {"--root", false}, {"--share", false}, {"--failed-fitness", false},
 	                     {"--passing-floor", false}, {"--layout", false}, {"--generation", false},
-	                     {"--visualisation", true}, {"--last-generation", false}},
+	                     {"--visualisation", true}, {"--last-generation", false}, {"--run", false}},
 	                    argc, argv, body);
 }

@@ -89,10 +89,23 @@ is_address() {
 	return 1
 }
 
-# shell_quote WORD: WORD in single quotes, safe to paste into a script or
-# to keep in a list for `eval "set -- $list"`.
+# quote_word WORD: sets quoted to WORD in single quotes, safe to paste
+# into a script or to keep in a list for `eval "set -- $list"` (each ' as
+# '\''), by the shell alone.
+quote_word() {
+	_w=$1 quoted=
+	while :; do
+		case $_w in
+		*\'*) quoted="$quoted${_w%%\'*}'\\''" _w=${_w#*\'} ;;
+		*) quoted="'$quoted$_w'"; return 0 ;;
+		esac
+	done
+}
+
+# shell_quote WORD: prints WORD as quote_word makes it.
 shell_quote() {
-	printf "'%s'" "$(printf '%s' "$1" | sed "s/'/'\\\\''/g")"
+	quote_word "$1"
+	printf '%s' "$quoted"
 }
 
 # progress MESSAGE: on stderr when it is a terminal or with -v.
@@ -173,33 +186,17 @@ on_signal() {
 # (mocap ...), (clip FILE.bvh)) into DIR, as character.sx, and
 # prints CFG naming it relatively ("character character.sx"), so whatever
 # holds DIR is self-contained: edit or remove the original, move the data
-# root, and a resume or a replay computes the same.
+# root, and a resume or a replay computes the same.  One gawk does it all
+# (share/awk/own.awk); own_more is set to 1 when CFG names node files or
+# plug-ins, for own_nodes, else 0.
 own_character() {
-	# The value is the rest of the line: a path may hold spaces.
-	_c=$(sed -n 's/^character[[:space:]][[:space:]]*//p' "$1" | tail -n 1) || die "cannot read $1"
-	case $_c in
-	*/*|*.sx) _f=$_c ;;
-	*) _f=$share/characters/$_c.sx ;;
+	own_more=0
+	LC_ALL=C gawk -v share="$share" -v dir="$2" -v tool="$tool" -f "$share/awk/own.awk" "$1"
+	case $? in
+	0) ;;
+	3) own_more=1 ;;
+	*) exit 1 ;;
 	esac
-	[ -f "$_f" ] || die "no character file for '$_c'"
-	_t=$(sed -n 's/.*(table \([^)]*\)).*/\1/p' "$_f" | head -1)
-	if [ -n "$_t" ]; then
-		case $_t in /*) _tf=$_t ;; *) _tf=$(dirname "$_f")/$_t ;; esac
-		cp "$_tf" "$2/${_t##*/}" || die "cannot copy $_tf into $2"
-		sed "s|(table [^)]*)|(table ${_t##*/})|" "$_f" >"$2/character.sx" || die "cannot write $2/character.sx"
-	else
-		cp "$_f" "$2/character.sx" || die "cannot copy $_f into $2"
-	fi
-	# The clip, named relatively to the character's directory; not in comments.
-	_m=$(sed -n 's/^[^;]*(clip \([^)]*\.bvh\)).*/\1/p' "$_f" | head -1)
-	if [ -n "$_m" ]; then
-		case $_m in /*) _mf=$_m ;; *) _mf=$(dirname "$_f")/$_m ;; esac
-		cp "$_mf" "$2/${_m##*/}" || die "cannot copy $_mf into $2"
-		sed "/^[[:space:]]*;/!s|(clip [^)]*\.bvh)|(clip ${_m##*/})|" "$2/character.sx" >"$2/character.tmp" &&
-			mv -f "$2/character.tmp" "$2/character.sx" || die "cannot write $2/character.sx"
-	fi
-	awk '$1 == "character" { print "character character.sx"; next } { print }' "$1" ||
-		die "cannot rewrite $1"
 }
 
 # The tools a batch keeps, and runs and replays with.
