@@ -30,9 +30,10 @@ LDLIBS     += -pthread -ldl
 # parallel, procps; flock and setsid from util-linux; strip and size from
 # binutils); the data-root tools (python3, oiiotool, tmux, zsh for a test);
 # gp-plot (gnuplot); gp-view and its tests (three.js, chromium, ffmpeg);
-# batches on Slurm, whose test starts a single-node Slurm of its own.
+# batches on Slurm, whose test starts a single-node Slurm of its own;
+# strace, which counts the processes a run starts (a test, make bench).
 DEBS = g++ make gawk libgtest-dev libode-dev libosmesa6-dev libopenimageio-dev \
-	parallel procps util-linux binutils \
+	parallel procps util-linux binutils strace \
 	python3 openimageio-tools tmux zsh \
 	gnuplot-nox \
 	libjs-three chromium ffmpeg \

@@ -56,16 +56,26 @@ if command -v strace >/dev/null 2>&1; then
 				echo "${prog:-(subshell)}"
 			done | sed 's,.*/,,' | sort | uniq -c >"$tmp/forks$g"
 		done
+		# A run's own: those of the 3-generation run less 3 generations'.
 		gawk -v way="$way" 'FNR == 1 { k++ } { n[k, $2] += $1; names[$2] = 1 }
 			END {
-				for (p in names) {
+				m = asorti(names, sorted)
+				for (i = 1; i <= m; i++) {
+					p = sorted[i]
 					d = (n[2, p] - n[1, p]) / 2
+					s = n[1, p] - 3 * (d > 0 ? d : 0)
+					if (s > 0) {
+						start += s
+						if (p ~ /^gp-(init|select|breed|sim)$/) stools += s
+						else sother = sother sprintf(" %s %g", p, s)
+					}
 					if (d <= 0) continue
 					all += d
 					if (p ~ /^gp-(init|select|breed|sim)$/) tools += d
 					else other = other sprintf(" %s %g", p, d)
 				}
 				printf "forks\tquartic, population 500, %s: %g processes a generation, %g of them the tools; the rest:%s\n", way, all, tools, (other == "" ? " none" : other)
+				printf "forks\tquartic, population 500, %s: %g processes a run besides its generations (gp-evolve itself among them), %g of them the tools; the rest:%s\n", way, start, stools, (sother == "" ? " none" : sother)
 			}' "$tmp/forks3" "$tmp/forks5"
 	done
 else

@@ -35,6 +35,20 @@ check "--visualisation makes a run's picture address" \
 check "--generation reads digits only" test "$("$B/gp-address" --generation gen-012.sx)" = 12
 fails_with 1 "not a generation file name" "--generation refuses another name" "$B/gp-address" --generation gen-notes.sx
 check "--failed-fitness is the C++ constant" test "$("$B/gp-address" --failed-fitness)" = -1e+30
+# --run: a driver's start in one call, for an address and for a path.
+out=$("$B/gp-address" --run st:s:evolution:quartic.batch-001:run-001)
+d=$R/st/s/evolution/quartic/batch-001/run-001
+check "--run names the share directory as --share does" test "$(printf '%s\n' "$out" | sed -n 's/^share //p')" = "$("$B/gp-address" --share)"
+check "--run resolves an address to its run directory" test "$(printf '%s\n' "$out" | sed -n 's/^run //p')" = "$d"
+check "--run gives the whole layout under the run" \
+	test "$(printf '%s\n' "$out" | sed '1,2d')" = "$("$B/gp-address" --layout "$d")"
+check "--run makes the run's directories and its work directory" \
+	test -d "$d/syntax/text" -a -d "$d/statistics/text" -a -d "$d/raw/text" -a -d "$d/raw/text/tmp"
+check "--run takes a path too" test "$(cd "$R" && "$B/gp-address" --run ./p/run | sed -n 's/^run //p')" = "$R/p/run"
+fails_with 2 "level 5 (batch) is missing" "--run refuses a malformed address as a usage error" \
+	"$B/gp-address" --run lab:dev:evolution:quartic:batch-001:run-001
+: >"$R/plain"
+fails_with 1 "cannot create $R/plain/run" "--run says which run it cannot make" "$B/gp-address" --run "$R/plain/run"
 ln -s "$R/j/s" "$R/j/t"
 check "a link that stays inside the root is followed" test "$("$B/gp-address" j:t:evolution)" = "$R/j/s/evolution"
 

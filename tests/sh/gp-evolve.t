@@ -24,6 +24,23 @@ echo keep >"$T/notes/syntax/text/gen-9x.sx"
 check "resuming keeps gen-notes.sx and gen-9x.sx" test -s "$T/notes/syntax/text/gen-notes.sx" -a -s "$T/notes/syntax/text/gen-9x.sx"
 check "and finishes the run" test -s "$T/notes/syntax/text/final.sx"
 
+# A run starts the tools of its generations and, besides them, only what
+# the shell cannot do itself: one gp-address, flock, the gawk that copies
+# the character, mkdir, mkfifo, mv and rm of its files.
+if command -v strace >/dev/null 2>&1; then
+	mkdir "$T/st"
+	strace -f -ff -qq -e trace=execve -e status=successful -o "$T/st/p" \
+		"$B/gp-evolve" -c "$C" -s 2 $small "$T/counted" 2>/dev/null
+	for f in "$T/st"/p.*; do
+		prog=$(sed -n 's/^execve("\([^"]*\)".*/\1/p' "$f" | tail -1)
+		echo "${prog:-(subshell)}"
+	done | sed 's,.*/,,' | sort | uniq -c | awk '{ printf "%s %s,", $2, $1 }' >"$T/st/count"
+	check "a served run starts 16 processes: itself, its tools and 10 for its files ($(cat "$T/st/count"))" \
+		test "$(cat "$T/st/count")" = "flock 1,gawk 1,gp-address 1,gp-breed 1,gp-evolve 1,gp-init 2,gp-select 1,gp-sim 1,mkdir 1,mkfifo 1,mv 3,rm 2,"
+else
+	ok "# SKIP strace not installed (Debian package strace): processes not counted"
+fi
+
 # The log line contract (gp-evolve(1)), which gp-batch and bench read.
 log=$T/notes/raw/text/log.txt
 check "one log line per generation in the documented form" \
