@@ -8,7 +8,8 @@
 
 static const char usage[] =
     "usage: gp-init -c CFG [-s SEED] [--samples FILE] [--KEY=VALUE ...]\n"
-    "Writes `population` individuals of generation 1, one record per line.\n"
+    "Writes `population` individuals of generation 1, one record per line: initSeedFraction\n"
+    "of them copies of the records of initSeed (gp-config(5)), the rest grown at random.\n"
     "  --samples FILE  make initRecombinationFraction and initMutationFraction of them from these records\n";
 
 int main(int argc, char** argv) {
@@ -23,7 +24,9 @@ int main(int argc, char** argv) {
 		std::vector<gp::Individual> samples;
 		if (cli.has("--samples"))
 			samples = gp::read_records(cli.get("--samples"), *problem, cli.cfg, true);
-		auto pop = gp::init_population(*problem, cli.cfg, cli.has("--samples") ? &samples : nullptr);
+		// The records initSeed names (none unless initSeedFraction is set).
+		auto seeds = gp::seed_records(*problem, cli.cfg);
+		auto pop = gp::init_population(*problem, cli.cfg, cli.has("--samples") ? &samples : nullptr, &seeds);
 		gp::write_records(pop, *problem);
 		return 0;
 	});

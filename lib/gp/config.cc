@@ -71,6 +71,12 @@ const KeyInfo keys[] = {
     fraction("initRecombinationFraction", "0.6"),
     // The part of generation 1's random controllers rooted at (iflz CLOCK ...).
     fraction("initClockFraction", "0"),
+    // Generation 1 partly from records of a file (hand-written controllers,
+    // say): the file, the part of the population, and how many constants
+    // each copy has moved (1 to N; 0 moves every one).
+    {"initSeed", Type::String, ""},
+    fraction("initSeedFraction", "0"),
+    integer("initSeedConstants", "4", 0, 1e6),
     integer("perGenerationOutput", "9", 0),
     integer("finalGenerationOutput", "20", 0),
     number("heightLimit", "10", -INFINITY, INFINITY, false, true),
@@ -276,6 +282,9 @@ void Config::check() const {
 			                   str("mutationFraction") + " and constMutationFraction " + str("constMutationFraction") +
 			                   " sum to " + format_number(sum) + ", more than 1 (every child is made one way)");
 	}
+	if (number("initSeedFraction") > 0 && str("initSeed").empty())
+		throw error_at("initSeedFraction", "initSeedFraction " + str("initSeedFraction") +
+		                                       " needs initSeed (the file of records to start from)");
 	if (number("climbFraction") > 0 && integer("elitism") < 1)
 		throw error_at("climbFraction", "climbFraction " + str("climbFraction") +
 		                                    " needs elitism of at least 1 (climbing starts from the elite)");
@@ -370,6 +379,13 @@ std::string Config::dump() const {
 		if (v.size() && std::string(k.name) == "character" && v[0] != '/' &&
 		    (v.find('/') != std::string::npos || (v.size() > 3 && v.compare(v.size() - 3, 3, ".sx") == 0))) {
 			char* abs = realpath((base_dir_ + "/" + v).c_str(), nullptr);
+			if (abs) v = abs, free(abs);
+		}
+		// A seed file is named by the path it resolves to, so the dump
+		// reads the same from any directory (and the run copies it).
+		if (v.size() && std::string(k.name) == "initSeed") {
+			std::string found = find_seed_file(v, base_dir_);
+			char* abs = found.empty() ? nullptr : realpath(found.c_str(), nullptr);
 			if (abs) v = abs, free(abs);
 		}
 		// So are node files and plug-ins.

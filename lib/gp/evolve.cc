@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "gp/ops.hpp"
+#include "gp/records.hpp"
 
 namespace gp {
 
@@ -116,7 +117,20 @@ std::vector<Individual> ranked(std::vector<Individual> pop) {
 	return pop;
 }
 
-std::vector<Individual> init_population(const Problem& p, const Config& cfg, const std::vector<Individual>* samples) {
+std::vector<Individual> seed_records(const Problem& p, const Config& cfg) {
+	if (!(cfg.number("initSeedFraction") > 0)) return {};
+	std::string name = cfg.str("initSeed");
+	std::string path = find_seed_file(name, cfg.base_dir());
+	if (path.empty())
+		throw cfg.error_at("initSeed", "no seed records '" + name + "': not a regular file, nor a name in " +
+		                                   share_dir() + "/blends");
+	auto seeds = read_records(path, p, cfg, false);
+	if (seeds.empty()) throw InputError(path, 1, 1, "no records to seed generation 1 with");
+	return seeds;
+}
+
+std::vector<Individual> init_population(const Problem& p, const Config& cfg, const std::vector<Individual>* samples,
+                                        const std::vector<Individual>* seeds) {
 	long n = cfg.integer("population");
 	if (n < 1) throw std::runtime_error("population must be at least 1");
 	int limit = node_limit(cfg);
@@ -125,10 +139,18 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 	if (p.nodes().terminals().empty()) throw std::runtime_error("every terminal node is switched off");
 	auto names = p.controller_names();
 
+	// The seeded part comes first; none without seeds, so other configs
+	// start as before.
+	long n_seed = 0;
+	if (seeds && !seeds->empty())
+		n_seed = std::min(n, long(std::llround(double(n) * cfg.number("initSeedFraction"))));
+	size_t seed_moves = size_t(cfg.integer("initSeedConstants"));
+	double seed_dev = cfg.number("constMutationDeviation");
 	long n_cross = 0, n_mut = 0;
 	if (samples && !samples->empty())
-		split_counts(n, cfg.number("initRecombinationFraction"), cfg.number("initMutationFraction"), &n_cross, &n_mut);
-	long n_random = n - n_cross - n_mut;
+		split_counts(n - n_seed, cfg.number("initRecombinationFraction"), cfg.number("initMutationFraction"), &n_cross,
+		             &n_mut);
+	long n_random = n - n_seed - n_cross - n_mut;
 	long half = (n_random + 1) / 2;  // grown ones; the others are full
 	// The part of the random controllers rooted at a clock switch.
 	double clocked = cfg.number("initClockFraction");
@@ -137,9 +159,30 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 	pop.reserve(n);
 	for (long k = 0; k < n; k++) {
 		std::string id = make_id(1, k);
-		Rng rng(seed, 1, id, "init");
 		Individual ind;
-		if (k < n_cross) {
+		if (k < n_seed) {
+			const Individual& a = (*seeds)[size_t(k) % seeds->size()];
+			ind = a;
+			ind.parents = {a.id};
+			ind.op = "seed";
+			if (size_t(k) >= seeds->size()) {
+				Rng rng(seed, 1, id, "seed");
+				if (perturb_constants(ind, rng, seed_dev, seed_moves)) ind.op = "climb";
+			}
+			ind.id = id;
+			ind.gen = 1;
+			ind.group = int(k % groups);
+			ind.scored = false;
+			ind.failed = false;
+			ind.steps = -1;
+			ind.terms.clear();
+			ind.extra.clear();
+			pop.push_back(std::move(ind));
+			continue;
+		}
+		Rng rng(seed, 1, id, "init");
+		long j = k - n_seed;  // the index among the others
+		if (j < n_cross) {
 			const Individual& a = (*samples)[rng.below(samples->size())];
 			const Individual& b = (*samples)[rng.below(samples->size())];
 			Individual other = b;
@@ -148,7 +191,7 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 			ind.op = crossed ? "crossover" : "copy";
 			ind.parents = {a.id};
 			if (crossed) ind.parents.push_back(b.id);
-		} else if (k < n_cross + n_mut) {
+		} else if (j < n_cross + n_mut) {
 			const Individual& a = (*samples)[rng.below(samples->size())];
 			ind = a;
 			if (!mutate_individual(ind, p.nodes(), rng, limit, &ind.op)) ind.op = "copy";
@@ -156,7 +199,7 @@ std::vector<Individual> init_population(const Problem& p, const Config& cfg, con
 		} else {
 			// Ramped: node limits spread evenly from 3 to nodeLimit, the
 			// same ramp for the grown half and the full half.
-			long r = k - n_cross - n_mut;
+			long r = j - n_cross - n_mut;
 			bool full = r % 2 == 1;
 			long slot = r / 2, slots = full ? n_random - half : half;
 			int l = slots > 1 ? int(3 + std::llround(double(limit - 3) * slot / double(slots - 1))) : limit;

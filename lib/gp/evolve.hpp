@@ -12,7 +12,16 @@ namespace gp {
 
 // Generation 1: ramped half-and-half by node count, or partly from samples
 // (initRecombinationFraction and initMutationFraction of the population).
-std::vector<Individual> init_population(const Problem& p, const Config& cfg, const std::vector<Individual>* samples);
+// With seeds (the records of initSeed) the first initSeedFraction of the
+// population are copies of them in turn: the first copy of each as it is
+// (op seed), the others with initSeedConstants of their constants moved by
+// constMutationDeviation (op climb); the rest as above.
+std::vector<Individual> init_population(const Problem& p, const Config& cfg, const std::vector<Individual>* samples,
+                                        const std::vector<Individual>* seeds = nullptr);
+// The records initSeed names, checked against the problem (read_records),
+// or none when initSeedFraction is 0.  Throws at the key for a file that
+// is not found, at the file for one without records.
+std::vector<Individual> seed_records(const Problem& p, const Config& cfg);
 
 // Tournament selection with replacement, within each group, of as many
 // parents as the group has members.  Slot k's draws are keyed by the id of

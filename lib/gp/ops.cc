@@ -244,7 +244,7 @@ bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit,
 	return true;
 }
 
-bool perturb_constants(Individual& ind, Rng& rng, double dev) {
+bool perturb_constants(Individual& ind, Rng& rng, double dev, size_t most) {
 	// The constants in the order the record writes them: controllers, then
 	// ADF bodies, each in prefix order.
 	std::vector<double*> consts;
@@ -254,8 +254,12 @@ bool perturb_constants(Individual& ind, Rng& rng, double dev) {
 				if (n.op == Op::Const) consts.push_back(&n.value);
 	if (consts.empty()) return false;
 	ind.ctl_text.clear();  // the trees change: the text as read is stale
+	if (most == 0) {
+		for (double* c : consts) *c += rng.normal(0, dev);
+		return true;
+	}
 	// Like a hill climb on constants: a few coordinates at a time.
-	size_t k = 1 + rng.below(std::min<size_t>(4, consts.size()));
+	size_t k = 1 + rng.below(std::min<size_t>(most, consts.size()));
 	for (size_t i = 0; i < k; i++) {
 		// A partial shuffle: the first k are k distinct constants.
 		size_t j = i + rng.below(consts.size() - i);

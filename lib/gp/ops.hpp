@@ -34,10 +34,11 @@ bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, co
 bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op);
 
 // Constant mutation: adds a normal step of deviation `dev` to between one
-// and four (at most all) of the ephemeral constants of the individual's
-// controllers and ADF bodies, picked at random; nothing else changes.
-// False when the individual has no constant.
-bool perturb_constants(Individual& ind, Rng& rng, double dev);
+// and `most` (default four, at most all) of the ephemeral constants of the
+// individual's controllers and ADF bodies, picked at random; with `most`
+// 0, to every constant, in order.  Nothing else changes.  False when the
+// individual has no constant.
+bool perturb_constants(Individual& ind, Rng& rng, double dev, size_t most = 4);
 
 // A tree that switches on a clock: (iflz CLOCK A B), CLOCK one of the gait
 // clock's terminals ((cycle sin) ...) where the set has them, else

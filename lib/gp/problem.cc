@@ -62,6 +62,17 @@ std::string find_character(const std::string& given, const std::string& config_d
 	return "";
 }
 
+std::string find_seed_file(const std::string& name, const std::string& config_dir) {
+	if (name.empty()) return "";
+	if (name.find('/') != std::string::npos || (name.size() > 3 && name.compare(name.size() - 3, 3, ".sx") == 0)) {
+		if (name[0] == '/') return is_file(name) ? name : "";
+		if (is_file(config_dir + "/" + name)) return config_dir + "/" + name;
+		return is_file(name) ? name : "";
+	}
+	std::string path = share_dir() + "/blends/" + name + ".sx";
+	return is_file(path) ? path : "";
+}
+
 std::string find_config(const std::string& name) {
 	if (is_file(name) || name == "-" || name.find('/') != std::string::npos) return name;
 	for (const char* ext : {"", ".cfg"}) {

@@ -71,6 +71,10 @@ std::string character_alias(const std::string& name);
 // Resolves a character name ("quartic", "biped-feet", a thesis alias) or a
 // path to a file.
 std::string find_character(const std::string& name, const std::string& config_dir);
+// Resolves initSeed the same way: a path (one with a '/' or ending .sx)
+// from the config's directory, else from the working directory; a bare
+// name is a shipped record file, share/blends/NAME.sx.  "" when none is.
+std::string find_seed_file(const std::string& name, const std::string& config_dir);
 
 // Resolves -c NAME: a file as given, else a shipped config by name
 // ("quartic" or "quartic.cfg" in share/configs); otherwise NAME unchanged.

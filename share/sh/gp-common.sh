@@ -25,10 +25,20 @@ usage_error() {
 # own_nodes CFG DIR: copies the node files and plug-ins a resolved config
 # names (gp-nodes(7)) into DIR, each under a name made of its content
 # (nodes-SUM.sx; plugin-SUM.so, stripped of its debugging symbols), and
+# the records its initSeed names (seed-SUM.sx), and
 # prints CFG naming the copies relatively, so a resume or a replay loads
-# the same definitions and the same code whatever becomes of the originals.
+# the same definitions, code and seed records whatever becomes of the
+# originals.
 own_nodes() {
-	_nodes= _plugins=
+	_nodes= _plugins= _seed=
+	# The value is the rest of the line (a path may hold spaces).
+	_f=$(sed -n 's/^initSeed[[:space:]][[:space:]]*//p' "$1" | tail -n 1) || die "cannot read $1"
+	if [ -n "$_f" ]; then
+		[ -f "$_f" ] || die "no seed records $_f"
+		_s=$(sha256sum <"$_f" | cut -c1-16) || die "cannot read $_f"
+		cp "$_f" "$2/seed-$_s.sx" || die "cannot copy $_f into $2"
+		_seed=seed-$_s.sx
+	fi
 	for _f in $(awk '$1 == "nodes" { $1 = ""; v = $0 } END { print v }' "$1"); do
 		[ -f "$_f" ] || die "no node file $_f"
 		_s=$(sha256sum <"$_f" | cut -c1-16) || die "cannot read $_f"
@@ -43,8 +53,9 @@ own_nodes() {
 		mv -f "$2/plugin.tmp" "$2/plugin-$_s.so" || die "cannot copy $_f into $2"
 		_plugins="$_plugins plugin-$_s.so"
 	done
-	awk -v nodes="${_nodes# }" -v plugins="${_plugins# }" '
+	awk -v nodes="${_nodes# }" -v plugins="${_plugins# }" -v seed="$_seed" '
 		$1 == "nodes" { print "nodes " nodes; next }
+		$1 == "initSeed" && seed != "" { print "initSeed " seed; next }
 		$1 == "plugins" { print "plugins " plugins; next }
 		{ print }' "$1" || die "cannot rewrite $1"
 }
