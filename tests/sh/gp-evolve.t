@@ -46,4 +46,20 @@ kill "$sibling" 2>/dev/null
 sleep 0.5
 check "no gp-evolve of the batch is left running" sh -c "! ps -eo args | grep -v grep | grep -q 'gp-evolve.*k/k/evolution/quartic'"
 
+# A seeded start (initSeed): the run keeps its own copy of the seed
+# records and names it, so a resume needs no path outside the run, and it
+# evolves the same bytes as a run never stopped.
+cp "$S/blends/walker-hand.sx" "$T/hand.sx"
+seeded="--population=6 --generations=2 --maxSteps=40 --initSeed=$T/hand.sx --initSeedFraction=0.5"
+"$B/gp-evolve" -c "$S/configs/biped-stride.cfg" -s 3 $seeded "$T/seeded" 2>/dev/null
+"$B/gp-evolve" -c "$S/configs/biped-stride.cfg" -s 3 $seeded --until=1 "$T/seeded2" 2>/dev/null
+own=$(ls "$T/seeded2/raw/text/" | grep '^seed-.*\.sx$')
+check "the run keeps a copy of the seed records" cmp -s "$T/hand.sx" "$T/seeded2/raw/text/$own"
+check "and its config names the copy" grep -qx "initSeed $own" "$T/seeded2/raw/text/config.cfg"
+check "generation 1 starts with the seed and moved copies of it" \
+	test "$(grep -c -E '[(]op (seed|climb)[)] [(]parents hand.walker[)]' "$T/seeded2/syntax/text/gen-001.sx")" -eq 3
+rm "$T/hand.sx"
+"$B/gp-evolve" "$T/seeded2" 2>/dev/null
+check "a resume without the original evolves the same bytes" cmp -s "$T/seeded/syntax/text/final.sx" "$T/seeded2/syntax/text/final.sx"
+
 done_testing

@@ -752,3 +752,114 @@ TEST(Tournament, UniqueFitnessRanksRepeatsBelowEveryDistinctFitness) {
 	EXPECT_GT(wins(overrides({"population=60", "seed=2", "uniqueFitness=1"})),
 	          2 * wins(overrides({"population=60", "seed=2"})));
 }
+
+TEST(Init, SeedFractionStartsFromCopiesOfTheSeedsWithConstantsMoved) {
+	TestProblem p({"a", "b"});
+	// Two seed records, each with constants to move.
+	std::vector<Individual> seeds;
+	for (int s = 0; s < 2; s++) {
+		Individual ind;
+		ind.id = "hand." + std::to_string(s);
+		ind.scored = true;
+		ind.fitness = 3;
+		ind.steps = 12;
+		for (const char* name : {"a", "b"}) {
+			Tree t;
+			t.nodes = {Node{Op::Add, 2, 0, 0, 0}, Node{Op::Const, 0, 0, 0, 0.5 + s}, Node{Op::Const, 0, 0, 0, -1.25}};
+			fix_sizes(t);
+			ind.controllers.push_back(Controller{name, t});
+		}
+		seeds.push_back(ind);
+	}
+	Config cfg = overrides({"population=20", "nodeLimit=30", "seed=4", "initSeedFraction=0.5",
+	                        "initSeed=unused.sx", "constMutationDeviation=0.3"});
+	auto pop = init_population(p, cfg, nullptr, &seeds);
+	ASSERT_EQ(pop.size(), 20u);
+	for (size_t k = 0; k < pop.size(); k++) {
+		const Individual& ind = pop[k];
+		EXPECT_EQ(ind.id, make_id(1, long(k)));
+		EXPECT_EQ(ind.gen, 1);
+		EXPECT_FALSE(ind.scored);
+		EXPECT_EQ(ind.steps, -1);
+		if (k >= 10) {
+			EXPECT_TRUE(ind.op == "init-grow" || ind.op == "init-full") << ind.op;
+			continue;
+		}
+		// Taken in turn; the first copy of each as it is, the others moved.
+		const Individual& from = seeds[k % 2];
+		ASSERT_EQ(ind.parents, std::vector<std::string>{from.id});
+		std::vector<double> a, b;
+		for (size_t c = 0; c < 2; c++) {
+			ASSERT_EQ(ind.controllers[c].tree.size(), 3u);
+			EXPECT_EQ(ind.controllers[c].tree.nodes[0].op, Op::Add);
+			for (size_t i = 1; i < 3; i++) {
+				a.push_back(ind.controllers[c].tree.nodes[i].value);
+				b.push_back(from.controllers[c].tree.nodes[i].value);
+			}
+		}
+		size_t moved = 0;
+		for (size_t i = 0; i < a.size(); i++) moved += a[i] != b[i];
+		if (k < 2) {
+			EXPECT_EQ(ind.op, "seed");
+			EXPECT_EQ(moved, 0u);
+		} else {
+			EXPECT_EQ(ind.op, "climb");
+			EXPECT_GE(moved, 1u);
+			EXPECT_LE(moved, 4u);
+		}
+	}
+	EXPECT_EQ(records_text(init_population(p, cfg, nullptr, &seeds), p.set), records_text(pop, p.set));
+	// initSeedConstants 0 moves every constant of every moved copy.
+	Config all = overrides({"population=20", "nodeLimit=30", "seed=4", "initSeedFraction=0.5",
+	                        "initSeed=unused.sx", "initSeedConstants=0"});
+	auto every = init_population(p, all, nullptr, &seeds);
+	for (size_t k = 2; k < 10; k++)
+		for (size_t c = 0; c < 2; c++)
+			for (size_t i = 1; i < 3; i++)
+				EXPECT_NE(every[k].controllers[c].tree.nodes[i].value, seeds[k % 2].controllers[c].tree.nodes[i].value);
+	// At 0 (the default) the seeds are not used and generation 1 is as
+	// without them; the random part is the same trees under later ids.
+	Config zero = overrides({"population=20", "nodeLimit=30", "seed=4", "initSeedFraction=0"});
+	Config none = overrides({"population=20", "nodeLimit=30", "seed=4"});
+	EXPECT_EQ(records_text(init_population(p, zero, nullptr, &seeds), p.set),
+	          records_text(init_population(p, none, nullptr), p.set));
+}
+
+TEST(Init, SeedRecordsAreResolvedAndCheckedAgainstTheCharacter) {
+	Config cfg;
+	cfg.set_override("character=biped-stride");
+	cfg.set_override("initSeed=walker-hand");
+	// Off by default: nothing is read.
+	auto problem = load_problem(cfg);
+	EXPECT_TRUE(seed_records(*problem, cfg).empty());
+	cfg.set_override("initSeedFraction=0.5");
+	auto seeds = seed_records(*problem, cfg);
+	ASSERT_EQ(seeds.size(), 1u);
+	EXPECT_EQ(seeds[0].id, "hand.walker");
+	EXPECT_EQ(find_seed_file("walker-hand", "."), share_dir() + "/blends/walker-hand.sx");
+	// A name that is no file, nor a shipped record file.
+	cfg.set_override("initSeed=no-such-walker");
+	try {
+		seed_records(*problem, cfg);
+		FAIL() << "no error";
+	} catch (const InputError& e) {
+		EXPECT_NE(std::string(e.what()).find("no seed records 'no-such-walker'"), std::string::npos) << e.what();
+	}
+	// A record for another character: refused at its line and column.
+	Config quartic;
+	quartic.set_override("character=quartic");
+	quartic.set_override("initSeed=walker-hand");
+	quartic.set_override("initSeedFraction=1");
+	auto q = load_problem(quartic);
+	try {
+		seed_records(*q, quartic);
+		FAIL() << "no error";
+	} catch (const InputError& e) {
+		EXPECT_NE(e.where().find("walker-hand.sx:1:"), std::string::npos) << e.where();
+		EXPECT_NE(std::string(e.what()).find("unknown node"), std::string::npos) << e.what();
+	}
+	// A fraction without a file is refused by the config's check.
+	Config lone;
+	lone.set_override("initSeedFraction=0.2");
+	EXPECT_THROW(lone.check(), InputError);
+}
