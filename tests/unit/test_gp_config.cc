@@ -232,6 +232,8 @@ TEST(ConfigErrors, NearestKeys) {
 	EXPECT_EQ(Config::nearest_key("constMutationDeviaton"), "constMutationDeviation");
 	EXPECT_EQ(Config::nearest_key("climbFractoin"), "climbFraction");
 	EXPECT_EQ(Config::nearest_key("initClockFrac"), "initClockFraction");
+	EXPECT_EQ(Config::nearest_key("initSeeds"), "initSeed");
+	EXPECT_EQ(Config::nearest_key("initSeedFractoin"), "initSeedFraction");
 	EXPECT_EQ(Config::nearest_key("migrant"), "migrants");
 	EXPECT_EQ(Config::nearest_key("uniqueFitnes"), "uniqueFitness");
 	EXPECT_EQ(Config::nearest_key("initMutationFrac"), "initMutationFraction");
@@ -434,6 +436,17 @@ TEST(ConfigCheck, ClimbingNeedsTheElite) {
 	EXPECT_TRUE(contains(err, "climbFraction")) << err;
 	EXPECT_EQ(run({"-c", path, "--initClockFraction=-0.1"}, &cli, &err), 1);
 	EXPECT_TRUE(contains(err, "initClockFraction")) << err;
+}
+
+TEST(ConfigCheck, ASeedFractionNeedsASeedFile) {
+	std::string path = write_temp("seeded.cfg", "population 10\ninitSeedFraction 0.2\n");
+	Cli cli;
+	std::string err;
+	EXPECT_EQ(run({"-c", path}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "gp-test: " + path + ":2:1: initSeedFraction 0.2 needs initSeed")) << err;
+	EXPECT_EQ(run({"-c", path, "--initSeed=walker-hand"}, &cli, &err), 0) << err;
+	EXPECT_EQ(run({"-c", path, "--initSeedConstants=-1"}, &cli, &err), 1);
+	EXPECT_TRUE(contains(err, "initSeedConstants")) << err;
 }
 
 TEST(ConfigCheck, ADeviceIsNotAConfig) {
