@@ -12,7 +12,7 @@
 # base name, the character naming it so.  Prints CFG with every
 # "character" line as "character character.sx".  Files are copied byte for
 # byte (LC_ALL=C, whole files read as one record).  Exits 0, or 3 when CFG
-# has "nodes" or "plugins" lines (own_nodes copies those); on failure prints
+# has "nodes", "plugins" or "initSeed" lines (own_nodes copies those); on failure prints
 # "TOOL: MESSAGE" on stderr and exits 1, having printed nothing.
 
 function fail(msg,    out, i, c) {
@@ -125,7 +125,7 @@ END {
 	for (i = 1; i <= n; i++) {
 		split(cfg[i], w, " ")
 		print (w[1] == "character" ? "character character.sx" : cfg[i])
-		if (w[1] == "nodes" || w[1] == "plugins") more = 1
+		if (w[1] == "nodes" || w[1] == "plugins" || w[1] == "initSeed") more = 1
 	}
 	exit (more ? 3 : 0)
 }

@@ -198,8 +198,8 @@ on_signal() {
 # prints CFG naming it relatively ("character character.sx"), so whatever
 # holds DIR is self-contained: edit or remove the original, move the data
 # root, and a resume or a replay computes the same.  One gawk does it all
-# (share/awk/own.awk); own_more is set to 1 when CFG names node files or
-# plug-ins, for own_nodes, else 0.
+# (share/awk/own.awk); own_more is set to 1 when CFG names node files,
+# plug-ins or seed records, for own_nodes, else 0.
 own_character() {
 	own_more=0
 	LC_ALL=C gawk -v share="$share" -v dir="$2" -v tool="$tool" -f "$share/awk/own.awk" "$1"
