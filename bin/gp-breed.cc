@@ -56,12 +56,13 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem) {
 	gp::GenerationText g;
 	std::string text;  // room kept from generation to generation
 	std::vector<size_t> order;
+	std::vector<gp::Individual> parents;  // their room reused by the next generation's
 	while (in.next(g)) {
 		bool crowd = gp::crowding_generation(cli.cfg, g.generation + 1);
 		// Selected parents repeat (one record may win many tournaments); a
 		// population for crowding does not.
 		// A parent chosen k times is on the stream k times: read once.
-		auto parents = gp::read_generation(g, in.source(), problem, cli.cfg, crowd, false, !crowd, &order);
+		gp::read_generation_into(parents, g, in.source(), problem, cli.cfg, crowd, false, !crowd, &order);
 		if (parents.empty()) throw gp::InputError(in.source(), int(g.first_line), 1, "generation " + std::to_string(g.generation) + " has no parents");
 		text.clear();
 		children(parents, order, problem, cli.cfg, g.generation, crowd, text);

@@ -93,6 +93,9 @@ static int serve(const gp::Cli& cli) {
 	gp::serving();
 	gp::GenerationReader in(0);
 	gp::GenerationText chunk;
+	// The generation before the last, handed back by the book: its room
+	// takes the next generation's records.
+	std::vector<gp::Individual> scored;
 	for (;; g++) {
 		if (!in.next(chunk))
 			throw std::runtime_error("the stream ended before generation " + std::to_string(g) + " was scored");
@@ -101,7 +104,7 @@ static int serve(const gp::Cli& cli) {
 			                     "generation " + std::to_string(chunk.generation) + " where generation " +
 			                         std::to_string(g) + " was due");
 		// Selection changes no tree: each record's (ctl ...) text is written as read.
-		auto scored = gp::read_generation(chunk, in.source(), *problem, cli.cfg, true, true);
+		gp::read_generation_into(scored, chunk, in.source(), *problem, cli.cfg, true, true);
 		gp::check_scored(scored, terms, in.source());
 		if (gp::crowding_generation(cli.cfg, g)) scored = gp::crowd_replace(book.population(), scored, g);
 		double arrived = std::chrono::duration<double>(chunk.arrived.time_since_epoch()).count();

@@ -65,10 +65,11 @@ static int serve(const gp::Cli& cli, const gp::Problem& problem, gp::EvalContext
 	gp::serving();
 	gp::GenerationReader in(0);
 	gp::GenerationText g;
-	std::string text;  // room kept from generation to generation
+	std::string text;                // room kept from generation to generation,
+	std::vector<gp::Individual> pop;  // and the records' own
 	while (in.next(g)) {
 		// Scoring changes no tree: each record's (ctl ...) text is written as read.
-		auto pop = gp::read_generation(g, in.source(), problem, cli.cfg, true, true);
+		gp::read_generation_into(pop, g, in.source(), problem, cli.cfg, true, true);
 		// Said before the work, so the reader can time it.
 		gp::write_stdout("; scoring generation " + std::to_string(g.generation) + "\n");
 		ctx.generation = g.generation;

@@ -126,10 +126,17 @@ std::vector<Individual> read_generation(GenerationText& g, const std::string& so
 	// Lines counted from the generation's first in the stream, so every
 	// place the reader names (a record's, an error's, one an error quotes)
 	// is the whole stream's.
-	std::vector<Individual> pop = parse_population(std::move(g.text), source, p.nodes(), int(cfg.integer("nodeLimit")),
-	                                                keep_ctl_text, share_repeats, int(g.first_line), order);
-	check_records(pop, p, cfg, source, unique_ids);
+	std::vector<Individual> pop;
+	read_generation_into(pop, g, source, p, cfg, unique_ids, keep_ctl_text, share_repeats, order);
 	return pop;
+}
+
+void read_generation_into(std::vector<Individual>& pop, GenerationText& g, const std::string& source,
+                          const Problem& p, const Config& cfg, bool unique_ids, bool keep_ctl_text,
+                          bool share_repeats, std::vector<size_t>* order) {
+	parse_population_into(pop, std::move(g.text), source, p.nodes(), int(cfg.integer("nodeLimit")), keep_ctl_text,
+	                      share_repeats, int(g.first_line), order);
+	check_records(pop, p, cfg, source, unique_ids);
 }
 
 }  // namespace gp

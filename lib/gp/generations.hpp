@@ -62,5 +62,10 @@ std::string generation_end(int g);
 std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
                                         const Config& cfg, bool unique_ids, bool keep_ctl_text = false,
                                         bool share_repeats = false, std::vector<size_t>* order = nullptr);
+// The same into pop, its records' room reused (parse_population_into): a
+// serving tool keeps one vector for the whole stream.
+void read_generation_into(std::vector<Individual>& pop, GenerationText& g, const std::string& source,
+                          const Problem& p, const Config& cfg, bool unique_ids, bool keep_ctl_text = false,
+                          bool share_repeats = false, std::vector<size_t>* order = nullptr);
 
 }  // namespace gp

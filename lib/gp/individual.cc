@@ -142,6 +142,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	if (atom() != "ind") return 0;
 	bool have_id = false;
 	unsigned seen = 0;
+	size_t controllers = 0;  // read into ind.controllers so far
 	while (!is(')')) {
 		const char* field_at = p;
 		if (!is(' ') || !is('(')) return 0;
@@ -204,20 +205,24 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			}
 			break;
 		case Field::Ctl: {
-			ind.controllers.reserve(1);
 			// As written unless a number in a tree is written another way
 			// ("1.50" for 1.5): the names and the layout are checked on the way.
+			// The controllers already there (a record read before into
+			// this Individual) lend their room: names and trees are
+			// assigned, not made anew.
 			bool as_written = keep_ctl_text;
 			while (!is(')')) {
 				if (!is(' ') || !is('(')) return 0;
 				std::string_view name = atom();
 				if (name.empty() || !is(' ')) return 0;
-				for (const Controller& c : ind.controllers)
-					if (c.name == name) return 0;
-				Tree tree;
-				if (!nodes.parse_written(p, e, tree, keep_ctl_text ? &as_written : nullptr) || !is(')')) return 0;
-				if (node_limit > 0 && tree.size() > size_t(node_limit)) return 0;
-				ind.controllers.push_back(Controller{std::string(name), std::move(tree)});
+				for (size_t k = 0; k < controllers; k++)
+					if (ind.controllers[k].name == name) return 0;
+				if (controllers == ind.controllers.size()) ind.controllers.emplace_back();
+				Controller& c = ind.controllers[controllers];
+				if (!nodes.parse_written(p, e, c.tree, keep_ctl_text ? &as_written : nullptr) || !is(')')) return 0;
+				if (node_limit > 0 && c.tree.size() > size_t(node_limit)) return 0;
+				c.name.assign(name);
+				controllers++;
 			}
 			if (as_written) ind.ctl_text.assign(field_at, size_t(p - field_at));
 			break;
@@ -227,8 +232,27 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			return 0;
 		}
 	}
-	if (!have_id || ind.controllers.empty()) return 0;
+	if (!have_id || controllers == 0) return 0;
+	ind.controllers.resize(controllers);
 	return size_t(p - b);
+}
+
+void clear_record(Individual& ind) {
+	ind.id.clear();
+	ind.gen = 0;
+	ind.group = 0;
+	ind.op.clear();
+	ind.parents.clear();
+	ind.scored = false;
+	ind.fitness = 0;
+	ind.terms.clear();
+	ind.steps = -1;
+	ind.failed = false;
+	// The controllers stay: read_written assigns them and drops the rest.
+	ind.adfs.clear();
+	ind.extra.clear();
+	ind.ctl_text.clear();
+	ind.line = ind.col = 0;
 }
 
 Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit, bool keep_ctl_text) {
@@ -485,13 +509,32 @@ std::vector<Individual> read_population(const std::string& path, const NodeSet& 
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
                                          int node_limit, bool keep_ctl_text, bool share_repeats, int first_line,
                                          std::vector<size_t>* order) {
+	std::vector<Individual> pop;
+	parse_population_into(pop, std::move(text), source, nodes, node_limit, keep_ctl_text, share_repeats, first_line,
+	                      order);
+	return pop;
+}
+
+void parse_population_into(std::vector<Individual>& pop, std::string text, const std::string& source,
+                           const NodeSet& nodes, int node_limit, bool keep_ctl_text, bool share_repeats,
+                           int first_line, std::vector<size_t>* order) {
 	// One record a line, as the tools write them: the lines give the room.
 	size_t lines = 1;
 	for (const char *p = text.data(), *e = p + text.size(); (p = static_cast<const char*>(std::memchr(p, '\n', size_t(e - p))));)
 		p++, lines++;
 	Reader r(std::move(text), source, first_line);
-	std::vector<Individual> pop;
 	pop.reserve(std::min(lines, r.size() / 24 + 1));  // no record is shorter than "(ind (id a) (ctl (f x)))"
+	// The records read so far are pop[0, count); those after are earlier
+	// ones, whose room (strings, vectors, trees) the next records take.
+	size_t count = 0;
+	auto next = [&]() -> Individual& {
+		if (count == pop.size()) {
+			pop.emplace_back();
+		} else {
+			clear_record(pop[count]);
+		}
+		return pop[count++];
+	};
 	// Lines already read as whole records, and where in pop they are.
 	// Hashed by their length and first characters, which hold the id (the
 	// lines are compared whole when the hashes meet): a line's hash costs
@@ -504,37 +547,40 @@ std::vector<Individual> parse_population(std::string text, const std::string& so
 	std::unordered_map<std::string_view, size_t, LineHash> lines_read;
 	if (order) order->clear(), order->reserve(pop.capacity());
 	for (Token t; (t = r.next_token()).kind != Token::End;) {
-		if (order) order->push_back(pop.size());
-		if (!share_repeats || t.kind != Token::Open || t.col != 1) {
-			pop.push_back(read_individual(r, t, nodes, node_limit, keep_ctl_text));
+		if (order) order->push_back(count);
+		if (t.kind != Token::Open) {
+			next() = read_tokens(r, t, nodes, node_limit);
 			continue;
 		}
 		// The line after the record's '(' (views into r's text, kept to the end).
 		std::string_view rest = r.rest();
-		std::string_view line = rest.substr(0, std::min(rest.find('\n'), rest.size()));
-		auto at = lines_read.find(line);
-		if (at != lines_read.end()) {
-			r.skip(line.size());
-			if (order) {
-				order->back() = at->second;
+		std::string_view line;
+		if (share_repeats && t.col == 1) {
+			line = rest.substr(0, std::min(rest.find('\n'), rest.size()));
+			auto at = lines_read.find(line);
+			if (at != lines_read.end()) {
+				r.skip(line.size());
+				if (order) {
+					order->back() = at->second;
+					continue;
+				}
+				Individual& copy = next();
+				copy = pop[at->second];
+				copy.line = t.line, copy.col = t.col;
 				continue;
 			}
-			pop.push_back(pop[at->second]);
-			pop.back().line = t.line, pop.back().col = t.col;
-			continue;
 		}
-		Individual ind;
+		Individual& ind = next();
 		if (size_t n = read_written(rest, nodes, node_limit, ind, keep_ctl_text)) {
 			ind.line = t.line, ind.col = t.col;
 			r.skip(n);
-			if (n == line.size()) lines_read.emplace(line, pop.size());
-			pop.push_back(std::move(ind));
+			if (share_repeats && t.col == 1 && n == line.size()) lines_read.emplace(line, count - 1);
 		} else {
-			pop.push_back(read_tokens(r, t, nodes, node_limit));
+			ind = read_tokens(r, t, nodes, node_limit);
 		}
 	}
+	pop.resize(count);
 	if (pop.empty()) throw InputError(source, 0, 0, "no records");
-	return pop;
 }
 
 }  // namespace gp

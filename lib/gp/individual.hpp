@@ -84,6 +84,16 @@ std::vector<Individual> parse_population(std::string text, const std::string& so
                                          int node_limit, bool keep_ctl_text = false, bool share_repeats = false,
                                          int first_line = 1, std::vector<size_t>* order = nullptr);
 
+// The same into `pop`, whose records (from an earlier read) lend their room
+// to the new ones, so a tool reading a generation after another allocates
+// next to nothing; pop ends with exactly the records read.
+void parse_population_into(std::vector<Individual>& pop, std::string text, const std::string& source,
+                           const NodeSet& nodes, int node_limit, bool keep_ctl_text = false,
+                           bool share_repeats = false, int first_line = 1, std::vector<size_t>* order = nullptr);
+// An Individual as a new one but for the room its strings and vectors hold,
+// and its controllers, which read_written assigns (and cuts to those read).
+void clear_record(Individual& ind);
+
 // "g3.i17" for generation 3, index 17.
 std::string make_id(int gen, long index);
 

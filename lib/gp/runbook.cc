@@ -239,11 +239,11 @@ std::string RunBook::records_of(const std::vector<const Individual*>& chosen) co
 	return out;
 }
 
-bool RunBook::keep(int g, std::vector<Individual> scored, double scoring_started, double t_scored) {
+bool RunBook::keep(int g, std::vector<Individual>&& scored, double scoring_started, double t_scored) {
 	if (scored.empty()) throw std::runtime_error("generation " + std::to_string(g) + " has no record");
 	// The generation as population.sx will have it, and its records best
 	// first (fitter is a total order: ties go by id).
-	pop_ = std::move(scored);
+	pop_.swap(scored);
 	index_population();
 	std::vector<size_t> best_first(pop_.size());
 	for (size_t k = 0; k < best_first.size(); k++) best_first[k] = k;

@@ -55,7 +55,9 @@ public:
 	// scoring_ended (on the book's clock); now() is the time on that clock.
 	// Returns false when the run is to end after it (its last generation,
 	// or stopFitness reached; final.sx and complete.txt are then written).
-	bool keep(int g, std::vector<Individual> scored, double scoring_started, double scoring_ended);
+	// scored becomes the population and is left holding the one before
+	// (the checkpoint's, or none), whose room a serving reader reuses.
+	bool keep(int g, std::vector<Individual>&& scored, double scoring_started, double scoring_ended);
 	double now() const;
 	// best.sx again from the generation files up to the checkpoint's, in
 	// order: each generation's best replaces the best so far when it beats

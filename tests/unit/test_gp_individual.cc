@@ -624,3 +624,91 @@ TEST(Records, RepeatsHeldOnceInReadingOrder) {
 		EXPECT_EQ(e.line, 43) << e.where() << ": " << e.what();
 	}
 }
+
+// A serving tool reads every generation into the vector of the one before
+// (parse_population_into): each record comes out as read anew, whatever
+// the record held there before — more or fewer controllers, fields,
+// terms, parents, kept text, another layout read by tokens — in every
+// mode (kept text, shared repeats, an order list).
+TEST(Records, ReadIntoReusedRoomAsReadAnew) {
+	NodeSet set = every_kind();
+	Rng rng(41, 1, "reuse", "test");
+	// Generations of different sizes and kinds of records.
+	std::vector<std::string> gens;
+	for (int g = 0; g < 8; g++) {
+		std::string text;
+		int n = 5 + int(rng.below(40));
+		for (int i = 0; i < n; i++) {
+			std::vector<std::string> names = rng.below(2) ? std::vector<std::string>{"f", "g"} : std::vector<std::string>{"g"};
+			Individual ind = random_individual(set, names, rng, 5 + int(rng.below(60)), rng.below(2));
+			ind.id = make_id(g, i), ind.gen = g, ind.group = int(rng.below(3));
+			if (rng.below(2)) ind.op = "crossover", ind.parents = {make_id(g, i + 1), make_id(g, i + 2)};
+			if (rng.below(3)) {
+				ind.scored = true, ind.fitness = rng.normal(0, 10), ind.failed = rng.below(5) == 0;
+				ind.terms = {{"error", -ind.fitness}};
+				if (rng.below(2)) ind.terms.push_back({"hits", double(rng.below(20))}), ind.steps = long(rng.below(900));
+			}
+			std::string l = written(ind, set);
+			switch (rng.below(8)) {
+			case 0: l = " " + l; break;                                 // not at column 1
+			case 1: l.insert(l.find(" (ctl"), " (zz 1 2)"); break;      // a field passed through
+			case 2: l.insert(l.find(" (ctl") + 6, " "); break;          // another layout
+			case 3: {                                                    // a number written another way
+				size_t at = l.find(".");
+				if (at != std::string::npos && at > l.find(" (ctl")) l.insert(at + 1, "0");
+				break;
+			}
+			default: break;
+			}
+			try {
+				parse_population(l, "in.sx", set, 0);
+			} catch (const InputError&) {
+				continue;  // a change that made it no record
+			}
+			// A parent chosen twice: the same line again.
+			text += l;
+			if (rng.below(4) == 0) text += l;
+		}
+		gens.push_back(text);
+	}
+	for (int mode = 0; mode < 8; mode++) {
+		bool keep = mode & 1, share = mode & 2, ordered = mode & 4;
+		std::vector<Individual> pop;
+		std::vector<size_t> order, fresh_order;
+		for (size_t g = 0; g < gens.size(); g++) {
+			parse_population_into(pop, gens[g], "in.sx", set, 0, keep, share, 3, ordered ? &order : nullptr);
+			auto fresh = parse_population(gens[g], "in.sx", set, 0, keep, share, 3, ordered ? &fresh_order : nullptr);
+			ASSERT_EQ(pop.size(), fresh.size()) << mode << " " << g;
+			if (ordered) ASSERT_EQ(order, fresh_order) << mode << " " << g;
+			for (size_t i = 0; i < pop.size(); i++) {
+				const Individual &a = pop[i], &b = fresh[i];
+				ASSERT_EQ(held(a, set), held(b, set)) << mode << " " << g << " " << i;
+				ASSERT_EQ(a.line, b.line) << mode << " " << g << " " << i;
+				ASSERT_EQ(a.col, b.col);
+				ASSERT_EQ(a.ctl_text, b.ctl_text);
+				ASSERT_EQ(a.controllers.size(), b.controllers.size());
+				ASSERT_EQ(a.extra.size(), b.extra.size());
+				ASSERT_EQ(a.steps, b.steps);
+				ASSERT_EQ(a.failed, b.failed);
+				ASSERT_EQ(a.scored, b.scored);
+			}
+		}
+	}
+	// An error in a later generation is the same as read anew.
+	std::vector<Individual> pop;
+	parse_population_into(pop, gens[0], "in.sx", set, 0);
+	std::string bad = gens[1] + "(ind (id x) (ctl (f (+ x))))\n";
+	std::string want, got;
+	try {
+		parse_population(bad, "in.sx", set, 0);
+	} catch (const InputError& e) {
+		want = e.where() + ": " + e.what();
+	}
+	try {
+		parse_population_into(pop, bad, "in.sx", set, 0);
+	} catch (const InputError& e) {
+		got = e.where() + ": " + e.what();
+	}
+	EXPECT_FALSE(want.empty());
+	EXPECT_EQ(got, want);
+}
