@@ -1,8 +1,10 @@
 #include "gp/generations.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <string_view>
 #include <unistd.h>
 
 #include "gp/records.hpp"
@@ -46,21 +48,20 @@ GenerationReader::GenerationReader(int fd, std::string source) : fd_(fd), source
 
 bool GenerationReader::fill() {
 	if (eof_) return false;
-	if (start_ > 0 && start_ >= buf_.size() / 2) {
-		buf_.erase(0, start_);
+	// buf_ is room, end_ what holds text: the room is made (and zeroed)
+	// only when it grows, not at every read.
+	if (start_ > 0 && start_ >= end_ / 2) {
+		std::memmove(&buf_[0], buf_.data() + start_, end_ - start_);
+		end_ -= start_;
 		scan_ -= start_;
 		start_ = 0;
 	}
-	size_t have = buf_.size();
-	buf_.resize(have + (1 << 16));
+	if (buf_.size() - end_ < (1 << 16)) buf_.resize(std::max(end_ + (1 << 16), 2 * buf_.size()));
 	for (;;) {
-		ssize_t n = ::read(fd_, &buf_[have], buf_.size() - have);
+		ssize_t n = ::read(fd_, &buf_[end_], buf_.size() - end_);
 		if (n < 0 && errno == EINTR) continue;
-		if (n < 0) {
-			buf_.resize(have);
-			throw std::runtime_error(source_ + ": read error: " + std::strerror(errno));
-		}
-		buf_.resize(have + size_t(n));
+		if (n < 0) throw std::runtime_error(source_ + ": read error: " + std::strerror(errno));
+		end_ += size_t(n);
 		if (n == 0) eof_ = true;
 		else if (!arrived_) arrived_ = true, first_bytes_ = std::chrono::steady_clock::now();
 		return n > 0;
@@ -69,13 +70,14 @@ bool GenerationReader::fill() {
 
 bool GenerationReader::next(GenerationText& out) {
 	for (;;) {
+		const std::string_view text(buf_.data(), end_);
 		// An end line starts a line: at start_ or after a newline.
 		size_t at = std::string::npos;
-		while (scan_ < buf_.size()) {
-			size_t p = buf_.find(kEnd, scan_, kEndSize);
+		while (scan_ < end_) {
+			size_t p = text.find(std::string_view(kEnd, kEndSize), scan_);
 			if (p == std::string::npos) {
 				// Keep looking from where a split end line could begin.
-				scan_ = buf_.size() > kEndSize ? std::max(scan_, buf_.size() - kEndSize) : scan_;
+				scan_ = end_ > kEndSize ? std::max(scan_, end_ - kEndSize) : scan_;
 				break;
 			}
 			if (p == start_ || buf_[p - 1] == '\n') {
@@ -84,30 +86,30 @@ bool GenerationReader::next(GenerationText& out) {
 			}
 			scan_ = p + 1;
 		}
-		size_t eol = at == std::string::npos ? std::string::npos : buf_.find('\n', at);
+		size_t eol = at == std::string::npos ? std::string::npos : text.find('\n', at);
 		if (eol != std::string::npos) {
 			long lines = count_lines(buf_, start_, at);
-			std::string num = buf_.substr(at + kEndSize, eol - at - kEndSize);
+			std::string num(text.substr(at + kEndSize, eol - at - kEndSize));
 			if (!num.empty() && num.back() == '\r') num.pop_back();
 			long g = 0;
 			bool ok = !num.empty() && num.size() < 10;
 			for (char c : num) ok = ok && c >= '0' && c <= '9', g = g * 10 + (c - '0');
 			if (!ok || g < 1)
 				throw InputError(source_, int(line_ + lines), 1,
-				                 "the end of a generation names no generation: '" + buf_.substr(at, eol - at) + "'");
+				                 "the end of a generation names no generation: '" + std::string(text.substr(at, eol - at)) + "'");
 			out.text.assign(buf_, start_, at - start_);
 			out.generation = int(g);
 			out.first_line = line_;
 			out.arrived = first_bytes_;
 			line_ += lines + 1;
 			start_ = scan_ = eol + 1;
-			arrived_ = start_ < buf_.size();
+			arrived_ = start_ < end_;
 			if (arrived_) first_bytes_ = std::chrono::steady_clock::now();
 			return true;
 		}
 		if (!fill()) {
-			if (blank(buf_, start_, buf_.size())) return false;
-			long lines = count_lines(buf_, start_, buf_.size());
+			if (blank(buf_, start_, end_)) return false;
+			long lines = count_lines(buf_, start_, end_);
 			throw InputError(source_, int(line_ + lines), 1,
 			                 "the stream ends inside a generation: no '; end generation N' line after its records");
 		}

@@ -41,7 +41,8 @@ private:
 	bool fill();  // reads more input; false at its end
 	int fd_;
 	std::string source_;
-	std::string buf_;
+	std::string buf_;   // room; its text is buf_[0, end_)
+	size_t end_ = 0;
 	size_t start_ = 0;  // where the unread text begins in buf_
 	size_t scan_ = 0;   // where to look for the next end line
 	long line_ = 1;     // the stream line at start_

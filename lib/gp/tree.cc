@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 namespace gp {
 
@@ -18,23 +19,28 @@ bool Tree::operator==(const Tree& o) const {
 
 void fix_sizes(Tree& t) {
 	// Walk backwards: a node's size is one plus the sizes of its arity children,
-	// which sit on the stack in order.
-	static thread_local std::vector<uint32_t> stack;
-	stack.clear();
-	t.side_effects = false;
-	t.locals = 0;
-	for (size_t i = t.nodes.size(); i-- > 0;) {
-		Node& n = t.nodes[i];
-		t.side_effects |= n.op == Op::Set;
-		if (n.op == Op::Store && n.index >= t.locals) t.locals = uint16_t(n.index + 1);
+	// which sit on the stack in order.  The stack is a buffer kept from tree to
+	// tree (a tree of n nodes never holds more than n on it).
+	static thread_local std::vector<uint32_t> stack_buffer;
+	const size_t n = t.nodes.size();
+	if (stack_buffer.size() < n) stack_buffer.resize(std::max<size_t>(n, 2 * stack_buffer.size()));
+	uint32_t* const stack = stack_buffer.data();
+	size_t depth = 0;
+	bool side_effects = false;
+	uint16_t locals = 0;
+	Node* const nodes = t.nodes.data();
+	for (size_t i = n; i-- > 0;) {
+		Node& node = nodes[i];
+		side_effects |= node.op == Op::Set;
+		if (node.op == Op::Store && node.index >= locals) locals = uint16_t(node.index + 1);
+		if (depth < node.arity) throw std::logic_error("fix_sizes: a node has fewer children than its arity");
 		uint32_t size = 1;
-		for (int k = 0; k < n.arity; k++) {
-			size += stack.back();
-			stack.pop_back();
-		}
-		n.size = size;
-		stack.push_back(size);
+		for (int k = 0; k < node.arity; k++) size += stack[--depth];
+		node.size = size;
+		stack[depth++] = size;
 	}
+	t.side_effects = side_effects;
+	t.locals = locals;
 }
 
 void NodeSet::add_standard() {
