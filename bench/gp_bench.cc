@@ -235,7 +235,10 @@ static int bench_records() {
 	}
 	// Alternating: read the text, then write what was read; both timed in
 	// the CPU time of this thread, so a loaded machine does not count.
-	double t_read = 0, t_check = 0, t_write = 0, t_tokens = 0, t_kept_read = 0, t_kept_write = 0;
+	double t_read = 0, t_check = 0, t_write = 0, t_tokens = 0, t_kept_read = 0, t_kept_write = 0, t_served_read = 0,
+	       t_served_write = 0;
+	// As the serving tools read: each generation into the room of the one before.
+	std::vector<gp::Individual> served;
 	long rounds = 0;
 	size_t sink = 0;
 	int limit = int(cfg.integer("nodeLimit"));
@@ -273,6 +276,16 @@ static int bench_records() {
 		t_kept_write += cpu_seconds() - t1;
 		t_kept_read += t1 - t0;
 		if (out_kept != text) throw std::runtime_error("records bench: records written from their kept text differ");
+		copy = text;
+		t0 = cpu_seconds();
+		gp::parse_population_into(served, std::move(copy), "bench", problem->nodes(), limit, true);
+		t1 = cpu_seconds();
+		std::string out_served;
+		out_served.reserve(text.size());
+		for (const auto& ind : served) gp::write_individual(out_served, ind, problem->nodes());
+		t_served_write += cpu_seconds() - t1;
+		t_served_read += t1 - t0;
+		if (out_served != text) throw std::runtime_error("records bench: records read into reused room differ");
 		sink += out.size();
 		rounds++;
 	} while (t_read + t_check + t_write < 1.0 || rounds < 10);
@@ -286,6 +299,10 @@ static int bench_records() {
 	std::printf("records	as gp-sim and gp-select read and write them ((ctl ...) text kept): read %.3f ms, checked %.3f ms, "
 	            "written %.3f ms, together %.3f ms, %.0f MB/s\n",
 	            1e3 * kr, 1e3 * c, 1e3 * kw, 1e3 * (kr + c + kw), mb / (kr + c + kw));
+	double sr = t_served_read / rounds, sw = t_served_write / rounds;
+	std::printf("records	as the serving tools read and write them (text kept, into the room of the generation before): "
+	            "read %.3f ms, checked %.3f ms, written %.3f ms, together %.3f ms, %.0f MB/s\n",
+	            1e3 * sr, 1e3 * c, 1e3 * sw, 1e3 * (sr + c + sw), mb / (sr + c + sw));
 	return sink ? 0 : 1;
 }
 
