@@ -6,7 +6,8 @@
 # shows).  In CPU time, so the load of a shared machine does not count: a
 # run of G generations less a run of F (the same first F generations),
 # over G - F, is a bred generation; less the CPU time of scoring its last
-# population again with gp-sim, the rest.  The shell's times gives the CPU
+# population again with gp-sim (less a gp-sim of one record: the process's
+# start), the rest.  The shell's times gives the CPU
 # time of every process a command started.
 cd "$(dirname "$0")/.." || exit 1
 tmp=$(mktemp -d) || exit 1
@@ -15,7 +16,10 @@ cfg=share/configs/quartic.cfg
 cpu() { awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, p, "m"); t += 60 * p[1] + p[2] } printf "%.3f", t }' "$1"; }
 # Both ways gp-evolve runs: served (one gp-breed, gp-sim, gp-select for
 # the run) and --per-generation (the tools started every generation).
-for spec in "500 24 4" "5000 8 2" "50000 3 1"; do
+# POPULATION GENERATIONS FIRST SCORINGS: the shell's times counts in
+# hundredths of a second, so the small population runs more generations and
+# its scoring is timed over several calls.
+for spec in "500 44 4 20" "5000 8 2 4" "50000 3 1 1"; do
 	set -- $spec
 	for way in served per-generation; do
 		opt=
@@ -26,13 +30,27 @@ for spec in "500 24 4" "5000 8 2" "50000 3 1"; do
 			{ times >"$tmp/t1"; bin/gp-evolve $opt -c "$cfg" -s 1 --population="$1" --generations="$2" "$tmp/p$1" 2>/dev/null; } ||
 			{ echo "generation	population $1, $way: gp-evolve failed"; continue; }
 		times >"$tmp/t2"
-		bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/p$1/syntax/text/population.sx" >/dev/null ||
-			{ echo "generation	population $1: gp-sim failed"; continue; }
+		# Scoring: gp-sim on that population less gp-sim on its first
+		# record (a process's start and its config and character loaded,
+		# which a served generation does not pay).
+		head -n 1 "$tmp/p$1/syntax/text/population.sx" >"$tmp/one.sx"
+		k=0
+		while [ "$k" -lt "$4" ]; do
+			bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/p$1/syntax/text/population.sx" >/dev/null ||
+				{ echo "generation	population $1: gp-sim failed"; break; }
+			k=$((k + 1))
+		done
 		times >"$tmp/t3"
-		awk -v n="$1" -v g="$2" -v f="$3" -v way="$way" -v t0="$(cpu "$tmp/t0")" -v t1="$(cpu "$tmp/t1")" -v t2="$(cpu "$tmp/t2")" \
-			-v t3="$(cpu "$tmp/t3")" 'BEGIN {
+		k=0
+		while [ "$k" -lt "$4" ]; do
+			bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/one.sx" >/dev/null || break
+			k=$((k + 1))
+		done
+		times >"$tmp/t4"
+		awk -v n="$1" -v g="$2" -v f="$3" -v k="$4" -v way="$way" -v t0="$(cpu "$tmp/t0")" -v t1="$(cpu "$tmp/t1")" -v t2="$(cpu "$tmp/t2")" \
+			-v t3="$(cpu "$tmp/t3")" -v t4="$(cpu "$tmp/t4")" 'BEGIN {
 			gen = ((t2 - t1) - (t1 - t0)) / (g - f)
-			s = t3 - t2
+			s = ((t3 - t2) - (t4 - t3)) / k
 			o = 1000 * (gen - s)
 			printf "generation\tpopulation %d, %s: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; CPU time, %d bred generations)\n",
 				n, way, o, 1000 * o / n, 1000 * s, g - f
