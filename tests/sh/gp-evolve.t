@@ -26,20 +26,54 @@ check "and finishes the run" test -s "$T/notes/syntax/text/final.sx"
 
 # A run starts the tools of its generations and, besides them, only what
 # the shell cannot do itself: one gp-address, flock, the gawk that copies
-# the character, mkdir, mkfifo, mv and rm of its files.
-if command -v strace >/dev/null 2>&1; then
-	mkdir "$T/st"
-	strace -f -ff -qq -e trace=execve -e status=successful -o "$T/st/p" \
-		"$B/gp-evolve" -c "$C" -s 2 $small "$T/counted" 2>/dev/null
-	for f in "$T/st"/p.*; do
+# the character, mkdir, mkfifo, mv and rm of its files.  A resume, however
+# many generations the run has done, as few: no process a generation file.
+# count_processes DIR COMMAND...: COMMAND run under strace, its processes
+# counted by program, as "NAME COUNT," in the order of their names.
+count_processes() {
+	_d=$1
+	shift
+	mkdir "$_d"
+	strace -f -ff -qq -e trace=execve -e status=successful -o "$_d/p" "$@" 2>/dev/null
+	for f in "$_d"/p.*; do
 		prog=$(sed -n 's/^execve("\([^"]*\)".*/\1/p' "$f" | tail -1)
 		echo "${prog:-(subshell)}"
-	done | sed 's,.*/,,' | sort | uniq -c | awk '{ printf "%s %s,", $2, $1 }' >"$T/st/count"
-	check "a served run starts 16 processes: itself, its tools and 10 for its files ($(cat "$T/st/count"))" \
-		test "$(cat "$T/st/count")" = "flock 1,gawk 1,gp-address 1,gp-breed 1,gp-evolve 1,gp-init 2,gp-select 1,gp-sim 1,mkdir 1,mkfifo 1,mv 3,rm 2,"
+	done | sed 's,.*/,,' | sort | uniq -c | awk '{ printf "%s %s,", $2, $1 }'
+}
+if command -v strace >/dev/null 2>&1; then
+	got=$(count_processes "$T/st" "$B/gp-evolve" -c "$C" -s 2 $small "$T/counted")
+	check "a served run starts 15 processes: itself, its tools and 9 for its files ($got)" \
+		test "$got" = "flock 1,gawk 1,gp-address 1,gp-breed 1,gp-evolve 1,gp-init 2,gp-select 1,gp-sim 1,mkdir 1,mkfifo 1,mv 3,rm 1,"
+	"$B/gp-evolve" -c "$C" -s 2 --population=20 --generations=24 --until=20 "$T/twenty" 2>/dev/null
+	got=$(count_processes "$T/st20" "$B/gp-evolve" "$T/twenty")
+	check "resuming after 20 generations starts 10 processes, none a generation file ($got)" \
+		test "$got" = "flock 1,gawk 1,gp-address 1,gp-breed 1,gp-evolve 1,gp-select 2,gp-sim 1,mkfifo 1,rm 1,"
+	check "and finishes the run" test -s "$T/twenty/syntax/text/final.sx" -a -s "$T/twenty/syntax/text/gen-024.sx"
 else
 	ok "# SKIP strace not installed (Debian package strace): processes not counted"
+	ok "# SKIP strace not installed (Debian package strace): processes not counted"
+	ok "# SKIP strace not installed (Debian package strace): processes not counted"
 fi
+
+# What a killed generation left after the checkpoint goes on resume: its
+# generation file, its stats lines (the last cut short) and its table row;
+# names that are not generation files stay.
+"$B/gp-evolve" -c "$C" -s 2 $small --until=2 "$T/left" 2>/dev/null
+r=$T/left
+cp "$r/statistics/text/penalty.txt" "$T/penalty.before"
+cp "$r/statistics/text/table.txt" "$T/table.before"
+cp "$r/syntax/text/gen-002.sx" "$r/syntax/text/gen-003.sx"
+for k in 000 0000000003 3a; do echo keep >"$r/syntax/text/gen-$k.sx"; done
+awk '($1 == "Penalty" || $1 == "Stats") && $2 != "cycle" && $4 == 2 { $4 = 3; print }' "$r/statistics/text/penalty.txt" >"$T/later"
+cat "$T/later" >>"$r/statistics/text/penalty.txt"
+printf 'Penalty 1 0 3 1 3.1' >>"$r/statistics/text/penalty.txt"
+sed -n '$s/^2/3/p' "$r/statistics/text/table.txt" >>"$r/statistics/text/table.txt"
+"$B/gp-evolve" --until=2 "$r" 2>/dev/null
+check "resuming removes the killed generation's file" test ! -e "$r/syntax/text/gen-003.sx"
+check "and keeps gen-000.sx, gen-0000000003.sx and gen-3a.sx" \
+	test -s "$r/syntax/text/gen-000.sx" -a -s "$r/syntax/text/gen-0000000003.sx" -a -s "$r/syntax/text/gen-3a.sx"
+check "its stats lines go" cmp -s "$T/penalty.before" "$r/statistics/text/penalty.txt"
+check "and the table is the checkpoint's" cmp -s "$T/table.before" "$r/statistics/text/table.txt"
 
 # The log line contract (gp-evolve(1)), which gp-batch and bench read.
 log=$T/notes/raw/text/log.txt
