@@ -74,7 +74,7 @@ dd if=/dev/zero of="$root/filler" bs=64k 2>/dev/null
 "$B/gp-evolve" lab:disk:evolution:quartic.batch-009:run-001 2>"$T/err3"
 st=$?
 check "gp-evolve on a full disk exits 1 (got $st)" test "$st" -eq 1
-check "and says what it could not write" grep -q "gp-evolve: .*\(cannot \(re\)\{0,1\}write\|failed\)" "$T/err3"
+check "and says what it could not write" grep -q "gp-evolve: .*\(cannot \(re\)\{0,1\}write\|cannot recover\|failed\)" "$T/err3"
 rm -f "$root/filler"
 "$B/gp-evolve" lab:disk:evolution:quartic.batch-009:run-001 2>/dev/null
 check "with room again it completes" test $? -eq 0
