@@ -96,6 +96,18 @@ if command -v strace >/dev/null 2>&1; then
 				printf "forks\tquartic, population 500, %s: %g processes a run besides its generations (gp-evolve itself among them), %g of them the tools; the rest:%s\n", way, start, stools, (sother == "" ? " none" : sother)
 			}' "$tmp/forks3" "$tmp/forks5"
 	done
+	# A resume: a run stopped after 20 generations (--until) and resumed
+	# for 2 more, every process of the resume (served, a generation starts
+	# none, so all are the resume's own: none a generation file).
+	rm -rf "$tmp/st20" "$tmp/r20"
+	mkdir -p "$tmp/st20"
+	bin/gp-evolve -c share/configs/quartic.cfg -s 1 --population=500 --generations=22 --until=20 "$tmp/r20" 2>/dev/null
+	strace -f -ff -qq -e trace=execve -e status=successful -o "$tmp/st20/p" bin/gp-evolve "$tmp/r20" 2>/dev/null
+	for f in "$tmp/st20"/p.*; do
+		prog=$(sed -n 's/^execve("\([^"]*\)".*/\1/p' "$f" | tail -1)
+		echo "${prog:-(subshell)}"
+	done | sed 's,.*/,,' | sort | uniq -c | gawk '{ all += $1; if ($2 ~ /^gp-(init|select|breed|sim)$/) tools += $1; else other = other sprintf(" %s %g", $2, $1) }
+		END { printf "forks\tquartic, population 500, served: %g processes to resume a run after 20 generations (gp-evolve itself among them), %g of them the tools; the rest:%s\n", all, tools, (other == "" ? " none" : other) }'
 else
 	echo "forks	strace not installed: not counted"
 fi
