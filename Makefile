@@ -130,7 +130,8 @@ demo: deps
 	@$(SUBMAKE) build
 	@sh share/sh/demo
 
-# The gait census (bench/census): N seeds of biped-stride judged by their
+# The gait census (bench/census): N seeds of biped-stride, from a seeded
+# start (share/configs/biped-stride-seeded.cfg), judged by their
 # replays.  Not part of `make test`: it evolves.  CENSUS passes options,
 # e.g. make census CENSUS='-n 4 --generations=10'.
 CENSUS ?=
