@@ -136,6 +136,12 @@ cen=$GP_DATA_ROOT/lab/census/evolution/biped-walk/batch-001/data/statistics/text
 check "bench/census: seeds 3 and 4 judged, the totals and the budget (wall and CPU seconds) in its table" \
 	awk '$1 == "3" || $1 == "4" { n++ } /^# total: [0-9]+ of 2 walk/ { t = 1 } /population 8 x generations 1 x maxSteps 40 steps; wall [0-9]+ s, [0-9]+ CPU s,/ { b = 1 } END { exit !(n == 2 && t && b) }' "$cen"
 check "and prints the same table" cmp -s "$cen" "$T/census.out"
+check "and says that generation 1 was grown at random" grep -qx '# start: generation 1 grown at random' "$cen"
+# A seeded census says what it was seeded from.
+sh bench/census -c "$S/configs/biped-stride-seeded.cfg" -n 1 --population=8 --generations=1 --maxSteps=40 \
+	lab:census:evolution:biped-stride.batch-001 >"$T/census-seeded.out" 2>"$T/census-seeded.err"
+check "bench/census of biped-stride-seeded.cfg names its seed on its start line" \
+	grep -qE '^# start: 0[.]5 of generation 1 copies of hand[.]walker [(]the batch.s copy seed-[0-9a-f]{16}[.]sx of initSeed[)], 1 to 4 constants moved by 0[.]3; the rest grown at random$' "$T/census-seeded.out"
 
 # The census's best with the means for walking replays as recorded.
 replays servo-gait.txt 'g10.i14 0.4640098872360119 1000 yes 6.156 0.869 1.152 -0.589 0 1 0 no' "walker-servo.sx replays its census line on biped-walk-servo" \
@@ -174,8 +180,8 @@ fails_with 1 "unknown node 'body'" "and is refused where the body sensors are of
 # biped-stride, the census's biped (a human leg's ranges, the gait clock,
 # a fitness of counted steps): its evolved best and its hand-tuned walker
 # replay their census lines; the hand-tuned one walks by the census.
-replays stride-gait.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "walker-stride.sx replays its census line on biped-stride" \
-	-c "$S/configs/biped-stride.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
+replays stride-gait.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "walker-stride-random.sx replays its census line on biped-stride" \
+	-c "$S/configs/biped-stride.cfg" -s 1 --gait "$S/blends/walker-stride-random.sx"
 replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
 	-c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-stride-hand.sx"
 # The census's best of biped-stride-single (one tree for every joint)
@@ -184,16 +190,16 @@ replays stride-single.txt 'g11.i25 2.9173751209206267 1000 yes 6.422 0.825 3.954
 	-c "$S/configs/biped-stride-single.cfg" -s 1 --generations=20 --gait "$S/blends/walker-stride-single.sx"
 # biped-stride-drift's drift term (cost only past 2 to the side) ranks the
 # hand-tuned walker, drifting 3.3, above the evolved stepper (4.05).
-replays stride-drift.txt 'hand.stride 8.438353355762228 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx on biped-stride-drift scores above walker-stride.sx" \
+replays stride-drift.txt 'hand.stride 8.438353355762228 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx on biped-stride-drift scores above walker-stride-random.sx" \
 	-c "$S/configs/biped-stride-drift.cfg" --gait "$S/blends/walker-stride-hand.sx"
-replays stride-drift-stepper.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "and walker-stride.sx scores as on biped-stride (it drifts 0.3)" \
-	-c "$S/configs/biped-stride-drift.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
+replays stride-drift-stepper.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "and walker-stride-random.sx scores as on biped-stride (it drifts 0.3)" \
+	-c "$S/configs/biped-stride-drift.cfg" -s 1 --gait "$S/blends/walker-stride-random.sx"
 # biped-stride-staged pays survival first: standing for the whole test
 # is 1, the walkers score 1 and more.
 replays stride-staged.txt 'hand.stride 9.438353355762228 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "biped-stride-staged: the hand-tuned walker scores 1 + its paid distance" \
 	-c "$S/configs/biped-stride-staged.cfg" --gait "$S/blends/walker-stride-hand.sx"
-replays stride-staged-stepper.txt 'g10.i255 5.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "and walker-stride.sx 1 more than on biped-stride" \
-	-c "$S/configs/biped-stride-staged.cfg" -s 1 --gait "$S/blends/walker-stride.sx"
+replays stride-staged-stepper.txt 'g10.i255 5.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "and walker-stride-random.sx 1 more than on biped-stride" \
+	-c "$S/configs/biped-stride-staged.cfg" -s 1 --gait "$S/blends/walker-stride-random.sx"
 # (gait-steps foot.l foot.r) as the whole goal scores the steps the census
 # counts for the same replay.
 sed 's/(goal distance .*/(goal distance (gait-steps foot.l foot.r))/' "$S/characters/biped-stride.sx" >"$T/steps.sx"
