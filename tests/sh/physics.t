@@ -182,6 +182,9 @@ fails_with 1 "unknown node 'body'" "and is refused where the body sensors are of
 # replay their census lines; the hand-tuned one walks by the census.
 replays stride-gait.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "walker-stride-random.sx replays its census line on biped-stride" \
 	-c "$S/configs/biped-stride.cfg" -s 1 --gait "$S/blends/walker-stride-random.sx"
+# The seeded census's best (biped-stride-seeded.cfg, seed 4): a walker.
+replays stride-seeded.txt 'g24.i121 18.442310929952303 1000 yes 6.302 0.959 18.351 0.059 5 6 0 yes' "walker-stride.sx replays its census line on biped-stride-seeded: a walker" \
+	-c "$S/configs/biped-stride-seeded.cfg" -s 4 --gait "$S/blends/walker-stride.sx"
 replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
 	-c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-stride-hand.sx"
 # The census's best of biped-stride-single (one tree for every joint)
