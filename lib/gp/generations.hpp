@@ -41,7 +41,8 @@ private:
 	bool fill();  // reads more input; false at its end
 	int fd_;
 	std::string source_;
-	std::string buf_;
+	std::string buf_;   // room; its text is buf_[0, end_)
+	size_t end_ = 0;
 	size_t start_ = 0;  // where the unread text begins in buf_
 	size_t scan_ = 0;   // where to look for the next end line
 	long line_ = 1;     // the stream line at start_
@@ -62,5 +63,10 @@ std::string generation_end(int g);
 std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
                                         const Config& cfg, bool unique_ids, bool keep_ctl_text = false,
                                         bool share_repeats = false, std::vector<size_t>* order = nullptr);
+// The same into pop, its records' room reused (parse_population_into): a
+// serving tool keeps one vector for the whole stream.
+void read_generation_into(std::vector<Individual>& pop, GenerationText& g, const std::string& source,
+                          const Problem& p, const Config& cfg, bool unique_ids, bool keep_ctl_text = false,
+                          bool share_repeats = false, std::vector<size_t>* order = nullptr);
 
 }  // namespace gp
