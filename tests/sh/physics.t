@@ -187,6 +187,13 @@ replays stride-seeded.txt 'g24.i121 18.442310929952303 1000 yes 6.302 0.959 18.3
 	-c "$S/configs/biped-stride-seeded.cfg" -s 4 --gait "$S/blends/walker-stride.sx"
 replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
 	-c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-stride-hand.sx"
+# walker-hand-single.sx, walker-hand.sx's four trees as one tree of set
+# nodes, moves biped-stride-single as walker-hand.sx moves biped-stride:
+# the same census line (it falls at step 280).
+"$B/gp-sim" -c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-hand.sx" >"$T/hand-stride.txt"
+replays hand-single.txt "$(sed -n 2p "$T/hand-stride.txt")" "walker-hand-single.sx on biped-stride-single replays walker-hand.sx's census line on biped-stride" \
+	-c "$S/configs/biped-stride-single.cfg" --gait "$S/blends/walker-hand-single.sx"
+check "and that line is the seed's fall at step 280" grep -qx 'hand.walker 0.0029379110244655564 280 no 5.737 0.637 -0.915 3.286 1 0 0 no' "$T/hand-single.txt"
 # The census's best of biped-stride-single (one tree for every joint)
 # replays its census line: upright, 3.95 forward, two steps a foot.
 replays stride-single.txt 'g11.i25 2.9173751209206267 1000 yes 6.422 0.825 3.954 0.229 2 2 0 no' "walker-stride-single.sx replays its census line on biped-stride-single" \
