@@ -195,9 +195,13 @@ replays hand-single.txt "$(sed -n 2p "$T/hand-stride.txt")" "walker-hand-single.
 	-c "$S/configs/biped-stride-single.cfg" --gait "$S/blends/walker-hand-single.sx"
 check "and that line is the seed's fall at step 280" grep -qx 'hand.walker 0.0029379110244655564 280 no 5.737 0.637 -0.915 3.286 1 0 0 no' "$T/hand-single.txt"
 # The census's best of biped-stride-single (one tree for every joint)
-# replays its census line: upright, 3.95 forward, two steps a foot.
-replays stride-single.txt 'g11.i25 2.9173751209206267 1000 yes 6.422 0.825 3.954 0.229 2 2 0 no' "walker-stride-single.sx replays its census line on biped-stride-single" \
-	-c "$S/configs/biped-stride-single.cfg" -s 1 --generations=20 --gait "$S/blends/walker-stride-single.sx"
+# from a random start replays its census line: upright, 3.95 forward, two
+# steps a foot.
+replays stride-single.txt 'g11.i25 2.9173751209206267 1000 yes 6.422 0.825 3.954 0.229 2 2 0 no' "walker-stride-single-random.sx replays its census line on biped-stride-single" \
+	-c "$S/configs/biped-stride-single.cfg" -s 1 --generations=20 --gait "$S/blends/walker-stride-single-random.sx"
+# The seeded census's best of biped-stride-single (seed 8): a walker.
+replays stride-single-seeded.txt 'g40.i1 21.986809183414707 1000 yes 6.203 0.675 22.100 -0.311 5 6 0 yes' "walker-stride-single.sx replays its census line on biped-stride-single-seeded: a walker" \
+	-c "$S/configs/biped-stride-single-seeded.cfg" -s 8 --gait "$S/blends/walker-stride-single.sx"
 # biped-stride-drift's drift term (cost only past 2 to the side) ranks the
 # hand-tuned walker, drifting 3.3, above the evolved stepper (4.05).
 replays stride-drift.txt 'hand.stride 8.438353355762228 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx on biped-stride-drift scores above walker-stride-random.sx" \
