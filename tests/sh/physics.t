@@ -137,6 +137,11 @@ check "bench/census: seeds 3 and 4 judged, the totals and the budget (wall and C
 	awk '$1 == "3" || $1 == "4" { n++ } /^# total: [0-9]+ of 2 walk/ { t = 1 } /population 8 x generations 1 x maxSteps 40 steps; wall [0-9]+ s, [0-9]+ CPU s,/ { b = 1 } END { exit !(n == 2 && t && b) }' "$cen"
 check "and prints the same table" cmp -s "$cen" "$T/census.out"
 check "and says that generation 1 was grown at random" grep -qx '# start: generation 1 grown at random' "$cen"
+check "and how long each best stays up replayed to 3 x maxSteps: from its steps to 120, as long as its steps where it fell" \
+	awk '/^# lasts: .*[(]120[)]$/ { l = 1 } $1 == "seed" { for (i = 1; i <= NF; i++) c[$i] = i; ok = c["lasts"] == NF - 1; next }
+		/^#/ { next }
+		{ n++; s = $c["steps"]; x = $c["lasts"]; if (x !~ /^[0-9]+$/ || x < s || x > 120 || (s < 40 && x != s)) bad++ }
+		END { exit !(l && ok && n == 2 && !bad) }' "$cen"
 # A seeded census says what it was seeded from.
 sh bench/census -c "$S/configs/biped-stride-seeded.cfg" -n 1 --population=8 --generations=1 --maxSteps=40 \
 	lab:census:evolution:biped-stride.batch-001 >"$T/census-seeded.out" 2>"$T/census-seeded.err"
@@ -182,9 +187,12 @@ fails_with 1 "unknown node 'body'" "and is refused where the body sensors are of
 # replay their census lines; the hand-tuned one walks by the census.
 replays stride-gait.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0.296 3 3 0 no' "walker-stride-random.sx replays its census line on biped-stride" \
 	-c "$S/configs/biped-stride.cfg" -s 1 --gait "$S/blends/walker-stride-random.sx"
-# The seeded census's best (biped-stride-seeded.cfg, seed 4): a walker.
-replays stride-seeded.txt 'g24.i121 18.442310929952303 1000 yes 6.302 0.959 18.351 0.059 5 6 0 yes' "walker-stride.sx replays its census line on biped-stride-seeded: a walker" \
-	-c "$S/configs/biped-stride-seeded.cfg" -s 4 --gait "$S/blends/walker-stride.sx"
+# The seeded census's best (biped-stride-seeded.cfg, seed 5): a walker
+# past 20; and seed 4's of the census at population 300.
+replays stride-seeded.txt 'g31.i60 20.145160370760323 1000 yes 5.891 0.706 20.124 0.266 6 5 0 yes' "walker-stride.sx replays its census line on biped-stride-seeded: a walker, 20.12 forward" \
+	-c "$S/configs/biped-stride-seeded.cfg" -s 5 --gait "$S/blends/walker-stride.sx"
+replays stride-seeded-300.txt 'g24.i121 18.442310929952303 1000 yes 6.302 0.959 18.351 0.059 5 6 0 yes' "walker-stride-300.sx replays its census line on biped-stride-seeded: a walker" \
+	-c "$S/configs/biped-stride-seeded.cfg" -s 4 --population=300 --gait "$S/blends/walker-stride-300.sx"
 replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
 	-c "$S/configs/biped-stride.cfg" --gait "$S/blends/walker-stride-hand.sx"
 # The census's best of biped-stride-single (one tree for every joint)
