@@ -45,5 +45,5 @@ check "steps-off pays no step factor" sh -c "grep -q '(let stepping 1)' '$T/step
 
 fails_with 2 "unknown variant 'nosuch'" "an unknown variant is a usage error" sh bench/ablate $tiny nosuch
 check "--list names every variant, the baseline first" sh -c "
-	sh bench/ablate --list | awk 'NR == 1 && \$1 == \"baseline\" { b = 1 } END { exit !(b && NR == 9) }'"
+	sh bench/ablate --list | awk 'NR == 1 && \$1 == \"baseline\" { b = 1 } END { exit !(b && NR == 10) }'"
 done_testing
