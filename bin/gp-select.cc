@@ -103,8 +103,9 @@ static int serve(const gp::Cli& cli) {
 			throw gp::InputError(in.source(), int(chunk.first_line), 1,
 			                     "generation " + std::to_string(chunk.generation) + " where generation " +
 			                         std::to_string(g) + " was due");
-		// Selection changes no tree: each record's (ctl ...) text is written as read.
-		gp::read_generation_into(scored, chunk, in.source(), *problem, cli.cfg, true, true);
+		// Selection changes no tree and reads none: each record's (ctl ...)
+		// text is checked and written as read, no tree built.
+		gp::read_generation_into(scored, chunk, in.source(), *problem, cli.cfg, true, gp::kCtlTextOnly);
 		gp::check_scored(scored, terms, in.source());
 		if (gp::crowding_generation(cli.cfg, g)) scored = gp::crowd_replace(book.population(), scored, g);
 		double arrived = std::chrono::duration<double>(chunk.arrived.time_since_epoch()).count();
@@ -148,7 +149,7 @@ static int keep(const gp::Cli& cli) {
 		                         std::to_string(book.done()));
 	double scoring = book.now(), scored = scoring;
 	if (cli.has("--times")) set_times(book, cli.get("--times"), g, &scoring, &scored);
-	auto pop = gp::read_records(input, *problem, cli.cfg, true, true);
+	auto pop = gp::read_records(input, *problem, cli.cfg, true, gp::kCtlTextOnly);
 	gp::check_scored(pop, problem->term_names(), input == "-" ? "<stdin>" : input);
 	if (gp::crowding_generation(cli.cfg, g)) pop = gp::crowd_replace(book.population(), pop, g);
 	book.keep(g, std::move(pop), scoring, scored);
@@ -170,7 +171,7 @@ int main(int argc, char** argv) {
 		if (cli.args.size() > 1) throw gp::UsageError("one input at most");
 		std::string input = cli.args.empty() ? "-" : cli.args[0];
 		auto problem = gp::load_problem(cli.cfg);
-		auto pop = gp::read_records(input, *problem, cli.cfg, true, true);
+		auto pop = gp::read_records(input, *problem, cli.cfg, true, gp::kCtlTextOnly);
 		auto terms = problem->term_names();
 		gp::check_scored(pop, terms, input == "-" ? "<stdin>" : input);
 		int gen = cli.generation ? cli.generation : pop[0].gen;

@@ -123,7 +123,7 @@ bool crowding_generation(const Config& cfg, int g) {
 std::string generation_end(int g) { return kEnd + std::to_string(g) + "\n"; }
 
 std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
-                                        const Config& cfg, bool unique_ids, bool keep_ctl_text, bool share_repeats,
+                                        const Config& cfg, bool unique_ids, int keep_ctl_text, bool share_repeats,
                                         std::vector<size_t>* order) {
 	// Lines counted from the generation's first in the stream, so every
 	// place the reader names (a record's, an error's, one an error quotes)
@@ -134,7 +134,7 @@ std::vector<Individual> read_generation(GenerationText& g, const std::string& so
 }
 
 void read_generation_into(std::vector<Individual>& pop, GenerationText& g, const std::string& source,
-                          const Problem& p, const Config& cfg, bool unique_ids, bool keep_ctl_text,
+                          const Problem& p, const Config& cfg, bool unique_ids, int keep_ctl_text,
                           bool share_repeats, std::vector<size_t>* order) {
 	parse_population_into(pop, std::move(g.text), source, p.nodes(), int(cfg.integer("nodeLimit")), keep_ctl_text,
 	                      share_repeats, int(g.first_line), order);

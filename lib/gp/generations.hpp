@@ -61,12 +61,12 @@ std::string generation_end(int g);
 // records placed at their lines in the whole stream (g.text is consumed);
 // keep_ctl_text, share_repeats and order as for parse_population.
 std::vector<Individual> read_generation(GenerationText& g, const std::string& source, const Problem& p,
-                                        const Config& cfg, bool unique_ids, bool keep_ctl_text = false,
+                                        const Config& cfg, bool unique_ids, int keep_ctl_text = 0,
                                         bool share_repeats = false, std::vector<size_t>* order = nullptr);
 // The same into pop, its records' room reused (parse_population_into): a
 // serving tool keeps one vector for the whole stream.
 void read_generation_into(std::vector<Individual>& pop, GenerationText& g, const std::string& source,
-                          const Problem& p, const Config& cfg, bool unique_ids, bool keep_ctl_text = false,
+                          const Problem& p, const Config& cfg, bool unique_ids, int keep_ctl_text = 0,
                           bool share_repeats = false, std::vector<size_t>* order = nullptr);
 
 }  // namespace gp

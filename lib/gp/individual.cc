@@ -33,15 +33,6 @@ std::vector<const Tree*> Individual::adf_trees() const {
 
 std::string make_id(int gen, long index) { return "g" + std::to_string(gen) + ".i" + std::to_string(index); }
 
-bool fitter(const Individual& a, const Individual& b) {
-	// NaN (a record may say "(fitness nan)") ranks below every number, so
-	// this stays a strict weak ordering.
-	bool a_nan = std::isnan(a.fitness), b_nan = std::isnan(b.fitness);
-	if (a_nan != b_nan) return b_nan;
-	if (!a_nan && a.fitness != b.fitness) return a.fitness > b.fitness;
-	return a.id < b.id;
-}
-
 namespace {
 
 // Reading helpers over the token stream of one record.  Field names are
@@ -110,7 +101,7 @@ Field field_of(std::string_view h) {
 
 }  // namespace
 
-size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind, bool keep_ctl_text) {
+size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind, int keep_ctl_text) {
 	// Every check of read_tokens is made here too, but a record that fails
 	// one gives 0 without a message: read_tokens reads it again and words
 	// the error at its place.
@@ -205,6 +196,34 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			}
 			break;
 		case Field::Ctl: {
+			if (keep_ctl_text == kCtlTextOnly) {
+				// The text is all the reader uses: names and trees checked as
+				// parse_written checks them (every number as written), no
+				// tree built.  Anything else is read again below, trees and all.
+				const char* const from = p;
+				size_t n = 0;
+				bool checked = true;
+				while (checked && !is(')')) {
+					std::string_view name = is(' ') && is('(') ? atom() : std::string_view();
+					size_t nodes_read = 0;
+					checked = !name.empty() && is(' ');
+					for (size_t k = 0; checked && k < n; k++) checked = ind.controllers[k].name != name;
+					checked = checked && nodes.check_written(p, e, nodes_read) && is(')') &&
+					          (node_limit <= 0 || nodes_read <= size_t(node_limit));
+					if (!checked) break;
+					if (n == ind.controllers.size()) ind.controllers.emplace_back();
+					Controller& c = ind.controllers[n++];
+					c.name.assign(name);
+					c.tree.nodes.clear();
+					c.tree.side_effects = true, c.tree.locals = 0;
+				}
+				if (checked) {
+					controllers = n;
+					ind.ctl_text.assign(field_at, size_t(p - field_at));
+					break;
+				}
+				p = from;
+			}
 			// As written unless a number in a tree is written another way
 			// ("1.50" for 1.5): the names and the layout are checked on the way.
 			// The controllers already there (a record read before into
@@ -255,7 +274,7 @@ void clear_record(Individual& ind) {
 	ind.line = ind.col = 0;
 }
 
-Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit, bool keep_ctl_text) {
+Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit, int keep_ctl_text) {
 	// Records as the tools write them are read from the characters; any
 	// other (and any error) token by token.
 	if (first.kind == Token::Open) {
@@ -502,12 +521,12 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 }
 
 std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit,
-                                        bool keep_ctl_text) {
+                                        int keep_ctl_text) {
 	return parse_population(read_file(path), path == "-" ? "<stdin>" : path, nodes, node_limit, keep_ctl_text);
 }
 
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
-                                         int node_limit, bool keep_ctl_text, bool share_repeats, int first_line,
+                                         int node_limit, int keep_ctl_text, bool share_repeats, int first_line,
                                          std::vector<size_t>* order) {
 	std::vector<Individual> pop;
 	parse_population_into(pop, std::move(text), source, nodes, node_limit, keep_ctl_text, share_repeats, first_line,
@@ -516,7 +535,7 @@ std::vector<Individual> parse_population(std::string text, const std::string& so
 }
 
 void parse_population_into(std::vector<Individual>& pop, std::string text, const std::string& source,
-                           const NodeSet& nodes, int node_limit, bool keep_ctl_text, bool share_repeats,
+                           const NodeSet& nodes, int node_limit, int keep_ctl_text, bool share_repeats,
                            int first_line, std::vector<size_t>* order) {
 	// One record a line, as the tools write them: the lines give the room.
 	size_t lines = 1;

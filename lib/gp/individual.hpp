@@ -1,5 +1,6 @@
 // An individual: one record of a stream.
 #pragma once
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,7 +36,8 @@ struct Individual {
 	// write_individual writes for these controllers; write_individual then
 	// copies it instead of writing the trees again.  Empty otherwise.  Only
 	// tools that change no tree keep it (gp-sim, gp-select): whatever
-	// changes a controller clears it.
+	// changes a controller clears it.  Read with kCtlTextOnly, the
+	// controllers it holds have their names and empty trees.
 	std::string ctl_text;
 	int line = 0, col = 0;    // where the record starts in the stream it was read from
 
@@ -46,11 +48,19 @@ struct Individual {
 	std::vector<const Tree*> adf_trees() const;
 };
 
+// keep_ctl_text, for every reader below: 0 builds the trees only; 1 (true)
+// also keeps each record's (ctl ...) text where it is as written
+// (Individual::ctl_text), for tools that change no tree; kCtlTextOnly keeps
+// the text the same way but builds no tree where it is kept (the trees are
+// checked as they are read, and left empty), for tools that never look at
+// a tree (gp-select): the records read and written are the same.
+constexpr int kCtlTextOnly = 2;
+
 // Reads one `(ind ...)` record starting at `first`; `node_limit` > 0
 // rejects larger controllers.  A field given twice, a controller given
 // twice and a negative (gen N) are refused at their line:col.
 Individual read_individual(Reader& r, const Token& first, const NodeSet& nodes, int node_limit,
-                           bool keep_ctl_text = false);
+                           int keep_ctl_text = 0);
 // The same from an already parsed expression.
 Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::string& source, int node_limit);
 // The two ways read_individual reads, for the tests that hold them to each
@@ -63,14 +73,14 @@ Individual read_individual(const Sexp& s, const NodeSet& nodes, const std::strin
 // With keep_ctl_text, ind.ctl_text is set where the (ctl ...) field is as
 // written.
 size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind,
-                    bool keep_ctl_text = false);
+                    int keep_ctl_text = 0);
 Individual read_tokens(Reader& r, const Token& first, const NodeSet& nodes, int node_limit);
 // Writes one record on one line, with a trailing newline.
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes);
 
 // Reads every record of a file ("-" for standard input).
 std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit,
-                                        bool keep_ctl_text = false);
+                                        int keep_ctl_text = 0);
 // Reads every record of `text`, errors naming `source`.
 // keep_ctl_text: each record keeps its (ctl ...) text where it is as written
 // (Individual::ctl_text), for tools that change no tree.  share_repeats:
@@ -81,14 +91,14 @@ std::vector<Individual> read_population(const std::string& path, const NodeSet& 
 // back once each, and *order lists, record by record as read, the place of
 // each in the result.
 std::vector<Individual> parse_population(std::string text, const std::string& source, const NodeSet& nodes,
-                                         int node_limit, bool keep_ctl_text = false, bool share_repeats = false,
+                                         int node_limit, int keep_ctl_text = 0, bool share_repeats = false,
                                          int first_line = 1, std::vector<size_t>* order = nullptr);
 
 // The same into `pop`, whose records (from an earlier read) lend their room
 // to the new ones, so a tool reading a generation after another allocates
 // next to nothing; pop ends with exactly the records read.
 void parse_population_into(std::vector<Individual>& pop, std::string text, const std::string& source,
-                           const NodeSet& nodes, int node_limit, bool keep_ctl_text = false,
+                           const NodeSet& nodes, int node_limit, int keep_ctl_text = 0,
                            bool share_repeats = false, int first_line = 1, std::vector<size_t>* order = nullptr);
 // An Individual as a new one but for the room its strings and vectors hold,
 // and its controllers, which read_written assigns (and cuts to those read).
@@ -98,7 +108,17 @@ void clear_record(Individual& ind);
 std::string make_id(int gen, long index);
 
 // Orders individuals best first: higher fitness (NaN below all), then id, so ties are
-// broken the same way everywhere.
-bool fitter(const Individual& a, const Individual& b);
+// broken the same way everywhere.  Inline: selection and ranking call it
+// for every comparison of their sorts and tournaments.
+inline bool fitter(const Individual& a, const Individual& b) {
+	// Different numbers decide at once; NaN (a record may say "(fitness
+	// nan)") compares false both ways and ranks below every number, so this
+	// stays a strict weak ordering.
+	if (a.fitness > b.fitness) return true;
+	if (a.fitness < b.fitness) return false;
+	bool a_nan = std::isnan(a.fitness), b_nan = std::isnan(b.fitness);
+	if (a_nan != b_nan) return b_nan;
+	return a.id < b.id;
+}
 
 }  // namespace gp

@@ -54,7 +54,7 @@ void check_records(const std::vector<Individual>& pop, const Problem& p, const C
 }
 
 std::vector<Individual> read_records(const std::string& path, const Problem& p, const Config& cfg, bool unique_ids,
-                                     bool keep_ctl_text) {
+                                     int keep_ctl_text) {
 	std::vector<Individual> pop = read_population(path, p.nodes(), int(cfg.integer("nodeLimit")), keep_ctl_text);
 	check_records(pop, p, cfg, path == "-" ? "<stdin>" : path, unique_ids);
 	return pop;

@@ -21,7 +21,7 @@ void check_records(const std::vector<Individual>& pop, const Problem& p, const C
 // read_population with the config's nodeLimit, then check_records;
 // keep_ctl_text as for parse_population.
 std::vector<Individual> read_records(const std::string& path, const Problem& p, const Config& cfg, bool unique_ids,
-                                     bool keep_ctl_text = false);
+                                     int keep_ctl_text = 0);
 
 // Writes every record to standard output, one a line, in writes of about
 // a megabyte (a large population is never held twice, once as text).

@@ -338,10 +338,21 @@ Tree NodeSet::parse(Reader& r, const Token& first) const {
 	return t;
 }
 
-bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool* as_written) const {
+bool NodeSet::parse_written(const char*& p, const char* const e, Tree& t, bool* as_written) const {
+	return scan_written<true>(p, e, &t, as_written, nullptr);
+}
+
+bool NodeSet::check_written(const char*& p, const char* const e, size_t& nodes) const {
+	return scan_written<false>(p, e, nullptr, nullptr, &nodes);
+}
+
+template <bool kBuild>
+bool NodeSet::scan_written(const char*& pp, const char* const e, Tree* t, bool* as_written, size_t* node_count) const {
 	// The layout only: any other character, and any input parse() would
 	// refuse, gives false before a message is made, so parse() words every
-	// error as it always has.
+	// error as it always has.  Without kBuild no node is stored: the
+	// nodes are counted, and a number not written as write() writes it
+	// gives false too.
 	const bool* const delimiter = char_class.delimiter;
 	auto atom_end = [&](const char* p) {
 		while (p < e && !delimiter[static_cast<unsigned char>(*p)]) p++;
@@ -349,21 +360,26 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool*
 	};
 	struct Open {
 		uint32_t start;
-		int remaining;
+		uint32_t remaining;
 	};
 	// Buffers kept from tree to tree, doubled when full: no allocation a tree.
 	static thread_local std::vector<Open> open_buffer(64);
 	static thread_local std::vector<Node> node_buffer(256);
 	Open* stack = open_buffer.data();
+	size_t stack_room = open_buffer.size();
 	Node* nodes = node_buffer.data();
+	size_t node_room = node_buffer.size();
 	size_t depth = 0, count = 0;
 	auto push_node = [&](const Node& n) {
-		if (count == node_buffer.size()) node_buffer.resize(2 * count), nodes = node_buffer.data();
-		nodes[count++] = n;
+		if constexpr (kBuild) {
+			if (count == node_room) node_buffer.resize(2 * count), nodes = node_buffer.data(), node_room = node_buffer.size();
+			nodes[count] = n;
+		}
+		count++;
 	};
-	auto push_open = [&](const Open& o) {
-		if (depth == open_buffer.size()) open_buffer.resize(2 * depth), stack = open_buffer.data();
-		stack[depth++] = o;
+	auto push_open = [&](uint32_t arity) {
+		if (depth == stack_room) open_buffer.resize(2 * depth), stack = open_buffer.data(), stack_room = open_buffer.size();
+		stack[depth++] = Open{uint32_t(count - 1), arity};
 	};
 	bool side_effects = false;
 	const char* p = pp;
@@ -375,9 +391,9 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool*
 			if (p[0] == '(') {
 				const Node& n = one_char_node_[static_cast<unsigned char>(p[1])];
 				if (p[2] == ' ' && n.arity != 255 && n.arity != 0) {
-					side_effects |= n.op == Op::Set;
+					if constexpr (kBuild) side_effects |= n.op == Op::Set;
 					push_node(n);
-					push_open(Open{uint32_t(count - 1), n.arity});
+					push_open(n.arity);
 					p += 3;
 					continue;
 				}
@@ -401,9 +417,9 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool*
 				if (n.arity != 255) {
 					// "(+ ": a function of one character (a terminal here is "(x)": parse()'s).
 					if (n.arity == 0) return false;
-					side_effects |= n.op == Op::Set;
+					if constexpr (kBuild) side_effects |= n.op == Op::Set;
 					push_node(n);
-					push_open(Open{uint32_t(count - 1), n.arity});
+					push_open(n.arity);
 					p++;
 					continue;
 				}
@@ -417,12 +433,12 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool*
 					p = q;
 			}
 			if (!k && !(k = lookup(kinds, "", false))) return false;
-			side_effects |= k->op == Op::Set;
+			if constexpr (kBuild) side_effects |= k->op == Op::Set;
 			push_node(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
 			if (k->arity > 0) {
 				if (p >= e || *p != ' ') return false;
 				p++;
-				push_open(Open{uint32_t(count - 1), k->arity});
+				push_open(uint32_t(k->arity));
 				continue;
 			}
 			if (p >= e || *p != ')') return false;
@@ -443,10 +459,15 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool*
 			double v;
 			if (parse_number(text, v)) {
 				if (!std::isfinite(v)) return false;
-				if (as_written && *as_written) {
+				if (!kBuild || (as_written && *as_written)) {
 					char w[kMaxNumberText];
 					size_t n = size_t(put_number(w, v) - w);
-					*as_written = n == text.size() && std::memcmp(w, text.data(), n) == 0;
+					bool same = n == text.size() && std::memcmp(w, text.data(), n) == 0;
+					if constexpr (!kBuild) {
+						if (!same) return false;
+					} else {
+						*as_written = same;
+					}
 				}
 				push_node(Node{Op::Const, 0, 0, 1, v});
 			} else {
@@ -459,9 +480,13 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool*
 		// A node is complete: close each list whose inputs are all read.
 		for (;;) {
 			if (depth == 0) {
-				t.nodes.assign(nodes, nodes + count);
-				t.side_effects = side_effects;
-				t.locals = 0;
+				if constexpr (kBuild) {
+					t->nodes.assign(nodes, nodes + count);
+					t->side_effects = side_effects;
+					t->locals = 0;
+				} else {
+					*node_count = count;
+				}
 				pp = p;
 				return true;
 			}
@@ -473,7 +498,7 @@ bool NodeSet::parse_written(const char*& pp, const char* const e, Tree& t, bool*
 			}
 			if (p >= e || *p != ')') return false;
 			p++;
-			nodes[o.start].size = uint32_t(count - o.start);
+			if constexpr (kBuild) nodes[o.start].size = uint32_t(count - o.start);
 			depth--;
 		}
 	}

@@ -156,6 +156,12 @@ public:
 	// With as_written, *as_written is made false when a number of the tree
 	// is not written as write() writes it ("1.50", "1e0").
 	bool parse_written(const char*& p, const char* end, Tree& t, bool* as_written = nullptr) const;
+	// The same check without the tree, for readers that keep a tree's text
+	// and never use the tree: true, with p moved past the tree and `nodes`
+	// its node count, exactly when parse_written reads it with every number
+	// as written; false (p unspecified) for anything else, which
+	// parse_written then reads or refuses.
+	bool check_written(const char*& p, const char* end, size_t& nodes) const;
 	Sexp to_sexp(const Tree& t) const;
 	void write(std::string& out, const Tree& t) const;
 
@@ -216,6 +222,10 @@ private:
 	};
 	std::vector<Written> short_written_;
 	void index_symbols();
+	// parse_written (kBuild) and check_written: one scanner, so both accept
+	// the same trees.
+	template <bool kBuild>
+	bool scan_written(const char*& p, const char* end, Tree* t, bool* as_written, size_t* nodes) const;
 	std::vector<int> by_op_ = std::vector<int>(kOpCount, -1); // functions and Const
 	std::vector<int> by_call_;                                // by definition
 	std::vector<Definition> defs_;

@@ -712,3 +712,121 @@ TEST(Records, ReadIntoReusedRoomAsReadAnew) {
 	EXPECT_FALSE(want.empty());
 	EXPECT_EQ(got, want);
 }
+
+// ---------------------------------------------------------------------------
+// Trees checked without being built (kCtlTextOnly, gp-select)
+
+TEST(Records, TreesCheckedWithoutBuildingAsParseWrittenReadsThem) {
+	NodeSet set = every_kind();
+	Rng rng(43, 1, "check-written", "test");
+	long same = 0, declined = 0;
+	for (int i = 0; i < 300; i++) {
+		Individual ind = random_individual(set, {"f"}, rng, 2 + int(rng.below(60)), i % 2);
+		std::string tree;
+		set.write(tree, ind.controllers[0].tree);
+		for (int k = 0; k < 25; k++) {
+			std::string t = tree;
+			if (k > 0) {
+				// Changed by a character, or cut short: numbers written
+				// another way ("1.50"), other layouts, broken trees.
+				size_t at = rng.below(t.size());
+				const char some[] = "() x1.-e05+\"\tjoint";
+				switch (rng.below(4)) {
+				case 0: t.erase(at, 1); break;
+				case 1: t.insert(at, 1, some[rng.below(sizeof some - 1)]); break;
+				case 2: t[at] = some[rng.below(sizeof some - 1)]; break;
+				default: t.resize(at); break;
+				}
+			}
+			t += k % 3 ? ")" : ") (g x))";  // what follows a tree in a record
+			const char* const b = t.data();
+			const char* const e = b + t.size();
+			const char *p = b, *q = b;
+			Tree built;
+			bool as_written = true;
+			bool parsed = set.parse_written(p, e, built, &as_written);
+			size_t nodes = 0;
+			bool checked = set.check_written(q, e, nodes);
+			ASSERT_EQ(checked, parsed && as_written) << t;
+			if (!checked) {
+				declined++;
+				continue;
+			}
+			same++;
+			ASSERT_EQ(q, p) << t;
+			ASSERT_EQ(nodes, built.size()) << t;
+		}
+	}
+	EXPECT_GT(same, 600);
+	EXPECT_GT(declined, 1000);
+}
+
+namespace {
+
+// Every record of a text read with kept text and trees, and read with
+// kCtlTextOnly: each record's fields, kept text and writing, or the error.
+std::string read_as(const std::string& text, const NodeSet& set, int limit, int mode, std::vector<Individual>* room) {
+	std::string s;
+	try {
+		std::vector<Individual> fresh;
+		std::vector<Individual>& pop = room ? *room : fresh;
+		parse_population_into(pop, text, "in.sx", set, limit, mode, false, 2);
+		for (const Individual& ind : pop) {
+			s += std::to_string(ind.line) + ":" + std::to_string(ind.col) + " " + written(ind, set);
+			s += "kept " + ind.ctl_text + "\n";
+			for (const Controller& c : ind.controllers) {
+				s += c.name;
+				// Without kept text the trees are built either way.
+				if (ind.ctl_text.empty()) s += " " + held(ind, set);
+				else if (mode == kCtlTextOnly && !c.tree.nodes.empty()) s += " a tree was built";
+				s += "\n";
+			}
+		}
+	} catch (const InputError& e) {
+		s = std::string("error ") + e.where() + ": " + e.what();
+	}
+	return s;
+}
+
+}  // namespace
+
+TEST(Records, TextOnlyReadsTheRecordsAndErrorsOfKeptText) {
+	NodeSet set = every_kind();
+	Rng rng(44, 1, "text-only", "test");
+	std::vector<Individual> room_kept, room_text;
+	long errors = 0, read = 0, kept = 0;
+	for (int round = 0; round < 150; round++) {
+		std::string text;
+		int n = 1 + int(rng.below(8));
+		for (int i = 0; i < n; i++) {
+			std::vector<std::string> names = rng.below(2) ? std::vector<std::string>{"f", "g"} : std::vector<std::string>{"g"};
+			Individual ind = random_individual(set, names, rng, 2 + int(rng.below(50)), rng.below(2));
+			ind.id = make_id(4, i), ind.gen = 4;
+			if (rng.below(2)) ind.scored = true, ind.fitness = rng.normal(0, 3), ind.terms = {{"error", -ind.fitness}};
+			text += written(ind, set);
+		}
+		for (int k = 0; k < 8; k++) {
+			std::string t = text;
+			if (k > 0) {
+				size_t at = rng.below(t.size());
+				const char some[] = "() x1.-e05+\"\n;gf";
+				switch (rng.below(3)) {
+				case 0: t.erase(at, 1); break;
+				case 1: t.insert(at, 1, some[rng.below(sizeof some - 1)]); break;
+				default: t[at] = some[rng.below(sizeof some - 1)]; break;
+				}
+			}
+			int limit = k % 2 ? 0 : 30;
+			std::string want = read_as(t, set, limit, 1, nullptr);
+			ASSERT_EQ(read_as(t, set, limit, kCtlTextOnly, nullptr), want) << t;
+			// Into the room of the records read before, as gp-select reads.
+			ASSERT_EQ(read_as(t, set, limit, 1, &room_kept), want) << t;
+			ASSERT_EQ(read_as(t, set, limit, kCtlTextOnly, &room_text), want) << t;
+			if (want.compare(0, 6, "error ") == 0) errors++;
+			else read++, kept += want.find("kept  (ctl") != std::string::npos;
+		}
+	}
+	EXPECT_GT(errors, 100);
+	EXPECT_GT(read, 150);
+	EXPECT_GT(kept, 150);
+}
