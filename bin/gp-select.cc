@@ -48,7 +48,7 @@ static void append_stats(const std::string& path, const std::vector<gp::Individu
                          const std::vector<std::string>& terms, int cycle) {
 	struct stat st;
 	bool header = stat(path.c_str(), &st) != 0 || st.st_size == 0;
-	std::string text = gp::stats_lines(pop, terms, cycle, header) + gp::measure_lines(pop, cycle, header);
+	std::string text = gp::penalty_and_stats_lines(pop, terms, cycle, header);
 	FILE* f = std::fopen(path.c_str(), "a");
 	if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0)
 		throw std::runtime_error("cannot append stats to " + path);

@@ -468,14 +468,52 @@ std::vector<std::pair<long, const Individual*>> group_ranks(const std::vector<In
 	return out;
 }
 
-// "TAG CYCLE GROUP GEN RANK" appended to out.
-void line_start(std::string& out, const char* tag, int cycle, const Individual& ind, long rank) {
-	char buf[128];
-	size_t n = std::strlen(tag);
-	std::memcpy(buf, tag, n);
-	char* p = buf + n;
+using Ranks = std::vector<std::pair<long, const Individual*>>;
+
+// "TAG CYCLE GROUP GEN RANK" at p; returns the end.
+char* line_start(char* p, const char* tag, size_t tag_size, int cycle, const Individual& ind, long rank) {
+	std::memcpy(p, tag, tag_size);
+	p += tag_size;
 	for (long v : {long(cycle), long(ind.group), long(ind.gen), rank}) *p++ = ' ', p = std::to_chars(p, p + 24, v).ptr;
-	out.append(buf, size_t(p - buf));
+	return p;
+}
+
+// Each line is made in a buffer with room for the longest it can be and
+// joins out in one append.
+void append_penalty_lines(std::string& out, const Ranks& ranks, const std::vector<std::string>& terms, int cycle,
+                          bool header) {
+	if (header) {
+		out += "Penalty cycle group generation rank";
+		for (const std::string& t : terms) out += ' ' + t;
+		out += " fitness\n";
+	}
+	std::vector<char> buf;
+	for (const auto& [rank, p] : ranks) {
+		size_t room = 128 + (p->terms.size() + 1) * (kMaxNumberText + 1);
+		if (buf.size() < room) buf.resize(room);
+		char* const b = buf.data();
+		char* q = line_start(b, "Penalty", 7, cycle, *p, rank);
+		for (const auto& t : p->terms) *q++ = ' ', q = put_number(q, t.second);
+		*q++ = ' ';
+		q = put_number(q, p->fitness);
+		*q++ = '\n';
+		out.append(b, size_t(q - b));
+	}
+}
+
+void append_measure_lines(std::string& out, const Ranks& ranks, int cycle, bool header) {
+	if (header) out += "Stats cycle group generation rank steps failed fitness\n";
+	char buf[128 + 24 + 4 + kMaxNumberText + 1];
+	for (const auto& [rank, p] : ranks) {
+		char* q = line_start(buf, "Stats", 5, cycle, *p, rank);
+		*q++ = ' ';
+		q = std::to_chars(q, q + 24, p->steps < 0 ? 0 : p->steps).ptr;
+		std::memcpy(q, p->failed ? " 1 " : " 0 ", 3);
+		q += 3;
+		q = put_number(q, p->fitness);
+		*q++ = '\n';
+		out.append(buf, size_t(q - buf));
+	}
 }
 
 }  // namespace
@@ -483,34 +521,24 @@ void line_start(std::string& out, const char* tag, int cycle, const Individual& 
 std::string stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms, int cycle,
                         bool header) {
 	std::string out;
-	if (header) {
-		out += "Penalty cycle group generation rank";
-		for (const std::string& t : terms) out += ' ' + t;
-		out += " fitness\n";
-	}
-	for (const auto& [rank, p] : group_ranks(pop)) {
-		line_start(out, "Penalty", cycle, *p, rank);
-		for (const auto& t : p->terms) out += ' ', append_number(out, t.second);
-		out += ' ';
-		append_number(out, p->fitness);
-		out += '\n';
-	}
+	append_penalty_lines(out, group_ranks(pop), terms, cycle, header);
 	return out;
 }
 
 std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool header) {
 	std::string out;
-	if (header) out += "Stats cycle group generation rank steps failed fitness\n";
-	for (const auto& [rank, p] : group_ranks(pop)) {
-		line_start(out, "Stats", cycle, *p, rank);
-		char buf[32];
-		buf[0] = ' ';
-		char* e = std::to_chars(buf + 1, buf + sizeof buf, p->steps < 0 ? 0 : p->steps).ptr;
-		out.append(buf, size_t(e - buf));
-		out += p->failed ? " 1 " : " 0 ";
-		append_number(out, p->fitness);
-		out += '\n';
-	}
+	append_measure_lines(out, group_ranks(pop), cycle, header);
+	return out;
+}
+
+std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms,
+                                    int cycle, bool header) {
+	// One ranking for both.
+	Ranks ranks = group_ranks(pop);
+	std::string out;
+	out.reserve(pop.size() * (96 + (terms.size() + 2) * 24));
+	append_penalty_lines(out, ranks, terms, cycle, header);
+	append_measure_lines(out, ranks, cycle, header);
 	return out;
 }
 

@@ -78,6 +78,9 @@ std::string stats_lines(const std::vector<Individual>& pop, const std::vector<st
 // per individual in the order of its Penalty line, giving the steps it was
 // simulated for and 1 when it failed.
 std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool header);
+// stats_lines(pop, ...) + measure_lines(pop, ...), the population ranked once.
+std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms,
+                                    int cycle, bool header);
 
 // Checks every record is scored and has the problem's terms, in order.
 void check_scored(const std::vector<Individual>& pop, const std::vector<std::string>& terms, const std::string& source);

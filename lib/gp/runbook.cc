@@ -252,7 +252,7 @@ bool RunBook::keep(int g, std::vector<Individual>&& scored, double scoring_start
 	replace(run_ + "/" + generation_file(g), slices(best_first, size_t(std::max(per_gen_, 0L))));
 	// The stats lines of the generation (their headers only once).
 	int cycle = cycle_of(cfg_, g);
-	std::string stats = stats_lines(pop_, terms_, cycle, !have_penalty_) + measure_lines(pop_, cycle, !have_penalty_);
+	std::string stats = penalty_and_stats_lines(pop_, terms_, cycle, !have_penalty_);
 	double steps = 0;
 	for (const Individual& ind : pop_) steps += double(ind.steps < 0 ? 0 : ind.steps);
 	// The table row (table.awk over this generation's lines).

@@ -405,6 +405,27 @@ TEST(Stats, StatsLinesGiveStepsAndFailuresInPenaltyOrder) {
 	          "Stats 1 0 3 3 7 1 -5\n");
 }
 
+TEST(Stats, PenaltyAndStatsLinesTogetherAsEachAlone) {
+	TestProblem p;
+	Rng rng(7, 1, "stats", "test");
+	for (int round = 0; round < 20; round++) {
+		std::vector<Individual> pop = scored_population(p, 3, 1 + int(rng.below(40)), 1 + int(rng.below(3)));
+		for (Individual& ind : pop) {
+			// Ties, failures, NaN, long and negative numbers, many terms.
+			ind.fitness = rng.below(4) == 0 ? -1.0 : rng.below(9) == 0 ? NAN : rng.normal(0, 1e3);
+			ind.terms = {{"error", -ind.fitness}, {"hits", double(rng.below(20))}};
+			if (round % 5 == 0)
+				for (int k = 0; k < 30; k++) ind.terms.push_back({"t" + std::to_string(k), rng.normal(0, 1) / 3});
+			ind.steps = rng.below(3) ? long(rng.below(100000)) : -1, ind.failed = rng.below(4) == 0;
+		}
+		for (bool header : {true, false}) {
+			std::vector<std::string> terms = p.term_names();
+			ASSERT_EQ(penalty_and_stats_lines(pop, terms, round, header),
+			          stats_lines(pop, terms, round, header) + measure_lines(pop, round, header));
+		}
+	}
+}
+
 TEST(Stats, StepsAndFailedRoundTripInRecords) {
 	TestProblem p;
 	Individual ind = scored_population(p, 2, 1)[0];
