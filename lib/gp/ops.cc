@@ -68,7 +68,41 @@ void splice(Tree& t, size_t i, const Node* with, size_t with_size) {
 	out.insert(out.end(), with, with + with_size);
 	out.insert(out.end(), t.nodes.begin() + i + old, t.nodes.end());
 	t.nodes.swap(out);
-	fix_sizes(t);
+	// Only the new subtree and the nodes above it change size: the
+	// subtree's sizes from its arities (as fix_sizes makes them), its
+	// ancestors' by the difference, every other node's as it was.  A
+	// subtree that is not one whole tree is left to fix_sizes, which
+	// refuses it as it always has.
+	Node* const nodes = t.nodes.data();
+	static thread_local std::vector<uint32_t> stack_buffer;
+	if (stack_buffer.size() < with_size) stack_buffer.resize(std::max<size_t>(with_size, 2 * stack_buffer.size()));
+	uint32_t* const stack = stack_buffer.data();
+	size_t depth = 0;
+	for (size_t k = i + with_size; k-- > i;) {
+		Node& n = nodes[k];
+		if (depth < n.arity) return fix_sizes(t);
+		uint32_t size = 1;
+		for (int c = 0; c < n.arity; c++) size += stack[--depth];
+		n.size = size;
+		stack[depth++] = size;
+	}
+	if (depth != 1) return fix_sizes(t);
+	const int64_t delta = int64_t(with_size) - int64_t(old);
+	// The ancestors of i, from the root: each the child whose range holds i.
+	for (size_t j = 0; j < i;) {
+		nodes[j].size = uint32_t(int64_t(nodes[j].size) + delta);
+		size_t k = j + 1;
+		while (k < i && k + nodes[k].size <= i) k += nodes[k].size;
+		j = k;
+	}
+	bool side_effects = false;
+	uint16_t locals = 0;
+	for (size_t k = 0; k < t.nodes.size(); k++) {
+		side_effects |= nodes[k].op == Op::Set;
+		if (nodes[k].op == Op::Store && nodes[k].index >= locals) locals = uint16_t(nodes[k].index + 1);
+	}
+	t.side_effects = side_effects;
+	t.locals = locals;
 }
 
 template <class Pred>

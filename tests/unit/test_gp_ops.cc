@@ -709,3 +709,36 @@ TEST(ConstantMutation, ReachesTheAdfBodiesAndIsDeterministic) {
 	}
 	EXPECT_TRUE(adf_changed);
 }
+
+TEST(Splice, SizesAndFlagsAsFixSizesMakesThem) {
+	// Crossover and every mutation splice a subtree in and fix only the
+	// sizes it changes: the tree is the one fix_sizes makes of it, its
+	// side effects (a Set node that came or went) too.
+	NodeSet set = standard_xy();
+	set.add_set("Set", "set", "hip.l", 0);
+	Rng rng(51, 1, "splice", "test");
+	long changed = 0;
+	for (int round = 0; round < 200; round++) {
+		int limit = 5 + int(rng.below(80));
+		Tree a = rng.below(2) ? grow_tree(set, rng, limit) : full_tree(set, rng, limit);
+		Tree b = grow_tree(set, rng, limit);
+		for (int step = 0; step < 20; step++) {
+			bool done = false;
+			if (rng.below(2)) {
+				done = crossover(a, b, rng, limit);
+			} else {
+				Mutation used;
+				done = mutate_any(a, set, rng, limit, &used);
+			}
+			changed += done;
+			for (const Tree* t : {&a, &b}) {
+				ASSERT_TRUE(well_formed(*t, set, size_t(limit)));
+				Tree copy = *t;
+				fix_sizes(copy);
+				ASSERT_EQ(copy.side_effects, t->side_effects);
+				ASSERT_EQ(copy.locals, t->locals);
+			}
+		}
+	}
+	EXPECT_GT(changed, 2000);
+}
