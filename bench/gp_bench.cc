@@ -236,9 +236,9 @@ static int bench_records() {
 	// Alternating: read the text, then write what was read; both timed in
 	// the CPU time of this thread, so a loaded machine does not count.
 	double t_read = 0, t_check = 0, t_write = 0, t_tokens = 0, t_kept_read = 0, t_kept_write = 0, t_served_read = 0,
-	       t_served_write = 0;
+	       t_served_write = 0, t_text_read = 0, t_text_write = 0;
 	// As the serving tools read: each generation into the room of the one before.
-	std::vector<gp::Individual> served;
+	std::vector<gp::Individual> served, text_only;
 	long rounds = 0;
 	size_t sink = 0;
 	int limit = int(cfg.integer("nodeLimit"));
@@ -286,6 +286,17 @@ static int bench_records() {
 		t_served_write += cpu_seconds() - t1;
 		t_served_read += t1 - t0;
 		if (out_served != text) throw std::runtime_error("records bench: records read into reused room differ");
+		// As gp-select serving reads them: the text kept, no tree built.
+		copy = text;
+		t0 = cpu_seconds();
+		gp::parse_population_into(text_only, std::move(copy), "bench", problem->nodes(), limit, gp::kCtlTextOnly);
+		t1 = cpu_seconds();
+		std::string out_text;
+		out_text.reserve(text.size());
+		for (const auto& ind : text_only) gp::write_individual(out_text, ind, problem->nodes());
+		t_text_write += cpu_seconds() - t1;
+		t_text_read += t1 - t0;
+		if (out_text != text) throw std::runtime_error("records bench: records read without their trees differ");
 		sink += out.size();
 		rounds++;
 	} while (t_read + t_check + t_write < 1.0 || rounds < 10);
@@ -303,6 +314,10 @@ static int bench_records() {
 	std::printf("records	as the serving tools read and write them (text kept, into the room of the generation before): "
 	            "read %.3f ms, checked %.3f ms, written %.3f ms, together %.3f ms, %.0f MB/s\n",
 	            1e3 * sr, 1e3 * c, 1e3 * sw, 1e3 * (sr + c + sw), mb / (sr + c + sw));
+	double tr = t_text_read / rounds, tw = t_text_write / rounds;
+	std::printf("records	as gp-select serving reads and writes them (text kept, no tree built, into reused room): "
+	            "read %.3f ms, checked %.3f ms, written %.3f ms, together %.3f ms, %.0f MB/s\n",
+	            1e3 * tr, 1e3 * c, 1e3 * tw, 1e3 * (tr + c + tw), mb / (tr + c + tw));
 	return sink ? 0 : 1;
 }
 

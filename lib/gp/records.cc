@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include <unordered_map>
+#include <cstdint>
+#include <functional>
+#include <string_view>
 
 #include "gp/cli.hpp"
 
@@ -22,15 +24,32 @@ void check_records(const std::vector<Individual>& pop, const Problem& p, const C
                    bool unique_ids) {
 	long groups = cfg.str("evolutionType") == "multiGroup" ? cfg.integer("numGroups") : 1;
 	std::string character = cfg.str("character");
-	std::unordered_map<std::string_view, const Individual*> ids;
-	if (unique_ids) ids.reserve(pop.size());
+	// The ids read so far: an open-addressing table of record indexes, room
+	// kept from call to call (a serving tool checks every generation), so
+	// a record costs a hash and a comparison or two, no allocation.
+	static thread_local std::vector<uint32_t> slots;
+	size_t mask = 0;
+	if (unique_ids) {
+		size_t room = 16;
+		while (room < 2 * pop.size()) room *= 2;
+		if (slots.size() < room) slots.resize(room);
+		mask = room - 1;
+		std::fill(slots.begin(), slots.begin() + long(room), 0u);  // 0: empty, else index + 1
+	}
 	for (const Individual& ind : pop) {
 		auto fail = [&](const std::string& msg) { return InputError(source, ind.line, ind.col, msg); };
 		if (unique_ids) {
-			auto [at, fresh] = ids.emplace(ind.id, &ind);
-			if (!fresh)
-				throw fail("duplicate id '" + ind.id + "' (also at " + std::to_string(at->second->line) + ":" +
-				           std::to_string(at->second->col) + ")");
+			size_t h = std::hash<std::string_view>()(ind.id) & mask;
+			for (;; h = (h + 1) & mask) {
+				if (slots[h] == 0) {
+					slots[h] = uint32_t(&ind - pop.data()) + 1;
+					break;
+				}
+				const Individual& first = pop[slots[h] - 1];
+				if (first.id == ind.id)
+					throw fail("duplicate id '" + ind.id + "' (also at " + std::to_string(first.line) + ":" +
+					           std::to_string(first.col) + ")");
+			}
 		}
 		if (ind.group < 0 || ind.group >= groups)
 			throw fail("record " + ind.id + " is in (group " + std::to_string(ind.group) + "), outside the " +

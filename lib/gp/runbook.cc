@@ -267,8 +267,16 @@ bool RunBook::keep(int g, std::vector<Individual>&& scored, double scoring_start
 	bool had_best = best_ != nullptr;
 	std::string was = had_best ? best_fitness_at(g) : "";
 	if (beats(fitness_text(top), was, had_best)) {
-		replace(path("best"), slices(best_first, 1));
+		std::string line = slices(best_first, 1);
+		replace(path("best"), line);
 		best_ = std::make_unique<Individual>(top);
+		// It is scored again in later generations where scores change with
+		// the generation: its trees, where the records were read without
+		// them (kCtlTextOnly), from its line.
+		bool trees = true;
+		for (const Controller& c : best_->controllers) trees = trees && !c.tree.nodes.empty();
+		if (!trees && p_.scores_by_generation())
+			*best_ = parse_population(line, path("best"), p_.nodes(), 0).at(0);
 	}
 	append(path("penalty"), stats);
 	have_penalty_ = true;

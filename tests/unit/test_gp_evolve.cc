@@ -11,6 +11,7 @@
 
 #include "gp/evolve.hpp"
 #include "gp/ops.hpp"
+#include "gp/records.hpp"
 #include "problems/regression.hpp"
 #include "gp/rng.hpp"
 #include "gp/score.hpp"
@@ -883,4 +884,41 @@ TEST(Init, SeedRecordsAreResolvedAndCheckedAgainstTheCharacter) {
 	Config lone;
 	lone.set_override("initSeedFraction=0.2");
 	EXPECT_THROW(lone.check(), InputError);
+}
+
+TEST(Records, DuplicateIdsRefusedAtTheFirstRepeatNamingTheFirstPlace) {
+	// check_records against the plain rule: the first record (in reading
+	// order) whose id an earlier record has, placed at its own line:col,
+	// naming the earliest record with that id.
+	TestProblem p;
+	Config cfg;
+	Rng rng(61, 1, "ids", "test");
+	long refused = 0;
+	for (int round = 0; round < 300; round++) {
+		int n = 1 + int(rng.below(60));
+		std::vector<Individual> pop = scored_population(p, 2, n);
+		for (int k = 0; k < n; k++) {
+			pop[size_t(k)].line = k + 1, pop[size_t(k)].col = 1 + k % 3;
+			if (rng.below(30) == 0) pop[size_t(k)].id = pop[rng.below(size_t(k) + 1)].id;  // a repeat, or itself
+			if (rng.below(50) == 0) pop[size_t(k)].id = "g" + std::to_string(rng.below(3));
+		}
+		std::string want;
+		for (size_t k = 0; k < pop.size() && want.empty(); k++)
+			for (size_t j = 0; j < k; j++)
+				if (pop[j].id == pop[k].id) {
+					want = "<in>:" + std::to_string(pop[k].line) + ":" + std::to_string(pop[k].col) + ": duplicate id '" +
+					       pop[k].id + "' (also at " + std::to_string(pop[j].line) + ":" + std::to_string(pop[j].col) + ")";
+					break;
+				}
+		std::string got;
+		try {
+			check_records(pop, p, cfg, "<in>", true);
+		} catch (const InputError& e) {
+			got = e.where() + ": " + e.what();
+		}
+		ASSERT_EQ(got, want) << round;
+		refused += !want.empty();
+		check_records(pop, p, cfg, "<in>", false);  // ids not checked: nothing else is wrong
+	}
+	EXPECT_GT(refused, 100);
 }
