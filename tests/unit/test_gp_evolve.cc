@@ -11,6 +11,7 @@
 
 #include "gp/evolve.hpp"
 #include "gp/ops.hpp"
+#include "gp/records.hpp"
 #include "problems/regression.hpp"
 #include "gp/rng.hpp"
 #include "gp/score.hpp"
@@ -403,6 +404,27 @@ TEST(Stats, StatsLinesGiveStepsAndFailuresInPenaltyOrder) {
 	          "Stats 1 0 3 1 1000 0 -0.5\n"
 	          "Stats 1 0 3 2 120 0 -1\n"
 	          "Stats 1 0 3 3 7 1 -5\n");
+}
+
+TEST(Stats, PenaltyAndStatsLinesTogetherAsEachAlone) {
+	TestProblem p;
+	Rng rng(7, 1, "stats", "test");
+	for (int round = 0; round < 20; round++) {
+		std::vector<Individual> pop = scored_population(p, 3, 1 + int(rng.below(40)), 1 + int(rng.below(3)));
+		for (Individual& ind : pop) {
+			// Ties, failures, NaN, long and negative numbers, many terms.
+			ind.fitness = rng.below(4) == 0 ? -1.0 : rng.below(9) == 0 ? NAN : rng.normal(0, 1e3);
+			ind.terms = {{"error", -ind.fitness}, {"hits", double(rng.below(20))}};
+			if (round % 5 == 0)
+				for (int k = 0; k < 30; k++) ind.terms.push_back({"t" + std::to_string(k), rng.normal(0, 1) / 3});
+			ind.steps = rng.below(3) ? long(rng.below(100000)) : -1, ind.failed = rng.below(4) == 0;
+		}
+		for (bool header : {true, false}) {
+			std::vector<std::string> terms = p.term_names();
+			ASSERT_EQ(penalty_and_stats_lines(pop, terms, round, header),
+			          stats_lines(pop, terms, round, header) + measure_lines(pop, round, header));
+		}
+	}
 }
 
 TEST(Stats, StepsAndFailedRoundTripInRecords) {
@@ -862,4 +884,41 @@ TEST(Init, SeedRecordsAreResolvedAndCheckedAgainstTheCharacter) {
 	Config lone;
 	lone.set_override("initSeedFraction=0.2");
 	EXPECT_THROW(lone.check(), InputError);
+}
+
+TEST(Records, DuplicateIdsRefusedAtTheFirstRepeatNamingTheFirstPlace) {
+	// check_records against the plain rule: the first record (in reading
+	// order) whose id an earlier record has, placed at its own line:col,
+	// naming the earliest record with that id.
+	TestProblem p;
+	Config cfg;
+	Rng rng(61, 1, "ids", "test");
+	long refused = 0;
+	for (int round = 0; round < 300; round++) {
+		int n = 1 + int(rng.below(60));
+		std::vector<Individual> pop = scored_population(p, 2, n);
+		for (int k = 0; k < n; k++) {
+			pop[size_t(k)].line = k + 1, pop[size_t(k)].col = 1 + k % 3;
+			if (rng.below(30) == 0) pop[size_t(k)].id = pop[rng.below(size_t(k) + 1)].id;  // a repeat, or itself
+			if (rng.below(50) == 0) pop[size_t(k)].id = "g" + std::to_string(rng.below(3));
+		}
+		std::string want;
+		for (size_t k = 0; k < pop.size() && want.empty(); k++)
+			for (size_t j = 0; j < k; j++)
+				if (pop[j].id == pop[k].id) {
+					want = "<in>:" + std::to_string(pop[k].line) + ":" + std::to_string(pop[k].col) + ": duplicate id '" +
+					       pop[k].id + "' (also at " + std::to_string(pop[j].line) + ":" + std::to_string(pop[j].col) + ")";
+					break;
+				}
+		std::string got;
+		try {
+			check_records(pop, p, cfg, "<in>", true);
+		} catch (const InputError& e) {
+			got = e.where() + ": " + e.what();
+		}
+		ASSERT_EQ(got, want) << round;
+		refused += !want.empty();
+		check_records(pop, p, cfg, "<in>", false);  // ids not checked: nothing else is wrong
+	}
+	EXPECT_GT(refused, 100);
 }
