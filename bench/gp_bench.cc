@@ -276,27 +276,23 @@ static int bench_records() {
 		t_kept_write += cpu_seconds() - t1;
 		t_kept_read += t1 - t0;
 		if (out_kept != text) throw std::runtime_error("records bench: records written from their kept text differ");
-		copy = text;
-		t0 = cpu_seconds();
-		gp::parse_population_into(served, std::move(copy), "bench", problem->nodes(), limit, true);
-		t1 = cpu_seconds();
-		std::string out_served;
-		out_served.reserve(text.size());
-		for (const auto& ind : served) gp::write_individual(out_served, ind, problem->nodes());
-		t_served_write += cpu_seconds() - t1;
-		t_served_read += t1 - t0;
-		if (out_served != text) throw std::runtime_error("records bench: records read into reused room differ");
+		// Read into the room of the generation before, in a reading mode, and
+		// written: the two times added to read and write.
+		auto into = [&](std::vector<gp::Individual>& room, int mode, double& read, double& write, const char* what) {
+			std::string in = text;
+			double a = cpu_seconds();
+			gp::parse_population_into(room, std::move(in), "bench", problem->nodes(), limit, mode);
+			double b = cpu_seconds();
+			std::string written;
+			written.reserve(text.size());
+			for (const auto& ind : room) gp::write_individual(written, ind, problem->nodes());
+			write += cpu_seconds() - b;
+			read += b - a;
+			if (written != text) throw std::runtime_error(std::string("records bench: records read ") + what + " differ");
+		};
+		into(served, 1, t_served_read, t_served_write, "into reused room");
 		// As gp-select serving reads them: the text kept, no tree built.
-		copy = text;
-		t0 = cpu_seconds();
-		gp::parse_population_into(text_only, std::move(copy), "bench", problem->nodes(), limit, gp::kCtlTextOnly);
-		t1 = cpu_seconds();
-		std::string out_text;
-		out_text.reserve(text.size());
-		for (const auto& ind : text_only) gp::write_individual(out_text, ind, problem->nodes());
-		t_text_write += cpu_seconds() - t1;
-		t_text_read += t1 - t0;
-		if (out_text != text) throw std::runtime_error("records bench: records read without their trees differ");
+		into(text_only, gp::kCtlTextOnly, t_text_read, t_text_write, "without their trees");
 		sink += out.size();
 		rounds++;
 	} while (t_read + t_check + t_write < 1.0 || rounds < 10);
