@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gp_fixture.hpp"
@@ -35,6 +36,17 @@ std::string written(const Individual& ind, const NodeSet& set) {
 	std::string out;
 	write_individual(out, ind, set);
 	return out;
+}
+
+// Changes t at `at` by one character of `some`: erased, inserted or put in
+// its place, or, of four ways, cut short there.
+void change_at(std::string& t, size_t at, std::string_view some, Rng& rng, int ways = 3) {
+	switch (rng.below(ways)) {
+	case 0: t.erase(at, 1); break;
+	case 1: t.insert(at, 1, some[rng.below(some.size())]); break;
+	case 2: t[at] = some[rng.below(some.size())]; break;
+	default: t.resize(at); break;
+	}
 }
 
 }  // namespace
@@ -409,12 +421,7 @@ TEST(Records, WrittenRecordsReadFromTheCharactersAsByTokens) {
 		for (int k = 0; k < 20; k++) {
 			std::string t = text;
 			size_t at = 1 + rng.below(t.size() - 2);
-			const char some[] = "() x1.-e\"\t;\nag";
-			switch (rng.below(3)) {
-			case 0: t.erase(at, 1); break;
-			case 1: t.insert(at, 1, some[rng.below(sizeof some - 1)]); break;
-			default: t[at] = some[rng.below(sizeof some - 1)]; break;
-			}
+			change_at(t, at, "() x1.-e\"\t;\nag", rng);
 			int limit = k % 2 ? 0 : 30;
 			Individual f;
 			size_t n = read_written(std::string_view(t).substr(1), set, limit, f);
@@ -480,12 +487,7 @@ TEST(Records, KeptControllerTextIsWhatTheWriterWrites) {
 		for (int k = 0; k < 20; k++) {
 			std::string t = text;
 			size_t at = t.find(" (ctl ") + 1 + rng.below(t.size() - t.find(" (ctl ") - 3);
-			const char some[] = "() x1.-e05+";
-			switch (rng.below(3)) {
-			case 0: t.erase(at, 1); break;
-			case 1: t.insert(at, 1, some[rng.below(sizeof some - 1)]); break;
-			default: t[at] = some[rng.below(sizeof some - 1)]; break;
-			}
+			change_at(t, at, "() x1.-e05+", rng);
 			Individual g;
 			if (!read_written(std::string_view(t).substr(1), set, 0, g, true)) continue;
 			std::string as_kept = written(g, set);
@@ -679,7 +681,9 @@ TEST(Records, ReadIntoReusedRoomAsReadAnew) {
 			parse_population_into(pop, gens[g], "in.sx", set, 0, keep, share, 3, ordered ? &order : nullptr);
 			auto fresh = parse_population(gens[g], "in.sx", set, 0, keep, share, 3, ordered ? &fresh_order : nullptr);
 			ASSERT_EQ(pop.size(), fresh.size()) << mode << " " << g;
-			if (ordered) ASSERT_EQ(order, fresh_order) << mode << " " << g;
+			if (ordered) {
+				ASSERT_EQ(order, fresh_order) << mode << " " << g;
+			}
 			for (size_t i = 0; i < pop.size(); i++) {
 				const Individual &a = pop[i], &b = fresh[i];
 				ASSERT_EQ(held(a, set), held(b, set)) << mode << " " << g << " " << i;
@@ -730,13 +734,7 @@ TEST(Records, TreesCheckedWithoutBuildingAsParseWrittenReadsThem) {
 				// Changed by a character, or cut short: numbers written
 				// another way ("1.50"), other layouts, broken trees.
 				size_t at = rng.below(t.size());
-				const char some[] = "() x1.-e05+\"\tjoint";
-				switch (rng.below(4)) {
-				case 0: t.erase(at, 1); break;
-				case 1: t.insert(at, 1, some[rng.below(sizeof some - 1)]); break;
-				case 2: t[at] = some[rng.below(sizeof some - 1)]; break;
-				default: t.resize(at); break;
-				}
+				change_at(t, at, "() x1.-e05+\"\tjoint", rng, 4);
 			}
 			t += k % 3 ? ")" : ") (g x))";  // what follows a tree in a record
 			const char* const b = t.data();
@@ -809,12 +807,7 @@ TEST(Records, TextOnlyReadsTheRecordsAndErrorsOfKeptText) {
 			std::string t = text;
 			if (k > 0) {
 				size_t at = rng.below(t.size());
-				const char some[] = "() x1.-e05+\"\n;gf";
-				switch (rng.below(3)) {
-				case 0: t.erase(at, 1); break;
-				case 1: t.insert(at, 1, some[rng.below(sizeof some - 1)]); break;
-				default: t[at] = some[rng.below(sizeof some - 1)]; break;
-				}
+				change_at(t, at, "() x1.-e05+\"\n;gf", rng);
 			}
 			int limit = k % 2 ? 0 : 30;
 			std::string want = read_as(t, set, limit, 1, nullptr);
