@@ -71,7 +71,7 @@ static void answer(const gp::RunBook& book, const gp::Config& cfg, const gp::Pro
 		std::vector<gp::Individual> dealt = gp::regroup(book.population(), cfg, gen);
 		text = book.records_of(gp::tournament_winners(dealt, cfg, next));
 	} else {
-		text = book.records_of(gp::tournament_winners(book.population(), cfg, next));
+		text = book.records_of(gp::tournament_winners(book.population(), book.order(), cfg, next));
 	}
 	text += end;
 	gp::write_stdout(text);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "gp/ops.hpp"
+#include "gp/rng.hpp"
 #include "gp/records.hpp"
 
 namespace gp {
@@ -102,12 +103,6 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 		}
 		emit(std::move(child));
 	}
-}
-
-std::map<int, std::vector<const Individual*>> by_group(const std::vector<Individual>& pop) {
-	std::map<int, std::vector<const Individual*>> groups;
-	for (const Individual& ind : pop) groups[ind.group].push_back(&ind);
-	return groups;
 }
 
 }  // namespace
@@ -223,20 +218,79 @@ std::vector<Individual> tournament_select(const std::vector<Individual>& scored,
 	return out;
 }
 
+std::vector<size_t> best_first(const std::vector<Individual>& pop) {
+	// fitter on keys laid out side by side: the fitness, then the id's
+	// first 16 bytes big-endian (zero after its end, so a shorter id that
+	// begins another comes first, as in string order), the whole id only
+	// where those are the same, and last the index (ids repeat only in
+	// input a reader refuses).
+	struct Key {
+		double fitness;
+		bool nan;
+		uint64_t id0, id1;
+		size_t k;
+	};
+	auto be = [](const std::string& id, size_t from) {
+		uint64_t v = 0;
+		for (size_t i = from; i < from + 8; i++) v = v << 8 | (i < id.size() ? static_cast<unsigned char>(id[i]) : 0u);
+		return v;
+	};
+	std::vector<Key> keys(pop.size());
+	for (size_t k = 0; k < pop.size(); k++) {
+		const Individual& ind = pop[k];
+		keys[k] = {ind.fitness, std::isnan(ind.fitness), be(ind.id, 0), be(ind.id, 8), k};
+	}
+	std::sort(keys.begin(), keys.end(), [&](const Key& a, const Key& b) {
+		if (a.fitness > b.fitness) return true;
+		if (a.fitness < b.fitness) return false;
+		if (a.nan != b.nan) return b.nan;
+		if (a.id0 != b.id0) return a.id0 < b.id0;
+		if (a.id1 != b.id1) return a.id1 < b.id1;
+		const std::string &x = pop[a.k].id, &y = pop[b.k].id;
+		if (x.size() != y.size() || x.size() > 16) {
+			int c = x.compare(y);
+			if (c != 0) return c < 0;
+		}
+		return a.k < b.k;
+	});
+	std::vector<size_t> order(pop.size());
+	for (size_t i = 0; i < keys.size(); i++) order[i] = keys[i].k;
+	return order;
+}
+
 std::vector<const Individual*> tournament_winners(const std::vector<Individual>& scored, const Config& cfg, int next_gen) {
+	return tournament_winners(scored, best_first(scored), cfg, next_gen);
+}
+
+std::vector<const Individual*> tournament_winners(const std::vector<Individual>& scored, const std::vector<size_t>& order,
+                                                  const Config& cfg, int next_gen) {
 	long size = cfg.integer("tournamentSize");
 	if (size < 1) throw std::runtime_error("tournamentSize must be at least 1");
 	uint64_t seed = uint64_t(cfg.integer("seed"));
-	// Rank pointers, not records: a population is large to copy.
-	auto groups = by_group(scored);
+	// Each group's members best first: the population's order, dealt out
+	// by group (groups in their order).  Pointers, not records: a
+	// population is large to copy.
+	std::map<int, std::vector<const Individual*>> groups;
+	{
+		std::vector<const Individual*>* last = nullptr;
+		int last_group = 0;
+		for (size_t k : order) {
+			const Individual* m = &scored[k];
+			if (!last || m->group != last_group) {
+				last = &groups[m->group];
+				last_group = m->group;
+				if (last->empty()) last->reserve(scored.size());
+			}
+			last->push_back(m);
+		}
+	}
 	bool unique = cfg.integer("uniqueFitness") != 0;
-	for (auto& [group, members] : groups) {
-		std::sort(members.begin(), members.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
-		// With uniqueFitness, the first (by id) of each fitness keeps its
-		// rank and the others with the same fitness (clones, mostly, or
-		// trees that differ only where nothing runs) go below every
-		// distinct fitness, in their order.
-		if (unique) {
+	if (unique) {
+		for (auto& [group, members] : groups) {
+			// With uniqueFitness, the first (by id) of each fitness keeps its
+			// rank and the others with the same fitness (clones, mostly, or
+			// trees that differ only where nothing runs) go below every
+			// distinct fitness, in their order.
 			std::vector<const Individual*> firsts, repeats;
 			for (size_t i = 0; i < members.size(); i++) {
 				const Individual* m = members[i];
@@ -251,20 +305,42 @@ std::vector<const Individual*> tournament_winners(const std::vector<Individual>&
 	std::vector<const Individual*> out;
 	out.reserve(scored.size());
 	size_t elite = size_t(std::max(0L, cfg.integer("elitism")));
+	// Slot k's generator is Rng(seed, next_gen, make_id(next_gen, k),
+	// "tournament"), its key folded here without making the id: the hash
+	// of "g<next_gen>.i" once, then the slot's digits.
+	const uint64_t gen_key = mix_key(seed, uint64_t(int64_t(next_gen)));
+	const uint64_t purpose = hash_string("tournament");
+	const std::string prefix = "g" + std::to_string(next_gen) + ".i";
+	const uint64_t prefix_hash = hash_string(prefix);
 	long slot = 0;
 	for (auto& [group, members] : groups) {
+		const uint64_t n = members.size();
+		const uint64_t limit = n > 1 ? -n % n : 0;  // as Rng::below(n) rejects
 		for (size_t i = 0; i < members.size(); i++, slot++) {
 			// Elitism: the group's first slots hold its best, in rank order.
 			if (i < elite) {
 				out.push_back(members[i]);
 				continue;
 			}
-			Rng rng(seed, next_gen, make_id(next_gen, slot), "tournament");
-			// Members are sorted best first, so the winner is the lowest index drawn.
-			size_t best = members.size();
+			if (n <= 1) {
+				out.push_back(members[0]);
+				continue;
+			}
+			char digits[24];
+			char* end = std::to_chars(digits, digits + sizeof digits, slot).ptr;
+			uint64_t h = prefix_hash;
+			for (const char* c = digits; c < end; c++) h = (h ^ static_cast<unsigned char>(*c)) * 0x100000001b3ULL;
+			Rng rng(mix_key(mix_key(gen_key, h), purpose));
+			// Members are best first, so the winner is the lowest index drawn.
 			// Once the best member is drawn no draw can change the winner, and
 			// each slot has its own generator: stopping there keeps the bytes.
-			for (long t = 0; t < size && best != 0; t++) best = std::min(best, size_t(rng.below(members.size())));
+			uint64_t best = n;
+			for (long t = 0; t < size && best != 0; t++) {
+				uint64_t r;
+				do r = rng.next();
+				while (r < limit);
+				best = std::min(best, r % n);
+			}
 			out.push_back(members[best]);
 		}
 	}
@@ -454,18 +530,25 @@ std::vector<Individual> crowd_replace(const std::vector<Individual>& parents, co
 
 namespace {
 
-// Individuals ranked within their groups, best first: (rank, individual).
-std::vector<std::pair<long, const Individual*>> group_ranks(const std::vector<Individual>& pop) {
-	// Rank pointers: the records themselves are large to copy.
-	std::vector<const Individual*> sorted;
-	sorted.reserve(pop.size());
-	for (const Individual& ind : pop) sorted.push_back(&ind);
-	std::sort(sorted.begin(), sorted.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
+// Individuals ranked within their groups, in the population's order best
+// first: (rank, individual).
+std::vector<std::pair<long, const Individual*>> group_ranks(const std::vector<Individual>& pop,
+                                                            const std::vector<size_t>& order) {
+	// Small group numbers count in a table, others in a map.
+	std::vector<long> small(64);
 	std::map<int, long> rank;
 	std::vector<std::pair<long, const Individual*>> out;
-	out.reserve(sorted.size());
-	for (const Individual* p : sorted) out.emplace_back(++rank[p->group], p);
+	out.reserve(order.size());
+	for (size_t k : order) {
+		const Individual* p = &pop[k];
+		long r = p->group >= 0 && p->group < 64 ? ++small[size_t(p->group)] : ++rank[p->group];
+		out.emplace_back(r, p);
+	}
 	return out;
+}
+
+std::vector<std::pair<long, const Individual*>> group_ranks(const std::vector<Individual>& pop) {
+	return group_ranks(pop, best_first(pop));
 }
 
 using Ranks = std::vector<std::pair<long, const Individual*>>;
@@ -533,8 +616,13 @@ std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool he
 
 std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms,
                                     int cycle, bool header) {
+	return penalty_and_stats_lines(pop, best_first(pop), terms, cycle, header);
+}
+
+std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<size_t>& order,
+                                    const std::vector<std::string>& terms, int cycle, bool header) {
 	// One ranking for both.
-	Ranks ranks = group_ranks(pop);
+	Ranks ranks = group_ranks(pop, order);
 	std::string out;
 	out.reserve(pop.size() * (96 + (terms.size() + 2) * 24));
 	append_penalty_lines(out, ranks, terms, cycle, header);

@@ -29,6 +29,12 @@ std::vector<Individual> seed_records(const Problem& p, const Config& cfg);
 std::vector<Individual> tournament_select(const std::vector<Individual>& scored, const Config& cfg, int next_gen);
 // The same winners, in the same order, as pointers into scored.
 std::vector<const Individual*> tournament_winners(const std::vector<Individual>& scored, const Config& cfg, int next_gen);
+// The same, given best_first(scored): one ranking for a generation's
+// stats lines, table and tournaments.
+std::vector<const Individual*> tournament_winners(const std::vector<Individual>& scored, const std::vector<size_t>& order,
+                                                  const Config& cfg, int next_gen);
+// The indices of pop best first (fitter), ids the same ordered by index.
+std::vector<size_t> best_first(const std::vector<Individual>& pop);
 
 // Breeds generation next_gen from selected parents: crossover
 // (recombinationFraction), mutation (mutationFraction), copies for the rest.
@@ -81,6 +87,9 @@ std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool he
 // stats_lines(pop, ...) + measure_lines(pop, ...), the population ranked once.
 std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms,
                                     int cycle, bool header);
+// The same, given best_first(pop).
+std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<size_t>& order,
+                                    const std::vector<std::string>& terms, int cycle, bool header);
 
 // Checks every record is scored and has the problem's terms, in order.
 void check_scored(const std::vector<Individual>& pop, const std::vector<std::string>& terms, const std::string& source);

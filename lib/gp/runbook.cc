@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <sys/stat.h>
@@ -179,22 +181,49 @@ double RunBook::now() const {
 
 std::string RunBook::path(const char* name) const { return run_ + "/" + run_file(name); }
 
-// Written in the run's tmp directory and renamed into place, as gp-evolve's
-// own files are: a reader sees the old file or the new, and a killed run
-// leaves nothing beside them (gp-evolve clears tmp).
+// Written in the run's tmp directory and swapped into place, as gp-evolve's
+// own files are renamed into place: a reader sees the old file or the new,
+// and a killed run leaves nothing beside them (gp-evolve clears tmp).
+//
+// The swap is renameat2(RENAME_EXCHANGE), then the old file (now the tmp
+// name) is unlinked.  A plain rename(2) over an existing file makes ext4
+// (auto_da_alloc) allocate and write out the new file's blocks at once, so
+// the old file, still unwritten a generation later, is dropped with blocks
+// freed (and discarded) instead of pages: most of a generation's kernel
+// time.  The exchange has no such rule, and the unlinked old file goes
+// with its pages only.  rename(2) where there is nothing to exchange with
+// or the filesystem cannot exchange.
 void RunBook::replace(const std::string& file, const std::string& text) const {
 	std::string tmp = path("tmp"), base = file.substr(file.rfind('/') + 1);
-	if (!file_exists(tmp) && mkdir(tmp.c_str(), 0777) != 0 && errno != EEXIST)
-		throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
 	std::string t = tmp + "/" + base;
-	FILE* f = std::fopen(t.c_str(), "w");
-	bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
-	if (f && std::fclose(f) != 0) ok = false;
-	if (!ok || std::rename(t.c_str(), file.c_str()) != 0) {
-		std::string why = std::strerror(errno);
-		std::remove(t.c_str());
-		throw std::runtime_error("cannot write " + file + ": " + why);
+	int fd = ::open(t.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+	if (fd < 0 && errno == ENOENT) {
+		if (mkdir(tmp.c_str(), 0777) != 0 && errno != EEXIST)
+			throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
+		fd = ::open(t.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
 	}
+	bool ok = fd >= 0;
+	for (size_t at = 0; ok && at < text.size();) {
+		ssize_t n = ::write(fd, text.data() + at, text.size() - at);
+		if (n < 0 && errno == EINTR) continue;
+		ok = n > 0;
+		if (ok) at += size_t(n);
+	}
+	int err = errno;
+	if (fd >= 0 && ::close(fd) != 0 && ok) ok = false, err = errno;
+	if (ok) {
+		if (::renameat2(AT_FDCWD, t.c_str(), AT_FDCWD, file.c_str(), RENAME_EXCHANGE) == 0) {
+			::unlink(t.c_str());
+			return;
+		}
+		err = errno;
+		if (err == ENOENT || err == EINVAL || err == ENOSYS || err == EOPNOTSUPP) {
+			if (std::rename(t.c_str(), file.c_str()) == 0) return;
+			err = errno;
+		}
+	}
+	std::remove(t.c_str());
+	throw std::runtime_error("cannot write " + file + ": " + std::strerror(err));
 }
 
 void RunBook::append(const std::string& file, const std::string& text) const {
@@ -208,13 +237,13 @@ void RunBook::index_population() {
 	pop_text_.clear();
 	pop_at_.clear();
 	pop_index_.clear();
-	pop_index_.reserve(pop_.size());
+	pop_at_.reserve(pop_.size() + 1);
 	for (size_t k = 0; k < pop_.size(); k++) {
 		pop_at_.push_back(pop_text_.size());
 		write_individual(pop_text_, pop_[k], p_.nodes());
-		pop_index_.emplace(pop_[k].id, k);
 	}
 	pop_at_.push_back(pop_text_.size());
+	best_first_ = best_first(pop_);
 }
 
 std::string RunBook::slices(const std::vector<size_t>& which, size_t n) const {
@@ -227,14 +256,23 @@ std::string RunBook::slices(const std::vector<size_t>& which, size_t n) const {
 std::string RunBook::records_of(const std::vector<const Individual*>& chosen) const {
 	std::string out;
 	out.reserve(pop_text_.size() + pop_text_.size() / 8);
+	const Individual* const first = pop_.data();
+	const Individual* const end = first + pop_.size();
 	for (const Individual* ind : chosen) {
-		auto at = pop_index_.find(ind->id);
-		if (at != pop_index_.end() && pop_[at->second].group == ind->group) {
-			size_t k = at->second;
-			out.append(pop_text_, pop_at_[k], pop_at_[k + 1] - pop_at_[k]);
+		// A record of the checkpoint is its slice of the text; a copy of
+		// one (the groups dealt out again) is found by its id, and is its
+		// slice too where it kept its group.
+		size_t k = pop_.size();
+		if (!std::less<const Individual*>()(ind, first) && std::less<const Individual*>()(ind, end)) {
+			k = size_t(ind - first);
 		} else {
-			write_individual(out, *ind, p_.nodes());
+			if (pop_index_.empty())
+				for (size_t j = 0; j < pop_.size(); j++) pop_index_.emplace(pop_[j].id, j);
+			auto at = pop_index_.find(ind->id);
+			if (at != pop_index_.end() && pop_[at->second].group == ind->group) k = at->second;
 		}
+		if (k < pop_.size()) out.append(pop_text_, pop_at_[k], pop_at_[k + 1] - pop_at_[k]);
+		else write_individual(out, *ind, p_.nodes());
 	}
 	return out;
 }
@@ -245,14 +283,12 @@ bool RunBook::keep(int g, std::vector<Individual>&& scored, double scoring_start
 	// first (fitter is a total order: ties go by id).
 	pop_.swap(scored);
 	index_population();
-	std::vector<size_t> best_first(pop_.size());
-	for (size_t k = 0; k < best_first.size(); k++) best_first[k] = k;
-	std::sort(best_first.begin(), best_first.end(), [&](size_t a, size_t b) { return fitter(pop_[a], pop_[b]); });
+	const std::vector<size_t>& best_first = best_first_;
 	// The generation file: its perGenerationOutput best, best first.
 	replace(run_ + "/" + generation_file(g), slices(best_first, size_t(std::max(per_gen_, 0L))));
 	// The stats lines of the generation (their headers only once).
 	int cycle = cycle_of(cfg_, g);
-	std::string stats = penalty_and_stats_lines(pop_, terms_, cycle, !have_penalty_);
+	std::string stats = penalty_and_stats_lines(pop_, best_first, terms_, cycle, !have_penalty_);
 	double steps = 0;
 	for (const Individual& ind : pop_) steps += double(ind.steps < 0 ? 0 : ind.steps);
 	// The table row (table.awk over this generation's lines).

@@ -70,12 +70,15 @@ public:
 	std::string records_of(const std::vector<const Individual*>& chosen) const;
 	// The checkpoint's records as population.sx has them.
 	const std::string& population_text() const { return pop_text_; }
+	// The checkpoint's records best first (best_first): their ranking for
+	// the stats lines, the table and the tournaments.
+	const std::vector<size_t>& order() const { return best_first_; }
 
 private:
 	std::string path(const char* name) const;
 	void replace(const std::string& file, const std::string& text) const;
 	void append(const std::string& file, const std::string& text) const;
-	void index_population();  // pop_text_, pop_at_ and pop_index_ from pop_
+	void index_population();  // pop_text_, pop_at_ and best_first_ from pop_
 	std::string slices(const std::vector<size_t>& which, size_t n) const;
 	std::string best_fitness_at(int g) const;  // best.sx's fitness scored in generation g
 
@@ -91,7 +94,10 @@ private:
 	std::vector<Individual> pop_;
 	std::string pop_text_;                              // pop_ written
 	std::vector<size_t> pop_at_;                        // where record k's line starts in it, then its end
-	std::unordered_map<std::string_view, size_t> pop_index_;  // record k by id
+	std::vector<size_t> best_first_;                    // pop_'s indices best first
+	// Record k by id, made when first asked for (a copy of a record, where
+	// the groups are dealt out again).
+	mutable std::unordered_map<std::string_view, size_t> pop_index_;
 	std::unique_ptr<Individual> best_;  // best.sx's record, when there is one
 	std::string table_;                 // table.txt as it is
 	bool have_penalty_ = false;
