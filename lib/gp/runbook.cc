@@ -50,6 +50,14 @@ std::vector<std::string> fields(const std::string& line) {
 	return out;
 }
 
+// The first whitespace-separated field of s[from, to), as awk's $1.
+std::string first_field(const std::string& s, size_t from, size_t to) {
+	while (from < to && (s[from] == ' ' || s[from] == '\t')) from++;
+	size_t end = from;
+	while (end < to && s[end] != ' ' && s[end] != '\t') end++;
+	return s.substr(from, end - from);
+}
+
 std::string lower(std::string s) {
 	for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
 	return s;
@@ -226,11 +234,25 @@ void RunBook::replace(const std::string& file, const std::string& text) const {
 	throw std::runtime_error("cannot write " + file + ": " + std::strerror(err));
 }
 
+// Appended with one write(2) on a descriptor opened once (O_APPEND) and kept
+// for the run: a reader sees whole lines, as with stdio, without an open
+// and close a generation.
 void RunBook::append(const std::string& file, const std::string& text) const {
-	FILE* f = std::fopen(file.c_str(), "a");
-	bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
-	if (f && std::fclose(f) != 0) ok = false;
+	int& fd = appending_[file];
+	if (fd <= 0) fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666) + 1;
+	bool ok = fd > 0;
+	for (size_t at = 0; ok && at < text.size();) {
+		ssize_t n = ::write(fd - 1, text.data() + at, text.size() - at);
+		if (n < 0 && errno == EINTR) continue;
+		ok = n > 0;
+		if (ok) at += size_t(n);
+	}
 	if (!ok) throw std::runtime_error("cannot append to " + file);
+}
+
+RunBook::~RunBook() {
+	for (const auto& [file, fd] : appending_)
+		if (fd > 0) ::close(fd - 1);
 }
 
 void RunBook::index_population() {
@@ -324,9 +346,7 @@ bool RunBook::keep(int g, std::vector<Individual>&& scored, double scoring_start
 		for (size_t i = 0; i < table_.size();) {
 			size_t e = table_.find('\n', i);
 			if (e == std::string::npos) e = table_.size();
-			std::string line = table_.substr(i, e - i);
-			std::vector<std::string> f = fields(line);
-			if (i == 0 || awk_number(f.empty() ? "" : f[0]) < g) table += line + "\n";
+			if (i == 0 || awk_number(first_field(table_, i, e)) < g) table.append(table_, i, e - i).push_back('\n');
 			i = e + 1;
 		}
 	} else {

@@ -5,6 +5,7 @@
 // per-generation path), and gp-select --recover mends best.sx when a run
 // resumes.  share/awk/table.awk makes the same table from the stats lines.
 #pragma once
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -43,6 +44,9 @@ public:
 	// generation to stop after; tell: a progress line a generation on stderr.
 	// Times are seconds on the steady clock, from the book's making.
 	RunBook(std::string run, const Config& cfg, const Problem& p, int last, bool tell);
+	~RunBook();
+	RunBook(const RunBook&) = delete;
+	RunBook& operator=(const RunBook&) = delete;
 	// Times are seconds since the epoch instead, as date +%s.%N gives them:
 	// the run (this resumption of it) began at run_began with generation
 	// first, and the generation to be kept began at gen_began.
@@ -101,6 +105,7 @@ private:
 	std::unique_ptr<Individual> best_;  // best.sx's record, when there is one
 	std::string table_;                 // table.txt as it is
 	bool have_penalty_ = false;
+	mutable std::map<std::string, int> appending_;  // penalty.txt, log.txt: descriptor + 1
 	bool wall_ = false;
 	double t_run_, t_start_;
 };
