@@ -112,23 +112,63 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	const bool* const delimiter = char_class.delimiter;
 	// The atom at p, p moved past it; empty when there is none (or it is
 	// quoted: read_tokens's).
-	auto atom = [&]() {
+	auto atom = [&]() GP_INLINE {
 		const char* s = p;
 		if (s < e && *s == '"') return std::string_view();
 		while (p < e && !delimiter[static_cast<unsigned char>(*p)]) p++;
 		return std::string_view(s, size_t(p - s));
 	};
-	auto is = [&](char c) { return p < e && *p == c ? (p++, true) : false; };
+	auto is = [&](char c) GP_INLINE { return p < e && *p == c ? (p++, true) : false; };
 	// " VALUE)" of a field.
-	auto value = [&]() {
+	auto value = [&]() GP_INLINE {
 		std::string_view v = is(' ') ? atom() : std::string_view();
 		return is(')') ? v : std::string_view();
 	};
-	auto number = [&](double& v) { return parse_number(value(), v); };
-	auto integer = [&](int& n) {
+	auto number = [&](double& v) GP_INLINE { return parse_number(value(), v); };
+	auto integer = [&](int& n) GP_INLINE {
 		double v;
 		if (!number(v) || v != std::floor(v) || std::fabs(v) > 1e9) return false;
 		return n = int(v), true;
+	};
+	// The name of the field at p, p moved past it.  A name the writer
+	// writes is known by its first character and compared whole, with the
+	// delimiter after it: what field_of(atom()) gives, without the scan.
+	auto field_name = [&]() GP_INLINE {
+		auto known = [&](const char* name, size_t n, Field f) GP_INLINE {
+			if (size_t(e - p) <= n || !delimiter[static_cast<unsigned char>(p[n])]) return Field::Adf;
+			for (size_t k = 1; k < n; k++)  // (p[0] is name[0]: the switch below)
+				if (p[k] != name[k]) return Field::Adf;  // not this name: field_of's below
+			p += n;
+			return f;
+		};
+		Field f = Field::Adf;
+		if (p < e) {
+			switch (*p) {
+			case 'i': f = known("id", 2, Field::Id); break;
+			case 'g':
+				if ((f = known("gen", 3, Field::Gen)) == Field::Adf) f = known("group", 5, Field::Group);
+				break;
+			case 'o': f = known("op", 2, Field::Op); break;
+			case 'p': f = known("parents", 7, Field::Parents); break;
+			case 'f': f = known("fitness", 7, Field::Fitness); break;
+			case 't': f = known("terms", 5, Field::Terms); break;
+			case 's': f = known("steps", 5, Field::Steps); break;
+			case 'c': f = known("ctl", 3, Field::Ctl); break;
+			}
+		}
+		return f == Field::Adf ? field_of(atom()) : f;
+	};
+	// " DIGITS)" of a field, up to nine digits, as integer() reads it; false
+	// with p where it was for anything else, which integer() reads.
+	auto digits = [&](int& n) GP_INLINE {
+		const char* q = p + 1;
+		if (p >= e || *p != ' ' || q >= e || unsigned(*q - '0') >= 10) return false;
+		int v = 0;
+		for (const char* stop = q + std::min<ptrdiff_t>(9, e - q); q < stop && unsigned(*q - '0') < 10; q++)
+			v = v * 10 + (*q - '0');
+		if (q >= e || *q != ')') return false;
+		n = v, p = q + 1;
+		return true;
 	};
 	if (atom() != "ind") return 0;
 	bool have_id = false;
@@ -137,7 +177,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	while (!is(')')) {
 		const char* field_at = p;
 		if (!is(' ') || !is('(')) return 0;
-		Field field = field_of(atom());
+		Field field = field_name();
 		if (field == Field::Other || field == Field::Adf) return 0;
 		unsigned bit = 1u << unsigned(field);
 		if (seen & bit) return 0;
@@ -156,10 +196,10 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			break;
 		}
 		case Field::Gen:
-			if (!integer(ind.gen) || ind.gen < 0) return 0;
+			if (!digits(ind.gen) && (!integer(ind.gen) || ind.gen < 0)) return 0;
 			break;
 		case Field::Group:
-			if (!integer(ind.group)) return 0;
+			if (!digits(ind.group) && !integer(ind.group)) return 0;
 			break;
 		case Field::Failed: {
 			int n;
@@ -172,6 +212,11 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			ind.scored = true;
 			break;
 		case Field::Steps: {
+			int n;
+			if (digits(n)) {
+				ind.steps = n;
+				break;
+			}
 			double v;
 			if (!number(v) || v != std::floor(v) || v < 0) return 0;
 			ind.steps = long(v);

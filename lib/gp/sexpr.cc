@@ -427,7 +427,6 @@ bool parse_number(std::string_view text, double& out) {
 	const char* b = text.data();
 	const char* e = b + text.size();
 	if (*b == '+' && ++b != e && *b == '-') return false;  // "+-1"
-	if (exact_decimal(b, e, out)) return true;
 	// Long forms (a fitness of 17 digits) come in pairs: a record's fitness
 	// and its error term are one number of two signs.  The magnitude of the
 	// last one read, by its digits: a number and its negation round alike,
@@ -445,6 +444,10 @@ bool parse_number(std::string_view text, double& out) {
 		out = negative ? -last.value : last.value;
 		return true;
 	}
+	// Beyond 17 characters a number has 16 digits or more, which rarely
+	// fit the fast path: from_chars reads it at once (either way the double
+	// nearest the decimal).
+	if (n <= 17 && exact_decimal(b, e, out)) return true;
 	auto r = std::from_chars(b, e, out);
 	if (r.ec != std::errc() || r.ptr != e) return false;
 	if (n <= sizeof last.text && *m != '-' && *m != '+') {

@@ -107,6 +107,10 @@ struct CharClass {
 };
 extern const CharClass char_class;
 
+// On the small helpers of a reader's inner loop (lambdas that move its
+// cursor): inlined, the cursor stays in a register instead of memory.
+#define GP_INLINE __attribute__((always_inline))
+
 inline void Reader::skip_space() {
 	const char* const b = text_.data();
 	const char* const e = b + text_.size();

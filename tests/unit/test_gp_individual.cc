@@ -455,6 +455,45 @@ TEST(Records, OtherLayoutsAreReadByTokens) {
 	EXPECT_EQ(plain.controllers[0].tree.nodes[0].index, 3);
 }
 
+// Field names told apart by their first character, and counts read digit
+// by digit: near misses of both read as the tokens read them, or are left to them.
+TEST(Records, FieldNamesAndCountsNearTheWrittenOnes) {
+	NodeSet set = every_kind();
+	for (const char* text :
+	     {"(ind (id a) (gen 7) (group 2) (steps 30) (ctl (f x)))", "(ind (id a) (gen 0012) (ctl (f x)))",
+	      "(ind (id a) (gen 999999999) (ctl (f x)))", "(ind (id a) (gen 1000000000) (ctl (f x)))",
+	      "(ind (id a) (gen 1000000001) (ctl (f x)))",
+	      "(ind (id a) (gen -1) (ctl (f x)))", "(ind (id a) (group -3) (ctl (f x)))",
+	      "(ind (id a) (group 1.0) (ctl (f x)))", "(ind (id a) (gen 7.5) (ctl (f x)))",
+	      "(ind (id a) (steps 12345678901) (ctl (f x)))", "(ind (id a) (steps 2e3) (ctl (f x)))",
+	      "(ind (id a) (gen 3 ) (ctl (f x)))", "(ind (id a) (gen 3x) (ctl (f x)))", "(ind (id a) (gen) (ctl (f x)))",
+	      "(ind (id a) (gene 3) (ctl (f x)))", "(ind (id a) (ge 3) (ctl (f x)))", "(ind (id a) (groups 3) (ctl (f x)))",
+	      "(ind (idx a) (id a) (ctl (f x)))", "(ind (i a) (ctl (f x)))", "(ind (id a) (ops b) (ctl (f x)))",
+	      "(ind (id a) (ctl (f x)) (ctlx 1))", "(ind (id a) (fitnesses 1) (ctl (f x)))", "(ind (id a) (failed 1) (ctl (f x)))",
+	      "(ind (id a) (gen 1) (gen 2) (ctl (f x)))", "(ind (id a) (terms (error 1)) (term 2) (ctl (f x)))",
+	      "(ind (id a) (steps 4) (step 4) (ctl (f x)))", "(ind (id a) (parentsx b) (ctl (f x)))"}) {
+		std::string t = text;
+		Individual f;
+		size_t n = read_written(std::string_view(t).substr(1), set, 0, f);
+		std::string tokens = by_tokens(t, set, 0);
+		if (n) {
+			EXPECT_EQ(n, t.size() - 1) << t;
+			EXPECT_EQ(held(f, set), tokens) << t;
+		} else {
+			// Declined: the token reader reads it (another layout) or words its error.
+			EXPECT_FALSE(tokens.empty()) << t;
+		}
+	}
+	// The counts as numbers, and the near names as fields of their own.
+	Individual f;
+	ASSERT_GT(read_written("ind (id a) (gen 0012) (group 2) (steps 30) (ctl (f x)))", set, 0, f), 0u);
+	EXPECT_EQ(f.gen, 12);
+	EXPECT_EQ(f.group, 2);
+	EXPECT_EQ(f.steps, 30);
+	EXPECT_EQ(by_tokens("(ind (id a) (gen 1000000001) (ctl (f x)))", set, 0).rfind("error ", 0), 0u);
+	EXPECT_EQ(by_tokens("(ind (id a) (gene 3) (ctl (f x)))", set, 0).find("(gene 3)") != std::string::npos, true);
+}
+
 // ---------------------------------------------------------------------------
 // The (ctl ...) text kept by tools that change no tree, and records read
 // once for every line that repeats them
