@@ -111,6 +111,8 @@ void NodeSet::index_symbols() {
 			const NodeKind& k = kinds_[size_t(s->plain)];
 			n = Node{k.op, uint8_t(k.arity), uint16_t(k.index), 1, 0};
 		}
+		open_arity_[c] = n.arity != 255 && n.arity > 0 && n.op != Op::Set ? n.arity : 0;
+		plain_leaf_[c] = n.arity == 0 && (c < '0' || c > '9');
 	}
 	written_.resize(kinds_.size());
 	longest_written_ = 0;
@@ -388,22 +390,18 @@ bool NodeSet::scan_written(const char*& pp, const char* const e, Tree* t, bool* 
 		// "x" followed by a delimiter is a terminal, each read from the
 		// table in a few operations; anything else below.
 		if (e - p >= 3) {
-			if (p[0] == '(') {
-				const Node& n = one_char_node_[static_cast<unsigned char>(p[1])];
-				if (p[2] == ' ' && n.arity != 255 && n.arity != 0) {
-					if constexpr (kBuild) side_effects |= n.op == Op::Set;
-					push_node(n);
-					push_open(n.arity);
+			const unsigned char c = static_cast<unsigned char>(p[0]), next = static_cast<unsigned char>(p[1]);
+			if (c == '(') {
+				if (uint8_t arity = open_arity_[next]; arity && p[2] == ' ') {
+					push_node(one_char_node_[next]);
+					push_open(arity);
 					p += 3;
 					continue;
 				}
-			} else if (delimiter[static_cast<unsigned char>(p[1])]) {
-				const Node& n = one_char_node_[static_cast<unsigned char>(p[0])];
-				if (n.arity == 0 && unsigned(p[0] - '0') >= 10) {
-					push_node(n);
-					p++;
-					goto complete;
-				}
+			} else if (plain_leaf_[c] && delimiter[next]) {
+				push_node(one_char_node_[c]);
+				p++;
+				goto complete;
 			}
 		}
 		if (p >= e) return false;

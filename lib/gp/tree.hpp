@@ -211,6 +211,11 @@ private:
 	// parameterised kind reads as (its plain kind), arity 255 when there is
 	// none, so "+" and "x" are read from one table entry.
 	std::array<Node, 256> one_char_node_{};
+	// The entries of one_char_node_ its inner loop reads without a further
+	// test: the arity of a function with no side effect ("(+ "), 0 for any
+	// other character; and a terminal that is no digit ("x").
+	std::array<uint8_t, 256> open_arity_{};
+	std::array<bool, 256> plain_leaf_{};
 	// How each kind is written (writer_[k]): "x", "(+", "(joint knee.l)".
 	std::vector<std::string> written_;
 	size_t longest_written_ = 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -141,6 +142,26 @@ TEST(TreeSyntax, RoundTrip) {
 		Tree t = parse(s, text);
 		EXPECT_EQ(text_of(s, t), text);
 		EXPECT_TRUE(parse(s, text_of(s, t)) == t);
+	}
+}
+
+// parse_written's table of one-character symbols: a Set node of one
+// character ("(s x)") marks the tree as having side effects, read from the
+// characters as by tokens; a digit alone is a constant, not a terminal.
+TEST(TreeSyntax, OneCharacterSymbolsReadFromTheCharactersAsByTokens) {
+	NodeSet s = standard_xy();
+	s.add_set("Set", "s", "", 0);
+	s.add_input("Seven", "7", "", 1);
+	for (const char* text : {"(+ x (s y))", "(s (s x))", "(* x y)", "(+ 7 x)", "(s 7)"}) {
+		Tree by_tokens = parse(s, text);
+		Tree written;
+		const char* p = text;
+		ASSERT_TRUE(s.parse_written(p, text + std::strlen(text), written)) << text;
+		EXPECT_EQ(p, text + std::strlen(text)) << text;
+		EXPECT_TRUE(written == by_tokens) << text;
+		EXPECT_EQ(written.side_effects, by_tokens.side_effects) << text;
+		EXPECT_EQ(written.side_effects, std::strchr(text, 's') != nullptr) << text;
+		EXPECT_EQ(written.nodes.back().op, text[std::strlen(text) - 2] == '7' ? Op::Const : by_tokens.nodes.back().op) << text;
 	}
 }
 
