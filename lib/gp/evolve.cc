@@ -231,8 +231,10 @@ std::vector<size_t> best_first(const std::vector<Individual>& pop) {
 		size_t k;
 	};
 	auto be = [](const std::string& id, size_t from) {
+		unsigned char b[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+		if (from < id.size()) std::memcpy(b, id.data() + from, std::min<size_t>(8, id.size() - from));
 		uint64_t v = 0;
-		for (size_t i = from; i < from + 8; i++) v = v << 8 | (i < id.size() ? static_cast<unsigned char>(id[i]) : 0u);
+		for (unsigned char c : b) v = v << 8 | c;
 		return v;
 	};
 	std::vector<Key> keys(pop.size());

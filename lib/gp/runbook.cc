@@ -139,9 +139,15 @@ std::string table_row(const std::vector<Individual>& pop, const std::vector<size
 		for (double x : v) sum += x;
 		double mean = sum / double(n), var = 0;
 		for (double x : v) var += (x - mean) * (x - mean);
-		std::sort(v.begin(), v.end());
-		double m = n % 2 ? v[size_t(n - 1) / 2] : (v[size_t(n) / 2 - 1] + v[size_t(n) / 2]) / 2;
-		line += "\t" + awk_g6(v.back()) + "\t" + awk_g6(v.front()) + "\t" + awk_g6(mean) + "\t" + awk_g6(m) + "\t" +
+		// The extremes and the median as a sort would place them (the values
+		// are finite): the median's place or places found without sorting.
+		double lo = v[0], hi = v[0];
+		for (double x : v) lo = std::min(lo, x), hi = std::max(hi, x);
+		size_t half = size_t(n) / 2;
+		std::nth_element(v.begin(), v.begin() + long(half), v.end());
+		double m = v[half];
+		if (n % 2 == 0) m = (*std::max_element(v.begin(), v.begin() + long(half)) + m) / 2;
+		line += "\t" + awk_g6(hi) + "\t" + awk_g6(lo) + "\t" + awk_g6(mean) + "\t" + awk_g6(m) + "\t" +
 		        awk_g6(std::sqrt(var / double(n)));
 	}
 	return line + "\t" + std::to_string(n) + "\t" + std::to_string(nfailed);
