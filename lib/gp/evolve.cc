@@ -601,6 +601,62 @@ void append_measure_lines(std::string& out, const Ranks& ranks, int cycle, bool 
 	}
 }
 
+// Both kinds of line in one pass: each record's " CYCLE GROUP GEN RANK"
+// made once, and its numbers copied where they are written already.
+void append_both(std::string& out, const std::vector<Individual>& pop, const Ranks& ranks,
+                 const std::vector<std::string>& terms, int cycle, bool header, const NumberTexts& written) {
+	if (header) {
+		out += "Penalty cycle group generation rank";
+		for (const std::string& t : terms) out += ' ' + t;
+		out += " fitness\n";
+	}
+	std::string stats;
+	stats.reserve(ranks.size() * 64 + 64);
+	if (header) stats += "Stats cycle group generation rank steps failed fitness\n";
+	std::vector<char> buf;
+	char mid[4 * 24];
+	const size_t per = written.per;
+	for (const auto& [rank, p] : ranks) {
+		const size_t k = size_t(p - pop.data());
+		const std::pair<uint32_t, uint32_t>* at = per == p->terms.size() + 1 ? &written.at[k * per] : nullptr;
+		auto number = [&](char* q, size_t i, double v) {
+			if (at && at[i].second) {
+				std::memcpy(q, written.base + at[i].first, at[i].second);
+				return q + at[i].second;
+			}
+			return put_number(q, v);
+		};
+		char* m = mid;
+		for (long v : {long(cycle), long(p->group), long(p->gen), rank}) *m++ = ' ', m = std::to_chars(m, m + 24, v).ptr;
+		const size_t mid_size = size_t(m - mid);
+		size_t room = 128 + (p->terms.size() + 1) * (kMaxNumberText + 1);
+		if (buf.size() < room) buf.resize(room);
+		char* const b = buf.data();
+		char* q = b;
+		std::memcpy(q, "Penalty", 7), q += 7;
+		std::memcpy(q, mid, mid_size), q += mid_size;
+		for (size_t i = 0; i < p->terms.size(); i++) *q++ = ' ', q = number(q, i + 1, p->terms[i].second);
+		*q++ = ' ';
+		char* fitness = q;
+		q = number(q, 0, p->fitness);
+		const size_t fitness_size = size_t(q - fitness);
+		*q++ = '\n';
+		out.append(b, size_t(q - b));
+		// Its Stats line, from the same pieces.
+		char line[5 + sizeof mid + 24 + 3 + kMaxNumberText + 1];
+		char* r = line;
+		std::memcpy(r, "Stats", 5), r += 5;
+		std::memcpy(r, mid, mid_size), r += mid_size;
+		*r++ = ' ';
+		r = std::to_chars(r, r + 24, p->steps < 0 ? 0 : p->steps).ptr;
+		std::memcpy(r, p->failed ? " 1 " : " 0 ", 3), r += 3;
+		std::memcpy(r, fitness, fitness_size), r += fitness_size;
+		*r++ = '\n';
+		stats.append(line, size_t(r - line));
+	}
+	out += stats;
+}
+
 }  // namespace
 
 std::string stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms, int cycle,
@@ -622,13 +678,14 @@ std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const st
 }
 
 std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<size_t>& order,
-                                    const std::vector<std::string>& terms, int cycle, bool header) {
+                                    const std::vector<std::string>& terms, int cycle, bool header,
+                                    const NumberTexts* written) {
 	// One ranking for both.
 	Ranks ranks = group_ranks(pop, order);
 	std::string out;
 	out.reserve(pop.size() * (96 + (terms.size() + 2) * 24));
-	append_penalty_lines(out, ranks, terms, cycle, header);
-	append_measure_lines(out, ranks, cycle, header);
+	static const NumberTexts none;
+	append_both(out, pop, ranks, terms, cycle, header, written ? *written : none);
 	return out;
 }
 

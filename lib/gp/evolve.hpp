@@ -1,5 +1,6 @@
 // Population-level steps: initialise, select, breed, and stats lines.
 #pragma once
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -87,9 +88,19 @@ std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool he
 // stats_lines(pop, ...) + measure_lines(pop, ...), the population ranked once.
 std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms,
                                     int cycle, bool header);
-// The same, given best_first(pop).
+// Record k's numbers where they are written already, as put_number writes
+// them: number i (0 its fitness, then its terms in order) at at[k * per + i],
+// an offset into base and a size (0: not at hand).
+struct NumberTexts {
+	const char* base = nullptr;
+	std::vector<std::pair<uint32_t, uint32_t>> at;
+	size_t per = 0;  // 1 + the number of terms
+};
+// The same, given best_first(pop), and with the numbers at hand in written
+// copied rather than written again.
 std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<size_t>& order,
-                                    const std::vector<std::string>& terms, int cycle, bool header);
+                                    const std::vector<std::string>& terms, int cycle, bool header,
+                                    const NumberTexts* written = nullptr);
 
 // Checks every record is scored and has the problem's terms, in order.
 void check_scored(const std::vector<Individual>& pop, const std::vector<std::string>& terms, const std::string& source);

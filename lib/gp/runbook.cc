@@ -272,6 +272,44 @@ void RunBook::index_population() {
 	}
 	pop_at_.push_back(pop_text_.size());
 	best_first_ = best_first(pop_);
+	numbers_as_written(numbers_, pop_text_, pop_at_, pop_, terms_);
+}
+
+void numbers_as_written(NumberTexts& out, const std::string& text, const std::vector<size_t>& at,
+                        const std::vector<Individual>& pop, const std::vector<std::string>& terms) {
+	// write_individual writes " (fitness F) (terms (NAME V) ...)" once in a
+	// record's line, before any field it does not know (names, ids and ops
+	// are atoms: no space, no parenthesis), F and each V by put_number.
+	static const std::string_view kFitness = " (fitness ", kTerms = ") (terms";
+	out.base = text.data();
+	out.per = terms.size() + 1;
+	out.at.assign(pop.size() * out.per, {0, 0});
+	const std::string_view all(text);
+	for (size_t k = 0; k < pop.size() && k + 1 < at.size(); k++) {
+		const std::string_view line = all.substr(at[k], at[k + 1] - at[k]);
+		std::pair<uint32_t, uint32_t>* found = &out.at[k * out.per];
+		size_t f = line.find(kFitness);
+		if (f == std::string_view::npos) continue;
+		size_t b = f + kFitness.size(), e = line.find(')', b);
+		if (e == std::string_view::npos || line.compare(e, kTerms.size(), kTerms) != 0) continue;
+		bool ok = true;
+		std::pair<uint32_t, uint32_t> got[64];
+		std::vector<std::pair<uint32_t, uint32_t>> more;
+		std::pair<uint32_t, uint32_t>* each = out.per <= 64 ? got : (more.resize(out.per), more.data());
+		each[0] = {uint32_t(at[k] + b), uint32_t(e - b)};
+		size_t q = e + kTerms.size();
+		for (size_t i = 0; ok && i < terms.size(); i++) {
+			// " (NAME V)"
+			ok = line.compare(q, 2, " (") == 0 && line.compare(q + 2, terms[i].size(), terms[i]) == 0 &&
+			     q + 2 + terms[i].size() < line.size() && line[q + 2 + terms[i].size()] == ' ';
+			if (!ok) break;
+			size_t vb = q + 3 + terms[i].size(), ve = line.find(')', vb);
+			ok = ve != std::string_view::npos && ve > vb;
+			if (ok) each[i + 1] = {uint32_t(at[k] + vb), uint32_t(ve - vb)}, q = ve + 1;
+		}
+		ok = ok && q < line.size() && line[q] == ')' && text.size() < (size_t(1) << 32);
+		if (ok) std::copy(each, each + out.per, found);
+	}
 }
 
 std::string RunBook::slices(const std::vector<size_t>& which, size_t n) const {
@@ -316,7 +354,7 @@ bool RunBook::keep(int g, std::vector<Individual>&& scored, double scoring_start
 	replace(run_ + "/" + generation_file(g), slices(best_first, size_t(std::max(per_gen_, 0L))));
 	// The stats lines of the generation (their headers only once).
 	int cycle = cycle_of(cfg_, g);
-	std::string stats = penalty_and_stats_lines(pop_, best_first, terms_, cycle, !have_penalty_);
+	std::string stats = penalty_and_stats_lines(pop_, best_first, terms_, cycle, !have_penalty_, &numbers_);
 	double steps = 0;
 	for (const Individual& ind : pop_) steps += double(ind.steps < 0 ? 0 : ind.steps);
 	// The table row (table.awk over this generation's lines).

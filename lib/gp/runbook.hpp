@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gp/config.hpp"
+#include "gp/evolve.hpp"
 #include "gp/individual.hpp"
 #include "gp/problem.hpp"
 
@@ -37,6 +38,13 @@ std::string table_row(const std::vector<Individual>& pop, const std::vector<size
 // best.sx, whose record scored again in this generation has fitness text
 // was (have false: no best.sx yet).
 bool beats(const std::string& f, const std::string& was, bool have);
+
+// The places of each record's numbers (its fitness, then its terms) in
+// text, the records of pop written by write_individual, record k from
+// at[k] to at[k + 1]: for its Penalty and Stats lines, which write the
+// same numbers.  A record whose line is not laid out so has none.
+void numbers_as_written(NumberTexts& out, const std::string& text, const std::vector<size_t>& at,
+                        const std::vector<Individual>& pop, const std::vector<std::string>& terms);
 
 class RunBook {
 public:
@@ -99,6 +107,7 @@ private:
 	std::string pop_text_;                              // pop_ written
 	std::vector<size_t> pop_at_;                        // where record k's line starts in it, then its end
 	std::vector<size_t> best_first_;                    // pop_'s indices best first
+	NumberTexts numbers_;                               // pop_'s numbers in pop_text_
 	// Record k by id, made when first asked for (a copy of a record, where
 	// the groups are dealt out again).
 	mutable std::unordered_map<std::string_view, size_t> pop_index_;
