@@ -280,35 +280,42 @@ void numbers_as_written(NumberTexts& out, const std::string& text, const std::ve
 	// write_individual writes " (fitness F) (terms (NAME V) ...)" once in a
 	// record's line, before any field it does not know (names, ids and ops
 	// are atoms: no space, no parenthesis), F and each V by put_number.
-	static const std::string_view kFitness = " (fitness ", kTerms = ") (terms";
+	// The fields before it are found from parenthesis to parenthesis.
 	out.base = text.data();
 	out.per = terms.size() + 1;
 	out.at.assign(pop.size() * out.per, {0, 0});
-	const std::string_view all(text);
+	if (text.size() >= (size_t(1) << 32)) return;
+	const char* const base = text.data();
 	for (size_t k = 0; k < pop.size() && k + 1 < at.size(); k++) {
-		const std::string_view line = all.substr(at[k], at[k + 1] - at[k]);
-		std::pair<uint32_t, uint32_t>* found = &out.at[k * out.per];
-		size_t f = line.find(kFitness);
-		if (f == std::string_view::npos) continue;
-		size_t b = f + kFitness.size(), e = line.find(')', b);
-		if (e == std::string_view::npos || line.compare(e, kTerms.size(), kTerms) != 0) continue;
-		bool ok = true;
-		std::pair<uint32_t, uint32_t> got[64];
-		std::vector<std::pair<uint32_t, uint32_t>> more;
-		std::pair<uint32_t, uint32_t>* each = out.per <= 64 ? got : (more.resize(out.per), more.data());
-		each[0] = {uint32_t(at[k] + b), uint32_t(e - b)};
-		size_t q = e + kTerms.size();
-		for (size_t i = 0; ok && i < terms.size(); i++) {
-			// " (NAME V)"
-			ok = line.compare(q, 2, " (") == 0 && line.compare(q + 2, terms[i].size(), terms[i]) == 0 &&
-			     q + 2 + terms[i].size() < line.size() && line[q + 2 + terms[i].size()] == ' ';
-			if (!ok) break;
-			size_t vb = q + 3 + terms[i].size(), ve = line.find(')', vb);
-			ok = ve != std::string_view::npos && ve > vb;
-			if (ok) each[i + 1] = {uint32_t(at[k] + vb), uint32_t(ve - vb)}, q = ve + 1;
+		const char* p = base + at[k] + 1;
+		const char* const e = base + at[k + 1];
+		std::pair<uint32_t, uint32_t>* const found = &out.at[k * out.per];
+		auto is = [&](const char* s, size_t n) {
+			if (size_t(e - p) < n || std::memcmp(p, s, n) != 0) return false;
+			p += n;
+			return true;
+		};
+		auto value = [&](size_t i) {
+			const char* v = p;
+			p = static_cast<const char*>(std::memchr(p, ')', size_t(e - p)));
+			if (!p || p == v) return false;
+			found[i] = {uint32_t(v - base), uint32_t(p - v)};
+			p++;
+			return true;
+		};
+		bool ok = false;
+		while ((p = static_cast<const char*>(std::memchr(p, '(', size_t(e - p))))) {
+			p++;
+			if (*p == 'f') {
+				ok = is("fitness ", 8) && value(0) && is(" (terms", 7);
+				break;
+			}
+			if (*p == 't' || *p == 'c') break;  // (terms, (ctl: no fitness
 		}
-		ok = ok && q < line.size() && line[q] == ')' && text.size() < (size_t(1) << 32);
-		if (ok) std::copy(each, each + out.per, found);
+		for (size_t i = 0; ok && i < terms.size(); i++)
+			ok = is(" (", 2) && is(terms[i].data(), terms[i].size()) && is(" ", 1) && value(i + 1);
+		ok = ok && is(")", 1);
+		if (!ok) std::fill(found, found + out.per, std::pair<uint32_t, uint32_t>(0, 0));
 	}
 }
 

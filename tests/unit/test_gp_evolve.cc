@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "gp/evolve.hpp"
 #include "gp/ops.hpp"
 #include "gp/records.hpp"
+#include "gp/runbook.hpp"
 #include "problems/regression.hpp"
 #include "gp/rng.hpp"
 #include "gp/score.hpp"
@@ -424,6 +426,95 @@ TEST(Stats, PenaltyAndStatsLinesTogetherAsEachAlone) {
 			ASSERT_EQ(penalty_and_stats_lines(pop, terms, round, header),
 			          stats_lines(pop, terms, round, header) + measure_lines(pop, round, header));
 		}
+	}
+}
+
+TEST(Stats, NumbersCopiedFromTheRecordsLinesAsWrittenAgain) {
+	TestProblem p;
+	Rng rng(11, 1, "stats", "test");
+	const std::vector<std::string> terms = p.term_names();
+	for (int round = 0; round < 20; round++) {
+		std::vector<Individual> pop = scored_population(p, 3, 1 + int(rng.below(40)), 1 + int(rng.below(3)));
+		for (Individual& ind : pop) {
+			ind.fitness = rng.below(4) == 0 ? -1.0 : rng.below(9) == 0 ? NAN : rng.normal(0, 1e3);
+			if (rng.below(7) == 0) ind.fitness = rng.below(2) ? INFINITY : -INFINITY;
+			ind.terms = {{"error", rng.normal(0, 1) / 3}, {"hits", double(rng.below(20))}};
+			ind.op = rng.below(2) ? "fcopy" : "crossover";  // an op that starts as the field does
+			ind.steps = rng.below(3) ? long(rng.below(100000)) : -1, ind.failed = rng.below(4) == 0;
+		}
+		std::string text;
+		std::vector<size_t> at;
+		for (const Individual& ind : pop) at.push_back(text.size()), write_individual(text, ind, p.set);
+		at.push_back(text.size());
+		NumberTexts numbers;
+		numbers_as_written(numbers, text, at, pop, terms);
+		ASSERT_EQ(numbers.at.size(), pop.size() * 3);
+		for (size_t k = 0; k < pop.size(); k++)
+			for (size_t i = 0; i < 3; i++) ASSERT_GT(numbers.at[k * 3 + i].second, 0u) << k << " " << i;
+		for (bool header : {true, false})
+			ASSERT_EQ(penalty_and_stats_lines(pop, best_first(pop), terms, round, header, &numbers),
+			          penalty_and_stats_lines(pop, terms, round, header));
+	}
+	// A line laid out otherwise has none: its lines are written anew.
+	std::vector<Individual> pop = scored_population(p, 3, 2);
+	std::string text = "(ind (id g3.i0) (terms (error 1) (hits 2)) (fitness -1))\n(ind (id g3.i1) (fitness -2) (terms (hits 2) (error 1)))\n";
+	NumberTexts numbers;
+	numbers_as_written(numbers, text, {0, text.find('\n') + 1, text.size()}, pop, terms);
+	for (const auto& a : numbers.at) EXPECT_EQ(a.second, 0u);
+}
+
+TEST(Tournament, WinnersAsEachGroupSortedAndEachSlotsIdHashed) {
+	// The winners as a tournament over each group sorted by fitter, slot
+	// k's generator keyed by make_id(next_gen, k), draws by Rng::below.
+	auto reference = [](const std::vector<Individual>& pop, long size, long elite, bool unique, uint64_t seed, int next) {
+		std::map<int, std::vector<const Individual*>> groups;
+		for (const Individual& ind : pop) groups[ind.group].push_back(&ind);
+		std::vector<const Individual*> out;
+		long slot = 0;
+		for (auto& [g, m] : groups) {
+			std::sort(m.begin(), m.end(), [](const Individual* a, const Individual* b) { return fitter(*a, *b); });
+			if (unique) {
+				std::vector<const Individual*> firsts, repeats;
+				for (size_t i = 0; i < m.size(); i++) {
+					bool same = i > 0 && (m[i]->fitness == m[i - 1]->fitness ||
+					                      (std::isnan(m[i]->fitness) && std::isnan(m[i - 1]->fitness)));
+					(same ? repeats : firsts).push_back(m[i]);
+				}
+				firsts.insert(firsts.end(), repeats.begin(), repeats.end());
+				m.swap(firsts);
+			}
+			for (size_t i = 0; i < m.size(); i++, slot++) {
+				if (long(i) < elite) {
+					out.push_back(m[i]);
+					continue;
+				}
+				Rng rng(seed, next, make_id(next, slot), "tournament");
+				size_t best = m.size();
+				for (long t = 0; t < size; t++) best = std::min(best, size_t(rng.below(m.size())));
+				out.push_back(m[best]);
+			}
+		}
+		return out;
+	};
+	TestProblem p;
+	Rng rng(5, 1, "tournament", "test");
+	for (int round = 0; round < 40; round++) {
+		int n = 1 + int(rng.below(120)), groups = 1 + int(rng.below(4));
+		std::vector<Individual> pop = scored_population(p, 7, n, groups, 1 + int(rng.below(30)));
+		for (Individual& ind : pop)
+			if (rng.below(15) == 0) ind.fitness = NAN;
+		// Long ids and ids one the start of another.
+		if (round % 4 == 0)
+			for (size_t k = 0; k < pop.size(); k++) pop[k].id = "a-rather-long-record-name." + std::to_string(k);
+		std::shuffle(pop.begin(), pop.end(), std::mt19937(unsigned(round)));
+		long size = 1 + long(rng.below(8)), elite = long(rng.below(3));
+		bool unique = rng.below(2);
+		int next = 1 + int(rng.below(2000));
+		std::string keys[] = {"seed=" + std::to_string(round), "tournamentSize=" + std::to_string(size),
+		                      "elitism=" + std::to_string(elite), std::string("uniqueFitness=") + (unique ? "1" : "0")};
+		Config cfg = overrides({keys[0].c_str(), keys[1].c_str(), keys[2].c_str(), keys[3].c_str()});
+		ASSERT_EQ(tournament_winners(pop, cfg, next), reference(pop, size, elite, unique, uint64_t(round), next))
+		    << "round " << round;
 	}
 }
 
