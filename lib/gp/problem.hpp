@@ -51,6 +51,10 @@ public:
 	// default controller_names().  Throws std::runtime_error for a record no
 	// set of controllers fits.
 	virtual std::vector<std::string> record_controllers(const Individual& ind) const { return controller_names(); }
+	// Whether record_controllers depends on the record (a problem that
+	// overrides it says so), or is controller_names() for every record,
+	// which a check of many records then asks for once.
+	virtual bool controllers_by_record() const { return false; }
 	// Terms written in (terms ...) and stats lines, goal first.
 	virtual std::vector<std::string> term_names() const = 0;
 	virtual std::unique_ptr<Evaluator> make_evaluator() const = 0;

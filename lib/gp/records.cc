@@ -36,6 +36,10 @@ void check_records(const std::vector<Individual>& pop, const Problem& p, const C
 		mask = room - 1;
 		std::fill(slots.begin(), slots.begin() + long(room), 0u);  // 0: empty, else index + 1
 	}
+	// The controllers each record must have: asked for once where they do
+	// not depend on the record.
+	const bool by_record = p.controllers_by_record();
+	std::vector<std::string> want;
 	for (const Individual& ind : pop) {
 		auto fail = [&](const std::string& msg) { return InputError(source, ind.line, ind.col, msg); };
 		if (unique_ids) {
@@ -56,12 +60,17 @@ void check_records(const std::vector<Individual>& pop, const Problem& p, const C
 			           (groups == 1 ? std::string("one group (group 0)")
 			                        : std::to_string(groups) + " groups (0 to " + std::to_string(groups - 1) + ")") +
 			           " of this config");
-		std::vector<std::string> want;
-		try {
-			want = p.record_controllers(ind);
-		} catch (const std::runtime_error& e) {
-			throw fail(e.what());
+		if (by_record || &ind == pop.data()) {
+			try {
+				want = p.record_controllers(ind);
+			} catch (const std::runtime_error& e) {
+				throw fail(e.what());
+			}
 		}
+		// As the writers write them: the controllers wanted, in their order.
+		bool in_order = ind.controllers.size() == want.size();
+		for (size_t k = 0; in_order && k < want.size(); k++) in_order = ind.controllers[k].name == want[k];
+		if (in_order) continue;
 		for (const Controller& c : ind.controllers)
 			if (std::find(want.begin(), want.end(), c.name) == want.end())
 				throw fail("record " + ind.id + " has controller '" + c.name + "', which character '" + character +

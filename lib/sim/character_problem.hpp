@@ -56,6 +56,7 @@ public:
 	std::vector<std::string> base_controller_names() const;
 	// A plain record's base controllers, or a blend's two sets of them.
 	std::vector<std::string> record_controllers(const gp::Individual& ind) const override;
+	bool controllers_by_record() const override { return true; }
 	std::vector<std::string> term_names() const override { return spec_.fitness.term_names; }
 	std::unique_ptr<gp::Evaluator> make_evaluator() const override;
 	gp::Score trace(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace) const override;

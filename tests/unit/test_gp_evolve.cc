@@ -886,6 +886,74 @@ TEST(Init, SeedRecordsAreResolvedAndCheckedAgainstTheCharacter) {
 	EXPECT_THROW(lone.check(), InputError);
 }
 
+namespace {
+
+// A problem whose records' controllers depend on the record: a record of
+// group 1 carries "g" where the others carry "f".
+class ByGroupProblem : public TestProblem {
+public:
+	ByGroupProblem() : TestProblem({"f", "h"}) {}
+	std::vector<std::string> record_controllers(const Individual& ind) const override {
+		return {ind.group == 1 ? "g" : "f", "h"};
+	}
+	bool controllers_by_record() const override { return true; }
+};
+
+}  // namespace
+
+TEST(Records, ControllersCheckedRecordByRecordAgainstThePlainRule) {
+	// check_records against the plain rule, asked of every record: the
+	// first record (in reading order) with a controller it must not have,
+	// or else missing one it must, in any order of its controllers.
+	TestProblem fixed({"f", "h"});
+	ByGroupProblem by_group;
+	Config cfg = overrides({"evolutionType=multiGroup", "numGroups=2"});
+	Rng rng(62, 1, "controllers", "test");
+	long refused = 0, reordered = 0;
+	for (int round = 0; round < 400; round++) {
+		const TestProblem& p = round % 2 ? static_cast<const TestProblem&>(by_group) : fixed;
+		int n = 1 + int(rng.below(40));
+		std::vector<Individual> pop = scored_population(fixed, 2, n);
+		for (int k = 0; k < n; k++) {
+			Individual& ind = pop[size_t(k)];
+			ind.line = k + 1, ind.col = 1;
+			ind.group = int(rng.below(2));
+			auto want = p.record_controllers(ind);
+			ind.controllers[0].name = want[0], ind.controllers[1].name = want[1];
+			if (rng.below(4) == 0) std::swap(ind.controllers[0], ind.controllers[1]), reordered++;
+			if (rng.below(40) == 0) ind.controllers.pop_back();
+			if (rng.below(40) == 0) ind.controllers[0].name = rng.below(2) ? "g" : "f";
+		}
+		std::string expect;
+		for (const Individual& ind : pop) {
+			auto want = p.record_controllers(ind);
+			auto has = [&](const std::string& name) { return ind.controller(name) != nullptr; };
+			for (const Controller& c : ind.controllers)
+				if (std::find(want.begin(), want.end(), c.name) == want.end()) {
+					expect = "record " + ind.id + " has controller '" + c.name + "'";
+					break;
+				}
+			for (size_t k = 0; expect.empty() && k < want.size(); k++)
+				if (!has(want[k])) expect = "record " + ind.id + " has no controller '" + want[k] + "'";
+			if (!expect.empty()) {
+				expect = "<in>:" + std::to_string(ind.line) + ":1: " + expect;
+				break;
+			}
+		}
+		std::string got;
+		try {
+			check_records(pop, p, cfg, "<in>", true);
+		} catch (const InputError& e) {
+			got = e.where() + ": " + e.what();
+			got = got.substr(0, got.find('\'', got.find("controller '") + 12) + 1);
+		}
+		ASSERT_EQ(got, expect) << round;
+		refused += !expect.empty();
+	}
+	EXPECT_GT(refused, 50);
+	EXPECT_GT(reordered, 500);
+}
+
 TEST(Records, DuplicateIdsRefusedAtTheFirstRepeatNamingTheFirstPlace) {
 	// check_records against the plain rule: the first record (in reading
 	// order) whose id an earlier record has, placed at its own line:col,
