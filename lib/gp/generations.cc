@@ -74,7 +74,18 @@ bool GenerationReader::next(GenerationText& out) {
 		// An end line starts a line: at start_ or after a newline.
 		size_t at = std::string::npos;
 		while (scan_ < end_) {
-			size_t p = text.find(std::string_view(kEnd, kEndSize), scan_);
+			// Records hold no ';' outside comments: memchr passes them at
+			// memory speed, and each ';' is compared with the end line.
+			size_t p = std::string::npos;
+			for (const char* q = buf_.data() + scan_, *e = buf_.data() + end_;
+			     (q = static_cast<const char*>(std::memchr(q, ';', size_t(e - q))));) {
+				if (size_t(e - q) < kEndSize) break;
+				if (std::memcmp(q, kEnd, kEndSize) == 0) {
+					p = size_t(q - buf_.data());
+					break;
+				}
+				q++;
+			}
 			if (p == std::string::npos) {
 				// Keep looking from where a split end line could begin.
 				scan_ = end_ > kEndSize ? std::max(scan_, end_ - kEndSize) : scan_;

@@ -7,9 +7,12 @@
 #include <map>
 #include <set>
 #include <string>
+#include <thread>
+#include <unistd.h>
 #include <vector>
 
 #include "gp/evolve.hpp"
+#include "gp/generations.hpp"
 #include "gp/ops.hpp"
 #include "gp/records.hpp"
 #include "problems/regression.hpp"
@@ -989,4 +992,47 @@ TEST(Records, DuplicateIdsRefusedAtTheFirstRepeatNamingTheFirstPlace) {
 		check_records(pop, p, cfg, "<in>", false);  // ids not checked: nothing else is wrong
 	}
 	EXPECT_GT(refused, 100);
+}
+
+// A stream of generations read through a pipe written in pieces of every
+// size: each generation's text, number and first line as a plain reading
+// of the whole text finds them, with ';' in comments and records, end
+// lines split between reads, and "; end generation" that starts no line.
+TEST(Generations, ReadInPiecesAsTheWholeTextSplits) {
+	std::string text;
+	std::vector<std::pair<std::string, int>> want;
+	std::vector<long> first_lines;
+	long line = 1;
+	for (int g = 1; g <= 6; g++) {
+		std::string body;
+		for (int k = 0; k < g; k++) body += "(ind (id g" + std::to_string(g) + ".i" + std::to_string(k) + ") (ctl (f x)))\n";
+		if (g % 2) body += "; a comment; with ';' ; end generation 99\n";
+		if (g == 3) body += "(ind (id q) (note \"a;b\") (ctl (f x))) ; end generation 7\n";
+		want.emplace_back(body, g);
+		first_lines.push_back(line);
+		text += body + "; end generation " + std::to_string(g) + "\n";
+		line += long(std::count(body.begin(), body.end(), '\n')) + 1;
+	}
+	for (size_t piece : {size_t(1), size_t(2), size_t(7), size_t(17), size_t(18), size_t(100), text.size()}) {
+		int fds[2];
+		ASSERT_EQ(pipe(fds), 0);
+		std::thread writer([&] {
+			for (size_t at = 0; at < text.size(); at += piece) {
+				size_t n = std::min(piece, text.size() - at);
+				ASSERT_EQ(write(fds[1], text.data() + at, n), ssize_t(n));
+			}
+			close(fds[1]);
+		});
+		GenerationReader in(fds[0], "<pipe>");
+		GenerationText g;
+		for (size_t k = 0; k < want.size(); k++) {
+			ASSERT_TRUE(in.next(g)) << piece;
+			EXPECT_EQ(g.text, want[k].first) << piece << " " << k;
+			EXPECT_EQ(g.generation, want[k].second) << piece;
+			EXPECT_EQ(g.first_line, first_lines[k]) << piece;
+		}
+		EXPECT_FALSE(in.next(g)) << piece;
+		writer.join();
+		close(fds[0]);
+	}
 }
