@@ -170,6 +170,19 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 		n = v, p = q + 1;
 		return true;
 	};
+	// " NUMBER)" of a field whose atom is a finite number starting with a
+	// digit (or '-' and a digit), read in one pass by from_chars: the value
+	// parse_number gives it (every way it reads one is the nearest double);
+	// false with p where it was for anything else, which number() reads.
+	auto decimal = [&](double& v) GP_INLINE {
+		const char* q = p + 1;
+		if (e - p < 3 || *p != ' ') return false;
+		if (unsigned(q[*q == '-'] - '0') >= 10) return false;
+		auto r = std::from_chars(q, e, v);
+		if (r.ec != std::errc() || r.ptr >= e || *r.ptr != ')' || !std::isfinite(v)) return false;
+		p = r.ptr + 1;
+		return true;
+	};
 	if (atom() != "ind") return 0;
 	bool have_id = false;
 	unsigned seen = 0;
@@ -208,7 +221,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			break;
 		}
 		case Field::Fitness:
-			if (!number(ind.fitness)) return 0;
+			if (!decimal(ind.fitness) && !number(ind.fitness)) return 0;
 			ind.scored = true;
 			break;
 		case Field::Steps: {
@@ -236,7 +249,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 				if (!is(' ') || !is('(')) return 0;
 				std::string_view term = atom();
 				double v;
-				if (term.empty() || !number(v)) return 0;
+				if (term.empty() || (!decimal(v) && !number(v))) return 0;
 				ind.terms.emplace_back(std::string(term), v);
 			}
 			break;

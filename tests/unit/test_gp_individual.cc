@@ -471,7 +471,14 @@ TEST(Records, FieldNamesAndCountsNearTheWrittenOnes) {
 	      "(ind (idx a) (id a) (ctl (f x)))", "(ind (i a) (ctl (f x)))", "(ind (id a) (ops b) (ctl (f x)))",
 	      "(ind (id a) (ctl (f x)) (ctlx 1))", "(ind (id a) (fitnesses 1) (ctl (f x)))", "(ind (id a) (failed 1) (ctl (f x)))",
 	      "(ind (id a) (gen 1) (gen 2) (ctl (f x)))", "(ind (id a) (terms (error 1)) (term 2) (ctl (f x)))",
-	      "(ind (id a) (steps 4) (step 4) (ctl (f x)))", "(ind (id a) (parentsx b) (ctl (f x)))"}) {
+	      "(ind (id a) (steps 4) (step 4) (ctl (f x)))", "(ind (id a) (parentsx b) (ctl (f x)))",
+	      "(ind (id a) (fitness -0) (ctl (f x)))", "(ind (id a) (fitness 1e400) (ctl (f x)))",
+	      "(ind (id a) (fitness 1.5x) (ctl (f x)))", "(ind (id a) (fitness -) (ctl (f x)))",
+	      "(ind (id a) (fitness 0x10) (ctl (f x)))", "(ind (id a) (fitness 00.5) (ctl (f x)))",
+	      "(ind (id a) (fitness 1.) (ctl (f x)))", "(ind (id a) (fitness -inf) (ctl (f x)))",
+	      "(ind (id a) (fitness nan) (ctl (f x)))", "(ind (id a) (fitness -11.681443489504302) (ctl (f x)))",
+	      "(ind (id a) (terms (error 1e-400) (hits 20)) (ctl (f x)))", "(ind (id a) (terms (error 2.5e+3)) (ctl (f x)))",
+	      "(ind (id a) (terms (error 1e5 )) (ctl (f x)))", "(ind (id a) (terms (error -1.5e-7)) (ctl (f x)))"}) {
 		std::string t = text;
 		Individual f;
 		size_t n = read_written(std::string_view(t).substr(1), set, 0, f);
