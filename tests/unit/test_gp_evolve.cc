@@ -8,9 +8,12 @@
 #include <random>
 #include <set>
 #include <string>
+#include <thread>
+#include <unistd.h>
 #include <vector>
 
 #include "gp/evolve.hpp"
+#include "gp/generations.hpp"
 #include "gp/ops.hpp"
 #include "gp/records.hpp"
 #include "gp/runbook.hpp"
@@ -977,6 +980,74 @@ TEST(Init, SeedRecordsAreResolvedAndCheckedAgainstTheCharacter) {
 	EXPECT_THROW(lone.check(), InputError);
 }
 
+namespace {
+
+// A problem whose records' controllers depend on the record: a record of
+// group 1 carries "g" where the others carry "f".
+class ByGroupProblem : public TestProblem {
+public:
+	ByGroupProblem() : TestProblem({"f", "h"}) {}
+	std::vector<std::string> record_controllers(const Individual& ind) const override {
+		return {ind.group == 1 ? "g" : "f", "h"};
+	}
+	bool controllers_by_record() const override { return true; }
+};
+
+}  // namespace
+
+TEST(Records, ControllersCheckedRecordByRecordAgainstThePlainRule) {
+	// check_records against the plain rule, asked of every record: the
+	// first record (in reading order) with a controller it must not have,
+	// or else missing one it must, in any order of its controllers.
+	TestProblem fixed({"f", "h"});
+	ByGroupProblem by_group;
+	Config cfg = overrides({"evolutionType=multiGroup", "numGroups=2"});
+	Rng rng(62, 1, "controllers", "test");
+	long refused = 0, reordered = 0;
+	for (int round = 0; round < 400; round++) {
+		const TestProblem& p = round % 2 ? static_cast<const TestProblem&>(by_group) : fixed;
+		int n = 1 + int(rng.below(40));
+		std::vector<Individual> pop = scored_population(fixed, 2, n);
+		for (int k = 0; k < n; k++) {
+			Individual& ind = pop[size_t(k)];
+			ind.line = k + 1, ind.col = 1;
+			ind.group = int(rng.below(2));
+			auto want = p.record_controllers(ind);
+			ind.controllers[0].name = want[0], ind.controllers[1].name = want[1];
+			if (rng.below(4) == 0) std::swap(ind.controllers[0], ind.controllers[1]), reordered++;
+			if (rng.below(40) == 0) ind.controllers.pop_back();
+			if (rng.below(40) == 0) ind.controllers[0].name = rng.below(2) ? "g" : "f";
+		}
+		std::string expect;
+		for (const Individual& ind : pop) {
+			auto want = p.record_controllers(ind);
+			auto has = [&](const std::string& name) { return ind.controller(name) != nullptr; };
+			for (const Controller& c : ind.controllers)
+				if (std::find(want.begin(), want.end(), c.name) == want.end()) {
+					expect = "record " + ind.id + " has controller '" + c.name + "'";
+					break;
+				}
+			for (size_t k = 0; expect.empty() && k < want.size(); k++)
+				if (!has(want[k])) expect = "record " + ind.id + " has no controller '" + want[k] + "'";
+			if (!expect.empty()) {
+				expect = "<in>:" + std::to_string(ind.line) + ":1: " + expect;
+				break;
+			}
+		}
+		std::string got;
+		try {
+			check_records(pop, p, cfg, "<in>", true);
+		} catch (const InputError& e) {
+			got = e.where() + ": " + e.what();
+			got = got.substr(0, got.find('\'', got.find("controller '") + 12) + 1);
+		}
+		ASSERT_EQ(got, expect) << round;
+		refused += !expect.empty();
+	}
+	EXPECT_GT(refused, 50);
+	EXPECT_GT(reordered, 500);
+}
+
 TEST(Records, DuplicateIdsRefusedAtTheFirstRepeatNamingTheFirstPlace) {
 	// check_records against the plain rule: the first record (in reading
 	// order) whose id an earlier record has, placed at its own line:col,
@@ -1012,4 +1083,47 @@ TEST(Records, DuplicateIdsRefusedAtTheFirstRepeatNamingTheFirstPlace) {
 		check_records(pop, p, cfg, "<in>", false);  // ids not checked: nothing else is wrong
 	}
 	EXPECT_GT(refused, 100);
+}
+
+// A stream of generations read through a pipe written in pieces of every
+// size: each generation's text, number and first line as a plain reading
+// of the whole text finds them, with ';' in comments and records, end
+// lines split between reads, and "; end generation" that starts no line.
+TEST(Generations, ReadInPiecesAsTheWholeTextSplits) {
+	std::string text;
+	std::vector<std::pair<std::string, int>> want;
+	std::vector<long> first_lines;
+	long line = 1;
+	for (int g = 1; g <= 6; g++) {
+		std::string body;
+		for (int k = 0; k < g; k++) body += "(ind (id g" + std::to_string(g) + ".i" + std::to_string(k) + ") (ctl (f x)))\n";
+		if (g % 2) body += "; a comment; with ';' ; end generation 99\n";
+		if (g == 3) body += "(ind (id q) (note \"a;b\") (ctl (f x))) ; end generation 7\n";
+		want.emplace_back(body, g);
+		first_lines.push_back(line);
+		text += body + "; end generation " + std::to_string(g) + "\n";
+		line += long(std::count(body.begin(), body.end(), '\n')) + 1;
+	}
+	for (size_t piece : {size_t(1), size_t(2), size_t(7), size_t(17), size_t(18), size_t(100), text.size()}) {
+		int fds[2];
+		ASSERT_EQ(pipe(fds), 0);
+		std::thread writer([&] {
+			for (size_t at = 0; at < text.size(); at += piece) {
+				size_t n = std::min(piece, text.size() - at);
+				ASSERT_EQ(write(fds[1], text.data() + at, n), ssize_t(n));
+			}
+			close(fds[1]);
+		});
+		GenerationReader in(fds[0], "<pipe>");
+		GenerationText g;
+		for (size_t k = 0; k < want.size(); k++) {
+			ASSERT_TRUE(in.next(g)) << piece;
+			EXPECT_EQ(g.text, want[k].first) << piece << " " << k;
+			EXPECT_EQ(g.generation, want[k].second) << piece;
+			EXPECT_EQ(g.first_line, first_lines[k]) << piece;
+		}
+		EXPECT_FALSE(in.next(g)) << piece;
+		writer.join();
+		close(fds[0]);
+	}
 }
