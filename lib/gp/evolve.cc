@@ -28,16 +28,27 @@ void split_counts(long n, double recombination, double mutation, long* n_cross, 
 	*n_mut = std::min(n - *n_cross, long(std::llround(n * mutation)));
 }
 
-// A child of PARENT, the INDEX-th of generation GEN: its trees, its own
-// id, the parent named, not yet scored.
-Individual offspring(const Individual& parent, int gen, long index) {
-	Individual child = parent;
+// A child of PARENT, the INDEX-th of generation GEN: its own id, the parent
+// named, not yet scored; with_trees, the parent's trees (and their text),
+// else none (crossover_children makes them).
+Individual offspring(const Individual& parent, int gen, long index, bool with_trees = true) {
+	Individual child;
 	child.id = make_id(gen, index);
 	child.gen = gen;
+	child.group = parent.group;
+	child.op = parent.op;
 	child.parents = {parent.id};
 	child.scored = false;
-	child.terms.clear();
-	child.extra.clear();
+	child.fitness = parent.fitness;
+	child.steps = parent.steps;
+	child.failed = parent.failed;
+	if (with_trees) {
+		child.controllers = parent.controllers;
+		child.adfs = parent.adfs;
+		child.ctl_text = parent.ctl_text;
+	}
+	child.line = parent.line;
+	child.col = parent.col;
 	return child;
 }
 
@@ -78,12 +89,13 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 	elite += n_climb;  // the climbers take the places of as many winners
 	for (long i = 0; i < bred; i++) {
 		if (i < n_cross && i % 2 == 1) continue;  // made with its partner
-		Individual child = offspring(*parents[elite + i], gen, first_index + i);
 		if (i < n_cross) {
-			Individual other = offspring(*parents[elite + i + 1], gen, first_index + i + 1);
+			const Individual &a = *parents[elite + i], &b = *parents[elite + i + 1];
+			Individual child = offspring(a, gen, first_index + i, false);
+			Individual other = offspring(b, gen, first_index + i + 1, false);
 			Rng rng(seed, gen, child.id, "crossover");
 			// When no pair of points fits, both are copies, and say so.
-			bool crossed = crossover_individuals(child, other, rng, limit, p.nodes());
+			bool crossed = crossover_children(a, b, rng, limit, p.nodes(), child, other);
 			child.op = other.op = crossed ? "crossover" : "copy";
 			if (crossed) child.parents.push_back(parents[elite + i + 1]->id);
 			if (crossed) other.parents.push_back(parents[elite + i]->id);
@@ -91,6 +103,7 @@ void breed_group(const std::vector<const Individual*>& parents, const Problem& p
 			emit(std::move(other));
 			continue;
 		}
+		Individual child = offspring(*parents[elite + i], gen, first_index + i);
 		if (i < n_cross + n_mut) {
 			Rng rng(seed, gen, child.id, "mutation");
 			if (!mutate_individual(child, p.nodes(), rng, limit, &child.op)) child.op = "copy";

@@ -1,6 +1,7 @@
 #include "gp/ops.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace gp {
 
@@ -59,15 +60,41 @@ bool pick_fitting_point(const Tree& t, Rng& rng, long lo, long hi, size_t* at) {
 	return false;
 }
 
-// Replaces the subtree at i with `with`.
+// The side effects and local slots of t's nodes, as fix_sizes finds them.
+void note_effects(Tree& t) {
+	bool side_effects = false;
+	uint16_t locals = 0;
+	for (const Node& n : t.nodes) {
+		side_effects |= n.op == Op::Set;
+		if (n.op == Op::Store && n.index >= locals) locals = uint16_t(n.index + 1);
+	}
+	t.side_effects = side_effects;
+	t.locals = locals;
+}
+
+// Adds delta to the size of every ancestor of node i (each the child whose
+// range holds i, from the root).
+void resize_ancestors(Node* nodes, size_t i, int64_t delta) {
+	for (size_t j = 0; j < i;) {
+		nodes[j].size = uint32_t(int64_t(nodes[j].size) + delta);
+		size_t k = j + 1;
+		while (k < i && k + nodes[k].size <= i) k += nodes[k].size;
+		j = k;
+	}
+}
+
+// Replaces the subtree at i with `with` (which is not a part of t), in
+// place: the nodes after it move by the difference.
 void splice(Tree& t, size_t i, const Node* with, size_t with_size) {
-	size_t old = t.nodes[i].size;
-	std::vector<Node> out;
-	out.reserve(t.size() - old + with_size);
-	out.insert(out.end(), t.nodes.begin(), t.nodes.begin() + i);
-	out.insert(out.end(), with, with + with_size);
-	out.insert(out.end(), t.nodes.begin() + i + old, t.nodes.end());
-	t.nodes.swap(out);
+	const size_t old = t.nodes[i].size, n = t.size(), tail = n - i - old;
+	if (with_size > old) {
+		t.nodes.resize(n - old + with_size);
+		std::memmove(t.nodes.data() + i + with_size, t.nodes.data() + i + old, tail * sizeof(Node));
+	} else if (with_size < old) {
+		std::memmove(t.nodes.data() + i + with_size, t.nodes.data() + i + old, tail * sizeof(Node));
+		t.nodes.resize(n - old + with_size);
+	}
+	std::memcpy(t.nodes.data() + i, with, with_size * sizeof(Node));
 	// Only the new subtree and the nodes above it change size: the
 	// subtree's sizes from its arities (as fix_sizes makes them), its
 	// ancestors' by the difference, every other node's as it was.  A
@@ -87,22 +114,22 @@ void splice(Tree& t, size_t i, const Node* with, size_t with_size) {
 		stack[depth++] = size;
 	}
 	if (depth != 1) return fix_sizes(t);
-	const int64_t delta = int64_t(with_size) - int64_t(old);
-	// The ancestors of i, from the root: each the child whose range holds i.
-	for (size_t j = 0; j < i;) {
-		nodes[j].size = uint32_t(int64_t(nodes[j].size) + delta);
-		size_t k = j + 1;
-		while (k < i && k + nodes[k].size <= i) k += nodes[k].size;
-		j = k;
-	}
-	bool side_effects = false;
-	uint16_t locals = 0;
-	for (size_t k = 0; k < t.nodes.size(); k++) {
-		side_effects |= nodes[k].op == Op::Set;
-		if (nodes[k].op == Op::Store && nodes[k].index >= locals) locals = uint16_t(nodes[k].index + 1);
-	}
-	t.side_effects = side_effects;
-	t.locals = locals;
+	resize_ancestors(nodes, i, int64_t(with_size) - int64_t(old));
+	note_effects(t);
+}
+
+// Into out: a with its subtree at pa replaced by b's subtree at pb, both
+// whole subtrees of trees whose sizes are right, so the moved nodes keep
+// their sizes and only pa's ancestors change.
+void cross_into(const Tree& a, size_t pa, const Tree& b, size_t pb, Tree& out) {
+	const size_t sa = a.nodes[pa].size, sb = b.nodes[pb].size, n = a.size() - sa + sb;
+	out.nodes.resize(n);
+	Node* const to = out.nodes.data();
+	std::memcpy(to, a.nodes.data(), pa * sizeof(Node));
+	std::memcpy(to + pa, b.nodes.data() + pb, sb * sizeof(Node));
+	std::memcpy(to + pa + sb, a.nodes.data() + pa + sa, (a.size() - pa - sa) * sizeof(Node));
+	resize_ancestors(to, pa, int64_t(sb) - int64_t(sa));
+	note_effects(out);
 }
 
 template <class Pred>
@@ -196,23 +223,33 @@ Tree full_tree(const NodeSet& set, Rng& rng, int limit) {
 	return t;
 }
 
-bool crossover(Tree& a, Tree& b, Rng& rng, int limit) {
+namespace {
+
+// The points subtree crossover of a and b exchanges: false when no fitting
+// pair is found.
+bool crossover_points(const Tree& a, const Tree& b, Rng& rng, int limit, size_t* pa, size_t* pb) {
 	// The point in b is drawn among the subtrees that fit both ways, so trees
 	// at the limit still recombine (they need subtrees of equal size).
 	for (int attempt = 0; attempt < 10; attempt++) {
-		size_t pa = pick_point(a, rng, true);
-		long sa = long(a.nodes[pa].size);
+		*pa = pick_point(a, rng, true);
+		long sa = long(a.nodes[*pa].size);
 		long lo = long(b.size()) + sa - limit, hi = long(limit) - long(a.size()) + sa;
-		size_t pb;
-		if (!pick_fitting_point(b, rng, lo, hi, &pb)) continue;
-		size_t sb = b.nodes[pb].size;
-		std::vector<Node> from_a(a.nodes.begin() + pa, a.nodes.begin() + pa + sa);
-		std::vector<Node> from_b(b.nodes.begin() + pb, b.nodes.begin() + pb + sb);
-		splice(a, pa, from_b.data(), from_b.size());
-		splice(b, pb, from_a.data(), from_a.size());
-		return true;
+		if (pick_fitting_point(b, rng, lo, hi, pb)) return true;
 	}
 	return false;
+}
+
+}  // namespace
+
+bool crossover(Tree& a, Tree& b, Rng& rng, int limit) {
+	size_t pa, pb;
+	if (!crossover_points(a, b, rng, limit, &pa, &pb)) return false;
+	Tree ca, cb;
+	cross_into(a, pa, b, pb, ca);
+	cross_into(b, pb, a, pa, cb);
+	a.nodes.swap(ca.nodes), a.side_effects = ca.side_effects, a.locals = ca.locals;
+	b.nodes.swap(cb.nodes), b.side_effects = cb.side_effects, b.locals = cb.locals;
+	return true;
 }
 
 const char* mutation_name(Mutation m) {
@@ -261,6 +298,56 @@ bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, co
 	a.ctl_text.clear(), b.ctl_text.clear();
 	Pair& pick = shared[rng.below(shared.size())];
 	return crossover(*pick.a, *pick.b, rng, pick.limit);
+}
+
+bool crossover_children(const Individual& a, const Individual& b, Rng& rng, int limit, const NodeSet& set,
+                        Individual& ca, Individual& cb) {
+	// The pairs crossover_individuals draws from, in its order: the
+	// controllers by name, then the ADF bodies.
+	struct Pair {
+		bool adf;
+		size_t ia, ib;
+		int limit;
+	};
+	static thread_local std::vector<Pair> shared;
+	shared.clear();
+	for (size_t i = 0; i < a.controllers.size(); i++)
+		if (const Controller* c = b.controller(a.controllers[i].name))
+			shared.push_back({false, i, size_t(c - b.controllers.data()), limit});
+	if (set.adf_count() > 0)
+		for (size_t k = 0; k < a.adfs.size() && k < b.adfs.size(); k++) shared.push_back({true, k, k, set.adf_limit()});
+	const Pair* pick = nullptr;
+	size_t pa = 0, pb = 0;
+	bool crossed = false;
+	if (!shared.empty()) {
+		pick = &shared[rng.below(shared.size())];
+		const Tree& ta = (pick->adf ? a.adfs : a.controllers)[pick->ia].tree;
+		const Tree& tb = (pick->adf ? b.adfs : b.controllers)[pick->ib].tree;
+		crossed = crossover_points(ta, tb, rng, pick->limit, &pa, &pb);
+	}
+	// Every branch copied but the two crossed, which are made from their
+	// parents' ranges directly.
+	auto copy = [](const std::vector<Controller>& from, std::vector<Controller>& to, const Controller* skip) {
+		to.resize(from.size());
+		for (size_t i = 0; i < from.size(); i++) {
+			to[i].name = from[i].name;
+			if (&from[i] != skip) to[i].tree = from[i].tree;
+		}
+	};
+	const Controller *xa = nullptr, *xb = nullptr;
+	if (crossed) {
+		xa = &(pick->adf ? a.adfs : a.controllers)[pick->ia];
+		xb = &(pick->adf ? b.adfs : b.controllers)[pick->ib];
+	}
+	copy(a.controllers, ca.controllers, xa), copy(a.adfs, ca.adfs, xa);
+	copy(b.controllers, cb.controllers, xb), copy(b.adfs, cb.adfs, xb);
+	// The text as read stays only where crossover_individuals keeps it.
+	ca.ctl_text = shared.empty() ? a.ctl_text : std::string();
+	cb.ctl_text = shared.empty() ? b.ctl_text : std::string();
+	if (!crossed) return false;
+	cross_into(xa->tree, pa, xb->tree, pb, (pick->adf ? ca.adfs : ca.controllers)[pick->ia].tree);
+	cross_into(xb->tree, pb, xa->tree, pa, (pick->adf ? cb.adfs : cb.controllers)[pick->ib].tree);
+	return true;
 }
 
 bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op) {

@@ -30,6 +30,12 @@ bool mutate_any(Tree& t, const NodeSet& set, Rng& rng, int limit, Mutation* used
 // the same name recombine), or one ADF body with the same ADF's (within
 // the set's adfNodeLimit): an ADF is never split.
 bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, const NodeSet& set);
+// The children crossover_individuals makes of copies of a and b, with the
+// same draws, made without copying the trees that change: ca and cb receive
+// a's and b's controllers and ADF bodies (and (ctl ...) text where
+// crossover_individuals keeps it), whatever they held before replaced.
+bool crossover_children(const Individual& a, const Individual& b, Rng& rng, int limit, const NodeSet& set,
+                        Individual& ca, Individual& cb);
 // Mutates one controller or ADF body picked at random; the op name is stored in *op.
 bool mutate_individual(Individual& ind, const NodeSet& set, Rng& rng, int limit, std::string* op);
 

@@ -1,9 +1,11 @@
 #include "gp/tree.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 namespace gp {
 
@@ -762,6 +764,149 @@ double evaluate(const Tree& t, const double* inputs, double* actuators) {
 	return eval_ordered(t, inputs, actuators, loc.data());
 }
 
+namespace {
+
+// Two lanes of doubles: the loops of evaluate_points run on these, a
+// compile-time number of them, so every node's work is a few whole-register
+// operations with no remainder loop.  Each lane computes exactly what the
+// scalar code does (IEEE + - * / are the same in every lane; the selects pick
+// the same value), so the bits do not depend on the lane width.
+typedef double Lanes __attribute__((vector_size(16)));
+typedef long long LaneMask __attribute__((vector_size(16)));
+constexpr size_t kLanes = 2;
+
+inline Lanes load_lanes(const double* p) {
+	Lanes v;
+	std::memcpy(&v, p, sizeof v);
+	return v;
+}
+inline void store_lanes(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+
+// One node's loop over L points: dest[j] = f(a[j], b[j]).  dest may be b
+// itself (a function's result takes its deepest input's place), never a part
+// of it: each pair of lanes is read whole before it is written.
+template <size_t L, class F>
+inline void lanes2(double* dest, const double* a, const double* b, F f) {
+	for (size_t j = 0; j < L; j += kLanes) store_lanes(dest + j, f(load_lanes(a + j), load_lanes(b + j)));
+}
+
+inline Lanes lanes_abs(Lanes v) {
+	LaneMask bits;
+	std::memcpy(&bits, &v, sizeof v);
+	bits &= LaneMask{0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+	std::memcpy(&v, &bits, sizeof v);
+	return v;
+}
+
+// Evaluates a pure tree at L points: cols[i] holds input i at the L points;
+// the value comes back as a pointer to L values (into scratch, into cols, or
+// into a constant's slot).  The stack holds pointers: an input is not
+// copied, only pointed at; a computed value lives in the scratch slot of its
+// depth (slot d for depth d), where its function's result replaces it.
+template <size_t L>
+const double* eval_block(const Tree& t, const double* const* cols, const double** stack, double* scratch, double* loc) {
+	const double** sp = stack;  // past the top
+	for (const Node* nd = t.nodes.data() + t.size(); nd-- != t.nodes.data();) {
+		const size_t depth = size_t(sp - stack);
+		const int k = nd->arity;
+		// A function's result goes where its deepest input is.
+		double* const dest = scratch + (depth - size_t(k)) * L;
+		const double* a = k >= 1 ? sp[-1] : nullptr;
+		const double* b = k >= 2 ? sp[-2] : nullptr;
+		switch (nd->op) {
+		case Op::Const: {
+			double* d = scratch + depth * L;
+			for (size_t j = 0; j < L; j++) d[j] = nd->value;
+			*sp++ = d;
+			continue;
+		}
+		case Op::Input: *sp++ = cols[nd->index]; continue;
+		case Op::Add: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return x + y; }); break;
+		case Op::Sub: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return x - y; }); break;
+		case Op::Mul: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return x * y; }); break;
+		case Op::Div:
+			// protected_div lane by lane: 1 where |y| < 1e-6, else x / y.
+			lanes2<L>(dest, a, b, [](Lanes x, Lanes y) {
+				const Lanes one = {1.0, 1.0}, tiny = {1e-6, 1e-6};
+				return lanes_abs(y) < tiny ? one : x / y;
+			});
+			break;
+		// std::max(x, y) is (x < y ? y : x), std::min(x, y) (y < x ? y : x).
+		case Op::Max: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return x < y ? y : x; }); break;
+		case Op::Min: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return y < x ? y : x; }); break;
+		case Op::Fmod:
+			for (size_t j = 0; j < L; j++) dest[j] = protected_fmod(a[j], b[j]);
+			break;
+		case Op::Sin:
+			for (size_t j = 0; j < L; j++) dest[j] = std::sin(a[j]);
+			break;
+		case Op::Cos:
+			for (size_t j = 0; j < L; j++) dest[j] = std::cos(a[j]);
+			break;
+		case Op::Iflz: {
+			const double* c = sp[-3];
+			for (size_t j = 0; j < L; j += kLanes) {
+				const Lanes zero = {0.0, 0.0};
+				Lanes x = load_lanes(a + j), y = load_lanes(b + j), z = load_lanes(c + j);
+				store_lanes(dest + j, x < zero ? y : z);
+			}
+			break;
+		}
+		case Op::Set: continue;  // never in a pure tree
+		case Op::Let:
+			// The body's value (first input) is the result; the stored value goes.
+			std::memcpy(dest, a, L * sizeof(double));
+			break;
+		case Op::Store:
+			// The value stays on the stack as the store's own.
+			std::memcpy(loc + size_t(nd->index) * L, a, L * sizeof(double));
+			if (a != dest) std::memcpy(dest, a, L * sizeof(double));
+			break;
+		case Op::Local: {
+			double* d = scratch + depth * L;
+			std::memcpy(d, loc + size_t(nd->index) * L, L * sizeof(double));
+			*sp++ = d;
+			continue;
+		}
+		case Op::Native:
+			for (size_t j = 0; j < L; j++) {
+				double values[256];
+				for (int q = 0; q < k; q++) values[q] = sp[-(q + 1)][j];
+				dest[j] = call_native(*nd, values);
+			}
+			break;
+		case Op::Call:
+		case Op::Arg:
+			for (size_t j = 0; j < L; j++) dest[j] = NAN;
+			break;
+		case Op::Osc: {
+			const double* clock = cols[nd->index];
+			const double* offset = cols[nd->index + 1];
+			for (size_t j = 0; j < L; j++) {
+				double row[2] = {clock[j], offset[j]};
+				dest[j] = oscillator(row, 0, a[j], b[j]);
+			}
+			break;
+		}
+		}
+		// The inputs go, the result takes the deepest one's place.
+		sp -= k;
+		*sp++ = dest;
+	}
+	return stack[0];
+}
+
+using BlockFn = const double* (*)(const Tree&, const double* const*, const double**, double*, double*);
+// Blocks of 4, 8 ... 32 points: eval_block<kBlockStep * (i + 1)>.
+constexpr size_t kBlockStep = 4, kBlockMax = 32;
+template <size_t... I>
+constexpr std::array<BlockFn, sizeof...(I)> block_fns(std::index_sequence<I...>) {
+	return {&eval_block<kBlockStep * (I + 1)>...};
+}
+constexpr auto kBlockFns = block_fns(std::make_index_sequence<kBlockMax / kBlockStep>());
+
+}  // namespace
+
 void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumns, size_t n, double* out) {
 	if (t.nodes.empty()) {
 		std::fill(out, out + n, 0.0);
@@ -775,73 +920,34 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 		}
 		return;
 	}
-	// Blocks of points, so each node's loop is short and vectorises.
-	constexpr size_t B = 32;
-	// Kept from call to call and never cleared: every slot is written
-	// before it is read, so a tree costs its evaluation and no fill.
-	static thread_local std::vector<double> stack_buffer, loc_buffer;
-	if (stack_buffer.size() < t.size() * B) stack_buffer.resize(t.size() * B);
-	if (loc_buffer.size() < size_t(t.locals) * B) loc_buffer.resize(size_t(t.locals) * B);
-	std::vector<double>& stack = stack_buffer;
-	std::vector<double>& loc = loc_buffer;
-	for (size_t base = 0; base < n; base += B) {
-		size_t m = std::min(B, n - base);
-		double* sp = stack.data();
-		for (const Node* nd = t.nodes.data() + t.size(); nd-- != t.nodes.data();) {
-			double *a = sp - B, *b = sp - 2 * B, *c = sp - 3 * B;
-			switch (nd->op) {
-			case Op::Const: std::fill(sp, sp + m, nd->value), sp += B; break;
-			case Op::Input: std::copy(columns[nd->index] + base, columns[nd->index] + base + m, sp), sp += B; break;
-			case Op::Add: for (size_t j = 0; j < m; j++) b[j] = a[j] + b[j]; sp -= B; break;
-			case Op::Sub: for (size_t j = 0; j < m; j++) b[j] = a[j] - b[j]; sp -= B; break;
-			case Op::Mul: for (size_t j = 0; j < m; j++) b[j] = a[j] * b[j]; sp -= B; break;
-			case Op::Div: for (size_t j = 0; j < m; j++) b[j] = protected_div(a[j], b[j]); sp -= B; break;
-			case Op::Max: for (size_t j = 0; j < m; j++) b[j] = std::max(a[j], b[j]); sp -= B; break;
-			case Op::Min: for (size_t j = 0; j < m; j++) b[j] = std::min(a[j], b[j]); sp -= B; break;
-			case Op::Fmod: for (size_t j = 0; j < m; j++) b[j] = protected_fmod(a[j], b[j]); sp -= B; break;
-			case Op::Sin: for (size_t j = 0; j < m; j++) a[j] = std::sin(a[j]); break;
-			case Op::Cos: for (size_t j = 0; j < m; j++) a[j] = std::cos(a[j]); break;
-			case Op::Iflz: for (size_t j = 0; j < m; j++) c[j] = a[j] < 0 ? b[j] : c[j]; sp -= 2 * B; break;
-			case Op::Set: break;
-			case Op::Let: std::copy(a, a + m, b), sp -= B; break;
-			case Op::Store: std::copy(a, a + m, loc.data() + size_t(nd->index) * B); break;
-			case Op::Local: {
-				const double* l = loc.data() + size_t(nd->index) * B;
-				std::copy(l, l + m, sp), sp += B;
-				break;
-			}
-			case Op::Native: {
-				int k = nd->arity;
-				double* to = k ? sp - k * B : sp;
-				for (size_t j = 0; j < m; j++) {
-					double values[256];
-					for (int q = 0; q < k; q++) values[q] = sp[-(q + 1) * ptrdiff_t(B) + ptrdiff_t(j)];
-					to[j] = call_native(*nd, values);
-				}
-				sp = to + B;
-				break;
-			}
-			case Op::Call:
-			case Op::Arg: {
-				int k = nd->arity;
-				double* to = k ? sp - k * B : sp;
-				std::fill(to, to + m, NAN);
-				sp = to + B;
-				break;
-			}
-			case Op::Osc: {
-				const double* clock = columns[nd->index] + base;
-				const double* offset = columns[nd->index + 1] + base;
-				for (size_t j = 0; j < m; j++) {
-					double row[2] = {clock[j], offset[j]};
-					b[j] = oscillator(row, 0, a[j], b[j]);
-				}
-				sp -= B;
-				break;
-			}
+	// Blocks of kBlockMax points read the columns where they are; the last,
+	// shorter block reads a copy padded to a multiple of kBlockStep (the
+	// padding's values are computed and dropped).  Kept from call to call
+	// and never cleared: every slot is written before it is read.
+	static thread_local std::vector<const double*> stack_buffer, block_columns;
+	static thread_local std::vector<double> scratch_buffer, loc_buffer, tail_buffer;
+	if (stack_buffer.size() < t.size() + 1) stack_buffer.resize(t.size() + 1);
+	if (scratch_buffer.size() < (t.size() + 1) * kBlockMax) scratch_buffer.resize((t.size() + 1) * kBlockMax);
+	if (loc_buffer.size() < size_t(t.locals) * kBlockMax) loc_buffer.resize(size_t(t.locals) * kBlockMax);
+	if (block_columns.size() < ncolumns) block_columns.resize(ncolumns);
+	const double** const cols = block_columns.data();
+	for (size_t base = 0; base < n; base += kBlockMax) {
+		size_t m = std::min(kBlockMax, n - base);
+		size_t lanes = (m + kBlockStep - 1) / kBlockStep * kBlockStep;
+		if (lanes == m) {
+			for (size_t i = 0; i < ncolumns; i++) cols[i] = columns[i] + base;
+		} else {
+			if (tail_buffer.size() < ncolumns * lanes) tail_buffer.resize(ncolumns * lanes);
+			for (size_t i = 0; i < ncolumns; i++) {
+				double* c = tail_buffer.data() + i * lanes;
+				std::copy(columns[i] + base, columns[i] + base + m, c);
+				std::fill(c + m, c + lanes, 0.0);
+				cols[i] = c;
 			}
 		}
-		std::copy(stack.data(), stack.data() + m, out + base);
+		const double* v = kBlockFns[lanes / kBlockStep - 1](t, cols, stack_buffer.data(), scratch_buffer.data(),
+		                                                    loc_buffer.data());
+		std::copy(v, v + m, out + base);
 	}
 }
 

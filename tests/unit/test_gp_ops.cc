@@ -742,3 +742,77 @@ TEST(Splice, SizesAndFlagsAsFixSizesMakesThem) {
 	}
 	EXPECT_GT(changed, 2000);
 }
+
+TEST(Crossover, ChildrenFromTheParentsAsFromCrossedCopies) {
+	// crossover_children makes the children without copying the trees it
+	// crosses: the same children, drawing the same numbers, as copies of
+	// the parents crossed in place, for single and several controllers
+	// (some names shared, in another order), ADF bodies, failed crossovers
+	// and no shared name.
+	NodeSet plain = standard_xy();
+	plain.add_set("Set", "set", "hip.l", 0);
+	NodeSet adfs = adf_xy(2, 2, 12);
+	int crossed = 0, refused = 0;
+	for (uint64_t seed = 0; seed < 600; seed++) {
+		Rng rng(seed, 1, "children", "test");
+		const NodeSet& set = seed % 3 == 2 ? adfs : plain;
+		int limit = 3 + int(rng.below(60));
+		auto make = [&](std::vector<std::string> names) {
+			Individual ind = random_individual(set, names, rng, limit, rng.below(2) == 1);
+			ind.ctl_text = " (ctl (text as read))";
+			return ind;
+		};
+		Individual a, b;
+		switch (seed % 4) {
+		case 0: a = make({"f"}), b = make({"f"}); break;
+		case 1: a = make({"knee", "hip", "elbow"}), b = make({"hip", "knee", "wrist"}); break;
+		case 2: a = make({"f", "g"}), b = make({"g", "f"}); break;
+		default: a = make({"left"}), b = make({seed % 8 == 3 ? "right" : "left"}); break;
+		}
+		// Some pairs cannot cross within a tight limit.
+		int cross_limit = seed % 5 == 4 ? 2 : limit;
+		Individual ca = a, cb = b;
+		Rng r1(seed, 2, "g2.i0", "crossover"), r2(seed, 2, "g2.i0", "crossover");
+		bool in_place = crossover_individuals(ca, cb, r1, cross_limit, set);
+		Individual da, db;
+		da.controllers = {{"stale", grow_tree(plain, rng, 5)}};
+		bool direct = crossover_children(a, b, r2, cross_limit, set, da, db);
+		ASSERT_EQ(in_place, direct) << "seed " << seed;
+		ASSERT_EQ(r1.next(), r2.next()) << "seed " << seed;
+		for (auto [x, y] : {std::pair<Individual*, Individual*>{&ca, &da}, {&cb, &db}}) {
+			ASSERT_EQ(x->controllers.size(), y->controllers.size());
+			for (size_t i = 0; i < x->controllers.size(); i++) {
+				EXPECT_EQ(x->controllers[i].name, y->controllers[i].name);
+				const Tree &p = x->controllers[i].tree, &q = y->controllers[i].tree;
+				EXPECT_TRUE(p == q) << "seed " << seed;
+				EXPECT_EQ(p.side_effects, q.side_effects);
+				EXPECT_EQ(p.locals, q.locals);
+				EXPECT_TRUE(well_formed(q, set, size_t(std::max(limit, cross_limit))));
+			}
+			ASSERT_EQ(x->adfs.size(), y->adfs.size());
+			for (size_t k = 0; k < x->adfs.size(); k++) EXPECT_TRUE(x->adfs[k].tree == y->adfs[k].tree);
+			EXPECT_EQ(x->ctl_text, y->ctl_text);
+		}
+		(direct ? crossed : refused)++;
+	}
+	EXPECT_GT(crossed, 300);
+	EXPECT_GT(refused, 50);
+}
+
+TEST(Splice, InPlaceOverTheWholeTreeAndItsEnds) {
+	// A mutation splices in place, moving the nodes after the subtree: at
+	// the root, at the last leaf and in between, growing and shrinking.
+	NodeSet set = standard_xy();
+	Rng rng(77, 1, "in-place", "test");
+	long grown = 0, shrunk = 0;
+	for (int round = 0; round < 400; round++) {
+		Tree t = full_tree(set, rng, 3 + int(rng.below(40)));
+		size_t before = t.size();
+		Mutation m = round % 2 ? Mutation::Grow : Mutation::Shrink;
+		if (!mutate(t, m, set, rng, 60)) continue;
+		ASSERT_TRUE(well_formed(t, set, 60));
+		grown += t.size() > before, shrunk += t.size() < before;
+	}
+	EXPECT_GT(grown, 100);
+	EXPECT_GT(shrunk, 100);
+}

@@ -57,6 +57,44 @@ TEST(FastEval, PointsMatchOnePointAtATime) {
 	}
 }
 
+TEST(FastEval, PointsMatchAtEveryCountOfPoints) {
+	// Blocks of a compile-time number of points, the last padded: every
+	// count from 1 to 70 (each tail width, one and two whole blocks), every
+	// function of the standard set, constants, and inputs that make NaN,
+	// infinities, signed zeros and near-zero divisors, bit for bit as one
+	// point at a time.
+	gp::NodeSet set = standard_xy();
+	std::vector<double> xs, ys;
+	const double odd[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, 1e-7, -1e-7, 1e300, -3.5};
+	for (int j = 0; j < 70; j++) {
+		xs.push_back(j % 4 == 0 ? odd[(j / 4) % 9] : -2 + 0.06 * j);
+		ys.push_back(j % 5 == 1 ? odd[(j / 5 + 3) % 9] : std::cos(j));
+	}
+	const double* cols[2] = {xs.data(), ys.data()};
+	std::vector<gp::Tree> trees;
+	for (const char* text : {"x", "y", "1.5", "(+ x 2)", "(max x (min y x))", "(iflz x y (sin x))", "(/ x y)"}) {
+		gp::Reader r(text, "t");
+		trees.push_back(set.parse(r, r.next_token()));
+	}
+	for (int i = 0; i < 60; i++) {
+		gp::Rng rng(5, 1, std::to_string(i), "t");
+		trees.push_back(i % 2 ? gp::full_tree(set, rng, 40) : gp::grow_tree(set, rng, 40));
+	}
+	long compared = 0;
+	for (const gp::Tree& t : trees)
+		for (size_t n = 1; n <= xs.size(); n++) {
+			std::vector<double> out(n + 1, 42.0);
+			gp::evaluate_points(t, cols, 2, n, out.data());
+			ASSERT_EQ(out[n], 42.0) << "written past the points";
+			for (size_t j = 0; j < n; j++) {
+				double in[2] = {xs[j], ys[j]};
+				ASSERT_TRUE(same_double(out[j], gp::evaluate(t, in, nullptr))) << "n " << n << " point " << j;
+				compared++;
+			}
+		}
+	EXPECT_EQ(compared, long(trees.size()) * 70 * 71 / 2);
+}
+
 TEST(FastEval, PointsOfASideEffectingTreeStillEvaluate) {
 	gp::NodeSet set = standard_xy();
 	set.add_set("Set", "set", "a", 0);
