@@ -122,14 +122,22 @@ void splice(Tree& t, size_t i, const Node* with, size_t with_size) {
 // whole subtrees of trees whose sizes are right, so the moved nodes keep
 // their sizes and only pa's ancestors change.
 void cross_into(const Tree& a, size_t pa, const Tree& b, size_t pb, Tree& out) {
-	const size_t sa = a.nodes[pa].size, sb = b.nodes[pb].size, n = a.size() - sa + sb;
-	out.nodes.resize(n);
-	Node* const to = out.nodes.data();
-	std::memcpy(to, a.nodes.data(), pa * sizeof(Node));
-	std::memcpy(to + pa, b.nodes.data() + pb, sb * sizeof(Node));
-	std::memcpy(to + pa + sb, a.nodes.data() + pa + sa, (a.size() - pa - sa) * sizeof(Node));
-	resize_ancestors(to, pa, int64_t(sb) - int64_t(sa));
-	note_effects(out);
+	const size_t sa = a.nodes[pa].size, sb = b.nodes[pb].size;
+	std::vector<Node>& to = out.nodes;
+	to.clear();
+	to.reserve(a.size() - sa + sb);
+	to.insert(to.end(), a.nodes.begin(), a.nodes.begin() + long(pa));
+	to.insert(to.end(), b.nodes.begin() + long(pb), b.nodes.begin() + long(pb + sb));
+	to.insert(to.end(), a.nodes.begin() + long(pa + sa), a.nodes.end());
+	resize_ancestors(to.data(), pa, int64_t(sb) - int64_t(sa));
+	// Its nodes are some of a's and b's: no Set or Store node when they
+	// have none (a tree not known to have none is looked through).
+	if (a.side_effects || b.side_effects || a.locals || b.locals) {
+		note_effects(out);
+	} else {
+		out.side_effects = false;
+		out.locals = 0;
+	}
 }
 
 template <class Pred>

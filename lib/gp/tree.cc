@@ -540,13 +540,12 @@ void NodeSet::write(std::string& out, const Tree& t) const {
 	open[0] = 1;
 	char* const b = buf.data();
 	char* p = b;
+	const bool short_texts = !short_written_.empty();
 	for (const Node& n : t.nodes) {
-		*p = ' ';
-		p += depth > 0;
-		open[depth] -= depth > 0;
-		if (n.op == Op::Const) {
-			p = put_number(p, n.value);
-		} else {
+		// Every node after the first is inside a list: a space, and one
+		// input fewer for that list to expect.
+		if (depth > 0) *p++ = ' ', open[depth]--;
+		if (n.op != Op::Const) {
 			const Kinds& k = kinds[size_t(n.op)];
 			size_t i = n.index & k.mask;
 			int at = i < k.size ? k.at[i] : -1;
@@ -554,7 +553,7 @@ void NodeSet::write(std::string& out, const Tree& t) const {
 				// Not a kind of this set: "?" in its place.
 				if (n.arity > 0) *p++ = '(';
 				*p++ = '?';
-			} else if (!short_written_.empty()) {
+			} else if (short_texts) {
 				// The buffer has room: per_node is more than the block.
 				const Written& w = short_written_[size_t(at)];
 				std::memcpy(p, w.text, sizeof w.text);
@@ -564,10 +563,15 @@ void NodeSet::write(std::string& out, const Tree& t) const {
 				std::memcpy(p, w.data(), w.size());
 				p += w.size();
 			}
-			depth += n.arity > 0;
-			open[depth] = n.arity > 0 ? n.arity : open[depth];
+			if (n.arity > 0) {
+				open[++depth] = n.arity;
+				continue;
+			}
+		} else {
+			p = put_number(p, n.value);
 		}
-		while (depth > 0 && open[depth] == 0) *p++ = ')', depth--;
+		// A leaf: it closes every list it completes (the guard stops it).
+		while (open[depth] == 0) *p++ = ')', depth--;
 	}
 	out.append(b, size_t(p - b));
 }
@@ -802,98 +806,128 @@ inline Lanes lanes_abs(Lanes v) {
 // the value comes back as a pointer to L values (into scratch, into cols, or
 // into a constant's slot).  The stack holds pointers: an input is not
 // copied, only pointed at; a computed value lives in the scratch slot of its
-// depth (slot d for depth d), where its function's result replaces it.
+// depth (scratch + d * L for depth d), where its function's result replaces
+// it, so a pointer on the stack is either its depth's slot or an input's
+// column.  Dispatch is threaded, as in eval_pure.
 template <size_t L>
 const double* eval_block(const Tree& t, const double* const* cols, const double** stack, double* scratch, double* loc) {
 	const double** sp = stack;  // past the top
-	for (const Node* nd = t.nodes.data() + t.size(); nd-- != t.nodes.data();) {
-		const size_t depth = size_t(sp - stack);
-		const int k = nd->arity;
-		// A function's result goes where its deepest input is.
-		double* const dest = scratch + (depth - size_t(k)) * L;
-		const double* a = k >= 1 ? sp[-1] : nullptr;
-		const double* b = k >= 2 ? sp[-2] : nullptr;
-		switch (nd->op) {
-		case Op::Const: {
-			double* d = scratch + depth * L;
-			for (size_t j = 0; j < L; j++) d[j] = nd->value;
-			*sp++ = d;
-			continue;
-		}
-		case Op::Input: *sp++ = cols[nd->index]; continue;
-		case Op::Add: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return x + y; }); break;
-		case Op::Sub: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return x - y; }); break;
-		case Op::Mul: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return x * y; }); break;
-		case Op::Div:
-			// protected_div lane by lane: 1 where |y| < 1e-6, else x / y.
-			lanes2<L>(dest, a, b, [](Lanes x, Lanes y) {
-				const Lanes one = {1.0, 1.0}, tiny = {1e-6, 1e-6};
-				return lanes_abs(y) < tiny ? one : x / y;
-			});
-			break;
-		// std::max(x, y) is (x < y ? y : x), std::min(x, y) (y < x ? y : x).
-		case Op::Max: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return x < y ? y : x; }); break;
-		case Op::Min: lanes2<L>(dest, a, b, [](Lanes x, Lanes y) { return y < x ? y : x; }); break;
-		case Op::Fmod:
-			for (size_t j = 0; j < L; j++) dest[j] = protected_fmod(a[j], b[j]);
-			break;
-		case Op::Sin:
-			for (size_t j = 0; j < L; j++) dest[j] = std::sin(a[j]);
-			break;
-		case Op::Cos:
-			for (size_t j = 0; j < L; j++) dest[j] = std::cos(a[j]);
-			break;
-		case Op::Iflz: {
-			const double* c = sp[-3];
-			for (size_t j = 0; j < L; j += kLanes) {
-				const Lanes zero = {0.0, 0.0};
-				Lanes x = load_lanes(a + j), y = load_lanes(b + j), z = load_lanes(c + j);
-				store_lanes(dest + j, x < zero ? y : z);
-			}
-			break;
-		}
-		case Op::Set: continue;  // never in a pure tree
-		case Op::Let:
-			// The body's value (first input) is the result; the stored value goes.
-			std::memcpy(dest, a, L * sizeof(double));
-			break;
-		case Op::Store:
-			// The value stays on the stack as the store's own.
-			std::memcpy(loc + size_t(nd->index) * L, a, L * sizeof(double));
-			if (a != dest) std::memcpy(dest, a, L * sizeof(double));
-			break;
-		case Op::Local: {
-			double* d = scratch + depth * L;
-			std::memcpy(d, loc + size_t(nd->index) * L, L * sizeof(double));
-			*sp++ = d;
-			continue;
-		}
-		case Op::Native:
-			for (size_t j = 0; j < L; j++) {
-				double values[256];
-				for (int q = 0; q < k; q++) values[q] = sp[-(q + 1)][j];
-				dest[j] = call_native(*nd, values);
-			}
-			break;
-		case Op::Call:
-		case Op::Arg:
-			for (size_t j = 0; j < L; j++) dest[j] = NAN;
-			break;
-		case Op::Osc: {
-			const double* clock = cols[nd->index];
-			const double* offset = cols[nd->index + 1];
-			for (size_t j = 0; j < L; j++) {
-				double row[2] = {clock[j], offset[j]};
-				dest[j] = oscillator(row, 0, a[j], b[j]);
-			}
-			break;
-		}
-		}
-		// The inputs go, the result takes the deepest one's place.
-		sp -= k;
-		*sp++ = dest;
+	double* slot = scratch;     // the slot of the next value pushed
+	const Node* const first = t.nodes.data();
+	const Node* nd = first + t.size();
+	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
+	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc,
+	                             &&k_call,  &&k_call,  &&k_let, &&k_store, &&k_local, &&k_native};
+	static_assert(sizeof jump / sizeof jump[0] == kOpCount, "a label per op");
+#define NEXT                                     \
+	do {                                         \
+		if (nd == first) return stack[0];        \
+		--nd;                                    \
+		goto* jump[static_cast<int>(nd->op)];    \
+	} while (0)
+	// A function of two inputs: the first on top, its result in the slot of
+	// the second.
+#define BINARY(...)                                 \
+	do {                                           \
+		double* dest = slot - 2 * L;               \
+		lanes2<L>(dest, sp[-1], sp[-2], __VA_ARGS__);      \
+		slot -= L, sp[-2] = dest, --sp;            \
+		NEXT;                                      \
+	} while (0)
+	// A function of one input, lane by lane.
+#define UNARY(F)                                              \
+	do {                                                      \
+		double* dest = slot - L;                              \
+		const double* a = sp[-1];                             \
+		for (size_t j = 0; j < L; j++) dest[j] = F(a[j]);     \
+		sp[-1] = dest;                                        \
+		NEXT;                                                 \
+	} while (0)
+	NEXT;
+k_const:
+	for (size_t j = 0; j < L; j++) slot[j] = nd->value;
+	*sp++ = slot, slot += L;
+	NEXT;
+k_input: *sp++ = cols[nd->index], slot += L; NEXT;
+k_add: BINARY([](Lanes x, Lanes y) { return x + y; });
+k_sub: BINARY([](Lanes x, Lanes y) { return x - y; });
+k_mul: BINARY([](Lanes x, Lanes y) { return x * y; });
+	// protected_div lane by lane: 1 where |y| < 1e-6, else x / y.
+k_div: BINARY([](Lanes x, Lanes y) {
+	const Lanes one = {1.0, 1.0}, tiny = {1e-6, 1e-6};
+	return lanes_abs(y) < tiny ? one : x / y;
+});
+	// std::max(x, y) is (x < y ? y : x), std::min(x, y) (y < x ? y : x).
+k_max: BINARY([](Lanes x, Lanes y) { return x < y ? y : x; });
+k_min: BINARY([](Lanes x, Lanes y) { return y < x ? y : x; });
+k_fmod: {
+	double* dest = slot - 2 * L;
+	const double *a = sp[-1], *b = sp[-2];
+	for (size_t j = 0; j < L; j++) dest[j] = protected_fmod(a[j], b[j]);
+	slot -= L, sp[-2] = dest, --sp;
+	NEXT;
+}
+k_sin: UNARY(std::sin);
+k_cos: UNARY(std::cos);
+k_iflz: {
+	double* dest = slot - 3 * L;
+	const double *a = sp[-1], *b = sp[-2], *c = sp[-3];
+	for (size_t j = 0; j < L; j += kLanes) {
+		const Lanes zero = {0.0, 0.0};
+		Lanes x = load_lanes(a + j), y = load_lanes(b + j), z = load_lanes(c + j);
+		store_lanes(dest + j, x < zero ? y : z);
 	}
-	return stack[0];
+	slot -= 2 * L, sp[-3] = dest, sp -= 2;
+	NEXT;
+}
+k_set: NEXT;  // never in a pure tree
+k_let: {
+	// The body's value (first input) is the result; the stored value goes.
+	double* dest = slot - 2 * L;
+	std::memcpy(dest, sp[-1], L * sizeof(double));
+	slot -= L, sp[-2] = dest, --sp;
+	NEXT;
+}
+k_store:
+	// The value stays on the stack as the store's own (its slot or a column).
+	std::memcpy(loc + size_t(nd->index) * L, sp[-1], L * sizeof(double));
+	NEXT;
+k_local:
+	std::memcpy(slot, loc + size_t(nd->index) * L, L * sizeof(double));
+	*sp++ = slot, slot += L;
+	NEXT;
+k_native: {
+	const int k = nd->arity;
+	double* dest = slot - size_t(k) * L;
+	for (size_t j = 0; j < L; j++) {
+		double values[256];
+		for (int q = 0; q < k; q++) values[q] = sp[-(q + 1)][j];
+		dest[j] = call_native(*nd, values);
+	}
+	sp -= k, *sp++ = dest, slot = dest + L;
+	NEXT;
+}
+k_call: {  // never in an expanded tree
+	double* dest = slot - size_t(nd->arity) * L;
+	for (size_t j = 0; j < L; j++) dest[j] = NAN;
+	sp -= nd->arity, *sp++ = dest, slot = dest + L;
+	NEXT;
+}
+k_osc: {
+	double* dest = slot - 2 * L;
+	const double *a = sp[-1], *b = sp[-2];
+	const double* clock = cols[nd->index];
+	const double* offset = cols[nd->index + 1];
+	for (size_t j = 0; j < L; j++) {
+		double row[2] = {clock[j], offset[j]};
+		dest[j] = oscillator(row, 0, a[j], b[j]);
+	}
+	slot -= L, sp[-2] = dest, --sp;
+	NEXT;
+}
+#undef UNARY
+#undef BINARY
+#undef NEXT
 }
 
 using BlockFn = const double* (*)(const Tree&, const double* const*, const double**, double*, double*);
