@@ -891,6 +891,16 @@ TEST(Init, SeedRecordsAreResolvedAndCheckedAgainstTheCharacter) {
 
 namespace {
 
+// check_records's message, "<in>:LINE:COL: what", or "" when it accepts the records.
+std::string check_message(const std::vector<Individual>& pop, const Problem& p, const Config& cfg) {
+	try {
+		check_records(pop, p, cfg, "<in>", true);
+	} catch (const InputError& e) {
+		return e.where() + ": " + e.what();
+	}
+	return "";
+}
+
 // A problem whose records' controllers depend on the record: a record of
 // group 1 carries "g" where the others carry "f".
 class ByGroupProblem : public TestProblem {
@@ -943,13 +953,8 @@ TEST(Records, ControllersCheckedRecordByRecordAgainstThePlainRule) {
 				break;
 			}
 		}
-		std::string got;
-		try {
-			check_records(pop, p, cfg, "<in>", true);
-		} catch (const InputError& e) {
-			got = e.where() + ": " + e.what();
-			got = got.substr(0, got.find('\'', got.find("controller '") + 12) + 1);
-		}
+		std::string got = check_message(pop, p, cfg);
+		got = got.substr(0, got.find('\'', got.find("controller '") + 12) + 1);
 		ASSERT_EQ(got, expect) << round;
 		refused += !expect.empty();
 	}
@@ -981,13 +986,7 @@ TEST(Records, DuplicateIdsRefusedAtTheFirstRepeatNamingTheFirstPlace) {
 					       pop[k].id + "' (also at " + std::to_string(pop[j].line) + ":" + std::to_string(pop[j].col) + ")";
 					break;
 				}
-		std::string got;
-		try {
-			check_records(pop, p, cfg, "<in>", true);
-		} catch (const InputError& e) {
-			got = e.where() + ": " + e.what();
-		}
-		ASSERT_EQ(got, want) << round;
+		ASSERT_EQ(check_message(pop, p, cfg), want) << round;
 		refused += !want.empty();
 		check_records(pop, p, cfg, "<in>", false);  // ids not checked: nothing else is wrong
 	}
