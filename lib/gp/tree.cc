@@ -1,9 +1,11 @@
 #include "gp/tree.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 namespace gp {
 
@@ -536,13 +538,12 @@ void NodeSet::write(std::string& out, const Tree& t) const {
 	open[0] = 1;
 	char* const b = buf.data();
 	char* p = b;
+	const bool short_texts = !short_written_.empty();
 	for (const Node& n : t.nodes) {
-		*p = ' ';
-		p += depth > 0;
-		open[depth] -= depth > 0;
-		if (n.op == Op::Const) {
-			p = put_number(p, n.value);
-		} else {
+		// Every node after the first is inside a list: a space, and one
+		// input fewer for that list to expect.
+		if (depth > 0) *p++ = ' ', open[depth]--;
+		if (n.op != Op::Const) {
 			const Kinds& k = kinds[size_t(n.op)];
 			size_t i = n.index & k.mask;
 			int at = i < k.size ? k.at[i] : -1;
@@ -550,7 +551,7 @@ void NodeSet::write(std::string& out, const Tree& t) const {
 				// Not a kind of this set: "?" in its place.
 				if (n.arity > 0) *p++ = '(';
 				*p++ = '?';
-			} else if (!short_written_.empty()) {
+			} else if (short_texts) {
 				// The buffer has room: per_node is more than the block.
 				const Written& w = short_written_[size_t(at)];
 				std::memcpy(p, w.text, sizeof w.text);
@@ -560,10 +561,15 @@ void NodeSet::write(std::string& out, const Tree& t) const {
 				std::memcpy(p, w.data(), w.size());
 				p += w.size();
 			}
-			depth += n.arity > 0;
-			open[depth] = n.arity > 0 ? n.arity : open[depth];
+			if (n.arity > 0) {
+				open[++depth] = n.arity;
+				continue;
+			}
+		} else {
+			p = put_number(p, n.value);
 		}
-		while (depth > 0 && open[depth] == 0) *p++ = ')', depth--;
+		// A leaf: it closes every list it completes (the guard stops it).
+		while (open[depth] == 0) *p++ = ')', depth--;
 	}
 	out.append(b, size_t(p - b));
 }
@@ -760,6 +766,179 @@ double evaluate(const Tree& t, const double* inputs, double* actuators) {
 	return eval_ordered(t, inputs, actuators, loc.data());
 }
 
+namespace {
+
+// Two lanes of doubles: the loops of evaluate_points run on these, a
+// compile-time number of them, so every node's work is a few whole-register
+// operations with no remainder loop.  Each lane computes exactly what the
+// scalar code does (IEEE + - * / are the same in every lane; the selects pick
+// the same value), so the bits do not depend on the lane width.
+typedef double Lanes __attribute__((vector_size(16)));
+typedef long long LaneMask __attribute__((vector_size(16)));
+constexpr size_t kLanes = 2;
+
+inline Lanes load_lanes(const double* p) {
+	Lanes v;
+	std::memcpy(&v, p, sizeof v);
+	return v;
+}
+inline void store_lanes(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+
+// One node's loop over L points: dest[j] = f(a[j], b[j]).  dest may be b
+// itself (a function's result takes its deepest input's place), never a part
+// of it: each pair of lanes is read whole before it is written.
+template <size_t L, class F>
+inline void lanes2(double* dest, const double* a, const double* b, F f) {
+	for (size_t j = 0; j < L; j += kLanes) store_lanes(dest + j, f(load_lanes(a + j), load_lanes(b + j)));
+}
+
+inline Lanes lanes_abs(Lanes v) {
+	LaneMask bits;
+	std::memcpy(&bits, &v, sizeof v);
+	bits &= LaneMask{0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+	std::memcpy(&v, &bits, sizeof v);
+	return v;
+}
+
+// Evaluates a pure tree at L points: cols[i] holds input i at the L points;
+// the value comes back as a pointer to L values (into scratch, into cols, or
+// into a constant's slot).  The stack holds pointers: an input is not
+// copied, only pointed at; a computed value lives in the scratch slot of its
+// depth (scratch + d * L for depth d), where its function's result replaces
+// it, so a pointer on the stack is either its depth's slot or an input's
+// column.  Dispatch is threaded, as in eval_pure.
+template <size_t L>
+const double* eval_block(const Tree& t, const double* const* cols, const double** stack, double* scratch, double* loc) {
+	const double** sp = stack;  // past the top
+	double* slot = scratch;     // the slot of the next value pushed
+	const Node* const first = t.nodes.data();
+	const Node* nd = first + t.size();
+	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
+	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc,
+	                             &&k_call,  &&k_call,  &&k_let, &&k_store, &&k_local, &&k_native};
+	static_assert(sizeof jump / sizeof jump[0] == kOpCount, "a label per op");
+#define NEXT                                     \
+	do {                                         \
+		if (nd == first) return stack[0];        \
+		--nd;                                    \
+		goto* jump[static_cast<int>(nd->op)];    \
+	} while (0)
+	// A function of two inputs: the first on top, its result in the slot of
+	// the second.
+#define BINARY(...)                                 \
+	do {                                           \
+		double* dest = slot - 2 * L;               \
+		lanes2<L>(dest, sp[-1], sp[-2], __VA_ARGS__);      \
+		slot -= L, sp[-2] = dest, --sp;            \
+		NEXT;                                      \
+	} while (0)
+	// A function of one input, lane by lane.
+#define UNARY(F)                                              \
+	do {                                                      \
+		double* dest = slot - L;                              \
+		const double* a = sp[-1];                             \
+		for (size_t j = 0; j < L; j++) dest[j] = F(a[j]);     \
+		sp[-1] = dest;                                        \
+		NEXT;                                                 \
+	} while (0)
+	NEXT;
+k_const:
+	for (size_t j = 0; j < L; j++) slot[j] = nd->value;
+	*sp++ = slot, slot += L;
+	NEXT;
+k_input: *sp++ = cols[nd->index], slot += L; NEXT;
+k_add: BINARY([](Lanes x, Lanes y) { return x + y; });
+k_sub: BINARY([](Lanes x, Lanes y) { return x - y; });
+k_mul: BINARY([](Lanes x, Lanes y) { return x * y; });
+	// protected_div lane by lane: 1 where |y| < 1e-6, else x / y.
+k_div: BINARY([](Lanes x, Lanes y) {
+	const Lanes one = {1.0, 1.0}, tiny = {1e-6, 1e-6};
+	return lanes_abs(y) < tiny ? one : x / y;
+});
+	// std::max(x, y) is (x < y ? y : x), std::min(x, y) (y < x ? y : x).
+k_max: BINARY([](Lanes x, Lanes y) { return x < y ? y : x; });
+k_min: BINARY([](Lanes x, Lanes y) { return y < x ? y : x; });
+k_fmod: {
+	double* dest = slot - 2 * L;
+	const double *a = sp[-1], *b = sp[-2];
+	for (size_t j = 0; j < L; j++) dest[j] = protected_fmod(a[j], b[j]);
+	slot -= L, sp[-2] = dest, --sp;
+	NEXT;
+}
+k_sin: UNARY(std::sin);
+k_cos: UNARY(std::cos);
+k_iflz: {
+	double* dest = slot - 3 * L;
+	const double *a = sp[-1], *b = sp[-2], *c = sp[-3];
+	for (size_t j = 0; j < L; j += kLanes) {
+		const Lanes zero = {0.0, 0.0};
+		Lanes x = load_lanes(a + j), y = load_lanes(b + j), z = load_lanes(c + j);
+		store_lanes(dest + j, x < zero ? y : z);
+	}
+	slot -= 2 * L, sp[-3] = dest, sp -= 2;
+	NEXT;
+}
+k_set: NEXT;  // never in a pure tree
+k_let: {
+	// The body's value (first input) is the result; the stored value goes.
+	double* dest = slot - 2 * L;
+	std::memcpy(dest, sp[-1], L * sizeof(double));
+	slot -= L, sp[-2] = dest, --sp;
+	NEXT;
+}
+k_store:
+	// The value stays on the stack as the store's own (its slot or a column).
+	std::memcpy(loc + size_t(nd->index) * L, sp[-1], L * sizeof(double));
+	NEXT;
+k_local:
+	std::memcpy(slot, loc + size_t(nd->index) * L, L * sizeof(double));
+	*sp++ = slot, slot += L;
+	NEXT;
+k_native: {
+	const int k = nd->arity;
+	double* dest = slot - size_t(k) * L;
+	for (size_t j = 0; j < L; j++) {
+		double values[256];
+		for (int q = 0; q < k; q++) values[q] = sp[-(q + 1)][j];
+		dest[j] = call_native(*nd, values);
+	}
+	sp -= k, *sp++ = dest, slot = dest + L;
+	NEXT;
+}
+k_call: {  // never in an expanded tree
+	double* dest = slot - size_t(nd->arity) * L;
+	for (size_t j = 0; j < L; j++) dest[j] = NAN;
+	sp -= nd->arity, *sp++ = dest, slot = dest + L;
+	NEXT;
+}
+k_osc: {
+	double* dest = slot - 2 * L;
+	const double *a = sp[-1], *b = sp[-2];
+	const double* clock = cols[nd->index];
+	const double* offset = cols[nd->index + 1];
+	for (size_t j = 0; j < L; j++) {
+		double row[2] = {clock[j], offset[j]};
+		dest[j] = oscillator(row, 0, a[j], b[j]);
+	}
+	slot -= L, sp[-2] = dest, --sp;
+	NEXT;
+}
+#undef UNARY
+#undef BINARY
+#undef NEXT
+}
+
+using BlockFn = const double* (*)(const Tree&, const double* const*, const double**, double*, double*);
+// Blocks of 4, 8 ... 32 points: eval_block<kBlockStep * (i + 1)>.
+constexpr size_t kBlockStep = 4, kBlockMax = 32;
+template <size_t... I>
+constexpr std::array<BlockFn, sizeof...(I)> block_fns(std::index_sequence<I...>) {
+	return {&eval_block<kBlockStep * (I + 1)>...};
+}
+constexpr auto kBlockFns = block_fns(std::make_index_sequence<kBlockMax / kBlockStep>());
+
+}  // namespace
+
 void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumns, size_t n, double* out) {
 	if (t.nodes.empty()) {
 		std::fill(out, out + n, 0.0);
@@ -773,73 +952,34 @@ void evaluate_points(const Tree& t, const double* const* columns, size_t ncolumn
 		}
 		return;
 	}
-	// Blocks of points, so each node's loop is short and vectorises.
-	constexpr size_t B = 32;
-	// Kept from call to call and never cleared: every slot is written
-	// before it is read, so a tree costs its evaluation and no fill.
-	static thread_local std::vector<double> stack_buffer, loc_buffer;
-	if (stack_buffer.size() < t.size() * B) stack_buffer.resize(t.size() * B);
-	if (loc_buffer.size() < size_t(t.locals) * B) loc_buffer.resize(size_t(t.locals) * B);
-	std::vector<double>& stack = stack_buffer;
-	std::vector<double>& loc = loc_buffer;
-	for (size_t base = 0; base < n; base += B) {
-		size_t m = std::min(B, n - base);
-		double* sp = stack.data();
-		for (const Node* nd = t.nodes.data() + t.size(); nd-- != t.nodes.data();) {
-			double *a = sp - B, *b = sp - 2 * B, *c = sp - 3 * B;
-			switch (nd->op) {
-			case Op::Const: std::fill(sp, sp + m, nd->value), sp += B; break;
-			case Op::Input: std::copy(columns[nd->index] + base, columns[nd->index] + base + m, sp), sp += B; break;
-			case Op::Add: for (size_t j = 0; j < m; j++) b[j] = a[j] + b[j]; sp -= B; break;
-			case Op::Sub: for (size_t j = 0; j < m; j++) b[j] = a[j] - b[j]; sp -= B; break;
-			case Op::Mul: for (size_t j = 0; j < m; j++) b[j] = a[j] * b[j]; sp -= B; break;
-			case Op::Div: for (size_t j = 0; j < m; j++) b[j] = protected_div(a[j], b[j]); sp -= B; break;
-			case Op::Max: for (size_t j = 0; j < m; j++) b[j] = std::max(a[j], b[j]); sp -= B; break;
-			case Op::Min: for (size_t j = 0; j < m; j++) b[j] = std::min(a[j], b[j]); sp -= B; break;
-			case Op::Fmod: for (size_t j = 0; j < m; j++) b[j] = protected_fmod(a[j], b[j]); sp -= B; break;
-			case Op::Sin: for (size_t j = 0; j < m; j++) a[j] = std::sin(a[j]); break;
-			case Op::Cos: for (size_t j = 0; j < m; j++) a[j] = std::cos(a[j]); break;
-			case Op::Iflz: for (size_t j = 0; j < m; j++) c[j] = a[j] < 0 ? b[j] : c[j]; sp -= 2 * B; break;
-			case Op::Set: break;
-			case Op::Let: std::copy(a, a + m, b), sp -= B; break;
-			case Op::Store: std::copy(a, a + m, loc.data() + size_t(nd->index) * B); break;
-			case Op::Local: {
-				const double* l = loc.data() + size_t(nd->index) * B;
-				std::copy(l, l + m, sp), sp += B;
-				break;
-			}
-			case Op::Native: {
-				int k = nd->arity;
-				double* to = k ? sp - k * B : sp;
-				for (size_t j = 0; j < m; j++) {
-					double values[256];
-					for (int q = 0; q < k; q++) values[q] = sp[-(q + 1) * ptrdiff_t(B) + ptrdiff_t(j)];
-					to[j] = call_native(*nd, values);
-				}
-				sp = to + B;
-				break;
-			}
-			case Op::Call:
-			case Op::Arg: {
-				int k = nd->arity;
-				double* to = k ? sp - k * B : sp;
-				std::fill(to, to + m, NAN);
-				sp = to + B;
-				break;
-			}
-			case Op::Osc: {
-				const double* clock = columns[nd->index] + base;
-				const double* offset = columns[nd->index + 1] + base;
-				for (size_t j = 0; j < m; j++) {
-					double row[2] = {clock[j], offset[j]};
-					b[j] = oscillator(row, 0, a[j], b[j]);
-				}
-				sp -= B;
-				break;
-			}
+	// Blocks of kBlockMax points read the columns where they are; the last,
+	// shorter block reads a copy padded to a multiple of kBlockStep (the
+	// padding's values are computed and dropped).  Kept from call to call
+	// and never cleared: every slot is written before it is read.
+	static thread_local std::vector<const double*> stack_buffer, block_columns;
+	static thread_local std::vector<double> scratch_buffer, loc_buffer, tail_buffer;
+	if (stack_buffer.size() < t.size() + 1) stack_buffer.resize(t.size() + 1);
+	if (scratch_buffer.size() < (t.size() + 1) * kBlockMax) scratch_buffer.resize((t.size() + 1) * kBlockMax);
+	if (loc_buffer.size() < size_t(t.locals) * kBlockMax) loc_buffer.resize(size_t(t.locals) * kBlockMax);
+	if (block_columns.size() < ncolumns) block_columns.resize(ncolumns);
+	const double** const cols = block_columns.data();
+	for (size_t base = 0; base < n; base += kBlockMax) {
+		size_t m = std::min(kBlockMax, n - base);
+		size_t lanes = (m + kBlockStep - 1) / kBlockStep * kBlockStep;
+		if (lanes == m) {
+			for (size_t i = 0; i < ncolumns; i++) cols[i] = columns[i] + base;
+		} else {
+			if (tail_buffer.size() < ncolumns * lanes) tail_buffer.resize(ncolumns * lanes);
+			for (size_t i = 0; i < ncolumns; i++) {
+				double* c = tail_buffer.data() + i * lanes;
+				std::copy(columns[i] + base, columns[i] + base + m, c);
+				std::fill(c + m, c + lanes, 0.0);
+				cols[i] = c;
 			}
 		}
-		std::copy(stack.data(), stack.data() + m, out + base);
+		const double* v = kBlockFns[lanes / kBlockStep - 1](t, cols, stack_buffer.data(), scratch_buffer.data(),
+		                                                    loc_buffer.data());
+		std::copy(v, v + m, out + base);
 	}
 }
 
