@@ -689,6 +689,14 @@ static double eval_ordered(const Tree& t, const double* in, double* act, double*
 // input is on top of the stack, its second below it.  Dispatch is threaded
 // (one indirect jump per node, GCC's labels as values): the step loop of a
 // physics run spends much of its time here.
+// The labels of an evaluator's handlers by Op, in its order (GCC's labels
+// as values), and the check that every op has one.
+#define GP_JUMP_TABLE(jump)                                                                                \
+	static void* const jump[] = {&&k_const, &&k_input, &&k_add,  &&k_sub,   &&k_mul,   &&k_div,  &&k_iflz, \
+	                             &&k_sin,   &&k_cos,   &&k_max,  &&k_min,   &&k_fmod,  &&k_set,  &&k_osc,  \
+	                             &&k_call,  &&k_call,  &&k_let,  &&k_store, &&k_local, &&k_native};        \
+	static_assert(sizeof jump / sizeof jump[0] == kOpCount, "a label per op")
+
 static double eval_pure(const Tree& t, const double* in) {
 	constexpr size_t small = 256;
 	double local[small];
@@ -704,10 +712,7 @@ static double eval_pure(const Tree& t, const double* in) {
 	double* sp = stack;
 	const Node* const first = t.nodes.data();
 	const Node* n = first + t.size();
-	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
-	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc,
-	                             &&k_call,  &&k_call,  &&k_let, &&k_store, &&k_local, &&k_native};
-	static_assert(sizeof jump / sizeof jump[0] == kOpCount, "a label per op");
+	GP_JUMP_TABLE(jump);
 #define NEXT                                     \
 	do {                                         \
 		if (n == first) return top;              \
@@ -813,10 +818,7 @@ const double* eval_block(const Tree& t, const double* const* cols, const double*
 	double* slot = scratch;     // the slot of the next value pushed
 	const Node* const first = t.nodes.data();
 	const Node* nd = first + t.size();
-	static void* const jump[] = {&&k_const, &&k_input, &&k_add, &&k_sub, &&k_mul, &&k_div, &&k_iflz,
-	                             &&k_sin,   &&k_cos,   &&k_max, &&k_min, &&k_fmod, &&k_set, &&k_osc,
-	                             &&k_call,  &&k_call,  &&k_let, &&k_store, &&k_local, &&k_native};
-	static_assert(sizeof jump / sizeof jump[0] == kOpCount, "a label per op");
+	GP_JUMP_TABLE(jump);
 #define NEXT                                     \
 	do {                                         \
 		if (nd == first) return stack[0];        \
