@@ -562,69 +562,19 @@ std::vector<std::pair<long, const Individual*>> group_ranks(const std::vector<In
 	return out;
 }
 
-std::vector<std::pair<long, const Individual*>> group_ranks(const std::vector<Individual>& pop) {
-	return group_ranks(pop, best_first(pop));
-}
-
 using Ranks = std::vector<std::pair<long, const Individual*>>;
 
-// "TAG CYCLE GROUP GEN RANK" at p; returns the end.
-char* line_start(char* p, const char* tag, size_t tag_size, int cycle, const Individual& ind, long rank) {
-	std::memcpy(p, tag, tag_size);
-	p += tag_size;
-	for (long v : {long(cycle), long(ind.group), long(ind.gen), rank}) *p++ = ' ', p = std::to_chars(p, p + 24, v).ptr;
-	return p;
-}
-
-// Each line is made in a buffer with room for the longest it can be and
-// joins out in one append.
-void append_penalty_lines(std::string& out, const Ranks& ranks, const std::vector<std::string>& terms, int cycle,
-                          bool header) {
-	if (header) {
-		out += "Penalty cycle group generation rank";
-		for (const std::string& t : terms) out += ' ' + t;
-		out += " fitness\n";
-	}
-	std::vector<char> buf;
-	for (const auto& [rank, p] : ranks) {
-		size_t room = 128 + (p->terms.size() + 1) * (kMaxNumberText + 1);
-		if (buf.size() < room) buf.resize(room);
-		char* const b = buf.data();
-		char* q = line_start(b, "Penalty", 7, cycle, *p, rank);
-		for (const auto& t : p->terms) *q++ = ' ', q = put_number(q, t.second);
-		*q++ = ' ';
-		q = put_number(q, p->fitness);
-		*q++ = '\n';
-		out.append(b, size_t(q - b));
-	}
-}
-
-void append_measure_lines(std::string& out, const Ranks& ranks, int cycle, bool header) {
-	if (header) out += "Stats cycle group generation rank steps failed fitness\n";
-	char buf[128 + 24 + 4 + kMaxNumberText + 1];
-	for (const auto& [rank, p] : ranks) {
-		char* q = line_start(buf, "Stats", 5, cycle, *p, rank);
-		*q++ = ' ';
-		q = std::to_chars(q, q + 24, p->steps < 0 ? 0 : p->steps).ptr;
-		std::memcpy(q, p->failed ? " 1 " : " 0 ", 3);
-		q += 3;
-		q = put_number(q, p->fitness);
-		*q++ = '\n';
-		out.append(buf, size_t(q - buf));
-	}
-}
-
-// Both kinds of line in one pass: each record's " CYCLE GROUP GEN RANK"
-// made once, and its numbers copied where they are written already.
-void append_both(std::string& out, const std::vector<Individual>& pop, const Ranks& ranks,
+// The Penalty lines into out and the Stats lines into stats, in one pass:
+// each record's " CYCLE GROUP GEN RANK" made once, and its numbers copied
+// where they are written already.
+void append_both(std::string& out, std::string& stats, const std::vector<Individual>& pop, const Ranks& ranks,
                  const std::vector<std::string>& terms, int cycle, bool header, const NumberTexts& written) {
 	if (header) {
 		out += "Penalty cycle group generation rank";
 		for (const std::string& t : terms) out += ' ' + t;
 		out += " fitness\n";
 	}
-	std::string stats;
-	stats.reserve(ranks.size() * 64 + 64);
+	stats.reserve(stats.size() + ranks.size() * 64 + 64);
 	if (header) stats += "Stats cycle group generation rank steps failed fitness\n";
 	std::vector<char> buf;
 	char mid[4 * 24];
@@ -667,22 +617,29 @@ void append_both(std::string& out, const std::vector<Individual>& pop, const Ran
 		*r++ = '\n';
 		stats.append(line, size_t(r - line));
 	}
-	out += stats;
+}
+
+// A population's Penalty lines and its Stats lines, ranked within groups
+// by order (best_first(pop)).
+std::pair<std::string, std::string> both_kinds(const std::vector<Individual>& pop, const std::vector<size_t>& order,
+                                               const std::vector<std::string>& terms, int cycle, bool header,
+                                               const NumberTexts* written = nullptr) {
+	static const NumberTexts none;
+	std::pair<std::string, std::string> lines;
+	lines.first.reserve(pop.size() * (96 + (terms.size() + 2) * 24));
+	append_both(lines.first, lines.second, pop, group_ranks(pop, order), terms, cycle, header, written ? *written : none);
+	return lines;
 }
 
 }  // namespace
 
 std::string stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms, int cycle,
                         bool header) {
-	std::string out;
-	append_penalty_lines(out, group_ranks(pop), terms, cycle, header);
-	return out;
+	return both_kinds(pop, best_first(pop), terms, cycle, header).first;
 }
 
 std::string measure_lines(const std::vector<Individual>& pop, int cycle, bool header) {
-	std::string out;
-	append_measure_lines(out, group_ranks(pop), cycle, header);
-	return out;
+	return both_kinds(pop, best_first(pop), {}, cycle, header).second;
 }
 
 std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const std::vector<std::string>& terms,
@@ -694,12 +651,8 @@ std::string penalty_and_stats_lines(const std::vector<Individual>& pop, const st
                                     const std::vector<std::string>& terms, int cycle, bool header,
                                     const NumberTexts* written) {
 	// One ranking for both.
-	Ranks ranks = group_ranks(pop, order);
-	std::string out;
-	out.reserve(pop.size() * (96 + (terms.size() + 2) * 24));
-	static const NumberTexts none;
-	append_both(out, pop, ranks, terms, cycle, header, written ? *written : none);
-	return out;
+	auto lines = both_kinds(pop, order, terms, cycle, header, written);
+	return lines.first += lines.second;
 }
 
 void check_scored(const std::vector<Individual>& pop, const std::vector<std::string>& terms, const std::string& source) {
