@@ -50,6 +50,17 @@ std::vector<std::string> fields(const std::string& line) {
 	return out;
 }
 
+// All of text written to fd; false (errno set) where a write fails.
+bool write_all(int fd, const std::string& text) {
+	for (size_t at = 0; at < text.size();) {
+		ssize_t n = ::write(fd, text.data() + at, text.size() - at);
+		if (n < 0 && errno == EINTR) continue;
+		if (n <= 0) return false;
+		at += size_t(n);
+	}
+	return true;
+}
+
 // The first whitespace-separated field of s[from, to), as awk's $1.
 std::string first_field(const std::string& s, size_t from, size_t to) {
 	while (from < to && (s[from] == ' ' || s[from] == '\t')) from++;
@@ -216,13 +227,7 @@ void RunBook::replace(const std::string& file, const std::string& text) const {
 			throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
 		fd = ::open(t.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
 	}
-	bool ok = fd >= 0;
-	for (size_t at = 0; ok && at < text.size();) {
-		ssize_t n = ::write(fd, text.data() + at, text.size() - at);
-		if (n < 0 && errno == EINTR) continue;
-		ok = n > 0;
-		if (ok) at += size_t(n);
-	}
+	bool ok = fd >= 0 && write_all(fd, text);
 	int err = errno;
 	if (fd >= 0 && ::close(fd) != 0 && ok) ok = false, err = errno;
 	if (ok) {
@@ -246,14 +251,7 @@ void RunBook::replace(const std::string& file, const std::string& text) const {
 void RunBook::append(const std::string& file, const std::string& text) const {
 	int& fd = appending_[file];
 	if (fd <= 0) fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666) + 1;
-	bool ok = fd > 0;
-	for (size_t at = 0; ok && at < text.size();) {
-		ssize_t n = ::write(fd - 1, text.data() + at, text.size() - at);
-		if (n < 0 && errno == EINTR) continue;
-		ok = n > 0;
-		if (ok) at += size_t(n);
-	}
-	if (!ok) throw std::runtime_error("cannot append to " + file);
+	if (fd <= 0 || !write_all(fd - 1, text)) throw std::runtime_error("cannot append to " + file);
 }
 
 RunBook::~RunBook() {
