@@ -288,50 +288,58 @@ bool mutate_any(Tree& t, const NodeSet& set, Rng& rng, int limit, Mutation* used
 	return false;
 }
 
-bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, const NodeSet& set) {
-	// Branch-typed: a controller crosses only with the other's controller
-	// of the same name, an ADF's body only with the same ADF's, so no
-	// crossover splits an ADF (a call moves whole, as one node).
-	struct Pair {
-		Tree *a, *b;
-		int limit;
-	};
-	std::vector<Pair> shared;
-	for (Controller& ca : a.controllers)
-		if (Controller* cb = b.controller(ca.name)) shared.push_back({&ca.tree, &cb->tree, limit});
-	if (set.adf_count() > 0)
-		for (size_t k = 0; k < a.adfs.size() && k < b.adfs.size(); k++)
-			shared.push_back({&a.adfs[k].tree, &b.adfs[k].tree, set.adf_limit()});
-	if (shared.empty()) return false;
-	a.ctl_text.clear(), b.ctl_text.clear();
-	Pair& pick = shared[rng.below(shared.size())];
-	return crossover(*pick.a, *pick.b, rng, pick.limit);
-}
+namespace {
 
-bool crossover_children(const Individual& a, const Individual& b, Rng& rng, int limit, const NodeSet& set,
-                        Individual& ca, Individual& cb) {
-	// The pairs crossover_individuals draws from, in its order: the
-	// controllers by name, then the ADF bodies.
-	struct Pair {
-		bool adf;
-		size_t ia, ib;
-		int limit;
-	};
-	static thread_local std::vector<Pair> shared;
+// A branch two individuals can cross: a controller of a's (ia) and b's of
+// the same name (ib), or the same ADF body of each, with its node limit.
+struct SharedBranch {
+	bool adf;
+	size_t ia, ib;
+	int limit;
+};
+
+// Branch-typed crossover's choices, in the order it draws from: a
+// controller crosses only with the other's controller of the same name, an
+// ADF's body only with the same ADF's, so no crossover splits an ADF (a
+// call moves whole, as one node).  Room kept from call to call.
+const std::vector<SharedBranch>& shared_branches(const Individual& a, const Individual& b, int limit,
+                                                 const NodeSet& set) {
+	static thread_local std::vector<SharedBranch> shared;
 	shared.clear();
 	for (size_t i = 0; i < a.controllers.size(); i++)
 		if (const Controller* c = b.controller(a.controllers[i].name))
 			shared.push_back({false, i, size_t(c - b.controllers.data()), limit});
 	if (set.adf_count() > 0)
 		for (size_t k = 0; k < a.adfs.size() && k < b.adfs.size(); k++) shared.push_back({true, k, k, set.adf_limit()});
-	const Pair* pick = nullptr;
+	return shared;
+}
+
+template <class Ind>
+auto& branch(Ind& ind, bool adf, size_t i) {
+	return (adf ? ind.adfs : ind.controllers)[i];
+}
+
+}  // namespace
+
+bool crossover_individuals(Individual& a, Individual& b, Rng& rng, int limit, const NodeSet& set) {
+	const std::vector<SharedBranch>& shared = shared_branches(a, b, limit, set);
+	if (shared.empty()) return false;
+	a.ctl_text.clear(), b.ctl_text.clear();
+	const SharedBranch& pick = shared[rng.below(shared.size())];
+	return crossover(branch(a, pick.adf, pick.ia).tree, branch(b, pick.adf, pick.ib).tree, rng, pick.limit);
+}
+
+bool crossover_children(const Individual& a, const Individual& b, Rng& rng, int limit, const NodeSet& set,
+                        Individual& ca, Individual& cb) {
+	// The draws of crossover_individuals, in its order.
+	const std::vector<SharedBranch>& shared = shared_branches(a, b, limit, set);
+	const SharedBranch* pick = nullptr;
 	size_t pa = 0, pb = 0;
 	bool crossed = false;
 	if (!shared.empty()) {
 		pick = &shared[rng.below(shared.size())];
-		const Tree& ta = (pick->adf ? a.adfs : a.controllers)[pick->ia].tree;
-		const Tree& tb = (pick->adf ? b.adfs : b.controllers)[pick->ib].tree;
-		crossed = crossover_points(ta, tb, rng, pick->limit, &pa, &pb);
+		crossed = crossover_points(branch(a, pick->adf, pick->ia).tree, branch(b, pick->adf, pick->ib).tree, rng,
+		                           pick->limit, &pa, &pb);
 	}
 	// Every branch copied but the two crossed, which are made from their
 	// parents' ranges directly.
@@ -343,18 +351,15 @@ bool crossover_children(const Individual& a, const Individual& b, Rng& rng, int 
 		}
 	};
 	const Controller *xa = nullptr, *xb = nullptr;
-	if (crossed) {
-		xa = &(pick->adf ? a.adfs : a.controllers)[pick->ia];
-		xb = &(pick->adf ? b.adfs : b.controllers)[pick->ib];
-	}
+	if (crossed) xa = &branch(a, pick->adf, pick->ia), xb = &branch(b, pick->adf, pick->ib);
 	copy(a.controllers, ca.controllers, xa), copy(a.adfs, ca.adfs, xa);
 	copy(b.controllers, cb.controllers, xb), copy(b.adfs, cb.adfs, xb);
 	// The text as read stays only where crossover_individuals keeps it.
 	ca.ctl_text = shared.empty() ? a.ctl_text : std::string();
 	cb.ctl_text = shared.empty() ? b.ctl_text : std::string();
 	if (!crossed) return false;
-	cross_into(xa->tree, pa, xb->tree, pb, (pick->adf ? ca.adfs : ca.controllers)[pick->ia].tree);
-	cross_into(xb->tree, pb, xa->tree, pa, (pick->adf ? cb.adfs : cb.controllers)[pick->ib].tree);
+	cross_into(xa->tree, pa, xb->tree, pb, branch(ca, pick->adf, pick->ia).tree);
+	cross_into(xb->tree, pb, xa->tree, pa, branch(cb, pick->adf, pick->ib).tree);
 	return true;
 }
 
