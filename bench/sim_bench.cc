@@ -42,23 +42,18 @@ static gp::Individual random_individual(const sim::CharacterProblem& p, long i, 
 	return ind;
 }
 
-// The world alone replaying torques recorded from scored runs: the same
+// The world alone replaying torques recorded from a scored run: the same
 // bodies, joints, contacts and trajectories, with no sensing, controllers
-// or fitness.
-static double bare_steps_per_second(const sim::CharacterProblem& p, const std::vector<std::vector<double>>& runs) {
-	sim::World world(p.character(), p.world_settings());
-	const size_t n = p.character().angles.size();
+// or fitness.  Returns the steps taken.
+static long replay(sim::World& world, const std::vector<double>& torques, size_t n) {
+	world.reset();
 	long steps = 0;
-	double t0 = cpu_seconds();
-	for (const std::vector<double>& torques : runs) {
-		world.reset();
-		for (size_t at = 0; at + n <= torques.size(); at += n) {
-			world.add_torques(&torques[at]);
-			world.step();
-			steps++;
-		}
+	for (size_t at = 0; at + n <= torques.size(); at += n) {
+		world.add_torques(&torques[at]);
+		world.step();
+		steps++;
 	}
-	return double(steps) / (cpu_seconds() - t0);
+	return steps;
 }
 
 int main(int argc, char** argv) {
@@ -81,16 +76,30 @@ int main(int argc, char** argv) {
 		sim::StepObserver keep = [&](const sim::StepView& v) { rec.insert(rec.end(), v.torques, v.torques + n); };
 		steps += e.run(inds.back(), ctx, nullptr, &keep).steps;
 	}
-	// Scored and bare in turns, five times: on a shared machine the load
-	// changes from second to second, and the median of the five ratios
-	// is steadier than one long measurement of each.
+	// Scored and bare in turns, individual by individual, so that both see
+	// the machine as it is at that moment (on a shared VM the speed of a
+	// core changes from second to second); five rounds, and the median of
+	// the five ratios of the rounds' sums.
 	const int rounds = 5;
 	std::vector<double> scored(rounds), bare(rounds), ratio(rounds);
+	sim::World world(p->character(), p->world_settings());
 	for (int k = 0; k < rounds; k++) {
-		double t0 = cpu_seconds();
-		for (const gp::Individual& ind : inds) e.evaluate(ind, ctx);
-		scored[k] = double(steps) / (cpu_seconds() - t0);
-		bare[k] = bare_steps_per_second(*p, runs);
+		double t_scored = 0, t_bare = 0;
+		long bare_steps = 0;
+		for (size_t i = 0; i < inds.size(); i++) {
+			double t0 = cpu_seconds();
+			e.evaluate(inds[i], ctx);
+			double t1 = cpu_seconds();
+			bare_steps += replay(world, runs[i], n);
+			double t2 = cpu_seconds();
+			t_scored += t1 - t0, t_bare += t2 - t1;
+		}
+		if (bare_steps != steps) {
+			std::fprintf(stderr, "sim_bench: the replay took %ld steps, the scored runs %ld\n", bare_steps, steps);
+			return 1;
+		}
+		scored[k] = double(steps) / t_scored;
+		bare[k] = double(steps) / t_bare;
 		ratio[k] = scored[k] / bare[k];
 	}
 	auto median = [](std::vector<double> v) {
@@ -100,7 +109,7 @@ int main(int argc, char** argv) {
 	std::printf("sim.steps_per_second.scored %.0f\n", median(scored));
 	std::printf("sim.steps_per_second.bare %.0f\n", median(bare));
 	std::printf("sim.nodes_per_individual %.0f\n", double(nodes) / double(inds.size()));
-	std::printf("sim.scored_over_bare %.3f (CPU time, median of %d rounds, %.3f to %.3f; aim >= 0.95)\n", median(ratio), rounds,
+	std::printf("sim.scored_over_bare %.3f (CPU time, individual by individual, median of %d rounds, %.3f to %.3f; aim >= 0.95)\n", median(ratio), rounds,
 	            *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
 
 	// A random generation 0: how far its individuals get before early exit.
