@@ -13,6 +13,7 @@
 
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
+#include "gp/records.hpp"
 #include "problems/load.hpp"
 #include "sim/character_problem.hpp"
 
@@ -56,61 +57,98 @@ static long replay(sim::World& world, const std::vector<double>& torques, size_t
 	return steps;
 }
 
-int main(int argc, char** argv) {
-	long budget = argc > 1 ? std::atol(argv[1]) : 100000;  // steps to time each way, each round
-	auto p = load("biped-feet");
-	gp::EvalContext ctx;
-	ctx.generation = 1, ctx.generations = 50;
-
-	// Random individuals, their torques recorded in an untimed first pass.
-	sim::CharacterEvaluator e(*p);
+// Controllers with their torques recorded in an untimed first pass: the
+// scored runs and the replays of them.
+struct Workload {
 	std::vector<gp::Individual> inds;
 	std::vector<std::vector<double>> runs;
 	long steps = 0, nodes = 0;
-	const size_t n = p->character().angles.size();
-	while (steps < budget) {
-		inds.push_back(random_individual(*p, long(inds.size()), 150));
-		nodes += long(inds.back().node_count());
-		runs.emplace_back();
-		std::vector<double>& rec = runs.back();
-		sim::StepObserver keep = [&](const sim::StepView& v) { rec.insert(rec.end(), v.torques, v.torques + n); };
-		steps += e.run(inds.back(), ctx, nullptr, &keep).steps;
-	}
-	// Scored and bare in turns, individual by individual, so that both see
-	// the machine as it is at that moment (on a shared VM the speed of a
-	// core changes from second to second); five rounds, and the median of
-	// the five ratios of the rounds' sums.
+};
+
+static void record(sim::CharacterEvaluator& e, const sim::CharacterProblem& p, const gp::EvalContext& ctx,
+                   gp::Individual ind, Workload& w) {
+	const size_t n = p.character().angles.size();
+	w.nodes += long(ind.node_count());
+	w.runs.emplace_back();
+	std::vector<double>& rec = w.runs.back();
+	sim::StepObserver keep = [&](const sim::StepView& v) { rec.insert(rec.end(), v.torques, v.torques + n); };
+	w.steps += e.run(ind, ctx, nullptr, &keep).steps;
+	w.inds.push_back(std::move(ind));
+}
+
+static double median(std::vector<double> v) {
+	std::sort(v.begin(), v.end());
+	return v[v.size() / 2];
+}
+
+// Scored and bare in turns, individual by individual, so that both see the
+// machine as it is at that moment (on a shared VM the speed of a core
+// changes from second to second); five rounds, and the median of the five
+// ratios of the rounds' sums.  Prints the lines of one workload.
+static bool compare(sim::CharacterEvaluator& e, const sim::CharacterProblem& p, const gp::EvalContext& ctx,
+                    const Workload& w, const char* key, const char* what) {
 	const int rounds = 5;
+	const size_t n = p.character().angles.size();
 	std::vector<double> scored(rounds), bare(rounds), ratio(rounds);
-	sim::World world(p->character(), p->world_settings());
+	sim::World world(p.character(), p.world_settings());
 	for (int k = 0; k < rounds; k++) {
 		double t_scored = 0, t_bare = 0;
 		long bare_steps = 0;
-		for (size_t i = 0; i < inds.size(); i++) {
+		for (size_t i = 0; i < w.inds.size(); i++) {
 			double t0 = cpu_seconds();
-			e.evaluate(inds[i], ctx);
+			e.evaluate(w.inds[i], ctx);
 			double t1 = cpu_seconds();
-			bare_steps += replay(world, runs[i], n);
+			bare_steps += replay(world, w.runs[i], n);
 			double t2 = cpu_seconds();
 			t_scored += t1 - t0, t_bare += t2 - t1;
 		}
-		if (bare_steps != steps) {
-			std::fprintf(stderr, "sim_bench: the replay took %ld steps, the scored runs %ld\n", bare_steps, steps);
-			return 1;
+		if (bare_steps != w.steps) {
+			std::fprintf(stderr, "sim_bench: the replay took %ld steps, the scored runs %ld\n", bare_steps, w.steps);
+			return false;
 		}
-		scored[k] = double(steps) / t_scored;
-		bare[k] = double(steps) / t_bare;
+		scored[k] = double(w.steps) / t_scored;
+		bare[k] = double(w.steps) / t_bare;
 		ratio[k] = scored[k] / bare[k];
 	}
-	auto median = [](std::vector<double> v) {
-		std::sort(v.begin(), v.end());
-		return v[v.size() / 2];
-	};
-	std::printf("sim.steps_per_second.scored %.0f\n", median(scored));
-	std::printf("sim.steps_per_second.bare %.0f\n", median(bare));
-	std::printf("sim.nodes_per_individual %.0f\n", double(nodes) / double(inds.size()));
-	std::printf("sim.scored_over_bare %.3f (CPU time, individual by individual, median of %d rounds, %.3f to %.3f; aim >= 0.95)\n", median(ratio), rounds,
-	            *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()));
+	std::printf("%s.steps_per_second.scored %.0f\n", key, median(scored));
+	std::printf("%s.steps_per_second.bare %.0f\n", key, median(bare));
+	std::printf("%s.nodes_per_individual %.0f\n", key, double(w.nodes) / double(w.inds.size()));
+	std::printf("%s.scored_over_bare %.3f (%s; CPU time, individual by individual, median of %d rounds, %.3f to %.3f; "
+	            "aim >= 0.95)\n",
+	            key, median(ratio), what, rounds, *std::min_element(ratio.begin(), ratio.end()),
+	            *std::max_element(ratio.begin(), ratio.end()));
+	return true;
+}
+
+int main(int argc, char** argv) {
+	long budget = argc > 1 ? std::atol(argv[1]) : 100000;  // steps to time each way, each round
+	gp::EvalContext ctx;
+	ctx.generation = 1, ctx.generations = 50;
+
+	// The heaviest controllers a run can have: random trees at the node
+	// limit, eight of about 150 nodes.
+	auto p = load("biped-feet");
+	sim::CharacterEvaluator e(*p);
+	Workload random;
+	while (random.steps < budget) record(e, *p, ctx, random_individual(*p, long(random.inds.size()), 150), random);
+	if (!compare(e, *p, ctx, random, "sim", "random trees at the node limit")) return 1;
+
+	// Evolved controllers as runs make them: the shipped walkers of
+	// biped-walk-staged (share/blends/README), scored over and over.
+	{
+		gp::Config cfg;
+		cfg.load(gp::share_dir() + "/configs/biped-walk-staged.cfg");
+		auto q = load("biped-walk-staged");
+		sim::CharacterEvaluator f(*q);
+		Workload evolved;
+		std::vector<gp::Individual> walkers;
+		for (const char* name : {"walker-full.sx", "walker-staged.sx"})
+			for (gp::Individual& ind : gp::read_records(gp::share_dir() + "/blends/" + name, *q, cfg, false))
+				walkers.push_back(std::move(ind));
+		while (evolved.steps < budget)
+			for (const gp::Individual& ind : walkers) record(f, *q, ctx, ind, evolved);
+		if (!compare(f, *q, ctx, evolved, "sim.evolved", "the shipped walkers of biped-walk-staged")) return 1;
+	}
 
 	// A random generation 0: how far its individuals get before early exit.
 	const int population = 200;
