@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 namespace gp {
@@ -9,14 +10,17 @@ namespace gp {
 namespace {
 
 // Binary functions: name, and the value from first input a and second b.
-#define GP_BINARY(X)                                             \
+// Those that call no library function first (run2 keeps its two lanes in
+// registers only where no call is made), then fmod.
+#define GP_BINARY_INLINE(X)                                      \
 	X(add, a + b)                                                \
 	X(sub, a - b)                                                \
 	X(mul, a * b)                                                \
 	X(div, std::fabs(b) < 1e-6 ? 1.0 : a / b)                    \
 	X(max, std::max(a, b))                                       \
-	X(min, std::min(a, b))                                       \
-	X(fmod, std::fabs(b) < 1e-6 ? a : std::fmod(a, b))
+	X(min, std::min(a, b))
+#define GP_FMOD(a, b) (std::fabs(b) < 1e-6 ? (a) : std::fmod((a), (b)))
+#define GP_BINARY(X) GP_BINARY_INLINE(X) X(fmod, GP_FMOD(a, b))
 
 // Every binary function comes in seven forms: both inputs on the stack, or
 // one of them a constant (k), an input (i) or a local (l: a defined node's
@@ -201,26 +205,21 @@ Program compile(const Tree& t) {
 	p.pure = !p.tree.side_effects;
 	p.locals = p.tree.locals;
 	if (p.pure && !p.tree.nodes.empty()) p.depth = emit(p.tree, p.code);
+	p.lanes = p.pure && !p.code.empty();
+	for (const Instruction& i : p.code) p.lanes &= i.code != op_native;
 	return p;
 }
 
 Program compile(const Tree& t, const NodeSet& set) { return compile(set.expand(t)); }
 
-double run(const Program& p, const double* in, double* actuators) {
-	if (!p.pure || p.code.empty()) return evaluate(p.tree, in, actuators);
-	constexpr size_t small = 64;
-	double local[small];
-	std::vector<double> big;
-	double* sp = local;  // the stack below the top, which lives in a register
-	if (p.depth > small) big.resize(p.depth), sp = big.data();
-	double slots_small[16];
-	std::vector<double> slots_big;
-	double* loc = slots_small;
-	if (p.locals > 16) slots_big.resize(p.locals), loc = slots_big.data();
-	double top = 0;
-	const Instruction* const start = p.code.data();
-	const Instruction* ip = start;
-	const Instruction* const end = ip + p.code.size();
+namespace {
+
+// Runs the instructions from ip up to end (a whole program, or one branch of
+// an Iflz) on the stack below *spp with top on top of it; returns the new
+// top, *spp moved past what was pushed.
+double exec(const Instruction* start, const Instruction* ip, const Instruction* end, double** spp, double top,
+            const double* in, double* loc) {
+	double* sp = *spp;  // the stack below the top, which lives in a register
 	// Threaded dispatch (GCC's labels as values): one indirect jump each.
 	static void* const jump[code_count] = {
 	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin, &&l_cos, &&l_branch, &&l_jump, &&l_store, &&l_native,
@@ -229,10 +228,10 @@ double run(const Program& p, const double* in, double* actuators) {
 	    GP_BINARY(GP_LABELS)
 #undef GP_LABELS
 	};
-#define NEXT                         \
-	do {                             \
-		if (++ip == end) return top; \
-		goto* jump[ip->code];        \
+#define NEXT                            \
+	do {                                \
+		if (++ip == end) goto done;     \
+		goto* jump[ip->code];           \
 	} while (0)
 	goto* jump[ip->code];
 l_push_const: *sp++ = top, top = ip->value; NEXT;
@@ -256,11 +255,11 @@ l_native: {
 }
 l_sin: top = std::sin(top); NEXT;
 l_cos: top = std::cos(top); NEXT;
-#define JUMP                         \
-	do {                             \
-		ip = start + ip->target;     \
-		if (ip == end) return top;   \
-		goto* jump[ip->code];        \
+#define JUMP                          \
+	do {                              \
+		ip = start + ip->target;      \
+		if (ip == end) goto done;     \
+		goto* jump[ip->code];         \
 	} while (0)
 l_branch: {
 	double condition = top;
@@ -281,6 +280,167 @@ l_jump: JUMP;
 #undef GP_HANDLERS
 #undef JUMP
 #undef NEXT
+done:
+	*spp = sp;
+	return top;
+}
+
+}  // namespace
+
+double run(const Program& p, const double* in, double* actuators) {
+	if (!p.pure || p.code.empty()) return evaluate(p.tree, in, actuators);
+	constexpr size_t small = 64;
+	double local[small];
+	std::vector<double> big;
+	double* sp = local;
+	if (p.depth > small) big.resize(p.depth), sp = big.data();
+	double slots_small[16];
+	std::vector<double> slots_big;
+	double* loc = slots_small;
+	if (p.locals > 16) slots_big.resize(p.locals), loc = slots_big.data();
+	const Instruction* start = p.code.data();
+	return exec(start, start, start + p.code.size(), &sp, 0, in, loc);
+}
+
+namespace {
+
+// run2's calls, out of line so that no lane's value is live across a call
+// (which would keep both lanes in memory instead of registers): v holds the
+// lanes' values, the functions' results go to v[0] and v[1].
+__attribute__((noinline)) void sin_lanes(double v[2]) { v[0] = std::sin(v[0]), v[1] = std::sin(v[1]); }
+__attribute__((noinline)) void cos_lanes(double v[2]) { v[0] = std::cos(v[0]), v[1] = std::cos(v[1]); }
+// v: a and b of lane 0, then of lane 1.
+__attribute__((noinline)) void fmod_lanes(double v[4]) {
+	const double a0 = v[0], b0 = v[1], a1 = v[2], b1 = v[3];
+	v[0] = GP_FMOD(a0, b0), v[1] = GP_FMOD(a1, b1);
+}
+// The lanes part at an Iflz (v: their tops below the condition): each runs
+// the branch it takes, [from, to), alone; returns the stack pointer, one
+// deeper, as after any subtree.
+__attribute__((noinline)) double* part_lanes(const Instruction* start, const Instruction* const from[2],
+                                             const Instruction* const to[2], double* sp, size_t D,
+                                             const double* in0, const double* in1, double* loc0, double* loc1,
+                                             double v[2]) {
+	double* s0 = sp;
+	double* s1 = sp + D;
+	v[0] = exec(start, from[0], to[0], &s0, v[0], in0, loc0);
+	v[1] = exec(start, from[1], to[1], &s1, v[1], in1, loc1);
+	return s0;
+}
+
+}  // namespace
+
+// Two lanes, each with its own stack (lane 1's slot sp[D] beside lane 0's
+// sp[0]), locals and inputs, under one dispatch: every instruction does for
+// each lane exactly what exec does for one, so each lane's bits are those of
+// its own run.  Where an Iflz's lanes disagree, each runs its own branch
+// alone (exec) and they go on together after it.
+void run2(const Program& p, const double* in0, const double* in1, double* actuators, double out[2]) {
+	if (!p.lanes) {
+		out[0] = run(p, in0, actuators);
+		out[1] = run(p, in1, actuators);
+		return;
+	}
+	constexpr size_t small = 64;
+	double local[2 * small];
+	std::vector<double> big;
+	double* sp = local;
+	size_t D = small;
+	if (p.depth > small) big.resize(2 * p.depth), sp = big.data(), D = p.depth;
+	double slots_small[32];
+	std::vector<double> slots_big;
+	double* loc0 = slots_small;
+	size_t L = 16;
+	if (p.locals > 16) slots_big.resize(2 * size_t(p.locals)), loc0 = slots_big.data(), L = p.locals;
+	double* const loc1 = loc0 + L;
+	double t0 = 0, t1 = 0;  // the tops
+	const Instruction* const start = p.code.data();
+	const Instruction* ip = start;
+	const Instruction* const end = ip + p.code.size();
+	static void* const jump[code_count] = {
+	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin, &&l_cos, &&l_branch, &&l_jump, &&l_store, &&l_native,
+#define GP_LABELS(name, expr) \
+	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl,
+	    GP_BINARY(GP_LABELS)
+#undef GP_LABELS
+	};
+#define NEXT                            \
+	do {                                \
+		if (++ip == end) goto done;     \
+		goto* jump[ip->code];           \
+	} while (0)
+#define PUSH(v0, v1) sp[0] = t0, sp[D] = t1, sp++, t0 = (v0), t1 = (v1)
+#define POP() --sp, t0 = sp[0], t1 = sp[D]
+	goto* jump[ip->code];
+l_push_const: PUSH(ip->value, ip->value); NEXT;
+l_push_input: PUSH(in0[ip->index], in1[ip->index]); NEXT;
+l_push_local: PUSH(loc0[ip->index], loc1[ip->index]); NEXT;
+l_store: loc0[ip->index] = t0, loc1[ip->index] = t1; POP(); NEXT;
+l_native: std::abort();  // compile() leaves lanes off for programs that call plug-ins
+#define CALL(fn, ...)                     \
+	do {                                  \
+		double v[] = {__VA_ARGS__};       \
+		fn(v);                            \
+		t0 = v[0], t1 = v[1];             \
+	} while (0)
+l_sin: CALL(sin_lanes, t0, t1); NEXT;
+l_cos: CALL(cos_lanes, t0, t1); NEXT;
+#define JUMP                          \
+	do {                              \
+		ip = start + ip->target;      \
+		if (ip == end) goto done;     \
+		goto* jump[ip->code];         \
+	} while (0)
+l_branch: {
+	const bool then0 = t0 < 0, then1 = t1 < 0;
+	POP();
+	if (then0 == then1) {
+		if (then0) NEXT;
+		JUMP;
+	}
+	// then: [ip + 1, else - 1), the jump at else - 1; else: [else, its target).
+	const Instruction* const other = start + ip->target;
+	const Instruction* const after = start + other[-1].target;
+	const Instruction* const from[2] = {then0 ? ip + 1 : other, then1 ? ip + 1 : other};
+	const Instruction* const to[2] = {then0 ? other - 1 : after, then1 ? other - 1 : after};
+	double v[2] = {t0, t1};
+	sp = part_lanes(start, from, to, sp, D, in0, in1, loc0, loc1, v);
+	t0 = v[0], t1 = v[1];
+	ip = after;
+	if (ip == end) goto done;
+	goto* jump[ip->code];
+}
+l_jump: JUMP;
+#define LANES(a0, b0, a1, b1, expr)                \
+	do {                                           \
+		{ double a = (a0), b = (b0); t0 = expr; }  \
+		{ double a = (a1), b = (b1); t1 = expr; }  \
+	} while (0)
+#define GP_HANDLERS(name, expr)                                                              \
+	l_##name : { --sp; LANES(t0, sp[0], t1, sp[D], expr); NEXT; }                            \
+	l_##name##_fk : { LANES(ip->value, t0, ip->value, t1, expr); NEXT; }                     \
+	l_##name##_fi : { LANES(in0[ip->index], t0, in1[ip->index], t1, expr); NEXT; }           \
+	l_##name##_sk : { LANES(t0, ip->value, t1, ip->value, expr); NEXT; }                     \
+	l_##name##_si : { LANES(t0, in0[ip->index], t1, in1[ip->index], expr); NEXT; }           \
+	l_##name##_fl : { LANES(loc0[ip->index], t0, loc1[ip->index], t1, expr); NEXT; }         \
+	l_##name##_sl : { LANES(t0, loc0[ip->index], t1, loc1[ip->index], expr); NEXT; }
+	GP_BINARY_INLINE(GP_HANDLERS)
+#undef GP_HANDLERS
+l_fmod: --sp; CALL(fmod_lanes, t0, sp[0], t1, sp[D]); NEXT;
+l_fmod_fk: CALL(fmod_lanes, ip->value, t0, ip->value, t1); NEXT;
+l_fmod_fi: CALL(fmod_lanes, in0[ip->index], t0, in1[ip->index], t1); NEXT;
+l_fmod_sk: CALL(fmod_lanes, t0, ip->value, t1, ip->value); NEXT;
+l_fmod_si: CALL(fmod_lanes, t0, in0[ip->index], t1, in1[ip->index]); NEXT;
+l_fmod_fl: CALL(fmod_lanes, loc0[ip->index], t0, loc1[ip->index], t1); NEXT;
+l_fmod_sl: CALL(fmod_lanes, t0, loc0[ip->index], t1, loc1[ip->index]); NEXT;
+#undef CALL
+#undef LANES
+#undef JUMP
+#undef POP
+#undef PUSH
+#undef NEXT
+done:
+	out[0] = t0, out[1] = t1;
 }
 
 }  // namespace gp

@@ -2,7 +2,9 @@
 // constant subtrees folded, each binary function fused with an operand that
 // is a leaf, so a leaf costs no dispatch of its own, and Iflz compiled to
 // jumps, so only the branch taken runs.  Running a Program
-// gives exactly the value (and side effects) of evaluating its tree.
+// gives exactly the value (and side effects) of evaluating its tree; run2
+// runs it on two sets of inputs at once (a symmetric character's two
+// sides), each lane's value exactly that of its own run.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -24,6 +26,7 @@ struct Program {
 	bool pure = true;
 	size_t depth = 0;               // stack slots needed
 	uint16_t locals = 0;            // local slots (defined nodes' arguments)
+	bool lanes = false;             // run2 runs both lanes together (pure, no plug-in calls)
 };
 
 // Compiles an expanded tree (one with no defined nodes, see NodeSet::expand).
@@ -31,5 +34,8 @@ Program compile(const Tree& t);
 // Expands the defined nodes of t, then compiles it.
 Program compile(const Tree& t, const NodeSet& set);
 double run(const Program& p, const double* inputs, double* actuators);
+// out[0] = run(p, in0, actuators), out[1] = run(p, in1, actuators), with one
+// dispatch per instruction for both while their Iflz conditions agree.
+void run2(const Program& p, const double* in0, const double* in1, double* actuators, double out[2]);
 
 }  // namespace gp

@@ -188,6 +188,11 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 	mirror_out_.assign(spec_.angles.size() + 1, 0);
 	for (size_t k = 0; k < spec_.angles.size(); k++)
 		if (!spec_.symmetry.mirrored(int(k))) tree_angle_.push_back(int(k));
+	const std::vector<SymmetrySpec::AnglePair>& pairs = spec_.symmetry.angles;
+	for (int a : tree_angle_) {
+		auto p = std::find_if(pairs.begin(), pairs.end(), [a](const SymmetrySpec::AnglePair& q) { return q.first == a; });
+		tree_pair_.push_back(p == pairs.end() ? -1 : int(p - pairs.begin()));
+	}
 	for (const AngleSpec& a : spec_.angles) any_servo_ |= a.servo;
 	terms_.assign(spec_.fitness.term_names.size(), 0);
 	term_sum_.assign(spec_.fitness.term_names.size(), 0);
@@ -317,12 +322,20 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 			for (const SymmetrySpec::AnglePair& p : sym.angles) t[p.second] = p.sign * m[p.first];
 		}
 	} else {
-		for (size_t k = 0; k < tree_angle_.size(); k++) t[tree_angle_[k]] = gp::run(trees[k], in, scratch_.data());
-		if (sym.declared)
-			for (const SymmetrySpec::AnglePair& p : sym.angles) {
-				size_t k = size_t(std::find(tree_angle_.begin(), tree_angle_.end(), p.first) - tree_angle_.begin());
-				t[p.second] = p.sign * gp::run(trees[k], mirrored_.data(), scratch_.data());
+		// A paired tree runs on both sides at once (gp::run2); each angle is
+		// in at most one pair, so the writes are those of one side then the other.
+		for (size_t k = 0; k < tree_angle_.size(); k++) {
+			const int j = sym.declared ? tree_pair_[k] : -1;
+			if (j < 0) {
+				t[tree_angle_[k]] = gp::run(trees[k], in, scratch_.data());
+				continue;
 			}
+			const SymmetrySpec::AnglePair& p = sym.angles[size_t(j)];
+			double v[2];
+			gp::run2(trees[k], in, mirrored_.data(), scratch_.data(), v);
+			t[tree_angle_[k]] = v[0];
+			t[p.second] = p.sign * v[1];
+		}
 	}
 	for (size_t a = 0; a < n; a++) {
 		if (!std::isfinite(t[a])) return false;

@@ -122,6 +122,7 @@ private:
 	std::vector<char> used_;  // sensor slots the trees read
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
 	std::vector<int> tree_angle_;                 // the joint angle each per-joint tree drives
+	std::vector<int> tree_pair_;                  // its pair in spec_.symmetry.angles, or -1
 	bool any_servo_ = false;
 	std::vector<double> clip_angles_;             // the tracked angles now, for (clip-error)
 	void read_clip_angles();

@@ -194,4 +194,58 @@ TEST(Program, SideEffectsRunAsTheTree) {
 	EXPECT_EQ(act[0], 4);  // 3, then only the branch taken
 }
 
+TEST(Program, TwoLanesGiveEachLaneItsOwnRun) {
+	// Random trees on two different inputs, so Iflz conditions agree on
+	// some steps and part on others (then each lane finishes its branch
+	// alone and they go on together): each lane bit for bit its own run.
+	gp::NodeSet set = standard_xy();
+	const double xs[] = {-2.0, -0.5, -0.0, 0.0, 1e-7, 0.3, 4.0, NAN, INFINITY};
+	int parted = 0;
+	for (int i = 0; i < 400; i++) {
+		gp::Rng rng(7, 1, std::to_string(i), "t");
+		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 120) : gp::grow_tree(set, rng, 120);
+		gp::Program p = gp::compile(t);
+		ASSERT_TRUE(p.lanes);
+		for (double x0 : xs)
+			for (double x1 : {-x0, x0, 1 - x0}) {
+				double in0[2] = {x0, x0 - 1}, in1[2] = {x1, 0.5 * x1};
+				double v[2];
+				gp::run2(p, in0, in1, nullptr, v);
+				ASSERT_TRUE(same_double(v[0], gp::run(p, in0, nullptr))) << "tree " << i << " x " << x0;
+				ASSERT_TRUE(same_double(v[1], gp::run(p, in1, nullptr))) << "tree " << i << " x " << x1;
+			}
+	}
+	// Nested Iflz parting at every level, and a stack deeper than the small one.
+	gp::Tree nested = parse(set, "(+ (iflz x (iflz y (* x y) (- x y)) (iflz y (sin x) (max x y))) (iflz y 2 (/ x y)))");
+	std::string deep = "x";
+	for (int i = 0; i < 100; i++) deep = "(- " + deep + " (iflz y x (* x y)))";
+	for (const gp::Tree& t : {nested, parse(set, deep)}) {
+		gp::Program p = gp::compile(t);
+		if (t.size() > 100) EXPECT_GT(p.depth, 64u);
+		for (double x0 : {-1.0, 1.0})
+			for (double y0 : {-1.0, 1.0})
+				for (double x1 : {-1.0, 1.0})
+					for (double y1 : {-1.0, 1.0}) {
+						double in0[2] = {x0, y0 * 0.5}, in1[2] = {x1 * 1.5, y1}, v[2];
+						gp::run2(p, in0, in1, nullptr, v);
+						EXPECT_TRUE(same_double(v[0], gp::evaluate(t, in0, nullptr)));
+						EXPECT_TRUE(same_double(v[1], gp::evaluate(t, in1, nullptr)));
+						parted += (x0 < 0) != (x1 < 0) || (y0 < 0) != (y1 < 0);
+					}
+	}
+	EXPECT_GT(parted, 0);
+}
+
+TEST(Program, TwoLanesOfASideEffectingTreeRunAsTwoTrees) {
+	gp::NodeSet set = standard_xy();
+	set.add_set("Set", "set", "a", 0);
+	gp::Program p = gp::compile(parse(set, "(+ (set a x) y)"));
+	EXPECT_FALSE(p.lanes);
+	double in0[2] = {3, -1}, in1[2] = {5, 1}, act[1] = {0}, v[2];
+	gp::run2(p, in0, in1, act, v);
+	EXPECT_EQ(v[0], 2);
+	EXPECT_EQ(v[1], 6);
+	EXPECT_EQ(act[0], 8);  // both lanes' set, in order
+}
+
 }  // namespace
