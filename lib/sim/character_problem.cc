@@ -196,6 +196,7 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 	for (const AngleSpec& a : spec_.angles) any_servo_ |= a.servo;
 	terms_.assign(spec_.fitness.term_names.size(), 0);
 	term_sum_.assign(spec_.fitness.term_names.size(), 0);
+	mirror_moves();
 	if (spec_.mocap.declared) {
 		clip_angles_.assign(spec_.angles.size(), 0);
 		tracker_.watch_clip(&spec_.mocap, clip_angles_.data());
@@ -266,26 +267,16 @@ void CharacterEvaluator::sense(long step) {
 }
 
 // The state as the mirrored side sees it (SymmetrySpec): paired joint angles
-// and contacts swapped, balance x negated, oscillators shifted.
+// and contacts swapped, balance x negated, oscillators shifted; the slots
+// each moves, from mirror_moves() once per character.
 void CharacterEvaluator::mirror_inputs() {
 	const SymmetrySpec& sym = spec_.symmetry;
-	mirrored_ = inputs_;
+	std::copy(inputs_.begin(), inputs_.end(), mirrored_.begin());
 	double* m = mirrored_.data();
 	const double* in = inputs_.data();
-	for (const SymmetrySpec::AnglePair& p : sym.angles) {
-		m[p.first] = p.sign * in[p.second];
-		m[p.second] = p.sign * in[p.first];
-	}
-	const int contact = problem_.contact_slot();
-	auto slot_of = [&](int body) {
-		for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
-			if (spec_.contact_bodies[k] == body) return contact + int(k);
-		return -1;
-	};
-	for (const auto& [a, b] : sym.bodies) std::swap(m[slot_of(a)], m[slot_of(b)]);
-	m[problem_.balance_slot()] = -in[problem_.balance_slot()];
-	for (int k = 0; k < body_sensor_count; k++)
-		if (body_sensor_mirrored[k]) m[problem_.body_slot() + k] = -in[problem_.body_slot() + k];
+	for (const SignedMove& v : mirror_signed_) m[v.to] = v.sign * in[v.from];
+	for (const std::pair<int, int>& v : mirror_swapped_) m[v.first] = in[v.second];
+	for (int k : mirror_negated_) m[k] = -in[k];
 	m[problem_.clock_slot() + 1] = sym.shift;
 	if (spec_.sense_cycle) {
 		// The mirrored side's clock runs the symmetry's shift of a period ahead.
@@ -293,13 +284,37 @@ void CharacterEvaluator::mirror_inputs() {
 		m[problem_.cycle_slot()] = std::sin(a);
 		m[problem_.cycle_slot() + 1] = std::cos(a);
 	}
+}
+
+// The slots mirror_inputs moves: each a different slot, read from inputs_.
+void CharacterEvaluator::mirror_moves() {
+	const SymmetrySpec& sym = spec_.symmetry;
+	mirrored_.assign(inputs_.size(), 0);
+	if (!sym.declared) return;
+	for (const SymmetrySpec::AnglePair& p : sym.angles) {
+		mirror_signed_.push_back(SignedMove{p.first, p.second, p.sign});
+		mirror_signed_.push_back(SignedMove{p.second, p.first, p.sign});
+	}
+	const int contact = problem_.contact_slot();
+	auto slot_of = [&](int body) {
+		for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
+			if (spec_.contact_bodies[k] == body) return contact + int(k);
+		return -1;
+	};
+	for (const auto& [a, b] : sym.bodies) {
+		mirror_swapped_.emplace_back(slot_of(a), slot_of(b));
+		mirror_swapped_.emplace_back(slot_of(b), slot_of(a));
+	}
+	mirror_negated_.push_back(problem_.balance_slot());
+	for (int k = 0; k < body_sensor_count; k++)
+		if (body_sensor_mirrored[k]) mirror_negated_.push_back(problem_.body_slot() + k);
 	// The clip's targets of paired angles swap as the angles do.
 	const int clip = problem_.clip_slot();
 	for (const SymmetrySpec::AnglePair& p : sym.angles) {
 		int a = spec_.mocap.track_of(p.first), b = spec_.mocap.track_of(p.second);
 		if (a < 0 || b < 0) continue;
-		m[clip + a] = p.sign * in[clip + b];
-		m[clip + b] = p.sign * in[clip + a];
+		mirror_signed_.push_back(SignedMove{clip + a, clip + b, p.sign});
+		mirror_signed_.push_back(SignedMove{clip + b, clip + a, p.sign});
 	}
 }
 

@@ -108,6 +108,7 @@ private:
 	bool control();
 	bool run_set(const std::vector<gp::Program>& trees, double* torques);
 	void mirror_inputs();
+	void mirror_moves();
 	bool choose_trees(const gp::Individual& ind);
 
 	const CharacterProblem& problem_;
@@ -121,6 +122,14 @@ private:
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;
 	std::vector<char> used_;  // sensor slots the trees read
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
+	struct SignedMove {
+		int to, from;
+		double sign;
+	};
+	// mirrored_[to] = sign * inputs_[from]; [first] = inputs_[second]; [k] = -inputs_[k].
+	std::vector<SignedMove> mirror_signed_;
+	std::vector<std::pair<int, int>> mirror_swapped_;
+	std::vector<int> mirror_negated_;
 	std::vector<int> tree_angle_;                 // the joint angle each per-joint tree drives
 	std::vector<int> tree_pair_;                  // its pair in spec_.symmetry.angles, or -1
 	bool any_servo_ = false;
