@@ -220,66 +220,7 @@ namespace {
 double exec(const Instruction* start, const Instruction* ip, const Instruction* end, double** spp, double top,
             const double* in, double* loc) {
 	double* sp = *spp;  // the stack below the top, which lives in a register
-	// Threaded dispatch (GCC's labels as values): one indirect jump each.
-	static void* const jump[code_count] = {
-	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin, &&l_cos, &&l_branch, &&l_jump, &&l_store, &&l_native,
-#define GP_LABELS(name, expr) \
-	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl,
-	    GP_BINARY(GP_LABELS)
-#undef GP_LABELS
-	};
-#define NEXT                            \
-	do {                                \
-		if (++ip == end) goto done;     \
-		goto* jump[ip->code];           \
-	} while (0)
-	goto* jump[ip->code];
-l_push_const: *sp++ = top, top = ip->value; NEXT;
-l_push_input: *sp++ = top, top = in[ip->index]; NEXT;
-l_push_local: *sp++ = top, top = loc[ip->index]; NEXT;
-l_store: loc[ip->index] = top, top = *--sp; NEXT;
-l_native: {
-	uint32_t k = ip->target;
-	double values[256];
-	if (k == 0) {
-		*sp++ = top;
-	} else {
-		values[0] = top;
-		for (uint32_t j = 1; j < k; j++) values[j] = sp[-ptrdiff_t(j)];
-		sp -= k - 1;
-	}
-	NativeFn fn;
-	std::memcpy(&fn, &ip->value, sizeof fn);
-	top = fn(values, values + ip->index);
-	NEXT;
-}
-l_sin: top = std::sin(top); NEXT;
-l_cos: top = std::cos(top); NEXT;
-#define JUMP                          \
-	do {                              \
-		ip = start + ip->target;      \
-		if (ip == end) goto done;     \
-		goto* jump[ip->code];         \
-	} while (0)
-l_branch: {
-	double condition = top;
-	top = *--sp;
-	if (condition < 0) NEXT;  // the then branch follows
-	JUMP;
-}
-l_jump: JUMP;
-#define GP_HANDLERS(name, expr)                                          \
-	l_##name : { double a = top, b = *--sp; top = expr; NEXT; }          \
-	l_##name##_fk : { double a = ip->value, b = top; top = expr; NEXT; } \
-	l_##name##_fi : { double a = in[ip->index], b = top; top = expr; NEXT; } \
-	l_##name##_sk : { double a = top, b = ip->value; top = expr; NEXT; } \
-	l_##name##_si : { double a = top, b = in[ip->index]; top = expr; NEXT; } \
-	l_##name##_fl : { double a = loc[ip->index], b = top; top = expr; NEXT; } \
-	l_##name##_sl : { double a = top, b = loc[ip->index]; top = expr; NEXT; }
-	GP_BINARY(GP_HANDLERS)
-#undef GP_HANDLERS
-#undef JUMP
-#undef NEXT
+#include "gp/program_lane.inc"
 done:
 	*spp = sp;
 	return top;
@@ -298,8 +239,13 @@ double run(const Program& p, const double* in, double* actuators) {
 	std::vector<double> slots_big;
 	double* loc = slots_small;
 	if (p.locals > 16) slots_big.resize(p.locals), loc = slots_big.data();
-	const Instruction* start = p.code.data();
-	return exec(start, start, start + p.code.size(), &sp, 0, in, loc);
+	double top = 0;
+	const Instruction* const start = p.code.data();
+	const Instruction* ip = start;
+	const Instruction* const end = ip + p.code.size();
+#include "gp/program_lane.inc"
+done:
+	return top;
 }
 
 namespace {
