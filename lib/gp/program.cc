@@ -22,9 +22,11 @@ namespace {
 #define GP_FMOD(a, b) (std::fabs(b) < 1e-6 ? (a) : std::fmod((a), (b)))
 #define GP_BINARY(X) GP_BINARY_INLINE(X) X(fmod, GP_FMOD(a, b))
 
-// Every binary function comes in seven forms: both inputs on the stack, or
+// Every binary function comes in ten forms: both inputs on the stack, or
 // one of them a constant (k), an input (i) or a local (l: a defined node's
-// argument), first (f) or second (s).
+// argument), first (f) or second (s), or both of them leaves: two inputs
+// (ii: index and target), an input and a constant (ik), a constant and an
+// input (ki); a node of two leaves is then one instruction, no push of its own.
 enum Code : uint8_t {
 	push_const,
 	push_input,
@@ -36,7 +38,8 @@ enum Code : uint8_t {
 	op_store,   // pops the top into local slot index
 	op_native,  // a plug-in's function of `target` stacked inputs
 #define GP_CODES(name, expr) \
-	op_##name, op_##name##_fk, op_##name##_fi, op_##name##_sk, op_##name##_si, op_##name##_fl, op_##name##_sl,
+	op_##name, op_##name##_fk, op_##name##_fi, op_##name##_sk, op_##name##_si, op_##name##_fl, op_##name##_sl, \
+	    op_##name##_ii, op_##name##_ik, op_##name##_ki,
 	GP_BINARY(GP_CODES)
 #undef GP_CODES
 	code_count
@@ -65,6 +68,17 @@ uint8_t fused(const Node& leaf, bool first) {
 }
 
 Instruction leaf_instruction(uint8_t code, const Node& n) { return Instruction{code, n.index, 0, n.value}; }
+
+// A function of two leaves as one instruction (its base code + 7, 8 or 9);
+// false for the pairs with no such form (a local, or two constants, which
+// fold_constants has folded anyway).
+bool two_leaves(uint8_t base, const Node& a, const Node& b, Instruction& out) {
+	if (a.op == Op::Input && b.op == Op::Input) out = Instruction{uint8_t(base + 7), a.index, b.index, 0};
+	else if (a.op == Op::Input && b.op == Op::Const) out = Instruction{uint8_t(base + 8), a.index, 0, b.value};
+	else if (a.op == Op::Const && b.op == Op::Input) out = Instruction{uint8_t(base + 9), b.index, 0, a.value};
+	else return false;
+	return true;
+}
 
 // Emits the tree in evaluation order (last input first, as the stack
 // evaluator of tree.cc does); returns the stack slots it needs.  An explicit
@@ -174,6 +188,12 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 		}
 		uint8_t base = binary_base(n.op);
 		const Node &a = t.nodes[first], &b = t.nodes[second];
+		Instruction both;
+		if (two_leaves(base, a, b, both)) {
+			out.push_back(both);
+			finish(1);
+			continue;
+		}
 		if (is_leaf(a) || is_leaf(b)) {
 			// One input a leaf folded into the instruction; the other emitted.
 			bool a_leaf = is_leaf(a);
@@ -305,8 +325,9 @@ void run2(const Program& p, const double* in0, const double* in1, double* actuat
 	const Instruction* const end = ip + p.code.size();
 	static void* const jump[code_count] = {
 	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin, &&l_cos, &&l_branch, &&l_jump, &&l_store, &&l_native,
-#define GP_LABELS(name, expr) \
-	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl,
+#define GP_LABELS(name, expr)                                                                                \
+	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl, \
+	    &&l_##name##_ii, &&l_##name##_ik, &&l_##name##_ki,
 	    GP_BINARY(GP_LABELS)
 #undef GP_LABELS
 	};
@@ -369,7 +390,10 @@ l_jump: JUMP;
 	l_##name##_sk : { LANES(t0, ip->value, t1, ip->value, expr); NEXT; }                     \
 	l_##name##_si : { LANES(t0, in0[ip->index], t1, in1[ip->index], expr); NEXT; }           \
 	l_##name##_fl : { LANES(loc0[ip->index], t0, loc1[ip->index], t1, expr); NEXT; }         \
-	l_##name##_sl : { LANES(t0, loc0[ip->index], t1, loc1[ip->index], expr); NEXT; }
+	l_##name##_sl : { LANES(t0, loc0[ip->index], t1, loc1[ip->index], expr); NEXT; }         \
+	l_##name##_ii : { PUSH(t0, t1); LANES(in0[ip->index], in0[ip->target], in1[ip->index], in1[ip->target], expr); NEXT; } \
+	l_##name##_ik : { PUSH(t0, t1); LANES(in0[ip->index], ip->value, in1[ip->index], ip->value, expr); NEXT; } \
+	l_##name##_ki : { PUSH(t0, t1); LANES(ip->value, in0[ip->index], ip->value, in1[ip->index], expr); NEXT; }
 	GP_BINARY_INLINE(GP_HANDLERS)
 #undef GP_HANDLERS
 l_fmod: --sp; CALL(fmod_lanes, t0, sp[0], t1, sp[D]); NEXT;
@@ -379,6 +403,9 @@ l_fmod_sk: CALL(fmod_lanes, t0, ip->value, t1, ip->value); NEXT;
 l_fmod_si: CALL(fmod_lanes, t0, in0[ip->index], t1, in1[ip->index]); NEXT;
 l_fmod_fl: CALL(fmod_lanes, loc0[ip->index], t0, loc1[ip->index], t1); NEXT;
 l_fmod_sl: CALL(fmod_lanes, t0, loc0[ip->index], t1, loc1[ip->index]); NEXT;
+l_fmod_ii: PUSH(t0, t1); CALL(fmod_lanes, in0[ip->index], in0[ip->target], in1[ip->index], in1[ip->target]); NEXT;
+l_fmod_ik: PUSH(t0, t1); CALL(fmod_lanes, in0[ip->index], ip->value, in1[ip->index], ip->value); NEXT;
+l_fmod_ki: PUSH(t0, t1); CALL(fmod_lanes, ip->value, in0[ip->index], ip->value, in1[ip->index]); NEXT;
 #undef CALL
 #undef LANES
 #undef JUMP

@@ -7,8 +7,9 @@
 	// Threaded dispatch (GCC's labels as values): one indirect jump each.
 	static void* const jump[code_count] = {
 	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin, &&l_cos, &&l_branch, &&l_jump, &&l_store, &&l_native,
-#define GP_LABELS(name, expr) \
-	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl,
+#define GP_LABELS(name, expr)                                                                                \
+	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl, \
+	    &&l_##name##_ii, &&l_##name##_ik, &&l_##name##_ki,
 	    GP_BINARY(GP_LABELS)
 #undef GP_LABELS
 	};
@@ -59,7 +60,10 @@ l_jump: JUMP;
 	l_##name##_sk : { double a = top, b = ip->value; top = expr; NEXT; } \
 	l_##name##_si : { double a = top, b = in[ip->index]; top = expr; NEXT; } \
 	l_##name##_fl : { double a = loc[ip->index], b = top; top = expr; NEXT; } \
-	l_##name##_sl : { double a = top, b = loc[ip->index]; top = expr; NEXT; }
+	l_##name##_sl : { double a = top, b = loc[ip->index]; top = expr; NEXT; } \
+	l_##name##_ii : { *sp++ = top; double a = in[ip->index], b = in[ip->target]; top = expr; NEXT; } \
+	l_##name##_ik : { *sp++ = top; double a = in[ip->index], b = ip->value; top = expr; NEXT; } \
+	l_##name##_ki : { *sp++ = top; double a = ip->value, b = in[ip->index]; top = expr; NEXT; }
 	GP_BINARY(GP_HANDLERS)
 #undef GP_HANDLERS
 #undef JUMP

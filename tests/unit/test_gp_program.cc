@@ -248,4 +248,32 @@ TEST(Program, TwoLanesOfASideEffectingTreeRunAsTwoTrees) {
 	EXPECT_EQ(act[0], 8);  // both lanes' set, in order
 }
 
+TEST(Program, AFunctionOfTwoLeavesIsOneInstruction) {
+	// Two inputs, an input and a constant, a constant and an input: one
+	// instruction each, with the tree's value (near-zero and zero divisors,
+	// NaN and signed zeros among the inputs), alone and in both lanes.
+	gp::NodeSet set = standard_xy();
+	const double odd[] = {-2.5, -0.0, 0.0, 1e-7, 3.0, NAN, INFINITY};
+	int compiled = 0;
+	for (const char* f : {"+", "-", "*", "/", "max", "min", "fmod"})
+		for (const char* args : {"x y", "x 0.5", "-1.5 y", "y 1e-7"}) {
+			std::string text = std::string("(") + f + " " + args + ")";
+			gp::Tree t = parse(set, text);
+			gp::Program p = gp::compile(t);
+			ASSERT_EQ(p.code.size(), 1u) << text;
+			compiled++;
+			for (double x : odd)
+				for (double y : odd) {
+					double in0[2] = {x, y}, in1[2] = {y, x}, v[2];
+					ASSERT_TRUE(same_double(gp::run(p, in0, nullptr), gp::evaluate(t, in0, nullptr))) << text;
+					gp::run2(p, in0, in1, nullptr, v);
+					ASSERT_TRUE(same_double(v[0], gp::evaluate(t, in0, nullptr))) << text;
+					ASSERT_TRUE(same_double(v[1], gp::evaluate(t, in1, nullptr))) << text;
+				}
+		}
+	EXPECT_EQ(compiled, 28);
+	// Inside a tree: (* (+ x y) (- 2 x)) is three instructions, not five.
+	EXPECT_EQ(gp::compile(parse(set, "(* (+ x y) (- 2 x))")).code.size(), 3u);
+}
+
 }  // namespace
