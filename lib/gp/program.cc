@@ -37,6 +37,12 @@ enum Code : uint8_t {
 	op_jump,
 	op_store,   // pops the top into local slot index
 	op_native,  // a plug-in's function of `target` stacked inputs
+	// Where the commonest pairs and triples of evolved controllers were
+	// (counted on the shipped walkers): an Iflz on an input, with no push
+	// and pop of it, and an oscillator's last three instructions,
+	// (sin (* K (+ X INPUT))), as one.
+	op_branch_i,  // jumps to target unless input index is below 0
+	op_wave,      // sin(value * (top + input index))
 #define GP_CODES(name, expr) \
 	op_##name, op_##name##_fk, op_##name##_fi, op_##name##_sk, op_##name##_si, op_##name##_fl, op_##name##_sl, \
 	    op_##name##_ii, op_##name##_ik, op_##name##_ki,
@@ -151,6 +157,24 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 			}
 			continue;
 		}
+		if (n.op == Op::Sin && stage == 0) {
+			// (sin (* K (+ X INPUT))), X no leaf: X, then one instruction.
+			const Node& mul = t.nodes[i + 1];
+			if (mul.op == Op::Mul && t.nodes[i + 2].op == Op::Const) {
+				const size_t add = i + 3;
+				const size_t x = add + 1, in = x + t.nodes[x].size;
+				if (t.nodes[add].op == Op::Add && !is_leaf(t.nodes[x]) && t.nodes[in].op == Op::Input) {
+					stack[top].stage = 2;  // the next visit finishes the wave
+					call(x);
+					continue;
+				}
+			}
+		}
+		if (n.op == Op::Sin && stage == 2) {
+			out.push_back(Instruction{op_wave, t.nodes[i + 4 + t.nodes[i + 4].size].index, 0, t.nodes[i + 2].value});
+			finish(ret);
+			continue;
+		}
 		if (n.op == Op::Sin || n.op == Op::Cos) {
 			if (stage == 0) {
 				call(i + 1);
@@ -166,7 +190,16 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 			size_t third = second + t.nodes[second].size;
 			Frame& f = stack[top];
 			switch (stage) {
-			case 0: call(first); break;
+			case 0:
+				if (t.nodes[first].op == Op::Input) {  // no push of the condition
+					f.mark = out.size();
+					out.push_back(Instruction{op_branch_i, t.nodes[first].index});
+					f.d[0] = 0, f.stage = 2;
+					call(second);
+				} else {
+					call(first);
+				}
+				break;
 			case 1:
 				f.mark = out.size();
 				out.push_back(Instruction{op_branch, 0});
@@ -320,11 +353,13 @@ void run2(const Program& p, const double* in0, const double* in1, double* actuat
 	if (p.locals > 16) slots_big.resize(2 * size_t(p.locals)), loc0 = slots_big.data(), L = p.locals;
 	double* const loc1 = loc0 + L;
 	double t0 = 0, t1 = 0;  // the tops
+	bool then0, then1;      // an Iflz's lanes: whether each takes the then branch
 	const Instruction* const start = p.code.data();
 	const Instruction* ip = start;
 	const Instruction* const end = ip + p.code.size();
 	static void* const jump[code_count] = {
-	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin, &&l_cos, &&l_branch, &&l_jump, &&l_store, &&l_native,
+	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin,      &&l_cos, &&l_branch,
+	    &&l_jump,       &&l_store,      &&l_native,     &&l_branch_i, &&l_wave,
 #define GP_LABELS(name, expr)                                                                                \
 	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl, \
 	    &&l_##name##_ii, &&l_##name##_ik, &&l_##name##_ki,
@@ -358,9 +393,13 @@ l_cos: CALL(cos_lanes, t0, t1); NEXT;
 		if (ip == end) goto done;     \
 		goto* jump[ip->code];         \
 	} while (0)
-l_branch: {
-	const bool then0 = t0 < 0, then1 = t1 < 0;
+l_branch_i:
+	then0 = in0[ip->index] < 0, then1 = in1[ip->index] < 0;
+	goto branch;
+l_branch:
+	then0 = t0 < 0, then1 = t1 < 0;
 	POP();
+branch: {
 	if (then0 == then1) {
 		if (then0) NEXT;
 		JUMP;
@@ -378,6 +417,7 @@ l_branch: {
 	goto* jump[ip->code];
 }
 l_jump: JUMP;
+l_wave: CALL(sin_lanes, ip->value * (t0 + in0[ip->index]), ip->value * (t1 + in1[ip->index])); NEXT;
 #define LANES(a0, b0, a1, b1, expr)                \
 	do {                                           \
 		{ double a = (a0), b = (b0); t0 = expr; }  \

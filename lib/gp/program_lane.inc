@@ -6,7 +6,8 @@
 // Not a header: no include guard, included only inside a function.
 	// Threaded dispatch (GCC's labels as values): one indirect jump each.
 	static void* const jump[code_count] = {
-	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin, &&l_cos, &&l_branch, &&l_jump, &&l_store, &&l_native,
+	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin,      &&l_cos, &&l_branch,
+	    &&l_jump,       &&l_store,      &&l_native,     &&l_branch_i, &&l_wave,
 #define GP_LABELS(name, expr)                                                                                \
 	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl, \
 	    &&l_##name##_ii, &&l_##name##_ik, &&l_##name##_ki,
@@ -53,6 +54,8 @@ l_branch: {
 	JUMP;
 }
 l_jump: JUMP;
+l_branch_i: if (in[ip->index] < 0) NEXT; JUMP;
+l_wave: top = std::sin(ip->value * (top + in[ip->index])); NEXT;
 #define GP_HANDLERS(name, expr)                                          \
 	l_##name : { double a = top, b = *--sp; top = expr; NEXT; }          \
 	l_##name##_fk : { double a = ip->value, b = top; top = expr; NEXT; } \

@@ -221,7 +221,9 @@ TEST(Program, TwoLanesGiveEachLaneItsOwnRun) {
 	for (int i = 0; i < 100; i++) deep = "(- " + deep + " (iflz y x (* x y)))";
 	for (const gp::Tree& t : {nested, parse(set, deep)}) {
 		gp::Program p = gp::compile(t);
-		if (t.size() > 100) EXPECT_GT(p.depth, 64u);
+		if (t.size() > 100) {
+			EXPECT_GT(p.depth, 64u);
+		}
 		for (double x0 : {-1.0, 1.0})
 			for (double y0 : {-1.0, 1.0})
 				for (double x1 : {-1.0, 1.0})
@@ -274,6 +276,32 @@ TEST(Program, AFunctionOfTwoLeavesIsOneInstruction) {
 	EXPECT_EQ(compiled, 28);
 	// Inside a tree: (* (+ x y) (- 2 x)) is three instructions, not five.
 	EXPECT_EQ(gp::compile(parse(set, "(* (+ x y) (- 2 x))")).code.size(), 3u);
+}
+
+TEST(Program, OscillatorsAndIflzOnAnInputRunAsTheTreeEvaluates) {
+	// (osc PERIOD PHASE) ends in one instruction (sin (* 2pi (+ X offset)))
+	// and an Iflz on an input needs no push of it; random trees with both,
+	// run and run2 against the tree's own evaluation, bit for bit.
+	gp::NodeSet set = standard_xy();
+	set.add_oscillator("Osc", "osc", 2);  // clock in slot 2, phase offset in 3
+	EXPECT_EQ(gp::compile(parse(set, "(osc x y)")).code.size(), 3u);  // x/y, + phase, the wave
+	EXPECT_EQ(gp::compile(parse(set, "(iflz x 1 (- y 2))")).code.size(), 4u);  // branch, 1, jump, y - 2
+	int compared = 0;
+	for (int i = 0; i < 300; i++) {
+		gp::Rng rng(8, 1, std::to_string(i), "t");
+		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 100) : gp::grow_tree(set, rng, 100);
+		gp::Program p = gp::compile(t);
+		ASSERT_TRUE(p.lanes);
+		for (double x : {-1.5, -0.0, 0.4, 2.0}) {
+			double in0[4] = {x, 1 - x, 0.37, 0}, in1[4] = {-x, 0.5 * x, 0.37, 0.5}, v[2];
+			ASSERT_TRUE(same_double(gp::run(p, in0, nullptr), gp::evaluate(t, in0, nullptr))) << "tree " << i;
+			gp::run2(p, in0, in1, nullptr, v);
+			ASSERT_TRUE(same_double(v[0], gp::evaluate(t, in0, nullptr))) << "tree " << i;
+			ASSERT_TRUE(same_double(v[1], gp::evaluate(t, in1, nullptr))) << "tree " << i;
+			compared++;
+		}
+	}
+	EXPECT_EQ(compared, 1200);
 }
 
 }  // namespace
