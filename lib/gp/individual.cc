@@ -183,6 +183,24 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 		p = r.ptr + 1;
 		return true;
 	};
+	// The text of the fitness read by decimal(), and " TEXT)" at p where
+	// TEXT is it or its negation ("-8.5" and "8.5"): the value read again
+	// by its sign, p moved past it.  A record's error term is its fitness
+	// negated (regression), so one of its numbers costs a comparison.
+	std::string_view fitness_text;
+	auto fitness_again = [&](double& v) GP_INLINE {
+		if (fitness_text.empty() || p >= e || *p != ' ') return false;
+		const bool fitness_negative = fitness_text[0] == '-';
+		const std::string_view magnitude = fitness_text.substr(fitness_negative);
+		const char* q = p + 1;
+		const bool negative = q < e && *q == '-';
+		q += negative;
+		const size_t n = magnitude.size();
+		if (size_t(e - q) <= n || q[n] != ')' || std::memcmp(q, magnitude.data(), n) != 0) return false;
+		v = negative == fitness_negative ? ind.fitness : -ind.fitness;
+		p = q + n + 1;
+		return true;
+	};
 	if (atom() != "ind") return 0;
 	bool have_id = false;
 	unsigned seen = 0;
@@ -221,7 +239,11 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			break;
 		}
 		case Field::Fitness:
-			if (!decimal(ind.fitness) && !number(ind.fitness)) return 0;
+			if (decimal(ind.fitness)) {
+				fitness_text = std::string_view(field_at + 10, size_t(p - 1 - (field_at + 10)));  // " (fitness "
+			} else if (!number(ind.fitness)) {
+				return 0;
+			}
 			ind.scored = true;
 			break;
 		case Field::Steps: {
@@ -249,7 +271,15 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 				if (!is(' ') || !is('(')) return 0;
 				std::string_view term = atom();
 				double v;
-				if (term.empty() || (!decimal(v) && !number(v))) return 0;
+				// Counts ("(hits 20)") as gen's are read.
+				int count;
+				if (term.empty()) return 0;
+				if (fitness_again(v)) {
+				} else if (digits(count)) {
+					v = count;
+				} else if (!decimal(v) && !number(v)) {
+					return 0;
+				}
 				ind.terms.emplace_back(std::string(term), v);
 			}
 			break;
