@@ -533,8 +533,15 @@ inline char* put(char* p, const char (&text)[N]) {
 	return p + N - 1;
 }
 
+// A string at p; one of up to 16 characters (ids, names: most) as one
+// fixed-size copy instead of a call, which may write up to 16 characters
+// past its end: the room write_individual makes has them to spare.  (Any
+// std::string holds at least 16 bytes: its own 16, or more on the heap.)
 inline char* put(char* p, const std::string& text) {
-	std::memcpy(p, text.data(), text.size());
+	if (text.size() <= 16)
+		std::memcpy(p, text.data(), 16);
+	else
+		std::memcpy(p, text.data(), text.size());
 	return p + text.size();
 }
 
@@ -543,15 +550,21 @@ inline char* put_integer(char* p, long v) { return std::to_chars(p, p + 24, v).p
 }  // namespace
 
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes) {
-	// The fields before the trees gather in a buffer kept from record to
-	// record, room for the longest they can be, and join out in one append
-	// (no fill of room they do not use); the trees append themselves.
+	// The record gathers in a buffer kept from record to record, room for
+	// the longest it can be, and joins out in one append (no fill of room
+	// it does not use): the trees are put straight into it.
+	const bool plain = ind.extra.empty() && (ind.adfs.empty() || nodes.adf_count() == 0);
 	size_t room = 160 + ind.id.size() + ind.op.size() + kMaxNumberText;
 	for (const std::string& parent : ind.parents) room += parent.size() + 1;
 	for (const auto& t : ind.terms) room += t.first.size() + kMaxNumberText + 4;
-	static thread_local std::vector<char> head(1024);
-	if (head.size() < room) head.resize(room);
-	char* const b = head.data();
+	if (!ind.ctl_text.empty())
+		room += ind.ctl_text.size();
+	else
+		for (const Controller& c : ind.controllers) room += c.name.size() + 4 + nodes.written_room(c.tree);
+	room += 16;  // put()'s fixed-size copies
+	static thread_local std::vector<char> buffer(4096);
+	if (buffer.size() < room) buffer.resize(std::max(room, 2 * buffer.size()));
+	char* const b = buffer.data();
 	char* p = b;
 	p = put(p, "(ind (id ");
 	p = put(p, ind.id);
@@ -581,31 +594,37 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 		if (ind.steps >= 0) p = put(p, " (steps "), p = put_integer(p, ind.steps), *p++ = ')';
 		if (ind.failed) p = put(p, " (failed 1)");
 	}
-	out.append(b, size_t(p - b));
-	for (const Sexp& e : ind.extra) out += ' ', write(out, e);
-	if (!ind.adfs.empty() && nodes.adf_count() > 0) {
-		out += " (adf";
-		for (const Controller& c : ind.adfs) {
-			out += " (" + c.name + ' ';
-			nodes.adf_scope().write(out, c.tree);
+	if (!plain) {
+		// Fields this toolkit does not know, and ADFs: appended as they
+		// come, the buffer emptied first.
+		out.append(b, size_t(p - b));
+		p = b;
+		for (const Sexp& e : ind.extra) out += ' ', write(out, e);
+		if (!ind.adfs.empty() && nodes.adf_count() > 0) {
+			out += " (adf";
+			for (const Controller& c : ind.adfs) {
+				out += " (" + c.name + ' ';
+				nodes.adf_scope().write(out, c.tree);
+				out += ')';
+			}
 			out += ')';
 		}
-		out += ')';
 	}
 	if (!ind.ctl_text.empty()) {
-		out += ind.ctl_text;
-		out += ")\n";
-		return;
+		p = put(p, ind.ctl_text);  // " (ctl ...)", its ')' and all
+		p = put(p, ")\n");
+	} else {
+		p = put(p, " (ctl");
+		for (const Controller& c : ind.controllers) {
+			p = put(p, " (");
+			p = put(p, c.name);
+			*p++ = ' ';
+			p = nodes.put(p, c.tree);
+			*p++ = ')';
+		}
+		p = put(p, "))\n");
 	}
-	out += " (ctl";
-	for (const Controller& c : ind.controllers) {
-		out += " (";
-		out += c.name;
-		out += ' ';
-		nodes.write(out, c.tree);
-		out += ')';
-	}
-	out += "))\n";
+	out.append(b, size_t(p - b));
 }
 
 std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit,

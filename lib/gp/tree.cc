@@ -123,8 +123,22 @@ void NodeSet::index_symbols() {
 		std::string& w = written_[at];
 		if (k.op == Op::Const) w.clear();
 		else if (k.arity == 0 && k.param.empty()) w = k.symbol;
-		else w = "(" + k.symbol + (k.param.empty() ? "" : " " + k.param) + (k.arity == 0 ? ")" : "");
+		else w = "(" + k.symbol + (k.param.empty() ? "" : " " + k.param) + (k.arity == 0 ? ")" : " ");
 		longest_written_ = std::max(longest_written_, w.size());
+	}
+	kind_at_.clear();
+	for (int op = 0; op < kOpCount; op++) {
+		const std::vector<int>* slots = op == int(Op::Input) ? &by_input_ : op == int(Op::Set) ? &by_set_
+		                                : op == int(Op::Call) ? &by_call_ : op == int(Op::Arg) ? &by_arg_ : nullptr;
+		KindSlots& k = kind_slots_[size_t(op)];
+		k.base = uint32_t(kind_at_.size());
+		if (slots) {
+			k.size = uint32_t(slots->size()), k.mask = 0xFFFF;
+			kind_at_.insert(kind_at_.end(), slots->begin(), slots->end());
+		} else {
+			k.size = 1, k.mask = 0;
+			kind_at_.push_back(by_op_[size_t(op)]);
+		}
 	}
 	short_written_.clear();
 	if (longest_written_ <= sizeof(Written::text))
@@ -510,50 +524,44 @@ Tree NodeSet::parse(const Sexp& s, const std::string& source) const {
 }
 
 void NodeSet::write(std::string& out, const Tree& t) const {
+	// The text gathers in a buffer kept from tree to tree and joins out in
+	// one append.
+	static thread_local std::vector<char> buf;
+	size_t room = written_room(t);
+	if (buf.size() < room) buf.resize(room);
+	out.append(buf.data(), size_t(put(buf.data(), t) - buf.data()));
+}
+
+char* NodeSet::put(char* p, const Tree& t) const {
 	// One pass over the prefix array with a stack of the inputs each open
 	// list still expects, so no depth of tree can overflow the call stack.
-	// The text gathers in a buffer large enough for any node (a space, its
-	// text or a number, its closing parentheses come after the tree's last
-	// node at most once per node) and joins out in one append.
+	// A function's text ends with the space before its first input, a
+	// leaf's is followed by its closing parentheses and a space (the last
+	// one dropped).  Room: a node's text or a number, a space and its
+	// closing parentheses come after the tree's last node at most once per
+	// node.
+	if (t.nodes.empty()) return p;
 	static thread_local std::vector<uint32_t> open_buffer;
-	static thread_local std::vector<char> buf;
-	size_t per_node = std::max(longest_written_, kMaxNumberText) + 2;
-	if (buf.size() < t.nodes.size() * per_node) buf.resize(t.nodes.size() * per_node);
 	if (open_buffer.size() < t.nodes.size() + 1) open_buffer.resize(t.nodes.size() + 1);
-	// The kind of a node in two reads, without a branch on its op: each
-	// op's slots (sensors, actuators, definitions, arguments) read at its
-	// index, every other op's one entry of by_op_ at 0.
-	struct Kinds {
-		const int* at;
-		size_t size;
-		uint16_t mask;
-	} kinds[kOpCount];
-	for (int op = 0; op < kOpCount; op++) kinds[op] = Kinds{&by_op_[size_t(op)], 1, 0};
-	kinds[int(Op::Input)] = Kinds{by_input_.data(), by_input_.size(), 0xFFFF};
-	kinds[int(Op::Set)] = Kinds{by_set_.data(), by_set_.size(), 0xFFFF};
-	kinds[int(Op::Call)] = Kinds{by_call_.data(), by_call_.size(), 0xFFFF};
-	kinds[int(Op::Arg)] = Kinds{by_arg_.data(), by_arg_.size(), 0xFFFF};
 	uint32_t* const open = open_buffer.data();
-	size_t depth = 0;  // open[0] is a guard: never 0, never written
-	open[0] = 1;
-	char* const b = buf.data();
-	char* p = b;
-	const bool short_texts = !short_written_.empty();
+	size_t depth = 0;
+	open[0] = UINT32_MAX;  // a guard: no tree's leaves count it down to 0
+	const KindSlots* const slots = kind_slots_.data();
+	const int* const kind_at = kind_at_.data();
+	const Written* const short_texts = short_written_.empty() ? nullptr : short_written_.data();
 	for (const Node& n : t.nodes) {
-		// Every node after the first is inside a list: a space, and one
-		// input fewer for that list to expect.
-		if (depth > 0) *p++ = ' ', open[depth]--;
 		if (n.op != Op::Const) {
-			const Kinds& k = kinds[size_t(n.op)];
+			const KindSlots& k = slots[size_t(n.op)];
 			size_t i = n.index & k.mask;
-			int at = i < k.size ? k.at[i] : -1;
+			int at = i < k.size ? kind_at[k.base + i] : -1;
 			if (at < 0) {
 				// Not a kind of this set: "?" in its place.
 				if (n.arity > 0) *p++ = '(';
 				*p++ = '?';
+				if (n.arity > 0) *p++ = ' ';
 			} else if (short_texts) {
-				// The buffer has room: per_node is more than the block.
-				const Written& w = short_written_[size_t(at)];
+				// The buffer has room: per node more than the block.
+				const Written& w = short_texts[at];
 				std::memcpy(p, w.text, sizeof w.text);
 				p += w.size;
 			} else {
@@ -568,10 +576,11 @@ void NodeSet::write(std::string& out, const Tree& t) const {
 		} else {
 			p = put_number(p, n.value);
 		}
-		// A leaf: it closes every list it completes (the guard stops it).
-		while (open[depth] == 0) *p++ = ')', depth--;
+		// A leaf: one input fewer for its list; it closes every list it completes.
+		while (--open[depth] == 0) *p++ = ')', depth--;
+		*p++ = ' ';
 	}
-	out.append(b, size_t(p - b));
+	return p[-1] == ' ' ? p - 1 : p;
 }
 
 Sexp NodeSet::to_sexp(const Tree& t) const {

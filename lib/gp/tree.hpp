@@ -1,6 +1,7 @@
 // GP trees: a contiguous prefix-order array of plain nodes, and the node set
 // (the node factory) that names them.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -164,6 +165,13 @@ public:
 	bool check_written(const char*& p, const char* end, size_t& nodes) const;
 	Sexp to_sexp(const Tree& t) const;
 	void write(std::string& out, const Tree& t) const;
+	// The same at p, which has room for written_room(t) characters (no
+	// more than that are written); returns the end.  For writers that put
+	// a whole record in one buffer (write_individual).
+	char* put(char* p, const Tree& t) const;
+	size_t written_room(const Tree& t) const {
+		return t.nodes.size() * (std::max(longest_written_, kMaxNumberText) + 2);
+	}
 
 	// A fresh node of this kind (constants draw their value).
 	Node make(const NodeKind& k, Rng& rng) const;
@@ -216,7 +224,8 @@ private:
 	// other character; and a terminal that is no digit ("x").
 	std::array<uint8_t, 256> open_arity_{};
 	std::array<bool, 256> plain_leaf_{};
-	// How each kind is written (writer_[k]): "x", "(+", "(joint knee.l)".
+	// How each kind is written (written_[k]): "x", "(+ ", "(joint knee.l)";
+	// a function with the space before its first input.
 	std::vector<std::string> written_;
 	size_t longest_written_ = 0;
 	// The same in blocks of one size, when every one fits: copied whole
@@ -226,6 +235,17 @@ private:
 		size_t size;
 	};
 	std::vector<Written> short_written_;
+	// The kind of a node in two reads, without a branch on its op (put()):
+	// kind_at_[base + (index & mask)] when that is below base + size, else
+	// none; each op's slots (sensors, actuators, definitions, arguments)
+	// by index, every other op's one entry of by_op_ (mask 0).  Made with
+	// the other tables, not for every tree written.
+	struct KindSlots {
+		uint32_t base, size;
+		uint16_t mask;
+	};
+	std::array<KindSlots, kOpCount> kind_slots_{};
+	std::vector<int> kind_at_;
 	void index_symbols();
 	// parse_written (kBuild) and check_written: one scanner, so both accept
 	// the same trees.
