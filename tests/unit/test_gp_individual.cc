@@ -437,6 +437,65 @@ TEST(Records, WrittenRecordsReadFromTheCharactersAsByTokens) {
 	EXPECT_GT(declined, 4000);
 }
 
+// A term whose text is the record's fitness, or it negated, is read as
+// that value by its sign: bit for bit the number its own text is.
+TEST(Records, TermsRepeatingTheFitnessReadAsTheirOwnText) {
+	NodeSet set = every_kind();
+	const std::vector<std::string> fitnesses = {"-8.4665", "8.4665", "-5.551115123125783e-16", "0", "-0", "1e5",
+	                                            "-11.681443489504302", "20"};
+	for (const std::string& fitness : fitnesses) {
+		std::string magnitude = fitness[0] == '-' ? fitness.substr(1) : fitness;
+		for (const std::string& term : {fitness, magnitude, "-" + magnitude, magnitude + "1", magnitude.substr(0, 2),
+		                                "--" + magnitude, magnitude + "x", std::string("20")}) {
+			std::string t = "(ind (id a) (fitness " + fitness + ") (terms (error " + term + ") (hits " + term +
+			                ")) (ctl (f x)))";
+			Individual f;
+			size_t n = read_written(std::string_view(t).substr(1), set, 0, f);
+			std::string tokens = by_tokens(t, set, 0);
+			double v;
+			if (!parse_number(term, v)) {
+				EXPECT_EQ(tokens.rfind("error ", 0), 0u) << t;
+				continue;
+			}
+			ASSERT_EQ(n, t.size() - 1) << t;
+			EXPECT_EQ(held(f, set), tokens) << t;
+			ASSERT_EQ(f.terms.size(), 2u) << t;
+			for (const auto& got : f.terms) EXPECT_EQ(std::memcmp(&got.second, &v, sizeof v), 0) << t << " " << got.first;
+		}
+	}
+}
+
+// A record is written in one buffer: strings of any length around the
+// 16 characters copied at once, and many controllers, write what the
+// fields hold.
+TEST(Records, WrittenWhateverTheLengthsOfTheirStrings) {
+	NodeSet set = every_kind();
+	for (size_t len : {0, 1, 15, 16, 17, 40}) {
+		std::string id = "i" + std::string(len, 'd'), op = "o" + std::string(len, 'p'), name = "c" + std::string(len, 'n');
+		Individual ind;
+		ind.id = id, ind.gen = 2, ind.group = 1, ind.op = op, ind.parents = {id + "a", id + "b", "q"};
+		ind.scored = true, ind.fitness = -1.25, ind.terms = {{name, 1.25}, {"e" + name, 3}}, ind.steps = 9;
+		std::string ctl;
+		for (int k = 0; k < 5; k++) {
+			std::string each = name + std::to_string(k);
+			Reader r("(+ x (* y (joint knee.l)))", "tree");
+			ind.controllers.push_back({each, set.parse(r, r.next_token())});
+			ctl += " (" + each + " (+ x (* y (joint knee.l))))";
+		}
+		std::string want = "(ind (id " + id + ") (gen 2) (group 1) (op " + op + ") (parents " + id + "a " + id + "b q)" +
+		                   " (fitness -1.25) (terms (" + name + " 1.25) (e" + name + " 3)) (steps 9) (ctl" + ctl + "))\n";
+		EXPECT_EQ(written(ind, set), want);
+		std::string twice = "x";
+		write_individual(twice, ind, set);
+		write_individual(twice, ind, set);
+		EXPECT_EQ(twice, "x" + want + want);
+		// Its (ctl ...) text kept: copied as it is.
+		ind.ctl_text = " (ctl" + ctl + ")";
+		ind.controllers.clear();
+		EXPECT_EQ(written(ind, set), want);
+	}
+}
+
 TEST(Records, OtherLayoutsAreReadByTokens) {
 	NodeSet set = every_kind();
 	Individual ind;

@@ -145,6 +145,24 @@ TEST(TreeSyntax, RoundTrip) {
 	}
 }
 
+// A node of no kind of the set is written "?" in its place, a function of
+// none "(? ...)" with its inputs; put() writes what write() appends.
+TEST(TreeSyntax, NodesOfNoKindWrittenAsQuestionMarks) {
+	NodeSet s = test_set();
+	Tree t;
+	t.nodes = {Node{Op::Call, 2, 7, 1, 0}, Node{Op::Input, 0, 99, 1, 0}, Node{Op::Add, 2, 0, 1, 0},
+	           Node{Op::Input, 0, 0, 1, 0}, Node{Op::Const, 0, 0, 1, 2.5}};
+	fix_sizes(t);
+	EXPECT_EQ(text_of(s, t), "(? ? (+ x 2.5))");
+	std::vector<char> room(s.written_room(t) + 1, '#');
+	char* end = s.put(room.data(), t);
+	EXPECT_EQ(std::string(room.data(), end), "(? ? (+ x 2.5))");
+	Tree leaf;
+	leaf.nodes = {Node{Op::Input, 0, 1, 1, 0}};
+	EXPECT_EQ(text_of(s, leaf), "y");
+	EXPECT_EQ(text_of(s, Tree{}), "");
+}
+
 // parse_written's table of one-character symbols: a Set node of one
 // character ("(s x)") marks the tree as having side effects, read from the
 // characters as by tokens; a digit alone is a constant, not a terminal.
