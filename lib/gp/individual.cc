@@ -134,26 +134,28 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	// writes is known by its first character and compared whole, with the
 	// delimiter after it: what field_of(atom()) gives, without the scan.
 	auto field_name = [&]() GP_INLINE {
-		auto known = [&](const char* name, size_t n, Field f) GP_INLINE {
+		// (The name's length a constant: the comparison is a word or two, no call.)
+		auto known = [&](const auto& name, Field f) GP_INLINE {
+			constexpr size_t n = sizeof name - 1;
 			if (size_t(e - p) <= n || !delimiter[static_cast<unsigned char>(p[n])]) return Field::Adf;
-			for (size_t k = 1; k < n; k++)  // (p[0] is name[0]: the switch below)
-				if (p[k] != name[k]) return Field::Adf;  // not this name: field_of's below
+			// (p[0] is name[0]: the switch below.)  Not this name: field_of's below.
+			if (std::memcmp(p + 1, name + 1, n - 1) != 0) return Field::Adf;
 			p += n;
 			return f;
 		};
 		Field f = Field::Adf;
 		if (p < e) {
 			switch (*p) {
-			case 'i': f = known("id", 2, Field::Id); break;
+			case 'i': f = known("id", Field::Id); break;
 			case 'g':
-				if ((f = known("gen", 3, Field::Gen)) == Field::Adf) f = known("group", 5, Field::Group);
+				if ((f = known("gen", Field::Gen)) == Field::Adf) f = known("group", Field::Group);
 				break;
-			case 'o': f = known("op", 2, Field::Op); break;
-			case 'p': f = known("parents", 7, Field::Parents); break;
-			case 'f': f = known("fitness", 7, Field::Fitness); break;
-			case 't': f = known("terms", 5, Field::Terms); break;
-			case 's': f = known("steps", 5, Field::Steps); break;
-			case 'c': f = known("ctl", 3, Field::Ctl); break;
+			case 'o': f = known("op", Field::Op); break;
+			case 'p': f = known("parents", Field::Parents); break;
+			case 'f': f = known("fitness", Field::Fitness); break;
+			case 't': f = known("terms", Field::Terms); break;
+			case 's': f = known("steps", Field::Steps); break;
+			case 'c': f = known("ctl", Field::Ctl); break;
 			}
 		}
 		return f == Field::Adf ? field_of(atom()) : f;
@@ -280,7 +282,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 				} else if (!decimal(v) && !number(v)) {
 					return 0;
 				}
-				ind.terms.emplace_back(std::string(term), v);
+				ind.terms.emplace_back(term, v);
 			}
 			break;
 		case Field::Ctl: {
