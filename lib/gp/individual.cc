@@ -134,26 +134,28 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	// writes is known by its first character and compared whole, with the
 	// delimiter after it: what field_of(atom()) gives, without the scan.
 	auto field_name = [&]() GP_INLINE {
-		auto known = [&](const char* name, size_t n, Field f) GP_INLINE {
+		// (The name's length a constant: the comparison is a word or two, no call.)
+		auto known = [&](const auto& name, Field f) GP_INLINE {
+			constexpr size_t n = sizeof name - 1;
 			if (size_t(e - p) <= n || !delimiter[static_cast<unsigned char>(p[n])]) return Field::Adf;
-			for (size_t k = 1; k < n; k++)  // (p[0] is name[0]: the switch below)
-				if (p[k] != name[k]) return Field::Adf;  // not this name: field_of's below
+			// (p[0] is name[0]: the switch below.)  Not this name: field_of's below.
+			if (std::memcmp(p + 1, name + 1, n - 1) != 0) return Field::Adf;
 			p += n;
 			return f;
 		};
 		Field f = Field::Adf;
 		if (p < e) {
 			switch (*p) {
-			case 'i': f = known("id", 2, Field::Id); break;
+			case 'i': f = known("id", Field::Id); break;
 			case 'g':
-				if ((f = known("gen", 3, Field::Gen)) == Field::Adf) f = known("group", 5, Field::Group);
+				if ((f = known("gen", Field::Gen)) == Field::Adf) f = known("group", Field::Group);
 				break;
-			case 'o': f = known("op", 2, Field::Op); break;
-			case 'p': f = known("parents", 7, Field::Parents); break;
-			case 'f': f = known("fitness", 7, Field::Fitness); break;
-			case 't': f = known("terms", 5, Field::Terms); break;
-			case 's': f = known("steps", 5, Field::Steps); break;
-			case 'c': f = known("ctl", 3, Field::Ctl); break;
+			case 'o': f = known("op", Field::Op); break;
+			case 'p': f = known("parents", Field::Parents); break;
+			case 'f': f = known("fitness", Field::Fitness); break;
+			case 't': f = known("terms", Field::Terms); break;
+			case 's': f = known("steps", Field::Steps); break;
+			case 'c': f = known("ctl", Field::Ctl); break;
 			}
 		}
 		return f == Field::Adf ? field_of(atom()) : f;
@@ -181,6 +183,24 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 		auto r = std::from_chars(q, e, v);
 		if (r.ec != std::errc() || r.ptr >= e || *r.ptr != ')' || !std::isfinite(v)) return false;
 		p = r.ptr + 1;
+		return true;
+	};
+	// The text of the fitness read by decimal(), and " TEXT)" at p where
+	// TEXT is it or its negation ("-8.5" and "8.5"): the value read again
+	// by its sign, p moved past it.  A record's error term is its fitness
+	// negated (regression), so one of its numbers costs a comparison.
+	std::string_view fitness_text;
+	auto fitness_again = [&](double& v) GP_INLINE {
+		if (fitness_text.empty() || p >= e || *p != ' ') return false;
+		const bool fitness_negative = fitness_text[0] == '-';
+		const std::string_view magnitude = fitness_text.substr(fitness_negative);
+		const char* q = p + 1;
+		const bool negative = q < e && *q == '-';
+		q += negative;
+		const size_t n = magnitude.size();
+		if (size_t(e - q) <= n || q[n] != ')' || std::memcmp(q, magnitude.data(), n) != 0) return false;
+		v = negative == fitness_negative ? ind.fitness : -ind.fitness;
+		p = q + n + 1;
 		return true;
 	};
 	if (atom() != "ind") return 0;
@@ -221,7 +241,11 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			break;
 		}
 		case Field::Fitness:
-			if (!decimal(ind.fitness) && !number(ind.fitness)) return 0;
+			if (decimal(ind.fitness)) {
+				fitness_text = std::string_view(field_at + 10, size_t(p - 1 - (field_at + 10)));  // " (fitness "
+			} else if (!number(ind.fitness)) {
+				return 0;
+			}
 			ind.scored = true;
 			break;
 		case Field::Steps: {
@@ -249,8 +273,16 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 				if (!is(' ') || !is('(')) return 0;
 				std::string_view term = atom();
 				double v;
-				if (term.empty() || (!decimal(v) && !number(v))) return 0;
-				ind.terms.emplace_back(std::string(term), v);
+				// Counts ("(hits 20)") as gen's are read.
+				int count;
+				if (term.empty()) return 0;
+				if (fitness_again(v)) {
+				} else if (digits(count)) {
+					v = count;
+				} else if (!decimal(v) && !number(v)) {
+					return 0;
+				}
+				ind.terms.emplace_back(term, v);
 			}
 			break;
 		case Field::Ctl: {
@@ -503,8 +535,15 @@ inline char* put(char* p, const char (&text)[N]) {
 	return p + N - 1;
 }
 
+// A string at p; one of up to 16 characters (ids, names: most) as one
+// fixed-size copy instead of a call, which may write up to 16 characters
+// past its end: the room write_individual makes has them to spare.  (Any
+// std::string holds at least 16 bytes: its own 16, or more on the heap.)
 inline char* put(char* p, const std::string& text) {
-	std::memcpy(p, text.data(), text.size());
+	if (text.size() <= 16)
+		std::memcpy(p, text.data(), 16);
+	else
+		std::memcpy(p, text.data(), text.size());
 	return p + text.size();
 }
 
@@ -513,15 +552,21 @@ inline char* put_integer(char* p, long v) { return std::to_chars(p, p + 24, v).p
 }  // namespace
 
 void write_individual(std::string& out, const Individual& ind, const NodeSet& nodes) {
-	// The fields before the trees gather in a buffer kept from record to
-	// record, room for the longest they can be, and join out in one append
-	// (no fill of room they do not use); the trees append themselves.
+	// The record gathers in a buffer kept from record to record, room for
+	// the longest it can be, and joins out in one append (no fill of room
+	// it does not use): the trees are put straight into it.
+	const bool plain = ind.extra.empty() && (ind.adfs.empty() || nodes.adf_count() == 0);
 	size_t room = 160 + ind.id.size() + ind.op.size() + kMaxNumberText;
 	for (const std::string& parent : ind.parents) room += parent.size() + 1;
 	for (const auto& t : ind.terms) room += t.first.size() + kMaxNumberText + 4;
-	static thread_local std::vector<char> head(1024);
-	if (head.size() < room) head.resize(room);
-	char* const b = head.data();
+	if (!ind.ctl_text.empty())
+		room += ind.ctl_text.size();
+	else
+		for (const Controller& c : ind.controllers) room += c.name.size() + 4 + nodes.written_room(c.tree);
+	room += 16;  // put()'s fixed-size copies
+	static thread_local std::vector<char> buffer(4096);
+	if (buffer.size() < room) buffer.resize(std::max(room, 2 * buffer.size()));
+	char* const b = buffer.data();
 	char* p = b;
 	p = put(p, "(ind (id ");
 	p = put(p, ind.id);
@@ -551,31 +596,37 @@ void write_individual(std::string& out, const Individual& ind, const NodeSet& no
 		if (ind.steps >= 0) p = put(p, " (steps "), p = put_integer(p, ind.steps), *p++ = ')';
 		if (ind.failed) p = put(p, " (failed 1)");
 	}
-	out.append(b, size_t(p - b));
-	for (const Sexp& e : ind.extra) out += ' ', write(out, e);
-	if (!ind.adfs.empty() && nodes.adf_count() > 0) {
-		out += " (adf";
-		for (const Controller& c : ind.adfs) {
-			out += " (" + c.name + ' ';
-			nodes.adf_scope().write(out, c.tree);
+	if (!plain) {
+		// Fields this toolkit does not know, and ADFs: appended as they
+		// come, the buffer emptied first.
+		out.append(b, size_t(p - b));
+		p = b;
+		for (const Sexp& e : ind.extra) out += ' ', write(out, e);
+		if (!ind.adfs.empty() && nodes.adf_count() > 0) {
+			out += " (adf";
+			for (const Controller& c : ind.adfs) {
+				out += " (" + c.name + ' ';
+				nodes.adf_scope().write(out, c.tree);
+				out += ')';
+			}
 			out += ')';
 		}
-		out += ')';
 	}
 	if (!ind.ctl_text.empty()) {
-		out += ind.ctl_text;
-		out += ")\n";
-		return;
+		p = put(p, ind.ctl_text);  // " (ctl ...)", its ')' and all
+		p = put(p, ")\n");
+	} else {
+		p = put(p, " (ctl");
+		for (const Controller& c : ind.controllers) {
+			p = put(p, " (");
+			p = put(p, c.name);
+			*p++ = ' ';
+			p = nodes.put(p, c.tree);
+			*p++ = ')';
+		}
+		p = put(p, "))\n");
 	}
-	out += " (ctl";
-	for (const Controller& c : ind.controllers) {
-		out += " (";
-		out += c.name;
-		out += ' ';
-		nodes.write(out, c.tree);
-		out += ')';
-	}
-	out += "))\n";
+	out.append(b, size_t(p - b));
 }
 
 std::vector<Individual> read_population(const std::string& path, const NodeSet& nodes, int node_limit,
