@@ -81,12 +81,14 @@ check "one log line per generation in the documented form" \
 	test "$(grep -c -E '^generation [0-9]+ of [0-9]+: best fitness [^ ]+ \(scoring [0-9]+\.[0-9]{3} s of [0-9]+\.[0-9]{3} s, [0-9]+ steps, [0-9]+ steps/s\)$' "$log")" -eq 3
 
 # gp-batch stopped by SIGTERM ends its own processes, not its caller's
-# process group: a sibling in the same group lives on.
-sh -c 'sleep 60 & echo $! >"$1/sibling"; exec "$2/gp-batch" -c "$3" -n 2 -j 2 -s 4 --population=400 --generations=50 k:k:evolution:quartic 2>/dev/null' \
-	sh "$T" "$B" "$C" &
+# process group: a sibling in the same group lives on.  A batch of physics
+# runs (tens of seconds), so that it is still running when the signal
+# comes however fast the machine: a quartic batch can end in under a second.
+sh -c 'sleep 60 & echo $! >"$1/sibling"; exec "$2/gp-batch" -c "$3" -n 2 -j 2 -s 4 --population=30 --generations=50 k:k:evolution:feet 2>/dev/null' \
+	sh "$T" "$B" "$S/configs/biped-feet.cfg" &
 batch=$!
 i=0
-while [ ! -d "$T/root/k/k/evolution/quartic/batch-001/run-001/syntax" ] && [ "$i" -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+while [ ! -d "$T/root/k/k/evolution/feet/batch-001/run-001/syntax" ] && [ "$i" -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
 sleep 0.5
 kill -TERM "$batch"
 wait "$batch"
@@ -95,7 +97,7 @@ sibling=$(cat "$T/sibling")
 check "gp-batch stopped by SIGTERM exits 130" test "$status" -eq 130
 kill "$sibling" 2>/dev/null
 sleep 0.5
-check "no gp-evolve of the batch is left running" sh -c "! ps -eo args | grep -v grep | grep -q 'gp-evolve.*k/k/evolution/quartic'"
+check "no gp-evolve of the batch is left running" sh -c "! ps -eo args | grep -v grep | grep -q 'gp-evolve.*k/k/evolution/feet'"
 
 # A seeded start (initSeed): the run keeps its own copy of the seed
 # records and names it, so a resume needs no path outside the run, and it
