@@ -7,7 +7,7 @@
 # the pids in their pid files.  Where slurmd cannot start, the test says why
 # and skips.
 . tests/sh/tap.sh
-C=$S/configs/quartic.cfg
+C=$S/configs/biped-feet.cfg
 export GP_DATA_ROOT="$T/root"
 Q=$T/slurm
 mkdir -p "$Q/munge" "$Q/state" "$Q/spool" "$Q/log" "$Q/run" && chmod 700 "$Q" "$Q/munge"
@@ -110,12 +110,13 @@ queue_empty() { [ -z "$(squeue -h -u "$user" -o %i)" ]; }
 gen_of() { sed -n '1s/.*(gen \([0-9][0-9]*\)).*/\1/p' "$1/syntax/text/population.sx" 2>/dev/null; }
 past_gen() { g=$(gen_of "$1"); [ -n "$g" ] && [ "$g" -ge "$2" ]; }
 
-addr=lab:dev:evolution:quartic
-# Enough generations that a task is still running when the test cancels or
-# requeues it (a served quartic generation of 200 takes milliseconds).
-gens=300
-small="--population=200 --generations=$gens"
-base=$GP_DATA_ROOT/lab/dev/evolution/quartic
+addr=lab:dev:evolution:feet
+# Physics runs, long enough that a task is still running when the test
+# cancels or requeues it (about 0.1 s a generation here; a served quartic
+# run can end in under a second, before the test gets to it).
+gens=60
+small="--population=10 --maxSteps=300 --generations=$gens"
+base=$GP_DATA_ROOT/lab/dev/evolution/feet
 sb=$base/batch-001 lb=$base/batch-002
 
 # The batch on Slurm: one array of three tasks, and a job to finish it.
@@ -185,7 +186,7 @@ import sys
 sys.path.insert(0, "pipeline")
 import gprun
 for b in ("batch-001", "batch-002"):
-    batch = gprun.Batch(sys.argv[1], ("lab", "dev", "evolution", "quartic", b))
+    batch = gprun.Batch(sys.argv[1], ("lab", "dev", "evolution", "feet", b))
     print(batch.description, batch.total, batch.runs)
 EOF
 check "gp-tui reads the same state from both" test "$(sort -u "$T/tui" | wc -l)" -eq 1 -a "$(wc -l <"$T/tui")" -eq 2
