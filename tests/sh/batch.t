@@ -107,8 +107,10 @@ for attempt in 1 2 3; do
 done
 
 # Kill one run's gp-evolve: the batch names it; started again it completes.
-kb=lab:dev:evolution:quartic.batch-030
-"$B/gp-batch" -c "$C" -n 2 -j 2 --population=200 --generations=30 "$kb" 2>"$T/kill1.err" &
+kb=lab:dev:evolution:feet.batch-030
+# A physics batch, which lasts seconds: a short quartic run can end before
+# it is found.
+"$B/gp-batch" -c "$S/configs/biped-feet.cfg" -n 2 -j 2 --population=10 --maxSteps=300 --generations=20 "$kb" 2>"$T/kill1.err" &
 pid=$!
 victim= i=0
 # Poll for up to 10 s: a loaded machine may be slow to start the run.
@@ -124,7 +126,7 @@ st=$?
 check "a batch with a killed run fails" test "$st" -ne 0
 check "and names the run" grep -q "failed: run-002" "$T/kill1.err"
 "$B/gp-batch" "$kb" 2>/dev/null
-check "started again, the batch completes" test $? -eq 0 -a -s "$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-030/run-002/syntax/text/final.sx"
+check "started again, the batch completes" test $? -eq 0 -a -s "$GP_DATA_ROOT/lab/dev/evolution/feet/batch-030/run-002/syntax/text/final.sx"
 
 # Scoring fanned out with GNU parallel: local slots, and "remote" hosts
 # through a stand-in ssh; both give the bytes of scoring locally.

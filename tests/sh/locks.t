@@ -75,7 +75,10 @@ check "the old lock directory is gone" test ! -e "$T/trial/raw/text/lock"
 small="--population=40 --generations=4"
 "$B/gp-batch" -c "$C" -n 2 -j 2 $small lab:dev:evolution:quartic.batch-100 2>/dev/null
 rb=$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-100
-"$B/gp-batch" -c "$C" -n 2 -j 2 --population=300 --generations=8 lab:dev:evolution:quartic.batch-201 2>/dev/null &
+# The signal checks below stop physics runs, which last seconds (a short
+# quartic run can end before the signal comes).
+slow="-c $S/configs/biped-feet.cfg --population=10 --maxSteps=300 --generations=20"
+"$B/gp-batch" $slow -n 2 -j 2 lab:dev:evolution:feet.batch-201 2>/dev/null &
 ref201=$!
 # kill_trial N: one trial; its verdict (empty when good) in $T/kill.N.
 kill_trial() {
@@ -144,9 +147,9 @@ check "two next-free batches at once get batch-001 and batch-002, each its own (
 
 # SIGTERM: gp-batch ends its runs (and only them: it shares this shell's
 # process group), exits 130, and resumes to the uninterrupted bytes.
-tb=lab:dev:evolution:quartic.batch-200
-td=$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-200
-"$B/gp-batch" -c "$C" -n 2 -j 2 --population=300 --generations=8 "$tb" 2>/dev/null &
+tb=lab:dev:evolution:feet.batch-200
+td=$GP_DATA_ROOT/lab/dev/evolution/feet/batch-200
+"$B/gp-batch" $slow -n 2 -j 2 "$tb" 2>/dev/null &
 pid=$!
 i=0
 while [ ! -s "$td/run-001/syntax/text/population.sx" ] && [ "$i" -lt 400 ]; do sleep 0.05; i=$((i + 1)); done
@@ -162,13 +165,13 @@ st=$?
 same=yes
 for k in 1 2; do
 	cmp -s "$td/run-00$k/statistics/text/penalty.txt" \
-		"$GP_DATA_ROOT/lab/dev/evolution/quartic/batch-201/run-00$k/statistics/text/penalty.txt" || same=no
+		"$GP_DATA_ROOT/lab/dev/evolution/feet/batch-201/run-00$k/statistics/text/penalty.txt" || same=no
 done
 check "resumed after SIGTERM: status $st, same bytes $same, stray: $(stray "$td")" \
 	test "$st" -eq 0 -a "$same" = yes -a -z "$(stray "$td")"
 
 # A run in use is refused at once, naming the process that holds it.
-"$B/gp-evolve" -c "$C" -s 5 --population=400 --generations=30 "$T/busy" 2>/dev/null &
+"$B/gp-evolve" $slow -s 5 "$T/busy" 2>/dev/null &
 pid=$!
 i=0
 while [ ! -s "$T/busy/raw/text/run.lock" ] && [ "$i" -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
