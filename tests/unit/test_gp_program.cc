@@ -22,14 +22,19 @@ double recursive(const gp::Tree& t, const double* in) {
 	return gp::evaluate(copy, in, act);
 }
 
+// Tree i of a test's series (SEED): full when i is odd, grown when even.
+gp::Tree random_tree(const gp::NodeSet& set, int seed, int i, int limit) {
+	gp::Rng rng(uint64_t(seed), 1, std::to_string(i), "t");
+	return i % 2 ? gp::full_tree(set, rng, limit) : gp::grow_tree(set, rng, limit);
+}
+
 bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
 
 TEST(FastEval, PureEvaluatorMatchesRecursiveBitForBit) {
 	gp::NodeSet set = standard_xy();
 	int compared = 0;
 	for (int i = 0; i < 300; i++) {
-		gp::Rng rng(3, 1, std::to_string(i), "t");
-		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 80) : gp::grow_tree(set, rng, 80);
+		gp::Tree t = random_tree(set, 3, i, 80);
 		ASSERT_FALSE(t.side_effects);
 		for (double x : {-1.5, -0.25, 0.0, 0.7, 3.0}) {
 			double in[2] = {x, 1 - x};
@@ -77,8 +82,7 @@ TEST(FastEval, PointsMatchAtEveryCountOfPoints) {
 		trees.push_back(set.parse(r, r.next_token()));
 	}
 	for (int i = 0; i < 60; i++) {
-		gp::Rng rng(5, 1, std::to_string(i), "t");
-		trees.push_back(i % 2 ? gp::full_tree(set, rng, 40) : gp::grow_tree(set, rng, 40));
+		trees.push_back(random_tree(set, 5, i, 40));
 	}
 	long compared = 0;
 	for (const gp::Tree& t : trees)
@@ -157,8 +161,7 @@ TEST(Program, RunsExactlyAsTheTreeEvaluates) {
 	int compared = 0;
 	size_t nodes = 0, instructions = 0;
 	for (int i = 0; i < 400; i++) {
-		gp::Rng rng(6, 1, std::to_string(i), "t");
-		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 120) : gp::grow_tree(set, rng, 120);
+		gp::Tree t = random_tree(set, 6, i, 120);
 		gp::Program p = gp::compile(t);
 		ASSERT_TRUE(p.pure);
 		nodes += t.size(), instructions += p.code.size();
@@ -202,8 +205,7 @@ TEST(Program, TwoLanesGiveEachLaneItsOwnRun) {
 	const double xs[] = {-2.0, -0.5, -0.0, 0.0, 1e-7, 0.3, 4.0, NAN, INFINITY};
 	int parted = 0;
 	for (int i = 0; i < 400; i++) {
-		gp::Rng rng(7, 1, std::to_string(i), "t");
-		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 120) : gp::grow_tree(set, rng, 120);
+		gp::Tree t = random_tree(set, 7, i, 120);
 		gp::Program p = gp::compile(t);
 		ASSERT_TRUE(p.lanes);
 		for (double x0 : xs)
@@ -288,8 +290,7 @@ TEST(Program, OscillatorsAndIflzOnAnInputRunAsTheTreeEvaluates) {
 	EXPECT_EQ(gp::compile(parse(set, "(iflz x 1 (- y 2))")).code.size(), 4u);  // branch, 1, jump, y - 2
 	int compared = 0;
 	for (int i = 0; i < 300; i++) {
-		gp::Rng rng(8, 1, std::to_string(i), "t");
-		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 100) : gp::grow_tree(set, rng, 100);
+		gp::Tree t = random_tree(set, 8, i, 100);
 		gp::Program p = gp::compile(t);
 		ASSERT_TRUE(p.lanes);
 		for (double x : {-1.5, -0.0, 0.4, 2.0}) {
