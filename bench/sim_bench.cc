@@ -1,8 +1,9 @@
-// Simulation throughput: scoring biped-feet with eight random controllers of
-// about 150 nodes against a bare ODE loop stepping the same character with
-// fixed torques (those the scored runs applied, so both loops make the same
-// motions and contacts), and how many steps early exit leaves per individual.
-// Prints "key value" lines.
+// Simulation throughput: scoring against a bare ODE loop stepping the same
+// character with fixed torques (those the scored runs applied, so both loops
+// make the same motions and contacts), on two workloads: biped-feet with
+// eight random controllers of about 150 nodes (sim.*) and the shipped
+// evolved walkers of biped-walk-staged (sim.evolved.*); and how many steps
+// early exit leaves per individual.  Prints "key value" lines.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
