@@ -196,7 +196,7 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 	for (const AngleSpec& a : spec_.angles) any_servo_ |= a.servo;
 	terms_.assign(spec_.fitness.term_names.size(), 0);
 	term_sum_.assign(spec_.fitness.term_names.size(), 0);
-	mirror_moves();
+	make_mirror_moves();
 	if (spec_.mocap.declared) {
 		clip_angles_.assign(spec_.angles.size(), 0);
 		tracker_.watch_clip(&spec_.mocap, clip_angles_.data());
@@ -268,15 +268,13 @@ void CharacterEvaluator::sense(long step) {
 
 // The state as the mirrored side sees it (SymmetrySpec): paired joint angles
 // and contacts swapped, balance x negated, oscillators shifted; the slots
-// each moves, from mirror_moves() once per character.
+// each moves, from make_mirror_moves() once per character.
 void CharacterEvaluator::mirror_inputs() {
 	const SymmetrySpec& sym = spec_.symmetry;
 	std::copy(inputs_.begin(), inputs_.end(), mirrored_.begin());
 	double* m = mirrored_.data();
 	const double* in = inputs_.data();
-	for (const SignedMove& v : mirror_signed_) m[v.to] = v.sign * in[v.from];
-	for (const std::pair<int, int>& v : mirror_swapped_) m[v.first] = in[v.second];
-	for (int k : mirror_negated_) m[k] = -in[k];
+	for (const SignedMove& v : mirror_moves_) m[v.to] = v.sign * in[v.from];
 	m[problem_.clock_slot() + 1] = sym.shift;
 	if (spec_.sense_cycle) {
 		// The mirrored side's clock runs the symmetry's shift of a period ahead.
@@ -287,13 +285,13 @@ void CharacterEvaluator::mirror_inputs() {
 }
 
 // The slots mirror_inputs moves: each a different slot, read from inputs_.
-void CharacterEvaluator::mirror_moves() {
+void CharacterEvaluator::make_mirror_moves() {
 	const SymmetrySpec& sym = spec_.symmetry;
 	mirrored_.assign(inputs_.size(), 0);
 	if (!sym.declared) return;
 	for (const SymmetrySpec::AnglePair& p : sym.angles) {
-		mirror_signed_.push_back(SignedMove{p.first, p.second, p.sign});
-		mirror_signed_.push_back(SignedMove{p.second, p.first, p.sign});
+		mirror_moves_.push_back(SignedMove{p.first, p.second, p.sign});
+		mirror_moves_.push_back(SignedMove{p.second, p.first, p.sign});
 	}
 	const int contact = problem_.contact_slot();
 	auto slot_of = [&](int body) {
@@ -302,19 +300,20 @@ void CharacterEvaluator::mirror_moves() {
 		return -1;
 	};
 	for (const auto& [a, b] : sym.bodies) {
-		mirror_swapped_.emplace_back(slot_of(a), slot_of(b));
-		mirror_swapped_.emplace_back(slot_of(b), slot_of(a));
+		mirror_moves_.push_back(SignedMove{slot_of(a), slot_of(b), 1});
+		mirror_moves_.push_back(SignedMove{slot_of(b), slot_of(a), 1});
 	}
-	mirror_negated_.push_back(problem_.balance_slot());
+	const int balance = problem_.balance_slot(), body = problem_.body_slot();
+	mirror_moves_.push_back(SignedMove{balance, balance, -1});
 	for (int k = 0; k < body_sensor_count; k++)
-		if (body_sensor_mirrored[k]) mirror_negated_.push_back(problem_.body_slot() + k);
+		if (body_sensor_mirrored[k]) mirror_moves_.push_back(SignedMove{body + k, body + k, -1});
 	// The clip's targets of paired angles swap as the angles do.
 	const int clip = problem_.clip_slot();
 	for (const SymmetrySpec::AnglePair& p : sym.angles) {
 		int a = spec_.mocap.track_of(p.first), b = spec_.mocap.track_of(p.second);
 		if (a < 0 || b < 0) continue;
-		mirror_signed_.push_back(SignedMove{clip + a, clip + b, p.sign});
-		mirror_signed_.push_back(SignedMove{clip + b, clip + a, p.sign});
+		mirror_moves_.push_back(SignedMove{clip + a, clip + b, p.sign});
+		mirror_moves_.push_back(SignedMove{clip + b, clip + a, p.sign});
 	}
 }
 

@@ -108,7 +108,7 @@ private:
 	bool control();
 	bool run_set(const std::vector<gp::Program>& trees, double* torques);
 	void mirror_inputs();
-	void mirror_moves();
+	void make_mirror_moves();
 	bool choose_trees(const gp::Individual& ind);
 
 	const CharacterProblem& problem_;
@@ -126,10 +126,9 @@ private:
 		int to, from;
 		double sign;
 	};
-	// mirrored_[to] = sign * inputs_[from]; [first] = inputs_[second]; [k] = -inputs_[k].
-	std::vector<SignedMove> mirror_signed_;
-	std::vector<std::pair<int, int>> mirror_swapped_;
-	std::vector<int> mirror_negated_;
+	// mirrored_[to] = sign * inputs_[from]: paired slots swapped (contacts
+	// with sign 1), negated ones moved onto themselves with sign -1.
+	std::vector<SignedMove> mirror_moves_;
 	std::vector<int> tree_angle_;                 // the joint angle each per-joint tree drives
 	std::vector<int> tree_pair_;                  // its pair in spec_.symmetry.angles, or -1
 	bool any_servo_ = false;
