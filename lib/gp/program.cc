@@ -267,6 +267,18 @@ Program compile(const Tree& t, const NodeSet& set) { return compile(set.expand(t
 
 namespace {
 
+// The label of each code, in Code's order, for the two dispatch loops (one
+// lane, program_lane.inc; two, run2), which name their handlers alike.
+#define GP_PROGRAM_JUMP_TABLE(jump)                                                                               \
+	static void* const jump[] = {                                                                                 \
+	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin,      &&l_cos, &&l_branch,                        \
+	    &&l_jump,       &&l_store,      &&l_native,     &&l_branch_i, &&l_wave,                                   \
+	    GP_BINARY(GP_PROGRAM_LABELS)};                                                                            \
+	static_assert(sizeof jump / sizeof jump[0] == code_count, "a label per code")
+#define GP_PROGRAM_LABELS(name, expr)                                                                             \
+	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl, \
+	    &&l_##name##_ii, &&l_##name##_ik, &&l_##name##_ki,
+
 // Runs the instructions from ip up to end (a whole program, or one branch of
 // an Iflz) on the stack below *spp with top on top of it; returns the new
 // top, *spp moved past what was pushed.
@@ -357,15 +369,7 @@ void run2(const Program& p, const double* in0, const double* in1, double* actuat
 	const Instruction* const start = p.code.data();
 	const Instruction* ip = start;
 	const Instruction* const end = ip + p.code.size();
-	static void* const jump[code_count] = {
-	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin,      &&l_cos, &&l_branch,
-	    &&l_jump,       &&l_store,      &&l_native,     &&l_branch_i, &&l_wave,
-#define GP_LABELS(name, expr)                                                                                \
-	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl, \
-	    &&l_##name##_ii, &&l_##name##_ik, &&l_##name##_ki,
-	    GP_BINARY(GP_LABELS)
-#undef GP_LABELS
-	};
+	GP_PROGRAM_JUMP_TABLE(jump);
 #define NEXT                            \
 	do {                                \
 		if (++ip == end) goto done;     \

@@ -5,15 +5,7 @@
 // `goto done` with the value in top and sp past what was pushed.
 // Not a header: no include guard, included only inside a function.
 	// Threaded dispatch (GCC's labels as values): one indirect jump each.
-	static void* const jump[code_count] = {
-	    &&l_push_const, &&l_push_input, &&l_push_local, &&l_sin,      &&l_cos, &&l_branch,
-	    &&l_jump,       &&l_store,      &&l_native,     &&l_branch_i, &&l_wave,
-#define GP_LABELS(name, expr)                                                                                \
-	&&l_##name, &&l_##name##_fk, &&l_##name##_fi, &&l_##name##_sk, &&l_##name##_si, &&l_##name##_fl, &&l_##name##_sl, \
-	    &&l_##name##_ii, &&l_##name##_ik, &&l_##name##_ki,
-	    GP_BINARY(GP_LABELS)
-#undef GP_LABELS
-	};
+	GP_PROGRAM_JUMP_TABLE(jump);
 #define NEXT                            \
 	do {                                \
 		if (++ip == end) goto done;     \
