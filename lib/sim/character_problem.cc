@@ -218,8 +218,7 @@ gp::Score CharacterEvaluator::evaluate(const gp::Individual& ind, const gp::Eval
 void CharacterEvaluator::sense(long step) {
 	double* in = inputs_.data();
 	const char* used = used_.data();
-	for (size_t a = 0; a < spec_.angles.size(); a++)
-		if (used[a]) in[a] = world_.angle(int(a));
+	world_.angles(in, used);
 	const int contact = problem_.contact_slot();
 	for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
 		if (used[contact + k]) in[contact + k] = world_.touching(spec_.contact_bodies[k]) ? 1 : -1;

@@ -213,6 +213,8 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		}
 		joints_.push_back(joint);
 		amotors_.push_back(motor);
+		if (j.ball) hinge_angles_.emplace_back();
+		else hinge_angles_.emplace_back(joint, a.dir, j.universal ? spec_.angles[size_t(j.first_angle + 1)].dir : nullptr);
 	}
 }
 
@@ -399,11 +401,30 @@ void World::step() {
 
 double World::angle(int angle_index) const {
 	const AngleSpec& a = spec_.angles[size_t(angle_index)];
-	dJointID j = joints_[size_t(a.joint)];
 	const JointSpec& js = spec_.joints[size_t(a.joint)];
 	if (js.ball) return ball_angle(a.joint, a.axis);
-	if (!js.universal) return dJointGetHingeAngle(j);
-	return a.axis == 0 ? dJointGetUniversalAngle1(j) : dJointGetUniversalAngle2(j);
+	const JointAngles& h = hinge_angles_[size_t(a.joint)];
+	if (!js.universal) return h.hinge();
+	double v;
+	if (a.axis == 0) h.universal(&v, nullptr);
+	else h.universal(nullptr, &v);
+	return v;
+}
+
+void World::angles(double* out, const char* used) const {
+	for (size_t k = 0; k < spec_.joints.size(); k++) {
+		const JointSpec& js = spec_.joints[k];
+		const int first = js.first_angle;
+		if (js.ball) {
+			for (int x = 0; x < 3; x++)
+				if (used[first + x]) out[first + x] = ball_angle(int(k), x);
+		} else if (js.universal) {
+			if (used[first] || used[first + 1])
+				hinge_angles_[k].universal(used[first] ? out + first : nullptr, used[first + 1] ? out + first + 1 : nullptr);
+		} else if (used[first]) {
+			out[first] = hinge_angles_[k].hinge();
+		}
+	}
 }
 
 double World::angle_rate(int angle_index) const {

@@ -7,6 +7,7 @@
 
 #include "gp/config.hpp"
 #include "sim/character.hpp"
+#include "sim/joint_angle.hpp"
 #include "sim/trace.hpp"
 
 namespace sim {
@@ -54,6 +55,9 @@ public:
 
 	// The current angle of a degree of freedom, in radians.
 	double angle(int angle_index) const;
+	// The angles whose `used` flag is set, into out (in CharacterSpec::angles
+	// order); the same values as angle(), a universal joint's two at once.
+	void angles(double* out, const char* used) const;
 	// How fast it turns, in radians per second.
 	double angle_rate(int angle_index) const;
 	// Adds one torque per degree of freedom (in CharacterSpec::angles order);
@@ -106,6 +110,7 @@ private:
 		double axis0[3], ref1[3], axis2[3], ref2[3];
 	};
 	std::vector<BallFrame> ball_frames_;
+	std::vector<JointAngles> hinge_angles_;  // a hinge's or universal joint's, per joint
 	double ball_angle(int joint, int axis) const;
 	std::vector<char> touching_;
 };

@@ -1,0 +1,190 @@
+#include "sim/joint_angle.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace sim {
+
+namespace {
+
+// Each helper is the ODE function named beside it, term for term: the
+// order of the additions is what makes the bits the same.
+
+// dCalcVectorDot3.
+inline double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// dMultiply0_331: a rotation (3 rows of 4) times a vector.
+inline void rotate(const double* r, const double* v, double* out) {
+	out[0] = r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
+	out[1] = r[4] * v[0] + r[5] * v[1] + r[6] * v[2];
+	out[2] = r[8] * v[0] + r[9] * v[1] + r[10] * v[2];
+}
+
+// dQMultiply1: conj(b) c.
+inline void qmul1(double* a, const double* b, const double* c) {
+	a[0] = b[0] * c[0] + b[1] * c[1] + b[2] * c[2] + b[3] * c[3];
+	a[1] = b[0] * c[1] - b[1] * c[0] - b[2] * c[3] + b[3] * c[2];
+	a[2] = b[0] * c[2] - b[2] * c[0] - b[3] * c[1] + b[1] * c[3];
+	a[3] = b[0] * c[3] - b[3] * c[0] - b[1] * c[2] + b[2] * c[1];
+}
+
+// dQMultiply2: b conj(c).
+inline void qmul2(double* a, const double* b, const double* c) {
+	a[0] = b[0] * c[0] + b[1] * c[1] + b[2] * c[2] + b[3] * c[3];
+	a[1] = -b[0] * c[1] + b[1] * c[0] - b[2] * c[3] + b[3] * c[2];
+	a[2] = -b[0] * c[2] + b[2] * c[0] - b[3] * c[1] + b[1] * c[3];
+	a[3] = -b[0] * c[3] + b[3] * c[0] - b[1] * c[2] + b[2] * c[1];
+}
+
+// getHingeAngleFromRelativeQuat: the angle of a relative rotation about an
+// axis, in (-pi, pi], with ODE's sign.
+inline double angle_about(const double* q, const double* axis) {
+	double cos_half = q[0];
+	double sin_half = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+	double theta = dot3(q + 1, axis) >= 0 ? 2 * std::atan2(sin_half, cos_half) : 2 * std::atan2(sin_half, -cos_half);
+	if (theta > M_PI) theta -= 2 * M_PI;
+	return -theta;
+}
+
+// dRFrom2Axes then dQfromR: the quaternion of the frame whose x is a and
+// whose y is b made perpendicular to it.  False for a vanishing axis, where
+// ODE leaves the frame unset.
+inline bool frame_quaternion(const double* a, const double* b, double* q) {
+	double ax = a[0], ay = a[1], az = a[2], bx = b[0], by = b[1], bz = b[2];
+	double l = std::sqrt(ax * ax + ay * ay + az * az);
+	if (l <= 0) return false;
+	l = 1.0 / l;
+	ax *= l, ay *= l, az *= l;
+	double k = ax * bx + ay * by + az * bz;
+	bx -= k * ax, by -= k * ay, bz -= k * az;
+	l = std::sqrt(bx * bx + by * by + bz * bz);
+	if (l <= 0) return false;
+	l = 1.0 / l;
+	bx *= l, by *= l, bz *= l;
+	// The frame's rows: (r00 r01 r02), (r10 r11 r12), (r20 r21 r22).
+	const double r00 = ax, r10 = ay, r20 = az, r01 = bx, r11 = by, r21 = bz;
+	const double r02 = -by * az + ay * bz, r12 = -bz * ax + az * bx, r22 = -bx * ay + ax * by;
+	double tr = r00 + r11 + r22, s;
+	if (tr >= 0) {
+		s = std::sqrt(tr + 1);
+		q[0] = 0.5 * s;
+		s = 0.5 * (1.0 / s);
+		q[1] = (r21 - r12) * s;
+		q[2] = (r02 - r20) * s;
+		q[3] = (r10 - r01) * s;
+		return true;
+	}
+	// The largest diagonal element picks the case, as ODE does.
+	int c = r11 > r00 ? (r22 > r11 ? 2 : 1) : (r22 > r00 ? 2 : 0);
+	if (c == 0) {
+		s = std::sqrt((r00 - (r11 + r22)) + 1);
+		q[1] = 0.5 * s;
+		s = 0.5 * (1.0 / s);
+		q[2] = (r01 + r10) * s;
+		q[3] = (r20 + r02) * s;
+		q[0] = (r21 - r12) * s;
+	} else if (c == 1) {
+		s = std::sqrt((r11 - (r22 + r00)) + 1);
+		q[2] = 0.5 * s;
+		s = 0.5 * (1.0 / s);
+		q[3] = (r12 + r21) * s;
+		q[1] = (r01 + r10) * s;
+		q[0] = (r02 - r20) * s;
+	} else {
+		s = std::sqrt((r22 - (r00 + r11)) + 1);
+		q[3] = 0.5 * s;
+		s = 0.5 * (1.0 / s);
+		q[1] = (r20 + r02) * s;
+		q[2] = (r12 + r21) * s;
+		q[0] = (r10 - r01) * s;
+	}
+	return true;
+}
+
+// setAxes: a direction in the world, normalised by ODE, in a body's frame
+// (the transpose of its rotation, dMultiply1_331).
+void to_body(const double* r, const double* dir, double* out) {
+	dVector3 n = {dir[0], dir[1], dir[2], 0};
+	dNormalize3(n);
+	dMultiply1_331(out, r, n);
+}
+
+// computeInitialRelativeRotations of a universal joint: body's conj(q)
+// times the cross frame (ODE's own functions, once).
+void initial_relative(const double* q, const double* a, const double* b, double* qrel) {
+	dMatrix3 r;
+	dQuaternion cross;
+	dRFrom2Axes(r, a[0], a[1], a[2], b[0], b[1], b[2]);
+	dQfromR(cross, r);
+	dQMultiply1(qrel, q, cross);
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+JointAngles::JointAngles(dJointID joint, const double* dir, const double* dir2) : joint_(joint), universal_(dir2 != nullptr) {
+	dBodyID b1 = dJointGetBody(joint, 0), b2 = dJointGetBody(joint, 1);
+	if (!b1 || !b2) return;
+	q1_ = dBodyGetQuaternion(b1), q2_ = dBodyGetQuaternion(b2);
+	r1_ = dBodyGetRotation(b1), r2_ = dBodyGetRotation(b2);
+	to_body(r1_, dir, axis1_);
+	if (!universal_) {
+		dQMultiply1(qrel1_, q1_, q2_);
+		fast_ = true;
+		fast_ = same_bits(hinge(), dJointGetHingeAngle(joint));
+		return;
+	}
+	to_body(r2_, dir2, axis2_);
+	double ax1[3], ax2[3];
+	rotate(r1_, axis1_, ax1);
+	rotate(r2_, axis2_, ax2);
+	initial_relative(q1_, ax1, ax2, qrel1_);
+	initial_relative(q2_, ax2, ax1, qrel2_);
+	// A check that these are the joint's constants: the angles agree now.
+	fast_ = true;
+	double a1, a2;
+	universal(&a1, &a2);
+	fast_ = same_bits(a1, dJointGetUniversalAngle1(joint)) && same_bits(a2, dJointGetUniversalAngle2(joint));
+}
+
+double JointAngles::hinge() const {
+	if (!fast_) return dJointGetHingeAngle(joint_);
+	double qq[4], qrel[4];
+	qmul1(qq, q1_, q2_);
+	qmul2(qrel, qq, qrel1_);
+	return angle_about(qrel, axis1_);
+}
+
+// getAngle1 and getAngle2 of ODE's universal joint, from the joint's axes
+// in the world: the cross frame from axis 1 and axis 2 (for angle 2 from
+// axis 2 and axis 1), relative to the body and its frame at attachment.
+double JointAngles::universal_angle(int axis, const double* ax1, const double* ax2) const {
+	double cross[4], qq[4], qrel[4];
+	if (axis == 0) {
+		if (!frame_quaternion(ax1, ax2, cross)) return dJointGetUniversalAngle1(joint_);
+		qmul1(qq, q1_, cross);
+		qmul2(qrel, qq, qrel1_);
+		return angle_about(qrel, axis1_);
+	}
+	if (!frame_quaternion(ax2, ax1, cross)) return dJointGetUniversalAngle2(joint_);
+	qmul1(qq, q2_, cross);
+	qmul2(qrel, qq, qrel2_);
+	return -angle_about(qrel, axis2_);
+}
+
+void JointAngles::universal(double* angle1, double* angle2) const {
+	if (!fast_) {
+		if (angle1) *angle1 = dJointGetUniversalAngle1(joint_);
+		if (angle2) *angle2 = dJointGetUniversalAngle2(joint_);
+		return;
+	}
+	// The axes in the world, once for both angles (getAxes).
+	double ax1[3], ax2[3];
+	rotate(r1_, axis1_, ax1);
+	rotate(r2_, axis2_, ax2);
+	if (angle1) *angle1 = universal_angle(0, ax1, ax2);
+	if (angle2) *angle2 = universal_angle(1, ax1, ax2);
+}
+
+}  // namespace sim

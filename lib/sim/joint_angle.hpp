@@ -1,0 +1,42 @@
+// Hinge and universal joint angles read from the bodies' orientations in
+// the project's own code: the operations of ODE 0.16's dJointGetHingeAngle
+// and dJointGetUniversalAngle1/2, one for one and in the same order, so that
+// they give the same bits (tests/unit/test_sim_joint_angle.cc compares them
+// with ODE's over random body states).  ODE's getters each cost a few calls
+// (quaternion products, the cross frame of a universal joint, its axes in
+// the world twice for the two angles); inlined here, a step's sensing costs
+// less.  The joint's constants (its axes in the bodies' frames, the
+// relative rotations at attachment) are taken once, the way ODE sets them.
+#pragma once
+#include <ode/ode.h>
+
+namespace sim {
+
+class JointAngles {
+public:
+	// Takes a hinge's or a universal joint's constants from its bodies as
+	// they are now (as the joint's axes were last set): `dir` the hinge's
+	// axis, or the universal joint's first; `dir2` its second (null for a
+	// hinge).  A joint attached to the world (ODE reverses those) is left
+	// to ODE's getters: available() is false.
+	JointAngles(dJointID joint, const double* dir, const double* dir2);
+	JointAngles() = default;  // a ball joint's place: no angles here
+	bool available() const { return fast_; }
+	// A hinge's angle, as dJointGetHingeAngle gives it.
+	double hinge() const;
+	// A universal joint's angles, as dJointGetUniversalAngle1 and 2 give
+	// them; only those asked for (a non-null out) are worked out.
+	void universal(double* angle1, double* angle2) const;
+
+private:
+	double universal_angle(int axis, const double* ax1, const double* ax2) const;
+
+	dJointID joint_ = nullptr;
+	bool universal_ = false, fast_ = false;
+	const double *q1_ = nullptr, *q2_ = nullptr;  // the bodies' quaternions (ODE keeps them in place)
+	const double *r1_ = nullptr, *r2_ = nullptr;  // and rotations, 3 rows of 4
+	double axis1_[3] = {0, 0, 0}, axis2_[3] = {0, 0, 0};  // in body 1's and body 2's frames
+	double qrel1_[4] = {1, 0, 0, 0}, qrel2_[4] = {1, 0, 0, 0};
+};
+
+}  // namespace sim
