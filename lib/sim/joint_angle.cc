@@ -128,6 +128,7 @@ JointAngles::JointAngles(dJointID joint, const double* dir, const double* dir2) 
 	if (!b1 || !b2) return;
 	q1_ = dBodyGetQuaternion(b1), q2_ = dBodyGetQuaternion(b2);
 	r1_ = dBodyGetRotation(b1), r2_ = dBodyGetRotation(b2);
+	w1_ = dBodyGetAngularVel(b1), w2_ = dBodyGetAngularVel(b2);
 	to_body(r1_, dir, axis1_);
 	if (!universal_) {
 		dQMultiply1(qrel1_, q1_, q2_);
@@ -185,6 +186,21 @@ void JointAngles::universal(double* angle1, double* angle2) const {
 	rotate(r2_, axis2_, ax2);
 	if (angle1) *angle1 = universal_angle(0, ax1, ax2);
 	if (angle2) *angle2 = universal_angle(1, ax1, ax2);
+}
+
+// The axis in the world (body 1's for a hinge and a universal joint's
+// first, body 2's for its second), dotted with each body's angular velocity.
+double JointAngles::rate(int axis) const {
+	if (!fast_) {
+		if (!universal_) return dJointGetHingeAngleRate(joint_);
+		return axis == 0 ? dJointGetUniversalAngle1Rate(joint_) : dJointGetUniversalAngle2Rate(joint_);
+	}
+	double ax[3];
+	if (axis == 0) rotate(r1_, axis1_, ax);
+	else rotate(r2_, axis2_, ax);
+	double r = dot3(ax, w1_);
+	r -= dot3(ax, w2_);
+	return r;
 }
 
 }  // namespace sim

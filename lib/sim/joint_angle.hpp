@@ -27,6 +27,9 @@ public:
 	// A universal joint's angles, as dJointGetUniversalAngle1 and 2 give
 	// them; only those asked for (a non-null out) are worked out.
 	void universal(double* angle1, double* angle2) const;
+	// How fast axis 0 or 1 turns, as dJointGetHingeAngleRate or
+	// dJointGetUniversalAngle1Rate / 2Rate give it.
+	double rate(int axis) const;
 
 private:
 	double universal_angle(int axis, const double* ax1, const double* ax2) const;
@@ -35,6 +38,7 @@ private:
 	bool universal_ = false, fast_ = false;
 	const double *q1_ = nullptr, *q2_ = nullptr;  // the bodies' quaternions (ODE keeps them in place)
 	const double *r1_ = nullptr, *r2_ = nullptr;  // and rotations, 3 rows of 4
+	const double *w1_ = nullptr, *w2_ = nullptr;  // and angular velocities
 	double axis1_[3] = {0, 0, 0}, axis2_[3] = {0, 0, 0};  // in body 1's and body 2's frames
 	double qrel1_[4] = {1, 0, 0, 0}, qrel2_[4] = {1, 0, 0, 0};
 };

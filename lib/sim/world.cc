@@ -429,11 +429,9 @@ void World::angles(double* out, const char* used) const {
 
 double World::angle_rate(int angle_index) const {
 	const AngleSpec& a = spec_.angles[size_t(angle_index)];
-	dJointID j = joints_[size_t(a.joint)];
 	const JointSpec& js = spec_.joints[size_t(a.joint)];
 	if (js.ball) return dJointGetAMotorAngleRate(amotors_[size_t(a.joint)], a.axis);
-	if (!js.universal) return dJointGetHingeAngleRate(j);
-	return a.axis == 0 ? dJointGetUniversalAngle1Rate(j) : dJointGetUniversalAngle2Rate(j);
+	return hinge_angles_[size_t(a.joint)].rate(a.axis);
 }
 
 // ODE's Euler angles of a ball joint (its computeEulerAngles), from the

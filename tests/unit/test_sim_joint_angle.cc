@@ -1,8 +1,9 @@
 // Joint angles in the project's own code (lib/sim/joint_angle.cc): the same
-// bits as ODE's dJointGetHingeAngle and dJointGetUniversalAngle1/2 for
-// hinges and universal joints on many axes, over random body states (any
-// relative rotation, so every case of the cross frame's quaternion is met)
-// and over the states of a stepped world, where the joints hold.
+// bits as ODE's dJointGetHingeAngle and dJointGetUniversalAngle1/2, and as
+// their rates, for hinges and universal joints on many axes, over random
+// body states (any relative rotation, so every case of the cross frame's
+// quaternion is met) and over the states of a stepped world, where the
+// joints hold.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -52,6 +53,7 @@ void place(gp::Rng& rng, dBodyID b) {
 	random_quaternion(rng, q);
 	dBodySetQuaternion(b, q);
 	dBodySetPosition(b, uniform(rng, -3, 3), uniform(rng, -3, 3), uniform(rng, -3, 3));
+	dBodySetAngularVel(b, uniform(rng, -10, 10), uniform(rng, -10, 10), uniform(rng, -10, 10));
 }
 
 Pair make_pair(gp::Rng& rng, bool universal, double* dir, double* dir2) {
@@ -83,13 +85,17 @@ Pair make_pair(gp::Rng& rng, bool universal, double* dir, double* dir2) {
 	return p;
 }
 
-// Compares every angle of the joint with ODE's; counts the comparisons.
+// Compares every angle of the joint and its rate with ODE's; counts the
+// angles compared.
 long compare(const sim::JointAngles& a, dJointID j, bool universal) {
 	if (!universal) {
+		EXPECT_TRUE(same_bits(dJointGetHingeAngleRate(j), a.rate(0))) << "hinge rate";
 		double ode = dJointGetHingeAngle(j), ours = a.hinge();
 		EXPECT_TRUE(same_bits(ode, ours)) << "hinge: ODE " << ode << ", ours " << ours;
 		return 1;
 	}
+	EXPECT_TRUE(same_bits(dJointGetUniversalAngle1Rate(j), a.rate(0))) << "universal rate 1";
+	EXPECT_TRUE(same_bits(dJointGetUniversalAngle2Rate(j), a.rate(1))) << "universal rate 2";
 	double a1, a2, b1, b2;
 	a.universal(&a1, &a2);
 	a.universal(&b1, nullptr);
@@ -159,6 +165,8 @@ TEST(SimJointAngle, AJointOnTheWorldIsLeftToOde) {
 	dQuaternion q = {std::cos(0.3), 0, 0, std::sin(0.3)};
 	dBodySetQuaternion(b, q);
 	EXPECT_TRUE(same_bits(a.hinge(), dJointGetHingeAngle(j)));
+	dBodySetAngularVel(b, 0.5, -1, 2);
+	EXPECT_TRUE(same_bits(a.rate(0), dJointGetHingeAngleRate(j)));
 	EXPECT_NEAR(std::fabs(a.hinge()), 0.6, 1e-12);
 	dWorldDestroy(w);
 }
