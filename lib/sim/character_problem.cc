@@ -468,13 +468,21 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		score.fitness = f.failure_score(phi);
 		return score;
 	}
-	// A watcher sees every sensor; the mirrored side of a symmetric
-	// character may read any of them.
-	std::fill(used_.begin(), used_.end(), observer != nullptr || spec_.symmetry.declared);
+	// A watcher sees every sensor.
+	std::fill(used_.begin(), used_.end(), observer != nullptr);
 	for (const auto* set : {&trees_, &unstable_trees_})
 		for (const gp::Program& p : *set)
 			for (const gp::Node& n : p.tree.nodes)
 				if (n.op == gp::Op::Input && n.index < used_.size()) used_[n.index] = 1;
+	// The mirrored side of a symmetric character reads the same slots of the
+	// mirrored inputs, some of them moved there from other slots: those are
+	// read too (not the slots no tree reads on either side, such as the body
+	// sensors of a character without Body nodes).
+	if (spec_.symmetry.declared) {
+		tree_read_.assign(used_.begin(), used_.end());
+		for (const SignedMove& v : mirror_moves_)
+			if (tree_read_[size_t(v.to)]) used_[size_t(v.from)] = 1;
+	}
 	// A servo or motor needs its angle every step: read once, in sense().
 	for (size_t a = 0; a < spec_.angles.size(); a++)
 		if (spec_.angles[a].servo || spec_.angles[a].motor) used_[a] = 1;

@@ -911,6 +911,46 @@ TEST(SimSymmetry, MirroredSideIsTheLeftTreeOnTheMirroredState) {
 	for (size_t i = 0; i < 80; i++) EXPECT_NEAR(a[i], b[i], 1e-6) << i;
 }
 
+// A symmetric character reads only the slots its trees read on either
+// side: those they name, and the slots the mirror moves into them (the
+// right foot's contact for a left tree's (contact foot.l), ...).  A watcher
+// makes it read every slot; the runs must not tell the difference.
+TEST(SimSymmetry, ReadingOnlyTheSlotsEitherSideReadsScoresTheSame) {
+	const char* const trees[] = {"(contact foot.l)", "(* 0.3 (contact foot.r))", "(* 2 (balance x))", "(balance z)",
+	                             "(* 0.5 (body roll))", "(body yaw)", "(* 0.2 (body sideways))", "(body pitch-rate)",
+	                             "(iflz (contact foot.l) (body roll-rate) (* -0.1 (balance x)))", "(* 0.5 (clip knee.l))",
+	                             "(+ (clip hip.l.z) (* 0.1 (contact foot.r)))"};
+	for (const char* name : {"biped-walk-staged", "biped-stride", "biped-stride-single", "biped-mocap"}) {
+		auto p = load_shipped(name, max_steps(300));
+		ASSERT_TRUE(p->character().symmetry.declared) << name;
+		std::vector<gp::Individual> inds;
+		for (const char* t : trees) {
+			try {
+				inds.push_back(constant_individual(*p, t, "g0.i" + std::to_string(inds.size())));
+			} catch (const gp::InputError&) {
+				// A sensor this character does not have.
+			}
+		}
+		EXPECT_GE(inds.size(), 4u) << name;
+		for (int i = 0; i < 6; i++) {
+			gp::Rng rng(13, 0, gp::make_id(1, i), "init");
+			gp::Individual ind = gp::random_individual(p->nodes(), p->controller_names(), rng, 8, i % 2 == 0);
+			ind.id = gp::make_id(1, i);
+			inds.push_back(ind);
+		}
+		sim::CharacterEvaluator e(*p);
+		long watched = 0;
+		sim::StepObserver watch = [&](const sim::StepView&) { watched++; };
+		for (const gp::Individual& ind : inds) {
+			gp::Score all = e.run(ind, context(), nullptr, &watch);
+			gp::Score own = e.evaluate(ind, context());
+			SCOPED_TRACE(std::string(name) + " " + ind.id);
+			expect_same(own, all);
+		}
+		EXPECT_GT(watched, 0) << name;
+	}
+}
+
 TEST(SimSymmetry, BadPairsAreErrors) {
 	std::string text = shipped_text("biped-walk");
 	for (const char* bad : {"(symmetry)", "(symmetry (pair hip.l.x hip.l.x))", "(symmetry (pair hip.l.x hip.r.x 2))",
