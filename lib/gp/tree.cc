@@ -1007,11 +1007,14 @@ bool is_variable(const Node& x) {
 	       x.op == Op::Call || x.op == Op::Arg;
 }
 
-// The value of the input-free subtree at i.
+// The value of the input-free subtree at i, evaluated as a tree of its own
+// (a copy into a tree kept from call to call, so no allocation once it is
+// big enough).  Its sizes are relative and stay right; it has no Set or
+// Store node (both are variables), so no side effect and no local.
 double subtree_value(const Tree& t, size_t i) {
-	Tree sub;
+	static thread_local Tree sub;
 	sub.nodes.assign(t.nodes.begin() + long(i), t.nodes.begin() + long(i + t.nodes[i].size));
-	fix_sizes(sub);
+	sub.side_effects = false, sub.locals = 0;
 	return evaluate(sub, nullptr, nullptr);
 }
 
@@ -1020,12 +1023,16 @@ double subtree_value(const Tree& t, size_t i) {
 void fold_into(const Tree& t, std::vector<Node>& out) {
 	// variable[k]: Input and Set nodes among the first k, so whether a
 	// subtree is input-free is one subtraction.
-	std::vector<uint32_t> variable(t.size() + 1, 0);
+	// The work buffers are kept from tree to tree (a controller is compiled
+	// for every individual scored).
+	static thread_local std::vector<uint32_t> variable;
+	static thread_local std::vector<size_t> todo;
+	variable.resize(t.size() + 1);
+	variable[0] = 0;
 	for (size_t k = 0; k < t.size(); k++)
 		variable[k + 1] = variable[k] + is_variable(t.nodes[k]);
 	auto constant = [&](size_t i) { return variable[i + t.nodes[i].size] == variable[i]; };
-	std::vector<size_t> todo{0};
-	std::vector<size_t> children;
+	todo.assign(1, 0);
 	// A work item with this bit set is an input node to emit, not a subtree.
 	const size_t emit_input = size_t(1) << 62;
 	while (!todo.empty()) {
@@ -1064,9 +1071,10 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 			continue;
 		}
 		out.push_back(n);
-		children.clear();
-		for (size_t k = 0, child = i + 1; k < n.arity; k++, child += t.nodes[child].size) children.push_back(child);
-		todo.insert(todo.end(), children.rbegin(), children.rend());
+		// The children onto the work list last first, so the first comes off first.
+		const size_t from = todo.size();
+		for (size_t k = 0, child = i + 1; k < n.arity; k++, child += t.nodes[child].size) todo.push_back(child);
+		std::reverse(todo.begin() + long(from), todo.end());
 	}
 }
 
