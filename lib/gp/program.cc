@@ -5,51 +5,13 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "gp/program_codes.hpp"
+
 namespace gp {
 
 namespace {
 
-// Binary functions: name, and the value from first input a and second b.
-// Those that call no library function first (run2 keeps its two lanes in
-// registers only where no call is made), then fmod.
-#define GP_BINARY_INLINE(X)                                      \
-	X(add, a + b)                                                \
-	X(sub, a - b)                                                \
-	X(mul, a * b)                                                \
-	X(div, std::fabs(b) < 1e-6 ? 1.0 : a / b)                    \
-	X(max, std::max(a, b))                                       \
-	X(min, std::min(a, b))
-#define GP_FMOD(a, b) (std::fabs(b) < 1e-6 ? (a) : std::fmod((a), (b)))
-#define GP_BINARY(X) GP_BINARY_INLINE(X) X(fmod, GP_FMOD(a, b))
-
-// Every binary function comes in ten forms: both inputs on the stack, or
-// one of them a constant (k), an input (i) or a local (l: a defined node's
-// argument), first (f) or second (s), or both of them leaves: two inputs
-// (ii: index and target), an input and a constant (ik), a constant and an
-// input (ki); a node of two leaves is then one instruction, no push of its own.
-enum Code : uint8_t {
-	push_const,
-	push_input,
-	push_local,
-	op_sin,
-	op_cos,
-	op_branch,  // pops a condition; jumps to target unless it is below 0
-	op_jump,
-	op_store,   // pops the top into local slot index
-	op_native,  // a plug-in's function of `target` stacked inputs
-	// Where the commonest pairs and triples of evolved controllers were
-	// (counted on the shipped walkers): an Iflz on an input, with no push
-	// and pop of it, and an oscillator's last three instructions,
-	// (sin (* K (+ X INPUT))), as one.
-	op_branch_i,  // jumps to target unless input index is below 0
-	op_wave,      // sin(value * (top + input index))
-#define GP_CODES(name, expr) \
-	op_##name, op_##name##_fk, op_##name##_fi, op_##name##_sk, op_##name##_si, op_##name##_fl, op_##name##_sl, \
-	    op_##name##_ii, op_##name##_ik, op_##name##_ki,
-	GP_BINARY(GP_CODES)
-#undef GP_CODES
-	code_count
-};
+using namespace codes;
 
 Code binary_base(Op op) {
 	switch (op) {
@@ -294,6 +256,7 @@ done:
 }  // namespace
 
 double run(const Program& p, const double* in, double* actuators) {
+	if (p.native) return p.native(in);
 	if (!p.pure || p.code.empty()) return evaluate(p.tree, in, actuators);
 	constexpr size_t small = 64;
 	double local[small];
@@ -347,6 +310,10 @@ __attribute__((noinline)) double* part_lanes(const Instruction* start, const Ins
 // its own run.  Where an Iflz's lanes disagree, each runs its own branch
 // alone (exec) and they go on together after it.
 void run2(const Program& p, const double* in0, const double* in1, double* actuators, double out[2]) {
+	if (p.native) {  // one call a lane: cheaper than the two-lane interpreter
+		out[0] = p.native(in0), out[1] = p.native(in1);
+		return;
+	}
 	if (!p.lanes) {
 		out[0] = run(p, in0, actuators);
 		out[1] = run(p, in1, actuators);

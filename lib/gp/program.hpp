@@ -27,6 +27,9 @@ struct Program {
 	size_t depth = 0;               // stack slots needed
 	uint16_t locals = 0;            // local slots (defined nodes' arguments)
 	bool lanes = false;             // run2 runs both lanes together (pure, no plug-in calls)
+	// The same program as machine code (gp::Jit, lib/gp/jit.hpp), which run
+	// and run2 call when set: owned by that Jit, valid until its next compile.
+	double (*native)(const double* inputs) = nullptr;
 };
 
 // Compiles an expanded tree (one with no defined nodes, see NodeSet::expand).

@@ -469,6 +469,7 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		score.fitness = f.failure_score(phi);
 		return score;
 	}
+	jit_.compile({&trees_, &unstable_trees_});
 	// A watcher sees every sensor; the mirrored side of a symmetric
 	// character may read any of them.
 	std::fill(used_.begin(), used_.end(), observer != nullptr || spec_.symmetry.declared);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "gp/jit.hpp"
 #include "gp/problem.hpp"
 #include "gp/program.hpp"
 #include "sim/character.hpp"
@@ -117,6 +118,7 @@ private:
 	FitnessTracker tracker_;
 	// The controllers compiled for the step loop; the second set only for a blend.
 	std::vector<gp::Program> trees_, unstable_trees_;
+	gp::Jit jit_;  // their machine code, remade for each individual
 	bool blending_ = false;
 	double measure_ = 0, weight_ = 0;  // of the current step
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;

@@ -1,0 +1,441 @@
+// Programs as x86-64 machine code: the emitter and the executable memory.
+//
+// A pure Program's instructions (program_codes.hpp) run on a value stack
+// whose depth before each instruction is known when compiling, so stack slot
+// s has a fixed place: xmm(s) for the first 14, memory above them.  xmm14
+// and xmm15 are scratch.  Locals and each slot's home (where a register slot
+// waits out a call: sin, cos and fmod clobber every xmm register) are in the
+// function's frame; the inputs' pointer in rbx; constants in a pool after
+// the code, read rip-relative, so the code runs wherever it is copied.
+//
+// Each operation is the interpreter's exactly:
+//   a / b       the guard |b| < 1e-6 on the bits: |b| < 1e-6 exactly when
+//               2 * bits(b) (the sign shifted out) is below 2 * bits(1e-6),
+//               unsigned, and NaN's bits are above; then divsd.
+//   max(a, b)   std::max is a < b ? b : a; maxsd x, y gives x > y ? x : y,
+//               so maxsd with b as destination, a as source (NaN and -0 as
+//               std::max); min likewise with minsd: b < a ? b : a.
+//   iflz        cond < 0 is `0 > cond` and false for NaN: ucomisd 0, cond
+//               then jbe to the else branch (taken on below, equal and
+//               unordered).
+//   sin, cos    calls of the very functions the interpreter calls (the
+//               project's own, lib/gp/libm.cc); fmod the C library's, behind
+//               GP_FMOD's guard.
+// Where two NaNs meet, which payload comes out may differ from the
+// interpreter's; no output depends on it (a NaN output fails).
+#include "gp/jit.hpp"
+
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+#include "gp/program_codes.hpp"
+
+namespace gp {
+
+bool jit_enabled() {
+#if defined(__x86_64__)
+	const char* e = std::getenv("GP_JIT");
+	return !(e && std::strcmp(e, "0") == 0);
+#else
+	return false;
+#endif
+}
+
+namespace {
+
+using namespace codes;
+
+constexpr int kRegisterSlots = 14;          // slots 0 .. 13 in xmm0 .. xmm13
+constexpr int kScratch = 14, kScratch2 = 15;
+constexpr size_t kMaxFrameSlots = 4096;     // locals and homes: 32 KiB of stack at most
+
+enum Base : uint8_t { kRbx = 3, kRsp = 4, kRip = 5 };
+
+// An operand: a register (xmm, or a general register where an instruction
+// takes one), or memory at base + disp; for kRip, disp is the constant's
+// number in the pool.
+struct Loc {
+	bool reg;
+	int x;
+	Base base;
+	int32_t disp;
+	bool operator==(const Loc& o) const {
+		return reg == o.reg && (reg ? x == o.x : base == o.base && disp == o.disp);
+	}
+};
+
+Loc xmm(int r) { return Loc{true, r, kRbx, 0}; }
+Loc memory(Base b, int32_t disp) { return Loc{false, 0, b, disp}; }
+
+using Unary = double (*)(double);
+using Binary = double (*)(double, double);
+
+class Emitter {
+public:
+	Emitter(const Program& p, std::vector<uint8_t>& out) : p_(p), out_(out), locals_(p.locals) {}
+
+	bool emit() {
+		const std::vector<Instruction>& code = p_.code;
+		const size_t n = code.size();
+		if (n == 0 || !p_.pure) return false;
+		std::vector<int> depth_at(n + 1, -1);
+		std::vector<size_t> at(n + 1);
+		std::vector<std::pair<size_t, uint32_t>> jumps;  // rel32 position, target instruction
+		// Prologue: rbx saved (rsp 16-aligned from here on), the frame, rbx = inputs.
+		byte(0x53);
+		bytes({0x48, 0x81, 0xEC});
+		const size_t frame_at = out_.size();
+		u32(0);
+		bytes({0x48, 0x89, 0xFB});
+		int d = 0, deepest = 0;
+		bool reachable = true;
+		auto to = [&](uint32_t target, int depth) {
+			if (target > n || (depth_at[target] >= 0 && depth_at[target] != depth)) return false;
+			depth_at[target] = depth;
+			return true;
+		};
+		for (size_t i = 0; i < n; i++) {
+			if (!reachable) d = depth_at[i], reachable = true;
+			if (d < 0 || (depth_at[i] >= 0 && depth_at[i] != d)) return false;
+			at[i] = out_.size();
+			const Instruction& ins = code[i];
+			const uint8_t c = ins.code;
+			// Inputs the instruction pops and pushes.
+			int pops = 0, pushes = 0;
+			if (c == push_const || c == push_input || c == push_local) pushes = 1;
+			else if (c == op_branch || c == op_store) pops = 1;
+			else if (c == op_sin || c == op_cos || c == op_wave) pops = pushes = 1;
+			else if (c >= op_add && c < code_count) {
+				const int form = (c - op_add) % 10;
+				if (form == 0) pops = 2, pushes = 1;
+				else if (form < 7) pops = pushes = 1;
+				else pushes = 1;
+			}
+			if (d < pops) return false;
+			deepest = std::max(deepest, d - pops + pushes);
+			if (size_t(locals_) + size_t(deepest) > kMaxFrameSlots) return false;
+			switch (c) {
+			case push_const: move(slot(d), constant(ins.value)); d++; break;
+			case push_input: move(slot(d), input(ins.index)); d++; break;
+			case push_local: move(slot(d), local(ins.index)); d++; break;
+			case op_store: move(local(ins.index), slot(d - 1)); d--; break;
+			case op_sin: call1(Unary(std::sin), slot(d - 1), d - 1); break;
+			case op_cos: call1(Unary(std::cos), slot(d - 1), d - 1); break;
+			case op_wave:  // sin(value * (top + input))
+				move(xmm(kScratch), slot(d - 1));
+				sse(0xF2, 0x58, kScratch, input(ins.index));
+				sse(0xF2, 0x59, kScratch, constant(ins.value));
+				call1(Unary(std::sin), xmm(kScratch), d - 1);
+				break;
+			case op_branch:
+				d--;
+				zero_compare(slot(d));
+				jumps.push_back({jcc(0x6), ins.target});  // jbe: not below 0, or NaN
+				if (!to(ins.target, d)) return false;
+				break;
+			case op_branch_i:
+				zero_compare(input(ins.index));
+				jumps.push_back({jcc(0x6), ins.target});
+				if (!to(ins.target, d)) return false;
+				break;
+			case op_jump:
+				byte(0xE9);
+				jumps.push_back({out_.size(), ins.target});
+				u32(0);
+				if (!to(ins.target, d)) return false;
+				reachable = false;
+				break;
+			default: {
+				if (c < op_add || c >= code_count) return false;  // op_native: a plug-in's call
+				const int fn = (c - op_add) / 10, form = (c - op_add) % 10;
+				const double k = ins.value;
+				switch (form) {
+				case 0: binary(fn, slot(d - 1), slot(d - 2), d - 2, nullptr, true); d--; break;
+				case 1: binary(fn, constant(k), slot(d - 1), d - 1, nullptr); break;
+				case 2: binary(fn, input(ins.index), slot(d - 1), d - 1, nullptr); break;
+				case 3: binary(fn, slot(d - 1), constant(k), d - 1, &k); break;
+				case 4: binary(fn, slot(d - 1), input(ins.index), d - 1, nullptr); break;
+				case 5: binary(fn, local(ins.index), slot(d - 1), d - 1, nullptr); break;
+				case 6: binary(fn, slot(d - 1), local(ins.index), d - 1, nullptr); break;
+				case 7: binary(fn, input(ins.index), input(uint16_t(ins.target)), d, nullptr); d++; break;
+				case 8: binary(fn, input(ins.index), constant(k), d, &k); d++; break;
+				default: binary(fn, constant(k), input(ins.index), d, nullptr); d++; break;
+				}
+			}
+			}
+		}
+		if (!reachable) d = depth_at[n];
+		if (d != 1 || (depth_at[n] >= 0 && depth_at[n] != 1)) return false;
+		// Epilogue: the value is slot 0's, in xmm0.
+		at[n] = out_.size();
+		size_t frame = 8 * (size_t(locals_) + size_t(deepest));
+		frame = (frame + 15) & ~size_t(15);
+		bytes({0x48, 0x81, 0xC4});
+		u32(uint32_t(frame));
+		byte(0x5B);
+		byte(0xC3);
+		std::memcpy(&out_[frame_at], &frame, 4);
+		for (const auto& [pos, target] : jumps) patch(pos, at[target]);
+		while (out_.size() % 8) byte(0xCC);
+		const size_t pool = out_.size();
+		for (double v : pool_) {
+			uint64_t bits;
+			std::memcpy(&bits, &v, 8);
+			u64(bits);
+		}
+		for (const auto& [pos, k] : pool_uses_) patch(pos, pool + 8 * k);
+		return true;
+	}
+
+private:
+	const Program& p_;
+	std::vector<uint8_t>& out_;
+	const uint16_t locals_;
+	std::vector<double> pool_;
+	std::vector<std::pair<size_t, size_t>> pool_uses_;  // rel32 position, constant number
+
+	void byte(uint8_t b) { out_.push_back(b); }
+	void bytes(std::initializer_list<uint8_t> bs) { out_.insert(out_.end(), bs); }
+	void u32(uint32_t v) {
+		for (int i = 0; i < 4; i++) byte(uint8_t(v >> (8 * i)));
+	}
+	void u64(uint64_t v) {
+		for (int i = 0; i < 8; i++) byte(uint8_t(v >> (8 * i)));
+	}
+	// A rel32 at pos, relative to the end of its instruction (the rel32 is
+	// its last field everywhere here), to reach offset to.
+	void patch(size_t pos, size_t to) {
+		int32_t rel = int32_t(int64_t(to) - int64_t(pos + 4));
+		std::memcpy(&out_[pos], &rel, 4);
+	}
+	size_t jcc(uint8_t cc) {
+		bytes({0x0F, uint8_t(0x80 | cc)});
+		size_t pos = out_.size();
+		u32(0);
+		return pos;
+	}
+
+	Loc slot(int s) const {
+		return s < kRegisterSlots ? xmm(s) : memory(kRsp, int32_t(8 * (locals_ + s)));
+	}
+	Loc home(int s) const { return memory(kRsp, int32_t(8 * (locals_ + s))); }
+	Loc input(uint16_t i) const { return memory(kRbx, int32_t(8 * i)); }
+	Loc local(uint16_t i) const { return memory(kRsp, int32_t(8 * i)); }
+	Loc constant(double v) {
+		pool_.push_back(v);
+		return memory(kRip, int32_t(pool_.size() - 1));
+	}
+
+	// The ModRM byte (and SIB, displacement) of register field r and operand rm.
+	void modrm(int r, const Loc& rm) {
+		r &= 7;
+		if (rm.reg) {
+			byte(uint8_t(0xC0 | r << 3 | (rm.x & 7)));
+		} else if (rm.base == kRip) {
+			byte(uint8_t(r << 3 | 5));
+			pool_uses_.push_back({out_.size(), size_t(rm.disp)});
+			u32(0);
+		} else {
+			const int32_t disp = rm.disp;
+			const int mod = disp == 0 ? 0 : disp >= -128 && disp <= 127 ? 1 : 2;
+			byte(uint8_t(mod << 6 | r << 3 | rm.base));
+			if (rm.base == kRsp) byte(0x24);
+			if (mod == 1) byte(uint8_t(int8_t(disp)));
+			if (mod == 2) u32(uint32_t(disp));
+		}
+	}
+	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
+	void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm, bool wide = false) {
+		byte(prefix);
+		uint8_t rex = uint8_t(0x40 | (wide ? 8 : 0) | ((reg >> 3) & 1) << 2 | (rm.reg ? (rm.x >> 3) & 1 : 0));
+		if (rex != 0x40) byte(rex);
+		bytes({0x0F, opcode});
+		modrm(reg, rm);
+	}
+	void movapd(int dst, int src) {
+		if (dst != src) sse(0x66, 0x28, dst, xmm(src));
+	}
+	void move(const Loc& dst, const Loc& src) {
+		if (dst == src) return;
+		if (dst.reg) {
+			if (src.reg) movapd(dst.x, src.x);
+			else sse(0xF2, 0x10, dst.x, src);  // movsd xmm, m64
+		} else if (src.reg) {
+			sse(0xF2, 0x11, src.x, dst);  // movsd m64, xmm
+		} else {
+			sse(0xF2, 0x10, kScratch, src);
+			sse(0xF2, 0x11, kScratch, dst);
+		}
+	}
+	// Flags of 0 against v: "above" exactly when v < 0.
+	void zero_compare(const Loc& v) {
+		sse(0x66, 0x57, kScratch2, xmm(kScratch2));  // xorpd
+		sse(0x66, 0x2E, kScratch2, v);               // ucomisd
+	}
+	// Jumps (returns the rel32's position) when |v| < 1e-6; v no constant.
+	size_t jump_if_tiny(const Loc& v) {
+		if (v.reg) sse(0x66, 0x7E, v.x, xmm(0), true);  // movq rax, xmm
+		else bytes({0x48, 0x8B}), modrm(0, v);           // mov rax, m64
+		bytes({0x48, 0x01, 0xC0});                       // add rax, rax
+		const double tiny = 1e-6;
+		uint64_t bits;
+		std::memcpy(&bits, &tiny, 8);
+		bytes({0x48, 0xB9});  // mov rcx, imm64
+		u64(bits << 1);
+		bytes({0x48, 0x39, 0xC8});  // cmp rax, rcx
+		return jcc(0x2);            // jb
+	}
+	size_t jump() {
+		byte(0xE9);
+		size_t pos = out_.size();
+		u32(0);
+		return pos;
+	}
+	void call(const void* fn) {
+		uint64_t a = uint64_t(reinterpret_cast<uintptr_t>(fn));
+		bytes({0x48, 0xB8});  // mov rax, imm64
+		u64(a);
+		bytes({0xFF, 0xD0});  // call rax
+	}
+	// The register slots below `live` to their homes, and back.
+	void spill(int live) {
+		for (int s = 0; s < std::min(live, kRegisterSlots); s++) move(home(s), xmm(s));
+	}
+	void reload(int live) {
+		for (int s = 0; s < std::min(live, kRegisterSlots); s++) move(xmm(s), home(s));
+	}
+	// Slot s = fn(x), slots below s live.
+	void call1(Unary fn, const Loc& x, int s) {
+		spill(s);
+		move(xmm(0), x);
+		call(reinterpret_cast<const void*>(fn));
+		move(slot(s), xmm(0));
+		reload(s);
+	}
+	// out = x OP y, x the destination operand of the SSE instruction; x_dead:
+	// x is a register free to overwrite (a slot above the result).
+	void arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
+		const int w = out.reg ? out.x : kScratch;
+		if (x_dead && x.reg && !(y.reg && y.x == x.x)) {
+			sse(0xF2, opcode, x.x, y);
+			move(out, x);
+		} else if (x.reg && x.x == w) {
+			sse(0xF2, opcode, w, y);
+		} else if (y.reg && y.x == w) {
+			if (commutes) {
+				sse(0xF2, opcode, w, x);
+			} else {
+				move(xmm(kScratch2), x);
+				sse(0xF2, opcode, kScratch2, y);
+				movapd(w, kScratch2);
+			}
+		} else {
+			move(xmm(w), x);
+			sse(0xF2, opcode, w, y);
+		}
+		if (!out.reg) move(out, xmm(w));
+	}
+	// Slot s = fn(a, b) (fn: add, sub, mul, div, max, min, fmod); bk: b's
+	// value when it is a constant, so that a guard on it is decided here.
+	// a_dead: a is a register slot above s, free to overwrite.
+	void binary(int fn, const Loc& a, const Loc& b, int s, const double* bk, bool a_dead = false) {
+		const Loc out = slot(s);
+		switch (fn) {
+		case 0: arith(0x58, a, b, out, true); break;
+		case 1: arith(0x5C, a, b, out, false, a_dead); break;
+		case 2: arith(0x59, a, b, out, true); break;
+		case 3:
+			if (bk) {
+				if (std::fabs(*bk) < 1e-6) move(out, constant(1.0));
+				else arith(0x5E, a, b, out, false, a_dead);
+			} else {
+				const size_t tiny = jump_if_tiny(b);
+				arith(0x5E, a, b, out, false, a_dead);
+				const size_t done = jump();
+				patch(tiny, out_.size());
+				move(out, constant(1.0));
+				patch(done, out_.size());
+			}
+			break;
+		case 4: arith(0x5F, b, a, out, false); break;  // maxsd b, a: b > a ? b : a
+		case 5: arith(0x5D, b, a, out, false); break;  // minsd b, a: b < a ? b : a
+		default:                                       // fmod behind GP_FMOD's guard
+			if (bk && std::fabs(*bk) < 1e-6) {
+				move(out, a);
+				break;
+			}
+			move(xmm(kScratch), a);
+			move(xmm(kScratch2), b);
+			{
+				const size_t tiny = bk ? 0 : jump_if_tiny(xmm(kScratch2));
+				spill(s);
+				movapd(0, kScratch);
+				movapd(1, kScratch2);
+				call(reinterpret_cast<const void*>(Binary(std::fmod)));
+				movapd(kScratch, 0);
+				reload(s);
+				if (!bk) patch(tiny, out_.size());
+			}
+			move(out, xmm(kScratch));
+		}
+	}
+};
+
+}  // namespace
+
+bool jit_emit(const Program& p, std::vector<uint8_t>& out) {
+#if defined(__x86_64__)
+	const size_t at = out.size();
+	if (Emitter(p, out).emit()) return true;
+	out.resize(at);
+#endif
+	return false;
+}
+
+Jit::~Jit() {
+	if (memory_) munmap(memory_, size_);
+}
+
+void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
+	for (std::vector<Program>* list : lists)
+		for (Program& p : *list) p.native = nullptr;
+	if (refused_ || !jit_enabled()) return;
+	buffer_.clear();
+	std::vector<std::pair<Program*, size_t>> made;
+	for (std::vector<Program>* list : lists)
+		for (Program& p : *list) {
+			while (buffer_.size() % 16) buffer_.push_back(0xCC);
+			const size_t at = buffer_.size();
+			if (jit_emit(p, buffer_)) made.push_back({&p, at});
+		}
+	if (made.empty()) return;
+	// W^X: the memory is writable only while the code is copied in.
+	if (buffer_.size() > size_) {
+		if (memory_) munmap(memory_, size_);
+		const size_t page = size_t(sysconf(_SC_PAGESIZE));
+		size_t size = std::max(buffer_.size(), 2 * size_);
+		size = (size + page - 1) / page * page;
+		void* m = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+		memory_ = m == MAP_FAILED ? nullptr : static_cast<uint8_t*>(m);
+		size_ = memory_ ? size : 0;
+		if (!memory_) {
+			refused_ = true;
+			return;
+		}
+	} else if (mprotect(memory_, size_, PROT_READ | PROT_WRITE) != 0) {
+		refused_ = true;
+		return;
+	}
+	std::memcpy(memory_, buffer_.data(), buffer_.size());
+	if (mprotect(memory_, size_, PROT_READ | PROT_EXEC) != 0) {
+		refused_ = true;
+		return;
+	}
+	for (const auto& [p, at] : made) p->native = reinterpret_cast<double (*)(const double*)>(memory_ + at);
+}
+
+}  // namespace gp

@@ -1,0 +1,45 @@
+// Programs as x86-64 machine code (SSE2 scalar, baseline x86-64 only), for
+// the step loop of a simulation, where controllers run every step: each
+// instruction of a pure Program becomes a few instructions of its own, with
+// exactly the interpreter's values (lib/gp/jit.cc says how).  Where native
+// code cannot be made (another architecture, executable memory refused, a
+// plug-in call in the program, GP_JIT=0 in the environment) the programs
+// stay interpreted: the same bits, only slower.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <vector>
+
+#include "gp/program.hpp"
+
+namespace gp {
+
+// The executable memory of one user's programs (a CharacterEvaluator's
+// controllers): reused from one compile to the next, so that an individual's
+// trees cost no mapping of their own, only two changes of protection.
+class Jit {
+public:
+	Jit() = default;
+	~Jit();
+	Jit(const Jit&) = delete;
+	Jit& operator=(const Jit&) = delete;
+	// Sets the native code of every program in the lists, replacing all that
+	// this Jit made before (programs given earlier must not run it again);
+	// a program it cannot compile keeps native null, and runs interpreted.
+	void compile(std::initializer_list<std::vector<Program>*> lists);
+
+private:
+	uint8_t* memory_ = nullptr;  // mapped read+execute, written only between mprotects
+	size_t size_ = 0;
+	bool refused_ = false;  // the system refused executable memory once: interpret from then on
+	std::vector<uint8_t> buffer_;
+};
+
+// Whether native code is made here: x86-64, and GP_JIT not 0.
+bool jit_enabled();
+// The machine code of one program (position independent, entry at 0), or
+// false if it has none (not pure, plug-in calls, too deep).  For tests.
+bool jit_emit(const Program& p, std::vector<uint8_t>& out);
+
+}  // namespace gp

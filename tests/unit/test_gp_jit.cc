@@ -1,0 +1,306 @@
+// Programs as machine code (lib/gp/jit.cc) give exactly the interpreter's
+// values: random trees of every instruction code, stacks deeper than the
+// registers, nested Iflz, locals of defined nodes, inputs that make NaN,
+// infinities, signed zeros, denormals and divisors about 1e-6; and where no
+// native code is made (forced off, side effects, plug-in calls) the programs
+// run interpreted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "gp/jit.hpp"
+#include "gp/nodes.hpp"
+#include "gp/ops.hpp"
+#include "gp/program.hpp"
+#include "gp/program_codes.hpp"
+#include "gp/tree.hpp"
+#include "gp_fixture.hpp"
+
+namespace {
+
+bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
+
+gp::Tree parse(const gp::NodeSet& set, const std::string& text) {
+	gp::Reader r(text, "t");
+	return set.parse(r, r.next_token());
+}
+
+// The standard set, an oscillator (clock in slot 2, phase in 3) and defined
+// nodes whose shared arguments become locals.
+gp::NodeSet jit_set() {
+	gp::NodeSet s = standard_xy();
+	s.add_oscillator("Osc", "osc", 2);
+	const char* defs =
+	    "(node cube (args x) (* x (* x x)))\n"
+	    "(node pick (args a b) (iflz a b (fmod b a)))\n"
+	    "(node ratio (args a b) (/ (- a b) (max a (min b a))))\n"
+	    "(node wobble (args a) (sin (* a (cos a))))\n";
+	std::string all = defs;
+	// A local as either input of each function, fused into it (forms fl, sl).
+	for (const char* f : {"+", "-", "*", "/", "max", "min", "fmod"})
+		all += std::string("(node local") + std::to_string(all.size()) + " (args a) (" + f + " a (" + f +
+		       " (sin a) a)))\n";
+	gp::define_nodes(s, gp::parse_all(all, "defs.sx"), "defs.sx");
+	return s;
+}
+
+// Values that make every corner of the functions: NaN, infinities, signed
+// zeros, denormals, divisors just inside and outside 1e-6, large and plain.
+const double kOdd[] = {NAN,
+                       INFINITY,
+                       -INFINITY,
+                       0.0,
+                       -0.0,
+                       5e-324,
+                       -2.5e-310,
+                       1e-6,
+                       -1e-6,
+                       std::nextafter(1e-6, 0.0),
+                       -std::nextafter(1e-6, 0.0),
+                       std::nextafter(1e-6, 1.0),
+                       1e-7,
+                       1e300,
+                       -3.5,
+                       0.7,
+                       2.0,
+                       -1.25};
+constexpr int kOddCount = int(sizeof kOdd / sizeof kOdd[0]);
+
+// Compiles p alone; returns whether it got native code.
+bool jit_one(gp::Jit& jit, std::vector<gp::Program>& one) {
+	jit.compile({&one});
+	return one[0].native != nullptr;
+}
+
+// Runs p natively and interpreted on in, one lane and two; false on a difference.
+::testing::AssertionResult agrees(const gp::Program& p, const double* in0, const double* in1) {
+	gp::Program interpreted = p;
+	interpreted.native = nullptr;
+	const double want0 = gp::run(interpreted, in0, nullptr), want1 = gp::run(interpreted, in1, nullptr);
+	const double got = gp::run(p, in0, nullptr);
+	double v[2];
+	gp::run2(p, in0, in1, nullptr, v);
+	if (same_double(got, want0) && same_double(v[0], want0) && same_double(v[1], want1))
+		return ::testing::AssertionSuccess();
+	char buf[200];
+	std::snprintf(buf, sizeof buf, "native %a, %a %a; interpreted %a, %a", got, v[0], v[1], want0, want1);
+	return ::testing::AssertionFailure() << buf;
+}
+
+TEST(Jit, RandomTreesOfEveryCodeMatchTheInterpreterBitForBit) {
+	ASSERT_TRUE(gp::jit_enabled()) << "tests run where native code is made (x86-64, GP_JIT unset)";
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	std::set<int> codes;
+	long compared = 0;
+	int with_locals = 0, deeper_than_registers = 0;
+	for (int i = 0; i < 3000; i++) {
+		gp::Rng rng(21, 1, std::to_string(i), "jit");
+		const int limit = 10 + int(i % 7) * 40;
+		gp::Tree t = i % 2 ? gp::full_tree(set, rng, limit) : gp::grow_tree(set, rng, limit);
+		if (i % 5 == 4) {
+			// A spine of random functions, each on the one below as its first
+			// input (evaluated last) and a small random tree: a deep stack.
+			std::string text;
+			set.write(text, t);
+			const char* fs[] = {"+", "-", "*", "/", "max", "min", "fmod", "pick", "ratio"};
+			for (int level = int(rng.below(50)); level >= 0; level--) {
+				std::string small;
+				set.write(small, gp::grow_tree(set, rng, 6));
+				const char* f = fs[rng.below(9)];
+				text = rng.chance(0.2) ? "(iflz " + small + " " + text + " (sin " + small + "))"
+				                       : std::string("(") + f + " " + text + " (cos " + small + "))";
+			}
+			t = parse(set, text);
+		}
+		std::vector<gp::Program> one{gp::compile(t, set)};
+		const gp::Program& p = one[0];
+		if (p.code.empty()) continue;  // a constant: no program to run
+		ASSERT_TRUE(jit_one(jit, one)) << "tree " << i;
+		for (const gp::Instruction& ins : p.code) codes.insert(ins.code);
+		with_locals += p.locals > 0;
+		deeper_than_registers += p.depth > 14;
+		gp::Rng pick(21, 2, std::to_string(i), "inputs");
+		for (int k = 0; k < 12; k++) {
+			double in0[4], in1[4];
+			for (int j = 0; j < 4; j++) {
+				// Mostly plain values, so both sides of each Iflz run, with the odd ones among them.
+				in0[j] = pick.uniform() < 0.3 ? kOdd[pick.below(kOddCount)] : 4 * pick.uniform() - 2;
+				in1[j] = pick.uniform() < 0.3 ? kOdd[pick.below(kOddCount)] : 4 * pick.uniform() - 2;
+			}
+			ASSERT_TRUE(agrees(p, in0, in1)) << "tree " << i << " input set " << k;
+			compared++;
+		}
+	}
+	EXPECT_GT(compared, 30000);
+	EXPECT_GT(with_locals, 100);
+	EXPECT_GT(deeper_than_registers, 0);
+	for (int c = 0; c < gp::codes::code_count; c++) {
+		if (c == gp::codes::op_native) continue;
+		EXPECT_TRUE(codes.count(c)) << "no random tree ran code " << c;
+	}
+}
+
+TEST(Jit, EveryFunctionOnEveryPairOfOddValues) {
+	// Each binary function in each form (stack, fused constant, input or
+	// local, two leaves), constants among them that decide a guard when
+	// compiling, on every pair of odd values.
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	int programs = 0;
+	for (const char* f : {"+", "-", "*", "/", "max", "min", "fmod"})
+		for (const char* form : {"(F x y)", "(F x 0.5)", "(F -1.5 y)", "(F y 1e-7)", "(F x 0)", "(F x -0)",
+		                         "(F x 1e-6)", "(F x -9.99999e-7)", "(F (sin x) (cos y))", "(F (sin x) y)",
+		                         "(F x (cos y))", "(F 3 (cos y))", "(F (sin x) 1e-8)", "(F (sin x) 2)",
+		                         "(cube (F x (sin y)))", "(cube (F (sin y) x))", "(cube (F (cos x) (cube y)))",
+		                         "(F (F (F (F x y) (F y x)) (F (sin x) y)) (F (F (cos y) x) (F x y)))"}) {
+			std::string text = form;
+			for (size_t at; (at = text.find('F')) != std::string::npos;) text.replace(at, 1, f);
+			gp::Tree t = parse(set, text);
+			std::vector<gp::Program> one{gp::compile(t, set)};
+			if (one[0].code.empty()) continue;
+			ASSERT_TRUE(jit_one(jit, one)) << text;
+			programs++;
+			for (double x : kOdd)
+				for (double y : kOdd) {
+					double in0[4] = {x, y, 0.25, 0}, in1[4] = {y, x, 0.5, 0.125};
+					ASSERT_TRUE(agrees(one[0], in0, in1)) << text << " x " << x << " y " << y;
+				}
+		}
+	EXPECT_GE(programs, 7 * 15);
+}
+
+TEST(Jit, StacksDeeperThanTheRegistersAndCallsAtEveryDepth) {
+	// (F (F (F ... x) ...) g) nests on the first input, which is evaluated
+	// last, so each level keeps one more value on the stack: depths past
+	// the 14 register slots into memory, and sin, cos, fmod and Iflz at
+	// each depth (every live register spilled around each call).
+	gp::NodeSet set = jit_set();
+	const char* levels[] = {"(- D (sin (+ x y)))", "(fmod D (cos (* x y)))", "(iflz (- y x) D (cube (max x y)))",
+	                        "(/ D (iflz x (sin y) (- y x)))", "(max D (* (cos x) y))", "(min D (fmod y (sin x)))",
+	                        "(pick (+ D x) (- x y))", "(+ D (osc (sin x) y))"};
+	gp::Jit jit;
+	for (int n : {3, 13, 14, 15, 16, 40, 300}) {
+		std::string text = "x";
+		for (int i = 0; i < n; i++) {
+			std::string level = levels[i % 8];
+			level.replace(level.find('D'), 1, text);
+			text = level;
+		}
+		std::vector<gp::Program> one{gp::compile(parse(set, text), set)};
+		ASSERT_TRUE(jit_one(jit, one)) << n;
+		if (n >= 40) {
+			EXPECT_GT(one[0].depth, 14u) << n;
+		}
+		for (int j = 0; j < kOddCount; j++)
+			for (double y : {-0.75, 0.5, 3.0, kOdd[(j * 7) % kOddCount]}) {
+				double in0[4] = {kOdd[j], y, 0.3, 0.1}, in1[4] = {y, -kOdd[j], 0.6, 0.2};
+				ASSERT_TRUE(agrees(one[0], in0, in1)) << "depth " << n << " x " << kOdd[j] << " y " << y;
+			}
+	}
+}
+
+TEST(Jit, NestedIflzTakesEachPath) {
+	gp::NodeSet set = jit_set();
+	gp::Tree t = parse(set, "(+ (iflz x (iflz y (* x y) (- x y)) (iflz (- y x) (sin x) (iflz y (max x y) 2)))"
+	                        " (iflz y 2 (iflz (cos x) (/ x y) (iflz x y (fmod y x)))))");
+	gp::Jit jit;
+	std::vector<gp::Program> one{gp::compile(t, set)};
+	ASSERT_TRUE(jit_one(jit, one));
+	for (double x : kOdd)
+		for (double y : kOdd) {
+			double in0[4] = {x, y, 0, 0}, in1[4] = {-y, x, 0, 0};
+			ASSERT_TRUE(agrees(one[0], in0, in1)) << "x " << x << " y " << y;
+			EXPECT_TRUE(same_double(gp::run(one[0], in0, nullptr), gp::evaluate(t, in0, nullptr)));
+		}
+}
+
+TEST(Jit, ReusedAcrossCompilesAndListsOfPrograms) {
+	// One Jit through growing and shrinking sets of programs in two lists
+	// (as a blend's two sets): every program of the last compile runs as
+	// interpreted, whatever the memory held before.
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	for (int round = 0; round < 40; round++) {
+		std::vector<gp::Program> a, b;
+		const int count = 1 + round % 9, limit = 20 + 25 * (round % 5);
+		for (int k = 0; k < count; k++) {
+			gp::Rng rng(22, round, std::to_string(k), "reuse");
+			a.push_back(gp::compile(gp::grow_tree(set, rng, limit), set));
+			b.push_back(gp::compile(gp::full_tree(set, rng, limit * 2), set));
+		}
+		jit.compile({&a, &b});
+		for (const auto* list : {&a, &b})
+			for (const gp::Program& p : *list) {
+				if (p.code.empty()) continue;
+				ASSERT_NE(p.native, nullptr);
+				double in0[4] = {0.3 * round, -0.7, 0.2, 0.05}, in1[4] = {1.1, 0.4 - round, 0.9, 0.5};
+				ASSERT_TRUE(agrees(p, in0, in1)) << "round " << round;
+			}
+	}
+}
+
+TEST(Jit, CodeIsNeverWritableAndExecutableAtOnce) {
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	std::vector<gp::Program> one{gp::compile(parse(set, "(+ (sin x) (* x y))"), set)};
+	ASSERT_TRUE(jit_one(jit, one));
+	const uintptr_t at = reinterpret_cast<uintptr_t>(one[0].native);
+	std::ifstream maps("/proc/self/maps");
+	std::string line;
+	bool found = false;
+	while (std::getline(maps, line)) {
+		unsigned long lo, hi;
+		char perms[5] = {0};
+		if (std::sscanf(line.c_str(), "%lx-%lx %4s", &lo, &hi, perms) != 3) continue;
+		if (at < lo || at >= hi) continue;
+		found = true;
+		EXPECT_EQ(std::string(perms).substr(0, 3), "r-x") << line;
+	}
+	EXPECT_TRUE(found);
+}
+
+TEST(Jit, InterpretsWhereNoNativeCodeIsMade) {
+	gp::NodeSet set = jit_set();
+	set.add_set("Set", "set", "a", 0);
+	std::vector<gp::Program> list{gp::compile(parse(set, "(+ (sin x) (* x y))"), set),
+	                              gp::compile(parse(set, "(+ (set a x) y)"), set)};
+	// A plug-in's call: (native x) of a function of one argument, no sensors.
+	gp::Tree native;
+	native.nodes.push_back(gp::Node{gp::Op::Native, 1, 0, 0, 0});
+	double (*twice)(const double*, const double*) = [](const double* args, const double*) { return 2 * args[0]; };
+	std::memcpy(&native.nodes[0].value, &twice, sizeof twice);
+	native.nodes.push_back(gp::Node{gp::Op::Input, 0, 0, 0, 0});
+	gp::fix_sizes(native);
+	list.push_back(gp::compile(native));
+	ASSERT_TRUE(list[2].pure);
+	ASSERT_FALSE(list[2].code.empty());
+	gp::Jit jit;
+	jit.compile({&list});
+	EXPECT_NE(list[0].native, nullptr);
+	EXPECT_EQ(list[1].native, nullptr);  // side effects: run as the tree
+	EXPECT_EQ(list[2].native, nullptr);  // a plug-in call
+	double in[4] = {1.5, 2, 0, 0}, act[1] = {0};
+	EXPECT_EQ(gp::run(list[2], in, act), 3);
+	EXPECT_EQ(gp::run(list[1], in, act), 3.5);
+	EXPECT_EQ(act[0], 1.5);
+	// Forced off: nothing compiled, and what an earlier compile made is dropped.
+	ASSERT_EQ(setenv("GP_JIT", "0", 1), 0);
+	EXPECT_FALSE(gp::jit_enabled());
+	jit.compile({&list});
+	EXPECT_EQ(list[0].native, nullptr);
+	EXPECT_TRUE(same_double(gp::run(list[0], in, act), std::sin(1.5) + 3.0));
+	ASSERT_EQ(unsetenv("GP_JIT"), 0);
+	EXPECT_TRUE(gp::jit_enabled());
+	jit.compile({&list});
+	EXPECT_NE(list[0].native, nullptr);
+	EXPECT_TRUE(same_double(gp::run(list[0], in, act), std::sin(1.5) + 3.0));
+}
+
+}  // namespace
