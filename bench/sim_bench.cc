@@ -3,7 +3,8 @@
 // make the same motions and contacts), on two workloads: biped-feet with
 // eight random controllers of about 150 nodes (sim.*) and the shipped
 // evolved walkers of biped-walk-staged (sim.evolved.*); and how many steps
-// early exit leaves per individual.  Prints "key value" lines.
+// early exit leaves per individual; and the cost of the controllers' machine
+// code (gp::Jit) against scoring.  Prints "key value" lines.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "gp/jit.hpp"
 #include "gp/ops.hpp"
 #include "gp/problem.hpp"
 #include "gp/records.hpp"
@@ -161,5 +163,25 @@ int main(int argc, char** argv) {
 	std::printf("sim.max_steps %ld\n", p->max_steps());
 	std::printf("sim.early_exit_saving %.3f\n", 1 - double(total) / (double(population) * double(p->max_steps())));
 	std::printf("sim.individuals_per_second %.1f\n", population / spent);
+
+	// What making the controllers' machine code costs (gp::Jit, remade for
+	// every individual) against scoring the individual: the same generation 0.
+	gp::Jit jit;
+	double t_jit = 0, t_scored = 0;
+	for (int i = 0; i < population; i++) {
+		gp::Individual ind = random_individual(*p, 100000 + i, 150);
+		std::vector<gp::Program> programs;
+		std::vector<const gp::Tree*> adfs = ind.adf_trees();
+		for (const std::string& n : p->base_controller_names())
+			programs.push_back(gp::compile(p->nodes().expand(ind.controller(n)->tree, adfs)));
+		double t0 = cpu_seconds();
+		jit.compile({&programs});
+		double t1 = cpu_seconds();
+		e.evaluate(ind, ctx);
+		t_jit += t1 - t0, t_scored += cpu_seconds() - t1;
+	}
+	std::printf("sim.jit_compile_share %.5f (CPU time of making the controllers' machine code over scoring, "
+	            "random generation 0; %.1f us an individual)\n",
+	            t_jit / t_scored, 1e6 * t_jit / population);
 	return 0;
 }

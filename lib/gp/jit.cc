@@ -52,6 +52,10 @@ using namespace codes;
 constexpr int kRegisterSlots = 14;          // slots 0 .. 13 in xmm0 .. xmm13
 constexpr int kScratch = 14, kScratch2 = 15;
 constexpr size_t kMaxFrameSlots = 4096;     // locals and homes: 32 KiB of stack at most
+// The most bytes one instruction's code takes (a call with every register
+// slot spilled and reloaded: 2 * 14 moves of at most 9 bytes, the call, the
+// guard, the operands), with room to spare.
+constexpr size_t kMostBytes = 512;
 
 enum Base : uint8_t { kRbx = 3, kRsp = 4, kRip = 5 };
 
@@ -76,7 +80,8 @@ using Binary = double (*)(double, double);
 
 class Emitter {
 public:
-	Emitter(const Program& p, std::vector<uint8_t>& out) : p_(p), out_(out), locals_(p.locals) {}
+	Emitter(const Program& p, std::vector<uint8_t>& out) : p_(p), out_(out), locals_(p.locals), pos_(out.size()) {}
+	~Emitter() { out_.resize(pos_); }
 
 	bool emit() {
 		const std::vector<Instruction>& code = p_.code;
@@ -85,10 +90,11 @@ public:
 		std::vector<int> depth_at(n + 1, -1);
 		std::vector<size_t> at(n + 1);
 		std::vector<std::pair<size_t, uint32_t>> jumps;  // rel32 position, target instruction
+		room(64);
 		// Prologue: rbx saved (rsp 16-aligned from here on), the frame, rbx = inputs.
 		byte(0x53);
 		bytes({0x48, 0x81, 0xEC});
-		const size_t frame_at = out_.size();
+		const size_t frame_at = pos_;
 		u32(0);
 		bytes({0x48, 0x89, 0xFB});
 		int d = 0, deepest = 0;
@@ -101,7 +107,8 @@ public:
 		for (size_t i = 0; i < n; i++) {
 			if (!reachable) d = depth_at[i], reachable = true;
 			if (d < 0 || (depth_at[i] >= 0 && depth_at[i] != d)) return false;
-			at[i] = out_.size();
+			room(kMostBytes);
+			at[i] = pos_;
 			const Instruction& ins = code[i];
 			const uint8_t c = ins.code;
 			// Inputs the instruction pops and pushes.
@@ -144,7 +151,7 @@ public:
 				break;
 			case op_jump:
 				byte(0xE9);
-				jumps.push_back({out_.size(), ins.target});
+				jumps.push_back({pos_, ins.target});
 				u32(0);
 				if (!to(ins.target, d)) return false;
 				reachable = false;
@@ -171,17 +178,18 @@ public:
 		if (!reachable) d = depth_at[n];
 		if (d != 1 || (depth_at[n] >= 0 && depth_at[n] != 1)) return false;
 		// Epilogue: the value is slot 0's, in xmm0.
-		at[n] = out_.size();
+		at[n] = pos_;
 		size_t frame = 8 * (size_t(locals_) + size_t(deepest));
 		frame = (frame + 15) & ~size_t(15);
 		bytes({0x48, 0x81, 0xC4});
 		u32(uint32_t(frame));
 		byte(0x5B);
 		byte(0xC3);
-		std::memcpy(&out_[frame_at], &frame, 4);
+		std::memcpy(&buf_[frame_at], &frame, 4);
 		for (const auto& [pos, target] : jumps) patch(pos, at[target]);
-		while (out_.size() % 8) byte(0xCC);
-		const size_t pool = out_.size();
+		room(8 * pool_.size() + 16);
+		while (pos_ % 8) byte(0xCC);
+		const size_t pool = pos_;
 		for (double v : pool_) {
 			uint64_t bits;
 			std::memcpy(&bits, &v, 8);
@@ -195,26 +203,32 @@ private:
 	const Program& p_;
 	std::vector<uint8_t>& out_;
 	const uint16_t locals_;
+	// The code is written at buf_[pos_], into out_ made big enough beforehand
+	// (room), not a push_back a byte: emitting is part of every individual's cost.
+	uint8_t* buf_ = nullptr;
+	size_t pos_;
 	std::vector<double> pool_;
 	std::vector<std::pair<size_t, size_t>> pool_uses_;  // rel32 position, constant number
 
-	void byte(uint8_t b) { out_.push_back(b); }
-	void bytes(std::initializer_list<uint8_t> bs) { out_.insert(out_.end(), bs); }
-	void u32(uint32_t v) {
-		for (int i = 0; i < 4; i++) byte(uint8_t(v >> (8 * i)));
+	void room(size_t bytes) {
+		if (pos_ + bytes > out_.size()) out_.resize(std::max(2 * out_.size(), pos_ + bytes));
+		buf_ = out_.data();
 	}
-	void u64(uint64_t v) {
-		for (int i = 0; i < 8; i++) byte(uint8_t(v >> (8 * i)));
+	void byte(uint8_t b) { buf_[pos_++] = b; }
+	void bytes(std::initializer_list<uint8_t> bs) {
+		for (uint8_t b : bs) buf_[pos_++] = b;
 	}
+	void u32(uint32_t v) { std::memcpy(buf_ + pos_, &v, 4), pos_ += 4; }
+	void u64(uint64_t v) { std::memcpy(buf_ + pos_, &v, 8), pos_ += 8; }
 	// A rel32 at pos, relative to the end of its instruction (the rel32 is
 	// its last field everywhere here), to reach offset to.
 	void patch(size_t pos, size_t to) {
 		int32_t rel = int32_t(int64_t(to) - int64_t(pos + 4));
-		std::memcpy(&out_[pos], &rel, 4);
+		std::memcpy(&buf_[pos], &rel, 4);
 	}
 	size_t jcc(uint8_t cc) {
 		bytes({0x0F, uint8_t(0x80 | cc)});
-		size_t pos = out_.size();
+		size_t pos = pos_;
 		u32(0);
 		return pos;
 	}
@@ -237,7 +251,7 @@ private:
 			byte(uint8_t(0xC0 | r << 3 | (rm.x & 7)));
 		} else if (rm.base == kRip) {
 			byte(uint8_t(r << 3 | 5));
-			pool_uses_.push_back({out_.size(), size_t(rm.disp)});
+			pool_uses_.push_back({pos_, size_t(rm.disp)});
 			u32(0);
 		} else {
 			const int32_t disp = rm.disp;
@@ -291,7 +305,7 @@ private:
 	}
 	size_t jump() {
 		byte(0xE9);
-		size_t pos = out_.size();
+		size_t pos = pos_;
 		u32(0);
 		return pos;
 	}
@@ -356,9 +370,9 @@ private:
 				const size_t tiny = jump_if_tiny(b);
 				arith(0x5E, a, b, out, false, a_dead);
 				const size_t done = jump();
-				patch(tiny, out_.size());
+				patch(tiny, pos_);
 				move(out, constant(1.0));
-				patch(done, out_.size());
+				patch(done, pos_);
 			}
 			break;
 		case 4: arith(0x5F, b, a, out, false); break;  // maxsd b, a: b > a ? b : a
@@ -378,7 +392,7 @@ private:
 				call(reinterpret_cast<const void*>(Binary(std::fmod)));
 				movapd(kScratch, 0);
 				reload(s);
-				if (!bk) patch(tiny, out_.size());
+				if (!bk) patch(tiny, pos_);
 			}
 			move(out, xmm(kScratch));
 		}
@@ -397,7 +411,7 @@ bool jit_emit(const Program& p, std::vector<uint8_t>& out) {
 }
 
 Jit::~Jit() {
-	if (memory_) munmap(memory_, size_);
+	if (memory_) munmap(memory_ - sysconf(_SC_PAGESIZE), size_ + 2 * size_t(sysconf(_SC_PAGESIZE)));
 }
 
 void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
@@ -413,20 +427,25 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 			if (jit_emit(p, buffer_)) made.push_back({&p, at});
 		}
 	if (made.empty()) return;
-	// W^X: the memory is writable only while the code is copied in.
-	if (buffer_.size() > size_) {
-		if (memory_) munmap(memory_, size_);
-		const size_t page = size_t(sysconf(_SC_PAGESIZE));
-		size_t size = std::max(buffer_.size(), 2 * size_);
-		size = (size + page - 1) / page * page;
-		void* m = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-		memory_ = m == MAP_FAILED ? nullptr : static_cast<uint8_t*>(m);
+	// W^X: the memory is writable only while the code is copied in.  The
+	// whole mapping changes protection at once, and a page of no access on
+	// each side keeps the kernel from merging it with a neighbour at every
+	// change and splitting it again at the next (a cost measured at every
+	// individual).
+	const size_t page = size_t(sysconf(_SC_PAGESIZE));
+	const size_t used = (buffer_.size() + page - 1) / page * page;
+	if (used > size_) {
+		if (memory_) munmap(memory_ - page, size_ + 2 * page);
+		const size_t size = std::max(used, 2 * size_);
+		void* m = mmap(nullptr, size + 2 * page, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+		memory_ = m == MAP_FAILED ? nullptr : static_cast<uint8_t*>(m) + page;
 		size_ = memory_ ? size : 0;
 		if (!memory_) {
 			refused_ = true;
 			return;
 		}
-	} else if (mprotect(memory_, size_, PROT_READ | PROT_WRITE) != 0) {
+	}
+	if (mprotect(memory_, size_, PROT_READ | PROT_WRITE) != 0) {
 		refused_ = true;
 		return;
 	}
