@@ -74,6 +74,10 @@ check "every shipped physics config was evolved ($evolved)" test "$evolved" -eq 
 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-FMA4,-AVX2,-AVX,-AVX512F \
 	"$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --maxSteps=400 "$T/cpu.sx" >"$T/cpu-plain.sx"
 check "scores are byte-identical with the CPU's FMA and AVX maths variants masked" cmp -s "$T/cpu-native.sx" "$T/cpu-plain.sx"
+# Controllers run as machine code (lib/gp/jit.cc) where they can; GP_JIT=0
+# keeps them interpreted, which must give the very same scores.
+GP_JIT=0 "$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --maxSteps=400 "$T/cpu.sx" >"$T/cpu-interpreted.sx"
+check "scores are byte-identical with the controllers interpreted (GP_JIT=0)" cmp -s "$T/cpu-native.sx" "$T/cpu-interpreted.sx"
 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-FMA4,-AVX2,-AVX,-AVX512F \
 	"$B/gp-sim" -c "$S/configs/biped-walk.cfg" -g 40 "$S/blends/walker.sx" | grep -o '(fitness [^)]*)' >"$T/walker-plain"
 check "and the shipped walker scores as recorded" test "$(cat "$T/walker-plain")" = "$(grep -o '(fitness [^)]*)' "$S/blends/walker.sx")"
