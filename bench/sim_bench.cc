@@ -123,6 +123,28 @@ static bool compare(sim::CharacterEvaluator& e, const sim::CharacterProblem& p, 
 	return true;
 }
 
+// What making the controllers' machine code costs (gp::Jit, remade for
+// every individual) against scoring the individual, in CPU time.
+static void jit_share(sim::CharacterEvaluator& e, const sim::CharacterProblem& p, const gp::EvalContext& ctx,
+                      const std::vector<gp::Individual>& inds, const char* key, const char* what) {
+	gp::Jit jit;
+	double t_jit = 0, t_scored = 0;
+	for (const gp::Individual& ind : inds) {
+		std::vector<gp::Program> programs;
+		std::vector<const gp::Tree*> adfs = ind.adf_trees();
+		for (const std::string& n : p.base_controller_names())
+			if (const gp::Controller* c = ind.controller(n)) programs.push_back(gp::compile(p.nodes().expand(c->tree, adfs)));
+		double t0 = cpu_seconds();
+		jit.compile({&programs});
+		double t1 = cpu_seconds();
+		e.evaluate(ind, ctx);
+		t_jit += t1 - t0, t_scored += cpu_seconds() - t1;
+	}
+	std::printf("%s.jit_compile_share %.4f (CPU time of making the controllers' machine code over scoring, %s; "
+	            "%.1f us an individual)\n",
+	            key, t_jit / t_scored, what, 1e6 * t_jit / double(inds.size()));
+}
+
 int main(int argc, char** argv) {
 	long budget = argc > 1 ? std::atol(argv[1]) : 100000;  // steps to time each way, each round
 	gp::EvalContext ctx;
@@ -164,24 +186,20 @@ int main(int argc, char** argv) {
 	std::printf("sim.early_exit_saving %.3f\n", 1 - double(total) / (double(population) * double(p->max_steps())));
 	std::printf("sim.individuals_per_second %.1f\n", population / spent);
 
-	// What making the controllers' machine code costs (gp::Jit, remade for
-	// every individual) against scoring the individual: the same generation 0.
-	gp::Jit jit;
-	double t_jit = 0, t_scored = 0;
-	for (int i = 0; i < population; i++) {
-		gp::Individual ind = random_individual(*p, 100000 + i, 150);
-		std::vector<gp::Program> programs;
-		std::vector<const gp::Tree*> adfs = ind.adf_trees();
-		for (const std::string& n : p->base_controller_names())
-			programs.push_back(gp::compile(p->nodes().expand(ind.controller(n)->tree, adfs)));
-		double t0 = cpu_seconds();
-		jit.compile({&programs});
-		double t1 = cpu_seconds();
-		e.evaluate(ind, ctx);
-		t_jit += t1 - t0, t_scored += cpu_seconds() - t1;
+	std::vector<gp::Individual> generation0;
+	for (int i = 0; i < population; i++) generation0.push_back(random_individual(*p, 100000 + i, 150));
+	jit_share(e, *p, ctx, generation0, "sim", "random generation 0");
+	{
+		gp::Config cfg;
+		cfg.load(gp::share_dir() + "/configs/biped-walk-staged.cfg");
+		auto q = load("biped-walk-staged");
+		sim::CharacterEvaluator f(*q);
+		std::vector<gp::Individual> walkers;
+		for (int round = 0; round < 10; round++)
+			for (const char* name : {"walker-full.sx", "walker-staged.sx"})
+				for (gp::Individual& ind : gp::read_records(gp::share_dir() + "/blends/" + name, *q, cfg, false))
+					walkers.push_back(std::move(ind));
+		jit_share(f, *q, ctx, walkers, "sim.evolved", "the shipped walkers of biped-walk-staged");
 	}
-	std::printf("sim.jit_compile_share %.5f (CPU time of making the controllers' machine code over scoring, "
-	            "random generation 0; %.1f us an individual)\n",
-	            t_jit / t_scored, 1e6 * t_jit / population);
 	return 0;
 }

@@ -223,11 +223,13 @@ TEST(Jit, NestedIflzTakesEachPath) {
 
 TEST(Jit, ReusedAcrossCompilesAndListsOfPrograms) {
 	// One Jit through growing and shrinking sets of programs in two lists
-	// (as a blend's two sets): every program of the last compile runs as
-	// interpreted, whatever the memory held before.
+	// (as a blend's two sets), its memory grown and rewritten many times
+	// over: every program of the last compile runs as interpreted, whatever
+	// the memory held before.
 	gp::NodeSet set = jit_set();
 	gp::Jit jit;
-	for (int round = 0; round < 40; round++) {
+	size_t bytes = 0;
+	for (int round = 0; round < 150; round++) {
 		std::vector<gp::Program> a, b;
 		const int count = 1 + round % 9, limit = 20 + 25 * (round % 5);
 		for (int k = 0; k < count; k++) {
@@ -236,6 +238,10 @@ TEST(Jit, ReusedAcrossCompilesAndListsOfPrograms) {
 			b.push_back(gp::compile(gp::full_tree(set, rng, limit * 2), set));
 		}
 		jit.compile({&a, &b});
+		std::vector<uint8_t> code;
+		for (const auto* list : {&a, &b})
+			for (const gp::Program& p : *list) gp::jit_emit(p, code);
+		bytes += code.size();
 		for (const auto* list : {&a, &b})
 			for (const gp::Program& p : *list) {
 				if (p.code.empty()) continue;
@@ -244,6 +250,7 @@ TEST(Jit, ReusedAcrossCompilesAndListsOfPrograms) {
 				ASSERT_TRUE(agrees(p, in0, in1)) << "round " << round;
 			}
 	}
+	EXPECT_GT(bytes, size_t(1) << 20);
 }
 
 TEST(Jit, CodeIsNeverWritableAndExecutableAtOnce) {
