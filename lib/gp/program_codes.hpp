@@ -1,7 +1,7 @@
 // The instruction codes of a compiled Program (lib/gp/program.cc) and the
 // value of each binary function: shared by the interpreter and by the
 // native-code emitter (lib/gp/jit.cc), which must compute exactly the same.
-// Private to those two files.
+// Private to those two files (and their tests).
 #pragma once
 #include <cmath>
 #include <cstdint>
