@@ -468,6 +468,7 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		score.fitness = f.failure_score(phi);
 		return score;
 	}
+	jit_.compile({&trees_, &unstable_trees_});
 	// A watcher sees every sensor.
 	std::fill(used_.begin(), used_.end(), observer != nullptr);
 	for (const auto* set : {&trees_, &unstable_trees_})
