@@ -59,7 +59,11 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 		size_t d[3] = {0, 0, 0};  // depths of the inputs emitted so far
 		size_t mark = 0;          // Iflz: the branch, then the jump instruction
 	};
-	std::vector<Frame> stack{Frame{0}};
+	// The frames are kept from tree to tree (a controller is compiled for
+	// every individual scored), and the instructions are about one a node.
+	static thread_local std::vector<Frame> stack;
+	stack.assign(1, Frame{0});
+	out.reserve(out.size() + t.size() + 1);
 	size_t ret = 0;  // the depth of the frame just finished
 	while (!stack.empty()) {
 		const size_t top = stack.size() - 1;
