@@ -74,30 +74,18 @@ inline bool frame_quaternion(const double* a, const double* b, double* q) {
 		q[3] = (r10 - r01) * s;
 		return true;
 	}
-	// The largest diagonal element picks the case, as ODE does.
-	int c = r11 > r00 ? (r22 > r11 ? 2 : 1) : (r22 > r00 ? 2 : 0);
-	if (c == 0) {
-		s = std::sqrt((r00 - (r11 + r22)) + 1);
-		q[1] = 0.5 * s;
-		s = 0.5 * (1.0 / s);
-		q[2] = (r01 + r10) * s;
-		q[3] = (r20 + r02) * s;
-		q[0] = (r21 - r12) * s;
-	} else if (c == 1) {
-		s = std::sqrt((r11 - (r22 + r00)) + 1);
-		q[2] = 0.5 * s;
-		s = 0.5 * (1.0 / s);
-		q[3] = (r12 + r21) * s;
-		q[1] = (r01 + r10) * s;
-		q[0] = (r02 - r20) * s;
-	} else {
-		s = std::sqrt((r22 - (r00 + r11)) + 1);
-		q[3] = 0.5 * s;
-		s = 0.5 * (1.0 / s);
-		q[1] = (r20 + r02) * s;
-		q[2] = (r12 + r21) * s;
-		q[0] = (r10 - r01) * s;
-	}
+	// The largest diagonal element i picks the case, as ODE does; j and m
+	// follow it round (0 1 2, 1 2 0, 2 0 1), and each case is the same
+	// arithmetic on its own elements.
+	const double r[3][3] = {{r00, r01, r02}, {r10, r11, r12}, {r20, r21, r22}};
+	const int i = r11 > r00 ? (r22 > r11 ? 2 : 1) : (r22 > r00 ? 2 : 0);
+	const int j = (i + 1) % 3, m = (i + 2) % 3;
+	s = std::sqrt((r[i][i] - (r[j][j] + r[m][m])) + 1);
+	q[1 + i] = 0.5 * s;
+	s = 0.5 * (1.0 / s);
+	q[1 + j] = (r[i][j] + r[j][i]) * s;
+	q[1 + m] = (r[m][i] + r[i][m]) * s;
+	q[0] = (r[m][j] - r[j][m]) * s;
 	return true;
 }
 
