@@ -52,8 +52,14 @@ for spec in "500 44 4 20" "5000 8 2 4" "50000 3 1 1"; do
 			gen = ((t2 - t1) - (t1 - t0)) / (g - f)
 			s = ((t3 - t2) - (t4 - t3)) / k
 			o = 1000 * (gen - s)
-			printf "generation\tpopulation %d, %s: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; CPU time, %d bred generations)\n",
-				n, way, o, 1000 * o / n, 1000 * s, g - f
+			# Two differences of CPU times on a shared machine: where the
+			# rest is smaller than their noise it can come out below 0.
+			if (o < 0)
+				printf "generation\tpopulation %d, %s: below the noise of this measurement (%.1f ms a generation outside scoring; scoring %.1f ms; CPU time, %d bred generations)\n",
+					n, way, o, 1000 * s, g - f
+			else
+				printf "generation\tpopulation %d, %s: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; CPU time, %d bred generations)\n",
+					n, way, o, 1000 * o / n, 1000 * s, g - f
 		}'
 	done
 done
