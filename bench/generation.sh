@@ -19,48 +19,71 @@ cpu() { awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, p, "m"); t +=
 # POPULATION GENERATIONS FIRST SCORINGS: the shell's times counts in
 # hundredths of a second, so the small population runs more generations and
 # its scoring is timed over several calls.
+# Three rounds, served and per-generation in turns within each, and the
+# median of the rounds: the load of a shared machine moves single rounds by
+# more than the served cost itself.
+rounds=3
 for spec in "500 44 4 20" "5000 8 2 4" "50000 3 1 1"; do
 	set -- $spec
+	: >"$tmp/o-served"
+	: >"$tmp/o-per-generation"
+	r=0
+	while [ "$r" -lt "$rounds" ]; do
+		for way in served per-generation; do
+			opt=
+			[ "$way" = served ] || opt=--per-generation
+			rm -rf "$tmp/f$1" "$tmp/p$1"
+			times >"$tmp/t0"
+			bin/gp-evolve $opt -c "$cfg" -s 1 --population="$1" --generations="$3" "$tmp/f$1" 2>/dev/null &&
+				{ times >"$tmp/t1"; bin/gp-evolve $opt -c "$cfg" -s 1 --population="$1" --generations="$2" "$tmp/p$1" 2>/dev/null; } ||
+				{ echo "generation	population $1, $way: gp-evolve failed"; continue; }
+			times >"$tmp/t2"
+			# Scoring: gp-sim on that population less gp-sim on its first
+			# record (a process's start and its config and character loaded,
+			# which a served generation does not pay).
+			head -n 1 "$tmp/p$1/syntax/text/population.sx" >"$tmp/one.sx"
+			k=0
+			while [ "$k" -lt "$4" ]; do
+				bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/p$1/syntax/text/population.sx" >/dev/null ||
+					{ echo "generation	population $1: gp-sim failed"; break; }
+				k=$((k + 1))
+			done
+			times >"$tmp/t3"
+			k=0
+			while [ "$k" -lt "$4" ]; do
+				bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/one.sx" >/dev/null || break
+				k=$((k + 1))
+			done
+			times >"$tmp/t4"
+			# A round's rest and scoring, ms a generation.
+			awk -v g="$2" -v f="$3" -v k="$4" -v t0="$(cpu "$tmp/t0")" -v t1="$(cpu "$tmp/t1")" -v t2="$(cpu "$tmp/t2")" \
+				-v t3="$(cpu "$tmp/t3")" -v t4="$(cpu "$tmp/t4")" 'BEGIN {
+				gen = ((t2 - t1) - (t1 - t0)) / (g - f)
+				s = ((t3 - t2) - (t4 - t3)) / k
+				printf "%.3f %.3f\n", 1000 * (gen - s), 1000 * s
+			}' >>"$tmp/o-$way"
+		done
+		r=$((r + 1))
+	done
 	for way in served per-generation; do
-		opt=
-		[ "$way" = served ] || opt=--per-generation
-		rm -rf "$tmp/f$1" "$tmp/p$1"
-		times >"$tmp/t0"
-		bin/gp-evolve $opt -c "$cfg" -s 1 --population="$1" --generations="$3" "$tmp/f$1" 2>/dev/null &&
-			{ times >"$tmp/t1"; bin/gp-evolve $opt -c "$cfg" -s 1 --population="$1" --generations="$2" "$tmp/p$1" 2>/dev/null; } ||
-			{ echo "generation	population $1, $way: gp-evolve failed"; continue; }
-		times >"$tmp/t2"
-		# Scoring: gp-sim on that population less gp-sim on its first
-		# record (a process's start and its config and character loaded,
-		# which a served generation does not pay).
-		head -n 1 "$tmp/p$1/syntax/text/population.sx" >"$tmp/one.sx"
-		k=0
-		while [ "$k" -lt "$4" ]; do
-			bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/p$1/syntax/text/population.sx" >/dev/null ||
-				{ echo "generation	population $1: gp-sim failed"; break; }
-			k=$((k + 1))
-		done
-		times >"$tmp/t3"
-		k=0
-		while [ "$k" -lt "$4" ]; do
-			bin/gp-sim -c "$cfg" -s 1 -g "$2" --population="$1" "$tmp/one.sx" >/dev/null || break
-			k=$((k + 1))
-		done
-		times >"$tmp/t4"
-		awk -v n="$1" -v g="$2" -v f="$3" -v k="$4" -v way="$way" -v t0="$(cpu "$tmp/t0")" -v t1="$(cpu "$tmp/t1")" -v t2="$(cpu "$tmp/t2")" \
-			-v t3="$(cpu "$tmp/t3")" -v t4="$(cpu "$tmp/t4")" 'BEGIN {
-			gen = ((t2 - t1) - (t1 - t0)) / (g - f)
-			s = ((t3 - t2) - (t4 - t3)) / k
-			o = 1000 * (gen - s)
-			# Two differences of CPU times on a shared machine: where the
-			# rest is smaller than their noise it can come out below 0.
-			if (o < 0)
-				printf "generation\tpopulation %d, %s: below the noise of this measurement (%.1f ms a generation outside scoring; scoring %.1f ms; CPU time, %d bred generations)\n",
-					n, way, o, 1000 * s, g - f
-			else
-				printf "generation\tpopulation %d, %s: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; CPU time, %d bred generations)\n",
-					n, way, o, 1000 * o / n, 1000 * s, g - f
-		}'
+		[ -s "$tmp/o-$way" ] || continue
+		sort -n "$tmp/o-$way" | awk -v n="$1" -v bred="$(($2 - $3))" -v way="$way" '
+			{ o[NR] = $1; s[NR] = $2 }
+			END {
+				m = int((NR + 1) / 2)
+				# The scorings median too, on their own.
+				for (i = 1; i <= NR; i++) t[i] = s[i]
+				for (i = 1; i <= NR; i++) for (j = i + 1; j <= NR; j++) if (t[j] < t[i]) { x = t[i]; t[i] = t[j]; t[j] = x }
+				range = sprintf("median of %d rounds, %.1f to %.1f", NR, o[1], o[NR])
+				# Two differences of CPU times on a shared machine: where the
+				# rest is smaller than their noise it can come out below 0.
+				if (o[m] < 0)
+					printf "generation\tpopulation %d, %s: below the noise of this measurement (%.1f ms a generation outside scoring; scoring %.1f ms; CPU time, %d bred generations, %s)\n",
+						n, way, o[m], t[m], bred, range
+				else
+					printf "generation\tpopulation %d, %s: %.1f ms a generation outside scoring (%.2f us an individual; scoring %.1f ms; CPU time, %d bred generations, %s)\n",
+						n, way, o[m], 1000 * o[m] / n, t[m], bred, range
+			}'
 	done
 done
 # The processes gp-evolve starts a generation: every process (fork) of a
