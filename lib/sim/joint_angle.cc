@@ -20,6 +20,24 @@ inline void rotate(const double* r, const double* v, double* out) {
 	out[2] = r[8] * v[0] + r[9] * v[1] + r[10] * v[2];
 }
 
+// A vector in a body's frame (rotation r, 3 rows of 4) in the world, and
+// back: r v and its transpose times v; a null r is the world's own frame.
+inline void to_world(const double* r, const double* v, double* out) {
+	if (r) rotate(r, v, out);
+	else std::memcpy(out, v, 3 * sizeof(double));
+}
+inline void in_frame(const double* r, const double* v, double* out) {
+	if (!r) {
+		std::memcpy(out, v, 3 * sizeof(double));
+		return;
+	}
+	for (int i = 0; i < 3; i++) out[i] = r[i] * v[0] + r[4 + i] * v[1] + r[8 + i] * v[2];
+}
+
+inline void cross3(const double* a, const double* b, double* out) {
+	out[0] = a[1] * b[2] - a[2] * b[1], out[1] = a[2] * b[0] - a[0] * b[2], out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
 // dQMultiply1: conj(b) c.
 inline void qmul1(double* a, const double* b, const double* c) {
 	a[0] = b[0] * c[0] + b[1] * c[1] + b[2] * c[2] + b[3] * c[3];
@@ -135,6 +153,46 @@ JointAngles::JointAngles(dJointID joint, const double* dir, const double* dir2) 
 	double a1, a2;
 	universal(&a1, &a2);
 	fast_ = same_bits(a1, dJointGetUniversalAngle1(joint)) && same_bits(a2, dJointGetUniversalAngle2(joint));
+}
+
+// ODE reports the Euler angles it found at the start of the last step;
+// these are read from the bodies as they are now, from the axes and
+// reference vectors ODE's Euler mode takes: axis 0 and the first reference
+// (axis 2 at the start) in the first body, axis 2 and the second (axis 0 at
+// the start) in the second.
+JointAngles JointAngles::ball(dBodyID b1, dBodyID b2, const double* dir0, const double* dir2) {
+	JointAngles j;
+	j.r1_ = b1 ? dBodyGetRotation(b1) : nullptr;
+	j.r2_ = b2 ? dBodyGetRotation(b2) : nullptr;
+	in_frame(j.r1_, dir0, j.axis1_);
+	in_frame(j.r1_, dir2, j.ref1_);
+	in_frame(j.r2_, dir2, j.axis2_);
+	in_frame(j.r2_, dir0, j.ref2_);
+	return j;
+}
+
+void JointAngles::euler(double* angle0, double* angle1, double* angle2) const {
+	double ax0[3], ax2[3], ax1[3], ref1[3], ref2[3], q[3];
+	to_world(r1_, axis1_, ax0);
+	to_world(r2_, axis2_, ax2);
+	to_world(r1_, ref1_, ref1);
+	to_world(r2_, ref2_, ref2);
+	cross3(ax2, ax0, ax1);
+	double n = std::sqrt(dot3(ax1, ax1));
+	if (n > 0)
+		for (double& v : ax1) v /= n;
+	if (angle0) {
+		cross3(ax0, ref1, q);
+		*angle0 = -std::atan2(dot3(ax2, q), dot3(ax2, ref1));
+	}
+	if (angle1) {
+		cross3(ax0, ax1, q);
+		*angle1 = -std::atan2(dot3(ax2, ax0), dot3(ax2, q));
+	}
+	if (angle2) {
+		cross3(ax1, ax2, q);
+		*angle2 = -std::atan2(dot3(ref2, ax1), dot3(ref2, q));
+	}
 }
 
 double JointAngles::hinge() const {

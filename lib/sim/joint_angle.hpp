@@ -1,5 +1,7 @@
-// Hinge and universal joint angles read from the bodies' orientations in
-// the project's own code: the operations of ODE 0.16's dJointGetHingeAngle
+// Joint angles read from the bodies' orientations in the project's own
+// code.  A ball joint's are the Euler angles of its angular motor (ODE's
+// computeEulerAngles), from its bodies as they are now.  A hinge's and a
+// universal joint's are the operations of ODE 0.16's dJointGetHingeAngle
 // and dJointGetUniversalAngle1/2, one for one and in the same order, so that
 // they give the same bits (tests/unit/test_sim_joint_angle.cc compares them
 // with ODE's over random body states).  ODE's getters each cost a few calls
@@ -20,13 +22,19 @@ public:
 	// hinge).  A joint attached to the world (ODE reverses those) is left
 	// to ODE's getters: available() is false.
 	JointAngles(dJointID joint, const double* dir, const double* dir2);
-	JointAngles() = default;  // a ball joint's place: no angles here
+	JointAngles() = default;
+	// A ball joint's: its angular motor's axis 0 `dir0`, fixed in body b1,
+	// and axis 2 `dir2`, fixed in b2 (either body null for the world).
+	static JointAngles ball(dBodyID b1, dBodyID b2, const double* dir0, const double* dir2);
 	bool available() const { return fast_; }
 	// A hinge's angle, as dJointGetHingeAngle gives it.
 	double hinge() const;
 	// A universal joint's angles, as dJointGetUniversalAngle1 and 2 give
 	// them; only those asked for (a non-null out) are worked out.
 	void universal(double* angle1, double* angle2) const;
+	// A ball joint's Euler angles about its axes 0, 1 and 2; only those
+	// asked for (a non-null out) are worked out.
+	void euler(double* angle0, double* angle1, double* angle2) const;
 	// How fast axis 0 or 1 turns, as dJointGetHingeAngleRate or
 	// dJointGetUniversalAngle1Rate / 2Rate give it.
 	double rate(int axis) const;
@@ -40,6 +48,9 @@ private:
 	const double *r1_ = nullptr, *r2_ = nullptr;  // and rotations, 3 rows of 4
 	const double *w1_ = nullptr, *w2_ = nullptr;  // and angular velocities
 	double axis1_[3] = {0, 0, 0}, axis2_[3] = {0, 0, 0};  // in body 1's and body 2's frames
+	// A ball joint's reference vectors: axis 2 at the start in body 1's
+	// frame, axis 0 at the start in body 2's (axis1_ and axis2_ its axes 0 and 2).
+	double ref1_[3] = {0, 0, 0}, ref2_[3] = {0, 0, 0};
 	double qrel1_[4] = {1, 0, 0, 0}, qrel2_[4] = {1, 0, 0, 0};
 };
 

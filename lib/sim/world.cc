@@ -155,26 +155,6 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 				if (std::isfinite(a[k].lo)) dJointSetAMotorParam(motor, lo[k], a[k].lo);
 				if (a[k].motor) dJointSetAMotorParam(motor, fudge[k], 0);
 			}
-			// ODE reports the Euler angles it found at the start of the last
-			// step; the sensors read them from the bodies as they are now
-			// (ball_angle), from the axes and reference vectors ODE takes:
-			// axis 0 and the first reference (axis 2 at the start) in the
-			// first body, axis 2 and the second (axis 0 at the start) in the second.
-			BallFrame f;
-			auto to_body = [](dBodyID b, const double* v, double* out) {
-				if (!b) {
-					std::copy(v, v + 3, out);
-					return;
-				}
-				const dReal* r = dBodyGetRotation(b);
-				for (int i = 0; i < 3; i++) out[i] = r[i] * v[0] + r[4 + i] * v[1] + r[8 + i] * v[2];
-			};
-			to_body(b1, a[0].dir, f.axis0);
-			to_body(b1, a[2].dir, f.ref1);
-			to_body(b2, a[2].dir, f.axis2);
-			to_body(b2, a[0].dir, f.ref2);
-			ball_frames_.resize(spec_.joints.size());
-			ball_frames_[size_t(&j - spec_.joints.data())] = f;
 		} else if (j.universal) {
 			const AngleSpec& a2 = spec_.angles[size_t(j.first_angle + 1)];
 			joint = dJointCreateUniversal(world_, nullptr);
@@ -213,8 +193,8 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		}
 		joints_.push_back(joint);
 		amotors_.push_back(motor);
-		if (j.ball) hinge_angles_.emplace_back();
-		else hinge_angles_.emplace_back(joint, a.dir, j.universal ? spec_.angles[size_t(j.first_angle + 1)].dir : nullptr);
+		if (j.ball) joint_angles_.push_back(JointAngles::ball(b1, b2, a.dir, spec_.angles[size_t(j.first_angle + 2)].dir));
+		else joint_angles_.emplace_back(joint, a.dir, j.universal ? spec_.angles[size_t(j.first_angle + 1)].dir : nullptr);
 	}
 }
 
@@ -399,31 +379,30 @@ void World::step() {
 	dJointGroupEmpty(contacts_);
 }
 
+// The angles of joint k whose flags are set in used, into out (both from
+// the joint's first angle): a universal joint's two and a ball joint's three
+// from one look at the joint.
+void World::joint_angles(size_t k, const char* used, double* out) const {
+	const JointSpec& js = spec_.joints[k];
+	const JointAngles& ja = joint_angles_[k];
+	auto asked = [&](int x) { return used[x] ? out + x : nullptr; };
+	if (js.ball) ja.euler(asked(0), asked(1), asked(2));
+	else if (js.universal) ja.universal(asked(0), asked(1));
+	else if (used[0]) out[0] = ja.hinge();
+}
+
 double World::angle(int angle_index) const {
 	const AngleSpec& a = spec_.angles[size_t(angle_index)];
-	const JointSpec& js = spec_.joints[size_t(a.joint)];
-	if (js.ball) return ball_angle(a.joint, a.axis);
-	const JointAngles& h = hinge_angles_[size_t(a.joint)];
-	if (!js.universal) return h.hinge();
-	double v;
-	if (a.axis == 0) h.universal(&v, nullptr);
-	else h.universal(nullptr, &v);
-	return v;
+	const char used[3] = {a.axis == 0, a.axis == 1, a.axis == 2};
+	double out[3];
+	joint_angles(size_t(a.joint), used, out);
+	return out[a.axis];
 }
 
 void World::angles(double* out, const char* used) const {
 	for (size_t k = 0; k < spec_.joints.size(); k++) {
-		const JointSpec& js = spec_.joints[k];
-		const int first = js.first_angle;
-		if (js.ball) {
-			for (int x = 0; x < 3; x++)
-				if (used[first + x]) out[first + x] = ball_angle(int(k), x);
-		} else if (js.universal) {
-			if (used[first] || used[first + 1])
-				hinge_angles_[k].universal(used[first] ? out + first : nullptr, used[first + 1] ? out + first + 1 : nullptr);
-		} else if (used[first]) {
-			out[first] = hinge_angles_[k].hinge();
-		}
+		const int first = spec_.joints[k].first_angle;
+		joint_angles(k, used + first, out + first);
 	}
 }
 
@@ -431,45 +410,7 @@ double World::angle_rate(int angle_index) const {
 	const AngleSpec& a = spec_.angles[size_t(angle_index)];
 	const JointSpec& js = spec_.joints[size_t(a.joint)];
 	if (js.ball) return dJointGetAMotorAngleRate(amotors_[size_t(a.joint)], a.axis);
-	return hinge_angles_[size_t(a.joint)].rate(a.axis);
-}
-
-// ODE's Euler angles of a ball joint (its computeEulerAngles), from the
-// bodies' current orientations.
-double World::ball_angle(int joint, int axis) const {
-	const JointSpec& j = spec_.joints[size_t(joint)];
-	const BallFrame& f = ball_frames_[size_t(joint)];
-	auto to_world = [&](int body, const double* v, double* out) {
-		if (body < 0) {
-			std::copy(v, v + 3, out);
-			return;
-		}
-		const dReal* r = dBodyGetRotation(bodies_[size_t(body)]);
-		for (int i = 0; i < 3; i++) out[i] = r[i * 4] * v[0] + r[i * 4 + 1] * v[1] + r[i * 4 + 2] * v[2];
-	};
-	auto cross = [](const double* a, const double* b, double* out) {
-		out[0] = a[1] * b[2] - a[2] * b[1], out[1] = a[2] * b[0] - a[0] * b[2], out[2] = a[0] * b[1] - a[1] * b[0];
-	};
-	auto dot = [](const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-	double ax0[3], ax2[3], ax1[3], ref1[3], ref2[3], q[3];
-	to_world(j.body1, f.axis0, ax0);
-	to_world(j.body2, f.axis2, ax2);
-	to_world(j.body1, f.ref1, ref1);
-	to_world(j.body2, f.ref2, ref2);
-	cross(ax2, ax0, ax1);
-	double n = std::sqrt(dot(ax1, ax1));
-	if (n > 0)
-		for (double& v : ax1) v /= n;
-	if (axis == 0) {
-		cross(ax0, ref1, q);
-		return -std::atan2(dot(ax2, q), dot(ax2, ref1));
-	}
-	if (axis == 1) {
-		cross(ax0, ax1, q);
-		return -std::atan2(dot(ax2, ax0), dot(ax2, q));
-	}
-	cross(ax1, ax2, q);
-	return -std::atan2(dot(ref2, ax1), dot(ref2, q));
+	return joint_angles_[size_t(a.joint)].rate(a.axis);
 }
 
 void World::add_torques(const double* torques) {

@@ -104,14 +104,8 @@ private:
 	std::vector<dGeomID> geoms_;
 	std::vector<dJointID> joints_;
 	std::vector<dJointID> amotors_;  // a ball joint's angular motor, per joint (null for the others)
-	// A ball joint's axes and reference vectors in its bodies' frames (the
-	// world's for the world), as ODE's Euler mode keeps them.
-	struct BallFrame {
-		double axis0[3], ref1[3], axis2[3], ref2[3];
-	};
-	std::vector<BallFrame> ball_frames_;
-	std::vector<JointAngles> hinge_angles_;  // a hinge's or universal joint's, per joint
-	double ball_angle(int joint, int axis) const;
+	std::vector<JointAngles> joint_angles_;  // per joint
+	void joint_angles(size_t k, const char* used, double* out) const;
 	std::vector<char> touching_;
 };
 
