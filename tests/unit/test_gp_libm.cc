@@ -1,12 +1,15 @@
 // The deterministic sin, cos, sincos, atan, atan2, asin, acos and log: close
 // to the exact values (the C library's long double functions, which these
-// do not replace, stand in for exact), and right at the special values.
+// do not replace, stand in for exact), and right at the special values; and
+// their batched atan2 the same bits as atan2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "gp/libm.hpp"
 #include "gp/rng.hpp"
@@ -109,4 +112,121 @@ TEST(DeterministicMaths, SpecialValues) {
 	EXPECT_TRUE(std::isnan(std::log(-1.0)));
 	EXPECT_EQ(std::log(inf), inf);
 	EXPECT_NEAR(std::log(4.9e-324), -744.44007192138126, 1e-12);
+}
+
+// gp::atan2_batch against atan2 itself, bit for bit.
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+double from_bits(uint64_t u) {
+	double d;
+	std::memcpy(&d, &u, sizeof d);
+	return d;
+}
+
+// The lanes where the batch differs from the scalar function, counted; the
+// first few reported.  The batch runs on arrays starting `offset` doubles
+// into their buffers (8 bytes off a 16-byte boundary for odd offsets).
+long batch_mismatches(const std::vector<double>& y, const std::vector<double>& x, size_t offset = 0) {
+	const size_t n = y.size();
+	std::vector<double> by(n + offset), bx(n + offset), out(n + offset + 1, 7.0);
+	std::copy(y.begin(), y.end(), by.begin() + long(offset));
+	std::copy(x.begin(), x.end(), bx.begin() + long(offset));
+	gp::atan2_batch(by.data() + offset, bx.data() + offset, out.data() + offset, n);
+	long bad = 0;
+	for (size_t i = 0; i < n; i++) {
+		const double want = ::atan2(y[i], x[i]);
+		if (same_bits(out[offset + i], want)) continue;
+		if (bad++ < 5)
+			ADD_FAILURE() << std::hexfloat << "atan2_batch(" << y[i] << ", " << x[i] << ") = " << out[offset + i]
+			              << ", atan2 " << want;
+	}
+	for (size_t i = 0; i < offset; i++) EXPECT_EQ(out[i], 7.0) << "wrote before its output";
+	EXPECT_EQ(out[offset + n], 7.0) << "wrote past its output";
+	return bad;
+}
+
+// A random double of any magnitude (uniform exponent, denormals included),
+// either sign.
+double any_magnitude(gp::Rng& rng) {
+	const uint64_t sign = rng.next() & (uint64_t(1) << 63);
+	const uint64_t mantissa = rng.next() >> 12;
+	const uint64_t exponent = rng.next() % 2047;  // 0 the denormals, never inf or NaN
+	return from_bits(sign | exponent << 52 | mantissa);
+}
+
+}  // namespace
+
+TEST(DeterministicMaths, Atan2BatchSameBitsOverRandomPairs) {
+	gp::Rng rng(5, 0, "atan2-batch", "random");
+	const size_t n = 1 << 16;
+	std::vector<double> y(n), x(n);
+	long bad = 0;
+	for (int round = 0; round < 64; round++) {
+		for (size_t i = 0; i < n; i++) {
+			const double s = rng.uniform() < 0.5 ? -1 : 1;
+			switch (round % 8) {
+			case 0:  // any bits at all (some NaN and inf)
+				y[i] = from_bits(rng.next()), x[i] = from_bits(rng.next());
+				break;
+			case 1:  // any magnitudes
+				y[i] = any_magnitude(rng), x[i] = any_magnitude(rng);
+				break;
+			case 2:  // magnitudes within a few powers of two of each other
+				x[i] = uniform(rng, -4, 4), y[i] = x[i] * std::ldexp(uniform(rng, -1, 1), int(rng.next() % 9) - 4);
+				break;
+			case 3: {  // ratios at the edges of the table's steps (2k+1)/16
+				x[i] = s * uniform(rng, 0.1, 1e3);
+				const double r = (2 * double(rng.next() % 8) + 1) / 16;
+				y[i] = x[i] * r * (1 + std::ldexp(uniform(rng, -1, 1), -int(rng.next() % 52)));
+				if (rng.uniform() < 0.5) std::swap(y[i], x[i]);
+				break;
+			}
+			case 4:  // ratios near 1, either side
+				x[i] = uniform(rng, -1e3, 1e3), y[i] = x[i] * s * (1 + std::ldexp(uniform(rng, -1, 1), -int(rng.next() % 53)));
+				break;
+			case 5:  // denormal operands, one or both
+				y[i] = from_bits(rng.next() >> 12) * s, x[i] = rng.uniform() < 0.5 ? from_bits(rng.next() >> 12) : any_magnitude(rng);
+				if (rng.uniform() < 0.5) std::swap(y[i], x[i]);
+				break;
+			case 6:  // small ratios: the table's first step, and underflow
+				x[i] = uniform(rng, -1, 1), y[i] = x[i] * std::ldexp(uniform(rng, -1, 1), -int(rng.next() % 1100));
+				break;
+			default:  // the angles' own range
+				y[i] = uniform(rng, -1, 1), x[i] = uniform(rng, -1, 1);
+				break;
+			}
+		}
+		bad += batch_mismatches(y, x, size_t(round % 3));
+	}
+	EXPECT_EQ(bad, 0);
+}
+
+// Every pair of special and ordinary values, in every lane of batches of
+// every length up to 5: the special lanes, and the ordinary lanes beside
+// them, are the scalar function's.
+TEST(DeterministicMaths, Atan2BatchSameBitsAtSpecialValues) {
+	const double inf = INFINITY, nan = std::numeric_limits<double>::quiet_NaN();
+	const double values[] = {nan, -nan, 0.0, -0.0, inf, -inf, 1.0, -1.0, 0.3, -2.5, 4.9e-324, -4.9e-324,
+	                         2.2250738585072014e-308, 1.7976931348623157e308, -1.7976931348623157e308};
+	long bad = 0;
+	for (double vy : values)
+		for (double vx : values)
+			for (size_t n = 1; n <= 5; n++)
+				for (size_t lane = 0; lane < n; lane++) {
+					std::vector<double> y(n, 0.75), x(n, -0.4);
+					y[lane] = vy, x[lane] = vx;
+					bad += batch_mismatches(y, x, lane % 2);
+				}
+	EXPECT_EQ(bad, 0);
+}
+
+TEST(DeterministicMaths, Atan2BatchOfNoneOrOne) {
+	double out = 7;
+	gp::atan2_batch(nullptr, nullptr, &out, 0);
+	EXPECT_EQ(out, 7.0);
+	const double y = -0.5, x = 0.25;
+	gp::atan2_batch(&y, &x, &out, 1);
+	EXPECT_TRUE(same_bits(out, ::atan2(y, x)));
 }
