@@ -218,7 +218,8 @@ gp::Score CharacterEvaluator::evaluate(const gp::Individual& ind, const gp::Eval
 void CharacterEvaluator::sense(long step) {
 	double* in = inputs_.data();
 	const char* used = used_.data();
-	world_.angles(in, used);
+	// The angles' atan2s and the body sensors' are taken together, below.
+	world_.angles(in, used, angle_batch_);
 	const int contact = problem_.contact_slot();
 	for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
 		if (used[contact + k]) in[contact + k] = world_.touching(spec_.contact_bodies[k]) ? 1 : -1;
@@ -241,15 +242,16 @@ void CharacterEvaluator::sense(long step) {
 		const double* w = world_.angular_velocity(m);
 		// The body's up (local y) and forward (local z) axes in the world.
 		const double up[3] = {R[1], R[5], R[9]}, fwd[3] = {R[2], R[6], R[10]};
-		in[body + 0] = std::atan2(up[2], up[1]);   // pitch: leaning toward +z
-		in[body + 1] = std::atan2(up[0], up[1]);   // roll: leaning toward +x (left)
-		in[body + 2] = std::atan2(fwd[0], fwd[2]); // yaw: turned toward +x
+		angle_batch_.add(up[2], up[1], in + body + 0, AngleBatch::Plain);   // pitch: leaning toward +z
+		angle_batch_.add(up[0], up[1], in + body + 1, AngleBatch::Plain);   // roll: leaning toward +x (left)
+		angle_batch_.add(fwd[0], fwd[2], in + body + 2, AngleBatch::Plain); // yaw: turned toward +x
 		in[body + 3] = w[0];                       // turning +z over: about +x
 		in[body + 4] = -w[2];                      // rolling toward +x: about -z
 		in[body + 5] = v[2];
 		in[body + 6] = v[0];
 		in[body + 7] = world_.position(m)[1];
 	}
+	angle_batch_.run();
 	// The time counter goes up by one at each evaluation of the controllers.
 	in[problem_.time_slot()] = double(step + 1);
 	in[problem_.clock_slot()] = double(step + 1) * problem_.world_settings().step_size;

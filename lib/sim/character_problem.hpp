@@ -123,6 +123,7 @@ private:
 	double measure_ = 0, weight_ = 0;  // of the current step
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;
 	std::vector<char> used_;  // sensor slots the trees read
+	AngleBatch angle_batch_;  // sense()'s atan2s, taken together
 	std::vector<char> tree_read_;  // the slots the trees name themselves (scratch for run())
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
 	struct SignedMove {

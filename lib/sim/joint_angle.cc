@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "gp/libm.hpp"
+
 namespace sim {
 
 namespace {
@@ -55,13 +57,23 @@ inline void qmul2(double* a, const double* b, const double* c) {
 }
 
 // getHingeAngleFromRelativeQuat: the angle of a relative rotation about an
-// axis, in (-pi, pi], with ODE's sign.
-inline double angle_about(const double* q, const double* axis) {
+// axis, in (-pi, pi], with ODE's sign; in two halves, the operands of its
+// atan2 and what is made of the atan2, so that a batch of angles
+// (AngleBatch) can take their atan2s together between the two.
+inline void about_operands(const double* q, const double* axis, double* y, double* x) {
 	double cos_half = q[0];
-	double sin_half = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-	double theta = dot3(q + 1, axis) >= 0 ? 2 * std::atan2(sin_half, cos_half) : 2 * std::atan2(sin_half, -cos_half);
+	*y = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+	*x = dot3(q + 1, axis) >= 0 ? cos_half : -cos_half;
+}
+inline double about_angle(double atan2_of_operands) {
+	double theta = 2 * atan2_of_operands;
 	if (theta > M_PI) theta -= 2 * M_PI;
 	return -theta;
+}
+inline double angle_about(const double* q, const double* axis) {
+	double y, x;
+	about_operands(q, axis, &y, &x);
+	return about_angle(std::atan2(y, x));
 }
 
 // dRFrom2Axes then dQfromR: the quaternion of the frame whose x is a and
@@ -171,7 +183,9 @@ JointAngles JointAngles::ball(dBodyID b1, dBodyID b2, const double* dir0, const 
 	return j;
 }
 
-void JointAngles::euler(double* angle0, double* angle1, double* angle2) const {
+// The operands of the three angles' atan2s (each angle minus its atan2),
+// into y[k] and x[k] for the angles asked for (ask[k]).
+void JointAngles::euler_operands(const bool* ask, double* y, double* x) const {
 	double ax0[3], ax2[3], ax1[3], ref1[3], ref2[3], q[3];
 	to_world(r1_, axis1_, ax0);
 	to_world(r2_, axis2_, ax2);
@@ -181,18 +195,36 @@ void JointAngles::euler(double* angle0, double* angle1, double* angle2) const {
 	double n = std::sqrt(dot3(ax1, ax1));
 	if (n > 0)
 		for (double& v : ax1) v /= n;
-	if (angle0) {
+	if (ask[0]) {
 		cross3(ax0, ref1, q);
-		*angle0 = -std::atan2(dot3(ax2, q), dot3(ax2, ref1));
+		y[0] = dot3(ax2, q), x[0] = dot3(ax2, ref1);
 	}
-	if (angle1) {
+	if (ask[1]) {
 		cross3(ax0, ax1, q);
-		*angle1 = -std::atan2(dot3(ax2, ax0), dot3(ax2, q));
+		y[1] = dot3(ax2, ax0), x[1] = dot3(ax2, q);
 	}
-	if (angle2) {
+	if (ask[2]) {
 		cross3(ax1, ax2, q);
-		*angle2 = -std::atan2(dot3(ref2, ax1), dot3(ref2, q));
+		y[2] = dot3(ref2, ax1), x[2] = dot3(ref2, q);
 	}
+}
+
+void JointAngles::euler(double* angle0, double* angle1, double* angle2) const {
+	double* out[3] = {angle0, angle1, angle2};
+	const bool ask[3] = {angle0 != nullptr, angle1 != nullptr, angle2 != nullptr};
+	double y[3], x[3];
+	euler_operands(ask, y, x);
+	for (int k = 0; k < 3; k++)
+		if (ask[k]) *out[k] = -std::atan2(y[k], x[k]);
+}
+
+void JointAngles::euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const {
+	double* out[3] = {angle0, angle1, angle2};
+	const bool ask[3] = {angle0 != nullptr, angle1 != nullptr, angle2 != nullptr};
+	double y[3], x[3];
+	euler_operands(ask, y, x);
+	for (int k = 0; k < 3; k++)
+		if (ask[k]) batch.add(y[k], x[k], out[k], AngleBatch::Negated);
 }
 
 double JointAngles::hinge() const {
@@ -201,6 +233,18 @@ double JointAngles::hinge() const {
 	qmul1(qq, q1_, q2_);
 	qmul2(qrel, qq, qrel1_);
 	return angle_about(qrel, axis1_);
+}
+
+void JointAngles::hinge(AngleBatch& batch, double* angle) const {
+	if (!fast_) {
+		*angle = dJointGetHingeAngle(joint_);
+		return;
+	}
+	double qq[4], qrel[4], y, x;
+	qmul1(qq, q1_, q2_);
+	qmul2(qrel, qq, qrel1_);
+	about_operands(qrel, axis1_, &y, &x);
+	batch.add(y, x, angle, AngleBatch::Hinge);
 }
 
 // getAngle1 and getAngle2 of ODE's universal joint, from the joint's axes
@@ -218,6 +262,39 @@ double JointAngles::universal_angle(int axis, const double* ax1, const double* a
 	qmul1(qq, q2_, cross);
 	qmul2(qrel, qq, qrel2_);
 	return -angle_about(qrel, axis2_);
+}
+
+// universal_angle up to its atan2, into the batch; false where the cross
+// frame vanishes (as there ODE's getter is asked).
+bool JointAngles::universal_operands(int axis, const double* ax1, const double* ax2, AngleBatch& batch, double* angle) const {
+	double cross[4], qq[4], qrel[4], y, x;
+	if (axis == 0) {
+		if (!frame_quaternion(ax1, ax2, cross)) return false;
+		qmul1(qq, q1_, cross);
+		qmul2(qrel, qq, qrel1_);
+		about_operands(qrel, axis1_, &y, &x);
+		batch.add(y, x, angle, AngleBatch::Hinge);
+		return true;
+	}
+	if (!frame_quaternion(ax2, ax1, cross)) return false;
+	qmul1(qq, q2_, cross);
+	qmul2(qrel, qq, qrel2_);
+	about_operands(qrel, axis2_, &y, &x);
+	batch.add(y, x, angle, AngleBatch::HingeNegated);
+	return true;
+}
+
+void JointAngles::universal(AngleBatch& batch, double* angle1, double* angle2) const {
+	if (fast_) {
+		double ax1[3], ax2[3];
+		rotate(r1_, axis1_, ax1);
+		rotate(r2_, axis2_, ax2);
+		if (angle1 && !universal_operands(0, ax1, ax2, batch, angle1)) *angle1 = dJointGetUniversalAngle1(joint_);
+		if (angle2 && !universal_operands(1, ax1, ax2, batch, angle2)) *angle2 = dJointGetUniversalAngle2(joint_);
+		return;
+	}
+	if (angle1) *angle1 = dJointGetUniversalAngle1(joint_);
+	if (angle2) *angle2 = dJointGetUniversalAngle2(joint_);
 }
 
 void JointAngles::universal(double* angle1, double* angle2) const {
@@ -247,6 +324,26 @@ double JointAngles::rate(int axis) const {
 	double r = dot3(ax, w1_);
 	r -= dot3(ax, w2_);
 	return r;
+}
+
+// The atan2s of the batch at once, then each angle finished as its getter
+// finishes it.
+void AngleBatch::run() {
+	const size_t n = out_.size();
+	a_.resize(n);
+	gp::atan2_batch(y_.data(), x_.data(), a_.data(), n);
+	for (size_t i = 0; i < n; i++) {
+		const double a = a_[i];
+		double v;
+		switch (finish_[i]) {
+		case Plain: v = a; break;
+		case Negated: v = -a; break;
+		case Hinge: v = about_angle(a); break;
+		default: v = -about_angle(a); break;  // HingeNegated
+		}
+		*out_[i] = v;
+	}
+	clear();
 }
 
 }  // namespace sim

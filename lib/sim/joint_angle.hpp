@@ -9,10 +9,41 @@
 // the world twice for the two angles); inlined here, a step's sensing costs
 // less.  The joint's constants (its axes in the bodies' frames, the
 // relative rotations at attachment) are taken once, the way ODE sets them.
+//
+// The step loop reads its angles through an AngleBatch instead: each getter
+// does its quaternion work and leaves its atan2's operands in the batch, and
+// the batch takes every atan2 at once (gp::atan2_batch, two to a register)
+// and then finishes each angle.  The chains of long-latency divisions and
+// square roots of a step's angles, one after another, were most of its
+// sensing; in a batch they overlap.  The values are the same bits.
 #pragma once
 #include <ode/ode.h>
 
+#include <vector>
+
 namespace sim {
+
+// The atan2s of a step's angles, gathered, taken together, and each made
+// into its angle and stored where its getter was told.
+class AngleBatch {
+public:
+	// What the angle is of the atan2 a: a itself, -a, a hinge's (2a folded
+	// into (-pi, pi], negated, as ODE's getHingeAngleFromRelativeQuat) or
+	// that negated (a universal joint's second angle).
+	enum Finish : unsigned char { Plain, Negated, Hinge, HingeNegated };
+	void add(double y, double x, double* out, Finish finish) {
+		y_.push_back(y), x_.push_back(x), out_.push_back(out), finish_.push_back(finish);
+	}
+	// Stores every angle added since the last run, and empties the batch.
+	void run();
+	size_t size() const { return out_.size(); }
+
+private:
+	void clear() { y_.clear(), x_.clear(), out_.clear(), finish_.clear(); }
+	std::vector<double> y_, x_, a_;
+	std::vector<double*> out_;
+	std::vector<Finish> finish_;
+};
 
 class JointAngles {
 public:
@@ -35,12 +66,19 @@ public:
 	// A ball joint's Euler angles about its axes 0, 1 and 2; only those
 	// asked for (a non-null out) are worked out.
 	void euler(double* angle0, double* angle1, double* angle2) const;
+	// The same three as angles of the batch: each is in its out once
+	// batch.run() has run (or at once, where ODE's getter gives it).
+	void hinge(AngleBatch& batch, double* angle) const;
+	void universal(AngleBatch& batch, double* angle1, double* angle2) const;
+	void euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const;
 	// How fast axis 0 or 1 turns, as dJointGetHingeAngleRate or
 	// dJointGetUniversalAngle1Rate / 2Rate give it.
 	double rate(int axis) const;
 
 private:
 	double universal_angle(int axis, const double* ax1, const double* ax2) const;
+	bool universal_operands(int axis, const double* ax1, const double* ax2, AngleBatch& batch, double* angle) const;
+	void euler_operands(const bool* ask, double* y, double* x) const;
 
 	dJointID joint_ = nullptr;
 	bool universal_ = false, fast_ = false;

@@ -399,10 +399,19 @@ double World::angle(int angle_index) const {
 	return out[a.axis];
 }
 
-void World::angles(double* out, const char* used) const {
+void World::joint_angles(size_t k, const char* used, double* out, AngleBatch& batch) const {
+	const JointSpec& js = spec_.joints[k];
+	const JointAngles& ja = joint_angles_[k];
+	auto asked = [&](int x) { return used[x] ? out + x : nullptr; };
+	if (js.ball) ja.euler(batch, asked(0), asked(1), asked(2));
+	else if (js.universal) ja.universal(batch, asked(0), asked(1));
+	else if (used[0]) ja.hinge(batch, out);
+}
+
+void World::angles(double* out, const char* used, AngleBatch& batch) const {
 	for (size_t k = 0; k < spec_.joints.size(); k++) {
 		const int first = spec_.joints[k].first_angle;
-		joint_angles(k, used + first, out + first);
+		joint_angles(k, used + first, out + first, batch);
 	}
 }
 

@@ -57,7 +57,9 @@ public:
 	double angle(int angle_index) const;
 	// The angles whose `used` flag is set, into out (in CharacterSpec::angles
 	// order); the same values as angle(), a universal joint's two at once.
-	void angles(double* out, const char* used) const;
+	// They are in out once batch.run() has run: their atan2s are taken
+	// there, with any others the caller adds.
+	void angles(double* out, const char* used, AngleBatch& batch) const;
 	// How fast it turns, in radians per second.
 	double angle_rate(int angle_index) const;
 	// Adds one torque per degree of freedom (in CharacterSpec::angles order);
@@ -106,6 +108,7 @@ private:
 	std::vector<dJointID> amotors_;  // a ball joint's angular motor, per joint (null for the others)
 	std::vector<JointAngles> joint_angles_;  // per joint
 	void joint_angles(size_t k, const char* used, double* out) const;
+	void joint_angles(size_t k, const char* used, double* out, AngleBatch& batch) const;
 	std::vector<char> touching_;
 };
 

@@ -3,11 +3,13 @@
 // their rates, for hinges and universal joints on many axes, over random
 // body states (any relative rotation, so every case of the cross frame's
 // quaternion is met) and over the states of a stepped world, where the
-// joints hold.
+// joints hold; and the same read through an AngleBatch, as the step loop
+// reads them.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include <ode/ode.h>
@@ -16,6 +18,7 @@
 #include "gp/rng.hpp"
 #include "sim/joint_angle.hpp"
 #include "sim/world.hpp"
+#include "sim_fixture.hpp"
 
 namespace {
 
@@ -85,14 +88,36 @@ Pair make_pair(gp::Rng& rng, bool universal, double* dir, double* dir2) {
 	return p;
 }
 
-// Compares every angle of the joint and its rate with ODE's; counts the
-// angles compared.
-long compare(const sim::JointAngles& a, dJointID j, bool universal) {
+// Compares every angle of the joint and its rate with ODE's, the angles
+// read one by one and through a batch (with an angle of another joint
+// before them, so that they are not always the batch's first lanes);
+// counts the angles compared.
+long compare(const sim::JointAngles& a, dJointID j, bool universal, const sim::JointAngles* other = nullptr) {
+	sim::AngleBatch batch;
+	double before = 0, c1 = 0, c2 = 0, d1 = 0, d2 = 0;
+	if (other) other->hinge(batch, &before);
 	if (!universal) {
 		EXPECT_TRUE(same_bits(dJointGetHingeAngleRate(j), a.rate(0))) << "hinge rate";
 		double ode = dJointGetHingeAngle(j), ours = a.hinge();
+		a.hinge(batch, &c1);
+		batch.run();
 		EXPECT_TRUE(same_bits(ode, ours)) << "hinge: ODE " << ode << ", ours " << ours;
+		EXPECT_TRUE(same_bits(ode, c1)) << "hinge: ODE " << ode << ", batched " << c1;
+		if (other) {
+			EXPECT_TRUE(same_bits(before, other->hinge()));
+		}
 		return 1;
+	}
+	a.universal(batch, &c1, &c2);
+	a.universal(batch, &d1, nullptr);
+	a.universal(batch, nullptr, &d2);
+	batch.run();
+	EXPECT_TRUE(same_bits(dJointGetUniversalAngle1(j), c1) && same_bits(dJointGetUniversalAngle1(j), d1))
+	    << "universal 1 batched: ODE " << dJointGetUniversalAngle1(j) << ", ours " << c1 << " " << d1;
+	EXPECT_TRUE(same_bits(dJointGetUniversalAngle2(j), c2) && same_bits(dJointGetUniversalAngle2(j), d2))
+	    << "universal 2 batched: ODE " << dJointGetUniversalAngle2(j) << ", ours " << c2 << " " << d2;
+	if (other) {
+		EXPECT_TRUE(same_bits(before, other->hinge()));
 	}
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle1Rate(j), a.rate(0))) << "universal rate 1";
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle2Rate(j), a.rate(1))) << "universal rate 2";
@@ -111,6 +136,10 @@ TEST(SimJointAngle, SameBitsAsOdeOverRandomBodyStates) {
 	sim::init_ode_for_thread();
 	gp::Rng rng(11, 0, "joint-angle", "random");
 	long compared = 0;
+	// A hinge of its own whose angle goes into the batches first.
+	double hdir[3], hdir2[3];
+	Pair h = make_pair(rng, false, hdir, hdir2);
+	sim::JointAngles other(h.joint, hdir, nullptr);
 	for (int joint = 0; joint < 40; joint++) {
 		bool universal = joint % 2 == 1;
 		double dir[3], dir2[3];
@@ -120,10 +149,11 @@ TEST(SimJointAngle, SameBitsAsOdeOverRandomBodyStates) {
 		for (int state = 0; state < 500; state++) {
 			place(rng, p.b1);
 			place(rng, p.b2);
-			compared += compare(a, p.joint, universal);
+			compared += compare(a, p.joint, universal, state % 2 ? &other : nullptr);
 		}
 		dWorldDestroy(p.world);
 	}
+	dWorldDestroy(h.world);
 	EXPECT_EQ(compared, 20 * 500 * 3);
 }
 
@@ -149,6 +179,49 @@ TEST(SimJointAngle, SameBitsAsOdeOverASteppedWorld) {
 			compare(a, p.joint, universal);
 		}
 		dWorldDestroy(p.world);
+	}
+}
+
+// A character's angles through World::angles and a batch (every angle, and
+// random subsets, with the body sensors' kind of lanes among them) are
+// World::angle's, one by one, over a stepped world: hinges, universal joints
+// and ball joints.
+TEST(SimJointAngle, BatchedWorldAnglesAreTheOneByOneAngles) {
+	sim::init_ode_for_thread();
+	gp::Rng rng(11, 0, "joint-angle", "world");
+	for (const char* name : {"biped-feet", "biped-walk-staged", "humanoid-walk", "creature", "creature-ball"}) {
+		std::unique_ptr<sim::CharacterProblem> p = load_shipped(name);
+		const sim::CharacterSpec& spec = p->character();
+		sim::World w(spec, p->world_settings());
+		w.reset();
+		const size_t n = spec.angles.size();
+		std::vector<double> torques(n), out(n), plain(3);
+		std::vector<char> used(n);
+		sim::AngleBatch batch;
+		long compared = 0;
+		for (int step = 0; step < 300; step++) {
+			for (double& t : torques) t = uniform(rng, -40, 40);
+			w.add_torques(torques.data());
+			w.step();
+			if (!w.sane()) break;
+			for (size_t k = 0; k < n; k++) used[k] = step % 3 == 0 || rng.uniform() < 0.5;
+			std::fill(out.begin(), out.end(), -99.0);
+			batch.add(0.5, -2.0, &plain[0], sim::AngleBatch::Plain);
+			w.angles(out.data(), used.data(), batch);
+			batch.add(-3.0, 0.25, &plain[1], sim::AngleBatch::Negated);
+			batch.run();
+			EXPECT_TRUE(same_bits(plain[0], std::atan2(0.5, -2.0)) && same_bits(plain[1], -std::atan2(-3.0, 0.25)));
+			for (size_t k = 0; k < n; k++) {
+				if (!used[k]) {
+					EXPECT_EQ(out[k], -99.0) << name << ": angle " << k << " not asked for";
+					continue;
+				}
+				const double one = w.angle(int(k));
+				EXPECT_TRUE(same_bits(out[k], one)) << name << " step " << step << " angle " << k << ": batched " << out[k] << ", one by one " << one;
+				compared++;
+			}
+		}
+		EXPECT_GT(compared, 100 * long(n)) << name;
 	}
 }
 
