@@ -5,6 +5,10 @@
 
 #include "gp/libm.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace sim {
 
 namespace {
@@ -139,6 +143,76 @@ void initial_relative(const double* q, const double* a, const double* b, double*
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+#if defined(__SSE2__)
+// A universal joint's two angles as two lanes of SSE2 registers: lane 0
+// angle 1's operations, lane 1 angle 2's, each the scalar functions' above
+// (frame_quaternion, qmul1, qmul2, about_operands) one for one, so the same
+// bits; the two chains of square roots and divisions become one.
+using V = __m128d;
+inline V lanes(double lane0, double lane1) { return _mm_set_pd(lane1, lane0); }
+inline V add(V a, V b) { return _mm_add_pd(a, b); }
+inline V sub(V a, V b) { return _mm_sub_pd(a, b); }
+inline V mul(V a, V b) { return _mm_mul_pd(a, b); }
+inline V neg(V a) { return _mm_xor_pd(a, _mm_set1_pd(-0.0)); }
+// mask's lanes of a, the others of b.
+inline V pick(V mask, V a, V b) { return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b)); }
+
+// frame_quaternion in each lane; false where either lane's frame vanishes.
+// Its case (the trace, else the largest diagonal element i) is picked per
+// lane: every case's square root operand and products are worked out, and
+// each lane keeps its own case's.
+inline bool frame_quaternion2(const V* a, const V* b, V* q) {
+	const V zero = _mm_setzero_pd(), one = _mm_set1_pd(1), half = _mm_set1_pd(0.5);
+	V ax = a[0], ay = a[1], az = a[2], bx = b[0], by = b[1], bz = b[2];
+	V l = _mm_sqrt_pd(add(add(mul(ax, ax), mul(ay, ay)), mul(az, az)));
+	if (_mm_movemask_pd(_mm_cmple_pd(l, zero))) return false;
+	l = _mm_div_pd(one, l);
+	ax = mul(ax, l), ay = mul(ay, l), az = mul(az, l);
+	const V k = add(add(mul(ax, bx), mul(ay, by)), mul(az, bz));
+	bx = sub(bx, mul(k, ax)), by = sub(by, mul(k, ay)), bz = sub(bz, mul(k, az));
+	l = _mm_sqrt_pd(add(add(mul(bx, bx), mul(by, by)), mul(bz, bz)));
+	if (_mm_movemask_pd(_mm_cmple_pd(l, zero))) return false;
+	l = _mm_div_pd(one, l);
+	bx = mul(bx, l), by = mul(by, l), bz = mul(bz, l);
+	const V r00 = ax, r10 = ay, r20 = az, r01 = bx, r11 = by, r21 = bz;
+	const V r02 = add(mul(neg(by), az), mul(ay, bz)), r12 = add(mul(neg(bz), ax), mul(az, bx)),
+	        r22 = add(mul(neg(bx), ay), mul(ax, by));
+	const V tr = add(add(r00, r11), r22);
+	const V t = _mm_cmpge_pd(tr, zero);
+	// i = r11 > r00 ? (r22 > r11 ? 2 : 1) : (r22 > r00 ? 2 : 0).
+	const V g10 = _mm_cmpgt_pd(r11, r00), g21 = _mm_cmpgt_pd(r22, r11), g20 = _mm_cmpgt_pd(r22, r00);
+	const V i1 = _mm_andnot_pd(g21, g10), i2 = _mm_or_pd(_mm_and_pd(g10, g21), _mm_andnot_pd(g10, g20));
+	const V arg = pick(t, add(tr, one),
+	                   pick(i1, add(sub(r11, add(r22, r00)), one),
+	                        pick(i2, add(sub(r22, add(r00, r11)), one), add(sub(r00, add(r11, r22)), one))));
+	V s = _mm_sqrt_pd(arg);
+	const V h = mul(half, s);
+	s = mul(half, _mm_div_pd(one, s));
+	const V d0 = mul(sub(r21, r12), s), d1 = mul(sub(r02, r20), s), d2 = mul(sub(r10, r01), s);
+	const V s01 = mul(add(r01, r10), s), s02 = mul(add(r20, r02), s), s12 = mul(add(r12, r21), s);
+	q[0] = pick(t, h, pick(i1, d1, pick(i2, d2, d0)));
+	q[1] = pick(t, d0, pick(i1, s01, pick(i2, s02, h)));
+	q[2] = pick(t, d1, pick(i1, h, pick(i2, s12, s01)));
+	q[3] = pick(t, d2, pick(i1, s12, pick(i2, h, s02)));
+	return true;
+}
+
+// qmul1 and qmul2 in each lane.
+inline void qmul1_2(V* a, const V* b, const V* c) {
+	a[0] = add(add(add(mul(b[0], c[0]), mul(b[1], c[1])), mul(b[2], c[2])), mul(b[3], c[3]));
+	a[1] = add(sub(sub(mul(b[0], c[1]), mul(b[1], c[0])), mul(b[2], c[3])), mul(b[3], c[2]));
+	a[2] = add(sub(sub(mul(b[0], c[2]), mul(b[2], c[0])), mul(b[3], c[1])), mul(b[1], c[3]));
+	a[3] = add(sub(sub(mul(b[0], c[3]), mul(b[3], c[0])), mul(b[1], c[2])), mul(b[2], c[1]));
+}
+inline void qmul2_2(V* a, const V* b, const V* c) {
+	const V nb0 = neg(b[0]);
+	a[0] = add(add(add(mul(b[0], c[0]), mul(b[1], c[1])), mul(b[2], c[2])), mul(b[3], c[3]));
+	a[1] = add(sub(add(mul(nb0, c[1]), mul(b[1], c[0])), mul(b[2], c[3])), mul(b[3], c[2]));
+	a[2] = add(sub(add(mul(nb0, c[2]), mul(b[2], c[0])), mul(b[3], c[1])), mul(b[1], c[3]));
+	a[3] = add(sub(add(mul(nb0, c[3]), mul(b[3], c[0])), mul(b[1], c[2])), mul(b[2], c[1]));
+}
+#endif
+
 }  // namespace
 
 JointAngles::JointAngles(dJointID joint, const double* dir, const double* dir2) : joint_(joint), universal_(dir2 != nullptr) {
@@ -264,6 +338,35 @@ double JointAngles::universal_angle(int axis, const double* ax1, const double* a
 	return -angle_about(qrel, axis2_);
 }
 
+// Two hinges' operands at once, one in each lane (hinge()'s operations).
+void JointAngles::hinge_pair(const JointAngles& a, const JointAngles& b, AngleBatch& batch, double* angle_a, double* angle_b) {
+#if defined(__SSE2__)
+	if (a.fast_ && b.fast_) {
+		auto both = [](const double* u, const double* v, V* out, int n) {
+			for (int k = 0; k < n; k++) out[k] = lanes(u[k], v[k]);
+		};
+		V q1[4], q2[4], attach[4], axis[3], qq[4], qrel[4];
+		both(a.q1_, b.q1_, q1, 4);
+		both(a.q2_, b.q2_, q2, 4);
+		both(a.qrel1_, b.qrel1_, attach, 4);
+		both(a.axis1_, b.axis1_, axis, 3);
+		qmul1_2(qq, q1, q2);
+		qmul2_2(qrel, qq, attach);
+		const V y = _mm_sqrt_pd(add(add(mul(qrel[1], qrel[1]), mul(qrel[2], qrel[2])), mul(qrel[3], qrel[3])));
+		const V d = add(add(mul(qrel[1], axis[0]), mul(qrel[2], axis[1])), mul(qrel[3], axis[2]));
+		const V x = pick(_mm_cmpge_pd(d, _mm_setzero_pd()), qrel[0], neg(qrel[0]));
+		double ys[2], xs[2];
+		_mm_storeu_pd(ys, y);
+		_mm_storeu_pd(xs, x);
+		batch.add(ys[0], xs[0], angle_a, AngleBatch::Hinge);
+		batch.add(ys[1], xs[1], angle_b, AngleBatch::Hinge);
+		return;
+	}
+#endif
+	a.hinge(batch, angle_a);
+	b.hinge(batch, angle_b);
+}
+
 // universal_angle up to its atan2, into the batch; false where the cross
 // frame vanishes (as there ODE's getter is asked).
 bool JointAngles::universal_operands(int axis, const double* ax1, const double* ax2, AngleBatch& batch, double* angle) const {
@@ -284,11 +387,43 @@ bool JointAngles::universal_operands(int axis, const double* ax1, const double* 
 	return true;
 }
 
+// Both angles' operands at once, each in a lane (universal_angle's
+// operations for axis 0 in lane 0, for axis 1 in lane 1); false where a
+// cross frame vanishes.
+bool JointAngles::universal_pair(const double* ax1, const double* ax2, AngleBatch& batch, double* angle1, double* angle2) const {
+#if defined(__SSE2__)
+	const V a[3] = {lanes(ax1[0], ax2[0]), lanes(ax1[1], ax2[1]), lanes(ax1[2], ax2[2])};
+	const V b[3] = {lanes(ax2[0], ax1[0]), lanes(ax2[1], ax1[1]), lanes(ax2[2], ax1[2])};
+	V cross[4], qq[4], qrel[4];
+	if (!frame_quaternion2(a, b, cross)) return false;
+	const V body[4] = {lanes(q1_[0], q2_[0]), lanes(q1_[1], q2_[1]), lanes(q1_[2], q2_[2]), lanes(q1_[3], q2_[3])};
+	const V attach[4] = {lanes(qrel1_[0], qrel2_[0]), lanes(qrel1_[1], qrel2_[1]), lanes(qrel1_[2], qrel2_[2]),
+	                     lanes(qrel1_[3], qrel2_[3])};
+	qmul1_2(qq, body, cross);
+	qmul2_2(qrel, qq, attach);
+	// about_operands.
+	const V y = _mm_sqrt_pd(add(add(mul(qrel[1], qrel[1]), mul(qrel[2], qrel[2])), mul(qrel[3], qrel[3])));
+	const V d = add(add(mul(qrel[1], lanes(axis1_[0], axis2_[0])), mul(qrel[2], lanes(axis1_[1], axis2_[1]))),
+	                mul(qrel[3], lanes(axis1_[2], axis2_[2])));
+	const V x = pick(_mm_cmpge_pd(d, _mm_setzero_pd()), qrel[0], neg(qrel[0]));
+	double ys[2], xs[2];
+	_mm_storeu_pd(ys, y);
+	_mm_storeu_pd(xs, x);
+	if (angle1) batch.add(ys[0], xs[0], angle1, AngleBatch::Hinge);
+	if (angle2) batch.add(ys[1], xs[1], angle2, AngleBatch::HingeNegated);
+	return true;
+#else
+	return false;
+#endif
+}
+
 void JointAngles::universal(AngleBatch& batch, double* angle1, double* angle2) const {
 	if (fast_) {
 		double ax1[3], ax2[3];
 		rotate(r1_, axis1_, ax1);
 		rotate(r2_, axis2_, ax2);
+		if (universal_pair(ax1, ax2, batch, angle1, angle2)) return;
+		// Each angle on its own, and ODE's getter for one whose frame vanishes.
 		if (angle1 && !universal_operands(0, ax1, ax2, batch, angle1)) *angle1 = dJointGetUniversalAngle1(joint_);
 		if (angle2 && !universal_operands(1, ax1, ax2, batch, angle2)) *angle2 = dJointGetUniversalAngle2(joint_);
 		return;
