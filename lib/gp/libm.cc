@@ -227,77 +227,55 @@ namespace gp {
 // atan2's operations on the way through atan_ratio and atan_unit: the same
 // bits (packed +, -, *, / and the conversions round each lane as the scalar
 // instructions do).  A step's joint angles are several independent atan2s,
-// each a chain of long-latency divisions and a polynomial.  The pairs of up
-// to kChunk lanes go through each stage together, a loop over the pairs per
-// stage, so that the processor has the stage's independent work of every
-// pair in view instead of one pair's chain at a time.  A pair with a NaN,
-// zero or infinite operand (rare: the scalar function's special cases) is
-// worked out as an ordinary one of operands 1 / 1 and then replaced by
-// atan2's own values.
+// each a chain of long-latency divisions and a polynomial; two chains in one
+// register, and the pairs one after another without calls, cost less than
+// the scalar calls in turn.  A pair with a NaN, zero or infinite operand
+// (rare: the scalar function's special cases) goes through atan2 itself.
 void atan2_batch(const double* y, const double* x, double* out, size_t n) {
 	// atan2 itself, not a copy inlined here: for two NaNs its x + y gives
 	// the first operand's, and an inlined copy may add them the other way.
 	double (*volatile scalar)(double, double) = atan2;
 	size_t i = 0;
 #if defined(__SSE2__)
-	constexpr size_t kPairs = 8;
-	const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd(), one = _mm_set1_pd(1);
-	const __m128d inf = _mm_set1_pd(__builtin_inf());
-	for (; i + 2 <= n;) {
-		const size_t pairs = (n - i) / 2 < kPairs ? (n - i) / 2 : kPairs;
-		__m128d t[kPairs], direct[kPairs], d[kPairs], d2[kPairs], p[kPairs], hi[kPairs], lo[kPairs];
-		bool special[kPairs];
+	const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(__builtin_inf());
+	for (; i + 2 <= n; i += 2) {
+		const __m128d vy = _mm_loadu_pd(y + i), vx = _mm_loadu_pd(x + i);
+		const __m128d ay = _mm_andnot_pd(sign, vy), ax = _mm_andnot_pd(sign, vx);
+		// Both operands of both lanes finite and not zero (false for NaN).
+		const __m128d ordinary = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(zero, ay), _mm_cmplt_pd(ay, inf)),
+		                                    _mm_and_pd(_mm_cmplt_pd(zero, ax), _mm_cmplt_pd(ax, inf)));
+		if (_mm_movemask_pd(ordinary) != 3) {
+			out[i] = scalar(y[i], x[i]);
+			out[i + 1] = scalar(y[i + 1], x[i + 1]);
+			continue;
+		}
 		// atan_ratio(|y|, |x|): num <= den divides num by den, else den by
 		// num; min and max give those operands (equal magnitudes are the
 		// same bits either way).
-		for (size_t j = 0; j < pairs; j++) {
-			const __m128d ay = _mm_andnot_pd(sign, _mm_loadu_pd(y + i + 2 * j));
-			const __m128d ax = _mm_andnot_pd(sign, _mm_loadu_pd(x + i + 2 * j));
-			// Both operands of both lanes finite and not zero (false for NaN).
-			const __m128d ordinary = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(zero, ay), _mm_cmplt_pd(ay, inf)),
-			                                    _mm_and_pd(_mm_cmplt_pd(zero, ax), _mm_cmplt_pd(ax, inf)));
-			special[j] = _mm_movemask_pd(ordinary) != 3;
-			const __m128d num = special[j] ? one : ay, den = special[j] ? one : ax;
-			direct[j] = _mm_cmple_pd(num, den);
-			t[j] = _mm_div_pd(_mm_min_pd(num, den), _mm_max_pd(num, den));
-		}
+		const __m128d direct = _mm_cmple_pd(ay, ax);
+		const __m128d t = _mm_div_pd(_mm_min_pd(ay, ax), _mm_max_pd(ay, ax));
 		// atan_unit(t) from the nearest k/8, k = int(t * 8 + 0.5) (a
 		// truncation, as the conversion to int).  For k == 0 the general
 		// formula gives the series' own bits: t - 0 is t, t / (1 + t 0) is t,
 		// and 0 + (0 + s) is s for the s >= 0 of t >= 0.
-		for (size_t j = 0; j < pairs; j++) {
-			const __m128i k = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(t[j], _mm_set1_pd(8)), _mm_set1_pd(0.5)));
-			const __m128d c = _mm_mul_pd(_mm_cvtepi32_pd(k), _mm_set1_pd(0.125));
-			const int k0 = _mm_cvtsi128_si32(k), k1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1));
-			hi[j] = _mm_set_pd(kAtanHi[k1], kAtanHi[k0]), lo[j] = _mm_set_pd(kAtanLo[k1], kAtanLo[k0]);
-			d[j] = _mm_div_pd(_mm_sub_pd(t[j], c), _mm_add_pd(one, _mm_mul_pd(t[j], c)));
-			d2[j] = _mm_mul_pd(d[j], d[j]);
-			p[j] = _mm_set1_pd(kOdd[7]);
-		}
-		// atan_series(d), a term of every pair at a time.
-		for (int m = 6; m >= 0; m--) {
-			const __m128d odd = _mm_set1_pd(kOdd[m]);
-			for (size_t j = 0; j < pairs; j++) p[j] = _mm_sub_pd(odd, _mm_mul_pd(d2[j], p[j]));
-		}
-		for (size_t j = 0; j < pairs; j++) {
-			const size_t at = i + 2 * j;
-			const __m128d u = _mm_add_pd(hi[j], _mm_add_pd(lo[j], _mm_mul_pd(d[j], p[j])));
-			// The other ratio's lanes: (pi/2 - u) + its rest.
-			const __m128d v = _mm_add_pd(_mm_sub_pd(_mm_set1_pd(kPiOver2), u), _mm_set1_pd(kPiOver2Lo));
-			__m128d a = _mm_or_pd(_mm_and_pd(direct[j], u), _mm_andnot_pd(direct[j], v));
-			// pi - a where x < 0, then y's sign.
-			const __m128d vy = _mm_loadu_pd(y + at), left = _mm_cmplt_pd(_mm_loadu_pd(x + at), zero);
-			a = _mm_or_pd(_mm_and_pd(left, _mm_sub_pd(_mm_set1_pd(kPi), a)), _mm_andnot_pd(left, a));
-			a = _mm_or_pd(_mm_andnot_pd(sign, a), _mm_and_pd(sign, vy));
-			_mm_storeu_pd(out + at, a);
-		}
-		for (size_t j = 0; j < pairs; j++)
-			if (special[j]) {
-				const size_t at = i + 2 * j;
-				out[at] = scalar(y[at], x[at]);
-				out[at + 1] = scalar(y[at + 1], x[at + 1]);
-			}
-		i += 2 * pairs;
+		const __m128i k = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(t, _mm_set1_pd(8)), _mm_set1_pd(0.5)));
+		const __m128d c = _mm_mul_pd(_mm_cvtepi32_pd(k), _mm_set1_pd(0.125));
+		const int k0 = _mm_cvtsi128_si32(k), k1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1));
+		const __m128d d = _mm_div_pd(_mm_sub_pd(t, c), _mm_add_pd(_mm_set1_pd(1), _mm_mul_pd(t, c)));
+		// atan_series(d).
+		const __m128d d2 = _mm_mul_pd(d, d);
+		__m128d p = _mm_set1_pd(kOdd[7]);
+		for (int j = 6; j >= 0; j--) p = _mm_sub_pd(_mm_set1_pd(kOdd[j]), _mm_mul_pd(d2, p));
+		const __m128d s = _mm_mul_pd(d, p);
+		const __m128d u = _mm_add_pd(_mm_set_pd(kAtanHi[k1], kAtanHi[k0]), _mm_add_pd(_mm_set_pd(kAtanLo[k1], kAtanLo[k0]), s));
+		// The other ratio's lanes: (pi/2 - u) + its rest.
+		const __m128d v = _mm_add_pd(_mm_sub_pd(_mm_set1_pd(kPiOver2), u), _mm_set1_pd(kPiOver2Lo));
+		__m128d a = _mm_or_pd(_mm_and_pd(direct, u), _mm_andnot_pd(direct, v));
+		// pi - a where x < 0, then y's sign.
+		const __m128d left = _mm_cmplt_pd(vx, zero);
+		a = _mm_or_pd(_mm_and_pd(left, _mm_sub_pd(_mm_set1_pd(kPi), a)), _mm_andnot_pd(left, a));
+		a = _mm_or_pd(_mm_andnot_pd(sign, a), _mm_and_pd(sign, vy));
+		_mm_storeu_pd(out + i, a);
 	}
 #endif
 	for (; i < n; i++) out[i] = scalar(y[i], x[i]);

@@ -338,35 +338,6 @@ double JointAngles::universal_angle(int axis, const double* ax1, const double* a
 	return -angle_about(qrel, axis2_);
 }
 
-// Two hinges' operands at once, one in each lane (hinge()'s operations).
-void JointAngles::hinge_pair(const JointAngles& a, const JointAngles& b, AngleBatch& batch, double* angle_a, double* angle_b) {
-#if defined(__SSE2__)
-	if (a.fast_ && b.fast_) {
-		auto both = [](const double* u, const double* v, V* out, int n) {
-			for (int k = 0; k < n; k++) out[k] = lanes(u[k], v[k]);
-		};
-		V q1[4], q2[4], attach[4], axis[3], qq[4], qrel[4];
-		both(a.q1_, b.q1_, q1, 4);
-		both(a.q2_, b.q2_, q2, 4);
-		both(a.qrel1_, b.qrel1_, attach, 4);
-		both(a.axis1_, b.axis1_, axis, 3);
-		qmul1_2(qq, q1, q2);
-		qmul2_2(qrel, qq, attach);
-		const V y = _mm_sqrt_pd(add(add(mul(qrel[1], qrel[1]), mul(qrel[2], qrel[2])), mul(qrel[3], qrel[3])));
-		const V d = add(add(mul(qrel[1], axis[0]), mul(qrel[2], axis[1])), mul(qrel[3], axis[2]));
-		const V x = pick(_mm_cmpge_pd(d, _mm_setzero_pd()), qrel[0], neg(qrel[0]));
-		double ys[2], xs[2];
-		_mm_storeu_pd(ys, y);
-		_mm_storeu_pd(xs, x);
-		batch.add(ys[0], xs[0], angle_a, AngleBatch::Hinge);
-		batch.add(ys[1], xs[1], angle_b, AngleBatch::Hinge);
-		return;
-	}
-#endif
-	a.hinge(batch, angle_a);
-	b.hinge(batch, angle_b);
-}
-
 // universal_angle up to its atan2, into the batch; false where the cross
 // frame vanishes (as there ODE's getter is asked).
 bool JointAngles::universal_operands(int axis, const double* ax1, const double* ax2, AngleBatch& batch, double* angle) const {

@@ -71,8 +71,6 @@ public:
 	void hinge(AngleBatch& batch, double* angle) const;
 	void universal(AngleBatch& batch, double* angle1, double* angle2) const;
 	void euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const;
-	// Two hinges' angles into the batch, worked out together.
-	static void hinge_pair(const JointAngles& a, const JointAngles& b, AngleBatch& batch, double* angle_a, double* angle_b);
 	// How fast axis 0 or 1 turns, as dJointGetHingeAngleRate or
 	// dJointGetUniversalAngle1Rate / 2Rate give it.
 	double rate(int axis) const;

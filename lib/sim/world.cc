@@ -408,24 +408,11 @@ void World::joint_angles(size_t k, const char* used, double* out, AngleBatch& ba
 	else if (used[0]) ja.hinge(batch, out);
 }
 
-// Hinges two at a time (JointAngles::hinge_pair): a hinge waits for the
-// next one asked for.
 void World::angles(double* out, const char* used, AngleBatch& batch) const {
-	const JointAngles* waiting = nullptr;
-	double* waiting_out = nullptr;
 	for (size_t k = 0; k < spec_.joints.size(); k++) {
-		const JointSpec& js = spec_.joints[k];
-		const int first = js.first_angle;
-		if (js.ball || js.universal) {
-			joint_angles(k, used + first, out + first, batch);
-		} else if (used[first] && waiting) {
-			JointAngles::hinge_pair(*waiting, joint_angles_[k], batch, waiting_out, out + first);
-			waiting = nullptr;
-		} else if (used[first]) {
-			waiting = &joint_angles_[k], waiting_out = out + first;
-		}
+		const int first = spec_.joints[k].first_angle;
+		joint_angles(k, used + first, out + first, batch);
 	}
-	if (waiting) waiting->hinge(batch, waiting_out);
 }
 
 double World::angle_rate(int angle_index) const {
