@@ -14,6 +14,7 @@
 // not correctly rounded: what matters is that they are the same everywhere.
 //
 // No <cmath> here: its declarations of these very functions would clash.
+#include "gp/libm.hpp"
 
 namespace {
 
