@@ -78,18 +78,43 @@ Loc memory(Base b, int32_t disp) { return Loc{false, 0, b, disp}; }
 using Unary = double (*)(double);
 using Binary = double (*)(double, double);
 
+} // namespace
+
+// What an Emitter works in, kept from program to program (and, in a Jit,
+// from individual to individual): the code, written at code[0, size) into a
+// vector never shrunk, so no byte is cleared before it is written, and the
+// emitter's tables, so emitting a program allocates nothing once they are
+// big enough.
+struct JitScratch {
+	std::vector<uint8_t> code;
+	size_t size = 0;
+	std::vector<int> depth_at;
+	std::vector<size_t> at;
+	std::vector<std::pair<size_t, uint32_t>> jumps;  // rel32 position, target instruction
+	std::vector<double> pool;
+	std::vector<std::pair<size_t, size_t>> pool_uses;  // rel32 position, constant number
+};
+
+namespace {
+
 class Emitter {
 public:
-	Emitter(const Program& p, std::vector<uint8_t>& out) : p_(p), out_(out), locals_(p.locals), pos_(out.size()) {}
-	~Emitter() { out_.resize(pos_); }
+	// Appends p's code at s.code[s.size]; s.size moved past it when emit() succeeds.
+	Emitter(const Program& p, JitScratch& s)
+	    : p_(p), s_(s), locals_(p.locals), pos_(s.size), pool_(s.pool), pool_uses_(s.pool_uses) {
+		pool_.clear(), pool_uses_.clear();
+	}
 
 	bool emit() {
 		const std::vector<Instruction>& code = p_.code;
 		const size_t n = code.size();
 		if (n == 0 || !p_.pure) return false;
-		std::vector<int> depth_at(n + 1, -1);
-		std::vector<size_t> at(n + 1);
-		std::vector<std::pair<size_t, uint32_t>> jumps;  // rel32 position, target instruction
+		std::vector<int>& depth_at = s_.depth_at;
+		std::vector<size_t>& at = s_.at;
+		std::vector<std::pair<size_t, uint32_t>>& jumps = s_.jumps;
+		depth_at.assign(n + 1, -1);
+		at.resize(n + 1);
+		jumps.clear();
 		room(64);
 		// Prologue: rbx saved (rsp 16-aligned from here on), the frame, rbx = inputs.
 		byte(0x53);
@@ -196,23 +221,26 @@ public:
 			u64(bits);
 		}
 		for (const auto& [pos, k] : pool_uses_) patch(pos, pool + 8 * k);
+		s_.size = pos_;
 		return true;
 	}
 
 private:
 	const Program& p_;
-	std::vector<uint8_t>& out_;
+	JitScratch& s_;
 	const uint16_t locals_;
-	// The code is written at buf_[pos_], into out_ made big enough beforehand
-	// (room), not a push_back a byte: emitting is part of every individual's cost.
+	// The code is written at buf_[pos_], into s_.code made big enough
+	// beforehand (room), not a push_back a byte: emitting is part of every
+	// individual's cost.
 	uint8_t* buf_ = nullptr;
 	size_t pos_;
-	std::vector<double> pool_;
-	std::vector<std::pair<size_t, size_t>> pool_uses_;  // rel32 position, constant number
+	std::vector<double>& pool_;
+	std::vector<std::pair<size_t, size_t>>& pool_uses_;
 
 	void room(size_t bytes) {
-		if (pos_ + bytes > out_.size()) out_.resize(std::max(2 * out_.size(), pos_ + bytes));
-		buf_ = out_.data();
+		std::vector<uint8_t>& code = s_.code;
+		if (pos_ + bytes > code.size()) code.resize(std::max(2 * code.size(), pos_ + bytes));
+		buf_ = code.data();
 	}
 	void byte(uint8_t b) { buf_[pos_++] = b; }
 	void bytes(std::initializer_list<uint8_t> bs) {
@@ -403,12 +431,17 @@ private:
 
 bool jit_emit(const Program& p, std::vector<uint8_t>& out) {
 #if defined(__x86_64__)
-	const size_t at = out.size();
-	if (Emitter(p, out).emit()) return true;
-	out.resize(at);
-#endif
+	static thread_local JitScratch s;
+	s.size = 0;
+	if (!Emitter(p, s).emit()) return false;
+	out.insert(out.end(), s.code.data(), s.code.data() + s.size);
+	return true;
+#else
 	return false;
+#endif
 }
+
+Jit::Jit() : scratch_(new JitScratch) {}
 
 Jit::~Jit() {
 	if (memory_) munmap(memory_ - sysconf(_SC_PAGESIZE), size_ + 2 * size_t(sysconf(_SC_PAGESIZE)));
@@ -418,22 +451,30 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 	for (std::vector<Program>* list : lists)
 		for (Program& p : *list) p.native = nullptr;
 	if (refused_ || !jit_enabled()) return;
-	buffer_.clear();
-	std::vector<std::pair<Program*, size_t>> made;
+	JitScratch& s = *scratch_;
+	s.size = 0;
+	std::vector<std::pair<Program*, size_t>>& made = made_;
+	made.clear();
 	for (std::vector<Program>* list : lists)
 		for (Program& p : *list) {
-			while (buffer_.size() % 16) buffer_.push_back(0xCC);
-			const size_t at = buffer_.size();
-			if (jit_emit(p, buffer_)) made.push_back({&p, at});
+			if (s.size % 16) {
+				const size_t aligned = (s.size + 15) & ~size_t(15);
+				if (s.code.size() < aligned) s.code.resize(aligned);
+				std::memset(s.code.data() + s.size, 0xCC, aligned - s.size);
+				s.size = aligned;
+			}
+			const size_t at = s.size;
+			if (Emitter(p, s).emit()) made.push_back({&p, at});
 		}
 	if (made.empty()) return;
+	const size_t used_bytes = s.size;
 	// W^X: the memory is writable only while the code is copied in.  The
 	// whole mapping changes protection at once, and a page of no access on
 	// each side keeps the kernel from merging it with a neighbour at every
 	// change and splitting it again at the next (a cost measured at every
 	// individual).
 	const size_t page = size_t(sysconf(_SC_PAGESIZE));
-	const size_t used = (buffer_.size() + page - 1) / page * page;
+	const size_t used = (used_bytes + page - 1) / page * page;
 	if (used > size_) {
 		if (memory_) munmap(memory_ - page, size_ + 2 * page);
 		const size_t size = std::max(used, 2 * size_);
@@ -449,7 +490,7 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		refused_ = true;
 		return;
 	}
-	std::memcpy(memory_, buffer_.data(), buffer_.size());
+	std::memcpy(memory_, s.code.data(), used_bytes);
 	if (mprotect(memory_, size_, PROT_READ | PROT_EXEC) != 0) {
 		refused_ = true;
 		return;

@@ -9,18 +9,22 @@
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "gp/program.hpp"
 
 namespace gp {
 
+struct JitScratch;
+
 // The executable memory of one user's programs (a CharacterEvaluator's
 // controllers): reused from one compile to the next, so that an individual's
 // trees cost no mapping of their own, only two changes of protection.
 class Jit {
 public:
-	Jit() = default;
+	Jit();
 	~Jit();
 	Jit(const Jit&) = delete;
 	Jit& operator=(const Jit&) = delete;
@@ -33,7 +37,9 @@ private:
 	uint8_t* memory_ = nullptr;  // mapped read+execute, written only between mprotects
 	size_t size_ = 0;
 	bool refused_ = false;  // the system refused executable memory once: interpret from then on
-	std::vector<uint8_t> buffer_;
+	// The code and the emitter's tables, kept from compile to compile.
+	std::unique_ptr<JitScratch> scratch_;
+	std::vector<std::pair<Program*, size_t>> made_;  // each program made, and where its code is
 };
 
 // Whether native code is made here: x86-64, and GP_JIT not 0.

@@ -51,169 +51,188 @@ bool two_leaves(uint8_t base, const Node& a, const Node& b, Instruction& out) {
 // Emits the tree in evaluation order (last input first, as the stack
 // evaluator of tree.cc does); returns the stack slots it needs.  An explicit
 // stack of frames stands in for recursion, so no depth of tree can overflow
-// the call stack.
+// the call stack.  Each visit of a frame is one switch on its node's op and
+// the stage it is at.
 size_t emit(const Tree& t, std::vector<Instruction>& out) {
 	struct Frame {
-		size_t i;
-		int stage = 0;
-		size_t d[3] = {0, 0, 0};  // depths of the inputs emitted so far
-		size_t mark = 0;          // Iflz: the branch, then the jump instruction
+		uint32_t i;
+		uint32_t stage;
+		size_t d[3];  // depths of the inputs emitted so far
+		size_t mark;  // Iflz: the branch, then the jump instruction; Native: the deepest so far
 	};
 	// The frames are kept from tree to tree (a controller is compiled for
-	// every individual scored), and the instructions are about one a node.
-	static thread_local std::vector<Frame> stack;
-	stack.assign(1, Frame{0});
+	// every individual scored); a tree of n nodes is at most n deep.  The
+	// instructions are about one a node.
+	static thread_local std::vector<Frame> frames;
+	if (frames.size() < t.size() + 1) frames.resize(std::max(t.size() + 1, 2 * frames.size()));
+	Frame* const stack = frames.data();
+	const Node* const nodes = t.nodes.data();
 	out.reserve(out.size() + t.size() + 1);
+	size_t top = 0;
+	stack[0] = Frame{0, 0, {0, 0, 0}, 0};
 	size_t ret = 0;  // the depth of the frame just finished
-	while (!stack.empty()) {
-		const size_t top = stack.size() - 1;
-		const size_t i = stack[top].i;
-		const int stage = stack[top].stage++;
-		const Node& n = t.nodes[i];
-		auto call = [&](size_t child) { stack.push_back(Frame{child}); };
-		auto finish = [&](size_t depth) { ret = depth, stack.pop_back(); };
-		if (stage > 0 && stage <= 3) stack[top].d[stage - 1] = ret;
-		if (n.op == Op::Const || n.op == Op::Input || n.op == Op::Local) {
-			out.push_back(n.op == Op::Const   ? Instruction{push_const, 0, 0, n.value}
-			              : n.op == Op::Input ? Instruction{push_input, n.index}
-			                                  : Instruction{push_local, n.index});
-			finish(1);
-			continue;
-		}
-		if (n.op == Op::Call || n.op == Op::Arg) {  // not expanded: no value
+	// A child that is a leaf is emitted at once, with no frame of its own:
+	// the next visit of this frame sees its depth, 1, as any other child's.
+	auto call = [&](size_t child) __attribute__((always_inline)) {
+		const Node& c = nodes[child];
+		if (c.op == Op::Const) out.push_back(Instruction{push_const, 0, 0, c.value}), ret = 1;
+		else if (c.op == Op::Input) out.push_back(Instruction{push_input, c.index}), ret = 1;
+		else if (c.op == Op::Local) out.push_back(Instruction{push_local, c.index}), ret = 1;
+		else stack[++top] = Frame{uint32_t(child), 0, {0, 0, 0}, 0};
+	};
+#define CALL(child) call(child)
+#define FINISH(depth)                       \
+	do {                                    \
+		ret = (depth);                      \
+		if (top-- == 0) return ret;         \
+	} while (0)
+	for (;;) {
+		Frame& f = stack[top];
+		const size_t i = f.i;
+		const uint32_t stage = f.stage++;
+		const Node& n = nodes[i];
+		if (stage > 0 && stage <= 3) f.d[stage - 1] = ret;
+		switch (n.op) {
+		case Op::Const: out.push_back(Instruction{push_const, 0, 0, n.value}); FINISH(1); continue;
+		case Op::Input: out.push_back(Instruction{push_input, n.index}); FINISH(1); continue;
+		case Op::Local: out.push_back(Instruction{push_local, n.index}); FINISH(1); continue;
+		case Op::Call:
+		case Op::Arg:  // not expanded: no value
 			out.push_back(Instruction{push_const, 0, 0, NAN});
-			finish(1);
+			FINISH(1);
 			continue;
-		}
-		if (n.op == Op::Let) {
+		case Op::Let: {
 			// (let BODY (store VALUE)): the value into its slot, then the body.
-			size_t store = i + 1 + t.nodes[i + 1].size;
-			switch (stage) {
-			case 0: call(store + 1); break;
-			case 1:
-				out.push_back(Instruction{op_store, t.nodes[store].index});
-				call(i + 1);
-				break;
-			default: finish(std::max(stack[top].d[0], stack[top].d[1]));
+			const size_t store = i + 1 + nodes[i + 1].size;
+			if (stage == 0) {
+				CALL(store + 1);
+			} else if (stage == 1) {
+				out.push_back(Instruction{op_store, nodes[store].index});
+				CALL(i + 1);
+			} else {
+				FINISH(std::max(f.d[0], f.d[1]));
 			}
 			continue;
 		}
-		if (n.op == Op::Store) {  // not under a let: keep the value too
+		case Op::Store:  // not under a let: keep the value too
 			if (stage == 0) {
-				call(i + 1);
+				CALL(i + 1);
 			} else {
 				out.push_back(Instruction{op_store, n.index});
 				out.push_back(Instruction{push_local, n.index});
-				finish(stack[top].d[0]);
+				FINISH(f.d[0]);
 			}
 			continue;
-		}
-		if (n.op == Op::Native) {
+		case Op::Native: {
 			// Inputs last to first, so the first is on top; mark keeps the
 			// deepest stack so far.
-			const int k = n.arity;
-			if (stage > 0) stack[top].mark = std::max(stack[top].mark, ret + size_t(stage - 1));
+			const uint32_t k = n.arity;
+			if (stage > 0) f.mark = std::max(f.mark, ret + size_t(stage - 1));
 			if (stage < k) {
 				size_t child = i + 1;
-				for (int j = 0; j < k - 1 - stage; j++) child += t.nodes[child].size;
-				call(child);
+				for (uint32_t j = 0; j < k - 1 - stage; j++) child += nodes[child].size;
+				CALL(child);
 			} else {
 				out.push_back(Instruction{op_native, n.index, n.arity, n.value});
-				finish(std::max<size_t>(stack[top].mark, 1));
+				FINISH(std::max<size_t>(f.mark, 1));
 			}
 			continue;
 		}
-		if (n.op == Op::Sin && stage == 0) {
-			// (sin (* K (+ X INPUT))), X no leaf: X, then one instruction.
-			const Node& mul = t.nodes[i + 1];
-			if (mul.op == Op::Mul && t.nodes[i + 2].op == Op::Const) {
-				const size_t add = i + 3;
-				const size_t x = add + 1, in = x + t.nodes[x].size;
-				if (t.nodes[add].op == Op::Add && !is_leaf(t.nodes[x]) && t.nodes[in].op == Op::Input) {
-					stack[top].stage = 2;  // the next visit finishes the wave
-					call(x);
-					continue;
-				}
-			}
-		}
-		if (n.op == Op::Sin && stage == 2) {
-			out.push_back(Instruction{op_wave, t.nodes[i + 4 + t.nodes[i + 4].size].index, 0, t.nodes[i + 2].value});
-			finish(ret);
-			continue;
-		}
-		if (n.op == Op::Sin || n.op == Op::Cos) {
+		case Op::Sin:
 			if (stage == 0) {
-				call(i + 1);
+				// (sin (* K (+ X INPUT))), X no leaf: X, then one instruction.
+				const Node& mul = nodes[i + 1];
+				if (mul.op == Op::Mul && nodes[i + 2].op == Op::Const) {
+					const size_t add = i + 3;
+					const size_t x = add + 1, in = x + nodes[x].size;
+					if (nodes[add].op == Op::Add && !is_leaf(nodes[x]) && nodes[in].op == Op::Input) {
+						f.stage = 2;  // the next visit finishes the wave
+						CALL(x);
+						continue;
+					}
+				}
+			} else if (stage == 2) {
+				out.push_back(Instruction{op_wave, nodes[i + 4 + nodes[i + 4].size].index, 0, nodes[i + 2].value});
+				FINISH(ret);
+				continue;
+			}
+			[[fallthrough]];
+		case Op::Cos:
+			if (stage == 0) {
+				CALL(i + 1);
 			} else {
 				out.push_back(Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0});
-				finish(stack[top].d[0]);
+				FINISH(f.d[0]);
 			}
 			continue;
-		}
-		size_t first = i + 1, second = first + t.nodes[first].size;
-		if (n.op == Op::Iflz) {
+		case Op::Iflz: {
 			// condition; branch to else; then; jump to end; else: else; end:
-			size_t third = second + t.nodes[second].size;
-			Frame& f = stack[top];
+			const size_t first = i + 1, second = first + nodes[first].size;
 			switch (stage) {
 			case 0:
-				if (t.nodes[first].op == Op::Input) {  // no push of the condition
+				if (nodes[first].op == Op::Input) {  // no push of the condition
 					f.mark = out.size();
-					out.push_back(Instruction{op_branch_i, t.nodes[first].index});
+					out.push_back(Instruction{op_branch_i, nodes[first].index});
 					f.d[0] = 0, f.stage = 2;
-					call(second);
+					CALL(second);
 				} else {
-					call(first);
+					CALL(first);
 				}
 				break;
 			case 1:
 				f.mark = out.size();
 				out.push_back(Instruction{op_branch, 0});
-				call(second);
+				CALL(second);
 				break;
 			case 2: {
-				size_t branch = f.mark;
+				const size_t branch = f.mark;
 				f.mark = out.size();
 				out.push_back(Instruction{op_jump, 0});
 				out[branch].target = uint32_t(out.size());
-				call(third);
+				CALL(second + nodes[second].size);
 				break;
 			}
 			default:
 				out[f.mark].target = uint32_t(out.size());
-				finish(std::max({f.d[0], f.d[1], f.d[2]}));
+				FINISH(std::max({f.d[0], f.d[1], f.d[2]}));
 			}
 			continue;
 		}
-		uint8_t base = binary_base(n.op);
-		const Node &a = t.nodes[first], &b = t.nodes[second];
-		Instruction both;
-		if (two_leaves(base, a, b, both)) {
-			out.push_back(both);
-			finish(1);
-			continue;
+		default: break;
 		}
-		if (is_leaf(a) || is_leaf(b)) {
-			// One input a leaf folded into the instruction; the other emitted.
-			bool a_leaf = is_leaf(a);
-			if (stage == 0) {
-				call(a_leaf ? second : first);
+		// A binary function: which of its forms is decided at the first
+		// visit; stage 4 is a fused leaf's second visit.
+		const size_t first = i + 1, second = first + nodes[first].size;
+		const uint8_t base = binary_base(n.op);
+		const Node &a = nodes[first], &b = nodes[second];
+		if (stage == 0) {
+			Instruction both;
+			if (two_leaves(base, a, b, both)) {
+				out.push_back(both);
+				FINISH(1);
+			} else if (is_leaf(a)) {  // a leaf input folded into the instruction; the other emitted
+				f.stage = 4;
+				CALL(second);
+			} else if (is_leaf(b)) {
+				f.stage = 4;
+				CALL(first);
 			} else {
-				const Node& leaf = a_leaf ? a : b;
-				out.push_back(leaf_instruction(uint8_t(base + fused(leaf, a_leaf)), leaf));
-				finish(stack[top].d[0]);
+				CALL(second);
 			}
-			continue;
-		}
-		switch (stage) {
-		case 0: call(second); break;
-		case 1: call(first); break;
-		default:
+		} else if (stage == 4) {
+			const bool a_leaf = is_leaf(a);
+			const Node& leaf = a_leaf ? a : b;
+			out.push_back(leaf_instruction(uint8_t(base + fused(leaf, a_leaf)), leaf));
+			FINISH(ret);
+		} else if (stage == 1) {
+			CALL(first);
+		} else {
 			out.push_back(Instruction{base, 0});
-			finish(std::max(stack[top].d[0], stack[top].d[1] + 1));
+			FINISH(std::max(f.d[0], f.d[1] + 1));
 		}
 	}
-	return ret;
+#undef CALL
+#undef FINISH
 }
 
 }  // namespace

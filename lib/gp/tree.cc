@@ -20,14 +20,18 @@ bool Tree::operator==(const Tree& o) const {
 }
 
 void fix_sizes(Tree& t) {
-	// Walk backwards: a node's size is one plus the sizes of its arity children,
-	// which sit on the stack in order.  The stack is a buffer kept from tree to
-	// tree (a tree of n nodes never holds more than n on it).
+	// Walk backwards, keeping a stack of where the subtrees met so far
+	// start, nearest on top: a node's children are the top `arity` of them,
+	// and its subtree ends where the one below them starts (the bottom
+	// entry, n, stands for the end of the tree).  So a node's size is one
+	// read, with no loop over its children.  The stack is a buffer kept from
+	// tree to tree (a tree of n nodes never holds more than n + 1 on it).
 	static thread_local std::vector<uint32_t> stack_buffer;
 	const size_t n = t.nodes.size();
-	if (stack_buffer.size() < n) stack_buffer.resize(std::max<size_t>(n, 2 * stack_buffer.size()));
+	if (stack_buffer.size() < n + 1) stack_buffer.resize(std::max<size_t>(n + 1, 2 * stack_buffer.size()));
 	uint32_t* const stack = stack_buffer.data();
-	size_t depth = 0;
+	stack[0] = uint32_t(n);
+	size_t depth = 1;
 	bool side_effects = false;
 	uint16_t locals = 0;
 	Node* const nodes = t.nodes.data();
@@ -35,11 +39,10 @@ void fix_sizes(Tree& t) {
 		Node& node = nodes[i];
 		side_effects |= node.op == Op::Set;
 		if (node.op == Op::Store && node.index >= locals) locals = uint16_t(node.index + 1);
-		if (depth < node.arity) throw std::logic_error("fix_sizes: a node has fewer children than its arity");
-		uint32_t size = 1;
-		for (int k = 0; k < node.arity; k++) size += stack[--depth];
-		node.size = size;
-		stack[depth++] = size;
+		if (depth <= node.arity) throw std::logic_error("fix_sizes: a node has fewer children than its arity");
+		depth -= node.arity;
+		node.size = stack[depth - 1] - uint32_t(i);
+		stack[depth++] = uint32_t(i);
 	}
 	t.side_effects = side_effects;
 	t.locals = locals;
@@ -1002,10 +1005,13 @@ namespace {
 
 // Sensors, side effects, and the locals of defined nodes' arguments
 // (written in one place, read in another) are not constants.
-bool is_variable(const Node& x) {
-	return x.op == Op::Input || x.op == Op::Set || x.op == Op::Osc || x.op == Op::Store || x.op == Op::Local ||
-	       x.op == Op::Call || x.op == Op::Arg;
-}
+// One bit an op, so the test is a shift, not seven comparisons (it is made
+// for every node of every tree compiled).
+constexpr uint32_t bit(Op op) { return uint32_t(1) << unsigned(op); }
+constexpr uint32_t kVariableOps =
+    bit(Op::Input) | bit(Op::Set) | bit(Op::Osc) | bit(Op::Store) | bit(Op::Local) | bit(Op::Call) | bit(Op::Arg);
+static_assert(kOpCount <= 32, "an op's bit fits");
+bool is_variable(const Node& x) { return (kVariableOps >> unsigned(x.op)) & 1; }
 
 // The value of the input-free subtree at i, evaluated as a tree of its own
 // (a copy into a tree kept from call to call, so no allocation once it is
@@ -1018,46 +1024,64 @@ double subtree_value(const Tree& t, size_t i) {
 	return evaluate(sub, nullptr, nullptr);
 }
 
-// Appends the folded form of the tree to out, subtree by subtree in prefix
-// order from a work list (no recursion, whatever the depth).
+// Appends the folded form of the tree to out in one pass over its prefix
+// order: most nodes are copied as they are, and the folds only skip ahead
+// (a constant subtree, an Iflz's condition and its branch not taken) or add
+// nodes (an oscillator spelled out).  The places where the pass must skip
+// or add once it gets there (the end of an Iflz's taken then-branch, the
+// end of an oscillator) are kept on a stack; they nest, so its top is
+// always the nearest.
 void fold_into(const Tree& t, std::vector<Node>& out) {
-	// variable[k]: Input and Set nodes among the first k, so whether a
-	// subtree is input-free is one subtraction.
-	// The work buffers are kept from tree to tree (a controller is compiled
-	// for every individual scored).
+	struct Later {
+		uint32_t at;      // where the pass is when it is done
+		uint32_t to;      // skip: where the pass goes on
+		uint16_t input;   // or else: an Input node of this slot added
+		bool skip;
+	};
+	// variable[k]: variables among the first k nodes, so whether a subtree
+	// is input-free is one subtraction.  The work buffers are kept from tree
+	// to tree (a controller is compiled for every individual scored).
 	static thread_local std::vector<uint32_t> variable;
-	static thread_local std::vector<size_t> todo;
-	variable.resize(t.size() + 1);
-	variable[0] = 0;
-	for (size_t k = 0; k < t.size(); k++)
-		variable[k + 1] = variable[k] + is_variable(t.nodes[k]);
-	auto constant = [&](size_t i) { return variable[i + t.nodes[i].size] == variable[i]; };
-	todo.assign(1, 0);
-	// A work item with this bit set is an input node to emit, not a subtree.
-	const size_t emit_input = size_t(1) << 62;
-	while (!todo.empty()) {
-		size_t i = todo.back();
-		todo.pop_back();
-		if (i & emit_input) {
-			out.push_back(Node{Op::Input, 0, uint16_t(i & ~emit_input), 1, 0});
-			continue;
+	static thread_local std::vector<Later> later;
+	const Node* const nodes = t.nodes.data();
+	const size_t n = t.size();
+	variable.resize(n + 1);
+	uint32_t* const var = variable.data();
+	var[0] = 0;
+	for (size_t k = 0; k < n; k++) var[k + 1] = var[k] + is_variable(nodes[k]);
+	auto constant = [&](size_t i) { return var[i + nodes[i].size] == var[i]; };
+	later.clear();
+	const size_t end = nodes[0].size;
+	size_t i = 0;
+	for (;;) {
+		while (!later.empty() && later.back().at == i) {
+			const Later l = later.back();
+			later.pop_back();
+			if (l.skip) i = l.to;
+			else out.push_back(Node{Op::Input, 0, l.input, 1, 0});
 		}
-		const Node& n = t.nodes[i];
-		if (constant(i) && n.op != Op::Const) {
+		if (i >= end) break;
+		const Node& n = nodes[i];
+		if (n.op != Op::Const && constant(i)) {
 			out.push_back(Node{Op::Const, 0, 0, 1, subtree_value(t, i)});
+			i += n.size;
 			continue;
 		}
 		if (n.op == Op::Iflz) {
-			size_t c = i + 1, a = c + t.nodes[c].size, b = a + t.nodes[a].size;
+			size_t c = i + 1, a = c + nodes[c].size, b = a + nodes[a].size;
 			if (constant(c)) {
-				todo.push_back(subtree_value(t, c) < 0 ? a : b);
+				if (subtree_value(t, c) < 0) {
+					later.push_back(Later{uint32_t(b), uint32_t(b + nodes[b].size), 0, true});
+					i = a;
+				} else {
+					i = b;
+				}
 				continue;
 			}
 		}
 		if (n.op == Op::Osc) {
 			// Spelled out in plain nodes, so compiled programs need no
 			// oscillator: (sin (* 2pi (+ (+ (/ clock PERIOD) PHASE) offset))).
-			size_t period = i + 1, phase = period + t.nodes[period].size;
 			out.push_back(Node{Op::Sin, 1, 0, 1, 0});
 			out.push_back(Node{Op::Mul, 2, 0, 1, 0});
 			out.push_back(Node{Op::Const, 0, 0, 1, kTwoPi});
@@ -1065,16 +1089,12 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 			out.push_back(Node{Op::Add, 2, 0, 1, 0});
 			out.push_back(Node{Op::Div, 2, 0, 1, 0});
 			out.push_back(Node{Op::Input, 0, n.index, 1, 0});
-			todo.push_back(emit_input | size_t(n.index + 1));
-			todo.push_back(phase);
-			todo.push_back(period);
+			later.push_back(Later{uint32_t(i + n.size), 0, uint16_t(n.index + 1), false});
+			i++;  // PERIOD and PHASE follow as they are
 			continue;
 		}
 		out.push_back(n);
-		// The children onto the work list last first, so the first comes off first.
-		const size_t from = todo.size();
-		for (size_t k = 0, child = i + 1; k < n.arity; k++, child += t.nodes[child].size) todo.push_back(child);
-		std::reverse(todo.begin() + long(from), todo.end());
+		i++;
 	}
 }
 
