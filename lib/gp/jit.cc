@@ -28,6 +28,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -56,6 +57,23 @@ constexpr size_t kMaxFrameSlots = 4096;     // locals and homes: 32 KiB of stack
 // slot spilled and reloaded: 2 * 14 moves of at most 9 bytes, the call, the
 // guard, the operands), with room to spare.
 constexpr size_t kMostBytes = 512;
+
+// The inputs each instruction pops and pushes, by code.
+struct StackUse {
+	int8_t pops, pushes;
+};
+constexpr std::array<StackUse, code_count> stack_uses() {
+	std::array<StackUse, code_count> t{};
+	t[push_const] = t[push_input] = t[push_local] = {0, 1};
+	t[op_branch] = t[op_store] = {1, 0};
+	t[op_sin] = t[op_cos] = t[op_wave] = {1, 1};
+	for (int c = op_add; c < code_count; c++) {
+		const int form = (c - op_add) % 10;
+		t[size_t(c)] = form == 0 ? StackUse{2, 1} : form < 7 ? StackUse{1, 1} : StackUse{0, 1};
+	}
+	return t;
+}
+constexpr std::array<StackUse, code_count> kStack = stack_uses();
 
 enum Base : uint8_t { kRbx = 3, kRsp = 4, kRip = 5 };
 
@@ -136,20 +154,13 @@ public:
 			at[i] = pos_;
 			const Instruction& ins = code[i];
 			const uint8_t c = ins.code;
-			// Inputs the instruction pops and pushes.
-			int pops = 0, pushes = 0;
-			if (c == push_const || c == push_input || c == push_local) pushes = 1;
-			else if (c == op_branch || c == op_store) pops = 1;
-			else if (c == op_sin || c == op_cos || c == op_wave) pops = pushes = 1;
-			else if (c >= op_add && c < code_count) {
-				const int form = (c - op_add) % 10;
-				if (form == 0) pops = 2, pushes = 1;
-				else if (form < 7) pops = pushes = 1;
-				else pushes = 1;
-			}
+			if (c >= code_count) return false;
+			const int pops = kStack[c].pops, after = d - pops + kStack[c].pushes;
 			if (d < pops) return false;
-			deepest = std::max(deepest, d - pops + pushes);
-			if (size_t(locals_) + size_t(deepest) > kMaxFrameSlots) return false;
+			if (after > deepest) {
+				deepest = after;
+				if (size_t(locals_) + size_t(deepest) > kMaxFrameSlots) return false;
+			}
 			switch (c) {
 			case push_const: move(slot(d), constant(ins.value)); d++; break;
 			case push_input: move(slot(d), input(ins.index)); d++; break;
@@ -244,7 +255,10 @@ private:
 	}
 	void byte(uint8_t b) { buf_[pos_++] = b; }
 	void bytes(std::initializer_list<uint8_t> bs) {
-		for (uint8_t b : bs) buf_[pos_++] = b;
+		uint8_t* const p = buf_ + pos_;
+		size_t k = 0;
+		for (uint8_t b : bs) p[k++] = b;
+		pos_ += k;
 	}
 	void u32(uint32_t v) { std::memcpy(buf_ + pos_, &v, 4), pos_ += 4; }
 	void u64(uint64_t v) { std::memcpy(buf_ + pos_, &v, 8), pos_ += 8; }
@@ -272,31 +286,42 @@ private:
 		return memory(kRip, int32_t(pool_.size() - 1));
 	}
 
-	// The ModRM byte (and SIB, displacement) of register field r and operand rm.
-	void modrm(int r, const Loc& rm) {
+	// The ModRM byte (and SIB, displacement) of register field r and operand
+	// rm, written at p[k]; returns k moved past them.  The writers of whole
+	// instructions (modrm, sse) keep their place in locals, written back
+	// once: a store of a byte may alias any member, which would otherwise
+	// be read again after every byte.
+	size_t modrm_at(uint8_t* const p, size_t k, int r, const Loc rm) {
 		r &= 7;
 		if (rm.reg) {
-			byte(uint8_t(0xC0 | r << 3 | (rm.x & 7)));
+			p[k++] = uint8_t(0xC0 | r << 3 | (rm.x & 7));
 		} else if (rm.base == kRip) {
-			byte(uint8_t(r << 3 | 5));
-			pool_uses_.push_back({pos_, size_t(rm.disp)});
-			u32(0);
+			p[k++] = uint8_t(r << 3 | 5);
+			pool_uses_.push_back({pos_ + k, size_t(rm.disp)});
+			std::memset(p + k, 0, 4);
+			k += 4;
 		} else {
 			const int32_t disp = rm.disp;
 			const int mod = disp == 0 ? 0 : disp >= -128 && disp <= 127 ? 1 : 2;
-			byte(uint8_t(mod << 6 | r << 3 | rm.base));
-			if (rm.base == kRsp) byte(0x24);
-			if (mod == 1) byte(uint8_t(int8_t(disp)));
-			if (mod == 2) u32(uint32_t(disp));
+			p[k++] = uint8_t(mod << 6 | r << 3 | rm.base);
+			if (rm.base == kRsp) p[k++] = 0x24;
+			if (mod == 1) p[k++] = uint8_t(int8_t(disp));
+			if (mod == 2) std::memcpy(p + k, &disp, 4), k += 4;
 		}
+		return k;
 	}
+	void modrm(int r, const Loc& rm) { pos_ += modrm_at(buf_ + pos_, 0, r, rm); }
 	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
-	void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm, bool wide = false) {
-		byte(prefix);
-		uint8_t rex = uint8_t(0x40 | (wide ? 8 : 0) | ((reg >> 3) & 1) << 2 | (rm.reg ? (rm.x >> 3) & 1 : 0));
-		if (rex != 0x40) byte(rex);
-		bytes({0x0F, opcode});
-		modrm(reg, rm);
+	void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& operand, bool wide = false) {
+		const Loc rm = operand;
+		uint8_t* const p = buf_ + pos_;
+		size_t k = 0;
+		p[k++] = prefix;
+		const uint8_t rex = uint8_t(0x40 | (wide ? 8 : 0) | ((reg >> 3) & 1) << 2 | (rm.reg ? (rm.x >> 3) & 1 : 0));
+		if (rex != 0x40) p[k++] = rex;
+		p[k++] = 0x0F;
+		p[k++] = opcode;
+		pos_ += modrm_at(p, k, reg, rm);
 	}
 	void movapd(int dst, int src) {
 		if (dst != src) sse(0x66, 0x28, dst, xmm(src));

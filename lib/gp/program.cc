@@ -242,7 +242,15 @@ Program compile(const Tree& t) {
 	p.tree = fold_constants(t);
 	p.pure = !p.tree.side_effects;
 	p.locals = p.tree.locals;
-	if (p.pure && !p.tree.nodes.empty()) p.depth = emit(p.tree, p.code);
+	if (p.pure && !p.tree.nodes.empty()) {
+		// Emitted into a buffer kept from tree to tree, then copied at its
+		// size: reserving room for a node each in the program itself would
+		// leave a third of it unused in every program kept.
+		static thread_local std::vector<Instruction> code;
+		code.clear();
+		p.depth = emit(p.tree, code);
+		p.code.assign(code.begin(), code.end());
+	}
 	p.lanes = p.pure && !p.code.empty();
 	for (const Instruction& i : p.code) p.lanes &= i.code != op_native;
 	return p;
