@@ -196,18 +196,25 @@ public:
 				if (c < op_add || c >= code_count) return false;  // op_native: a plug-in's call
 				const int fn = (c - op_add) / 10, form = (c - op_add) % 10;
 				const double k = ins.value;
+				// The operands of the form, then one place that emits any
+				// function of them (which the compiler can then inline).
+				Loc a, b;
+				int s = d - 1;
+				const double* bk = nullptr;
 				switch (form) {
-				case 0: binary(fn, slot(d - 1), slot(d - 2), d - 2, nullptr, true); d--; break;
-				case 1: binary(fn, constant(k), slot(d - 1), d - 1, nullptr); break;
-				case 2: binary(fn, input(ins.index), slot(d - 1), d - 1, nullptr); break;
-				case 3: binary(fn, slot(d - 1), constant(k), d - 1, &k); break;
-				case 4: binary(fn, slot(d - 1), input(ins.index), d - 1, nullptr); break;
-				case 5: binary(fn, local(ins.index), slot(d - 1), d - 1, nullptr); break;
-				case 6: binary(fn, slot(d - 1), local(ins.index), d - 1, nullptr); break;
-				case 7: binary(fn, input(ins.index), input(uint16_t(ins.target)), d, nullptr); d++; break;
-				case 8: binary(fn, input(ins.index), constant(k), d, &k); d++; break;
-				default: binary(fn, constant(k), input(ins.index), d, nullptr); d++; break;
+				case 0: a = slot(d - 1), b = slot(d - 2), s = d - 2; break;
+				case 1: a = constant(k), b = slot(d - 1); break;
+				case 2: a = input(ins.index), b = slot(d - 1); break;
+				case 3: a = slot(d - 1), b = constant(k), bk = &k; break;
+				case 4: a = slot(d - 1), b = input(ins.index); break;
+				case 5: a = local(ins.index), b = slot(d - 1); break;
+				case 6: a = slot(d - 1), b = local(ins.index); break;
+				case 7: a = input(ins.index), b = input(uint16_t(ins.target)), s = d; break;
+				case 8: a = input(ins.index), b = constant(k), bk = &k, s = d; break;
+				default: a = constant(k), b = input(ins.index), s = d; break;
 				}
+				binary(fn, a, b, s, bk, form == 0);
+				d = s + 1;
 			}
 			}
 		}
@@ -291,7 +298,7 @@ private:
 	// instructions (modrm, sse) keep their place in locals, written back
 	// once: a store of a byte may alias any member, which would otherwise
 	// be read again after every byte.
-	size_t modrm_at(uint8_t* const p, size_t k, int r, const Loc rm) {
+	__attribute__((always_inline)) size_t modrm_at(uint8_t* const p, size_t k, int r, const Loc rm) {
 		r &= 7;
 		if (rm.reg) {
 			p[k++] = uint8_t(0xC0 | r << 3 | (rm.x & 7));
@@ -312,7 +319,7 @@ private:
 	}
 	void modrm(int r, const Loc& rm) { pos_ += modrm_at(buf_ + pos_, 0, r, rm); }
 	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
-	void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& operand, bool wide = false) {
+	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& operand, bool wide = false) {
 		const Loc rm = operand;
 		uint8_t* const p = buf_ + pos_;
 		size_t k = 0;
@@ -326,7 +333,7 @@ private:
 	void movapd(int dst, int src) {
 		if (dst != src) sse(0x66, 0x28, dst, xmm(src));
 	}
-	void move(const Loc& dst, const Loc& src) {
+	__attribute__((always_inline)) void move(const Loc& dst, const Loc& src) {
 		if (dst == src) return;
 		if (dst.reg) {
 			if (src.reg) movapd(dst.x, src.x);
@@ -339,7 +346,7 @@ private:
 		}
 	}
 	// Flags of 0 against v: "above" exactly when v < 0.
-	void zero_compare(const Loc& v) {
+	__attribute__((always_inline)) void zero_compare(const Loc& v) {
 		sse(0x66, 0x57, kScratch2, xmm(kScratch2));  // xorpd
 		sse(0x66, 0x2E, kScratch2, v);               // ucomisd
 	}
@@ -385,7 +392,7 @@ private:
 	}
 	// out = x OP y, x the destination operand of the SSE instruction; x_dead:
 	// x is a register free to overwrite (a slot above the result).
-	void arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
+	__attribute__((always_inline)) void arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
 		const int w = out.reg ? out.x : kScratch;
 		if (x_dead && x.reg && !(y.reg && y.x == x.x)) {
 			sse(0xF2, opcode, x.x, y);
@@ -409,7 +416,7 @@ private:
 	// Slot s = fn(a, b) (fn: add, sub, mul, div, max, min, fmod); bk: b's
 	// value when it is a constant, so that a guard on it is decided here.
 	// a_dead: a is a register slot above s, free to overwrite.
-	void binary(int fn, const Loc& a, const Loc& b, int s, const double* bk, bool a_dead = false) {
+	__attribute__((always_inline)) void binary(int fn, const Loc& a, const Loc& b, int s, const double* bk, bool a_dead = false) {
 		const Loc out = slot(s);
 		switch (fn) {
 		case 0: arith(0x58, a, b, out, true); break;

@@ -1031,7 +1031,9 @@ double subtree_value(const Tree& t, size_t i) {
 // or add once it gets there (the end of an Iflz's taken then-branch, the
 // end of an oscillator) are kept on a stack; they nest, so its top is
 // always the nearest.
-void fold_into(const Tree& t, std::vector<Node>& out) {
+// Returns whether anything was folded: when nothing was, out is the tree's
+// nodes as they were, sizes and all.
+bool fold_into(const Tree& t, std::vector<Node>& out) {
 	struct Later {
 		uint32_t at;      // where the pass is when it is done
 		uint32_t to;      // skip: where the pass goes on
@@ -1053,6 +1055,7 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 	later.clear();
 	const size_t end = nodes[0].size;
 	size_t i = 0;
+	bool folded = false;
 	for (;;) {
 		while (!later.empty() && later.back().at == i) {
 			const Later l = later.back();
@@ -1063,6 +1066,7 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 		if (i >= end) break;
 		const Node& n = nodes[i];
 		if (n.op != Op::Const && constant(i)) {
+			folded = true;
 			out.push_back(Node{Op::Const, 0, 0, 1, subtree_value(t, i)});
 			i += n.size;
 			continue;
@@ -1070,6 +1074,7 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 		if (n.op == Op::Iflz) {
 			size_t c = i + 1, a = c + nodes[c].size, b = a + nodes[a].size;
 			if (constant(c)) {
+				folded = true;
 				if (subtree_value(t, c) < 0) {
 					later.push_back(Later{uint32_t(b), uint32_t(b + nodes[b].size), 0, true});
 					i = a;
@@ -1082,6 +1087,7 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 		if (n.op == Op::Osc) {
 			// Spelled out in plain nodes, so compiled programs need no
 			// oscillator: (sin (* 2pi (+ (+ (/ clock PERIOD) PHASE) offset))).
+			folded = true;
 			out.push_back(Node{Op::Sin, 1, 0, 1, 0});
 			out.push_back(Node{Op::Mul, 2, 0, 1, 0});
 			out.push_back(Node{Op::Const, 0, 0, 1, kTwoPi});
@@ -1096,6 +1102,7 @@ void fold_into(const Tree& t, std::vector<Node>& out) {
 		out.push_back(n);
 		i++;
 	}
+	return folded;
 }
 
 }  // namespace
@@ -1104,8 +1111,17 @@ Tree fold_constants(const Tree& t) {
 	Tree out;
 	if (t.nodes.empty()) return out;
 	out.nodes.reserve(t.size());
-	fold_into(t, out.nodes);
-	fix_sizes(out);
+	// A tree with nothing to fold comes back as it was: its sizes stand, and
+	// only what fix_sizes would say besides them is worked out.
+	if (fold_into(t, out.nodes) || out.size() != t.size()) {
+		fix_sizes(out);
+		return out;
+	}
+	out.side_effects = false;
+	for (const Node& n : out.nodes) {
+		out.side_effects |= n.op == Op::Set;
+		if (n.op == Op::Store && n.index >= out.locals) out.locals = uint16_t(n.index + 1);
+	}
 	return out;
 }
 
