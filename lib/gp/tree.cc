@@ -1032,8 +1032,8 @@ double subtree_value(const Tree& t, size_t i) {
 // end of an oscillator) are kept on a stack; they nest, so its top is
 // always the nearest.
 // Returns whether anything was folded: when nothing was, out is the tree's
-// nodes as they were, sizes and all.
-bool fold_into(const Tree& t, std::vector<Node>& out) {
+// nodes as they were, sizes and all.  ops: a bit for each op of the tree.
+bool fold_into(const Tree& t, std::vector<Node>& out, uint32_t& ops) {
 	struct Later {
 		uint32_t at;      // where the pass is when it is done
 		uint32_t to;      // skip: where the pass goes on
@@ -1050,7 +1050,12 @@ bool fold_into(const Tree& t, std::vector<Node>& out) {
 	variable.resize(n + 1);
 	uint32_t* const var = variable.data();
 	var[0] = 0;
-	for (size_t k = 0; k < n; k++) var[k + 1] = var[k] + is_variable(nodes[k]);
+	uint32_t seen = 0;  // a bit for each op in the tree
+	for (size_t k = 0; k < n; k++) {
+		seen |= bit(nodes[k].op);
+		var[k + 1] = var[k] + ((kVariableOps >> unsigned(nodes[k].op)) & 1);
+	}
+	ops = seen;
 	auto constant = [&](size_t i) { return var[i + nodes[i].size] == var[i]; };
 	later.clear();
 	const size_t end = nodes[0].size;
@@ -1113,15 +1118,15 @@ Tree fold_constants(const Tree& t) {
 	out.nodes.reserve(t.size());
 	// A tree with nothing to fold comes back as it was: its sizes stand, and
 	// only what fix_sizes would say besides them is worked out.
-	if (fold_into(t, out.nodes) || out.size() != t.size()) {
+	uint32_t ops = 0;
+	if (fold_into(t, out.nodes, ops) || out.size() != t.size()) {
 		fix_sizes(out);
 		return out;
 	}
-	out.side_effects = false;
-	for (const Node& n : out.nodes) {
-		out.side_effects |= n.op == Op::Set;
-		if (n.op == Op::Store && n.index >= out.locals) out.locals = uint16_t(n.index + 1);
-	}
+	out.side_effects = ops & bit(Op::Set);
+	if (ops & bit(Op::Store))
+		for (const Node& n : out.nodes)
+			if (n.op == Op::Store && n.index >= out.locals) out.locals = uint16_t(n.index + 1);
 	return out;
 }
 
