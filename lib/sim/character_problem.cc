@@ -180,6 +180,7 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
       spec_(problem.character()),
       world_(problem.character(), problem.world_settings()),
       tracker_(problem.character().fitness, positions_of(world_), rotations_of(world_), world_.touching_flags()) {
+	base_names_ = problem.base_controller_names();
 	inputs_.assign(problem.input_names().size(), 0);
 	used_.assign(problem.input_names().size(), 0);
 	torques_.assign(spec_.angles.size(), 0);
@@ -431,11 +432,14 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names, const gp::NodeSet& nodes,
                        std::vector<gp::Program>& out) {
 	out.clear();
-	std::vector<const gp::Tree*> adfs = ind.adf_trees();
+	std::vector<const gp::Tree*> adfs;
+	if (nodes.has_definitions()) adfs = ind.adf_trees();
 	for (const std::string& n : names) {
 		const gp::Controller* c = ind.controller(n);
 		if (!c || c->tree.nodes.empty()) return false;
-		out.push_back(gp::compile(nodes.expand(c->tree, adfs)));
+		// With no defined node in the set there is nothing to expand: the
+		// tree is compiled where it is, not copied first.
+		out.push_back(nodes.has_definitions() ? gp::compile(nodes.expand(c->tree, adfs)) : gp::compile(c->tree));
 	}
 	return true;
 }
@@ -449,7 +453,7 @@ bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
 	blending_ = blend;
 	measure_ = weight_ = 0;
 	unstable_trees_.clear();
-	std::vector<std::string> base = problem_.base_controller_names();
+	const std::vector<std::string>& base = base_names_;
 	const gp::NodeSet& nodes = problem_.nodes();
 	if (!blend) return find_trees(ind, base, nodes, trees_);
 	return find_trees(ind, set_controller_names(sets[0], base), nodes, trees_) &&

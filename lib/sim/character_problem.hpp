@@ -119,6 +119,7 @@ private:
 	// The controllers compiled for the step loop; the second set only for a blend.
 	std::vector<gp::Program> trees_, unstable_trees_;
 	gp::Jit jit_;  // their machine code, remade for each individual
+	std::vector<std::string> base_names_;  // problem_.base_controller_names(), made once
 	bool blending_ = false;
 	double measure_ = 0, weight_ = 0;  // of the current step
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;
