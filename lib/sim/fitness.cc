@@ -129,6 +129,20 @@ FitnessTracker::FitnessTracker(const FitnessSpec& spec, std::vector<const double
 	anchor_.assign(3 * spec.inactive.size(), 0);
 	since_.assign(spec.inactive.size(), 0);
 	inactive_.assign(spec.inactive.size(), 0);
+	for (const Reduction& r : spec.reductions) reduced_direct_.push_back(direct(r.arg));
+	for (const Check& c : spec.checks) check_direct_.push_back(direct(c.cond));
+}
+
+FitnessTracker::Direct FitnessTracker::direct(const Expr& p) const {
+	Direct d;
+	const std::vector<ExprInstr>& c = p.code;
+	if (c.empty() || (c[0].code != Op::Pos && c[0].code != Op::Dot)) return d;
+	const double* at = c[0].code == Op::Pos ? pos_[c[0].body] + c[0].axis : rot_[c[0].body] + c[0].axis2 * 4 + c[0].axis;
+	if (c.size() == 1) d.at = at;
+	else if (c.size() == 2 && c[1].code == Op::Abs) d.at = at, d.op = Op::Abs;
+	else if (c.size() == 3 && c[1].code == Op::Num && (c[2].code == Op::Less || c[2].code == Op::Greater))
+		d.at = at, d.op = c[2].code, d.value = c[1].value;
+	return d;
 }
 
 double FitnessTracker::run(const Expr& p) {
@@ -187,7 +201,7 @@ double FitnessTracker::clip_distance() const {
 void FitnessTracker::sample() {
 	for (size_t i = 0; i < spec_.reductions.size(); i++) {
 		const Reduction& r = spec_.reductions[i];
-		double v = run(r.arg);
+		double v = read(reduced_direct_[i], r.arg);
 		double& acc = reduced_[i];
 		if (samples_ == 0) acc = v;
 		else if (r.kind == Reduction::Max) acc = std::max(acc, v);
@@ -233,8 +247,9 @@ Verdict FitnessTracker::after_step(long steps) {
 	sample();
 	// A hard constraint outranks a plain exit in the same step.
 	Verdict v = Verdict::Go;
-	for (const Check& c : spec_.checks) {
-		if (run(c.cond) == 0) continue;
+	for (size_t i = 0; i < spec_.checks.size(); i++) {
+		const Check& c = spec_.checks[i];
+		if (read(check_direct_[i], c.cond) == 0) continue;
 		if (c.fail) return Verdict::Fail;
 		v = Verdict::Exit;
 	}

@@ -73,6 +73,25 @@ public:
 	void watch_clip(const MocapSpec* clip, const double* angles) { clip_ = clip, angles_ = angles; }
 
 private:
+	// A program that reads one number of the state, perhaps its magnitude
+	// ((y pelvis), (abs (x pelvis)), (dot pelvis z z)), or compares one
+	// with a number ((< (y pelvis) 3.5)): where the number is, so that a
+	// step reads it without running the program (the same value).  at is
+	// null for any other program.
+	struct Direct {
+		const double* at = nullptr;
+		Op op = Op::Num;  // Num: the number itself; Abs; Less or Greater than value
+		double value = 0;
+	};
+	Direct direct(const Expr& p) const;
+	double read(const Direct& d, const Expr& p) {
+		if (!d.at) return run(p);
+		double v = *d.at;
+		if (d.op == Op::Abs) return std::fabs(v);
+		if (d.op == Op::Less) return v < d.value;
+		if (d.op == Op::Greater) return v > d.value;
+		return v;
+	}
 	double run(const Expr& p);
 	double clip_error(int track) const;
 	double clip_distance() const;
@@ -88,6 +107,7 @@ private:
 	std::vector<long> since_;      // step the body last moved
 	std::vector<double> inactive_; // 1 when inactive
 	std::vector<StepCounter> feet_; // one per (gait-steps A B)
+	std::vector<Direct> reduced_direct_, check_direct_;  // one per reduction and check
 	double phi_ = 0;
 	long steps_ = 0, samples_ = 0;
 };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "gp/problem.hpp"
 #include "sim/character_problem.hpp"
@@ -82,6 +83,57 @@ TEST(SimFitness, TrackerReducesOverTheTestAndChecksEachStep) {
 	t.start(0.5);
 	pelvis[1] = 5.6;
 	EXPECT_EQ(t.after_step(1), sim::Verdict::Fail);
+}
+
+// A step reads a program that is one number of the state (or its
+// magnitude, or it against a number) without running it: the same values
+// as the program run, here written as (min E E) so that it must run, over
+// states with NaN, infinities and signed zeros.
+TEST(SimFitness, DirectReadsAgreeWithThePrograms) {
+	auto both = [](const char* e) { return std::string("(min ") + e + " " + e + ")"; };
+	const char* reads[] = {"(y pelvis)", "(abs (x pelvis))", "(dot pelvis z z)", "(dot ball x y)", "(z ball)"};
+	std::string direct = "(fitness (goal g0 (max-of (y pelvis)))", ran = "(fitness (goal g0 (max-of " + both("(y pelvis)") + "))";
+	int k = 1;
+	for (const char* e : reads)
+		for (const char* red : {"max-of", "min-of", "mean-of"}) {
+			std::string n = "t" + std::to_string(k++);
+			direct += std::string(" (penalty ") + n + " (" + red + " " + e + "))";
+			ran += std::string(" (penalty ") + n + " (" + red + " " + both(e) + "))";
+		}
+	direct += " (exit (< (y pelvis) 0.5)) (fail (> (dot pelvis y y) 2)) (exit (> (abs (x pelvis)) 9)) (failure -100))";
+	ran += " (exit (< " + both("(y pelvis)") + " 0.5)) (fail (> " + both("(dot pelvis y y)") + " 2)) (exit (> " +
+	       both("(abs (x pelvis))") + " 9)) (failure -100))";
+	sim::FitnessSpec fd = fitness(direct), fr = fitness(ran);
+	ASSERT_EQ(fd.terms.size(), fr.terms.size());
+	double pelvis[3], ball[3], rp[12], rb[12];
+	sim::FitnessTracker td(fd, {pelvis, ball}, {rp, rb}), tr(fr, {pelvis, ball}, {rp, rb});
+	const double odd[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, 0.5, 2.0, 9.0, -9.5, 1e-310};
+	unsigned seed = 7;
+	auto draw = [&]() {
+		seed = seed * 1103515245u + 12345u;
+		unsigned r = seed >> 8;
+		return r % 4 == 0 ? odd[(r >> 2) % 10] : double(int(r % 4001) - 2000) / 200;
+	};
+	int verdicts = 0;
+	for (int test = 0; test < 400; test++) {
+		for (double* a : {pelvis, ball, rp, rb})
+			for (int i = 0; i < (a == pelvis || a == ball ? 3 : 12); i++) a[i] = double(i % 5) / 4;
+		td.start(0.5), tr.start(0.5);
+		for (long step = 1; step <= 30; step++) {
+			for (double* a : {pelvis, ball, rp, rb})
+				for (int i = 0; i < (a == pelvis || a == ball ? 3 : 12); i++) a[i] = draw();
+			sim::Verdict vd = td.after_step(step), vr = tr.after_step(step);
+			ASSERT_EQ(vd, vr) << "test " << test << " step " << step;
+			verdicts += vd != sim::Verdict::Go;
+			double a[32], b[32];
+			td.finish(step, a), tr.finish(step, b);
+			for (size_t i = 0; i < fd.terms.size(); i++)
+				ASSERT_TRUE(std::memcmp(&a[i], &b[i], sizeof a[i]) == 0 || (std::isnan(a[i]) && std::isnan(b[i])))
+				    << "term " << i << ": " << a[i] << " against " << b[i];
+			if (vd != sim::Verdict::Go) break;
+		}
+	}
+	EXPECT_GT(verdicts, 100);  // the checks fired, both ways alike
 }
 
 TEST(SimFitness, InactiveCheckFiresAfterStillSteps) {
