@@ -463,10 +463,13 @@ private:
 
 bool jit_emit(const Program& p, std::vector<uint8_t>& out) {
 #if defined(__x86_64__)
+	// Emitted at the same place modulo 8 as at the end of out, so that the
+	// constant pool is aligned as it would be written there.
 	static thread_local JitScratch s;
-	s.size = 0;
+	const size_t skew = out.size() % 8;
+	s.size = skew;
 	if (!Emitter(p, s).emit()) return false;
-	out.insert(out.end(), s.code.data(), s.code.data() + s.size);
+	out.insert(out.end(), s.code.data() + skew, s.code.data() + s.size);
 	return true;
 #else
 	return false;

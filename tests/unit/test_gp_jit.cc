@@ -253,6 +253,38 @@ TEST(Jit, ReusedAcrossCompilesAndListsOfPrograms) {
 	EXPECT_GT(bytes, size_t(1) << 20);
 }
 
+TEST(Jit, EachProgramsCodeIsJitEmitsBytesWhateverWasCompiledBefore) {
+	// The code buffer is kept from compile to compile and never cleared:
+	// after large sets, smaller ones, each program's machine code is
+	// exactly what jit_emit makes of it alone, padding and pool included.
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	for (int round = 0; round < 40; round++) {
+		std::vector<gp::Program> a;
+		const int count = 1 + (39 - round) % 7, limit = 10 + 15 * ((round * 7) % 5);
+		for (int k = 0; k < count; k++) {
+			gp::Rng rng(23, round, std::to_string(k), "bytes");
+			a.push_back(gp::compile(gp::full_tree(set, rng, limit), set));
+		}
+		jit.compile({&a});
+		for (const gp::Program& p : a) {
+			std::vector<uint8_t> code;
+			if (!gp::jit_emit(p, code)) {
+				EXPECT_EQ(p.native, nullptr);
+				continue;
+			}
+			ASSERT_NE(p.native, nullptr);
+			ASSERT_EQ(std::memcmp(reinterpret_cast<const void*>(p.native), code.data(), code.size()), 0) << "round " << round;
+			// jit_emit appends: the same bytes after others (its pool
+			// aligned where it lands, so after a multiple of 8).
+			std::vector<uint8_t> after(40, 0x90);
+			ASSERT_TRUE(gp::jit_emit(p, after));
+			ASSERT_EQ(after.size(), 40 + code.size());
+			ASSERT_EQ(std::memcmp(after.data() + 40, code.data(), code.size()), 0);
+		}
+	}
+}
+
 TEST(Jit, CodeIsNeverWritableAndExecutableAtOnce) {
 	gp::NodeSet set = jit_set();
 	gp::Jit jit;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "gp/nodes.hpp"
 #include "gp/ops.hpp"
 #include "gp/program.hpp"
 #include "gp/tree.hpp"
@@ -154,6 +155,59 @@ TEST(FoldConstants, SameValuesFewerNodes) {
 		}
 	}
 	EXPECT_LT(after, before);  // random trees hold constant subtrees
+}
+
+TEST(FoldConstants, ATreeWithNothingToFoldComesBackAsFixSizesMakesIt) {
+	// fold_constants keeps the sizes of a tree it folds nothing in, and says
+	// itself whether it has side effects and locals: both as fix_sizes says.
+	gp::NodeSet set = standard_xy();
+	set.add_set("Set", "set", "a", 0);
+	set.add_oscillator("Osc", "osc", 0);
+	for (const char* text : {"(+ x (* y x))", "(set a (iflz x y (- y x)))", "(+ (set a x) (osc y x))", "x",
+	                         "(+ x (* 2 3))", "(iflz 1 x y)"}) {
+		gp::Tree t = parse(set, text);
+		t.side_effects = !t.side_effects;  // stale flags the fold must not keep
+		gp::Tree f = gp::fold_constants(t);
+		gp::Tree fixed = f;
+		gp::fix_sizes(fixed);
+		ASSERT_EQ(f.size(), fixed.size()) << text;
+		for (size_t i = 0; i < f.size(); i++) EXPECT_EQ(f.nodes[i].size, fixed.nodes[i].size) << text << " node " << i;
+		EXPECT_EQ(f.side_effects, fixed.side_effects) << text;
+		EXPECT_EQ(f.locals, fixed.locals) << text;
+	}
+	// Locals: a defined node whose argument is used twice stores it.
+	gp::define_nodes(set, gp::parse_all("(node twice (args a) (* a a))", "d.sx"), "d.sx");
+	gp::Tree e = set.expand(parse(set, "(twice (+ x y))"));
+	ASSERT_GT(e.locals, 0);
+	gp::Tree f = gp::fold_constants(e);
+	EXPECT_EQ(f.locals, e.locals);
+	EXPECT_FALSE(f.side_effects);
+}
+
+TEST(FixSizes, SizesOfEveryShapeAndTheForestsLeftOver) {
+	gp::NodeSet set = standard_xy();
+	for (int i = 0; i < 200; i++) {
+		gp::Rng rng(6, 2, std::to_string(i), "t");
+		gp::Tree t = i % 2 ? gp::full_tree(set, rng, 60) : gp::grow_tree(set, rng, 60);
+		gp::Tree u = t;
+		for (gp::Node& n : u.nodes) n.size = 0;
+		gp::fix_sizes(u);
+		for (size_t k = 0; k < t.size(); k++) ASSERT_EQ(u.nodes[k].size, t.nodes[k].size) << "tree " << i;
+		// A node's subtree: itself and its children's subtrees, in order.
+		for (size_t k = 0; k < t.size(); k++) {
+			size_t end = k + 1;
+			for (int c = 0; c < t.nodes[k].arity; c++) end += u.nodes[end].size;
+			ASSERT_EQ(end - k, u.nodes[k].size);
+		}
+	}
+	gp::Tree forest = parse(set, "x");
+	forest.nodes.push_back(forest.nodes[0]);  // two roots: each its own size
+	gp::fix_sizes(forest);
+	EXPECT_EQ(forest.nodes[0].size, 1u);
+	EXPECT_EQ(forest.nodes[1].size, 1u);
+	gp::Tree short_of_children = parse(set, "(+ x y)");
+	short_of_children.nodes.pop_back();
+	EXPECT_THROW(gp::fix_sizes(short_of_children), std::logic_error);
 }
 
 TEST(Program, RunsExactlyAsTheTreeEvaluates) {
