@@ -13,9 +13,11 @@
 // The step loop reads its angles through an AngleBatch instead: each getter
 // does its quaternion work and leaves its atan2's operands in the batch, and
 // the batch takes every atan2 at once (gp::atan2_batch, two to a register)
-// and then finishes each angle.  The chains of long-latency divisions and
-// square roots of a step's angles, one after another, were most of its
-// sensing; in a batch they overlap.  The values are the same bits.
+// and then finishes each angle; a universal joint's two angles are worked
+// out in the two lanes of SSE2 registers.  A step's sensing was mostly the
+// latency of these chains of square roots and divisions, one angle after
+// another; two to a register, two chains cost about one.  The values are the
+// same bits.
 #pragma once
 #include <ode/ode.h>
 
