@@ -416,7 +416,7 @@ Jit::~Jit() {
 
 void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 	for (std::vector<Program>* list : lists)
-		for (Program& p : *list) p.native = nullptr;
+		for (Program& p : *list) p.native = nullptr, p.native2 = nullptr;
 	if (refused_ || !jit_enabled()) return;
 	buffer_.clear();
 	std::vector<std::pair<Program*, size_t>> made;
@@ -424,7 +424,7 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		for (Program& p : *list) {
 			while (buffer_.size() % 16) buffer_.push_back(0xCC);
 			const size_t at = buffer_.size();
-			if (jit_emit(p, buffer_)) made.push_back({&p, at});
+			if (p.paired ? jit_emit_lanes(p, buffer_) : jit_emit(p, buffer_)) made.push_back({&p, at});
 		}
 	if (made.empty()) return;
 	// W^X: the memory is writable only while the code is copied in.  The
@@ -454,7 +454,10 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		refused_ = true;
 		return;
 	}
-	for (const auto& [p, at] : made) p->native = reinterpret_cast<double (*)(const double*)>(memory_ + at);
+	for (const auto& [p, at] : made) {
+		if (p->paired) p->native2 = reinterpret_cast<Pair (*)(const double*, const double*)>(memory_ + at);
+		else p->native = reinterpret_cast<double (*)(const double*)>(memory_ + at);
+	}
 }
 
 }  // namespace gp

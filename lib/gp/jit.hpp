@@ -25,8 +25,9 @@ public:
 	Jit(const Jit&) = delete;
 	Jit& operator=(const Jit&) = delete;
 	// Sets the native code of every program in the lists, replacing all that
-	// this Jit made before (programs given earlier must not run it again);
-	// a program it cannot compile keeps native null, and runs interpreted.
+	// this Jit made before (programs given earlier must not run it again):
+	// native, or native2 for a paired program (lib/gp/jit_lanes.cc); a
+	// program it cannot compile keeps them null, and runs interpreted.
 	void compile(std::initializer_list<std::vector<Program>*> lists);
 
 private:
@@ -41,5 +42,7 @@ bool jit_enabled();
 // The machine code of one program (position independent, entry at 0), or
 // false if it has none (not pure, plug-in calls, too deep).  For tests.
 bool jit_emit(const Program& p, std::vector<uint8_t>& out);
+// The two-lane machine code of one program (native2's), or false.  For tests.
+bool jit_emit_lanes(const Program& p, std::vector<uint8_t>& out);
 
 }  // namespace gp

@@ -14,6 +14,17 @@
 // not correctly rounded: what matters is that they are the same everywhere.
 //
 // No <cmath> here: its declarations of these very functions would clash.
+//
+// sin2 and cos2 (namespace gp, at the end) are sin and cos of two arguments
+// at once, for two-lane native code: the same operations as the scalar
+// functions on each lane, packed (SSE2, which every x86-64 has; plain C++
+// on each lane elsewhere), so each lane has the scalar function's bits.
+
+#include "gp/libm.hpp"
+
+#if defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 namespace {
 
@@ -89,19 +100,23 @@ double atan_ratio(double num, double den) {
 double atan_nonneg(double x) { return is_inf(x) ? kPiOver2 : atan_ratio(x, 1); }
 
 // sin and cos of r for |r| <= pi/4 (a little more after rounding).
+// Their coefficients, shared with the two-lane sin2 and cos2.
+constexpr double kSinC[] = {-0x1.5555555555555p-3, 0x1.1111111111111p-7, -0x1.a01a01a01a01ap-13,
+                            0x1.71de3a556c734p-19, -0x1.ae64567f544e4p-26, 0x1.6124613a86d09p-33,
+                            -0x1.ae7f3e733b81fp-41, 0x1.952c77030ad4ap-49, -0x1.2f49b46814157p-57};
+constexpr double kCosC[] = {0x1.5555555555555p-5, -0x1.6c16c16c16c17p-10, 0x1.a01a01a01a01ap-16,
+                            -0x1.27e4fb7789f5cp-22, 0x1.1eed8eff8d898p-29, -0x1.93974a8c07c9dp-37,
+                            0x1.ae7f3e733b81fp-45, -0x1.6827863b97d97p-53, 0x1.e542ba4020225p-62};
+
 double sin_poly(double r) {
-	static const double c[] = {-0x1.5555555555555p-3, 0x1.1111111111111p-7, -0x1.a01a01a01a01ap-13,
-	                           0x1.71de3a556c734p-19, -0x1.ae64567f544e4p-26, 0x1.6124613a86d09p-33,
-	                           -0x1.ae7f3e733b81fp-41, 0x1.952c77030ad4ap-49, -0x1.2f49b46814157p-57};
+	const double* c = kSinC;
 	double r2 = r * r, p = c[8];
 	for (int k = 7; k >= 0; k--) p = c[k] + r2 * p;
 	return r + r * r2 * p;
 }
 
 double cos_poly(double r) {
-	static const double c[] = {0x1.5555555555555p-5, -0x1.6c16c16c16c17p-10, 0x1.a01a01a01a01ap-16,
-	                           -0x1.27e4fb7789f5cp-22, 0x1.1eed8eff8d898p-29, -0x1.93974a8c07c9dp-37,
-	                           0x1.ae7f3e733b81fp-45, -0x1.6827863b97d97p-53, 0x1.e542ba4020225p-62};
+	const double* c = kCosC;
 	double r2 = r * r, p = c[8];
 	for (int k = 7; k >= 0; k--) p = c[k] + r2 * p;
 	return 1 - 0.5 * r2 + r2 * r2 * p;
@@ -218,6 +233,81 @@ double log(double x) {
 }  // extern "C"
 
 namespace gp {
+
+#if defined(__x86_64__)
+namespace {
+
+inline __m128d both(double v) { return _mm_set1_pd(v); }
+// m ? a : b, lane by lane (m all ones or all zeros in each lane).
+inline __m128d select(__m128d m, __m128d a, __m128d b) { return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)); }
+
+// sin_poly and cos_poly of each lane: the same operations in the same order.
+inline __m128d sin_poly2(__m128d r) {
+	const __m128d r2 = _mm_mul_pd(r, r);
+	__m128d p = both(kSinC[8]);
+	for (int k = 7; k >= 0; k--) p = _mm_add_pd(both(kSinC[k]), _mm_mul_pd(r2, p));
+	return _mm_add_pd(r, _mm_mul_pd(_mm_mul_pd(r, r2), p));
+}
+inline __m128d cos_poly2(__m128d r) {
+	const __m128d r2 = _mm_mul_pd(r, r);
+	__m128d p = both(kCosC[8]);
+	for (int k = 7; k >= 0; k--) p = _mm_add_pd(both(kCosC[k]), _mm_mul_pd(r2, p));
+	return _mm_add_pd(_mm_sub_pd(both(1), _mm_mul_pd(both(0.5), r2)), _mm_mul_pd(_mm_mul_pd(r2, r2), p));
+}
+
+// reduce of each lane, for |x| < 2^19 (no fmod): r, and the quadrants as
+// 32-bit integers in dwords 0 and 1 (n fits: |n| < 2^19).
+inline __m128i reduce2(__m128d x, __m128d* r) {
+	const __m128d q = _mm_mul_pd(x, both(kTwoOverPi));
+	// q < 0 ? -0.5 : 0.5: 0.5 with the sign bit set where q < 0.
+	const __m128d half = _mm_or_pd(both(0.5), _mm_and_pd(_mm_cmplt_pd(q, _mm_setzero_pd()), both(-0.0)));
+	const __m128i n = _mm_cvttpd_epi32(_mm_add_pd(q, half));  // truncates, as the conversion to long long
+	const __m128d k = _mm_cvtepi32_pd(n);
+	*r = _mm_sub_pd(_mm_sub_pd(_mm_sub_pd(x, _mm_mul_pd(k, both(kPiOver2_1))), _mm_mul_pd(k, both(kPiOver2_2))),
+	                _mm_mul_pd(k, both(kPiOver2_3)));
+	return n;
+}
+
+// Each lane all ones where bit b (1 or 2) of its quadrant n is set.
+inline __m128d bit_of(__m128i n, int b) {
+	const __m128i lanes = _mm_shuffle_epi32(n, _MM_SHUFFLE(1, 1, 0, 0));  // n0 n0 n1 n1
+	const __m128i bit = _mm_set1_epi32(b);
+	return _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(lanes, bit), bit));
+}
+
+// Lanes with |x| < 2^19 (so not NaN or infinite) take the packed path;
+// with any other lane, both go to the scalar function.
+inline bool in_range(__m128d x) {
+	return _mm_movemask_pd(_mm_cmplt_pd(_mm_andnot_pd(both(-0.0), x), both(0x1p19))) == 3;
+}
+
+}  // namespace
+
+// Both polynomials on both lanes, then each lane picks the one its quadrant
+// needs (sin and cos evaluate only that one: the same value) and its sign.
+Pair sin2(Pair xs) {
+	const __m128d x = __m128d(xs);
+	if (!in_range(x)) return Pair{::sin(xs[0]), ::sin(xs[1])};
+	__m128d r;
+	const __m128i n = reduce2(x, &r);
+	__m128d v = select(bit_of(n, 1), cos_poly2(r), sin_poly2(r));
+	v = _mm_xor_pd(v, _mm_and_pd(bit_of(n, 2), both(-0.0)));
+	return Pair(select(_mm_cmpeq_pd(x, _mm_setzero_pd()), x, v));  // sin of a zero is that zero
+}
+
+Pair cos2(Pair xs) {
+	const __m128d x = __m128d(xs);
+	if (!in_range(x)) return Pair{::cos(xs[0]), ::cos(xs[1])};
+	__m128d r;
+	const __m128i n = reduce2(x, &r);
+	const __m128d v = select(bit_of(n, 1), sin_poly2(r), cos_poly2(r));
+	return Pair(_mm_xor_pd(v, _mm_and_pd(bit_of(_mm_add_epi32(n, _mm_set1_epi32(1)), 2), both(-0.0))));
+}
+#else
+Pair sin2(Pair x) { return Pair{::sin(x[0]), ::sin(x[1])}; }
+Pair cos2(Pair x) { return Pair{::cos(x[0]), ::cos(x[1])}; }
+#endif
+
 // Referenced from the simulation, so every program that simulates links
 // these definitions even where its own code calls none of them.
 int deterministic_maths = 1;

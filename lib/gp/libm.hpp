@@ -1,9 +1,16 @@
 // sin, cos, sincos, atan, atan2, asin, acos and log with the same bits on
 // every machine (lib/gp/libm.cc): they replace the C library's in every
-// program linked with libgp.
+// program linked with libgp.  sin2 and cos2 take two arguments at once
+// (packed SSE2 on x86-64), each lane the bits of sin or cos of its own.
 #pragma once
 
 namespace gp {
 // Referenced by code that simulates, so the replacements are always linked.
 extern int deterministic_maths;
+
+// Two doubles in one register (lane 0 the low half), as two-lane native
+// code (lib/gp/jit_lanes.cc) passes them: in xmm0, returned in xmm0.
+typedef double Pair __attribute__((vector_size(16)));
+Pair sin2(Pair x);
+Pair cos2(Pair x);
 }  // namespace gp

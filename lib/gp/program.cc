@@ -261,6 +261,7 @@ done:
 
 double run(const Program& p, const double* in, double* actuators) {
 	if (p.native) return p.native(in);
+	if (p.native2) return p.native2(in, in)[0];
 	if (!p.pure || p.code.empty()) return evaluate(p.tree, in, actuators);
 	constexpr size_t small = 64;
 	double local[small];
@@ -314,6 +315,11 @@ __attribute__((noinline)) double* part_lanes(const Instruction* start, const Ins
 // its own run.  Where an Iflz's lanes disagree, each runs its own branch
 // alone (exec) and they go on together after it.
 void run2(const Program& p, const double* in0, const double* in1, double* actuators, double out[2]) {
+	if (p.native2) {  // both lanes in one call
+		const Pair v = p.native2(in0, in1);
+		out[0] = v[0], out[1] = v[1];
+		return;
+	}
 	if (p.native) {  // one call a lane: cheaper than the two-lane interpreter
 		out[0] = p.native(in0), out[1] = p.native(in1);
 		return;

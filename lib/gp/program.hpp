@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "gp/libm.hpp"
 #include "gp/tree.hpp"
 
 namespace gp {
@@ -30,6 +31,11 @@ struct Program {
 	// The same program as machine code (gp::Jit, lib/gp/jit.hpp), which run
 	// and run2 call when set: owned by that Jit, valid until its next compile.
 	double (*native)(const double* inputs) = nullptr;
+	// Set by the program's user when run2 runs it (a paired tree of a
+	// symmetric character): the Jit then makes two-lane code instead, both
+	// lanes' values at once, which run2 calls (and run, with one input twice).
+	bool paired = false;
+	Pair (*native2)(const double* in0, const double* in1) = nullptr;
 };
 
 // Compiles an expanded tree (one with no defined nodes, see NodeSet::expand).

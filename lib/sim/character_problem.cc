@@ -468,6 +468,10 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		score.fitness = f.failure_score(phi);
 		return score;
 	}
+	// A paired tree runs on both sides at once (run_set): two-lane machine code.
+	if (spec_.layout != Layout::Single && spec_.symmetry.declared)
+		for (auto* set : {&trees_, &unstable_trees_})
+			for (size_t k = 0; k < set->size() && k < tree_pair_.size(); k++) (*set)[k].paired = tree_pair_[k] >= 0;
 	jit_.compile({&trees_, &unstable_trees_});
 	// A watcher sees every sensor.
 	std::fill(used_.begin(), used_.end(), observer != nullptr);

@@ -1,0 +1,474 @@
+// Two-lane programs as x86-64 machine code (packed SSE2, baseline x86-64):
+// a paired tree's two sides, for gp::run2, as one program whose every value
+// is a pair, lane 0 the first side's, lane 1 the second's.
+//
+// As the one-lane code of lib/gp/jit.cc, stack slot s has a fixed place:
+// xmm(s) for the first 12, each register both lanes, then 16 bytes of the
+// frame.  xmm12 and xmm13 take inputs (lane 0's from rbx, lane 1's from rbp:
+// movsd, then movhpd), xmm14 is the work register, xmm15 holds masks.
+// Locals, homes and each open Iflz's state are in the frame, 16-byte
+// aligned, so packed instructions take them as operands; constants, both
+// lanes alike, in a pool after the code, read rip-relative.  The function
+// takes the two input pointers and returns the pair in xmm0.
+//
+// Each packed operation gives each lane exactly the bits of the scalar one:
+//   + - * /     addpd subpd mulpd divpd with the operands in the same order.
+//   a / b       the guard |b| < 1e-6 per lane as the interpreter tests it
+//               (the sign cleared, cmpltpd: false for NaN), and 1.0 blended
+//               in where it holds (and, andn, or).
+//   max, min    maxpd b, a is b > a ? b : a per lane, as maxsd: std::max's
+//               NaN and -0; minpd likewise.
+//   iflz        the lanes' conditions cond < 0 as a mask (cmpltpd against
+//               0, false for NaN) and its two bits (movmskpd).  Lanes that
+//               agree run only the branch they take.  Lanes that part run
+//               the then branch, keep its value, run the else branch, and
+//               the mask picks each lane's value.  A program here is pure,
+//               and each local is stored by one let and read only in its
+//               body (NodeSet::expand gives every let its own slot), so a
+//               branch a lane does not take leaves nothing that lane reads;
+//               its sin and cos of values thrown away cost time only.
+//   sin, cos    gp::sin2 and gp::cos2 (lib/gp/libm.cc): each lane the scalar
+//               function's bits.  fmod one lane after the other, behind
+//               GP_FMOD's guard.
+#include <sys/types.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "gp/jit.hpp"
+#include "gp/libm.hpp"
+#include "gp/program_codes.hpp"
+
+namespace gp {
+
+namespace {
+
+using namespace codes;
+
+constexpr int kRegisterSlots = 12;  // slots 0 .. 11 in xmm0 .. xmm11
+constexpr int kInA = 12, kInB = 13, kWork = 14, kMask = 15;
+constexpr size_t kMaxFrameUnits = 2048;  // 16 bytes each: 32 KiB of stack at most
+// The most bytes one instruction's code takes (a call with every register
+// slot spilled and reloaded: 2 * 12 moves of at most 10 bytes, the call,
+// the operands), with room to spare; an Iflz's end takes less.
+constexpr size_t kMostBytes = 512;
+
+// fmod of each lane as the interpreter computes it.
+Pair fmod_pair(Pair a, Pair b) { return Pair{GP_FMOD(a[0], b[0]), GP_FMOD(a[1], b[1])}; }
+
+enum Kind : uint8_t { kReg, kMem, kPool, kInput };
+enum Base : uint8_t { kRbx = 3, kRsp = 4, kRbp = 5 };
+
+// An operand: an xmm register, 16 bytes of memory at base + disp, a pool
+// constant (disp its number) or an input pair (disp its index: two loads).
+struct Loc {
+	Kind kind;
+	int x;  // the register, or the base of memory
+	int32_t disp;
+	bool operator==(const Loc& o) const { return kind == o.kind && x == o.x && disp == o.disp; }
+};
+
+Loc xmm(int r) { return Loc{kReg, r, 0}; }
+Loc frame(int32_t disp) { return Loc{kMem, kRsp, disp}; }
+
+// An Iflz whose end is still to come: where its else branch and its end are
+// (instruction numbers), its stack depth, its frame units, and the jumps to
+// patch at its else and its end.
+struct Open {
+	uint32_t else_at, end_at;
+	int depth;
+	int32_t state;  // frame offset: the mask, then the then-value, then the mask's two bits
+	size_t to_else = 0, to_end = 0;
+	bool in_else = false;
+};
+
+class Emitter2 {
+public:
+	Emitter2(const Program& p, std::vector<uint8_t>& out) : p_(p), out_(out), pos_(out.size()) {}
+	~Emitter2() { out_.resize(pos_); }
+
+	bool emit() {
+		const std::vector<Instruction>& code = p_.code;
+		const size_t n = code.size();
+		if (n == 0 || !p_.pure || !p_.lanes) return false;
+		locals_ = int32_t(p_.locals);
+		depth_ = int32_t(p_.depth);
+		if (size_t(locals_) + size_t(depth_) > kMaxFrameUnits) return false;
+		room(64);
+		// Prologue: rbx and rbp saved, the frame (rsp 16-aligned from here on),
+		// rbx = lane 0's inputs, rbp = lane 1's.
+		bytes({0x53, 0x55});
+		bytes({0x48, 0x81, 0xEC});
+		const size_t frame_at = pos_;
+		u32(0);
+		bytes({0x48, 0x89, 0xFB, 0x48, 0x89, 0xF5});
+		int d = 0, nesting = 0;
+		for (size_t i = 0; i <= n; i++) {
+			// The Iflz that end here, innermost first.
+			while (!open_.empty() && open_.back().end_at == i) {
+				Open& o = open_.back();
+				if (!o.in_else || d != o.depth + 1) return false;
+				room(kMostBytes);
+				end_else(o);
+				open_.pop_back();
+			}
+			if (i == n) break;
+			room(kMostBytes);
+			const Instruction& ins = code[i];
+			const uint8_t c = ins.code;
+			int pops = 0, pushes = 0;
+			if (c == push_const || c == push_input || c == push_local) pushes = 1;
+			else if (c == op_branch || c == op_store) pops = 1;
+			else if (c == op_sin || c == op_cos || c == op_wave) pops = pushes = 1;
+			else if (c >= op_add && c < code_count) {
+				const int form = (c - op_add) % 10;
+				if (form == 0) pops = 2, pushes = 1;
+				else if (form < 7) pops = pushes = 1;
+				else pushes = 1;
+			}
+			if (d < pops || d - pops + pushes > depth_) return false;
+			switch (c) {
+			case push_const: move(slot(d), constant(ins.value)); d++; break;
+			case push_input: move(slot(d), input(ins.index)); d++; break;
+			case push_local: move(slot(d), local(ins.index)); d++; break;
+			case op_store: move(local(ins.index), slot(d - 1)); d--; break;
+			case op_sin: call1(reinterpret_cast<const void*>(&sin2), slot(d - 1), d - 1); break;
+			case op_cos: call1(reinterpret_cast<const void*>(&cos2), slot(d - 1), d - 1); break;
+			case op_wave:  // sin(value * (top + input))
+				move(xmm(kWork), slot(d - 1));
+				move(xmm(kInA), input(ins.index));
+				sse(0x66, 0x58, kWork, xmm(kInA));            // addpd
+				sse(0x66, 0x59, kWork, constant(ins.value));  // mulpd
+				call1(reinterpret_cast<const void*>(&sin2), xmm(kWork), d - 1);
+				break;
+			case op_branch:
+			case op_branch_i: {
+				if (c == op_branch) d--;
+				const uint32_t t = ins.target;
+				if (t <= i + 1 || t > n || code[t - 1].code != op_jump || code[t - 1].target < t ||
+				    code[t - 1].target > n)
+					return false;
+				if (!open_.empty() && (code[t - 1].target > open_.back().end_at)) return false;
+				const int level = int(open_.size());
+				nesting = std::max(nesting, level + 1);
+				if (size_t(locals_) + size_t(depth_) + 3 * size_t(nesting) > kMaxFrameUnits) return false;
+				Open o{t, code[t - 1].target, d, int32_t(16 * (locals_ + depth_ + 3 * level))};
+				begin(o, c == op_branch ? slot(d) : input(ins.index));
+				open_.push_back(o);
+				break;
+			}
+			case op_jump: {
+				if (open_.empty()) return false;
+				Open& o = open_.back();
+				if (o.in_else || o.else_at != i + 1 || o.end_at != ins.target || d != o.depth + 1) return false;
+				end_then(o);
+				d = o.depth;
+				break;
+			}
+			default: {
+				if (c < op_add || c >= code_count) return false;  // op_native: a plug-in's call
+				const int fn = (c - op_add) / 10, form = (c - op_add) % 10;
+				const double k = ins.value;
+				switch (form) {
+				case 0: binary(fn, slot(d - 1), slot(d - 2), d - 2, nullptr, true); d--; break;
+				case 1: binary(fn, constant(k), slot(d - 1), d - 1, nullptr); break;
+				case 2: binary(fn, input(ins.index), slot(d - 1), d - 1, nullptr); break;
+				case 3: binary(fn, slot(d - 1), constant(k), d - 1, &k); break;
+				case 4: binary(fn, slot(d - 1), input(ins.index), d - 1, nullptr); break;
+				case 5: binary(fn, local(ins.index), slot(d - 1), d - 1, nullptr); break;
+				case 6: binary(fn, slot(d - 1), local(ins.index), d - 1, nullptr); break;
+				case 7: binary(fn, input(ins.index), input(uint16_t(ins.target)), d, nullptr); d++; break;
+				case 8: binary(fn, input(ins.index), constant(k), d, &k); d++; break;
+				default: binary(fn, constant(k), input(ins.index), d, nullptr); d++; break;
+				}
+			}
+			}
+		}
+		if (d != 1 || !open_.empty()) return false;
+		// Epilogue: the pair is slot 0's, in xmm0.  The frame keeps rsp
+		// 16-aligned after the two pushes.
+		const size_t frame = 16 * (size_t(locals_) + size_t(depth_) + 3 * size_t(nesting)) + 8;
+		room(64);
+		bytes({0x48, 0x81, 0xC4});
+		u32(uint32_t(frame));
+		bytes({0x5D, 0x5B, 0xC3});
+		std::memcpy(&buf_[frame_at], &frame, 4);
+		room(16 * pool_.size() + 32);
+		while (pos_ % 16) byte(0xCC);
+		const size_t pool = pos_;
+		for (double v : pool_) {
+			u64(bits(v));
+			u64(bits(v));
+		}
+		for (const PoolUse& u : pool_uses_) patch_pool(u, pool + 16 * u.k);
+		return true;
+	}
+
+private:
+	const Program& p_;
+	std::vector<uint8_t>& out_;
+	int32_t locals_ = 0, depth_ = 0;
+	uint8_t* buf_ = nullptr;
+	size_t pos_;
+	std::vector<double> pool_;  // each both lanes of a 16-byte constant
+	// rel32 position, constant number, bytes after the rel32 (an immediate)
+	struct PoolUse {
+		size_t pos, k, tail;
+	};
+	std::vector<PoolUse> pool_uses_;
+	size_t tail_ = 0;  // the immediate byte after the operand of the instruction being written
+	std::vector<Open> open_;
+
+	static uint64_t bits(double v) {
+		uint64_t b;
+		std::memcpy(&b, &v, 8);
+		return b;
+	}
+	void room(size_t n) {
+		if (pos_ + n > out_.size()) out_.resize(std::max(2 * out_.size(), pos_ + n));
+		buf_ = out_.data();
+	}
+	void byte(uint8_t b) { buf_[pos_++] = b; }
+	void bytes(std::initializer_list<uint8_t> bs) {
+		for (uint8_t b : bs) buf_[pos_++] = b;
+	}
+	void u32(uint32_t v) { std::memcpy(buf_ + pos_, &v, 4), pos_ += 4; }
+	void u64(uint64_t v) { std::memcpy(buf_ + pos_, &v, 8), pos_ += 8; }
+	// A rel32 at pos, relative to pos + 4 (the end of its instruction but
+	// for a pool operand's immediate: the rel32 written at pos - tail).
+	void patch(size_t pos, size_t to) {
+		int32_t rel = int32_t(int64_t(to) - int64_t(pos + 4));
+		std::memcpy(&buf_[pos], &rel, 4);
+	}
+	void patch_pool(const PoolUse& u, size_t to) {
+		int32_t rel = int32_t(int64_t(to) - int64_t(u.pos + 4 + u.tail));
+		std::memcpy(&buf_[u.pos], &rel, 4);
+	}
+	size_t jcc(uint8_t cc) {
+		bytes({0x0F, uint8_t(0x80 | cc)});
+		size_t pos = pos_;
+		u32(0);
+		return pos;
+	}
+
+	Loc slot(int s) const { return s < kRegisterSlots ? xmm(s) : frame(16 * (locals_ + s)); }
+	Loc home(int s) const { return frame(16 * (locals_ + s)); }
+	Loc local(uint16_t i) const { return frame(16 * int32_t(i)); }
+	static Loc input(uint16_t i) { return Loc{kInput, 0, int32_t(i)}; }
+	Loc constant(double v) {
+		pool_.push_back(v);
+		return Loc{kPool, 0, int32_t(pool_.size() - 1)};
+	}
+	Loc constant_bits(uint64_t b) {
+		double v;
+		std::memcpy(&v, &b, 8);
+		return constant(v);
+	}
+
+	// The ModRM byte (and SIB, displacement) of register field r and operand rm.
+	void modrm(int r, const Loc& rm) {
+		r &= 7;
+		if (rm.kind == kReg) {
+			byte(uint8_t(0xC0 | r << 3 | (rm.x & 7)));
+		} else if (rm.kind == kPool) {
+			byte(uint8_t(r << 3 | 5));
+			pool_uses_.push_back({pos_, size_t(rm.disp), tail_});
+			u32(0);
+		} else {
+			const int32_t disp = rm.disp;
+			// [rbp] has no form without a displacement (that encoding is rip's).
+			const int mod = disp == 0 && rm.x != kRbp ? 0 : disp >= -128 && disp <= 127 ? 1 : 2;
+			byte(uint8_t(mod << 6 | r << 3 | rm.x));
+			if (rm.x == kRsp) byte(0x24);
+			if (mod == 1) byte(uint8_t(int8_t(disp)));
+			if (mod == 2) u32(uint32_t(disp));
+		}
+	}
+	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
+	void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm) {
+		byte(prefix);
+		uint8_t rex = uint8_t(0x40 | ((reg >> 3) & 1) << 2 | (rm.kind == kReg ? (rm.x >> 3) & 1 : 0));
+		if (rex != 0x40) byte(rex);
+		bytes({0x0F, opcode});
+		modrm(reg, rm);
+	}
+	// cmppd with predicate imm (1: lt), whose byte follows the operand.
+	void cmppd(int reg, const Loc& rm, uint8_t imm) {
+		tail_ = 1;
+		sse(0x66, 0xC2, reg, rm);
+		tail_ = 0;
+		byte(imm);
+	}
+	void movapd(int dst, int src) {
+		if (dst != src) sse(0x66, 0x28, dst, xmm(src));
+	}
+	void move(const Loc& dst, const Loc& src) {
+		if (dst == src) return;
+		if (dst.kind == kReg) {
+			if (src.kind == kInput) {
+				sse(0xF2, 0x10, dst.x, Loc{kMem, kRbx, 8 * src.disp});  // movsd: lane 0, lane 1 cleared
+				sse(0x66, 0x16, dst.x, Loc{kMem, kRbp, 8 * src.disp});  // movhpd: lane 1
+			} else {
+				sse(0x66, 0x28, dst.x, src);  // movapd
+			}
+		} else if (src.kind == kReg) {
+			sse(0x66, 0x29, src.x, dst);  // movapd m128, xmm
+		} else {
+			move(xmm(kWork), src);
+			move(dst, xmm(kWork));
+		}
+	}
+	void call(const void* fn) {
+		uint64_t a = uint64_t(reinterpret_cast<uintptr_t>(fn));
+		bytes({0x48, 0xB8});  // mov rax, imm64
+		u64(a);
+		bytes({0xFF, 0xD0});  // call rax
+	}
+	void spill(int live) {
+		for (int s = 0; s < std::min(live, kRegisterSlots); s++) move(home(s), xmm(s));
+	}
+	void reload(int live) {
+		for (int s = 0; s < std::min(live, kRegisterSlots); s++) move(xmm(s), home(s));
+	}
+	// Slot s = fn(x) (a function of one pair in xmm0), slots below s live.
+	void call1(const void* fn, const Loc& x, int s) {
+		spill(s);
+		move(xmm(0), x);
+		call(fn);
+		move(slot(s), xmm(0));
+		reload(s);
+	}
+
+	// The Iflz state's three parts in the frame.
+	static Loc mask_of(const Open& o) { return frame(o.state); }
+	static Loc then_of(const Open& o) { return frame(o.state + 16); }
+	static Loc bits_of(const Open& o) { return frame(o.state + 32); }
+	// mov [bits], eax / cmp dword [bits], imm8.
+	void store_bits(const Open& o) { byte(0x89), modrm(0, bits_of(o)); }
+	void compare_bits(const Open& o, uint8_t v) { byte(0x83), modrm(7, bits_of(o)), byte(v); }
+
+	// The condition's mask and bits kept; to the else branch if no lane
+	// takes the then branch.
+	void begin(Open& o, const Loc& condition) {
+		move(xmm(kMask), condition);
+		sse(0x66, 0x57, kWork, xmm(kWork));  // xorpd: 0
+		cmppd(kMask, xmm(kWork), 1);  // lt: condition < 0, false for NaN
+		sse(0x66, 0x50, 0, xmm(kMask));  // movmskpd eax
+		move(mask_of(o), xmm(kMask));
+		store_bits(o);
+		bytes({0x85, 0xC0});  // test eax, eax
+		o.to_else = jcc(0x4);  // jz
+	}
+	// The then branch's end: done if both lanes took it, else its value kept.
+	void end_then(Open& o) {
+		compare_bits(o, 3);
+		o.to_end = jcc(0x4);  // je
+		move(then_of(o), slot(o.depth));
+		patch(o.to_else, pos_);
+		o.in_else = true;
+	}
+	// The else branch's end: if the lanes parted, each its own branch's value.
+	void end_else(Open& o) {
+		compare_bits(o, 0);
+		const size_t done = jcc(0x4);  // je: both took the else branch
+		const Loc value = slot(o.depth);
+		move(xmm(kMask), mask_of(o));
+		movapd(kWork, kMask);
+		sse(0x66, 0x54, kWork, then_of(o));  // andpd: then where the mask is set
+		sse(0x66, 0x55, kMask, value);       // andnpd: else where it is not
+		sse(0x66, 0x56, kMask, xmm(kWork));  // orpd
+		move(value, xmm(kMask));
+		patch(done, pos_);
+		patch(o.to_end, pos_);
+	}
+
+	// out = x OP y packed, x the destination operand; x_dead: x is a
+	// register free to overwrite.  Returns the register left holding the
+	// result.  Uses no register but out's, x's and xmm14 (not xmm15, which
+	// holds the divide guard's mask).
+	int arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
+		const int w = out.kind == kReg ? out.x : kWork;
+		if (x_dead && x.kind == kReg && !(y.kind == kReg && y.x == x.x)) {
+			sse(0x66, opcode, x.x, y);
+			move(out, x);
+			return x.x;
+		}
+		if (x.kind == kReg && x.x == w) {
+			sse(0x66, opcode, w, y);
+		} else if (y.kind == kReg && y.x == w) {
+			if (commutes) {
+				sse(0x66, opcode, w, x);
+			} else {  // w is out's register here, so not xmm14
+				move(xmm(kWork), x);
+				sse(0x66, opcode, kWork, y);
+				movapd(w, kWork);
+			}
+		} else {
+			move(xmm(w), x);
+			sse(0x66, opcode, w, y);
+		}
+		if (out.kind != kReg) move(out, xmm(w));
+		return w;
+	}
+	// Slot s = fn(a, b) (fn: add, sub, mul, div, max, min, fmod); bk: b's
+	// value when it is a constant, so that a guard on it is decided here.
+	// a_dead: a is a register slot above s, free to overwrite.
+	void binary(int fn, Loc a, Loc b, int s, const double* bk, bool a_dead = false) {
+		const Loc out = slot(s);
+		if (a.kind == kInput) move(xmm(kInA), a), a = xmm(kInA), a_dead = true;
+		if (b.kind == kInput) move(xmm(kInB), b), b = xmm(kInB);
+		switch (fn) {
+		case 0: arith(0x58, a, b, out, true); break;
+		case 1: arith(0x5C, a, b, out, false, a_dead); break;
+		case 2: arith(0x59, a, b, out, true); break;
+		case 3:
+			if (bk) {
+				if (std::fabs(*bk) < 1e-6) move(out, constant(1.0));
+				else arith(0x5E, a, b, out, false, a_dead);
+			} else {
+				// The mask of the lanes with |b| < 1e-6, before b's register
+				// can be the quotient's.
+				move(xmm(kMask), b);
+				sse(0x66, 0x54, kMask, constant_bits(~(uint64_t(1) << 63)));  // andpd: |b|
+				cmppd(kMask, constant(1e-6), 1);                               // lt
+				const int q = arith(0x5E, a, b, out, false, a_dead);
+				const int one = q == kInA ? kInB : kInA;  // the inputs' registers are free by now
+				move(xmm(one), constant(1.0));
+				sse(0x66, 0x54, one, xmm(kMask));  // andpd: 1 where tiny
+				sse(0x66, 0x55, kMask, xmm(q));    // andnpd: the quotient elsewhere
+				sse(0x66, 0x56, kMask, xmm(one));  // orpd
+				move(out, xmm(kMask));
+			}
+			break;
+		case 4: arith(0x5F, b, a, out, false); break;  // maxpd b, a: b > a ? b : a
+		case 5: arith(0x5D, b, a, out, false); break;  // minpd b, a: b < a ? b : a
+		default:                                       // fmod behind GP_FMOD's guard, lane by lane
+			if (bk && std::fabs(*bk) < 1e-6) {
+				move(out, a);
+				break;
+			}
+			move(xmm(kWork), a);
+			move(xmm(kMask), b);
+			spill(s);
+			movapd(0, kWork);
+			movapd(1, kMask);
+			call(reinterpret_cast<const void*>(&fmod_pair));
+			movapd(kWork, 0);
+			reload(s);
+			move(out, xmm(kWork));
+		}
+	}
+};
+
+}  // namespace
+
+bool jit_emit_lanes(const Program& p, std::vector<uint8_t>& out) {
+#if defined(__x86_64__)
+	const size_t at = out.size();
+	if (Emitter2(p, out).emit()) return true;
+	out.resize(at);
+#endif
+	return false;
+}
+
+}  // namespace gp
