@@ -22,7 +22,9 @@
 //               0, false for NaN) and its two bits (movmskpd).  Lanes that
 //               agree run only the branch they take.  Lanes that part run
 //               the then branch, keep its value, run the else branch, and
-//               the mask picks each lane's value.  A program here is pure,
+//               the mask picks each lane's value; inside those branches
+//               only the lane that takes it counts (r12d: the live lanes),
+//               so an Iflz there runs one branch only.  A program here is pure,
 //               and each local is stored by one let and read only in its
 //               body (NodeSet::expand gives every let its own slot), so a
 //               branch a lane does not take leaves nothing that lane reads;
@@ -95,13 +97,15 @@ public:
 		depth_ = int32_t(p_.depth);
 		if (size_t(locals_) + size_t(depth_) > kMaxFrameUnits) return false;
 		room(64);
-		// Prologue: rbx and rbp saved, the frame (rsp 16-aligned from here on),
-		// rbx = lane 0's inputs, rbp = lane 1's.
-		bytes({0x53, 0x55});
+		// Prologue: rbx, rbp and r12 saved, the frame (rsp 16-aligned from
+		// here on), rbx = lane 0's inputs, rbp = lane 1's, r12d = 3: both
+		// lanes live.
+		bytes({0x53, 0x55, 0x41, 0x54});
 		bytes({0x48, 0x81, 0xEC});
 		const size_t frame_at = pos_;
 		u32(0);
 		bytes({0x48, 0x89, 0xFB, 0x48, 0x89, 0xF5});
+		bytes({0x41, 0xBC}), u32(3);
 		int d = 0, nesting = 0;
 		for (size_t i = 0; i <= n; i++) {
 			// The Iflz that end here, innermost first.
@@ -185,13 +189,13 @@ public:
 			}
 		}
 		if (d != 1 || !open_.empty()) return false;
-		// Epilogue: the pair is slot 0's, in xmm0.  The frame keeps rsp
-		// 16-aligned after the two pushes.
-		const size_t frame = 16 * (size_t(locals_) + size_t(depth_) + 3 * size_t(nesting)) + 8;
+		// Epilogue: the pair is slot 0's, in xmm0.  Three pushes after the
+		// return address: rsp stays 16-aligned with a frame of 16-byte units.
+		const size_t frame = 16 * (size_t(locals_) + size_t(depth_) + 3 * size_t(nesting));
 		room(64);
 		bytes({0x48, 0x81, 0xC4});
 		u32(uint32_t(frame));
-		bytes({0x5D, 0x5B, 0xC3});
+		bytes({0x41, 0x5C, 0x5D, 0x5B, 0xC3});
 		std::memcpy(&buf_[frame_at], &frame, 4);
 		room(16 * pool_.size() + 32);
 		while (pos_ % 16) byte(0xCC);
@@ -339,38 +343,55 @@ private:
 		reload(s);
 	}
 
-	// The Iflz state's three parts in the frame.
+	// The Iflz state in the frame: the condition's mask, the then branch's
+	// value, the live lanes that take the then branch (two bits) and the
+	// live lanes before the Iflz.
+	//
+	// r12d holds the live lanes: those whose values count.  In a branch
+	// that only one lane takes (the lanes parted at an Iflz around it), the
+	// other lane's values will be thrown away, so an Iflz there goes by the
+	// live lane alone and runs one branch, not both.
 	static Loc mask_of(const Open& o) { return frame(o.state); }
 	static Loc then_of(const Open& o) { return frame(o.state + 16); }
-	static Loc bits_of(const Open& o) { return frame(o.state + 32); }
-	// mov [bits], eax / cmp dword [bits], imm8.
-	void store_bits(const Open& o) { byte(0x89), modrm(0, bits_of(o)); }
-	void compare_bits(const Open& o, uint8_t v) { byte(0x83), modrm(7, bits_of(o)), byte(v); }
+	static Loc taking_of(const Open& o) { return frame(o.state + 32); }
+	static Loc live_of(const Open& o) { return frame(o.state + 36); }
+	void save_live(const Open& o) { bytes({0x44, 0x89}), modrm(4, live_of(o)); }     // mov [live], r12d
+	void restore_live(const Open& o) { bytes({0x44, 0x8B}), modrm(4, live_of(o)); }  // mov r12d, [live]
 
-	// The condition's mask and bits kept; to the else branch if no lane
-	// takes the then branch.
+	// The condition's mask kept, and which live lanes take the then branch;
+	// to the else branch if none does.  The then branch runs with those
+	// lanes live.
 	void begin(Open& o, const Loc& condition) {
 		move(xmm(kMask), condition);
 		sse(0x66, 0x57, kWork, xmm(kWork));  // xorpd: 0
-		cmppd(kMask, xmm(kWork), 1);  // lt: condition < 0, false for NaN
-		sse(0x66, 0x50, 0, xmm(kMask));  // movmskpd eax
+		cmppd(kMask, xmm(kWork), 1);         // lt: condition < 0, false for NaN
+		sse(0x66, 0x50, 0, xmm(kMask));      // movmskpd eax
+		bytes({0x44, 0x21, 0xE0});           // and eax, r12d
 		move(mask_of(o), xmm(kMask));
-		store_bits(o);
+		byte(0x89), modrm(0, taking_of(o));  // mov [taking], eax
+		save_live(o);
 		bytes({0x85, 0xC0});  // test eax, eax
 		o.to_else = jcc(0x4);  // jz
+		bytes({0x41, 0x89, 0xC4});  // mov r12d, eax
 	}
-	// The then branch's end: done if both lanes took it, else its value kept.
+	// The then branch's end: done if every live lane took it; else its value
+	// kept, and the else branch runs with the other live lanes live.
 	void end_then(Open& o) {
-		compare_bits(o, 3);
-		o.to_end = jcc(0x4);  // je
+		restore_live(o);
+		byte(0x8B), modrm(0, taking_of(o));  // mov eax, [taking]
+		bytes({0x44, 0x39, 0xE0});           // cmp eax, r12d
+		o.to_end = jcc(0x4);                 // je
+		bytes({0x41, 0x31, 0xC4});           // xor r12d, eax: the live lanes not taking it
 		move(then_of(o), slot(o.depth));
 		patch(o.to_else, pos_);
 		o.in_else = true;
 	}
-	// The else branch's end: if the lanes parted, each its own branch's value.
+	// The else branch's end: if the live lanes parted, each its own
+	// branch's value; the live lanes as before the Iflz.
 	void end_else(Open& o) {
-		compare_bits(o, 0);
-		const size_t done = jcc(0x4);  // je: both took the else branch
+		restore_live(o);
+		byte(0x83), modrm(7, taking_of(o)), byte(0);  // cmp dword [taking], 0
+		const size_t done = jcc(0x4);                 // je: no live lane took the then branch
 		const Loc value = slot(o.depth);
 		move(xmm(kMask), mask_of(o));
 		movapd(kWork, kMask);

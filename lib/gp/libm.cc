@@ -241,18 +241,34 @@ inline __m128d both(double v) { return _mm_set1_pd(v); }
 // m ? a : b, lane by lane (m all ones or all zeros in each lane).
 inline __m128d select(__m128d m, __m128d a, __m128d b) { return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)); }
 
-// sin_poly and cos_poly of each lane: the same operations in the same order.
-inline __m128d sin_poly2(__m128d r) {
-	const __m128d r2 = _mm_mul_pd(r, r);
-	__m128d p = both(kSinC[8]);
-	for (int k = 7; k >= 0; k--) p = _mm_add_pd(both(kSinC[k]), _mm_mul_pd(r2, p));
-	return _mm_add_pd(r, _mm_mul_pd(_mm_mul_pd(r, r2), p));
+// The coefficients of sin_poly and cos_poly for two lanes, by which lanes
+// take cos_poly's (bit l of m set: lane l): one Horner chain serves both
+// lanes whichever polynomial each needs.
+struct alignas(16) PolyTable {
+	double c[4][9][2];
+};
+constexpr PolyTable poly_table() {
+	PolyTable t{};
+	for (int m = 0; m < 4; m++)
+		for (int k = 0; k < 9; k++)
+			for (int l = 0; l < 2; l++) t.c[m][k][l] = (m >> l & 1) ? kCosC[k] : kSinC[k];
+	return t;
 }
-inline __m128d cos_poly2(__m128d r) {
+constexpr PolyTable kPolyTable = poly_table();
+
+// sin_poly or cos_poly of each lane, cos_poly's where cos_lanes is set,
+// with the same operations in the same order: the chain p, then each
+// lane's end.
+inline __m128d poly2(__m128d cos_lanes, __m128d r) {
+	const double(*c)[2] = kPolyTable.c[_mm_movemask_pd(cos_lanes)];
 	const __m128d r2 = _mm_mul_pd(r, r);
-	__m128d p = both(kCosC[8]);
-	for (int k = 7; k >= 0; k--) p = _mm_add_pd(both(kCosC[k]), _mm_mul_pd(r2, p));
-	return _mm_add_pd(_mm_sub_pd(both(1), _mm_mul_pd(both(0.5), r2)), _mm_mul_pd(_mm_mul_pd(r2, r2), p));
+	__m128d p = _mm_load_pd(c[8]);
+#pragma GCC unroll 8
+	for (int k = 7; k >= 0; k--) p = _mm_add_pd(_mm_load_pd(c[k]), _mm_mul_pd(r2, p));
+	const __m128d sin_end = _mm_add_pd(r, _mm_mul_pd(_mm_mul_pd(r, r2), p));
+	const __m128d cos_end =
+	    _mm_add_pd(_mm_sub_pd(both(1), _mm_mul_pd(both(0.5), r2)), _mm_mul_pd(_mm_mul_pd(r2, r2), p));
+	return select(cos_lanes, cos_end, sin_end);
 }
 
 // reduce of each lane, for |x| < 2^19 (no fmod): r, and the quadrants as
@@ -283,14 +299,14 @@ inline bool in_range(__m128d x) {
 
 }  // namespace
 
-// Both polynomials on both lanes, then each lane picks the one its quadrant
-// needs (sin and cos evaluate only that one: the same value) and its sign.
+// Each lane the polynomial its quadrant needs (as sin and cos evaluate),
+// then its sign.
 Pair sin2(Pair xs) {
 	const __m128d x = __m128d(xs);
 	if (!in_range(x)) return Pair{::sin(xs[0]), ::sin(xs[1])};
 	__m128d r;
 	const __m128i n = reduce2(x, &r);
-	__m128d v = select(bit_of(n, 1), cos_poly2(r), sin_poly2(r));
+	__m128d v = poly2(bit_of(n, 1), r);  // odd quadrants: cos_poly
 	v = _mm_xor_pd(v, _mm_and_pd(bit_of(n, 2), both(-0.0)));
 	return Pair(select(_mm_cmpeq_pd(x, _mm_setzero_pd()), x, v));  // sin of a zero is that zero
 }
@@ -300,7 +316,8 @@ Pair cos2(Pair xs) {
 	if (!in_range(x)) return Pair{::cos(xs[0]), ::cos(xs[1])};
 	__m128d r;
 	const __m128i n = reduce2(x, &r);
-	const __m128d v = select(bit_of(n, 1), sin_poly2(r), cos_poly2(r));
+	const __m128d even = _mm_xor_pd(bit_of(n, 1), _mm_castsi128_pd(_mm_set1_epi32(-1)));
+	const __m128d v = poly2(even, r);  // even quadrants: cos_poly
 	return Pair(_mm_xor_pd(v, _mm_and_pd(bit_of(_mm_add_epi32(n, _mm_set1_epi32(1)), 2), both(-0.0))));
 }
 #else
