@@ -86,8 +86,10 @@ struct Open {
 
 class Emitter2 {
 public:
-	Emitter2(const Program& p, std::vector<uint8_t>& out) : p_(p), out_(out), pos_(out.size()) {}
-	~Emitter2() { out_.resize(pos_); }
+	// Writes p's code at out[at] on, out made bigger as needed (never
+	// smaller); end() is where it ends.
+	Emitter2(const Program& p, std::vector<uint8_t>& out, size_t at) : p_(p), out_(out), pos_(at) {}
+	size_t end() const { return pos_; }
 
 	bool emit() {
 		const std::vector<Instruction>& code = p_.code;
@@ -483,13 +485,22 @@ private:
 
 }  // namespace
 
-bool jit_emit_lanes(const Program& p, std::vector<uint8_t>& out) {
+bool emit_lanes_at(const Program& p, std::vector<uint8_t>& code, size_t& size) {
 #if defined(__x86_64__)
-	const size_t at = out.size();
-	if (Emitter2(p, out).emit()) return true;
-	out.resize(at);
-#endif
+	Emitter2 e(p, code, size);
+	if (!e.emit()) return false;
+	size = e.end();
+	return true;
+#else
 	return false;
+#endif
+}
+
+bool jit_emit_lanes(const Program& p, std::vector<uint8_t>& out) {
+	size_t size = out.size();
+	const bool made = emit_lanes_at(p, out, size);
+	out.resize(size);
+	return made;
 }
 
 }  // namespace gp
