@@ -73,6 +73,12 @@ struct Loc {
 Loc xmm(int r) { return Loc{kReg, r, 0}; }
 Loc frame(int32_t disp) { return Loc{kMem, kRsp, disp}; }
 
+// A pool constant's use: the rel32's position, the constant's number, and
+// the bytes after the rel32 (an immediate).
+struct PoolUse {
+	size_t pos, k, tail;
+};
+
 // An Iflz whose end is still to come: where its else branch and its end are
 // (instruction numbers), its stack depth, its frame units, and the jumps to
 // patch at its else and its end.
@@ -216,14 +222,24 @@ private:
 	int32_t locals_ = 0, depth_ = 0;
 	uint8_t* buf_ = nullptr;
 	size_t pos_;
-	std::vector<double> pool_;  // each both lanes of a 16-byte constant
-	// rel32 position, constant number, bytes after the rel32 (an immediate)
-	struct PoolUse {
-		size_t pos, k, tail;
+	// The tables, kept from program to program in this thread (emitting is
+	// part of every individual's cost: no allocation once they are big
+	// enough).
+	struct Tables {
+		std::vector<double> pool;  // each both lanes of a 16-byte constant
+		std::vector<PoolUse> pool_uses;
+		std::vector<Open> open;
 	};
-	std::vector<PoolUse> pool_uses_;
+	static Tables& tables() {
+		static thread_local Tables t;
+		t.pool.clear(), t.pool_uses.clear(), t.open.clear();
+		return t;
+	}
+	Tables& tables_ = tables();
+	std::vector<double>& pool_ = tables_.pool;
+	std::vector<PoolUse>& pool_uses_ = tables_.pool_uses;
+	std::vector<Open>& open_ = tables_.open;
 	size_t tail_ = 0;  // the immediate byte after the operand of the instruction being written
-	std::vector<Open> open_;
 
 	static uint64_t bits(double v) {
 		uint64_t b;
@@ -272,7 +288,8 @@ private:
 	}
 
 	// The ModRM byte (and SIB, displacement) of register field r and operand rm.
-	void modrm(int r, const Loc& rm) {
+	// Inlined where used: emitting is part of every individual's cost.
+	__attribute__((always_inline)) void modrm(int r, const Loc& rm) {
 		r &= 7;
 		if (rm.kind == kReg) {
 			byte(uint8_t(0xC0 | r << 3 | (rm.x & 7)));
@@ -291,7 +308,7 @@ private:
 		}
 	}
 	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
-	void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm) {
+	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm) {
 		byte(prefix);
 		uint8_t rex = uint8_t(0x40 | ((reg >> 3) & 1) << 2 | (rm.kind == kReg ? (rm.x >> 3) & 1 : 0));
 		if (rex != 0x40) byte(rex);
