@@ -99,6 +99,13 @@ Field field_of(std::string_view h) {
 	}
 }
 
+// s made v.  An append to the emptied string: libstdc++'s assign takes a
+// general replacing path, about twice the instructions for a short text.
+inline void set_text(std::string& s, std::string_view v) {
+	s.clear();
+	s.append(v.data(), v.size());
+}
+
 }  // namespace
 
 size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind, int keep_ctl_text) {
@@ -115,7 +122,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	auto atom = [&]() GP_INLINE {
 		const char* s = p;
 		if (s < e && *s == '"') return std::string_view();
-		while (p < e && !delimiter[static_cast<unsigned char>(*p)]) p++;
+		p = atom_end(p, e);
 		return std::string_view(s, size_t(p - s));
 	};
 	auto is = [&](char c) GP_INLINE { return p < e && *p == c ? (p++, true) : false; };
@@ -203,6 +210,15 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 		p = q + n + 1;
 		return true;
 	};
+	// A tree read (or checked) at p by the node set, through a copy of p:
+	// p's address never taken, it stays in a register through the lambdas
+	// above instead of being stored and loaded again at every character.
+	auto tree_at = [&](auto scan, auto&&... args) GP_INLINE {
+		const char* q = p;
+		bool ok = (nodes.*scan)(q, e, args...);
+		p = q;
+		return ok;
+	};
 	if (atom() != "ind") return 0;
 	bool have_id = false;
 	unsigned seen = 0;
@@ -219,13 +235,13 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 		case Field::Id: {
 			std::string_view v = value();
 			if (v.empty()) return 0;
-			ind.id = v, have_id = true;
+			set_text(ind.id, v), have_id = true;
 			break;
 		}
 		case Field::Op: {
 			std::string_view v = value();
 			if (v.empty()) return 0;
-			ind.op = v;
+			set_text(ind.op, v);
 			break;
 		}
 		case Field::Gen:
@@ -298,12 +314,12 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 					size_t nodes_read = 0;
 					checked = !name.empty() && is(' ');
 					for (size_t k = 0; checked && k < n; k++) checked = ind.controllers[k].name != name;
-					checked = checked && nodes.check_written(p, e, nodes_read) && is(')') &&
+					checked = checked && tree_at(&NodeSet::check_written, nodes_read) && is(')') &&
 					          (node_limit <= 0 || nodes_read <= size_t(node_limit));
 					if (!checked) break;
 					if (n == ind.controllers.size()) ind.controllers.emplace_back();
 					Controller& c = ind.controllers[n++];
-					c.name.assign(name);
+					set_text(c.name, name);
 					c.tree.nodes.clear();
 					c.tree.side_effects = true, c.tree.locals = 0;
 				}
@@ -328,9 +344,9 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 					if (ind.controllers[k].name == name) return 0;
 				if (controllers == ind.controllers.size()) ind.controllers.emplace_back();
 				Controller& c = ind.controllers[controllers];
-				if (!nodes.parse_written(p, e, c.tree, keep_ctl_text ? &as_written : nullptr) || !is(')')) return 0;
+				if (!tree_at(&NodeSet::parse_written, c.tree, keep_ctl_text ? &as_written : nullptr) || !is(')')) return 0;
 				if (node_limit > 0 && c.tree.size() > size_t(node_limit)) return 0;
-				c.name.assign(name);
+				set_text(c.name, name);
 				controllers++;
 			}
 			if (as_written) ind.ctl_text.assign(field_at, size_t(p - field_at));

@@ -1,5 +1,7 @@
 // One S-expression reader and writer for every tool.
 #pragma once
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -111,6 +113,37 @@ extern const CharClass char_class;
 // cursor): inlined, the cursor stays in a register instead of memory.
 #define GP_INLINE __attribute__((always_inline))
 
+// The end of the atom that starts at p: the first delimiter in [p, e), or e.
+// Eight characters a step where eight remain (little-endian machines): an
+// id or a name is mostly one step, where a loop over the characters takes
+// one test (and one mispredicted exit) a character.  Each mask below marks
+// a byte of one class, its lowest mark exactly the first such byte (the
+// borrow of a subtraction runs upwards only): below '!' (space and the
+// control characters), '(' or ')', ';'.  The first marked byte is checked
+// in the table, since not every control character ends an atom.
+GP_INLINE inline const char* atom_end(const char* p, const char* e) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+	constexpr uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
+	while (e - p >= 8) {
+		uint64_t w;
+		std::memcpy(&w, p, 8);
+		const uint64_t parens = (w ^ 0x2828282828282828ull) & 0xFEFEFEFEFEFEFEFEull;  // 0 for '(' and ')'
+		const uint64_t semicolons = w ^ 0x3B3B3B3B3B3B3B3Bull;
+		const uint64_t marks = (((w - 0x21 * ones) & ~w) | ((parens - ones) & ~parens) |
+		                        ((semicolons - ones) & ~semicolons)) & highs;
+		if (marks) {
+			p += __builtin_ctzll(marks) >> 3;
+			if (char_class.delimiter[static_cast<unsigned char>(*p)]) return p;
+			p++;  // a control character that ends no atom: go on after it
+			continue;
+		}
+		p += 8;
+	}
+#endif
+	while (p < e && !char_class.delimiter[static_cast<unsigned char>(*p)]) p++;
+	return p;
+}
+
 inline void Reader::skip_space() {
 	const char* const b = text_.data();
 	const char* const e = b + text_.size();
@@ -138,9 +171,7 @@ inline Token Reader::next_token() {
 		return t;
 	}
 	if (c == '"') return quoted(pos_);
-	const char* const e = b + text_.size();
-	const char* p = b + pos_ + 1;
-	while (p < e && !char_class.delimiter[static_cast<unsigned char>(*p)]) p++;
+	const char* const p = atom_end(b + pos_ + 1, b + text_.size());
 	t.kind = Token::Atom;
 	t.text = std::string_view(b + pos_, size_t(p - (b + pos_)));
 	pos_ = size_t(p - b);

@@ -109,6 +109,38 @@ TEST(SexprRead, TokensOneByOne) {
 	EXPECT_EQ(r.next_token().kind, Token::End);
 }
 
+// atom_end, eight characters a step, ends an atom exactly where a test of
+// each character in turn does: every byte value at every place of texts
+// of every length up to 20 (so the last step is a short one too), after
+// the atom's characters.
+TEST(SexprRead, AtomEndIsTheFirstDelimiter) {
+	auto one_by_one = [](const char* p, const char* e) {
+		while (p < e && !char_class.delimiter[static_cast<unsigned char>(*p)]) p++;
+		return p;
+	};
+	int checked = 0;
+	for (size_t size = 0; size <= 20; size++)
+		for (size_t at = 0; at < size; at++)
+			for (int c = 0; c < 256; c++) {
+				// Atom characters around one byte c at place at: letters,
+				// high bytes and control characters that end no atom.
+				std::string text;
+				for (size_t i = 0; i < size; i++) text += "ab\x01\x80z9\x7f\x1f"[i % 8];
+				text[at] = char(c);
+				const char* b = text.data();
+				const char* e = b + text.size();
+				ASSERT_EQ(atom_end(b, e) - b, one_by_one(b, e) - b) << "byte " << c << " at " << at << " of " << size;
+				checked++;
+			}
+	EXPECT_GT(checked, 50000);
+	// Each delimiter, and the end.
+	for (const char* t : {"abcdefghij(", "abcdefghij)", "abcdefghij;", "abcdefghij ", "abcdefghij\t", "abcdefghij\n",
+	                      "abcdefghij\r", "abcdefghij\f", "abcdefghij\v", "abcdefghij"}) {
+		std::string text(t);
+		EXPECT_EQ(atom_end(text.data(), text.data() + text.size()) - text.data(), 10) << t;
+	}
+}
+
 // ---------------------------------------------------------------------------
 // Errors name the place
 
