@@ -372,33 +372,29 @@ bool NodeSet::scan_written(const char*& pp, const char* const e, Tree* t, bool* 
 	// nodes are counted, and a number not written as write() writes it
 	// gives false too.
 	const bool* const delimiter = char_class.delimiter;
-	auto atom_end = [&](const char* p) {
-		while (p < e && !delimiter[static_cast<unsigned char>(*p)]) p++;
-		return p;
-	};
 	struct Open {
 		uint32_t start;
 		uint32_t remaining;
 	};
-	// Buffers kept from tree to tree, doubled when full: no allocation a tree.
-	static thread_local std::vector<Open> open_buffer(64);
+	// Buffers kept from tree to tree, doubled when full: no allocation a
+	// tree.  Both of one size, checked once a node: a list is opened just
+	// after its node is pushed (depth <= count), so while the count is
+	// below the room, so is the depth.
+	static thread_local std::vector<Open> open_buffer(256);
 	static thread_local std::vector<Node> node_buffer(256);
 	Open* stack = open_buffer.data();
-	size_t stack_room = open_buffer.size();
 	Node* nodes = node_buffer.data();
-	size_t node_room = node_buffer.size();
+	size_t room = std::min(open_buffer.size(), node_buffer.size());
 	size_t depth = 0, count = 0;
 	auto push_node = [&](const Node& n) {
-		if constexpr (kBuild) {
-			if (count == node_room) node_buffer.resize(2 * count), nodes = node_buffer.data(), node_room = node_buffer.size();
-			nodes[count] = n;
+		if (count == room) {
+			open_buffer.resize(2 * count), node_buffer.resize(2 * count);
+			stack = open_buffer.data(), nodes = node_buffer.data(), room = 2 * count;
 		}
+		if constexpr (kBuild) nodes[count] = n;
 		count++;
 	};
-	auto push_open = [&](uint32_t arity) {
-		if (depth == stack_room) open_buffer.resize(2 * depth), stack = open_buffer.data(), stack_room = open_buffer.size();
-		stack[depth++] = Open{uint32_t(count - 1), arity};
-	};
+	auto push_open = [&](uint32_t arity) { stack[depth++] = Open{uint32_t(count - 1), arity}; };
 	bool side_effects = false;
 	const char* p = pp;
 	for (;;) {
@@ -420,74 +416,15 @@ bool NodeSet::scan_written(const char*& pp, const char* const e, Tree* t, bool* 
 				goto complete;
 			}
 		}
-		if (p >= e) return false;
-		if (*p == '(') {
-			const char* s = ++p;
-			p = atom_end(p);
-			// "(" followed by a name and a space: "(x)" and the like are parse()'s.
-			if (p == s || *s == '"' || p >= e || *p != ' ') return false;
-			if (p == s + 1) {
-				const Node& n = one_char_node_[static_cast<unsigned char>(*s)];
-				if (n.arity != 255) {
-					// "(+ ": a function of one character (a terminal here is "(x)": parse()'s).
-					if (n.arity == 0) return false;
-					if constexpr (kBuild) side_effects |= n.op == Op::Set;
-					push_node(n);
-					push_open(n.arity);
-					p++;
-					continue;
-				}
-			}
-			const Symbol* kinds = symbol(std::string_view(s, size_t(p - s)));
-			if (!kinds) return false;
-			const NodeKind* k = nullptr;
-			if (kinds->takes_param) {
-				const char* q = atom_end(p + 1);
-				if (q > p + 1 && p[1] != '"' && (k = lookup(kinds, std::string_view(p + 1, size_t(q - p - 1)), true)))
-					p = q;
-			}
-			if (!k && !(k = lookup(kinds, "", false))) return false;
-			if constexpr (kBuild) side_effects |= k->op == Op::Set;
-			push_node(Node{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0});
-			if (k->arity > 0) {
-				if (p >= e || *p != ' ') return false;
-				p++;
-				push_open(uint32_t(k->arity));
+		{
+			const WrittenNode w = other_written(p, e, kBuild, as_written);
+			if (!w.end) return false;
+			p = w.end;
+			if constexpr (kBuild) side_effects |= w.node.op == Op::Set;
+			push_node(w.node);
+			if (w.node.arity > 0) {
+				push_open(w.node.arity);
 				continue;
-			}
-			if (p >= e || *p != ')') return false;
-			p++;
-		} else {
-			const char* s = p;
-			p = atom_end(p);
-			if (p == s || *s == '"') return false;
-			if (p == s + 1) {
-				const Node& n = one_char_node_[static_cast<unsigned char>(*s)];
-				if (n.arity == 0 && unsigned(*s - '0') >= 10) {
-					// "x": a terminal of one character that is no digit.
-					push_node(n);
-					goto complete;
-				}
-			}
-			std::string_view text(s, size_t(p - s));
-			double v;
-			if (parse_number(text, v)) {
-				if (!std::isfinite(v)) return false;
-				if (!kBuild || (as_written && *as_written)) {
-					char w[kMaxNumberText];
-					size_t n = size_t(put_number(w, v) - w);
-					bool same = n == text.size() && std::memcmp(w, text.data(), n) == 0;
-					if constexpr (!kBuild) {
-						if (!same) return false;
-					} else {
-						*as_written = same;
-					}
-				}
-				push_node(Node{Op::Const, 0, 0, 1, v});
-			} else {
-				const NodeKind* k = lookup(text, "", false);
-				if (!k || k->arity != 0) return false;
-				push_node(Node{k->op, 0, uint16_t(k->index), 1, 0});
 			}
 		}
 	complete:
@@ -516,6 +453,76 @@ bool NodeSet::scan_written(const char*& pp, const char* const e, Tree* t, bool* 
 			depth--;
 		}
 	}
+}
+
+NodeSet::WrittenNode NodeSet::other_written(const char* p, const char* const e, bool build, bool* as_written) const {
+	// A node at p that the tables of scan_written's loop do not give: a
+	// number, a name of more than one character, a function whose symbol
+	// takes a parameter or has a side effect.  Out of the loop, so the
+	// loop keeps its state in registers.  The node and the end of its text
+	// (after the space after a function's name, after a leaf); no end for
+	// anything else.  Without build, a number not written as write() writes
+	// it is refused; with it, *as_written (when given) says whether it is.
+	const WrittenNode none{Node{}, nullptr};
+	auto atom_end = [&](const char* q) { return gp::atom_end(q, e); };
+	if (p >= e) return none;
+	if (*p == '(') {
+		const char* s = ++p;
+		p = atom_end(p);
+		// "(" followed by a name and a space: "(x)" and the like are parse()'s.
+		if (p == s || *s == '"' || p >= e || *p != ' ') return none;
+		if (p == s + 1) {
+			const Node& n = one_char_node_[static_cast<unsigned char>(*s)];
+			if (n.arity != 255) {
+				// "(+ ": a function of one character (a terminal here is "(x)": parse()'s).
+				if (n.arity == 0) return none;
+				return {n, p + 1};
+			}
+		}
+		const Symbol* kinds = symbol(std::string_view(s, size_t(p - s)));
+		if (!kinds) return none;
+		const NodeKind* k = nullptr;
+		if (kinds->takes_param) {
+			const char* q = atom_end(p + 1);
+			if (q > p + 1 && p[1] != '"' && (k = lookup(kinds, std::string_view(p + 1, size_t(q - p - 1)), true)))
+				p = q;
+		}
+		if (!k && !(k = lookup(kinds, "", false))) return none;
+		const Node n{k->op, uint8_t(k->arity), uint16_t(k->index), 1, 0};
+		if (k->arity > 0) {
+			if (p >= e || *p != ' ') return none;
+			return {n, p + 1};
+		}
+		if (p >= e || *p != ')') return none;
+		return {n, p + 1};
+	}
+	const char* s = p;
+	p = atom_end(p);
+	if (p == s || *s == '"') return none;
+	if (p == s + 1) {
+		const Node& n = one_char_node_[static_cast<unsigned char>(*s)];
+		// "x": a terminal of one character that is no digit.
+		if (n.arity == 0 && unsigned(*s - '0') >= 10) return {n, p};
+	}
+	std::string_view text(s, size_t(p - s));
+	double v;
+	if (parse_number(text, v)) {
+		if (!std::isfinite(v)) return none;
+		if (!build || (as_written && *as_written)) {
+			char w[kMaxNumberText];
+			size_t n = size_t(put_number(w, v) - w);
+			bool same = n == text.size() && std::memcmp(w, text.data(), n) == 0;
+			if (!build) {
+				if (!same) return none;
+			} else {
+				*as_written = same;
+			}
+		}
+		return {Node{Op::Const, 0, 0, 1, v}, p};
+	}
+	const NodeKind* k = lookup(text, "", false);
+	if (!k || k->arity != 0) return none;
+	return {Node{k->op, 0, uint16_t(k->index), 1, 0}, p};
 }
 
 Tree NodeSet::parse(const Sexp& s, const std::string& source) const {

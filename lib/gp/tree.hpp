@@ -251,6 +251,12 @@ private:
 	// the same trees.
 	template <bool kBuild>
 	bool scan_written(const char*& p, const char* end, Tree* t, bool* as_written, size_t* nodes) const;
+	// The nodes scan_written reads from no table, out of its loop: see tree.cc.
+	struct WrittenNode {
+		Node node;
+		const char* end;  // nullptr: not a node as written
+	};
+	WrittenNode other_written(const char* p, const char* end, bool build, bool* as_written) const;
 	std::vector<int> by_op_ = std::vector<int>(kOpCount, -1); // functions and Const
 	std::vector<int> by_call_;                                // by definition
 	std::vector<Definition> defs_;

@@ -183,6 +183,35 @@ TEST(TreeSyntax, OneCharacterSymbolsReadFromTheCharactersAsByTokens) {
 	}
 }
 
+// Trees longer and deeper than parse_written's first buffers (256 nodes,
+// 256 open lists), read twice in turn so each read starts from buffers the
+// one before grew: the tree parse() reads, with parameters, constants and
+// Set nodes along the way; check_written counts the same nodes.
+TEST(TreeSyntax, LongAndDeepTreesReadFromTheCharactersAsByTokens) {
+	NodeSet s = test_set();
+	for (size_t n : {255u, 256u, 257u, 600u, 5000u, 40000u}) {
+		// A left spine n lists deep, and a right one: (+ (+ ... x) 1.5) ... and (* x (* y ...)).
+		std::string left, right;
+		for (size_t i = 0; i < n; i++) left += "(+ ", right += i % 3 ? "(* (joint knee.l) " : "(set a ";
+		left += "x";
+		right += "-2.25";
+		for (size_t i = 0; i < n; i++) left += " 1.5)", right += ")";
+		for (const std::string& text : {left, right, left}) {
+			Tree by_tokens = parse(s, text);
+			Tree written;
+			const char* p = text.data();
+			ASSERT_TRUE(s.parse_written(p, text.data() + text.size(), written)) << n;
+			EXPECT_EQ(p, text.data() + text.size()) << n;
+			EXPECT_TRUE(written == by_tokens) << n;
+			EXPECT_EQ(written.side_effects, by_tokens.side_effects) << n;
+			size_t nodes = 0;
+			const char* q = text.data();
+			ASSERT_TRUE(s.check_written(q, text.data() + text.size(), nodes)) << n;
+			EXPECT_EQ(nodes, by_tokens.size()) << n;
+		}
+	}
+}
+
 TEST(TreeSyntax, ATerminalInParenthesesIsTheTerminal) {
 	NodeSet s = test_set();
 	EXPECT_TRUE(parse(s, "(+ (x) 1)") == parse(s, "(+ x 1)"));
