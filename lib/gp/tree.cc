@@ -140,14 +140,14 @@ void NodeSet::index_symbols() {
 			kind_at_.push_back(by_op_[size_t(op)]);
 		}
 	}
-	short_written_.clear();
-	if (longest_written_ <= sizeof(Written::text))
-		for (const std::string& w : written_) {
-			Written& s = short_written_.emplace_back();
-			std::memset(s.text, 0, sizeof s.text);
-			std::memcpy(s.text, w.data(), w.size());
-			s.size = w.size();
-		}
+	short_written_.assign(kind_at_.size(), Written{});
+	for (size_t slot = 0; slot < kind_at_.size(); slot++) {
+		if (kind_at_[slot] < 0) continue;
+		const std::string& w = written_[size_t(kind_at_[slot])];
+		if (w.size() > sizeof(Written::text)) continue;
+		std::memcpy(short_written_[slot].text, w.data(), w.size());
+		short_written_[slot].size = w.size();
+	}
 }
 
 void NodeSet::add_input(const std::string& config_name, const std::string& symbol, const std::string& param, int index) {
@@ -555,22 +555,22 @@ char* NodeSet::put(char* p, const Tree& t) const {
 	open[0] = UINT32_MAX;  // a guard: no tree's leaves count it down to 0
 	const KindSlots* const slots = kind_slots_.data();
 	const int* const kind_at = kind_at_.data();
-	const Written* const short_texts = short_written_.empty() ? nullptr : short_written_.data();
+	const Written* const short_texts = short_written_.data();
 	for (const Node& n : t.nodes) {
 		if (n.op != Op::Const) {
 			const KindSlots& k = slots[size_t(n.op)];
 			size_t i = n.index & k.mask;
-			int at = i < k.size ? kind_at[k.base + i] : -1;
-			if (at < 0) {
+			int at;
+			if (i < k.size && short_texts[k.base + i].size) {
+				// The buffer has room: per node more than the block.
+				const Written& w = short_texts[k.base + i];
+				std::memcpy(p, w.text, sizeof w.text);
+				p += w.size;
+			} else if ((at = i < k.size ? kind_at[k.base + i] : -1) < 0) {
 				// Not a kind of this set: "?" in its place.
 				if (n.arity > 0) *p++ = '(';
 				*p++ = '?';
 				if (n.arity > 0) *p++ = ' ';
-			} else if (short_texts) {
-				// The buffer has room: per node more than the block.
-				const Written& w = short_texts[at];
-				std::memcpy(p, w.text, sizeof w.text);
-				p += w.size;
 			} else {
 				const std::string& w = written_[size_t(at)];
 				std::memcpy(p, w.data(), w.size());

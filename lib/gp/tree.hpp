@@ -228,8 +228,10 @@ private:
 	// a function with the space before its first input.
 	std::vector<std::string> written_;
 	size_t longest_written_ = 0;
-	// The same in blocks of one size, when every one fits: copied whole
-	// (one fixed-size move), the pointer then moved by its length.
+	// The same in blocks of one size by kind_at_'s slots (below), each
+	// written_[kind_at_[slot]] that fits: copied whole (one fixed-size
+	// move), the pointer then moved by its length; size 0 for a slot of no
+	// kind or a longer text, which put() copies from written_.
 	struct Written {
 		char text[16];
 		size_t size;

@@ -212,6 +212,25 @@ TEST(TreeSyntax, LongAndDeepTreesReadFromTheCharactersAsByTokens) {
 	}
 }
 
+// put() copies a kind's text in one block when it fits, and longer ones
+// (a long parameter) from the strings, in one tree; a node of no kind of
+// the set is "?".
+TEST(TreeSyntax, ShortAndLongTextsWrittenInOneTree) {
+	NodeSet s = test_set();
+	s.add_input("Long", "joint", "hip.left.flexion.angle", 3);
+	s.add_set("LongSet", "set", "shoulder.right.torque", 2);
+	const std::string text =
+	    "(+ (set shoulder.right.torque (joint hip.left.flexion.angle)) (* (joint knee.l) (set a (- x 2.5))))";
+	Tree t = parse(s, text);
+	EXPECT_EQ(text_of(s, t), text);
+	char buf[512];
+	EXPECT_EQ(std::string(buf, s.put(buf, t)), text);
+	Tree unknown = t;
+	unknown.nodes[2].index = 9;   // an input slot no kind reads
+	unknown.nodes[1].index = 7;   // an actuator no kind writes
+	EXPECT_EQ(text_of(s, unknown), "(+ (? ?) (* (joint knee.l) (set a (- x 2.5))))");
+}
+
 TEST(TreeSyntax, ATerminalInParenthesesIsTheTerminal) {
 	NodeSet s = test_set();
 	EXPECT_TRUE(parse(s, "(+ (x) 1)") == parse(s, "(+ x 1)"));
