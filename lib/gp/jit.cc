@@ -28,6 +28,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -57,6 +58,23 @@ constexpr size_t kMaxFrameSlots = 4096;     // locals and homes: 32 KiB of stack
 // guard, the operands), with room to spare.
 constexpr size_t kMostBytes = 512;
 
+// The inputs each instruction pops and pushes, by code.
+struct StackUse {
+	int8_t pops, pushes;
+};
+constexpr std::array<StackUse, code_count> stack_uses() {
+	std::array<StackUse, code_count> t{};
+	t[push_const] = t[push_input] = t[push_local] = {0, 1};
+	t[op_branch] = t[op_store] = {1, 0};
+	t[op_sin] = t[op_cos] = t[op_wave] = {1, 1};
+	for (int c = op_add; c < code_count; c++) {
+		const int form = (c - op_add) % 10;
+		t[size_t(c)] = form == 0 ? StackUse{2, 1} : form < 7 ? StackUse{1, 1} : StackUse{0, 1};
+	}
+	return t;
+}
+constexpr std::array<StackUse, code_count> kStack = stack_uses();
+
 enum Base : uint8_t { kRbx = 3, kRsp = 4, kRip = 5 };
 
 // An operand: a register (xmm, or a general register where an instruction
@@ -78,18 +96,43 @@ Loc memory(Base b, int32_t disp) { return Loc{false, 0, b, disp}; }
 using Unary = double (*)(double);
 using Binary = double (*)(double, double);
 
+} // namespace
+
+// What an Emitter works in, kept from program to program (and, in a Jit,
+// from individual to individual): the code, written at code[0, size) into a
+// vector never shrunk, so no byte is cleared before it is written, and the
+// emitter's tables, so emitting a program allocates nothing once they are
+// big enough.
+struct JitScratch {
+	std::vector<uint8_t> code;
+	size_t size = 0;
+	std::vector<int> depth_at;
+	std::vector<size_t> at;
+	std::vector<std::pair<size_t, uint32_t>> jumps;  // rel32 position, target instruction
+	std::vector<double> pool;
+	std::vector<std::pair<size_t, size_t>> pool_uses;  // rel32 position, constant number
+};
+
+namespace {
+
 class Emitter {
 public:
-	Emitter(const Program& p, std::vector<uint8_t>& out) : p_(p), out_(out), locals_(p.locals), pos_(out.size()) {}
-	~Emitter() { out_.resize(pos_); }
+	// Appends p's code at s.code[s.size]; s.size moved past it when emit() succeeds.
+	Emitter(const Program& p, JitScratch& s)
+	    : p_(p), s_(s), locals_(p.locals), pos_(s.size), pool_(s.pool), pool_uses_(s.pool_uses) {
+		pool_.clear(), pool_uses_.clear();
+	}
 
 	bool emit() {
 		const std::vector<Instruction>& code = p_.code;
 		const size_t n = code.size();
 		if (n == 0 || !p_.pure) return false;
-		std::vector<int> depth_at(n + 1, -1);
-		std::vector<size_t> at(n + 1);
-		std::vector<std::pair<size_t, uint32_t>> jumps;  // rel32 position, target instruction
+		std::vector<int>& depth_at = s_.depth_at;
+		std::vector<size_t>& at = s_.at;
+		std::vector<std::pair<size_t, uint32_t>>& jumps = s_.jumps;
+		depth_at.assign(n + 1, -1);
+		at.resize(n + 1);
+		jumps.clear();
 		room(64);
 		// Prologue: rbx saved (rsp 16-aligned from here on), the frame, rbx = inputs.
 		byte(0x53);
@@ -111,20 +154,13 @@ public:
 			at[i] = pos_;
 			const Instruction& ins = code[i];
 			const uint8_t c = ins.code;
-			// Inputs the instruction pops and pushes.
-			int pops = 0, pushes = 0;
-			if (c == push_const || c == push_input || c == push_local) pushes = 1;
-			else if (c == op_branch || c == op_store) pops = 1;
-			else if (c == op_sin || c == op_cos || c == op_wave) pops = pushes = 1;
-			else if (c >= op_add && c < code_count) {
-				const int form = (c - op_add) % 10;
-				if (form == 0) pops = 2, pushes = 1;
-				else if (form < 7) pops = pushes = 1;
-				else pushes = 1;
-			}
+			if (c >= code_count) return false;
+			const int pops = kStack[c].pops, after = d - pops + kStack[c].pushes;
 			if (d < pops) return false;
-			deepest = std::max(deepest, d - pops + pushes);
-			if (size_t(locals_) + size_t(deepest) > kMaxFrameSlots) return false;
+			if (after > deepest) {
+				deepest = after;
+				if (size_t(locals_) + size_t(deepest) > kMaxFrameSlots) return false;
+			}
 			switch (c) {
 			case push_const: move(slot(d), constant(ins.value)); d++; break;
 			case push_input: move(slot(d), input(ins.index)); d++; break;
@@ -160,18 +196,25 @@ public:
 				if (c < op_add || c >= code_count) return false;  // op_native: a plug-in's call
 				const int fn = (c - op_add) / 10, form = (c - op_add) % 10;
 				const double k = ins.value;
+				// The operands of the form, then one place that emits any
+				// function of them (which the compiler can then inline).
+				Loc a, b;
+				int s = d - 1;
+				const double* bk = nullptr;
 				switch (form) {
-				case 0: binary(fn, slot(d - 1), slot(d - 2), d - 2, nullptr, true); d--; break;
-				case 1: binary(fn, constant(k), slot(d - 1), d - 1, nullptr); break;
-				case 2: binary(fn, input(ins.index), slot(d - 1), d - 1, nullptr); break;
-				case 3: binary(fn, slot(d - 1), constant(k), d - 1, &k); break;
-				case 4: binary(fn, slot(d - 1), input(ins.index), d - 1, nullptr); break;
-				case 5: binary(fn, local(ins.index), slot(d - 1), d - 1, nullptr); break;
-				case 6: binary(fn, slot(d - 1), local(ins.index), d - 1, nullptr); break;
-				case 7: binary(fn, input(ins.index), input(uint16_t(ins.target)), d, nullptr); d++; break;
-				case 8: binary(fn, input(ins.index), constant(k), d, &k); d++; break;
-				default: binary(fn, constant(k), input(ins.index), d, nullptr); d++; break;
+				case 0: a = slot(d - 1), b = slot(d - 2), s = d - 2; break;
+				case 1: a = constant(k), b = slot(d - 1); break;
+				case 2: a = input(ins.index), b = slot(d - 1); break;
+				case 3: a = slot(d - 1), b = constant(k), bk = &k; break;
+				case 4: a = slot(d - 1), b = input(ins.index); break;
+				case 5: a = local(ins.index), b = slot(d - 1); break;
+				case 6: a = slot(d - 1), b = local(ins.index); break;
+				case 7: a = input(ins.index), b = input(uint16_t(ins.target)), s = d; break;
+				case 8: a = input(ins.index), b = constant(k), bk = &k, s = d; break;
+				default: a = constant(k), b = input(ins.index), s = d; break;
 				}
+				binary(fn, a, b, s, bk, form == 0);
+				d = s + 1;
 			}
 			}
 		}
@@ -196,27 +239,33 @@ public:
 			u64(bits);
 		}
 		for (const auto& [pos, k] : pool_uses_) patch(pos, pool + 8 * k);
+		s_.size = pos_;
 		return true;
 	}
 
 private:
 	const Program& p_;
-	std::vector<uint8_t>& out_;
+	JitScratch& s_;
 	const uint16_t locals_;
-	// The code is written at buf_[pos_], into out_ made big enough beforehand
-	// (room), not a push_back a byte: emitting is part of every individual's cost.
+	// The code is written at buf_[pos_], into s_.code made big enough
+	// beforehand (room), not a push_back a byte: emitting is part of every
+	// individual's cost.
 	uint8_t* buf_ = nullptr;
 	size_t pos_;
-	std::vector<double> pool_;
-	std::vector<std::pair<size_t, size_t>> pool_uses_;  // rel32 position, constant number
+	std::vector<double>& pool_;
+	std::vector<std::pair<size_t, size_t>>& pool_uses_;
 
 	void room(size_t bytes) {
-		if (pos_ + bytes > out_.size()) out_.resize(std::max(2 * out_.size(), pos_ + bytes));
-		buf_ = out_.data();
+		std::vector<uint8_t>& code = s_.code;
+		if (pos_ + bytes > code.size()) code.resize(std::max(2 * code.size(), pos_ + bytes));
+		buf_ = code.data();
 	}
 	void byte(uint8_t b) { buf_[pos_++] = b; }
 	void bytes(std::initializer_list<uint8_t> bs) {
-		for (uint8_t b : bs) buf_[pos_++] = b;
+		uint8_t* const p = buf_ + pos_;
+		size_t k = 0;
+		for (uint8_t b : bs) p[k++] = b;
+		pos_ += k;
 	}
 	void u32(uint32_t v) { std::memcpy(buf_ + pos_, &v, 4), pos_ += 4; }
 	void u64(uint64_t v) { std::memcpy(buf_ + pos_, &v, 8), pos_ += 8; }
@@ -244,36 +293,47 @@ private:
 		return memory(kRip, int32_t(pool_.size() - 1));
 	}
 
-	// The ModRM byte (and SIB, displacement) of register field r and operand rm.
-	void modrm(int r, const Loc& rm) {
+	// The ModRM byte (and SIB, displacement) of register field r and operand
+	// rm, written at p[k]; returns k moved past them.  The writers of whole
+	// instructions (modrm, sse) keep their place in locals, written back
+	// once: a store of a byte may alias any member, which would otherwise
+	// be read again after every byte.
+	__attribute__((always_inline)) size_t modrm_at(uint8_t* const p, size_t k, int r, const Loc rm) {
 		r &= 7;
 		if (rm.reg) {
-			byte(uint8_t(0xC0 | r << 3 | (rm.x & 7)));
+			p[k++] = uint8_t(0xC0 | r << 3 | (rm.x & 7));
 		} else if (rm.base == kRip) {
-			byte(uint8_t(r << 3 | 5));
-			pool_uses_.push_back({pos_, size_t(rm.disp)});
-			u32(0);
+			p[k++] = uint8_t(r << 3 | 5);
+			pool_uses_.push_back({pos_ + k, size_t(rm.disp)});
+			std::memset(p + k, 0, 4);
+			k += 4;
 		} else {
 			const int32_t disp = rm.disp;
 			const int mod = disp == 0 ? 0 : disp >= -128 && disp <= 127 ? 1 : 2;
-			byte(uint8_t(mod << 6 | r << 3 | rm.base));
-			if (rm.base == kRsp) byte(0x24);
-			if (mod == 1) byte(uint8_t(int8_t(disp)));
-			if (mod == 2) u32(uint32_t(disp));
+			p[k++] = uint8_t(mod << 6 | r << 3 | rm.base);
+			if (rm.base == kRsp) p[k++] = 0x24;
+			if (mod == 1) p[k++] = uint8_t(int8_t(disp));
+			if (mod == 2) std::memcpy(p + k, &disp, 4), k += 4;
 		}
+		return k;
 	}
+	void modrm(int r, const Loc& rm) { pos_ += modrm_at(buf_ + pos_, 0, r, rm); }
 	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
-	void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm, bool wide = false) {
-		byte(prefix);
-		uint8_t rex = uint8_t(0x40 | (wide ? 8 : 0) | ((reg >> 3) & 1) << 2 | (rm.reg ? (rm.x >> 3) & 1 : 0));
-		if (rex != 0x40) byte(rex);
-		bytes({0x0F, opcode});
-		modrm(reg, rm);
+	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& operand, bool wide = false) {
+		const Loc rm = operand;
+		uint8_t* const p = buf_ + pos_;
+		size_t k = 0;
+		p[k++] = prefix;
+		const uint8_t rex = uint8_t(0x40 | (wide ? 8 : 0) | ((reg >> 3) & 1) << 2 | (rm.reg ? (rm.x >> 3) & 1 : 0));
+		if (rex != 0x40) p[k++] = rex;
+		p[k++] = 0x0F;
+		p[k++] = opcode;
+		pos_ += modrm_at(p, k, reg, rm);
 	}
 	void movapd(int dst, int src) {
 		if (dst != src) sse(0x66, 0x28, dst, xmm(src));
 	}
-	void move(const Loc& dst, const Loc& src) {
+	__attribute__((always_inline)) void move(const Loc& dst, const Loc& src) {
 		if (dst == src) return;
 		if (dst.reg) {
 			if (src.reg) movapd(dst.x, src.x);
@@ -286,7 +346,7 @@ private:
 		}
 	}
 	// Flags of 0 against v: "above" exactly when v < 0.
-	void zero_compare(const Loc& v) {
+	__attribute__((always_inline)) void zero_compare(const Loc& v) {
 		sse(0x66, 0x57, kScratch2, xmm(kScratch2));  // xorpd
 		sse(0x66, 0x2E, kScratch2, v);               // ucomisd
 	}
@@ -332,7 +392,7 @@ private:
 	}
 	// out = x OP y, x the destination operand of the SSE instruction; x_dead:
 	// x is a register free to overwrite (a slot above the result).
-	void arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
+	__attribute__((always_inline)) void arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
 		const int w = out.reg ? out.x : kScratch;
 		if (x_dead && x.reg && !(y.reg && y.x == x.x)) {
 			sse(0xF2, opcode, x.x, y);
@@ -356,7 +416,7 @@ private:
 	// Slot s = fn(a, b) (fn: add, sub, mul, div, max, min, fmod); bk: b's
 	// value when it is a constant, so that a guard on it is decided here.
 	// a_dead: a is a register slot above s, free to overwrite.
-	void binary(int fn, const Loc& a, const Loc& b, int s, const double* bk, bool a_dead = false) {
+	__attribute__((always_inline)) void binary(int fn, const Loc& a, const Loc& b, int s, const double* bk, bool a_dead = false) {
 		const Loc out = slot(s);
 		switch (fn) {
 		case 0: arith(0x58, a, b, out, true); break;
@@ -403,12 +463,20 @@ private:
 
 bool jit_emit(const Program& p, std::vector<uint8_t>& out) {
 #if defined(__x86_64__)
-	const size_t at = out.size();
-	if (Emitter(p, out).emit()) return true;
-	out.resize(at);
-#endif
+	// Emitted at the same place modulo 8 as at the end of out, so that the
+	// constant pool is aligned as it would be written there.
+	static thread_local JitScratch s;
+	const size_t skew = out.size() % 8;
+	s.size = skew;
+	if (!Emitter(p, s).emit()) return false;
+	out.insert(out.end(), s.code.data() + skew, s.code.data() + s.size);
+	return true;
+#else
 	return false;
+#endif
 }
+
+Jit::Jit() : scratch_(new JitScratch) {}
 
 Jit::~Jit() {
 	if (memory_) munmap(memory_ - sysconf(_SC_PAGESIZE), size_ + 2 * size_t(sysconf(_SC_PAGESIZE)));
@@ -418,22 +486,30 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 	for (std::vector<Program>* list : lists)
 		for (Program& p : *list) p.native = nullptr;
 	if (refused_ || !jit_enabled()) return;
-	buffer_.clear();
-	std::vector<std::pair<Program*, size_t>> made;
+	JitScratch& s = *scratch_;
+	s.size = 0;
+	std::vector<std::pair<Program*, size_t>>& made = made_;
+	made.clear();
 	for (std::vector<Program>* list : lists)
 		for (Program& p : *list) {
-			while (buffer_.size() % 16) buffer_.push_back(0xCC);
-			const size_t at = buffer_.size();
-			if (jit_emit(p, buffer_)) made.push_back({&p, at});
+			if (s.size % 16) {
+				const size_t aligned = (s.size + 15) & ~size_t(15);
+				if (s.code.size() < aligned) s.code.resize(aligned);
+				std::memset(s.code.data() + s.size, 0xCC, aligned - s.size);
+				s.size = aligned;
+			}
+			const size_t at = s.size;
+			if (Emitter(p, s).emit()) made.push_back({&p, at});
 		}
 	if (made.empty()) return;
+	const size_t used_bytes = s.size;
 	// W^X: the memory is writable only while the code is copied in.  The
 	// whole mapping changes protection at once, and a page of no access on
 	// each side keeps the kernel from merging it with a neighbour at every
 	// change and splitting it again at the next (a cost measured at every
 	// individual).
 	const size_t page = size_t(sysconf(_SC_PAGESIZE));
-	const size_t used = (buffer_.size() + page - 1) / page * page;
+	const size_t used = (used_bytes + page - 1) / page * page;
 	if (used > size_) {
 		if (memory_) munmap(memory_ - page, size_ + 2 * page);
 		const size_t size = std::max(used, 2 * size_);
@@ -449,7 +525,7 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		refused_ = true;
 		return;
 	}
-	std::memcpy(memory_, buffer_.data(), buffer_.size());
+	std::memcpy(memory_, s.code.data(), used_bytes);
 	if (mprotect(memory_, size_, PROT_READ | PROT_EXEC) != 0) {
 		refused_ = true;
 		return;
