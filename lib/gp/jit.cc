@@ -476,6 +476,10 @@ bool jit_emit(const Program& p, std::vector<uint8_t>& out) {
 #endif
 }
 
+// Two-lane code (lib/gp/jit_lanes.cc) written at code[size], code never
+// shrunk; size moved past it when made.
+bool emit_lanes_at(const Program& p, std::vector<uint8_t>& code, size_t& size);
+
 Jit::Jit() : scratch_(new JitScratch) {}
 
 Jit::~Jit() {
@@ -484,7 +488,7 @@ Jit::~Jit() {
 
 void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 	for (std::vector<Program>* list : lists)
-		for (Program& p : *list) p.native = nullptr;
+		for (Program& p : *list) p.native = nullptr, p.native2 = nullptr;
 	if (refused_ || !jit_enabled()) return;
 	JitScratch& s = *scratch_;
 	s.size = 0;
@@ -499,7 +503,7 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 				s.size = aligned;
 			}
 			const size_t at = s.size;
-			if (Emitter(p, s).emit()) made.push_back({&p, at});
+			if (p.paired ? emit_lanes_at(p, s.code, s.size) : Emitter(p, s).emit()) made.push_back({&p, at});
 		}
 	if (made.empty()) return;
 	const size_t used_bytes = s.size;
@@ -530,7 +534,10 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		refused_ = true;
 		return;
 	}
-	for (const auto& [p, at] : made) p->native = reinterpret_cast<double (*)(const double*)>(memory_ + at);
+	for (const auto& [p, at] : made) {
+		if (p->paired) p->native2 = reinterpret_cast<Pair (*)(const double*, const double*)>(memory_ + at);
+		else p->native = reinterpret_cast<double (*)(const double*)>(memory_ + at);
+	}
 }
 
 }  // namespace gp
