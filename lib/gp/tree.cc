@@ -1013,12 +1013,11 @@ namespace {
 // Sensors, side effects, and the locals of defined nodes' arguments
 // (written in one place, read in another) are not constants.
 // One bit an op, so the test is a shift, not seven comparisons (it is made
-// for every node of every tree compiled).
+// for every node of every tree compiled, in fold_constants).
 constexpr uint32_t bit(Op op) { return uint32_t(1) << unsigned(op); }
 constexpr uint32_t kVariableOps =
     bit(Op::Input) | bit(Op::Set) | bit(Op::Osc) | bit(Op::Store) | bit(Op::Local) | bit(Op::Call) | bit(Op::Arg);
 static_assert(kOpCount <= 32, "an op's bit fits");
-bool is_variable(const Node& x) { return (kVariableOps >> unsigned(x.op)) & 1; }
 
 // The value of the input-free subtree at i, evaluated as a tree of its own
 // (a copy into a tree kept from call to call, so no allocation once it is
