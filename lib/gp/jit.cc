@@ -33,6 +33,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "gp/jit_code.hpp"
 #include "gp/program_codes.hpp"
 
 namespace gp {
@@ -115,11 +116,11 @@ struct JitScratch {
 
 namespace {
 
-class Emitter {
+class Emitter : CodeWriter {
 public:
 	// Appends p's code at s.code[s.size]; s.size moved past it when emit() succeeds.
 	Emitter(const Program& p, JitScratch& s)
-	    : p_(p), s_(s), locals_(p.locals), pos_(s.size), pool_(s.pool), pool_uses_(s.pool_uses) {
+	    : CodeWriter(s.code, s.size), p_(p), s_(s), locals_(p.locals), pool_(s.pool), pool_uses_(s.pool_uses) {
 		pool_.clear(), pool_uses_.clear();
 	}
 
@@ -247,40 +248,9 @@ private:
 	const Program& p_;
 	JitScratch& s_;
 	const uint16_t locals_;
-	// The code is written at buf_[pos_], into s_.code made big enough
-	// beforehand (room), not a push_back a byte: emitting is part of every
-	// individual's cost.
-	uint8_t* buf_ = nullptr;
-	size_t pos_;
 	std::vector<double>& pool_;
 	std::vector<std::pair<size_t, size_t>>& pool_uses_;
 
-	void room(size_t bytes) {
-		std::vector<uint8_t>& code = s_.code;
-		if (pos_ + bytes > code.size()) code.resize(std::max(2 * code.size(), pos_ + bytes));
-		buf_ = code.data();
-	}
-	void byte(uint8_t b) { buf_[pos_++] = b; }
-	void bytes(std::initializer_list<uint8_t> bs) {
-		uint8_t* const p = buf_ + pos_;
-		size_t k = 0;
-		for (uint8_t b : bs) p[k++] = b;
-		pos_ += k;
-	}
-	void u32(uint32_t v) { std::memcpy(buf_ + pos_, &v, 4), pos_ += 4; }
-	void u64(uint64_t v) { std::memcpy(buf_ + pos_, &v, 8), pos_ += 8; }
-	// A rel32 at pos, relative to the end of its instruction (the rel32 is
-	// its last field everywhere here), to reach offset to.
-	void patch(size_t pos, size_t to) {
-		int32_t rel = int32_t(int64_t(to) - int64_t(pos + 4));
-		std::memcpy(&buf_[pos], &rel, 4);
-	}
-	size_t jcc(uint8_t cc) {
-		bytes({0x0F, uint8_t(0x80 | cc)});
-		size_t pos = pos_;
-		u32(0);
-		return pos;
-	}
 
 	Loc slot(int s) const {
 		return s < kRegisterSlots ? xmm(s) : memory(kRsp, int32_t(8 * (locals_ + s)));
@@ -362,18 +332,6 @@ private:
 		u64(bits << 1);
 		bytes({0x48, 0x39, 0xC8});  // cmp rax, rcx
 		return jcc(0x2);            // jb
-	}
-	size_t jump() {
-		byte(0xE9);
-		size_t pos = pos_;
-		u32(0);
-		return pos;
-	}
-	void call(const void* fn) {
-		uint64_t a = uint64_t(reinterpret_cast<uintptr_t>(fn));
-		bytes({0x48, 0xB8});  // mov rax, imm64
-		u64(a);
-		bytes({0xFF, 0xD0});  // call rax
 	}
 	// The register slots below `live` to their homes, and back.
 	void spill(int live) {

@@ -38,6 +38,7 @@
 #include <cstring>
 
 #include "gp/jit.hpp"
+#include "gp/jit_code.hpp"
 #include "gp/libm.hpp"
 #include "gp/program_codes.hpp"
 
@@ -90,11 +91,11 @@ struct Open {
 	bool in_else = false;
 };
 
-class Emitter2 {
+class Emitter2 : CodeWriter {
 public:
 	// Writes p's code at out[at] on, out made bigger as needed (never
 	// smaller); end() is where it ends.
-	Emitter2(const Program& p, std::vector<uint8_t>& out, size_t at) : p_(p), out_(out), pos_(at) {}
+	Emitter2(const Program& p, std::vector<uint8_t>& out, size_t at) : CodeWriter(out, at), p_(p) {}
 	size_t end() const { return pos_; }
 
 	bool emit() {
@@ -218,10 +219,7 @@ public:
 
 private:
 	const Program& p_;
-	std::vector<uint8_t>& out_;
 	int32_t locals_ = 0, depth_ = 0;
-	uint8_t* buf_ = nullptr;
-	size_t pos_;
 	// The tables, kept from program to program in this thread (emitting is
 	// part of every individual's cost: no allocation once they are big
 	// enough).
@@ -246,31 +244,11 @@ private:
 		std::memcpy(&b, &v, 8);
 		return b;
 	}
-	void room(size_t n) {
-		if (pos_ + n > out_.size()) out_.resize(std::max(2 * out_.size(), pos_ + n));
-		buf_ = out_.data();
-	}
-	void byte(uint8_t b) { buf_[pos_++] = b; }
-	void bytes(std::initializer_list<uint8_t> bs) {
-		for (uint8_t b : bs) buf_[pos_++] = b;
-	}
-	void u32(uint32_t v) { std::memcpy(buf_ + pos_, &v, 4), pos_ += 4; }
-	void u64(uint64_t v) { std::memcpy(buf_ + pos_, &v, 8), pos_ += 8; }
-	// A rel32 at pos, relative to pos + 4 (the end of its instruction but
-	// for a pool operand's immediate: the rel32 written at pos - tail).
-	void patch(size_t pos, size_t to) {
-		int32_t rel = int32_t(int64_t(to) - int64_t(pos + 4));
-		std::memcpy(&buf_[pos], &rel, 4);
-	}
+	// A pool operand's rel32 is followed by the immediate of its
+	// instruction, if any (tail bytes).
 	void patch_pool(const PoolUse& u, size_t to) {
 		int32_t rel = int32_t(int64_t(to) - int64_t(u.pos + 4 + u.tail));
 		std::memcpy(&buf_[u.pos], &rel, 4);
-	}
-	size_t jcc(uint8_t cc) {
-		bytes({0x0F, uint8_t(0x80 | cc)});
-		size_t pos = pos_;
-		u32(0);
-		return pos;
 	}
 
 	Loc slot(int s) const { return s < kRegisterSlots ? xmm(s) : frame(16 * (locals_ + s)); }
@@ -340,12 +318,6 @@ private:
 			move(xmm(kWork), src);
 			move(dst, xmm(kWork));
 		}
-	}
-	void call(const void* fn) {
-		uint64_t a = uint64_t(reinterpret_cast<uintptr_t>(fn));
-		bytes({0x48, 0xB8});  // mov rax, imm64
-		u64(a);
-		bytes({0xFF, 0xD0});  // call rax
 	}
 	void spill(int live) {
 		for (int s = 0; s < std::min(live, kRegisterSlots); s++) move(home(s), xmm(s));

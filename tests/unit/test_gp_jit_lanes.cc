@@ -19,54 +19,9 @@
 #include "gp/program.hpp"
 #include "gp/program_codes.hpp"
 #include "gp/tree.hpp"
-#include "gp_fixture.hpp"
+#include "jit_fixture.hpp"
 
 namespace {
-
-bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
-
-gp::Tree parse(const gp::NodeSet& set, const std::string& text) {
-	gp::Reader r(text, "t");
-	return set.parse(r, r.next_token());
-}
-
-// The standard set, an oscillator (clock in slot 2, phase in 3) and defined
-// nodes whose shared arguments become locals, one with an Iflz inside.
-gp::NodeSet lanes_set() {
-	gp::NodeSet s = standard_xy();
-	s.add_oscillator("Osc", "osc", 2);
-	const char* defs =
-	    "(node cube (args x) (* x (* x x)))\n"
-	    "(node pick (args a b) (iflz a b (fmod b a)))\n"
-	    "(node ratio (args a b) (/ (- a b) (max a (min b a))))\n"
-	    "(node wobble (args a) (sin (* a (cos a))))\n";
-	std::string all = defs;
-	for (const char* f : {"+", "-", "*", "/", "max", "min", "fmod"})
-		all += std::string("(node local") + std::to_string(all.size()) + " (args a) (" + f + " a (" + f +
-		       " (sin a) a)))\n";
-	gp::define_nodes(s, gp::parse_all(all, "defs.sx"), "defs.sx");
-	return s;
-}
-
-const double kOdd[] = {NAN,
-                       INFINITY,
-                       -INFINITY,
-                       0.0,
-                       -0.0,
-                       5e-324,
-                       -2.5e-310,
-                       1e-6,
-                       -1e-6,
-                       std::nextafter(1e-6, 0.0),
-                       -std::nextafter(1e-6, 0.0),
-                       std::nextafter(1e-6, 1.0),
-                       1e-7,
-                       1e300,
-                       -3.5,
-                       0.7,
-                       2.0,
-                       -1.25};
-constexpr int kOddCount = int(sizeof kOdd / sizeof kOdd[0]);
 
 // Compiles one paired program; whether it got two-lane code.
 bool jit_paired(gp::Jit& jit, std::vector<gp::Program>& one) {
@@ -101,7 +56,7 @@ double draw(gp::Rng& pick) { return pick.uniform() < 0.3 ? kOdd[pick.below(kOddC
 
 TEST(JitLanes, RandomTreesOfEveryCodeMatchRun2BitForBit) {
 	ASSERT_TRUE(gp::jit_enabled()) << "tests run where native code is made (x86-64, GP_JIT unset)";
-	gp::NodeSet set = lanes_set();
+	gp::NodeSet set = jit_set();
 	gp::Jit jit;
 	std::set<int> codes;
 	long compared = 0;
@@ -163,7 +118,7 @@ TEST(JitLanes, RandomTreesOfEveryCodeMatchRun2BitForBit) {
 TEST(JitLanes, EveryFunctionOnEveryPairOfOddValuesInEachLane) {
 	// Each binary function in each form, constants among them that decide a
 	// guard when compiling; lane 0 on (x, y), lane 1 on every other pair.
-	gp::NodeSet set = lanes_set();
+	gp::NodeSet set = jit_set();
 	gp::Jit jit;
 	int programs = 0;
 	for (const char* f : {"+", "-", "*", "/", "max", "min", "fmod"})
@@ -193,7 +148,7 @@ TEST(JitLanes, LanesAgreeingAndPartingAtEveryNestedIflz) {
 	// Every combination of signs (and NaN, zeros) of x and y in each lane:
 	// each Iflz, nested in then and else branches and in its condition, sees
 	// its lanes both below 0, both not, and one of each.
-	gp::NodeSet set = lanes_set();
+	gp::NodeSet set = jit_set();
 	const char* trees[] = {
 	    "(+ (iflz x (iflz y (* x y) (- x y)) (iflz (- y x) (sin x) (iflz y (max x y) 2)))"
 	    " (iflz y 2 (iflz (cos x) (/ x y) (iflz x y (fmod y x)))))",
@@ -219,7 +174,7 @@ TEST(JitLanes, LanesAgreeingAndPartingAtEveryNestedIflz) {
 }
 
 TEST(JitLanes, StacksDeeperThanTheRegistersAndCallsAtEveryDepth) {
-	gp::NodeSet set = lanes_set();
+	gp::NodeSet set = jit_set();
 	const char* levels[] = {"(- D (sin (+ x y)))", "(fmod D (cos (* x y)))", "(iflz (- y x) D (cube (max x y)))",
 	                        "(/ D (iflz x (sin y) (- y x)))", "(max D (* (cos x) y))", "(min D (fmod y (sin x)))",
 	                        "(pick (+ D x) (- x y))", "(+ D (osc (sin x) y))"};
@@ -246,7 +201,7 @@ TEST(JitLanes, StacksDeeperThanTheRegistersAndCallsAtEveryDepth) {
 }
 
 TEST(JitLanes, OnlyPairedProgramsAndOnlyWhereNativeCodeIsMade) {
-	gp::NodeSet set = lanes_set();
+	gp::NodeSet set = jit_set();
 	std::vector<gp::Program> list{gp::compile(parse(set, "(+ (sin x) (* x y))"), set),
 	                              gp::compile(parse(set, "(- (cos y) (iflz x y 2))"), set)};
 	list[1].paired = true;

@@ -1,0 +1,45 @@
+// What the tests of native code share (test_gp_jit.cc, test_gp_jit_lanes.cc):
+// a node set with every kind of instruction, values that make every corner
+// of the functions, and the comparison they make.
+#pragma once
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "gp/nodes.hpp"
+#include "gp/sexpr.hpp"
+#include "gp/tree.hpp"
+#include "gp_fixture.hpp"
+
+inline bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); }
+
+inline gp::Tree parse(const gp::NodeSet& set, const std::string& text) {
+	gp::Reader r(text, "t");
+	return set.parse(r, r.next_token());
+}
+
+// The standard set, an oscillator (clock in slot 2, phase in 3) and defined
+// nodes whose shared arguments become locals.
+inline gp::NodeSet jit_set() {
+	gp::NodeSet s = standard_xy();
+	s.add_oscillator("Osc", "osc", 2);
+	const char* defs =
+	    "(node cube (args x) (* x (* x x)))\n"
+	    "(node pick (args a b) (iflz a b (fmod b a)))\n"
+	    "(node ratio (args a b) (/ (- a b) (max a (min b a))))\n"
+	    "(node wobble (args a) (sin (* a (cos a))))\n";
+	std::string all = defs;
+	// A local as either input of each function, fused into it (forms fl, sl).
+	for (const char* f : {"+", "-", "*", "/", "max", "min", "fmod"})
+		all += std::string("(node local") + std::to_string(all.size()) + " (args a) (" + f + " a (" + f +
+		       " (sin a) a)))\n";
+	gp::define_nodes(s, gp::parse_all(all, "defs.sx"), "defs.sx");
+	return s;
+}
+
+// Values that make every corner of the functions: NaN, infinities, signed
+// zeros, denormals, divisors just inside and outside 1e-6, large and plain.
+inline const double kOdd[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, 5e-324, -2.5e-310, 1e-6, -1e-6,
+                              std::nextafter(1e-6, 0.0), -std::nextafter(1e-6, 0.0), std::nextafter(1e-6, 1.0),
+                              1e-7, 1e300, -3.5, 0.7, 2.0, -1.25};
+constexpr int kOddCount = int(sizeof kOdd / sizeof kOdd[0]);
