@@ -4,9 +4,14 @@
 #pragma once
 #include <cmath>
 #include <cstring>
+#include <set>
 #include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include "gp/nodes.hpp"
+#include "gp/program_codes.hpp"
 #include "gp/sexpr.hpp"
 #include "gp/tree.hpp"
 #include "gp_fixture.hpp"
@@ -43,3 +48,29 @@ inline const double kOdd[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, 5e-324, -2.5e
                               std::nextafter(1e-6, 0.0), -std::nextafter(1e-6, 0.0), std::nextafter(1e-6, 1.0),
                               1e-7, 1e300, -3.5, 0.7, 2.0, -1.25};
 constexpr int kOddCount = int(sizeof kOdd / sizeof kOdd[0]);
+
+// Each binary function in each form (stack, fused constant, input or
+// local, two leaves), constants among them that decide a guard when
+// compiling: the texts of the trees, over inputs x and y.
+inline std::vector<std::string> binary_forms() {
+	std::vector<std::string> out;
+	for (const char* f : {"+", "-", "*", "/", "max", "min", "fmod"})
+		for (const char* form : {"(F x y)", "(F x 0.5)", "(F -1.5 y)", "(F y 1e-7)", "(F x 0)", "(F x -0)",
+		                         "(F x 1e-6)", "(F x -9.99999e-7)", "(F (sin x) (cos y))", "(F (sin x) y)",
+		                         "(F x (cos y))", "(F 3 (cos y))", "(F (sin x) 1e-8)", "(F (sin x) 2)",
+		                         "(cube (F x (sin y)))", "(cube (F (sin y) x))", "(cube (F (cos x) (cube y)))",
+		                         "(F (F (F (F x y) (F y x)) (F (sin x) y)) (F (F (cos y) x) (F x y)))"}) {
+			std::string text = form;
+			for (size_t at; (at = text.find('F')) != std::string::npos;) text.replace(at, 1, f);
+			out.push_back(text);
+		}
+	return out;
+}
+
+// That the random trees ran every instruction code (but a plug-in call).
+inline void expect_every_code(const std::set<int>& codes) {
+	for (int c = 0; c < gp::codes::code_count; c++) {
+		if (c == gp::codes::op_native) continue;
+		EXPECT_TRUE(codes.count(c)) << "no random tree ran code " << c;
+	}
+}

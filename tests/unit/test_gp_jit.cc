@@ -93,10 +93,7 @@ TEST(Jit, RandomTreesOfEveryCodeMatchTheInterpreterBitForBit) {
 	EXPECT_GT(compared, 30000);
 	EXPECT_GT(with_locals, 100);
 	EXPECT_GT(deeper_than_registers, 0);
-	for (int c = 0; c < gp::codes::code_count; c++) {
-		if (c == gp::codes::op_native) continue;
-		EXPECT_TRUE(codes.count(c)) << "no random tree ran code " << c;
-	}
+	expect_every_code(codes);
 }
 
 TEST(Jit, EveryFunctionOnEveryPairOfOddValues) {
@@ -106,25 +103,18 @@ TEST(Jit, EveryFunctionOnEveryPairOfOddValues) {
 	gp::NodeSet set = jit_set();
 	gp::Jit jit;
 	int programs = 0;
-	for (const char* f : {"+", "-", "*", "/", "max", "min", "fmod"})
-		for (const char* form : {"(F x y)", "(F x 0.5)", "(F -1.5 y)", "(F y 1e-7)", "(F x 0)", "(F x -0)",
-		                         "(F x 1e-6)", "(F x -9.99999e-7)", "(F (sin x) (cos y))", "(F (sin x) y)",
-		                         "(F x (cos y))", "(F 3 (cos y))", "(F (sin x) 1e-8)", "(F (sin x) 2)",
-		                         "(cube (F x (sin y)))", "(cube (F (sin y) x))", "(cube (F (cos x) (cube y)))",
-		                         "(F (F (F (F x y) (F y x)) (F (sin x) y)) (F (F (cos y) x) (F x y)))"}) {
-			std::string text = form;
-			for (size_t at; (at = text.find('F')) != std::string::npos;) text.replace(at, 1, f);
-			gp::Tree t = parse(set, text);
-			std::vector<gp::Program> one{gp::compile(t, set)};
-			if (one[0].code.empty()) continue;
-			ASSERT_TRUE(jit_one(jit, one)) << text;
-			programs++;
-			for (double x : kOdd)
-				for (double y : kOdd) {
-					double in0[4] = {x, y, 0.25, 0}, in1[4] = {y, x, 0.5, 0.125};
-					ASSERT_TRUE(agrees(one[0], in0, in1)) << text << " x " << x << " y " << y;
-				}
-		}
+	for (const std::string& text : binary_forms()) {
+		gp::Tree t = parse(set, text);
+		std::vector<gp::Program> one{gp::compile(t, set)};
+		if (one[0].code.empty()) continue;
+		ASSERT_TRUE(jit_one(jit, one)) << text;
+		programs++;
+		for (double x : kOdd)
+			for (double y : kOdd) {
+				double in0[4] = {x, y, 0.25, 0}, in1[4] = {y, x, 0.5, 0.125};
+				ASSERT_TRUE(agrees(one[0], in0, in1)) << text << " x " << x << " y " << y;
+			}
+	}
 	EXPECT_GE(programs, 7 * 15);
 }
 
