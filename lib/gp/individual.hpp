@@ -1,6 +1,11 @@
 // An individual: one record of a stream.
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <memory>
+#include <new>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,15 +20,148 @@ struct Controller {
 	Tree tree;
 };
 
+// A vector whose first N elements live inside it: a record's few parents
+// and terms cost no allocation of their own, when read or copied (a read
+// allocated for each before, a fifth of a record's reading).  The part of
+// std::vector's interface the toolkit uses; elements past N move to the heap.
+template <class T, size_t N>
+class InlineVector {
+public:
+	using value_type = T;
+	using size_type = size_t;
+	using reference = T&;
+	using const_reference = const T&;
+	using iterator = T*;
+	using const_iterator = const T*;
+
+	InlineVector() = default;
+	InlineVector(std::initializer_list<T> items) { append(items.begin(), items.end()); }
+	InlineVector(const InlineVector& o) { append(o.begin(), o.end()); }
+	InlineVector(InlineVector&& o) noexcept { take(o); }
+	~InlineVector() {
+		clear();
+		release();
+	}
+	InlineVector& operator=(const InlineVector& o) {
+		if (this != &o) assign(o.begin(), o.end());
+		return *this;
+	}
+	InlineVector& operator=(InlineVector&& o) noexcept {
+		if (this != &o) {
+			clear();
+			release();
+			take(o);
+		}
+		return *this;
+	}
+	InlineVector& operator=(std::initializer_list<T> items) {
+		assign(items.begin(), items.end());
+		return *this;
+	}
+
+	size_t size() const { return size_; }
+	bool empty() const { return size_ == 0; }
+	size_t capacity() const { return capacity_; }
+	T* data() { return heap_ ? heap_ : reinterpret_cast<T*>(inline_); }
+	const T* data() const { return heap_ ? heap_ : reinterpret_cast<const T*>(inline_); }
+	T* begin() { return data(); }
+	T* end() { return data() + size_; }
+	const T* begin() const { return data(); }
+	const T* end() const { return data() + size_; }
+	T& operator[](size_t i) { return data()[i]; }
+	const T& operator[](size_t i) const { return data()[i]; }
+	T& front() { return data()[0]; }
+	const T& front() const { return data()[0]; }
+	T& back() { return data()[size_ - 1]; }
+	const T& back() const { return data()[size_ - 1]; }
+
+	void reserve(size_t n) {
+		if (n > capacity_) grow(n);
+	}
+	template <class... Args>
+	T& emplace_back(Args&&... args) {
+		if (size_ == capacity_) {
+			// Made before the move, so an argument that is one of the
+			// elements is read before it moves.
+			T v(std::forward<Args>(args)...);
+			grow(2 * capacity_);
+			T* at = new (data() + size_) T(std::move(v));
+			size_++;
+			return *at;
+		}
+		T* at = new (data() + size_) T(std::forward<Args>(args)...);
+		size_++;
+		return *at;
+	}
+	void push_back(const T& v) { emplace_back(v); }
+	void push_back(T&& v) { emplace_back(std::move(v)); }
+	void pop_back() { data()[--size_].~T(); }
+	void clear() {
+		std::destroy(begin(), end());
+		size_ = 0;
+	}
+	// Element by element, so the elements already there keep their room
+	// (a string assigned reuses its buffer).
+	template <class It>
+	void assign(It first, It last) {
+		size_t i = 0;
+		for (; i < size_ && first != last; ++i, ++first) data()[i] = *first;
+		while (size_ > i) pop_back();
+		append(first, last);
+	}
+
+	friend bool operator==(const InlineVector& a, const InlineVector& b) {
+		return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+	}
+	friend bool operator!=(const InlineVector& a, const InlineVector& b) { return !(a == b); }
+
+private:
+	template <class It>
+	void append(It first, It last) {
+		for (; first != last; ++first) emplace_back(*first);
+	}
+	// Room for n elements on the heap, the elements moved there.
+	void grow(size_t n) {
+		T* room = std::allocator<T>().allocate(n);
+		std::uninitialized_move(begin(), end(), room);
+		std::destroy(begin(), end());
+		release();
+		heap_ = room, capacity_ = n;
+	}
+	void release() {
+		if (heap_) std::allocator<T>().deallocate(heap_, capacity_);
+		heap_ = nullptr, capacity_ = N;
+	}
+	// o's elements, o left empty.
+	void take(InlineVector& o) {
+		if (o.heap_) {
+			heap_ = o.heap_, size_ = o.size_, capacity_ = o.capacity_;
+			o.heap_ = nullptr, o.size_ = 0, o.capacity_ = N;
+			return;
+		}
+		std::uninitialized_move(o.begin(), o.end(), data());
+		size_ = o.size_;
+		o.clear();
+	}
+	alignas(T) unsigned char inline_[N * sizeof(T)];
+	T* heap_ = nullptr;  // nullptr: the elements are in inline_
+	size_t size_ = 0, capacity_ = N;
+};
+
+// A record's parents (two at most from the toolkit's operators) and its
+// fitness terms ((error E) (hits H); a character's few).
+using Parents = InlineVector<std::string, 2>;
+using Terms = InlineVector<std::pair<std::string, double>, 4>;
+
 struct Individual {
 	std::string id;  // "g3.i17"
 	int gen = 0;
 	int group = 0;
 	std::string op;  // "random", "crossover", "grow", "copy" ...
-	std::vector<std::string> parents;
+	Parents parents;
 	bool scored = false;
 	double fitness = 0;
-	std::vector<std::pair<std::string, double>> terms;
+	Terms terms;
 	long steps = -1;      // simulation steps (or data points) scored, -1 when not recorded
 	bool failed = false;  // broke a hard constraint or gave a non-finite value when scored
 	std::vector<Controller> controllers;

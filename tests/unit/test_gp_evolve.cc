@@ -279,7 +279,7 @@ TEST(Breed, ConstantMutantsFollowTheMutants) {
 		constant++;
 		// The parent's tree with other constants: same shape, same nodes.
 		const Tree &t = kids[i].controllers[0].tree, &t0 = parents[i].controllers[0].tree;
-		ASSERT_EQ(kids[i].parents, std::vector<std::string>{parents[i].id});
+		ASSERT_EQ(kids[i].parents, gp::Parents{parents[i].id});
 		ASSERT_EQ(t.size(), t0.size());
 		bool differs = false;
 		for (size_t j = 0; j < t.size(); j++) {
@@ -336,7 +336,7 @@ TEST(Breed, RecordsIdsParentsAndOperators) {
 		for (const Controller& c : k.controllers) EXPECT_LE(c.tree.size(), 40u);
 		if (i < 12) {
 			size_t first = i & ~size_t(1), second = first + 1;
-			std::vector<std::string> want = {parents[first].id, parents[second].id};
+			gp::Parents want = {parents[first].id, parents[second].id};
 			if (i % 2) std::swap(want[0], want[1]);
 			EXPECT_EQ(k.parents, want) << i;
 			// A pair of children holds the nodes of its pair of parents.
@@ -345,7 +345,7 @@ TEST(Breed, RecordsIdsParentsAndOperators) {
 				          parents[first].node_count() + parents[second].node_count());
 			}
 		} else {
-			EXPECT_EQ(k.parents, std::vector<std::string>{parents[i].id});
+			EXPECT_EQ(k.parents, gp::Parents{parents[i].id});
 		}
 		if (k.op == "copy") {
 			EXPECT_EQ(k.controllers[0].tree, parents[i].controllers[0].tree);
@@ -557,7 +557,7 @@ TEST(Elitism, BestCopiedUnchangedIntoTheNextGeneration) {
 			if (k.group == group && k.op == "elite") elite.push_back(&k);
 		ASSERT_EQ(elite.size(), 3u) << "group " << group;
 		for (size_t i = 0; i < 3; i++) {
-			EXPECT_EQ(elite[i]->parents, std::vector<std::string>{members[i]->id});
+			EXPECT_EQ(elite[i]->parents, gp::Parents{members[i]->id});
 			EXPECT_EQ(elite[i]->gen, 5);
 			EXPECT_FALSE(elite[i]->scored);
 			std::string a, b;
@@ -660,7 +660,7 @@ TEST(Crowding, PairingIgnoresInputOrder) {
 }
 
 gp::Individual scored(const std::string& id, double fitness, std::vector<double> terms,
-                      std::vector<std::string> parents = {}) {
+                      gp::Parents parents = {}) {
 	gp::Individual ind;
 	ind.id = id;
 	ind.scored = true;
@@ -684,7 +684,7 @@ TEST(Crowding, EachChildMeetsTheNearerParentAndTheFitterSurvives) {
 	EXPECT_EQ(next[1].id, "c2");
 	EXPECT_EQ(next[1].op, "survivor");
 	EXPECT_EQ(next[1].fitness, 5);
-	EXPECT_EQ(next[1].parents, std::vector<std::string>{"A"});
+	EXPECT_EQ(next[1].parents, gp::Parents{"A"});
 }
 
 TEST(Crowding, TermDistanceIsEuclideanAndFiniteForFailures) {
@@ -722,7 +722,7 @@ TEST(Climb, TheEliteAgainWithConstantsMovedAfterTheCopies) {
 		for (size_t i = 2; i < 7; i++) {
 			const Individual& from = *elite[(i - 2) % 2];
 			EXPECT_TRUE(g[i]->op == "climb" || g[i]->op == "copy") << i << " " << g[i]->op;
-			ASSERT_EQ(g[i]->parents, std::vector<std::string>{from.id}) << i;
+			ASSERT_EQ(g[i]->parents, gp::Parents{from.id}) << i;
 			const Tree &t = g[i]->controllers[0].tree, &t0 = from.controllers[0].tree;
 			ASSERT_EQ(t.size(), t0.size());
 			bool differs = false;
@@ -903,7 +903,7 @@ TEST(Init, SeedFractionStartsFromCopiesOfTheSeedsWithConstantsMoved) {
 		}
 		// Taken in turn; the first copy of each as it is, the others moved.
 		const Individual& from = seeds[k % 2];
-		ASSERT_EQ(ind.parents, std::vector<std::string>{from.id});
+		ASSERT_EQ(ind.parents, gp::Parents{from.id});
 		std::vector<double> a, b;
 		for (size_t c = 0; c < 2; c++) {
 			ASSERT_EQ(ind.controllers[c].tree.size(), 3u);

@@ -64,7 +64,7 @@ TEST(Records, KnownFields) {
 	EXPECT_EQ(ind.gen, 3);
 	EXPECT_EQ(ind.group, 2);
 	EXPECT_EQ(ind.op, "crossover");
-	EXPECT_EQ(ind.parents, (std::vector<std::string>{"g2.i4", "g2.i90"}));
+	EXPECT_EQ(ind.parents, (gp::Parents{"g2.i4", "g2.i90"}));
 	EXPECT_TRUE(ind.scored);
 	EXPECT_EQ(ind.fitness, 4.31);
 	ASSERT_EQ(ind.terms.size(), 2u);
