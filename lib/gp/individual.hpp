@@ -15,11 +15,6 @@
 
 namespace gp {
 
-struct Controller {
-	std::string name;
-	Tree tree;
-};
-
 // A vector whose first N elements live inside it: a record's few parents
 // and terms cost no allocation of their own, when read or copied (a read
 // allocated for each before, a fifth of a record's reading).  The part of
@@ -96,6 +91,11 @@ public:
 	void push_back(const T& v) { emplace_back(v); }
 	void push_back(T&& v) { emplace_back(std::move(v)); }
 	void pop_back() { data()[--size_].~T(); }
+	void resize(size_t n) {
+		while (size_ > n) pop_back();
+		reserve(n);
+		while (size_ < n) emplace_back();
+	}
 	void clear() {
 		std::destroy(begin(), end());
 		size_ = 0;
@@ -148,10 +148,17 @@ private:
 	size_t size_ = 0, capacity_ = N;
 };
 
-// A record's parents (two at most from the toolkit's operators) and its
-// fitness terms ((error E) (hits H); a character's few).
+struct Controller {
+	std::string name;
+	Tree tree;
+};
+
+// A record's parents (two at most from the toolkit's operators), its
+// fitness terms ((error E) (hits H); a character's few) and its
+// controllers (one for a regression; a character's many are on the heap).
 using Parents = InlineVector<std::string, 2>;
 using Terms = InlineVector<std::pair<std::string, double>, 4>;
+using Controllers = InlineVector<Controller, 1>;
 
 struct Individual {
 	std::string id;  // "g3.i17"
@@ -164,10 +171,10 @@ struct Individual {
 	Terms terms;
 	long steps = -1;      // simulation steps (or data points) scored, -1 when not recorded
 	bool failed = false;  // broke a hard constraint or gave a non-finite value when scored
-	std::vector<Controller> controllers;
+	Controllers controllers;
 	// The bodies of the automatically defined functions, adf0 ... in order
 	// (gp-nodes(7)); empty unless the config asks for ADFs.
-	std::vector<Controller> adfs;
+	Controllers adfs;
 	std::vector<Sexp> extra;  // fields this toolkit does not know, passed through unchanged
 	// The record's " (ctl ...)" field exactly as it was read, when a reader
 	// was asked to keep it and it is character for character what

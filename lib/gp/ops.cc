@@ -343,7 +343,7 @@ bool crossover_children(const Individual& a, const Individual& b, Rng& rng, int 
 	}
 	// Every branch copied but the two crossed, which are made from their
 	// parents' ranges directly.
-	auto copy = [](const std::vector<Controller>& from, std::vector<Controller>& to, const Controller* skip) {
+	auto copy = [](const Controllers& from, Controllers& to, const Controller* skip) {
 		to.resize(from.size());
 		for (size_t i = 0; i < from.size(); i++) {
 			to[i].name = from[i].name;
@@ -382,7 +382,7 @@ bool perturb_constants(Individual& ind, Rng& rng, double dev, size_t most) {
 	// The constants in the order the record writes them: controllers, then
 	// ADF bodies, each in prefix order.
 	std::vector<double*> consts;
-	for (std::vector<Controller>* branches : {&ind.controllers, &ind.adfs})
+	for (Controllers* branches : {&ind.controllers, &ind.adfs})
 		for (Controller& c : *branches)
 			for (Node& n : c.tree.nodes)
 				if (n.op == Op::Const) consts.push_back(&n.value);
