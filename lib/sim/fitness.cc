@@ -129,8 +129,32 @@ FitnessTracker::FitnessTracker(const FitnessSpec& spec, std::vector<const double
 	anchor_.assign(3 * spec.inactive.size(), 0);
 	since_.assign(spec.inactive.size(), 0);
 	inactive_.assign(spec.inactive.size(), 0);
-	for (const Reduction& r : spec.reductions) reduced_direct_.push_back(direct(r.arg));
-	for (const Check& c : spec.checks) check_direct_.push_back(direct(c.cond));
+	for (const Reduction& r : spec.reductions) reductions_.push_back(Read{direct(r.arg), &r.arg, int(r.kind)});
+	for (const Check& c : spec.checks) checks_.push_back(Read{direct(c.cond), &c.cond, c.fail ? 1 : 0});
+	// A compared number without phi is the same in every test.
+	for (auto* reads : {&reductions_, &checks_})
+		for (Read& r : *reads) fold_phi(r);
+}
+
+// Whether code [from, to) is numbers, phi and operators that leave one
+// value, reading nothing below it.
+static bool constant_part(const std::vector<ExprInstr>& c, size_t from, size_t to) {
+	int depth = 0;
+	for (size_t i = from; i < to; i++) {
+		int pops;
+		switch (c[i].code) {
+		case Op::Num: case Op::Phi: pops = 0; break;
+		case Op::Neg: case Op::Abs: case Op::Not: pops = 1; break;
+		case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Min: case Op::Max:
+		case Op::Less: case Op::Greater: case Op::And: case Op::Or: pops = 2; break;
+		case Op::If: pops = 3; break;
+		case Op::Map: pops = 5; break;
+		default: return false;
+		}
+		if (depth < pops) return false;
+		depth += 1 - pops;
+	}
+	return depth == 1;
 }
 
 FitnessTracker::Direct FitnessTracker::direct(const Expr& p) const {
@@ -138,11 +162,39 @@ FitnessTracker::Direct FitnessTracker::direct(const Expr& p) const {
 	const std::vector<ExprInstr>& c = p.code;
 	if (c.empty() || (c[0].code != Op::Pos && c[0].code != Op::Dot)) return d;
 	const double* at = c[0].code == Op::Pos ? pos_[c[0].body] + c[0].axis : rot_[c[0].body] + c[0].axis2 * 4 + c[0].axis;
-	if (c.size() == 1) d.at = at;
-	else if (c.size() == 2 && c[1].code == Op::Abs) d.at = at, d.op = Op::Abs;
-	else if (c.size() == 3 && c[1].code == Op::Num && (c[2].code == Op::Less || c[2].code == Op::Greater))
-		d.at = at, d.op = c[2].code, d.value = c[1].value;
+	const Op last = c.back().code;
+	const bool abs = c.size() > 1 && c[1].code == Op::Abs;
+	const size_t k = abs ? 2 : 1;  // the instructions of the read
+	if (c.size() == k) d.at = at, d.abs = abs;
+	else if (c.size() >= k + 2 && (last == Op::Less || last == Op::Greater) && constant_part(c, k, c.size() - 1))
+		d.at = at, d.abs = abs, d.op = last, d.from = int(k), d.to = int(c.size() - 1);
 	return d;
+}
+
+// The compared number of a direct read from its code, with the current
+// phi: the same operations on the same numbers as running the program.
+// One without phi is folded for good.
+void FitnessTracker::fold_phi(Read& r) {
+	Direct& d = r.d;
+	if (d.from == d.to) return;
+	const ExprInstr* c = r.p->code.data();
+	bool phi = false;
+	double* s = stack_.data();
+	int top = 0;
+	for (int i = d.from; i < d.to; i++) {
+		if (c[i].code == Op::Num) s[top++] = c[i].value;
+		else if (c[i].code == Op::Phi) s[top++] = phi_, phi = true;
+		else apply_operator(c[i].code, s, top);
+	}
+	d.value = s[0];
+	if (!phi) d.from = d.to = 0;
+}
+
+size_t FitnessTracker::direct_reads() const {
+	size_t n = 0;
+	for (auto* reads : {&reductions_, &checks_})
+		for (const Read& r : *reads) n += r.d.at != nullptr;
+	return n;
 }
 
 double FitnessTracker::run(const Expr& p) {
@@ -198,23 +250,15 @@ double FitnessTracker::clip_distance() const {
 	return std::sqrt((p[0] - t[0]) * (p[0] - t[0]) + (p[1] - t[1]) * (p[1] - t[1]) + (p[2] - t[2]) * (p[2] - t[2]));
 }
 
+// The first sample of a test: each reduction starts at its value.
 void FitnessTracker::sample() {
-	for (size_t i = 0; i < spec_.reductions.size(); i++) {
-		const Reduction& r = spec_.reductions[i];
-		double v = read(reduced_direct_[i], r.arg);
-		double& acc = reduced_[i];
-		if (samples_ == 0) acc = v;
-		else if (r.kind == Reduction::Max) acc = std::max(acc, v);
-		else if (r.kind == Reduction::Min) acc = std::min(acc, v);
-		else acc += v;
-	}
-	samples_++;
+	for (size_t i = 0; i < reductions_.size(); i++) reduced_[i] = read(reductions_[i]);
+	samples_ = 1;
 }
 
 void FitnessTracker::start(double phi) {
 	phi_ = phi;
 	steps_ = 0;
-	samples_ = 0;
 	for (size_t i = 0; i < spec_.inactive.size(); i++) {
 		const double* p = pos_[spec_.inactive[i].body];
 		for (int k = 0; k < 3; k++) anchor_[3 * i + k] = p[k];
@@ -222,6 +266,9 @@ void FitnessTracker::start(double phi) {
 		inactive_[i] = 0;
 	}
 	feet_.assign(spec_.step_counts.size(), StepCounter());
+	for (auto* reads : {&reductions_, &checks_})
+		for (Read& r : *reads)
+			if (r.d.from != r.d.to) fold_phi(r);
 	sample();
 }
 
@@ -244,13 +291,21 @@ Verdict FitnessTracker::after_step(long steps) {
 		const double z[2] = {pos_[size_t(f[0])][2], pos_[size_t(f[1])][2]};
 		feet_[i].observe(touching, z, StepRule());
 	}
-	sample();
+	// The reductions, after the first sample (start()).
+	double* acc = reduced_.data();
+	for (const Read& r : reductions_) {
+		double v = read(r);
+		if (r.kind == Reduction::Max) *acc = std::max(*acc, v);
+		else if (r.kind == Reduction::Min) *acc = std::min(*acc, v);
+		else *acc += v;
+		acc++;
+	}
+	samples_++;
 	// A hard constraint outranks a plain exit in the same step.
 	Verdict v = Verdict::Go;
-	for (size_t i = 0; i < spec_.checks.size(); i++) {
-		const Check& c = spec_.checks[i];
-		if (read(check_direct_[i], c.cond) == 0) continue;
-		if (c.fail) return Verdict::Fail;
+	for (const Read& c : checks_) {
+		if (read(c) == 0) continue;
+		if (c.kind) return Verdict::Fail;
 		v = Verdict::Exit;
 	}
 	return v;

@@ -71,27 +71,43 @@ public:
 	// character angle, the tracked ones kept current by the caller) and
 	// (clip-distance) the root body's position, against the clip's targets.
 	void watch_clip(const MocapSpec* clip, const double* angles) { clip_ = clip, angles_ = angles; }
+	// How many of the reductions and checks a step reads without running
+	// their programs.
+	size_t direct_reads() const;
 
 private:
 	// A program that reads one number of the state, perhaps its magnitude
 	// ((y pelvis), (abs (x pelvis)), (dot pelvis z z)), or compares one
-	// with a number ((< (y pelvis) 3.5)): where the number is, so that a
-	// step reads it without running the program (the same value).  at is
-	// null for any other program.
+	// with a number or a sum of numbers and phi ((< (y pelvis) 3.5),
+	// (< (dot pelvis z z) (+ -0.5 phi)), (> (abs (x pelvis)) 9)): where
+	// the number is, so that a step reads it without running the program
+	// (the same value).  at is null for any other program.
 	struct Direct {
 		const double* at = nullptr;
-		Op op = Op::Num;  // Num: the number itself; Abs; Less or Greater than value
+		bool abs = false;  // its magnitude
+		Op op = Op::Num;  // Num: the number itself; Less or Greater than value
 		double value = 0;
+		// A compared number of phi: code [from, to) of the program, which
+		// start() runs into value once a test.
+		int from = 0, to = 0;
+	};
+	// A reduction or check as a step reads it: kind is the reduction's
+	// (Reduction::Kind), or for a check 1 when it fails the test.
+	struct Read {
+		Direct d;
+		const Expr* p;
+		int kind;
 	};
 	Direct direct(const Expr& p) const;
-	double read(const Direct& d, const Expr& p) {
-		if (!d.at) return run(p);
-		double v = *d.at;
-		if (d.op == Op::Abs) return std::fabs(v);
+	double read(const Read& r) {
+		const Direct& d = r.d;
+		if (!d.at) return run(*r.p);
+		double v = d.abs ? std::fabs(*d.at) : *d.at;
 		if (d.op == Op::Less) return v < d.value;
 		if (d.op == Op::Greater) return v > d.value;
 		return v;
 	}
+	void fold_phi(Read& r);
 	double run(const Expr& p);
 	double clip_error(int track) const;
 	double clip_distance() const;
@@ -107,7 +123,7 @@ private:
 	std::vector<long> since_;      // step the body last moved
 	std::vector<double> inactive_; // 1 when inactive
 	std::vector<StepCounter> feet_; // one per (gait-steps A B)
-	std::vector<Direct> reduced_direct_, check_direct_;  // one per reduction and check
+	std::vector<Read> reductions_, checks_;  // one per reduction and check, in the spec's order
 	double phi_ = 0;
 	long steps_ = 0, samples_ = 0;
 };

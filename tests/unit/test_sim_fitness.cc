@@ -7,6 +7,7 @@
 
 #include "gp/problem.hpp"
 #include "sim/character_problem.hpp"
+#include "sim_fixture.hpp"
 
 namespace {
 
@@ -100,6 +101,13 @@ TEST(SimFitness, DirectReadsAgreeWithThePrograms) {
 			direct += std::string(" (penalty ") + n + " (" + red + " " + e + "))";
 			ran += std::string(" (penalty ") + n + " (" + red + " " + both(e) + "))";
 		}
+	// Compared with numbers of phi, and with phi itself.
+	const char* compared[] = {"(fail (< (dot pelvis z z) (+ -0.5 phi)))", "(exit (> (y ball) (map phi 1 0 3 -2)))",
+	                          "(penalty tp (max-of (< (x ball) (* phi (- 2 phi)))))", "(exit (> (z pelvis) phi))"};
+	for (const char* c : compared) direct += c;
+	ran += " (fail (< " + both("(dot pelvis z z)") + " (+ -0.5 phi))) (exit (> " + both("(y ball)") +
+	       " (map phi 1 0 3 -2))) (penalty tp (max-of (< " + both("(x ball)") + " (* phi (- 2 phi))))) (exit (> " +
+	       both("(z pelvis)") + " phi))";
 	direct += " (exit (< (y pelvis) 0.5)) (fail (> (dot pelvis y y) 2)) (exit (> (abs (x pelvis)) 9)) (failure -100))";
 	ran += " (exit (< " + both("(y pelvis)") + " 0.5)) (fail (> " + both("(dot pelvis y y)") + " 2)) (exit (> " +
 	       both("(abs (x pelvis))") + " 9)) (failure -100))";
@@ -118,7 +126,8 @@ TEST(SimFitness, DirectReadsAgreeWithThePrograms) {
 	for (int test = 0; test < 400; test++) {
 		for (double* a : {pelvis, ball, rp, rb})
 			for (int i = 0; i < (a == pelvis || a == ball ? 3 : 12); i++) a[i] = double(i % 5) / 4;
-		td.start(0.5), tr.start(0.5);
+		const double phi = double(test % 5) / 4;
+		td.start(phi), tr.start(phi);
 		for (long step = 1; step <= 30; step++) {
 			for (double* a : {pelvis, ball, rp, rb})
 				for (int i = 0; i < (a == pelvis || a == ball ? 3 : 12); i++) a[i] = draw();
@@ -134,6 +143,25 @@ TEST(SimFitness, DirectReadsAgreeWithThePrograms) {
 		}
 	}
 	EXPECT_GT(verdicts, 100);  // the checks fired, both ways alike
+	// Every read above but (min E E) is direct.
+	EXPECT_EQ(td.direct_reads(), fd.reductions.size() + fd.checks.size());
+	EXPECT_EQ(fd.checks.size(), 6u);
+	EXPECT_EQ(tr.direct_reads(), 0u);
+}
+
+// The shipped walkers' fitness forms run no program in a step: their
+// reductions and checks (one against (+ -0.5 phi)) are all read directly.
+TEST(SimFitness, ShippedFitnessStepsRunNoProgram) {
+	for (const char* name : {"biped-feet", "biped-walk-staged"}) {
+		auto p = load_shipped(name, shipped_config(name));
+		const sim::FitnessSpec& f = p->character().fitness;
+		std::vector<double> state(12 * p->character().bodies.size(), 0);
+		std::vector<const double*> at;
+		for (size_t b = 0; b < p->character().bodies.size(); b++) at.push_back(&state[12 * b]);
+		sim::FitnessTracker t(f, at, at);
+		EXPECT_EQ(t.direct_reads(), f.reductions.size() + f.checks.size()) << name;
+		EXPECT_GT(f.checks.size(), 1u) << name;
+	}
 }
 
 TEST(SimFitness, InactiveCheckFiresAfterStillSteps) {
