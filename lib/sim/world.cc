@@ -123,6 +123,7 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		dGeomSetData(g, reinterpret_cast<void*>(intptr_t(i + 1)));
 		bodies_.push_back(body);
 		geoms_.push_back(g);
+		states_.push_back(BodyState{dBodyGetPosition(body), dBodyGetAngularVel(body)});
 	}
 	touching_.assign(bodies_.size(), 0);
 	// Joints take their zero angles from the poses at attachment.
@@ -469,15 +470,17 @@ void World::set_motor(int joint, int axis, double speed, double torque) {
 
 void World::add_force(int body, const double* force) { dBodyAddForce(bodies_[size_t(body)], force[0], force[1], force[2]); }
 
+// Every body's checks, all taken (a step that passes takes them all
+// anyway): no early way out to mispredict, and no call into ODE.
 bool World::sane() const {
-	for (dBodyID b : bodies_) {
-		const dReal* p = dBodyGetPosition(b);
-		for (int k = 0; k < 3; k++)
-			if (!(std::fabs(p[k]) < kWorldReach)) return false;  // also catches NaN
-		const dReal* v = dBodyGetAngularVel(b);
-		if (!std::isfinite(v[0] + v[1] + v[2])) return false;
+	bool ok = true;
+	for (const BodyState& b : states_) {
+		const dReal *p = b.pos, *v = b.avel;
+		// !(|x| < reach) also catches NaN.
+		ok &= (std::fabs(p[0]) < kWorldReach) & (std::fabs(p[1]) < kWorldReach) & (std::fabs(p[2]) < kWorldReach) &
+		      std::isfinite(v[0] + v[1] + v[2]);
 	}
-	return true;
+	return ok;
 }
 
 const double* World::position(int body) const { return dBodyGetPosition(bodies_[size_t(body)]); }

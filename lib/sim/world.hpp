@@ -110,6 +110,13 @@ private:
 	void joint_angles(size_t k, const char* used, double* out) const;
 	void joint_angles(size_t k, const char* used, double* out, AngleBatch& batch) const;
 	std::vector<char> touching_;
+	// Where ODE keeps each body's position and angular velocity (in place
+	// for the life of the body): what sane() reads every step.
+	struct BodyState {
+		const dReal* pos;
+		const dReal* avel;
+	};
+	std::vector<BodyState> states_;
 };
 
 }  // namespace sim

@@ -183,6 +183,50 @@ TEST(SimReplay, InfiniteFrictionHoldsABodyAtRestWhereItIs) {
 	EXPECT_GT(travel("0.5"), 1.0);         // 0.5 x 19.62 = 9.8 < 30: it slides
 }
 
+// World::sane() against its definition: every body's position within
+// kWorldReach on each axis (NaN is not) and its angular velocity finite,
+// over worlds thrown about by forces and torques on one body at a time,
+// each stepped until it is not sane (an infinite or NaN push would stop
+// ODE itself).
+TEST(SimReplay, SaneIsEveryBodyNearAndFinite) {
+	auto p = load_shipped("biped-feet", shipped_config("biped-feet"));
+	sim::World w(p->character(), p->world_settings());
+	auto definition = [&w] {
+		for (size_t b = 0; b < w.body_count(); b++) {
+			const double *x = w.position(int(b)), *v = w.angular_velocity(int(b));
+			for (int k = 0; k < 3; k++)
+				if (!(std::fabs(x[k]) < sim::kWorldReach)) return false;
+			if (!std::isfinite(v[0] + v[1] + v[2])) return false;
+		}
+		return true;
+	};
+	const double sizes[] = {1e3, 1e7, 1e11, -1e11, 1e40, 1e100};
+	std::vector<double> torques(p->character().angles.size(), 0);
+	int insane = 0, sane = 0;
+	for (size_t b = 0; b < w.body_count(); b++)
+		for (double size : sizes)
+			for (int axis = 0; axis < 4; axis++) {
+				w.reset();
+				std::fill(torques.begin(), torques.end(), 0.0);
+				double force[3] = {0, 0, 0};
+				if (axis < 3) force[axis] = size;
+				else torques[b % torques.size()] = size;
+				for (int s = 0; s < 5; s++) {
+					if (axis < 3) w.add_force(int(b), force);
+					w.add_torques(torques.data());
+					w.step();
+					ASSERT_EQ(w.sane(), definition()) << "body " << b << " size " << size << " axis " << axis;
+					if (!w.sane()) {
+						insane++;
+						break;
+					}
+					sane++;
+				}
+			}
+	EXPECT_GT(sane, 50);
+	EXPECT_GT(insane, 50);
+}
+
 // ---------------------------------------------------------------------------
 // The medium: buoyancy and drag
 
