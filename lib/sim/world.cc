@@ -372,8 +372,10 @@ void World::apply_medium() {
 }
 
 void World::step() {
-	apply_medium();
-	for (char& t : touching_) t = 0;
+	// Checked here too: a call that returns at once costs a cache line of
+	// code a step, which ODE's step then fetches again.
+	if (spec_.medium.declared) apply_medium();
+	std::fill(touching_.begin(), touching_.end(), 0);
 	dSpaceCollide(space_, this, &World::near_callback);
 	if (settings_.quick) dWorldQuickStep(world_, settings_.step_size);
 	else dWorldStep(world_, settings_.step_size);
