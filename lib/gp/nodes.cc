@@ -106,8 +106,10 @@ bool has_calls(const Tree& t) {
 
 Tree NodeSet::expand(const Tree& t) const { return expand(t, {}); }
 
+bool NodeSet::needs_expanding(const Tree& t) const { return !defs_.empty() && has_calls(t); }
+
 Tree NodeSet::expand(const Tree& t, const std::vector<const Tree*>& adfs) const {
-	if (defs_.empty() || !has_calls(t)) return t;
+	if (!needs_expanding(t)) return t;
 	Expander e{*this, &adfs};
 	Tree out;
 	out.nodes.reserve(t.size() * 2);

@@ -52,8 +52,10 @@ bool two_leaves(uint8_t base, const Node& a, const Node& b, Instruction& out) {
 // evaluator of tree.cc does); returns the stack slots it needs.  An explicit
 // stack of frames stands in for recursion, so no depth of tree can overflow
 // the call stack.  Each visit of a frame is one switch on its node's op and
-// the stage it is at.
-size_t emit(const Tree& t, std::vector<Instruction>& out) {
+// the stage it is at.  The instructions go to out, which has room for
+// emit_room(t) of them; *count is how many were written.
+size_t emit_room(const Tree& t) { return 2 * t.size() + 1; }  // two at most a node (an Iflz, a bare Store)
+size_t emit(const Tree& t, Instruction* const out, size_t* count) {
 	struct Frame {
 		uint32_t i;
 		uint32_t stage;
@@ -67,7 +69,9 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 	if (frames.size() < t.size() + 1) frames.resize(std::max(t.size() + 1, 2 * frames.size()));
 	Frame* const stack = frames.data();
 	const Node* const nodes = t.nodes.data();
-	out.reserve(out.size() + t.size() + 1);
+	// Written through a pointer, not pushed back: emitting is part of
+	// every individual's cost.
+	Instruction* w = out;
 	size_t top = 0;
 	stack[0] = Frame{0, 0, {0, 0, 0}, 0};
 	size_t ret = 0;  // the depth of the frame just finished
@@ -75,16 +79,19 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 	// the next visit of this frame sees its depth, 1, as any other child's.
 	auto call = [&](size_t child) __attribute__((always_inline)) {
 		const Node& c = nodes[child];
-		if (c.op == Op::Const) out.push_back(Instruction{push_const, 0, 0, c.value}), ret = 1;
-		else if (c.op == Op::Input) out.push_back(Instruction{push_input, c.index}), ret = 1;
-		else if (c.op == Op::Local) out.push_back(Instruction{push_local, c.index}), ret = 1;
+		if (c.op == Op::Const) *w++ = Instruction{push_const, 0, 0, c.value}, ret = 1;
+		else if (c.op == Op::Input) *w++ = Instruction{push_input, c.index}, ret = 1;
+		else if (c.op == Op::Local) *w++ = Instruction{push_local, c.index}, ret = 1;
 		else stack[++top] = Frame{uint32_t(child), 0, {0, 0, 0}, 0};
 	};
 #define CALL(child) call(child)
 #define FINISH(depth)                       \
 	do {                                    \
 		ret = (depth);                      \
-		if (top-- == 0) return ret;         \
+		if (top-- == 0) {                   \
+			*count = size_t(w - out);       \
+			return ret;                     \
+		}                                   \
 	} while (0)
 	for (;;) {
 		Frame& f = stack[top];
@@ -93,12 +100,12 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 		const Node& n = nodes[i];
 		if (stage > 0 && stage <= 3) f.d[stage - 1] = ret;
 		switch (n.op) {
-		case Op::Const: out.push_back(Instruction{push_const, 0, 0, n.value}); FINISH(1); continue;
-		case Op::Input: out.push_back(Instruction{push_input, n.index}); FINISH(1); continue;
-		case Op::Local: out.push_back(Instruction{push_local, n.index}); FINISH(1); continue;
+		case Op::Const: *w++ = Instruction{push_const, 0, 0, n.value}; FINISH(1); continue;
+		case Op::Input: *w++ = Instruction{push_input, n.index}; FINISH(1); continue;
+		case Op::Local: *w++ = Instruction{push_local, n.index}; FINISH(1); continue;
 		case Op::Call:
 		case Op::Arg:  // not expanded: no value
-			out.push_back(Instruction{push_const, 0, 0, NAN});
+			*w++ = Instruction{push_const, 0, 0, NAN};
 			FINISH(1);
 			continue;
 		case Op::Let: {
@@ -107,7 +114,7 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 			if (stage == 0) {
 				CALL(store + 1);
 			} else if (stage == 1) {
-				out.push_back(Instruction{op_store, nodes[store].index});
+				*w++ = Instruction{op_store, nodes[store].index};
 				CALL(i + 1);
 			} else {
 				FINISH(std::max(f.d[0], f.d[1]));
@@ -118,8 +125,8 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 			if (stage == 0) {
 				CALL(i + 1);
 			} else {
-				out.push_back(Instruction{op_store, n.index});
-				out.push_back(Instruction{push_local, n.index});
+				*w++ = Instruction{op_store, n.index};
+				*w++ = Instruction{push_local, n.index};
 				FINISH(f.d[0]);
 			}
 			continue;
@@ -133,7 +140,7 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 				for (uint32_t j = 0; j < k - 1 - stage; j++) child += nodes[child].size;
 				CALL(child);
 			} else {
-				out.push_back(Instruction{op_native, n.index, n.arity, n.value});
+				*w++ = Instruction{op_native, n.index, n.arity, n.value};
 				FINISH(std::max<size_t>(f.mark, 1));
 			}
 			continue;
@@ -152,7 +159,7 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 					}
 				}
 			} else if (stage == 2) {
-				out.push_back(Instruction{op_wave, nodes[i + 4 + nodes[i + 4].size].index, 0, nodes[i + 2].value});
+				*w++ = Instruction{op_wave, nodes[i + 4 + nodes[i + 4].size].index, 0, nodes[i + 2].value};
 				FINISH(ret);
 				continue;
 			}
@@ -161,7 +168,7 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 			if (stage == 0) {
 				CALL(i + 1);
 			} else {
-				out.push_back(Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0});
+				*w++ = Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0};
 				FINISH(f.d[0]);
 			}
 			continue;
@@ -171,8 +178,8 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 			switch (stage) {
 			case 0:
 				if (nodes[first].op == Op::Input) {  // no push of the condition
-					f.mark = out.size();
-					out.push_back(Instruction{op_branch_i, nodes[first].index});
+					f.mark = size_t(w - out);
+					*w++ = Instruction{op_branch_i, nodes[first].index};
 					f.d[0] = 0, f.stage = 2;
 					CALL(second);
 				} else {
@@ -180,20 +187,20 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 				}
 				break;
 			case 1:
-				f.mark = out.size();
-				out.push_back(Instruction{op_branch, 0});
+				f.mark = size_t(w - out);
+				*w++ = Instruction{op_branch, 0};
 				CALL(second);
 				break;
 			case 2: {
 				const size_t branch = f.mark;
-				f.mark = out.size();
-				out.push_back(Instruction{op_jump, 0});
-				out[branch].target = uint32_t(out.size());
+				f.mark = size_t(w - out);
+				*w++ = Instruction{op_jump, 0};
+				out[branch].target = uint32_t(size_t(w - out));
 				CALL(second + nodes[second].size);
 				break;
 			}
 			default:
-				out[f.mark].target = uint32_t(out.size());
+				out[f.mark].target = uint32_t(size_t(w - out));
 				FINISH(std::max({f.d[0], f.d[1], f.d[2]}));
 			}
 			continue;
@@ -208,7 +215,7 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 		if (stage == 0) {
 			Instruction both;
 			if (two_leaves(base, a, b, both)) {
-				out.push_back(both);
+				*w++ = both;
 				FINISH(1);
 			} else if (is_leaf(a)) {  // a leaf input folded into the instruction; the other emitted
 				f.stage = 4;
@@ -222,12 +229,12 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 		} else if (stage == 4) {
 			const bool a_leaf = is_leaf(a);
 			const Node& leaf = a_leaf ? a : b;
-			out.push_back(leaf_instruction(uint8_t(base + fused(leaf, a_leaf)), leaf));
+			*w++ = leaf_instruction(uint8_t(base + fused(leaf, a_leaf)), leaf);
 			FINISH(ret);
 		} else if (stage == 1) {
 			CALL(first);
 		} else {
-			out.push_back(Instruction{base, 0});
+			*w++ = Instruction{base, 0};
 			FINISH(std::max(f.d[0], f.d[1] + 1));
 		}
 	}
@@ -239,21 +246,29 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 
 Program compile(const Tree& t) {
 	Program p;
-	p.tree = fold_constants(t);
+	compile(t, p);
+	return p;
+}
+
+void compile(const Tree& t, Program& p) {
+	fold_constants(t, p.tree);
 	p.pure = !p.tree.side_effects;
 	p.locals = p.tree.locals;
+	p.depth = 0;
+	p.native = nullptr, p.native2 = nullptr, p.paired = false;
+	p.code.clear();
 	if (p.pure && !p.tree.nodes.empty()) {
 		// Emitted into a buffer kept from tree to tree, then copied at its
 		// size: reserving room for a node each in the program itself would
 		// leave a third of it unused in every program kept.
 		static thread_local std::vector<Instruction> code;
-		code.clear();
-		p.depth = emit(p.tree, code);
-		p.code.assign(code.begin(), code.end());
+		if (code.size() < emit_room(p.tree)) code.resize(std::max(emit_room(p.tree), 2 * code.size()));
+		size_t count = 0;
+		p.depth = emit(p.tree, code.data(), &count);
+		p.code.assign(code.begin(), code.begin() + long(count));
 	}
 	p.lanes = p.pure && !p.code.empty();
 	for (const Instruction& i : p.code) p.lanes &= i.code != op_native;
-	return p;
 }
 
 Program compile(const Tree& t, const NodeSet& set) { return compile(set.expand(t)); }

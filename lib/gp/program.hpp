@@ -40,6 +40,10 @@ struct Program {
 
 // Compiles an expanded tree (one with no defined nodes, see NodeSet::expand).
 Program compile(const Tree& t);
+// The same into p, whose storage is reused: an evaluator compiles its
+// controllers into the same Programs for every individual it scores, so
+// that no allocation is made once they are big enough.
+void compile(const Tree& t, Program& p);
 // Expands the defined nodes of t, then compiles it.
 Program compile(const Tree& t, const NodeSet& set);
 double run(const Program& p, const double* inputs, double* actuators);

@@ -1120,20 +1120,26 @@ bool fold_into(const Tree& t, std::vector<Node>& out, uint32_t& ops) {
 
 Tree fold_constants(const Tree& t) {
 	Tree out;
-	if (t.nodes.empty()) return out;
+	fold_constants(t, out);
+	return out;
+}
+
+void fold_constants(const Tree& t, Tree& out) {
+	out.nodes.clear();
+	out.side_effects = true, out.locals = 0;  // as a new Tree's
+	if (t.nodes.empty()) return;
 	out.nodes.reserve(t.size());
 	// A tree with nothing to fold comes back as it was: its sizes stand, and
 	// only what fix_sizes would say besides them is worked out.
 	uint32_t ops = 0;
 	if (fold_into(t, out.nodes, ops) || out.size() != t.size()) {
 		fix_sizes(out);
-		return out;
+		return;
 	}
 	out.side_effects = ops & bit(Op::Set);
 	if (ops & bit(Op::Store))
 		for (const Node& n : out.nodes)
 			if (n.op == Op::Store && n.index >= out.locals) out.locals = uint16_t(n.index + 1);
-	return out;
 }
 
 }  // namespace gp

@@ -108,6 +108,8 @@ public:
 	// taken from `adfs` (adfs[k] for ADF k; a missing one gives NaN).
 	Tree expand(const Tree& t, const std::vector<const Tree*>& adfs) const;
 	bool has_definitions() const { return !defs_.empty(); }
+	// Whether expand would change t: some node of it is a defined one.
+	bool needs_expanding(const Tree& t) const;
 	// Automatically defined functions (gp-nodes(7)): `count` kinds adf0 ...
 	// of `arity` inputs each, whose bodies every individual evolves, of at
 	// most `limit` nodes, over a copy of the set as it is now (Set nodes
@@ -284,6 +286,9 @@ double evaluate(const Tree& t, const double* inputs, double* actuators);
 // of evaluating the original, with fewer nodes: compile once per
 // individual, evaluate every step.
 Tree fold_constants(const Tree& t);
+// The same into out, whose storage is reused (no allocation once it is big
+// enough: a controller is folded for every individual scored).
+void fold_constants(const Tree& t, Tree& out);
 
 // Evaluates a tree at n points at once: columns[i] (i < ncolumns) holds
 // input i at every point; out receives n values.  Trees with side effects

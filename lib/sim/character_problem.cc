@@ -431,17 +431,25 @@ CharacterEvaluator::Outcome CharacterEvaluator::run_test(int test, const std::ve
 // Finds the named trees and compiles them for the step loop: constant
 // subtrees folded, which changes no value, only how many nodes run a step;
 // defined nodes replaced by their bodies, ADFs by the individual's own (gp-nodes(7)).
+// The programs of out (one a name) and the scratch trees are kept from
+// individual to individual and compiled into, so set-up allocates nothing
+// once they are big enough (an evaluator scores a whole generation).
 static bool find_trees(const gp::Individual& ind, const std::vector<std::string>& names, const gp::NodeSet& nodes,
-                       std::vector<gp::Program>& out) {
-	out.clear();
-	std::vector<const gp::Tree*> adfs;
-	if (nodes.has_definitions()) adfs = ind.adf_trees();
-	for (const std::string& n : names) {
-		const gp::Controller* c = ind.controller(n);
+                       std::vector<gp::Program>& out, std::vector<const gp::Tree*>& adfs, gp::Tree& expanded) {
+	out.resize(names.size());
+	adfs.clear();
+	if (nodes.has_definitions())
+		for (const gp::Controller& a : ind.adfs) adfs.push_back(&a.tree);
+	for (size_t k = 0; k < names.size(); k++) {
+		const gp::Controller* c = ind.controller(names[k]);
 		if (!c || c->tree.nodes.empty()) return false;
-		// With no defined node in the set there is nothing to expand: the
-		// tree is compiled where it is, not copied first.
-		out.push_back(nodes.has_definitions() ? gp::compile(nodes.expand(c->tree, adfs)) : gp::compile(c->tree));
+		// A tree with no defined node is compiled where it is, not copied first.
+		if (nodes.needs_expanding(c->tree)) {
+			expanded = nodes.expand(c->tree, adfs);
+			gp::compile(expanded, out[k]);
+		} else {
+			gp::compile(c->tree, out[k]);
+		}
 	}
 	return true;
 }
@@ -457,9 +465,9 @@ bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
 	unstable_trees_.clear();
 	const std::vector<std::string>& base = base_names_;
 	const gp::NodeSet& nodes = problem_.nodes();
-	if (!blend) return find_trees(ind, base, nodes, trees_);
-	return find_trees(ind, set_controller_names(sets[0], base), nodes, trees_) &&
-	       find_trees(ind, set_controller_names(sets[1], base), nodes, unstable_trees_);
+	if (!blend) return find_trees(ind, base, nodes, trees_, adfs_, expanded_);
+	return find_trees(ind, set_controller_names(sets[0], base), nodes, trees_, adfs_, expanded_) &&
+	       find_trees(ind, set_controller_names(sets[1], base), nodes, unstable_trees_, adfs_, expanded_);
 }
 
 gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace,

@@ -119,6 +119,8 @@ private:
 	// The controllers compiled for the step loop; the second set only for a blend.
 	std::vector<gp::Program> trees_, unstable_trees_;
 	gp::Jit jit_;  // their machine code, remade for each individual
+	std::vector<const gp::Tree*> adfs_;  // find_trees' scratch: the individual's ADF bodies
+	gp::Tree expanded_;                  // and a tree with its defined nodes expanded
 	std::vector<std::string> base_names_;  // problem_.base_controller_names(), made once
 	bool blending_ = false;
 	double measure_ = 0, weight_ = 0;  // of the current step
