@@ -265,33 +265,44 @@ private:
 		return constant(v);
 	}
 
-	// The ModRM byte (and SIB, displacement) of register field r and operand rm.
-	// Inlined where used: emitting is part of every individual's cost.
-	__attribute__((always_inline)) void modrm(int r, const Loc& rm) {
+	// The ModRM byte (and SIB, displacement) of register field r and operand
+	// rm, written at p[k]; returns k moved past them.  As in lib/gp/jit.cc,
+	// the writers of whole instructions (modrm, sse) keep their place in
+	// locals, written back once: a store of a byte may alias any member,
+	// which would otherwise be read again after every byte (emitting is part
+	// of every individual's cost).
+	__attribute__((always_inline)) size_t modrm_at(uint8_t* const p, size_t k, int r, const Loc& rm) {
 		r &= 7;
 		if (rm.kind == kReg) {
-			byte(uint8_t(0xC0 | r << 3 | (rm.x & 7)));
+			p[k++] = uint8_t(0xC0 | r << 3 | (rm.x & 7));
 		} else if (rm.kind == kPool) {
-			byte(uint8_t(r << 3 | 5));
-			pool_uses_.push_back({pos_, size_t(rm.disp), tail_});
-			u32(0);
+			p[k++] = uint8_t(r << 3 | 5);
+			pool_uses_.push_back({pos_ + k, size_t(rm.disp), tail_});
+			std::memset(p + k, 0, 4);
+			k += 4;
 		} else {
 			const int32_t disp = rm.disp;
 			// [rbp] has no form without a displacement (that encoding is rip's).
 			const int mod = disp == 0 && rm.x != kRbp ? 0 : disp >= -128 && disp <= 127 ? 1 : 2;
-			byte(uint8_t(mod << 6 | r << 3 | rm.x));
-			if (rm.x == kRsp) byte(0x24);
-			if (mod == 1) byte(uint8_t(int8_t(disp)));
-			if (mod == 2) u32(uint32_t(disp));
+			p[k++] = uint8_t(mod << 6 | r << 3 | rm.x);
+			if (rm.x == kRsp) p[k++] = 0x24;
+			if (mod == 1) p[k++] = uint8_t(int8_t(disp));
+			if (mod == 2) std::memcpy(p + k, &disp, 4), k += 4;
 		}
+		return k;
 	}
+	void modrm(int r, const Loc& rm) { pos_ += modrm_at(buf_ + pos_, 0, r, rm); }
 	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
-	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm) {
-		byte(prefix);
-		uint8_t rex = uint8_t(0x40 | ((reg >> 3) & 1) << 2 | (rm.kind == kReg ? (rm.x >> 3) & 1 : 0));
-		if (rex != 0x40) byte(rex);
-		bytes({0x0F, opcode});
-		modrm(reg, rm);
+	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& operand) {
+		const Loc rm = operand;
+		uint8_t* const p = buf_ + pos_;
+		size_t k = 0;
+		p[k++] = prefix;
+		const uint8_t rex = uint8_t(0x40 | ((reg >> 3) & 1) << 2 | (rm.kind == kReg ? (rm.x >> 3) & 1 : 0));
+		if (rex != 0x40) p[k++] = rex;
+		p[k++] = 0x0F;
+		p[k++] = opcode;
+		pos_ += modrm_at(p, k, reg, rm);
 	}
 	// cmppd with predicate imm (1: lt), whose byte follows the operand.
 	void cmppd(int reg, const Loc& rm, uint8_t imm) {
@@ -303,20 +314,24 @@ private:
 	void movapd(int dst, int src) {
 		if (dst != src) sse(0x66, 0x28, dst, xmm(src));
 	}
-	void move(const Loc& dst, const Loc& src) {
+	// Register x = src.
+	__attribute__((always_inline)) void load(int x, const Loc& src) {
+		if (src.kind == kInput) {
+			sse(0xF2, 0x10, x, Loc{kMem, kRbx, 8 * src.disp});  // movsd: lane 0, lane 1 cleared
+			sse(0x66, 0x16, x, Loc{kMem, kRbp, 8 * src.disp});  // movhpd: lane 1
+		} else {
+			sse(0x66, 0x28, x, src);  // movapd
+		}
+	}
+	__attribute__((always_inline)) void move(const Loc& dst, const Loc& src) {
 		if (dst == src) return;
 		if (dst.kind == kReg) {
-			if (src.kind == kInput) {
-				sse(0xF2, 0x10, dst.x, Loc{kMem, kRbx, 8 * src.disp});  // movsd: lane 0, lane 1 cleared
-				sse(0x66, 0x16, dst.x, Loc{kMem, kRbp, 8 * src.disp});  // movhpd: lane 1
-			} else {
-				sse(0x66, 0x28, dst.x, src);  // movapd
-			}
+			load(dst.x, src);
 		} else if (src.kind == kReg) {
 			sse(0x66, 0x29, src.x, dst);  // movapd m128, xmm
 		} else {
-			move(xmm(kWork), src);
-			move(dst, xmm(kWork));
+			load(kWork, src);
+			sse(0x66, 0x29, kWork, dst);
 		}
 	}
 	void spill(int live) {
