@@ -159,9 +159,13 @@ TEST(DefinedNodes, ExpandToTheBodyWrittenOutByHand) {
 	EXPECT_EQ(locals, 3);
 	EXPECT_EQ(adds, 1);
 	EXPECT_EQ(shared.locals, 1);
-	// A tree without defined nodes is left as it is.
+	// A tree without defined nodes is left as it is, and needs no expanding
+	// (an evaluator then compiles it where it is).
 	Tree plain = parse(s, "(+ x (sin y))");
 	EXPECT_EQ(s.expand(plain), plain);
+	EXPECT_FALSE(s.needs_expanding(plain));
+	EXPECT_TRUE(s.needs_expanding(parse(s, "(+ x (cube y))")));
+	EXPECT_FALSE(standard_xy().needs_expanding(plain));
 }
 
 TEST(DefinedNodes, CompiledAsTheirBodiesWrittenOutByHand) {

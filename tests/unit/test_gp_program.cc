@@ -360,3 +360,48 @@ TEST(Program, OscillatorsAndIflzOnAnInputRunAsTheTreeEvaluates) {
 }
 
 }  // namespace
+
+TEST(Program, CompiledIntoAKeptProgramAsAfresh) {
+	// An evaluator compiles each individual's trees into the Programs it
+	// keeps: the same program as a fresh compile whatever was compiled there
+	// before (pure or not, larger or smaller, paired and native pointers
+	// set), and no allocation once the storage is big enough.
+	gp::NodeSet set = standard_xy();
+	set.add_set("SetA", "set", "a", 0);
+	std::vector<gp::Tree> trees;
+	for (int i = 0; i < 200; i++) trees.push_back(random_tree(set, 11, i, 1 + i % 120));
+	trees.push_back(parse(set, "(+ (set a x) y)"));
+	trees.push_back(parse(set, "(* 2 3)"));
+	gp::Program kept;
+	for (const gp::Tree& t : trees) {
+		kept.paired = true;
+		kept.native = reinterpret_cast<double (*)(const double*)>(&recursive);
+		kept.native2 = reinterpret_cast<gp::Pair (*)(const double*, const double*)>(&recursive);
+		gp::compile(t, kept);
+		const gp::Program fresh = gp::compile(t);
+		ASSERT_EQ(kept.tree, fresh.tree);
+		ASSERT_EQ(kept.tree.side_effects, fresh.tree.side_effects);
+		ASSERT_EQ(kept.tree.locals, fresh.tree.locals);
+		ASSERT_EQ(kept.code.size(), fresh.code.size());
+		for (size_t k = 0; k < kept.code.size(); k++) {
+			const gp::Instruction &a = kept.code[k], &b = fresh.code[k];
+			ASSERT_TRUE(a.code == b.code && a.index == b.index && a.target == b.target && bits(a.value) == bits(b.value));
+		}
+		ASSERT_EQ(kept.pure, fresh.pure);
+		ASSERT_EQ(kept.depth, fresh.depth);
+		ASSERT_EQ(kept.locals, fresh.locals);
+		ASSERT_EQ(kept.lanes, fresh.lanes);
+		ASSERT_FALSE(kept.paired);
+		ASSERT_EQ(kept.native, nullptr);
+		ASSERT_EQ(kept.native2, nullptr);
+	}
+	// Compiled again after the largest, no tree moves its storage.
+	const gp::Node* const nodes = kept.tree.nodes.data();
+	const gp::Instruction* const code = kept.code.data();
+	ASSERT_NE(code, nullptr);
+	for (const gp::Tree& t : trees) {
+		gp::compile(t, kept);
+		ASSERT_EQ(kept.tree.nodes.data(), nodes);
+		ASSERT_EQ(kept.code.data(), code);
+	}
+}
