@@ -53,9 +53,10 @@ bool two_leaves(uint8_t base, const Node& a, const Node& b, Instruction& out) {
 // stack of frames stands in for recursion, so no depth of tree can overflow
 // the call stack.  Each visit of a frame is one switch on its node's op and
 // the stage it is at.  The instructions go to out, which has room for
-// emit_room(t) of them; *count is how many were written.
+// emit_room(t) of them; *count is how many were written, *native whether
+// one of them is a plug-in's call.
 size_t emit_room(const Tree& t) { return 2 * t.size() + 1; }  // two at most a node (an Iflz, a bare Store)
-size_t emit(const Tree& t, Instruction* const out, size_t* count) {
+size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) {
 	struct Frame {
 		uint32_t i;
 		uint32_t stage;
@@ -72,6 +73,7 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count) {
 	// Written through a pointer, not pushed back: emitting is part of
 	// every individual's cost.
 	Instruction* w = out;
+	*native = false;
 	size_t top = 0;
 	stack[0] = Frame{0, 0, {0, 0, 0}, 0};
 	size_t ret = 0;  // the depth of the frame just finished
@@ -141,6 +143,7 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count) {
 				CALL(child);
 			} else {
 				*w++ = Instruction{op_native, n.index, n.arity, n.value};
+				*native = true;
 				FINISH(std::max<size_t>(f.mark, 1));
 			}
 			continue;
@@ -255,6 +258,7 @@ void compile(const Tree& t, Program& p) {
 	p.pure = !p.tree.side_effects;
 	p.locals = p.tree.locals;
 	p.depth = 0;
+	p.lanes = false;
 	p.native = nullptr, p.native2 = nullptr, p.paired = false;
 	p.code.clear();
 	if (p.pure && !p.tree.nodes.empty()) {
@@ -264,11 +268,11 @@ void compile(const Tree& t, Program& p) {
 		static thread_local std::vector<Instruction> code;
 		if (code.size() < emit_room(p.tree)) code.resize(std::max(emit_room(p.tree), 2 * code.size()));
 		size_t count = 0;
-		p.depth = emit(p.tree, code.data(), &count);
+		bool native = false;
+		p.depth = emit(p.tree, code.data(), &count, &native);
 		p.code.assign(code.begin(), code.begin() + long(count));
+		p.lanes = !native;  // pure, and no plug-in call
 	}
-	p.lanes = p.pure && !p.code.empty();
-	for (const Instruction& i : p.code) p.lanes &= i.code != op_native;
 }
 
 Program compile(const Tree& t, const NodeSet& set) { return compile(set.expand(t)); }
