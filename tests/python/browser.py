@@ -10,6 +10,7 @@ over chromium's DevTools pipe: to click, and to time.
 import fcntl
 import json
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -35,12 +36,34 @@ def chromium(url, size=(800, 500), budget=3000, screenshot=None, dom=False, time
         if dom:
             command.append("--dump-dom")
         env = dict(os.environ, HOME=profile)
-        result = subprocess.run(command + [url], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+        result = subprocess.run(command + [url], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                 stdin=subprocess.DEVNULL, env=env, timeout=timeout,
                                 universal_newlines=True)
+        # A browser that crashed or gave up says so here, with the end of
+        # what it printed, rather than as a page that is missing its data.
+        if result.returncode != 0 or (dom and not result.stdout.strip()):
+            tail = "\n".join(result.stderr.splitlines()[-15:])
+            raise RuntimeError("chromium exited with status %d on %s%s:\n%s" % (
+                result.returncode, url, ", with no DOM" if dom and not result.stdout.strip() else "", tail))
         return result.stdout
     finally:
         shutil.rmtree(profile, ignore_errors=True)
+
+
+def ready(dom):
+    """What a dumped viewer page says of itself: its data-ready value
+    ("1", "error", or "missing" when the page never got that far) and the
+    text of its status line, for a test's assertion and its message."""
+    m = re.search(r'<body[^>]*\sdata-ready="([^"]*)"', dom)
+    status = re.search(r'<[^>]*\sid="status"[^>]*>([^<]*)<', dom)
+    return (m.group(1) if m else "missing",
+            "status line: %r; page of %d bytes" % (status.group(1) if status else None, len(dom)))
+
+
+def assert_ready(case, dom):
+    """The test case fails unless the page set data-ready="1", saying what it showed instead."""
+    state, why = ready(dom)
+    case.assertEqual(state, "1", why)
 
 
 class Chromium:

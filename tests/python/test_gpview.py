@@ -294,7 +294,7 @@ class TestBrowser(ViewCase):
             shot = os.path.join(self.tmp, "viewer-%s.png" % t)
             q = urllib.parse.urlencode({"run": RUN, "t": t, "ghosts": "0"})
             dom = browser.chromium(self.url + "/view?" + q, size=(700, 420), screenshot=shot, dom=True)
-            self.assertIn('data-ready="1"', dom)
+            browser.assert_ready(self, dom)
             self.assertIn("replayed", dom)
             self.assertNotIn("mismatch", dom)
             shots.append(browser.grey(shot, (0, 30, 340, 420)))
@@ -305,7 +305,7 @@ class TestBrowser(ViewCase):
         shot = os.path.join(self.tmp, "review.png")
         dom = browser.chromium(self.url + "/review?" + urllib.parse.urlencode({"batch": BATCH, "t": "4"}),
                                size=(1200, 760), screenshot=shot, dom=True, budget=4000)
-        self.assertIn('data-ready="1"', dom)
+        browser.assert_ready(self, dom)
         self.assertEqual(dom.count('class="cell"'), 9)
         self.assertNotIn("empty: choose a run", dom)      # nine individuals, one a cell
         self.assertEqual(dom.count("(replayed "), 9)
@@ -333,7 +333,7 @@ class TestBrowser(ViewCase):
         # A second server-less copy: a stopped server must not matter.
         shot = os.path.join(self.tmp, "page.png")
         dom = browser.chromium("file://" + page, size=(900, 600), screenshot=shot, dom=True, budget=2000)
-        self.assertIn('data-ready="1"', dom)
+        browser.assert_ready(self, dom)
         self.assertGreater(browser.variance(browser.grey(shot, (0, 120, 900, 600), 3)), 20)
 
     def test_export_clicked_in_the_review_page(self):
@@ -434,7 +434,7 @@ class TestOverTime(unittest.TestCase):
     def open(self, t, shot=None):
         q = urllib.parse.urlencode({"run": BLEND_RUN, "test": "1", "t": t, "paused": "1"})
         dom = browser.chromium(self.url + "/view?" + q, size=(1100, 700), screenshot=shot, dom=True, budget=4000)
-        self.assertIn('data-ready="1"', dom)
+        browser.assert_ready(self, dom)
         return dom
 
     def now(self, dom, term):

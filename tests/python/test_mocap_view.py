@@ -56,7 +56,7 @@ class MocapView(gpfixture.RootCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         shot = os.path.join(self.tmp, "page.png")
         dom = browser.chromium("file://" + page, size=(900, 600), screenshot=shot, dom=True, budget=2000)
-        self.assertIn('data-ready="1"', dom)
+        browser.assert_ready(self, dom)
         self.assertGreater(clip_pixels(shot), 100)
 
         # The same body without a clip: none of that colour.

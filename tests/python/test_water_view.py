@@ -47,7 +47,7 @@ class WaterView(gpfixture.RootCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         shot = os.path.join(self.tmp, name + ".png")
         dom = browser.chromium("file://" + page, size=(900, 600), screenshot=shot, dom=True, budget=2000)
-        self.assertIn('data-ready="1"', dom)
+        browser.assert_ready(self, dom)
         return shot
 
     def test_trace_names_the_surface(self):
