@@ -158,7 +158,9 @@ wait "$pid"
 st=$?
 check "gp-batch killed with SIGTERM exits 130 (got $st), this shell lives on" test "$st" -eq 130
 sleep 0.2
-check "and no process of that batch is left" test -z "$(pgrep -f "batch-200" | tr '\n' ' ')"
+# What is left, if anything, named with its parent and state for the failure's message.
+left=$(for p in $(pgrep -f "batch-200"); do ps -o pid=,ppid=,stat=,args= -p "$p"; done | tr -s ' \n' ' ')
+check "and no process of that batch is left${left:+: $left}" test -z "$left"
 wait "$ref201"
 "$B/gp-batch" "$tb" 2>/dev/null
 st=$?
