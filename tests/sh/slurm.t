@@ -26,6 +26,8 @@ stop_daemons() {
 		p=$(cat "$Q/run/$d.pid" 2>/dev/null)
 		i=0
 		while [ -n "$p" ] && kill -0 "$p" 2>/dev/null && [ "$i" -lt 50 ]; do sleep 0.1; i=$((i + 1)); done
+		# A pid file of a daemon that is gone is nobody's to stop later.
+		[ -n "$p" ] && ! kill -0 "$p" 2>/dev/null && rm -f "$Q/run/$d.pid"
 	done
 }
 trap 'stop_daemons; [ -n "$KEEP" ] || rm -rf "$T"' EXIT
@@ -77,6 +79,14 @@ KillWait=2
 NodeName=$host CPUs=$(nproc) State=UNKNOWN
 PartitionName=gp Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
+# A test killed with SIGKILL runs no trap: a keeper in a session of its own
+# (out of reach of a kill of the test's process group) stops the daemons
+# once the test is gone.  After a normal end it finds no pid files.
+setsid sh -c 'while kill -0 "$1" 2>/dev/null; do sleep 1; done
+	[ -s "$2/run/slurmctld.pid" ] && scancel --full -u "$(id -un)" 2>/dev/null
+	for d in slurmd slurmctld munged; do
+		p=$(cat "$2/run/$d.pid" 2>/dev/null) && [ -n "$p" ] && kill "$p" 2>/dev/null
+	done' keeper "$$" "$Q" </dev/null >/dev/null 2>&1 &
 mungekey -c -k "$Q/munge/munge.key" >/dev/null 2>"$Q/log/mungekey.log" ||
 	skip_all "mungekey cannot make a key: $(head -c 200 "$Q/log/mungekey.log")"
 munged --force -S "$Q/munge/socket" --key-file="$Q/munge/munge.key" --log-file="$Q/log/munged.log" \
