@@ -52,6 +52,77 @@ void change_at(std::string& t, size_t at, std::string_view some, Rng& rng, int w
 }  // namespace
 
 // ---------------------------------------------------------------------------
+// InlineVector: a record's parents, terms and controllers
+
+TEST(InlineVector, FirstElementsInsideThenOnTheHeap) {
+	gp::InlineVector<std::string, 2> v;
+	const char* inside = reinterpret_cast<const char*>(&v);
+	auto in_v = [&](const void* at) {
+		const char* c = static_cast<const char*>(at);
+		return c >= inside && c < inside + sizeof v;
+	};
+	v.push_back("a long parent id, longer than a short string");
+	v.emplace_back("b");
+	EXPECT_EQ(v.capacity(), 2u);
+	EXPECT_TRUE(in_v(v.data()));
+	v.push_back(v[0]);  // an element of its own, read before the move
+	ASSERT_EQ(v.size(), 3u);
+	EXPECT_FALSE(in_v(v.data()));
+	EXPECT_EQ(v[2], v[0]);
+	EXPECT_EQ(v.back(), "a long parent id, longer than a short string");
+	v.pop_back();
+	EXPECT_EQ(v, (gp::InlineVector<std::string, 2>{"a long parent id, longer than a short string", "b"}));
+}
+
+TEST(InlineVector, CopiesMovesAndAssignments) {
+	using V = gp::InlineVector<std::string, 2>;
+	for (size_t n : {0u, 1u, 2u, 3u, 9u}) {
+		V a;
+		for (size_t i = 0; i < n; i++) a.push_back("id" + std::to_string(i) + std::string(i * 7, 'x'));
+		V copy(a);
+		EXPECT_EQ(copy, a) << n;
+		V moved(std::move(copy));
+		EXPECT_EQ(moved, a) << n;
+		EXPECT_TRUE(copy.empty()) << n;
+		copy.push_back("again");  // usable after the move
+		EXPECT_EQ(copy.size(), 1u);
+		V assigned = {"x", "y", "z"};
+		assigned = a;
+		EXPECT_EQ(assigned, a) << n;
+		assigned = std::move(moved);
+		EXPECT_EQ(assigned, a) << n;
+		assigned = {"q"};
+		EXPECT_EQ(assigned, V{"q"});
+		assigned.resize(4);
+		EXPECT_EQ(assigned, (V{"q", "", "", ""}));
+		assigned.resize(0);
+		EXPECT_TRUE(assigned.empty());
+		EXPECT_NE(a, V{"other"});
+	}
+}
+
+TEST(Records, ARegressionRecordsFewFieldsAreInsideIt) {
+	// Its parents, terms and controller are read into the record's own
+	// room: no allocation of their own.
+	NodeSet set = standard_with_x();
+	Individual ind = read_one(
+	    "(ind (id g3.i17) (gen 3) (group 0) (op crossover) (parents g2.i4 g2.i90) (fitness -4.31)"
+	    " (terms (error 4.31) (hits 3)) (steps 20) (ctl (f (+ x 0.5))))",
+	    set);
+	auto inside = [&](const void* at) {
+		const char* c = static_cast<const char*>(at);
+		return c >= reinterpret_cast<const char*>(&ind) && c < reinterpret_cast<const char*>(&ind) + sizeof ind;
+	};
+	ASSERT_EQ(ind.parents.size(), 2u);
+	ASSERT_EQ(ind.terms.size(), 2u);
+	ASSERT_EQ(ind.controllers.size(), 1u);
+	EXPECT_TRUE(inside(ind.parents.data()));
+	EXPECT_TRUE(inside(ind.terms.data()));
+	EXPECT_TRUE(inside(ind.controllers.data()));
+	EXPECT_EQ(ind.terms[1], std::make_pair(std::string("hits"), 3.0));
+}
+
+// ---------------------------------------------------------------------------
 // Records
 
 TEST(Records, KnownFields) {
