@@ -57,15 +57,16 @@ bool two_leaves(uint8_t base, const Node& a, const Node& b, Instruction& out) {
 // one of them is a plug-in's call.
 size_t emit_room(const Tree& t) { return 2 * t.size() + 1; }  // two at most a node (an Iflz, a bare Store)
 size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) {
+	// Depths and places fit 32 bits as node counts do (Node::size): a frame
+	// of 24 bytes, written at every node with inputs that are not all leaves.
 	struct Frame {
 		uint32_t i;
 		uint32_t stage;
-		size_t d[3];  // depths of the inputs emitted so far
-		size_t mark;  // Iflz: the branch, then the jump instruction; Native: the deepest so far
+		uint32_t d[3];  // depths of the inputs emitted so far
+		uint32_t mark;  // Iflz: the branch, then the jump instruction; Native: the deepest so far
 	};
 	// The frames are kept from tree to tree (a controller is compiled for
-	// every individual scored); a tree of n nodes is at most n deep.  The
-	// instructions are about one a node.
+	// every individual scored); a tree of n nodes is at most n deep.
 	static thread_local std::vector<Frame> frames;
 	if (frames.size() < t.size() + 1) frames.resize(std::max(t.size() + 1, 2 * frames.size()));
 	Frame* const stack = frames.data();
@@ -77,14 +78,21 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 	size_t top = 0;
 	stack[0] = Frame{0, 0, {0, 0, 0}, 0};
 	size_t ret = 0;  // the depth of the frame just finished
-	// A child that is a leaf is emitted at once, with no frame of its own:
-	// the next visit of this frame sees its depth, 1, as any other child's.
+	// A child that is a leaf, or a function of two leaves (one instruction,
+	// as its own frame's first visit would find), is emitted at once, with
+	// no frame of its own: the next visit of this frame sees its depth, 1,
+	// as any other child's.
 	auto call = [&](size_t child) __attribute__((always_inline)) {
 		const Node& c = nodes[child];
-		if (c.op == Op::Const) *w++ = Instruction{push_const, 0, 0, c.value}, ret = 1;
-		else if (c.op == Op::Input) *w++ = Instruction{push_input, c.index}, ret = 1;
-		else if (c.op == Op::Local) *w++ = Instruction{push_local, c.index}, ret = 1;
-		else stack[++top] = Frame{uint32_t(child), 0, {0, 0, 0}, 0};
+		if (c.op == Op::Const) {
+			*w++ = Instruction{push_const, 0, 0, c.value}, ret = 1;
+		} else if (c.op == Op::Input) {
+			*w++ = Instruction{push_input, c.index}, ret = 1;
+		} else if (c.op == Op::Local) {
+			*w++ = Instruction{push_local, c.index}, ret = 1;
+		} else {
+			stack[++top] = Frame{uint32_t(child), 0, {0, 0, 0}, 0};
+		}
 	};
 #define CALL(child) call(child)
 #define FINISH(depth)                       \
@@ -100,7 +108,7 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 		const size_t i = f.i;
 		const uint32_t stage = f.stage++;
 		const Node& n = nodes[i];
-		if (stage > 0 && stage <= 3) f.d[stage - 1] = ret;
+		if (stage > 0 && stage <= 3) f.d[stage - 1] = uint32_t(ret);
 		switch (n.op) {
 		case Op::Const: *w++ = Instruction{push_const, 0, 0, n.value}; FINISH(1); continue;
 		case Op::Input: *w++ = Instruction{push_input, n.index}; FINISH(1); continue;
@@ -136,7 +144,7 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 			// Inputs last to first, so the first is on top; mark keeps the
 			// deepest stack so far.
 			const uint32_t k = n.arity;
-			if (stage > 0) f.mark = std::max(f.mark, ret + size_t(stage - 1));
+			if (stage > 0) f.mark = std::max(f.mark, uint32_t(ret + size_t(stage - 1)));
 			if (stage < k) {
 				size_t child = i + 1;
 				for (uint32_t j = 0; j < k - 1 - stage; j++) child += nodes[child].size;
@@ -144,7 +152,7 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 			} else {
 				*w++ = Instruction{op_native, n.index, n.arity, n.value};
 				*native = true;
-				FINISH(std::max<size_t>(f.mark, 1));
+				FINISH(std::max<uint32_t>(f.mark, 1));
 			}
 			continue;
 		}
@@ -181,7 +189,7 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 			switch (stage) {
 			case 0:
 				if (nodes[first].op == Op::Input) {  // no push of the condition
-					f.mark = size_t(w - out);
+					f.mark = uint32_t(w - out);
 					*w++ = Instruction{op_branch_i, nodes[first].index};
 					f.d[0] = 0, f.stage = 2;
 					CALL(second);
@@ -190,13 +198,13 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 				}
 				break;
 			case 1:
-				f.mark = size_t(w - out);
+				f.mark = uint32_t(w - out);
 				*w++ = Instruction{op_branch, 0};
 				CALL(second);
 				break;
 			case 2: {
 				const size_t branch = f.mark;
-				f.mark = size_t(w - out);
+				f.mark = uint32_t(w - out);
 				*w++ = Instruction{op_jump, 0};
 				out[branch].target = uint32_t(size_t(w - out));
 				CALL(second + nodes[second].size);
