@@ -76,6 +76,19 @@ constexpr std::array<StackUse, code_count> stack_uses() {
 }
 constexpr std::array<StackUse, code_count> kStack = stack_uses();
 
+// A binary function's number (add, sub, mul, div, max, min, fmod) and form
+// (program_codes.hpp), by code: looked up, not divided out, for every
+// instruction emitted.
+struct FnForm {
+	uint8_t fn, form;
+};
+constexpr std::array<FnForm, code_count> fn_forms() {
+	std::array<FnForm, code_count> t{};
+	for (int c = op_add; c < code_count; c++) t[size_t(c)] = {uint8_t((c - op_add) / 10), uint8_t((c - op_add) % 10)};
+	return t;
+}
+constexpr std::array<FnForm, code_count> kFnForm = fn_forms();
+
 enum Base : uint8_t { kRbx = 3, kRsp = 4, kRip = 5 };
 
 // An operand: a register (xmm, or a general register where an instruction
@@ -195,7 +208,7 @@ public:
 				break;
 			default: {
 				if (c < op_add || c >= code_count) return false;  // op_native: a plug-in's call
-				const int fn = (c - op_add) / 10, form = (c - op_add) % 10;
+				const int fn = kFnForm[c].fn, form = kFnForm[c].form;
 				const double k = ins.value;
 				// The operands of the form, then one place that emits any
 				// function of them (which the compiler can then inline).
