@@ -413,7 +413,8 @@ private:
 	// register free to overwrite.  Returns the register left holding the
 	// result.  Uses no register but out's, x's and xmm14 (not xmm15, which
 	// holds the divide guard's mask).
-	int arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
+	// Inlined where used, as move and sse: emitting is part of every individual's cost.
+	__attribute__((always_inline)) int arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
 		const int w = out.kind == kReg ? out.x : kWork;
 		if (x_dead && x.kind == kReg && !(y.kind == kReg && y.x == x.x)) {
 			sse(0x66, opcode, x.x, y);
@@ -440,7 +441,7 @@ private:
 	// Slot s = fn(a, b) (fn: add, sub, mul, div, max, min, fmod); bk: b's
 	// value when it is a constant, so that a guard on it is decided here.
 	// a_dead: a is a register slot above s, free to overwrite.
-	void binary(int fn, Loc a, Loc b, int s, const double* bk, bool a_dead = false) {
+	__attribute__((always_inline)) void binary(int fn, Loc a, Loc b, int s, const double* bk, bool a_dead = false) {
 		const Loc out = slot(s);
 		if (a.kind == kInput) move(xmm(kInA), a), a = xmm(kInA), a_dead = true;
 		if (b.kind == kInput) move(xmm(kInB), b), b = xmm(kInB);
