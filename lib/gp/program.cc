@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "gp/program_codes.hpp"
+#include "gp/share.hpp"
 
 namespace gp {
 
@@ -237,10 +238,11 @@ size_t emit(const Tree& t, std::vector<Instruction>& out) {
 
 }  // namespace
 
-Program compile(const Tree& t) {
+Program compile(const Tree& t, bool share) {
 	Program p;
 	p.tree = fold_constants(t);
 	p.pure = !p.tree.side_effects;
+	if (share && p.pure) share_subtrees(p.tree);
 	p.locals = p.tree.locals;
 	if (p.pure && !p.tree.nodes.empty()) {
 		// Emitted into a buffer kept from tree to tree, then copied at its

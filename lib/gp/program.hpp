@@ -1,5 +1,5 @@
 // A tree compiled for evaluation in a loop (every simulation step): its
-// constant subtrees folded, each binary function fused with an operand that
+// constant subtrees folded, its repeated ones computed once, each binary function fused with an operand that
 // is a leaf, so a leaf costs no dispatch of its own, and Iflz compiled to
 // jumps, so only the branch taken runs.  Running a Program
 // gives exactly the value (and side effects) of evaluating its tree; run2
@@ -38,8 +38,10 @@ struct Program {
 	Pair (*native2)(const double* in0, const double* in1) = nullptr;
 };
 
-// Compiles an expanded tree (one with no defined nodes, see NodeSet::expand).
-Program compile(const Tree& t);
+// Compiles an expanded tree (one with no defined nodes, see NodeSet::expand):
+// a pure one with its repeated subtrees computed once each (share_subtrees,
+// lib/gp/share.hpp) unless share is false, which gives the same values.
+Program compile(const Tree& t, bool share = true);
 // Expands the defined nodes of t, then compiles it.
 Program compile(const Tree& t, const NodeSet& set);
 double run(const Program& p, const double* inputs, double* actuators);

@@ -135,16 +135,20 @@ TEST(Jit, StacksDeeperThanTheRegistersAndCallsAtEveryDepth) {
 			level.replace(level.find('D'), 1, text);
 			text = level;
 		}
-		std::vector<gp::Program> one{gp::compile(parse(set, text), set)};
-		ASSERT_TRUE(jit_one(jit, one)) << n;
-		if (n >= 40) {
-			EXPECT_GT(one[0].depth, 14u) << n;
-		}
-		for (int j = 0; j < kOddCount; j++)
-			for (double y : {-0.75, 0.5, 3.0, kOdd[(j * 7) % kOddCount]}) {
-				double in0[4] = {kOdd[j], y, 0.3, 0.1}, in1[4] = {y, -kOdd[j], 0.6, 0.2};
-				ASSERT_TRUE(agrees(one[0], in0, in1)) << "depth " << n << " x " << kOdd[j] << " y " << y;
+		// The levels repeat: shared (share.cc), the stack stays shallow, so
+		// the deep stack is the program compiled without sharing.
+		for (bool share : {false, true}) {
+			std::vector<gp::Program> one{gp::compile(set.expand(parse(set, text)), share)};
+			ASSERT_TRUE(jit_one(jit, one)) << n;
+			if (n >= 40 && !share) {
+				EXPECT_GT(one[0].depth, 14u) << n;
 			}
+			for (int j = 0; j < kOddCount; j++)
+				for (double y : {-0.75, 0.5, 3.0, kOdd[(j * 7) % kOddCount]}) {
+					double in0[4] = {kOdd[j], y, 0.3, 0.1}, in1[4] = {y, -kOdd[j], 0.6, 0.2};
+					ASSERT_TRUE(agrees(one[0], in0, in1)) << "depth " << n << " x " << kOdd[j] << " y " << y;
+				}
+		}
 	}
 }
 

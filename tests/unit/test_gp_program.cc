@@ -276,7 +276,9 @@ TEST(Program, TwoLanesGiveEachLaneItsOwnRun) {
 	std::string deep = "x";
 	for (int i = 0; i < 100; i++) deep = "(- " + deep + " (iflz y x (* x y)))";
 	for (const gp::Tree& t : {nested, parse(set, deep)}) {
-		gp::Program p = gp::compile(t);
+		// The deep tree repeats its Iflz, which sharing (share.cc) would
+		// read from a local, leaving no depth.
+		gp::Program p = gp::compile(t, false);
 		if (t.size() > 100) {
 			EXPECT_GT(p.depth, 64u);
 		}
