@@ -5,8 +5,8 @@
 //      shared go into a hash table, where an equal hash is confirmed by
 //      comparing the two node ranges byte for byte (a Node has no padding,
 //      so equal bytes are equal ops, indexes and constants' bits).  A tree
-//      with no subtree met twice ends here: this pass is all a random
-//      individual pays, most of whose trees repeat nothing worth it.
+//      whose calls' subtrees are all different never gets here (see
+//      worth_a_look): most trees of random individuals.
 //   2. the Iflz branches as regions (the tree, or one branch: evaluated
 //      whole or not at all), and for each repeated subtree, largest first,
 //      where it is bound: each copy joins the outermost region enclosing it
@@ -19,6 +19,7 @@
 #include "gp/share.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 
 namespace gp {
@@ -38,11 +39,16 @@ int node_cost(Op op) {
 	}
 }
 
-// A subtree of cost 1 (one op of two leaves) is one instruction, no dearer
-// than the local read that would replace it; a binding costs a store and a
-// read a copy, so it must save more than that.
-constexpr int kMinCost = 2;
+// Only subtrees with a call in them (sin, cos, fmod) are shared: what a
+// copy of arithmetic alone saves is a few instructions a step, less than
+// finding it costs on trees that repeat nothing (pass 1 on every tree of
+// every random individual), while a repeated call is found by comparing the
+// few subtrees rooted at calls (worth_a_look).  A binding costs a store and
+// each copy a read.
+constexpr int kMinCost = 16;
 constexpr int kMinSaving = 3;
+
+
 
 constexpr uint64_t kMul = 0x9E3779B97F4A7C15ull;
 
@@ -70,6 +76,7 @@ struct Task {
 enum : uint8_t { kCopy, kOpened, kValue, kStore };
 
 struct Scratch {
+	std::vector<uint32_t> calls;
 	std::vector<uint64_t> hash;
 	std::vector<int32_t> cost;   // -1: not to be shared (or inside such)
 	std::vector<int32_t> entry;  // its table entry, or -1
@@ -93,12 +100,55 @@ bool shareable(Op op) {
 	}
 }
 
+// Whether two subtrees rooted at calls are equal: a subtree worth sharing
+// has a call in it, so each of its copies has one, and the subtrees rooted
+// there repeat too.  Without one, nothing can be shared, and the tree costs
+// one look at each node's op.
+bool worth_a_look(const Tree& t, std::vector<uint32_t>& calls) {
+	const Node* const nodes = t.nodes.data();
+	const size_t n = t.size();
+	// Every tree of every individual passes here, most of them with no call
+	// at all (node sets without sin, cos, fmod or osc): first only whether
+	// there is one (an or of a bit a node), then each node's index written
+	// and kept only when it is a call, with no branch on its op.
+	constexpr uint32_t kCalls = 1u << int(Op::Sin) | 1u << int(Op::Cos) | 1u << int(Op::Fmod);
+	static_assert(kOpCount <= 32, "an op is a bit of a word");
+	static constexpr auto kIsCall = [] {
+		std::array<uint8_t, 256> a{};
+		a[size_t(Op::Sin)] = a[size_t(Op::Cos)] = a[size_t(Op::Fmod)] = 1;
+		return a;
+	}();
+	uint8_t any = 0;
+	size_t i = 0;
+	for (; i + 4 <= n; i += 4)  // four a turn: a load of the op and one of the table each
+		any |= kIsCall[uint8_t(nodes[i].op)] | kIsCall[uint8_t(nodes[i + 1].op)] |
+		       kIsCall[uint8_t(nodes[i + 2].op)] | kIsCall[uint8_t(nodes[i + 3].op)];
+	for (; i < n; i++) any |= kIsCall[uint8_t(nodes[i].op)];
+	if (!any) return false;
+	if (calls.size() < n) calls.resize(std::max(n, 2 * calls.size()));
+	uint32_t* const at = calls.data();
+	size_t k = 0;
+	for (size_t i = 0; i < n; i++) {
+		at[k] = uint32_t(i);
+		k += (kCalls >> int(nodes[i].op)) & 1;
+	}
+	for (size_t a = 0; a < k; a++) {
+		const Node& x = nodes[at[a]];
+		for (size_t b = a + 1; b < k; b++) {
+			const Node& y = nodes[at[b]];
+			if (x.size == y.size && std::memcmp(&x, &y, x.size * sizeof(Node)) == 0) return true;
+		}
+	}
+	return false;
+}
+
 }  // namespace
 
 bool share_subtrees(Tree& t) {
 	const size_t n = t.size();
 	if (n < 7 || t.side_effects || n >= (size_t(1) << 31)) return false;  // the least with a repeat worth it
 	static thread_local Scratch s;
+	if (!worth_a_look(t, s.calls)) return false;
 	const Node* const nodes = t.nodes.data();
 	if (s.hash.size() < n) s.hash.resize(2 * n), s.cost.resize(2 * n), s.entry.resize(2 * n);
 	size_t cap = 16;

@@ -9,8 +9,9 @@
 namespace gp {
 
 // Rewrites t, a pure folded tree (no Set node; fold_constants' output), so
-// that each repeated subtree worth it is evaluated once: returns false, t
-// untouched, when no subtree is.  Every value is the same to the bit (only
+// that each repeated subtree with a call in it (sin, cos, fmod: a repeated
+// subtree of arithmetic alone saves too little to be worth looking for) is
+// evaluated once: returns false, t untouched, when there is none.  Every value is the same to the bit (only
 // pure, total subtrees with no Local, Store, Let or plug-in call are
 // shared, and each op is a function of its inputs alone); what changes is
 // how many nodes run.  A subtree is bound where the tree would evaluate it
