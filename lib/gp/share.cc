@@ -107,12 +107,11 @@ bool shareable(Op op) {
 bool worth_a_look(const Tree& t, std::vector<uint32_t>& calls) {
 	const Node* const nodes = t.nodes.data();
 	const size_t n = t.size();
-	// Every tree of every individual passes here, most of them with no call
-	// at all (node sets without sin, cos, fmod or osc): first only whether
-	// there is one (an or of a bit a node), then each node's index written
-	// and kept only when it is a call, with no branch on its op.
-	constexpr uint32_t kCalls = 1u << int(Op::Sin) | 1u << int(Op::Cos) | 1u << int(Op::Fmod);
-	static_assert(kOpCount <= 32, "an op is a bit of a word");
+	// Every tree of every individual passes here, most with no call at all
+	// (node sets without sin, cos, fmod or osc, as biped-feet's): first only
+	// whether there is one, an or of a table's entry a node; then each
+	// node's index written, and kept (k moved on) only when it is a call.
+	// No branch on an op, four nodes a turn.
 	static constexpr auto kIsCall = [] {
 		std::array<uint8_t, 256> a{};
 		a[size_t(Op::Sin)] = a[size_t(Op::Cos)] = a[size_t(Op::Fmod)] = 1;
@@ -120,18 +119,21 @@ bool worth_a_look(const Tree& t, std::vector<uint32_t>& calls) {
 	}();
 	uint8_t any = 0;
 	size_t i = 0;
-	for (; i + 4 <= n; i += 4)  // four a turn: a load of the op and one of the table each
+	for (; i + 4 <= n; i += 4)
 		any |= kIsCall[uint8_t(nodes[i].op)] | kIsCall[uint8_t(nodes[i + 1].op)] |
 		       kIsCall[uint8_t(nodes[i + 2].op)] | kIsCall[uint8_t(nodes[i + 3].op)];
 	for (; i < n; i++) any |= kIsCall[uint8_t(nodes[i].op)];
 	if (!any) return false;
-	if (calls.size() < n) calls.resize(std::max(n, 2 * calls.size()));
+	if (calls.size() < n + 4) calls.resize(std::max(n + 4, 2 * calls.size()));
 	uint32_t* const at = calls.data();
 	size_t k = 0;
-	for (size_t i = 0; i < n; i++) {
-		at[k] = uint32_t(i);
-		k += (kCalls >> int(nodes[i].op)) & 1;
+	for (i = 0; i + 4 <= n; i += 4) {
+		at[k] = uint32_t(i), k += kIsCall[uint8_t(nodes[i].op)];
+		at[k] = uint32_t(i + 1), k += kIsCall[uint8_t(nodes[i + 1].op)];
+		at[k] = uint32_t(i + 2), k += kIsCall[uint8_t(nodes[i + 2].op)];
+		at[k] = uint32_t(i + 3), k += kIsCall[uint8_t(nodes[i + 3].op)];
 	}
+	for (; i < n; i++) at[k] = uint32_t(i), k += kIsCall[uint8_t(nodes[i].op)];
 	for (size_t a = 0; a < k; a++) {
 		const Node& x = nodes[at[a]];
 		for (size_t b = a + 1; b < k; b++) {
