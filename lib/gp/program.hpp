@@ -42,6 +42,10 @@ struct Program {
 // a pure one with its repeated subtrees computed once each (share_subtrees,
 // lib/gp/share.hpp) unless share is false, which gives the same values.
 Program compile(const Tree& t, bool share = true);
+// The same into p, whose storage is reused: an evaluator compiles its
+// controllers into the same Programs for every individual it scores, so
+// that no allocation is made once they are big enough.
+void compile(const Tree& t, Program& p, bool share = true);
 // Expands the defined nodes of t, then compiles it.
 Program compile(const Tree& t, const NodeSet& set);
 double run(const Program& p, const double* inputs, double* actuators);
