@@ -177,10 +177,12 @@ TEST(DefinedNodes, CompiledAsTheirBodiesWrittenOutByHand) {
 		EXPECT_EQ(a.code[i].code, b.code[i].code) << i;
 		EXPECT_EQ(a.code[i].index, b.code[i].index) << i;
 	}
-	// A shared argument makes a program no longer than the hand-written one.
+	// A shared argument makes a program shorter than the hand-written one
+	// (compiled as written: shared, lib/gp/share.cc, it is as short).
 	gp::Program c = gp::compile(parse(s, "(cube (sin (+ x y)))"), s);
-	gp::Program d = gp::compile(parse(s, "(* (sin (+ x y)) (* (sin (+ x y)) (sin (+ x y))))"));
+	gp::Program d = gp::compile(parse(s, "(* (sin (+ x y)) (* (sin (+ x y)) (sin (+ x y))))"), false);
 	EXPECT_LT(c.code.size(), d.code.size());
+	EXPECT_EQ(gp::compile(d.tree).code.size(), c.code.size());
 	for (double x : {-2.0, -0.3, 0.0, 0.9, 4.0}) {
 		double in[2] = {x, 0.5 - x};
 		EXPECT_TRUE(same_double(gp::run(c, in, nullptr), gp::run(d, in, nullptr))) << x;
