@@ -363,6 +363,10 @@ TEST(Program, OscillatorsAndIflzOnAnInputRunAsTheTreeEvaluates) {
 
 }  // namespace
 
+// Machine code a kept Program may still point at from its last compile.
+static double planted_native(const double*) { return 0; }
+static gp::Pair planted_native2(const double*, const double*) { return gp::Pair{0, 0}; }
+
 TEST(Program, CompiledIntoAKeptProgramAsAfresh) {
 	// An evaluator compiles each individual's trees into the Programs it
 	// keeps: the same program as a fresh compile whatever was compiled there
@@ -377,8 +381,8 @@ TEST(Program, CompiledIntoAKeptProgramAsAfresh) {
 	gp::Program kept;
 	for (const gp::Tree& t : trees) {
 		kept.paired = true;
-		kept.native = reinterpret_cast<double (*)(const double*)>(&recursive);
-		kept.native2 = reinterpret_cast<gp::Pair (*)(const double*, const double*)>(&recursive);
+		kept.native = &planted_native;
+		kept.native2 = &planted_native2;
 		gp::compile(t, kept);
 		const gp::Program fresh = gp::compile(t);
 		ASSERT_EQ(kept.tree, fresh.tree);
