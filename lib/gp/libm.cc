@@ -16,9 +16,10 @@
 // No <cmath> here: its declarations of these very functions would clash.
 //
 // sin2 and cos2 (namespace gp, at the end) are sin and cos of two arguments
-// at once, for two-lane native code: the same operations as the scalar
-// functions on each lane, packed (SSE2, which every x86-64 has; plain C++
-// on each lane elsewhere), so each lane has the scalar function's bits.
+// at once, for two-lane native code, and atan2_2 two atan2s, for the joint
+// angles: the same operations as the scalar functions on each lane, packed
+// (SSE2, which every x86-64 has; plain C++ on each lane elsewhere), so each
+// lane has the scalar function's bits.
 
 #include "gp/libm.hpp"
 
@@ -243,57 +244,64 @@ namespace gp {
 // bits (packed +, -, *, / and the conversions round each lane as the scalar
 // instructions do).  A step's joint angles are several independent atan2s,
 // each a chain of long-latency divisions and a polynomial; two chains in one
-// register, and the pairs one after another without calls, cost less than
-// the scalar calls in turn.  A pair with a NaN, zero or infinite operand
+// register cost about one.  A pair with a NaN, zero or infinite operand
 // (rare: the scalar function's special cases) goes through atan2 itself.
+Pair atan2_2(Pair ys, Pair xs) {
+#if defined(__SSE2__)
+	const __m128d vy = __m128d(ys), vx = __m128d(xs);
+	const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(__builtin_inf());
+	const __m128d ay = _mm_andnot_pd(sign, vy), ax = _mm_andnot_pd(sign, vx);
+	// Both operands of both lanes finite and not zero (false for NaN).
+	const __m128d ordinary = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(zero, ay), _mm_cmplt_pd(ay, inf)),
+	                                    _mm_and_pd(_mm_cmplt_pd(zero, ax), _mm_cmplt_pd(ax, inf)));
+	if (__builtin_expect(_mm_movemask_pd(ordinary) != 3, 0)) {
+		// atan2 itself, not a copy inlined here: for two NaNs its x + y
+		// gives the first operand's, and an inlined copy may add them the
+		// other way.
+		double (*volatile scalar)(double, double) = atan2;
+		return Pair{scalar(ys[0], xs[0]), scalar(ys[1], xs[1])};
+	}
+	// atan_ratio(|y|, |x|): num <= den divides num by den, else den by
+	// num; min and max give those operands (equal magnitudes are the
+	// same bits either way).
+	const __m128d direct = _mm_cmple_pd(ay, ax);
+	const __m128d t = _mm_div_pd(_mm_min_pd(ay, ax), _mm_max_pd(ay, ax));
+	// atan_unit(t) from the nearest k/8, k = int(t * 8 + 0.5) (a
+	// truncation, as the conversion to int).  For k == 0 the general
+	// formula gives the series' own bits: t - 0 is t, t / (1 + t 0) is t,
+	// and 0 + (0 + s) is s for the s >= 0 of t >= 0.
+	const __m128i k = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(t, _mm_set1_pd(8)), _mm_set1_pd(0.5)));
+	const __m128d c = _mm_mul_pd(_mm_cvtepi32_pd(k), _mm_set1_pd(0.125));
+	const int k0 = _mm_cvtsi128_si32(k), k1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1));
+	const __m128d d = _mm_div_pd(_mm_sub_pd(t, c), _mm_add_pd(_mm_set1_pd(1), _mm_mul_pd(t, c)));
+	// atan_series(d), unrolled.
+	const __m128d d2 = _mm_mul_pd(d, d);
+	__m128d p = _mm_set1_pd(kOdd[7]);
+#pragma GCC unroll 7
+	for (int j = 6; j >= 0; j--) p = _mm_sub_pd(_mm_set1_pd(kOdd[j]), _mm_mul_pd(d2, p));
+	const __m128d s = _mm_mul_pd(d, p);
+	const __m128d u = _mm_add_pd(_mm_set_pd(kAtanHi[k1], kAtanHi[k0]), _mm_add_pd(_mm_set_pd(kAtanLo[k1], kAtanLo[k0]), s));
+	// The other ratio's lanes: (pi/2 - u) + its rest.
+	const __m128d v = _mm_add_pd(_mm_sub_pd(_mm_set1_pd(kPiOver2), u), _mm_set1_pd(kPiOver2Lo));
+	__m128d a = _mm_or_pd(_mm_and_pd(direct, u), _mm_andnot_pd(direct, v));
+	// pi - a where x < 0, then y's sign.
+	const __m128d left = _mm_cmplt_pd(vx, zero);
+	a = _mm_or_pd(_mm_and_pd(left, _mm_sub_pd(_mm_set1_pd(kPi), a)), _mm_andnot_pd(left, a));
+	return Pair(_mm_or_pd(_mm_andnot_pd(sign, a), _mm_and_pd(sign, vy)));
+#else
+	return Pair{::atan2(ys[0], xs[0]), ::atan2(ys[1], xs[1])};
+#endif
+}
+
+// Pairs through atan2_2, an odd last one through atan2.
 void atan2_batch(const double* y, const double* x, double* out, size_t n) {
-	// atan2 itself, not a copy inlined here: for two NaNs its x + y gives
-	// the first operand's, and an inlined copy may add them the other way.
 	double (*volatile scalar)(double, double) = atan2;
 	size_t i = 0;
-#if defined(__SSE2__)
-	const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(__builtin_inf());
 	for (; i + 2 <= n; i += 2) {
-		const __m128d vy = _mm_loadu_pd(y + i), vx = _mm_loadu_pd(x + i);
-		const __m128d ay = _mm_andnot_pd(sign, vy), ax = _mm_andnot_pd(sign, vx);
-		// Both operands of both lanes finite and not zero (false for NaN).
-		const __m128d ordinary = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(zero, ay), _mm_cmplt_pd(ay, inf)),
-		                                    _mm_and_pd(_mm_cmplt_pd(zero, ax), _mm_cmplt_pd(ax, inf)));
-		if (_mm_movemask_pd(ordinary) != 3) {
-			out[i] = scalar(y[i], x[i]);
-			out[i + 1] = scalar(y[i + 1], x[i + 1]);
-			continue;
-		}
-		// atan_ratio(|y|, |x|): num <= den divides num by den, else den by
-		// num; min and max give those operands (equal magnitudes are the
-		// same bits either way).
-		const __m128d direct = _mm_cmple_pd(ay, ax);
-		const __m128d t = _mm_div_pd(_mm_min_pd(ay, ax), _mm_max_pd(ay, ax));
-		// atan_unit(t) from the nearest k/8, k = int(t * 8 + 0.5) (a
-		// truncation, as the conversion to int).  For k == 0 the general
-		// formula gives the series' own bits: t - 0 is t, t / (1 + t 0) is t,
-		// and 0 + (0 + s) is s for the s >= 0 of t >= 0.
-		const __m128i k = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(t, _mm_set1_pd(8)), _mm_set1_pd(0.5)));
-		const __m128d c = _mm_mul_pd(_mm_cvtepi32_pd(k), _mm_set1_pd(0.125));
-		const int k0 = _mm_cvtsi128_si32(k), k1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1));
-		const __m128d d = _mm_div_pd(_mm_sub_pd(t, c), _mm_add_pd(_mm_set1_pd(1), _mm_mul_pd(t, c)));
-		// atan_series(d).
-		const __m128d d2 = _mm_mul_pd(d, d);
-		__m128d p = _mm_set1_pd(kOdd[7]);
-		for (int j = 6; j >= 0; j--) p = _mm_sub_pd(_mm_set1_pd(kOdd[j]), _mm_mul_pd(d2, p));
-		const __m128d s = _mm_mul_pd(d, p);
-		const __m128d u = _mm_add_pd(_mm_set_pd(kAtanHi[k1], kAtanHi[k0]), _mm_add_pd(_mm_set_pd(kAtanLo[k1], kAtanLo[k0]), s));
-		// The other ratio's lanes: (pi/2 - u) + its rest.
-		const __m128d v = _mm_add_pd(_mm_sub_pd(_mm_set1_pd(kPiOver2), u), _mm_set1_pd(kPiOver2Lo));
-		__m128d a = _mm_or_pd(_mm_and_pd(direct, u), _mm_andnot_pd(direct, v));
-		// pi - a where x < 0, then y's sign.
-		const __m128d left = _mm_cmplt_pd(vx, zero);
-		a = _mm_or_pd(_mm_and_pd(left, _mm_sub_pd(_mm_set1_pd(kPi), a)), _mm_andnot_pd(left, a));
-		a = _mm_or_pd(_mm_andnot_pd(sign, a), _mm_and_pd(sign, vy));
-		_mm_storeu_pd(out + i, a);
+		const Pair a = atan2_2(Pair{y[i], y[i + 1]}, Pair{x[i], x[i + 1]});
+		out[i] = a[0], out[i + 1] = a[1];
 	}
-#endif
-	for (; i < n; i++) out[i] = scalar(y[i], x[i]);
+	if (i < n) out[i] = scalar(y[i], x[i]);
 }
 
 #if defined(__x86_64__)

@@ -1,8 +1,8 @@
 // sin, cos, sincos, atan, atan2, asin, acos and log with the same bits on
 // every machine (lib/gp/libm.cc): they replace the C library's in every
 // program linked with libgp.  sin2 and cos2 take two arguments at once
-// (packed SSE2 on x86-64), each lane the bits of sin or cos of its own;
-// atan2_batch atan2 over many pairs.
+// (packed SSE2 on x86-64), each lane the bits of sin or cos of its own,
+// and atan2_2 two atan2s; atan2_batch atan2 over many pairs.
 #pragma once
 
 #include <cstddef>
@@ -18,4 +18,6 @@ extern int deterministic_maths;
 typedef double Pair __attribute__((vector_size(16)));
 Pair sin2(Pair x);
 Pair cos2(Pair x);
+// atan2(y[l], x[l]) in each lane l.
+Pair atan2_2(Pair y, Pair x);
 }  // namespace gp

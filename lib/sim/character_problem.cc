@@ -219,7 +219,7 @@ gp::Score CharacterEvaluator::evaluate(const gp::Individual& ind, const gp::Eval
 void CharacterEvaluator::sense(long step) {
 	double* in = inputs_.data();
 	const char* used = used_.data();
-	// The angles' atan2s and the body sensors' are taken together, below.
+	// The ball joints' atan2s and the body sensors' are taken together, below.
 	world_.angles(in, used, angle_batch_);
 	const int contact = problem_.contact_slot();
 	for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
@@ -234,9 +234,7 @@ void CharacterEvaluator::sense(long step) {
 		in[balance + 1] = centre[2] - mean_z / n;
 	}
 	const int body = problem_.body_slot();
-	bool any_body = false;
-	for (int k = 0; k < body_sensor_count; k++) any_body |= used[body + k] != 0;
-	if (any_body) {
+	if (any_body_used_) {
 		const int m = spec_.main_body;
 		const double* R = world_.rotation(m);
 		const double* v = world_.velocity(m);
@@ -497,6 +495,8 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 	// A servo or motor needs its angle every step: read once, in sense().
 	for (size_t a = 0; a < spec_.angles.size(); a++)
 		if (spec_.angles[a].servo || spec_.angles[a].motor) used_[a] = 1;
+	any_body_used_ = false;
+	for (int k = 0; k < body_sensor_count; k++) any_body_used_ |= used_[size_t(problem_.body_slot() + k)] != 0;
 	std::unique_lock<std::mutex> turn(quick_step_turn, std::defer_lock);
 	if (problem_.world_settings().quick) turn.lock();
 

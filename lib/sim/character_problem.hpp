@@ -124,6 +124,7 @@ private:
 	double measure_ = 0, weight_ = 0;  // of the current step
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;
 	std::vector<char> used_;  // sensor slots the trees read
+	bool any_body_used_ = false;  // any of the body sensors' slots among them
 	AngleBatch angle_batch_;  // sense()'s atan2s, taken together
 	std::vector<char> tree_read_;  // the slots the trees name themselves (scratch for run())
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs

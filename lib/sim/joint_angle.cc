@@ -62,8 +62,8 @@ inline void qmul2(double* a, const double* b, const double* c) {
 
 // getHingeAngleFromRelativeQuat: the angle of a relative rotation about an
 // axis, in (-pi, pi], with ODE's sign; in two halves, the operands of its
-// atan2 and what is made of the atan2, so that a batch of angles
-// (AngleBatch) can take their atan2s together between the two.
+// atan2 and what is made of the atan2, as the two-lane getters take them
+// (about_atan2 and about_angle2 below).
 inline void about_operands(const double* q, const double* axis, double* y, double* x) {
 	double cos_half = q[0];
 	*y = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -211,6 +211,24 @@ inline void qmul2_2(V* a, const V* b, const V* c) {
 	a[2] = add(sub(add(mul(nb0, c[2]), mul(b[2], c[0])), mul(b[3], c[1])), mul(b[1], c[3]));
 	a[3] = add(sub(add(mul(nb0, c[3]), mul(b[3], c[0])), mul(b[1], c[2])), mul(b[2], c[1]));
 }
+
+inline V load(const double* lanes) { return _mm_loadu_pd(lanes); }
+
+// about_operands in each lane, and their atan2s (gp::atan2_2).
+inline V about_atan2(const V* q, const V* axis) {
+	const V y = _mm_sqrt_pd(add(add(mul(q[1], q[1]), mul(q[2], q[2])), mul(q[3], q[3])));
+	const V d = add(add(mul(q[1], axis[0]), mul(q[2], axis[1])), mul(q[3], axis[2]));
+	const V x = pick(_mm_cmpge_pd(d, _mm_setzero_pd()), q[0], neg(q[0]));
+	return V(gp::atan2_2(gp::Pair(y), gp::Pair(x)));
+}
+
+// about_angle in each lane, the sign then flipped where flip's is set:
+// theta is 2a folded into (-pi, pi], and the angle -theta.
+inline V about_angle2(V a, V flip) {
+	V theta = mul(_mm_set1_pd(2), a);
+	theta = pick(_mm_cmpgt_pd(theta, _mm_set1_pd(M_PI)), sub(theta, _mm_set1_pd(2 * M_PI)), theta);
+	return _mm_xor_pd(neg(theta), flip);
+}
 #endif
 
 }  // namespace
@@ -234,6 +252,8 @@ JointAngles::JointAngles(dJointID joint, const double* dir, const double* dir2) 
 	rotate(r2_, axis2_, ax2);
 	initial_relative(q1_, ax1, ax2, qrel1_);
 	initial_relative(q2_, ax2, ax1, qrel2_);
+	for (int k = 0; k < 3; k++) lane_axis_[k][0] = axis1_[k], lane_axis_[k][1] = axis2_[k];
+	for (int k = 0; k < 4; k++) lane_qrel_[k][0] = qrel1_[k], lane_qrel_[k][1] = qrel2_[k];
 	// A check that these are the joint's constants: the angles agree now.
 	fast_ = true;
 	double a1, a2;
@@ -309,18 +329,6 @@ double JointAngles::hinge() const {
 	return angle_about(qrel, axis1_);
 }
 
-void JointAngles::hinge(AngleBatch& batch, double* angle) const {
-	if (!fast_) {
-		*angle = dJointGetHingeAngle(joint_);
-		return;
-	}
-	double qq[4], qrel[4], y, x;
-	qmul1(qq, q1_, q2_);
-	qmul2(qrel, qq, qrel1_);
-	about_operands(qrel, axis1_, &y, &x);
-	batch.add(y, x, angle, AngleBatch::Hinge);
-}
-
 // getAngle1 and getAngle2 of ODE's universal joint, from the joint's axes
 // in the world: the cross frame from axis 1 and axis 2 (for angle 2 from
 // axis 2 and axis 1), relative to the body and its frame at attachment.
@@ -338,69 +346,42 @@ double JointAngles::universal_angle(int axis, const double* ax1, const double* a
 	return -angle_about(qrel, axis2_);
 }
 
-// universal_angle up to its atan2, into the batch; false where the cross
-// frame vanishes (as there ODE's getter is asked).
-bool JointAngles::universal_operands(int axis, const double* ax1, const double* ax2, AngleBatch& batch, double* angle) const {
-	double cross[4], qq[4], qrel[4], y, x;
-	if (axis == 0) {
-		if (!frame_quaternion(ax1, ax2, cross)) return false;
-		qmul1(qq, q1_, cross);
-		qmul2(qrel, qq, qrel1_);
-		about_operands(qrel, axis1_, &y, &x);
-		batch.add(y, x, angle, AngleBatch::Hinge);
-		return true;
-	}
-	if (!frame_quaternion(ax2, ax1, cross)) return false;
-	qmul1(qq, q2_, cross);
-	qmul2(qrel, qq, qrel2_);
-	about_operands(qrel, axis2_, &y, &x);
-	batch.add(y, x, angle, AngleBatch::HingeNegated);
-	return true;
-}
-
-// Both angles' operands at once, each in a lane (universal_angle's
-// operations for axis 0 in lane 0, for axis 1 in lane 1); false where a
-// cross frame vanishes.
-bool JointAngles::universal_pair(const double* ax1, const double* ax2, AngleBatch& batch, double* angle1, double* angle2) const {
+// Both angles at once, each in a lane (universal_angle's operations for
+// axis 0 in lane 0, for axis 1 in lane 1); false where a cross frame
+// vanishes.
+bool JointAngles::universal_pair(const double* ax1, const double* ax2, double* angle1, double* angle2) const {
 #if defined(__SSE2__)
 	const V a[3] = {lanes(ax1[0], ax2[0]), lanes(ax1[1], ax2[1]), lanes(ax1[2], ax2[2])};
-	const V b[3] = {lanes(ax2[0], ax1[0]), lanes(ax2[1], ax1[1]), lanes(ax2[2], ax1[2])};
+	const V b[3] = {_mm_shuffle_pd(a[0], a[0], 1), _mm_shuffle_pd(a[1], a[1], 1), _mm_shuffle_pd(a[2], a[2], 1)};
 	V cross[4], qq[4], qrel[4];
 	if (!frame_quaternion2(a, b, cross)) return false;
 	const V body[4] = {lanes(q1_[0], q2_[0]), lanes(q1_[1], q2_[1]), lanes(q1_[2], q2_[2]), lanes(q1_[3], q2_[3])};
-	const V attach[4] = {lanes(qrel1_[0], qrel2_[0]), lanes(qrel1_[1], qrel2_[1]), lanes(qrel1_[2], qrel2_[2]),
-	                     lanes(qrel1_[3], qrel2_[3])};
+	const V attach[4] = {load(lane_qrel_[0]), load(lane_qrel_[1]), load(lane_qrel_[2]), load(lane_qrel_[3])};
+	const V axis[3] = {load(lane_axis_[0]), load(lane_axis_[1]), load(lane_axis_[2])};
 	qmul1_2(qq, body, cross);
 	qmul2_2(qrel, qq, attach);
-	// about_operands.
-	const V y = _mm_sqrt_pd(add(add(mul(qrel[1], qrel[1]), mul(qrel[2], qrel[2])), mul(qrel[3], qrel[3])));
-	const V d = add(add(mul(qrel[1], lanes(axis1_[0], axis2_[0])), mul(qrel[2], lanes(axis1_[1], axis2_[1]))),
-	                mul(qrel[3], lanes(axis1_[2], axis2_[2])));
-	const V x = pick(_mm_cmpge_pd(d, _mm_setzero_pd()), qrel[0], neg(qrel[0]));
-	double ys[2], xs[2];
-	_mm_storeu_pd(ys, y);
-	_mm_storeu_pd(xs, x);
-	if (angle1) batch.add(ys[0], xs[0], angle1, AngleBatch::Hinge);
-	if (angle2) batch.add(ys[1], xs[1], angle2, AngleBatch::HingeNegated);
+	// The second angle is the hinge angle negated: lane 1's negation undone.
+	const V v = about_angle2(about_atan2(qrel, axis), lanes(0.0, -0.0));
+	if (angle1) _mm_storel_pd(angle1, v);
+	if (angle2) _mm_storeh_pd(angle2, v);
 	return true;
 #else
 	return false;
 #endif
 }
 
-void JointAngles::universal(AngleBatch& batch, double* angle1, double* angle2) const {
-	if (fast_) {
-		double ax1[3], ax2[3];
-		rotate(r1_, axis1_, ax1);
-		rotate(r2_, axis2_, ax2);
-		if (universal_pair(ax1, ax2, batch, angle1, angle2)) return;
-		// Each angle on its own, and ODE's getter for one whose frame vanishes.
-		if (angle1 && !universal_operands(0, ax1, ax2, batch, angle1)) *angle1 = dJointGetUniversalAngle1(joint_);
-		if (angle2 && !universal_operands(1, ax1, ax2, batch, angle2)) *angle2 = dJointGetUniversalAngle2(joint_);
+void JointAngles::universal_lanes(double* angle1, double* angle2) const {
+	if (!fast_) {
+		universal(angle1, angle2);
 		return;
 	}
-	if (angle1) *angle1 = dJointGetUniversalAngle1(joint_);
-	if (angle2) *angle2 = dJointGetUniversalAngle2(joint_);
+	double ax1[3], ax2[3];
+	rotate(r1_, axis1_, ax1);
+	rotate(r2_, axis2_, ax2);
+	if (universal_pair(ax1, ax2, angle1, angle2)) return;
+	// Each angle on its own, and ODE's getter for one whose frame vanishes.
+	if (angle1) *angle1 = universal_angle(0, ax1, ax2);
+	if (angle2) *angle2 = universal_angle(1, ax1, ax2);
 }
 
 void JointAngles::universal(double* angle1, double* angle2) const {
@@ -436,20 +417,53 @@ double JointAngles::rate(int axis) const {
 // finishes it.
 void AngleBatch::run() {
 	const size_t n = out_.size();
+	if (n == 0) return;  // most steps: no ball joint, no body sensor
 	a_.resize(n);
 	gp::atan2_batch(y_.data(), x_.data(), a_.data(), n);
 	for (size_t i = 0; i < n; i++) {
 		const double a = a_[i];
-		double v;
-		switch (finish_[i]) {
-		case Plain: v = a; break;
-		case Negated: v = -a; break;
-		case Hinge: v = about_angle(a); break;
-		default: v = -about_angle(a); break;  // HingeNegated
-		}
-		*out_[i] = v;
+		*out_[i] = finish_[i] == Negated ? -a : a;
 	}
 	clear();
+}
+
+HingePair::HingePair(const JointAngles& a, const JointAngles& b) {
+	const JointAngles* h[2] = {&a, &b};
+	for (int l = 0; l < 2; l++) {
+		q1_[l] = h[l]->q1_, q2_[l] = h[l]->q2_;
+		for (int k = 0; k < 4; k++) qrel_[k][l] = h[l]->qrel1_[k];
+		for (int k = 0; k < 3; k++) axis_[k][l] = h[l]->axis1_[k];
+	}
+}
+
+// hinge() in each lane: qmul1, qmul2, about_operands, the atan2 and
+// about_angle.
+void HingePair::angles(double* angle_a, double* angle_b) const {
+#if defined(__SSE2__)
+	const V body1[4] = {lanes(q1_[0][0], q1_[1][0]), lanes(q1_[0][1], q1_[1][1]), lanes(q1_[0][2], q1_[1][2]),
+	                    lanes(q1_[0][3], q1_[1][3])};
+	const V body2[4] = {lanes(q2_[0][0], q2_[1][0]), lanes(q2_[0][1], q2_[1][1]), lanes(q2_[0][2], q2_[1][2]),
+	                    lanes(q2_[0][3], q2_[1][3])};
+	const V attach[4] = {load(qrel_[0]), load(qrel_[1]), load(qrel_[2]), load(qrel_[3])};
+	const V axis[3] = {load(axis_[0]), load(axis_[1]), load(axis_[2])};
+	V qq[4], qrel[4];
+	qmul1_2(qq, body1, body2);
+	qmul2_2(qrel, qq, attach);
+	const V v = about_angle2(about_atan2(qrel, axis), _mm_setzero_pd());
+	if (angle_a) _mm_storel_pd(angle_a, v);
+	if (angle_b) _mm_storeh_pd(angle_b, v);
+#else
+	double* out[2] = {angle_a, angle_b};
+	for (int l = 0; l < 2; l++) {
+		if (!out[l]) continue;
+		const double qrel1[4] = {qrel_[0][l], qrel_[1][l], qrel_[2][l], qrel_[3][l]};
+		const double axis[3] = {axis_[0][l], axis_[1][l], axis_[2][l]};
+		double qq[4], qrel[4];
+		qmul1(qq, q1_[l], q2_[l]);
+		qmul2(qrel, qq, qrel1);
+		*out[l] = angle_about(qrel, axis);
+	}
+#endif
 }
 
 }  // namespace sim

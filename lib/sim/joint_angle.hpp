@@ -10,14 +10,14 @@
 // less.  The joint's constants (its axes in the bodies' frames, the
 // relative rotations at attachment) are taken once, the way ODE sets them.
 //
-// The step loop reads its angles through an AngleBatch instead: each getter
-// does its quaternion work and leaves its atan2's operands in the batch, and
-// the batch takes every atan2 at once (gp::atan2_batch, two to a register)
-// and then finishes each angle; a universal joint's two angles are worked
-// out in the two lanes of SSE2 registers.  A step's sensing was mostly the
-// latency of these chains of square roots and divisions, one angle after
-// another; two to a register, two chains cost about one.  The values are the
-// same bits.
+// The step loop reads its angles two at a time, in the two lanes of SSE2
+// registers: a universal joint's two angles (universal_lanes), two hinges
+// (HingePair), each lane the same operations as the one-by-one getters and
+// gp::atan2_2 for their atan2s, so the same bits.  A step's sensing was
+// mostly the latency of these chains of square roots and divisions, one
+// angle after another; two to a register, two chains cost about one.  A
+// ball joint's angles and the body sensors' go through an AngleBatch, which
+// takes their atan2s together.
 #pragma once
 #include <ode/ode.h>
 
@@ -29,10 +29,8 @@ namespace sim {
 // into its angle and stored where its getter was told.
 class AngleBatch {
 public:
-	// What the angle is of the atan2 a: a itself, -a, a hinge's (2a folded
-	// into (-pi, pi], negated, as ODE's getHingeAngleFromRelativeQuat) or
-	// that negated (a universal joint's second angle).
-	enum Finish : unsigned char { Plain, Negated, Hinge, HingeNegated };
+	// What the angle is of the atan2 a: a itself, or -a.
+	enum Finish : unsigned char { Plain, Negated };
 	void add(double y, double x, double* out, Finish finish) {
 		y_.push_back(y), x_.push_back(x), out_.push_back(out), finish_.push_back(finish);
 	}
@@ -68,10 +66,10 @@ public:
 	// A ball joint's Euler angles about its axes 0, 1 and 2; only those
 	// asked for (a non-null out) are worked out.
 	void euler(double* angle0, double* angle1, double* angle2) const;
-	// The same three as angles of the batch: each is in its out once
-	// batch.run() has run (or at once, where ODE's getter gives it).
-	void hinge(AngleBatch& batch, double* angle) const;
-	void universal(AngleBatch& batch, double* angle1, double* angle2) const;
+	// universal(), both angles at once in two lanes (the same bits).
+	void universal_lanes(double* angle1, double* angle2) const;
+	// euler() as angles of the batch: each is in its out once batch.run()
+	// has run.
 	void euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const;
 	// How fast axis 0 or 1 turns, as dJointGetHingeAngleRate or
 	// dJointGetUniversalAngle1Rate / 2Rate give it.
@@ -79,8 +77,7 @@ public:
 
 private:
 	double universal_angle(int axis, const double* ax1, const double* ax2) const;
-	bool universal_pair(const double* ax1, const double* ax2, AngleBatch& batch, double* angle1, double* angle2) const;
-	bool universal_operands(int axis, const double* ax1, const double* ax2, AngleBatch& batch, double* angle) const;
+	bool universal_pair(const double* ax1, const double* ax2, double* angle1, double* angle2) const;
 	void euler_operands(const bool* ask, double* y, double* x) const;
 
 	dJointID joint_ = nullptr;
@@ -93,6 +90,24 @@ private:
 	// frame, axis 0 at the start in body 2's (axis1_ and axis2_ its axes 0 and 2).
 	double ref1_[3] = {0, 0, 0}, ref2_[3] = {0, 0, 0};
 	double qrel1_[4] = {1, 0, 0, 0}, qrel2_[4] = {1, 0, 0, 0};
+	// A universal joint's constants as lanes (axis 1's lane 0, axis 2's
+	// lane 1): axis1_ and axis2_, qrel1_ and qrel2_.
+	double lane_axis_[3][2] = {}, lane_qrel_[4][2] = {};
+	friend class HingePair;
+};
+
+// Two hinges' angles at once, each in a lane of SSE2 registers: hinge()'s
+// operations in each, so the same bits.  Both hinges available(); a lone
+// hinge can be paired with itself.
+class HingePair {
+public:
+	HingePair(const JointAngles& a, const JointAngles& b);
+	// Each hinge's angle into its out (null: not wanted).
+	void angles(double* angle_a, double* angle_b) const;
+
+private:
+	const double *q1_[2], *q2_[2];  // each hinge's bodies' quaternions
+	double qrel_[4][2], axis_[3][2];  // their constants, as lanes
 };
 
 }  // namespace sim

@@ -122,6 +122,7 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		// Geom data is the body index plus one, so the ground (null) differs.
 		dGeomSetData(g, reinterpret_cast<void*>(intptr_t(i + 1)));
 		bodies_.push_back(body);
+		positions_.push_back(dBodyGetPosition(body));
 		geoms_.push_back(g);
 	}
 	touching_.assign(bodies_.size(), 0);
@@ -195,6 +196,30 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		amotors_.push_back(motor);
 		if (j.ball) joint_angles_.push_back(JointAngles::ball(b1, b2, a.dir, spec_.angles[size_t(j.first_angle + 2)].dir));
 		else joint_angles_.emplace_back(joint, a.dir, j.universal ? spec_.angles[size_t(j.first_angle + 1)].dir : nullptr);
+	}
+	int lone = -1;  // a hinge waiting for its pair
+	for (size_t k = 0; k < spec_.joints.size(); k++) {
+		const JointSpec& j = spec_.joints[k];
+		if (j.universal) {
+			universals_.push_back(int(k));
+			continue;
+		}
+		if (j.ball || !joint_angles_[k].available()) {
+			other_joints_.push_back(int(k));
+			continue;
+		}
+		if (lone < 0) {
+			lone = int(k);
+			continue;
+		}
+		const JointSpec& first = spec_.joints[size_t(lone)];
+		hinge_pairs_.push_back(Hinges{HingePair(joint_angles_[size_t(lone)], joint_angles_[k]), first.first_angle, j.first_angle});
+		lone = -1;
+	}
+	if (lone >= 0) {
+		const JointAngles& h = joint_angles_[size_t(lone)];
+		const int a = spec_.joints[size_t(lone)].first_angle;
+		hinge_pairs_.push_back(Hinges{HingePair(h, h), a, a});
 	}
 }
 
@@ -404,14 +429,24 @@ void World::joint_angles(size_t k, const char* used, double* out, AngleBatch& ba
 	const JointAngles& ja = joint_angles_[k];
 	auto asked = [&](int x) { return used[x] ? out + x : nullptr; };
 	if (js.ball) ja.euler(batch, asked(0), asked(1), asked(2));
-	else if (js.universal) ja.universal(batch, asked(0), asked(1));
-	else if (used[0]) ja.hinge(batch, out);
+	else if (js.universal) ja.universal_lanes(asked(0), asked(1));
+	else if (used[0]) out[0] = ja.hinge();
 }
 
+// A pair of hinges costs what one does: it is read if either is used.
 void World::angles(double* out, const char* used, AngleBatch& batch) const {
-	for (size_t k = 0; k < spec_.joints.size(); k++) {
-		const int first = spec_.joints[k].first_angle;
-		joint_angles(k, used + first, out + first, batch);
+	for (const Hinges& h : hinge_pairs_) {
+		const char a = used[h.angle_a], b = used[h.angle_b] && h.angle_b != h.angle_a;
+		if (a || b) h.pair.angles(a ? out + h.angle_a : nullptr, b ? out + h.angle_b : nullptr);
+	}
+	for (int k : universals_) {
+		const int first = spec_.joints[size_t(k)].first_angle;
+		if (used[first] || used[first + 1])
+			joint_angles_[size_t(k)].universal_lanes(used[first] ? out + first : nullptr, used[first + 1] ? out + first + 1 : nullptr);
+	}
+	for (int k : other_joints_) {
+		const int first = spec_.joints[size_t(k)].first_angle;
+		joint_angles(size_t(k), used + first, out + first, batch);
 	}
 }
 
@@ -480,7 +515,6 @@ bool World::sane() const {
 	return true;
 }
 
-const double* World::position(int body) const { return dBodyGetPosition(bodies_[size_t(body)]); }
 const double* World::rotation(int body) const { return dBodyGetRotation(bodies_[size_t(body)]); }
 const double* World::velocity(int body) const { return dBodyGetLinearVel(bodies_[size_t(body)]); }
 const double* World::angular_velocity(int body) const { return dBodyGetAngularVel(bodies_[size_t(body)]); }

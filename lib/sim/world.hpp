@@ -56,9 +56,9 @@ public:
 	// The current angle of a degree of freedom, in radians.
 	double angle(int angle_index) const;
 	// The angles whose `used` flag is set, into out (in CharacterSpec::angles
-	// order); the same values as angle(), a universal joint's two at once.
-	// They are in out once batch.run() has run: their atan2s are taken
-	// there, with any others the caller adds.
+	// order); the same values as angle(), two at a time (a universal joint's
+	// two, two hinges).  A ball joint's are in out once batch.run() has run:
+	// their atan2s are taken there, with any others the caller adds.
 	void angles(double* out, const char* used, AngleBatch& batch) const;
 	// How fast it turns, in radians per second.
 	double angle_rate(int angle_index) const;
@@ -77,7 +77,7 @@ public:
 	// False once the simulation has blown up: a non-finite or far-off body.
 	bool sane() const;
 
-	const double* position(int body) const;
+	const double* position(int body) const { return positions_[size_t(body)]; }
 	const double* rotation(int body) const;  // 3 rows of 4, as ODE
 	const double* velocity(int body) const;          // of its centre, world frame
 	const double* angular_velocity(int body) const;  // world frame, radians per second
@@ -104,9 +104,21 @@ private:
 	dGeomID ground_ = nullptr;
 	std::vector<dBodyID> bodies_;
 	std::vector<dGeomID> geoms_;
+	// Each body's position where ODE keeps it (in place for the body's
+	// life): sensing reads the feet's every step, without a call each.
+	std::vector<const double*> positions_;
 	std::vector<dJointID> joints_;
 	std::vector<dJointID> amotors_;  // a ball joint's angular motor, per joint (null for the others)
 	std::vector<JointAngles> joint_angles_;  // per joint
+	// The hinges read by ODE's getters' operations, two by two in joint
+	// order (a lone last one with itself), and their angles' indices.
+	struct Hinges {
+		HingePair pair;
+		int angle_a, angle_b;
+	};
+	std::vector<Hinges> hinge_pairs_;
+	std::vector<int> universals_;  // the universal joints
+	std::vector<int> other_joints_;  // the joints in neither
 	void joint_angles(size_t k, const char* used, double* out) const;
 	void joint_angles(size_t k, const char* used, double* out, AngleBatch& batch) const;
 	std::vector<char> touching_;

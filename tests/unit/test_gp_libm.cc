@@ -1,8 +1,8 @@
 // The deterministic sin, cos, sincos, atan, atan2, asin, acos and log: close
 // to the exact values (the C library's long double functions, which these
-// do not replace, stand in for exact), and right at the special values; their
-// batched atan2 the same bits as atan2; and the two-lane sin2 and cos2 each
-// lane the bits of sin and cos, over millions of arguments of every quadrant
+// do not replace, stand in for exact), and right at the special values; the
+// batched atan2 (atan2_batch) and the two-lane atan2_2 the same bits as
+// atan2; and the two-lane sin2 and cos2 each lane the bits of sin and cos, over millions of arguments of every quadrant
 // and size, about the 2^19 where the scalar functions start to reduce by
 // fmod, and the special values, in either lane with anything in the other.
 #include <gtest/gtest.h>
@@ -223,6 +223,27 @@ TEST(DeterministicMaths, Atan2BatchSameBitsAtSpecialValues) {
 					y[lane] = vy, x[lane] = vx;
 					bad += batch_mismatches(y, x, lane % 2);
 				}
+	EXPECT_EQ(bad, 0);
+}
+
+// atan2_2 itself: each lane atan2 of its own, whatever the other holds
+// (a special value in one lane sends both to the scalar function).
+TEST(DeterministicMaths, Atan2TwoLanesAreAtan2InEachLane) {
+	gp::Rng rng(5, 0, "atan2-2", "random");
+	const double special[] = {0.0, -0.0, INFINITY, -INFINITY, std::numeric_limits<double>::quiet_NaN(), 4.9e-324};
+	long bad = 0;
+	for (int i = 0; i < 200000; i++) {
+		double y[2], x[2];
+		for (int l = 0; l < 2; l++) {
+			y[l] = uniform(rng, -1, 1), x[l] = uniform(rng, -1, 1);
+			if (i % 7 == l) y[l] = special[rng.next() % 6];
+			if (i % 11 == l) x[l] = special[rng.next() % 6];
+		}
+		const gp::Pair a = gp::atan2_2(gp::Pair{y[0], y[1]}, gp::Pair{x[0], x[1]});
+		for (int l = 0; l < 2; l++)
+			if (!same_bits(a[l], ::atan2(y[l], x[l])) && bad++ < 5)
+				ADD_FAILURE() << std::hexfloat << "atan2_2 lane " << l << ": atan2(" << y[l] << ", " << x[l] << ") = " << a[l];
+	}
 	EXPECT_EQ(bad, 0);
 }
 

@@ -3,8 +3,12 @@
 // their rates, for hinges and universal joints on many axes, over random
 // body states (any relative rotation, so every case of the cross frame's
 // quaternion is met) and over the states of a stepped world, where the
-// joints hold; and the same read through an AngleBatch, as the step loop
-// reads them.
+// joints hold; and the same read two at a time in the lanes of SSE2
+// registers (JointAngles::universal_lanes, HingePair), as the step loop
+// reads them: in either lane, beside any other hinge.  The edges: hinges
+// about half a turn (the fold at +-pi), a universal joint near gimbal lock
+// and with its two axes one (the cross frame vanishes), joints at their
+// attachment poses (an atan2 of a zero).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,36 +93,35 @@ Pair make_pair(gp::Rng& rng, bool universal, double* dir, double* dir2) {
 }
 
 // Compares every angle of the joint and its rate with ODE's, the angles
-// read one by one and through a batch (with an angle of another joint
-// before them, so that they are not always the batch's first lanes);
-// counts the angles compared.
+// read one by one and two at a time (a hinge in either lane of a pair,
+// beside itself and beside another hinge); counts the angles compared.
 long compare(const sim::JointAngles& a, dJointID j, bool universal, const sim::JointAngles* other = nullptr) {
-	sim::AngleBatch batch;
-	double before = 0, c1 = 0, c2 = 0, d1 = 0, d2 = 0;
-	if (other) other->hinge(batch, &before);
 	if (!universal) {
 		EXPECT_TRUE(same_bits(dJointGetHingeAngleRate(j), a.rate(0))) << "hinge rate";
-		double ode = dJointGetHingeAngle(j), ours = a.hinge();
-		a.hinge(batch, &c1);
-		batch.run();
+		const double ode = dJointGetHingeAngle(j), ours = a.hinge();
 		EXPECT_TRUE(same_bits(ode, ours)) << "hinge: ODE " << ode << ", ours " << ours;
-		EXPECT_TRUE(same_bits(ode, c1)) << "hinge: ODE " << ode << ", batched " << c1;
+		double c[2] = {0, 0}, d[2] = {0, 0}, e = 0;
+		sim::HingePair(a, a).angles(&c[0], &c[1]);
+		sim::HingePair(a, a).angles(nullptr, &e);
+		EXPECT_TRUE(same_bits(ode, c[0]) && same_bits(ode, c[1]) && same_bits(ode, e))
+		    << "hinge: ODE " << ode << ", paired with itself " << c[0] << " " << c[1] << " " << e;
 		if (other) {
-			EXPECT_TRUE(same_bits(before, other->hinge()));
+			const double o = other->hinge();
+			sim::HingePair(*other, a).angles(&d[0], &d[1]);
+			EXPECT_TRUE(same_bits(o, d[0]) && same_bits(ode, d[1])) << "hinge in lane 1: ODE " << ode << ", paired " << d[1];
+			sim::HingePair(a, *other).angles(&d[0], &d[1]);
+			EXPECT_TRUE(same_bits(ode, d[0]) && same_bits(o, d[1])) << "hinge in lane 0: ODE " << ode << ", paired " << d[0];
 		}
 		return 1;
 	}
-	a.universal(batch, &c1, &c2);
-	a.universal(batch, &d1, nullptr);
-	a.universal(batch, nullptr, &d2);
-	batch.run();
+	double c1 = 0, c2 = 0, d1 = 0, d2 = 0;
+	a.universal_lanes(&c1, &c2);
+	a.universal_lanes(&d1, nullptr);
+	a.universal_lanes(nullptr, &d2);
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle1(j), c1) && same_bits(dJointGetUniversalAngle1(j), d1))
-	    << "universal 1 batched: ODE " << dJointGetUniversalAngle1(j) << ", ours " << c1 << " " << d1;
+	    << "universal 1 in lanes: ODE " << dJointGetUniversalAngle1(j) << ", ours " << c1 << " " << d1;
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle2(j), c2) && same_bits(dJointGetUniversalAngle2(j), d2))
-	    << "universal 2 batched: ODE " << dJointGetUniversalAngle2(j) << ", ours " << c2 << " " << d2;
-	if (other) {
-		EXPECT_TRUE(same_bits(before, other->hinge()));
-	}
+	    << "universal 2 in lanes: ODE " << dJointGetUniversalAngle2(j) << ", ours " << c2 << " " << d2;
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle1Rate(j), a.rate(0))) << "universal rate 1";
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle2Rate(j), a.rate(1))) << "universal rate 2";
 	double a1, a2, b1, b2;
@@ -136,7 +139,7 @@ TEST(SimJointAngle, SameBitsAsOdeOverRandomBodyStates) {
 	sim::init_ode_for_thread();
 	gp::Rng rng(11, 0, "joint-angle", "random");
 	long compared = 0;
-	// A hinge of its own whose angle goes into the batches first.
+	// A hinge of its own to pair the others with.
 	double hdir[3], hdir2[3];
 	Pair h = make_pair(rng, false, hdir, hdir2);
 	sim::JointAngles other(h.joint, hdir, nullptr);
@@ -180,6 +183,88 @@ TEST(SimJointAngle, SameBitsAsOdeOverASteppedWorld) {
 		}
 		dWorldDestroy(p.world);
 	}
+}
+
+// Body b turned from its pose q0 by `angle` about the unit world axis w.
+void turn(dBodyID b, const dQuaternion q0, const double* w, double angle) {
+	dQuaternion r, q;
+	dQFromAxisAndAngle(r, w[0], w[1], w[2], angle);
+	dQMultiply0(q, r, q0);
+	dBodySetQuaternion(b, q);
+}
+
+// Angles about `base`: the base itself, a few units in the last place
+// either side, and steps of every size up to a tenth of a radian.
+std::vector<double> angles_about(double base) {
+	std::vector<double> v;
+	for (int k = -4; k <= 4; k++) v.push_back(base + k * 0x1p-51);
+	for (int e = 1; e <= 52; e++)
+		for (double s : {-1.0, 1.0}) v.push_back(base + s * 0.1 * std::ldexp(1, -e));
+	return v;
+}
+
+// Hinges at their attachment poses (the relative rotation nearly or
+// exactly none, an atan2 of a zero) and turned about half a turn either
+// way, where the angle folds from pi to -pi.
+TEST(SimJointAngle, HingesAtAttachmentAndAboutHalfATurn) {
+	sim::init_ode_for_thread();
+	gp::Rng rng(11, 0, "joint-angle", "half-turn");
+	double odir[3], odir2[3];
+	Pair h = make_pair(rng, false, odir, odir2);
+	sim::JointAngles other(h.joint, odir, nullptr);
+	long compared = 0, near_pi = 0, near_minus_pi = 0;
+	for (int joint = 0; joint < 20; joint++) {
+		double dir[3], dir2[3];
+		Pair p = make_pair(rng, false, dir, dir2);
+		sim::JointAngles a(p.joint, dir, nullptr);
+		ASSERT_TRUE(a.available());
+		compared += compare(a, p.joint, false, &other);
+		dQuaternion q0;
+		std::memcpy(q0, dBodyGetQuaternion(p.b2), sizeof q0);
+		for (double base : {M_PI, -M_PI, 0.0, 2 * M_PI})
+			for (double angle : angles_about(base)) {
+				turn(p.b2, q0, dir, angle);
+				compared += compare(a, p.joint, false, joint % 2 ? &other : nullptr);
+				const double v = a.hinge();
+				near_pi += v > 3.14, near_minus_pi += v < -3.14;
+			}
+		dWorldDestroy(p.world);
+	}
+	dWorldDestroy(h.world);
+	EXPECT_GT(compared, 20 * 4 * 100);
+	EXPECT_GT(near_pi, 100);  // both sides of the fold were met
+	EXPECT_GT(near_minus_pi, 100);
+}
+
+// Universal joints at their attachment poses and turned until their
+// axes (nearly) line up, either way round: the cross frame from two
+// nearly parallel axes, one of them almost all lost to the other.
+TEST(SimJointAngle, UniversalJointsNearGimbalLock) {
+	sim::init_ode_for_thread();
+	gp::Rng rng(11, 0, "joint-angle", "gimbal");
+	long compared = 0;
+	for (int joint = 0; joint < 20; joint++) {
+		double dir[3], dir2[3];
+		Pair p = make_pair(rng, true, dir, dir2);
+		sim::JointAngles a(p.joint, dir, dir2);
+		ASSERT_TRUE(a.available());
+		compared += compare(a, p.joint, true);
+		dQuaternion q0;
+		std::memcpy(q0, dBodyGetQuaternion(p.b2), sizeof q0);
+		// Axis 2 turned onto axis 1 (and onto its opposite) about their
+		// common normal.
+		double w[3] = {dir2[1] * dir[2] - dir2[2] * dir[1], dir2[2] * dir[0] - dir2[0] * dir[2], dir2[0] * dir[1] - dir2[1] * dir[0]};
+		const double n = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+		for (double& v : w) v /= n;
+		const double onto = std::acos(dir[0] * dir2[0] + dir[1] * dir2[1] + dir[2] * dir2[2]);
+		for (double base : {onto, onto - M_PI})
+			for (double angle : angles_about(base)) {
+				turn(p.b2, q0, w, angle);
+				compared += compare(a, p.joint, true);
+			}
+		dWorldDestroy(p.world);
+	}
+	EXPECT_EQ(compared, 20 * 2 * (1 + 2 * (9 + 104)));
 }
 
 // A character's angles through World::angles and a batch (every angle, and
