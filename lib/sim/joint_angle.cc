@@ -398,19 +398,9 @@ void JointAngles::universal(double* angle1, double* angle2) const {
 	if (angle2) *angle2 = universal_angle(1, ax1, ax2);
 }
 
-// The axis in the world (body 1's for a hinge and a universal joint's
-// first, body 2's for its second), dotted with each body's angular velocity.
-double JointAngles::rate(int axis) const {
-	if (!fast_) {
-		if (!universal_) return dJointGetHingeAngleRate(joint_);
-		return axis == 0 ? dJointGetUniversalAngle1Rate(joint_) : dJointGetUniversalAngle2Rate(joint_);
-	}
-	double ax[3];
-	if (axis == 0) rotate(r1_, axis1_, ax);
-	else rotate(r2_, axis2_, ax);
-	double r = dot3(ax, w1_);
-	r -= dot3(ax, w2_);
-	return r;
+double JointAngles::ode_rate(int axis) const {
+	if (!universal_) return dJointGetHingeAngleRate(joint_);
+	return axis == 0 ? dJointGetUniversalAngle1Rate(joint_) : dJointGetUniversalAngle2Rate(joint_);
 }
 
 // The atan2s of the batch at once, then each angle finished as its getter

@@ -72,11 +72,24 @@ public:
 	// has run.
 	void euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const;
 	// How fast axis 0 or 1 turns, as dJointGetHingeAngleRate or
-	// dJointGetUniversalAngle1Rate / 2Rate give it.
-	double rate(int axis) const;
+	// dJointGetUniversalAngle1Rate / 2Rate give it: the axis in the world
+	// (body 1's for a hinge and a universal joint's first, body 2's for its
+	// second; dMultiply0_331), dotted with each body's angular velocity
+	// (dCalcVectorDot3).  Inline: a servo's control reads it every step.
+	double rate(int axis) const {
+		if (!fast_) return ode_rate(axis);
+		const double* r = axis == 0 ? r1_ : r2_;
+		const double* v = axis == 0 ? axis1_ : axis2_;
+		const double ax[3] = {r[0] * v[0] + r[1] * v[1] + r[2] * v[2], r[4] * v[0] + r[5] * v[1] + r[6] * v[2],
+		                      r[8] * v[0] + r[9] * v[1] + r[10] * v[2]};
+		double x = ax[0] * w1_[0] + ax[1] * w1_[1] + ax[2] * w1_[2];
+		x -= ax[0] * w2_[0] + ax[1] * w2_[1] + ax[2] * w2_[2];
+		return x;
+	}
 
 private:
 	double universal_angle(int axis, const double* ax1, const double* ax2) const;
+	double ode_rate(int axis) const;  // ODE's getter's
 	bool universal_pair(const double* ax1, const double* ax2, double* angle1, double* angle2) const;
 	void euler_operands(const bool* ask, double* y, double* x) const;
 

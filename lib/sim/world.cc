@@ -197,6 +197,7 @@ World::World(const CharacterSpec& character, const WorldSettings& settings) : sp
 		if (j.ball) joint_angles_.push_back(JointAngles::ball(b1, b2, a.dir, spec_.angles[size_t(j.first_angle + 2)].dir));
 		else joint_angles_.emplace_back(joint, a.dir, j.universal ? spec_.angles[size_t(j.first_angle + 1)].dir : nullptr);
 	}
+	for (const AngleSpec& a : spec_.angles) rate_of_.push_back(RateOf{amotors_[size_t(a.joint)], a.joint, a.axis});
 	int lone = -1;  // a hinge waiting for its pair
 	for (size_t k = 0; k < spec_.joints.size(); k++) {
 		const JointSpec& j = spec_.joints[k];
@@ -448,13 +449,6 @@ void World::angles(double* out, const char* used, AngleBatch& batch) const {
 		const int first = spec_.joints[size_t(k)].first_angle;
 		joint_angles(size_t(k), used + first, out + first, batch);
 	}
-}
-
-double World::angle_rate(int angle_index) const {
-	const AngleSpec& a = spec_.angles[size_t(angle_index)];
-	const JointSpec& js = spec_.joints[size_t(a.joint)];
-	if (js.ball) return dJointGetAMotorAngleRate(amotors_[size_t(a.joint)], a.axis);
-	return joint_angles_[size_t(a.joint)].rate(a.axis);
 }
 
 void World::add_torques(const double* torques) {

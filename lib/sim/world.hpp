@@ -60,8 +60,13 @@ public:
 	// two, two hinges).  A ball joint's are in out once batch.run() has run:
 	// their atan2s are taken there, with any others the caller adds.
 	void angles(double* out, const char* used, AngleBatch& batch) const;
-	// How fast it turns, in radians per second.
-	double angle_rate(int angle_index) const;
+	// How fast it turns, in radians per second: a ball joint's from its
+	// angular motor, the others' JointAngles::rate.  Inline, as a servo's
+	// control reads it every step.
+	double angle_rate(int angle_index) const {
+		const RateOf& r = rate_of_[size_t(angle_index)];
+		return r.amotor ? dJointGetAMotorAngleRate(r.amotor, r.axis) : joint_angles_[size_t(r.joint)].rate(r.axis);
+	}
 	// Adds one torque per degree of freedom (in CharacterSpec::angles order);
 	// for an angle with a (motor ...), its value is the motor's speed.
 	void add_torques(const double* torques);
@@ -119,6 +124,13 @@ private:
 	std::vector<Hinges> hinge_pairs_;
 	std::vector<int> universals_;  // the universal joints
 	std::vector<int> other_joints_;  // the joints in neither
+	// Per angle: its joint and axis, and the joint's angular motor (a ball
+	// joint's; null for the others).
+	struct RateOf {
+		dJointID amotor;
+		int joint, axis;
+	};
+	std::vector<RateOf> rate_of_;
 	void joint_angles(size_t k, const char* used, double* out) const;
 	void joint_angles(size_t k, const char* used, double* out, AngleBatch& batch) const;
 	std::vector<char> touching_;

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <ode/ode.h>
@@ -269,13 +271,22 @@ TEST(SimJointAngle, UniversalJointsNearGimbalLock) {
 
 // A character's angles through World::angles and a batch (every angle, and
 // random subsets, with the body sensors' kind of lanes among them) are
-// World::angle's, one by one, over a stepped world: hinges, universal joints
-// and ball joints.
+// World::angle's, one by one, over a stepped world: hinges (paired, and one
+// alone), universal joints and ball joints.
 TEST(SimJointAngle, BatchedWorldAnglesAreTheOneByOneAngles) {
 	sim::init_ode_for_thread();
 	gp::Rng rng(11, 0, "joint-angle", "world");
-	for (const char* name : {"biped-feet", "biped-walk-staged", "humanoid-walk", "creature", "creature-ball"}) {
-		std::unique_ptr<sim::CharacterProblem> p = load_shipped(name);
+	std::vector<std::pair<std::string, std::unique_ptr<sim::CharacterProblem>>> problems;
+	for (const char* name : {"biped-feet", "biped-walk-staged", "humanoid-walk", "creature", "creature-ball"})
+		problems.emplace_back(name, load_shipped(name));
+	// Three hinges: the last one is paired with itself.
+	std::string text = shipped_text("biped-feet");
+	const size_t at = text.find("  (hinge ankle.r");
+	ASSERT_NE(at, std::string::npos);
+	text.erase(at, text.find('\n', at) + 1 - at);
+	problems.emplace_back("biped-feet without ankle.r", load_text(text));
+	ASSERT_EQ(problems.back().second->character().angles.size(), 7u);
+	for (auto& [name, p] : problems) {
 		const sim::CharacterSpec& spec = p->character();
 		sim::World w(spec, p->world_settings());
 		w.reset();
