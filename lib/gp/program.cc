@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "gp/program_codes.hpp"
+#include "gp/share.hpp"
 
 namespace gp {
 
@@ -255,15 +256,16 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 
 }  // namespace
 
-Program compile(const Tree& t) {
+Program compile(const Tree& t, bool share) {
 	Program p;
-	compile(t, p);
+	compile(t, p, share);
 	return p;
 }
 
-void compile(const Tree& t, Program& p) {
+void compile(const Tree& t, Program& p, bool share) {
 	fold_constants(t, p.tree);
 	p.pure = !p.tree.side_effects;
+	if (share && p.pure) share_subtrees(p.tree);
 	p.locals = p.tree.locals;
 	p.depth = 0;
 	p.lanes = false;
