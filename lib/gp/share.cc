@@ -48,8 +48,6 @@ int node_cost(Op op) {
 constexpr int kMinCost = 16;
 constexpr int kMinSaving = 3;
 
-
-
 constexpr uint64_t kMul = 0x9E3779B97F4A7C15ull;
 
 inline uint64_t mix(uint64_t h, uint64_t x) {
