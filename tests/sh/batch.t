@@ -125,8 +125,15 @@ wait "$pid"
 st=$?
 check "a batch with a killed run fails" test "$st" -ne 0
 check "and names the run" grep -q "failed: run-002" "$T/kill1.err"
-"$B/gp-batch" "$kb" 2>/dev/null
-check "started again, the batch completes" test $? -eq 0 -a -s "$GP_DATA_ROOT/lab/dev/evolution/feet/batch-030/run-002/syntax/text/final.sx"
+# The killed driver's tools hold the run's lock until they see it gone
+# (gp-evolve(1)); a loaded machine may take more than the second a new
+# driver gives them, so they are waited for here, as a user would.
+i=0
+while pgrep -f "batch-030/run-002" >/dev/null && [ "$i" -lt 600 ]; do sleep 0.05; i=$((i + 1)); done
+"$B/gp-batch" "$kb" 2>"$T/kill2.err"
+st=$?
+check "started again, the batch completes (status $st$(tail -n 3 "$T/kill2.err" | tr '\n' ' ' | sed 's/^./: &/'))" \
+	test "$st" -eq 0 -a -s "$GP_DATA_ROOT/lab/dev/evolution/feet/batch-030/run-002/syntax/text/final.sx"
 
 # Scoring fanned out with GNU parallel: local slots, and "remote" hosts
 # through a stand-in ssh; both give the bytes of scoring locally.
