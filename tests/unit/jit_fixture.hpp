@@ -67,6 +67,24 @@ inline std::vector<std::string> binary_forms() {
 	return out;
 }
 
+// (F (F (F ... x) ...) g), n levels deep: it nests on the first input,
+// which is evaluated last, so each level keeps one more value on the
+// stack, with sin, cos, fmod and Iflz at each depth (every live register
+// spilled around each call).  Its levels repeat, so that only a program
+// compiled without sharing (share.cc) keeps the whole depth.
+inline std::string nested_levels(int n) {
+	const char* levels[] = {"(- D (sin (+ x y)))", "(fmod D (cos (* x y)))", "(iflz (- y x) D (cube (max x y)))",
+	                        "(/ D (iflz x (sin y) (- y x)))", "(max D (* (cos x) y))", "(min D (fmod y (sin x)))",
+	                        "(pick (+ D x) (- x y))", "(+ D (osc (sin x) y))"};
+	std::string text = "x";
+	for (int i = 0; i < n; i++) {
+		std::string level = levels[i % 8];
+		level.replace(level.find('D'), 1, text);
+		text = level;
+	}
+	return text;
+}
+
 // That the random trees ran every instruction code (but a plug-in call).
 inline void expect_every_code(const std::set<int>& codes) {
 	for (int c = 0; c < gp::codes::code_count; c++) {

@@ -165,19 +165,11 @@ TEST(JitLanes, LanesAgreeingAndPartingAtEveryNestedIflz) {
 
 TEST(JitLanes, StacksDeeperThanTheRegistersAndCallsAtEveryDepth) {
 	gp::NodeSet set = jit_set();
-	const char* levels[] = {"(- D (sin (+ x y)))", "(fmod D (cos (* x y)))", "(iflz (- y x) D (cube (max x y)))",
-	                        "(/ D (iflz x (sin y) (- y x)))", "(max D (* (cos x) y))", "(min D (fmod y (sin x)))",
-	                        "(pick (+ D x) (- x y))", "(+ D (osc (sin x) y))"};
 	gp::Jit jit;
 	for (int n : {3, 11, 12, 13, 14, 40, 300}) {
-		std::string text = "x";
-		for (int i = 0; i < n; i++) {
-			std::string level = levels[i % 8];
-			level.replace(level.find('D'), 1, text);
-			text = level;
-		}
-		// The levels repeat: shared (share.cc), the stack stays shallow, so
-		// the deep stack is the program compiled without sharing.
+		const std::string text = nested_levels(n);
+		// Shared, the stack stays shallow: the deep stack is the program
+		// compiled without sharing.
 		for (bool share : {false, true}) {
 			std::vector<gp::Program> one{gp::compile(set.expand(parse(set, text)), share)};
 			ASSERT_TRUE(jit_paired(jit, one)) << n;
