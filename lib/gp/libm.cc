@@ -239,58 +239,100 @@ double log(double x) {
 
 namespace gp {
 
+#if defined(__SSE2__)
+namespace {
+
 // Two lanes at a time with SSE2's packed arithmetic, each lane the scalar
 // atan2's operations on the way through atan_ratio and atan_unit: the same
 // bits (packed +, -, *, / and the conversions round each lane as the scalar
 // instructions do).  A step's joint angles are several independent atan2s,
 // each a chain of long-latency divisions and a polynomial; two chains in one
-// register cost about one.  A pair with a NaN, zero or infinite operand
-// (rare: the scalar function's special cases) goes through atan2 itself.
-Pair atan2_2(Pair ys, Pair xs) {
-#if defined(__SSE2__)
-	const __m128d vy = __m128d(ys), vx = __m128d(xs);
+// register cost about one, and N registers' chains, each stage written for
+// all of them one after another, overlap.  False (nothing stored) when a
+// lane has a NaN, zero or infinite operand (rare: the scalar function's
+// special cases), which the caller sends through atan2 itself.
+template <int N>
+inline bool atan2_lanes(const Pair* ys, const Pair* xs, Pair* out) {
 	const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(__builtin_inf());
-	const __m128d ay = _mm_andnot_pd(sign, vy), ax = _mm_andnot_pd(sign, vx);
-	// Both operands of both lanes finite and not zero (false for NaN).
-	const __m128d ordinary = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(zero, ay), _mm_cmplt_pd(ay, inf)),
-	                                    _mm_and_pd(_mm_cmplt_pd(zero, ax), _mm_cmplt_pd(ax, inf)));
-	if (__builtin_expect(_mm_movemask_pd(ordinary) != 3, 0)) {
-		// atan2 itself, not a copy inlined here: for two NaNs its x + y
-		// gives the first operand's, and an inlined copy may add them the
-		// other way.
-		double (*volatile scalar)(double, double) = atan2;
-		return Pair{scalar(ys[0], xs[0]), scalar(ys[1], xs[1])};
+	__m128d vy[N], ay[N], ax[N], direct[N], t[N], c[N], d[N], s[N];
+	int k0[N], k1[N];
+	// Both operands of every lane finite and not zero (false for NaN).
+	__m128d ordinary = _mm_castsi128_pd(_mm_set1_epi32(-1));
+#pragma GCC unroll 4
+	for (int r = 0; r < N; r++) {
+		vy[r] = __m128d(ys[r]), ay[r] = _mm_andnot_pd(sign, vy[r]), ax[r] = _mm_andnot_pd(sign, __m128d(xs[r]));
+		ordinary = _mm_and_pd(ordinary, _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(zero, ay[r]), _mm_cmplt_pd(ay[r], inf)),
+		                                           _mm_and_pd(_mm_cmplt_pd(zero, ax[r]), _mm_cmplt_pd(ax[r], inf))));
 	}
+	if (__builtin_expect(_mm_movemask_pd(ordinary) != 3, 0)) return false;
 	// atan_ratio(|y|, |x|): num <= den divides num by den, else den by
 	// num; min and max give those operands (equal magnitudes are the
 	// same bits either way).
-	const __m128d direct = _mm_cmple_pd(ay, ax);
-	const __m128d t = _mm_div_pd(_mm_min_pd(ay, ax), _mm_max_pd(ay, ax));
+#pragma GCC unroll 4
+	for (int r = 0; r < N; r++) {
+		direct[r] = _mm_cmple_pd(ay[r], ax[r]);
+		t[r] = _mm_div_pd(_mm_min_pd(ay[r], ax[r]), _mm_max_pd(ay[r], ax[r]));
+	}
 	// atan_unit(t) from the nearest k/8, k = int(t * 8 + 0.5) (a
 	// truncation, as the conversion to int).  For k == 0 the general
 	// formula gives the series' own bits: t - 0 is t, t / (1 + t 0) is t,
 	// and 0 + (0 + s) is s for the s >= 0 of t >= 0.
-	const __m128i k = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(t, _mm_set1_pd(8)), _mm_set1_pd(0.5)));
-	const __m128d c = _mm_mul_pd(_mm_cvtepi32_pd(k), _mm_set1_pd(0.125));
-	const int k0 = _mm_cvtsi128_si32(k), k1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1));
-	const __m128d d = _mm_div_pd(_mm_sub_pd(t, c), _mm_add_pd(_mm_set1_pd(1), _mm_mul_pd(t, c)));
+#pragma GCC unroll 4
+	for (int r = 0; r < N; r++) {
+		const __m128i k = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(t[r], _mm_set1_pd(8)), _mm_set1_pd(0.5)));
+		c[r] = _mm_mul_pd(_mm_cvtepi32_pd(k), _mm_set1_pd(0.125));
+		k0[r] = _mm_cvtsi128_si32(k), k1[r] = _mm_cvtsi128_si32(_mm_shuffle_epi32(k, 1));
+	}
+#pragma GCC unroll 4
+	for (int r = 0; r < N; r++) d[r] = _mm_div_pd(_mm_sub_pd(t[r], c[r]), _mm_add_pd(_mm_set1_pd(1), _mm_mul_pd(t[r], c[r])));
 	// atan_series(d), unrolled.
-	const __m128d d2 = _mm_mul_pd(d, d);
-	__m128d p = _mm_set1_pd(kOdd[7]);
+	__m128d d2[N], p[N];
+#pragma GCC unroll 4
+	for (int r = 0; r < N; r++) d2[r] = _mm_mul_pd(d[r], d[r]), p[r] = _mm_set1_pd(kOdd[7]);
 #pragma GCC unroll 7
-	for (int j = 6; j >= 0; j--) p = _mm_sub_pd(_mm_set1_pd(kOdd[j]), _mm_mul_pd(d2, p));
-	const __m128d s = _mm_mul_pd(d, p);
-	const __m128d u = _mm_add_pd(_mm_set_pd(kAtanHi[k1], kAtanHi[k0]), _mm_add_pd(_mm_set_pd(kAtanLo[k1], kAtanLo[k0]), s));
-	// The other ratio's lanes: (pi/2 - u) + its rest.
-	const __m128d v = _mm_add_pd(_mm_sub_pd(_mm_set1_pd(kPiOver2), u), _mm_set1_pd(kPiOver2Lo));
-	__m128d a = _mm_or_pd(_mm_and_pd(direct, u), _mm_andnot_pd(direct, v));
-	// pi - a where x < 0, then y's sign.
-	const __m128d left = _mm_cmplt_pd(vx, zero);
-	a = _mm_or_pd(_mm_and_pd(left, _mm_sub_pd(_mm_set1_pd(kPi), a)), _mm_andnot_pd(left, a));
-	return Pair(_mm_or_pd(_mm_andnot_pd(sign, a), _mm_and_pd(sign, vy)));
-#else
-	return Pair{::atan2(ys[0], xs[0]), ::atan2(ys[1], xs[1])};
+	for (int j = 6; j >= 0; j--)
+#pragma GCC unroll 4
+		for (int r = 0; r < N; r++) p[r] = _mm_sub_pd(_mm_set1_pd(kOdd[j]), _mm_mul_pd(d2[r], p[r]));
+#pragma GCC unroll 4
+	for (int r = 0; r < N; r++) {
+		s[r] = _mm_mul_pd(d[r], p[r]);
+		const __m128d u =
+		    _mm_add_pd(_mm_set_pd(kAtanHi[k1[r]], kAtanHi[k0[r]]), _mm_add_pd(_mm_set_pd(kAtanLo[k1[r]], kAtanLo[k0[r]]), s[r]));
+		// The other ratio's lanes: (pi/2 - u) + its rest.
+		const __m128d v = _mm_add_pd(_mm_sub_pd(_mm_set1_pd(kPiOver2), u), _mm_set1_pd(kPiOver2Lo));
+		__m128d a = _mm_or_pd(_mm_and_pd(direct[r], u), _mm_andnot_pd(direct[r], v));
+		// pi - a where x < 0, then y's sign.
+		const __m128d left = _mm_cmplt_pd(__m128d(xs[r]), zero);
+		a = _mm_or_pd(_mm_and_pd(left, _mm_sub_pd(_mm_set1_pd(kPi), a)), _mm_andnot_pd(left, a));
+		out[r] = Pair(_mm_or_pd(_mm_andnot_pd(sign, a), _mm_and_pd(sign, vy[r])));
+	}
+	return true;
+}
+
+}  // namespace
 #endif
+
+// Each lane through atan2 itself, not a copy inlined here: for two NaNs
+// its x + y gives the first operand's, and an inlined copy may add them
+// the other way.
+static Pair atan2_each(Pair ys, Pair xs) {
+	double (*volatile scalar)(double, double) = atan2;
+	return Pair{scalar(ys[0], xs[0]), scalar(ys[1], xs[1])};
+}
+
+Pair atan2_2(Pair ys, Pair xs) {
+#if defined(__SSE2__)
+	Pair a;
+	if (__builtin_expect(atan2_lanes<1>(&ys, &xs, &a), 1)) return a;
+#endif
+	return atan2_each(ys, xs);
+}
+
+void atan2_4(const Pair* ys, const Pair* xs, Pair* out) {
+#if defined(__SSE2__)
+	if (__builtin_expect(atan2_lanes<2>(ys, xs, out), 1)) return;
+#endif
+	for (int r = 0; r < 2; r++) out[r] = atan2_each(ys[r], xs[r]);
 }
 
 // Pairs through atan2_2, an odd last one through atan2.

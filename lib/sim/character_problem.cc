@@ -4,6 +4,10 @@
 
 #include <ode/ode.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -195,6 +199,12 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 		tree_pair_.push_back(p == pairs.end() ? -1 : int(p - pairs.begin()));
 	}
 	for (const AngleSpec& a : spec_.angles) any_servo_ |= a.servo;
+	// With no servo and no motor every output is a torque, clamped to its range.
+	clamp_only_ = true;
+	for (const AngleSpec& a : spec_.angles) {
+		clamp_only_ &= !a.servo && !a.motor;
+		clamp_lo_.push_back(-a.torque), clamp_hi_.push_back(a.torque);
+	}
 	terms_.assign(spec_.fitness.term_names.size(), 0);
 	term_sum_.assign(spec_.fitness.term_names.size(), 0);
 	make_mirror_moves();
@@ -317,6 +327,31 @@ void CharacterEvaluator::make_mirror_moves() {
 	}
 }
 
+// Every t[a] of n clamped to [lo[a], hi[a]]; false if any was not finite
+// (the torques are then not used).  Two at a time in SSE2 registers: maxpd
+// of (lo, t) is lo > t ? lo : t and minpd of (hi, t) hi < t ? hi : t,
+// which are std::max(t, lo) and std::min(t, hi), the same bits.
+static bool clamp_torques(double* t, const double* lo, const double* hi, size_t n) {
+	size_t a = 0;
+#if defined(__SSE2__)
+	const __m128d sign = _mm_set1_pd(-0.0), inf = _mm_set1_pd(HUGE_VAL);
+	__m128d finite = _mm_castsi128_pd(_mm_set1_epi32(-1));
+	for (; a + 2 <= n; a += 2) {
+		const __m128d v = _mm_loadu_pd(t + a);
+		finite = _mm_and_pd(finite, _mm_cmplt_pd(_mm_andnot_pd(sign, v), inf));  // |v| < inf: not NaN either
+		_mm_storeu_pd(t + a, _mm_min_pd(_mm_loadu_pd(hi + a), _mm_max_pd(_mm_loadu_pd(lo + a), v)));
+	}
+	bool ok = _mm_movemask_pd(finite) == 3;
+#else
+	bool ok = true;
+#endif
+	for (; a < n; a++) {
+		ok &= std::isfinite(t[a]);
+		t[a] = std::min(std::max(t[a], lo[a]), hi[a]);
+	}
+	return ok;
+}
+
 // Runs one set of controllers into t, each torque clamped to its joint's
 // range; false on a non-finite output.
 bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* t) {
@@ -341,7 +376,9 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 		for (size_t k = 0; k < tree_angle_.size(); k++) {
 			const int j = sym.declared ? tree_pair_[k] : -1;
 			if (j < 0) {
-				t[tree_angle_[k]] = gp::run(trees[k], in, scratch_.data());
+				// The machine code called here, not through gp::run: a call less a tree.
+				const gp::Program& p = trees[k];
+				t[tree_angle_[k]] = p.native ? p.native(in) : gp::run(p, in, scratch_.data());
 				continue;
 			}
 			const SymmetrySpec::AnglePair& p = sym.angles[size_t(j)];
@@ -351,6 +388,7 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 			t[p.second] = p.sign * v[1];
 		}
 	}
+	if (clamp_only_) return clamp_torques(t, clamp_lo_.data(), clamp_hi_.data(), n);
 	for (size_t a = 0; a < n; a++) {
 		if (!std::isfinite(t[a])) return false;
 		const AngleSpec& spec = spec_.angles[a];

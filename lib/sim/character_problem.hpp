@@ -140,6 +140,8 @@ private:
 	std::vector<int> tree_angle_;                 // the joint angle each per-joint tree drives
 	std::vector<int> tree_pair_;                  // its pair in spec_.symmetry.angles, or -1
 	bool any_servo_ = false;
+	bool clamp_only_ = false;                     // no servo, no motor: run_set only clamps
+	std::vector<double> clamp_lo_, clamp_hi_;     // each angle's torque range
 	std::vector<double> clip_angles_;             // the tracked angles now, for (clip-error)
 	void read_clip_angles();
 };

@@ -21,6 +21,10 @@
 #pragma once
 #include <ode/ode.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <vector>
 
 namespace sim {
@@ -68,6 +72,10 @@ public:
 	void euler(double* angle0, double* angle1, double* angle2) const;
 	// universal(), both angles at once in two lanes (the same bits).
 	void universal_lanes(double* angle1, double* angle2) const;
+	// universal_lanes of two available() joints at once: j's angles 1 and 2
+	// into out[0] and out[1], k's into out[2] and out[3] (null: not wanted);
+	// false, nothing stored, where a cross frame vanishes.
+	static bool universal_two(const JointAngles& j, const JointAngles& k, double* const out[4]);
 	// euler() as angles of the batch: each is in its out once batch.run()
 	// has run.
 	void euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const;
@@ -91,6 +99,9 @@ private:
 	double universal_angle(int axis, const double* ax1, const double* ax2) const;
 	double ode_rate(int axis) const;  // ODE's getter's
 	bool universal_pair(const double* ax1, const double* ax2, double* angle1, double* angle2) const;
+#if defined(__SSE2__)
+	void universal_operands(__m128d* a, __m128d* body, __m128d* attach, __m128d* axis) const;
+#endif
 	void euler_operands(const bool* ask, double* y, double* x) const;
 
 	dJointID joint_ = nullptr;
@@ -117,8 +128,14 @@ public:
 	HingePair(const JointAngles& a, const JointAngles& b);
 	// Each hinge's angle into its out (null: not wanted).
 	void angles(double* angle_a, double* angle_b) const;
+	// angles() of two pairs at once: p's into out[0] and out[1], q's into
+	// out[2] and out[3].
+	static void angles_two(const HingePair& p, const HingePair& q, double* const out[4]);
 
 private:
+#if defined(__SSE2__)
+	void operands(__m128d* body1, __m128d* body2, __m128d* attach, __m128d* axis) const;
+#endif
 	const double *q1_[2], *q2_[2];  // each hinge's bodies' quaternions
 	double qrel_[4][2], axis_[3][2];  // their constants, as lanes
 };

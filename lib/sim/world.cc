@@ -15,6 +15,10 @@
 
 #include "gp/libm.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace sim {
 
 static const double kInf = std::numeric_limits<double>::infinity();
@@ -437,17 +441,47 @@ void World::joint_angles(size_t k, const char* used, double* out, AngleBatch& ba
 	else if (used[0]) out[0] = ja.hinge();
 }
 
-// A pair of hinges costs what one does: it is read if either is used.
+// A pair of hinges costs what one does: it is read if either is used.  Two
+// pairs of hinges, and two universal joints, are read at once, so that
+// their chains of square roots and divisions overlap.
 void World::angles(double* out, const char* used, AngleBatch& batch) const {
+	double* to[4];  // the outs of the two read at once
+	const Hinges* waiting = nullptr;
 	for (const Hinges& h : hinge_pairs_) {
 		const char a = used[h.angle_a], b = used[h.angle_b] && h.angle_b != h.angle_a;
-		if (a || b) h.pair.angles(a ? out + h.angle_a : nullptr, b ? out + h.angle_b : nullptr);
+		if (!a && !b) continue;
+		double** o = to + (waiting ? 2 : 0);
+		o[0] = a ? out + h.angle_a : nullptr, o[1] = b ? out + h.angle_b : nullptr;
+		if (!waiting) {
+			waiting = &h;
+			continue;
+		}
+		HingePair::angles_two(waiting->pair, h.pair, to);
+		waiting = nullptr;
 	}
+	if (waiting) waiting->pair.angles(to[0], to[1]);
+	const JointAngles* wait = nullptr;
 	for (int k : universals_) {
 		const int first = spec_.joints[size_t(k)].first_angle;
-		if (used[first] || used[first + 1])
-			joint_angles_[size_t(k)].universal_lanes(used[first] ? out + first : nullptr, used[first + 1] ? out + first + 1 : nullptr);
+		if (!used[first] && !used[first + 1]) continue;
+		const JointAngles& j = joint_angles_[size_t(k)];
+		double** o = to + (wait ? 2 : 0);
+		o[0] = used[first] ? out + first : nullptr, o[1] = used[first + 1] ? out + first + 1 : nullptr;
+		if (!j.available()) {
+			j.universal_lanes(o[0], o[1]);
+			continue;
+		}
+		if (!wait) {
+			wait = &j;
+			continue;
+		}
+		if (!JointAngles::universal_two(*wait, j, to)) {
+			wait->universal_lanes(to[0], to[1]);
+			j.universal_lanes(to[2], to[3]);
+		}
+		wait = nullptr;
 	}
+	if (wait) wait->universal_lanes(to[0], to[1]);
 	for (int k : other_joints_) {
 		const int first = spec_.joints[size_t(k)].first_angle;
 		joint_angles(size_t(k), used + first, out + first, batch);
@@ -504,6 +538,21 @@ void World::add_force(int body, const double* force) { dBodyAddForce(bodies_[siz
 // Every body's checks, all taken (a step that passes takes them all
 // anyway): no early way out to mispredict, and no call into ODE.
 bool World::sane() const {
+#if defined(__SSE2__)
+	// Two checks to a register: |x| and |y| against the reach, then |z|
+	// beside |v0 + v1 + v2| against the reach and infinity; a compare with
+	// a NaN is false, as above.
+	const __m128d sign = _mm_set1_pd(-0.0), reach = _mm_set1_pd(kWorldReach);
+	const __m128d reach_inf = _mm_set_pd(kInf, kWorldReach);
+	__m128d ok = _mm_castsi128_pd(_mm_set1_epi32(-1));
+	for (const BodyState& b : states_) {
+		const dReal *p = b.pos, *v = b.avel;
+		const __m128d xy = _mm_andnot_pd(sign, _mm_loadu_pd(p));
+		const __m128d zv = _mm_andnot_pd(sign, _mm_set_pd(v[0] + v[1] + v[2], p[2]));
+		ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmplt_pd(xy, reach), _mm_cmplt_pd(zv, reach_inf)));
+	}
+	return _mm_movemask_pd(ok) == 3;
+#else
 	bool ok = true;
 	for (const BodyState& b : states_) {
 		const dReal *p = b.pos, *v = b.avel;
@@ -512,6 +561,7 @@ bool World::sane() const {
 		      std::isfinite(v[0] + v[1] + v[2]);
 	}
 	return ok;
+#endif
 }
 
 const double* World::rotation(int body) const { return dBodyGetRotation(bodies_[size_t(body)]); }
