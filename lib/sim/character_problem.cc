@@ -230,12 +230,10 @@ void CharacterEvaluator::sense(long step) {
 	double* in = inputs_.data();
 	const char* used = used_.data();
 	// The ball joints' atan2s and the body sensors' are taken together, below.
-	world_.angles(in, used, angle_batch_);
-	const int contact = problem_.contact_slot();
-	for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
-		if (used[contact + k]) in[contact + k] = world_.touching(spec_.contact_bodies[k]) ? 1 : -1;
+	world_.angles(angle_plan_, angle_batch_);
+	for (const ContactRead& c : contact_reads_) in[c.slot] = world_.touching(c.body) ? 1 : -1;
 	const int balance = problem_.balance_slot();
-	if ((used[balance] || used[balance + 1]) && !spec_.feet.empty()) {
+	if (balance_used_) {
 		double mean_x = 0, mean_z = 0;
 		for (int f : spec_.feet) mean_x += world_.position(f)[0], mean_z += world_.position(f)[2];
 		double n = double(spec_.feet.size());
@@ -388,6 +386,13 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 			t[p.second] = p.sign * v[1];
 		}
 	}
+	return finish_torques(t);
+}
+
+// Each output made a torque: a servo's PD control toward its target, a
+// motor's speed, each torque clamped; false on a non-finite output.
+bool CharacterEvaluator::finish_torques(double* t) {
+	const size_t n = spec_.angles.size();
 	if (clamp_only_) return clamp_torques(t, clamp_lo_.data(), clamp_hi_.data(), n);
 	for (size_t a = 0; a < n; a++) {
 		if (!std::isfinite(t[a])) return false;
@@ -410,6 +415,13 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 // the stability measure (thesis 6.8): each set is clamped on its own, then
 // mixed; a set with no weight is not run at all.
 bool CharacterEvaluator::control() {
+	if (direct_) {
+		// run_set's calls, without its cases (see run()).
+		double* t = torques_.data();
+		const double* in = inputs_.data();
+		for (const TreeCall& c : calls_) t[c.angle] = c.native(in);
+		return finish_torques(t);
+	}
 	if (!blending_) return run_set(trees_, torques_.data());
 	measure_ = tracker_.signal(spec_.stability.measure);
 	weight_ = spec_.stability.weight(measure_);
@@ -523,6 +535,14 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		for (auto* set : {&trees_, &unstable_trees_})
 			for (size_t k = 0; k < set->size() && k < tree_pair_.size(); k++) (*set)[k].paired = tree_pair_[k] >= 0;
 	jit_.compile({&trees_, &unstable_trees_});
+	// One set of trees of one angle each, no mirrored side, all machine
+	// code: control() calls them itself.
+	calls_.clear();
+	direct_ = !blending_ && spec_.layout != Layout::Single && !spec_.symmetry.declared;
+	for (size_t k = 0; k < trees_.size() && direct_; k++) {
+		direct_ = trees_[k].native != nullptr;
+		calls_.push_back(TreeCall{trees_[k].native, tree_angle_[k]});
+	}
 	// A watcher sees every sensor.
 	std::fill(used_.begin(), used_.end(), observer != nullptr);
 	for (const auto* set : {&trees_, &unstable_trees_})
@@ -543,6 +563,12 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		if (spec_.angles[a].servo || spec_.angles[a].motor) used_[a] = 1;
 	any_body_used_ = false;
 	for (int k = 0; k < body_sensor_count; k++) any_body_used_ |= used_[size_t(problem_.body_slot() + k)] != 0;
+	// What sense() reads each step, from these flags once.
+	world_.plan_angles(used_.data(), inputs_.data(), angle_plan_);
+	contact_reads_.clear();
+	for (size_t k = 0; k < spec_.contact_bodies.size(); k++)
+		if (used_[size_t(problem_.contact_slot()) + k]) contact_reads_.push_back(ContactRead{problem_.contact_slot() + int(k), spec_.contact_bodies[k]});
+	balance_used_ = (used_[size_t(problem_.balance_slot())] || used_[size_t(problem_.balance_slot() + 1)]) && !spec_.feet.empty();
 	std::unique_lock<std::mutex> turn(quick_step_turn, std::defer_lock);
 	if (problem_.world_settings().quick) turn.lock();
 

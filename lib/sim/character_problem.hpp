@@ -108,6 +108,7 @@ private:
 	void sense(long step);
 	bool control();
 	bool run_set(const std::vector<gp::Program>& trees, double* torques);
+	bool finish_torques(double* torques);
 	void mirror_inputs();
 	void make_mirror_moves();
 	bool choose_trees(const gp::Individual& ind);
@@ -127,6 +128,12 @@ private:
 	std::vector<double> inputs_, torques_, unstable_torques_, scratch_, terms_, term_sum_;
 	std::vector<char> used_;  // sensor slots the trees read
 	bool any_body_used_ = false;  // any of the body sensors' slots among them
+	bool balance_used_ = false;   // either balance slot, with feet to balance on
+	World::AnglePlan angle_plan_;  // the joint angles among them, as World::angles reads them
+	struct ContactRead {
+		int slot, body;
+	};
+	std::vector<ContactRead> contact_reads_;  // the contact slots among them
 	AngleBatch angle_batch_;  // sense()'s atan2s, taken together
 	std::vector<char> tree_read_;  // the slots the trees name themselves (scratch for run())
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
@@ -141,6 +148,12 @@ private:
 	std::vector<int> tree_pair_;                  // its pair in spec_.symmetry.angles, or -1
 	bool any_servo_ = false;
 	bool clamp_only_ = false;                     // no servo, no motor: run_set only clamps
+	struct TreeCall {
+		double (*native)(const double* inputs);
+		int angle;
+	};
+	bool direct_ = false;          // control() calls the trees' machine code itself
+	std::vector<TreeCall> calls_;  // then these, in order
 	std::vector<double> clamp_lo_, clamp_hi_;     // each angle's torque range
 	std::vector<double> clip_angles_;             // the tracked angles now, for (clip-error)
 	void read_clip_angles();

@@ -2,6 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "sim/interval.hpp"
 
@@ -134,6 +140,17 @@ FitnessTracker::FitnessTracker(const FitnessSpec& spec, std::vector<const double
 	// A compared number without phi is the same in every test.
 	for (auto* reads : {&reductions_, &checks_})
 		for (Read& r : *reads) fold_phi(r);
+	for (size_t i = 0; i < reductions_.size(); i++) {
+		const Read& r = reductions_[i];
+		if (!r.d.at || r.d.op != Op::Num) {
+			other_reductions_.push_back(i);
+			continue;
+		}
+		double mask;
+		const uint64_t bits = r.d.abs ? ~(uint64_t(1) << 63) : ~uint64_t(0);
+		std::memcpy(&mask, &bits, sizeof mask);
+		plain_[r.kind].push_back(PlainRead{r.d.at, mask, i});
+	}
 }
 
 // Whether code [from, to) is numbers, phi and operators that leave one
@@ -291,14 +308,33 @@ Verdict FitnessTracker::after_step(long steps) {
 		const double z[2] = {pos_[size_t(f[0])][2], pos_[size_t(f[1])][2]};
 		feet_[i].observe(touching, z, StepRule());
 	}
-	// The reductions, after the first sample (start()).
+	// The reductions, after the first sample (start()); each on its own,
+	// so taken kind by kind.  A plain one is its number anded with its mask
+	// (fabs clears the sign bit), and maxsd of (v, acc) is v > acc ? v : acc,
+	// std::max(acc, v); minsd likewise std::min(acc, v): the same bits.
 	double* acc = reduced_.data();
-	for (const Read& r : reductions_) {
+#if defined(__SSE2__)
+	for (const PlainRead& r : plain_[Reduction::Max]) {
+		const __m128d v = _mm_and_pd(_mm_load_sd(r.at), _mm_load_sd(&r.mask));
+		_mm_store_sd(acc + r.acc, _mm_max_sd(v, _mm_load_sd(acc + r.acc)));
+	}
+	for (const PlainRead& r : plain_[Reduction::Min]) {
+		const __m128d v = _mm_and_pd(_mm_load_sd(r.at), _mm_load_sd(&r.mask));
+		_mm_store_sd(acc + r.acc, _mm_min_sd(v, _mm_load_sd(acc + r.acc)));
+	}
+	for (const PlainRead& r : plain_[Reduction::Mean])
+		acc[r.acc] += _mm_cvtsd_f64(_mm_and_pd(_mm_load_sd(r.at), _mm_load_sd(&r.mask)));
+#else
+	for (const PlainRead& r : plain_[Reduction::Max]) acc[r.acc] = std::max(acc[r.acc], read(reductions_[r.acc]));
+	for (const PlainRead& r : plain_[Reduction::Min]) acc[r.acc] = std::min(acc[r.acc], read(reductions_[r.acc]));
+	for (const PlainRead& r : plain_[Reduction::Mean]) acc[r.acc] += read(reductions_[r.acc]);
+#endif
+	for (size_t i : other_reductions_) {
+		const Read& r = reductions_[i];
 		double v = read(r);
-		if (r.kind == Reduction::Max) *acc = std::max(*acc, v);
-		else if (r.kind == Reduction::Min) *acc = std::min(*acc, v);
-		else *acc += v;
-		acc++;
+		if (r.kind == Reduction::Max) acc[i] = std::max(acc[i], v);
+		else if (r.kind == Reduction::Min) acc[i] = std::min(acc[i], v);
+		else acc[i] += v;
 	}
 	samples_++;
 	// A hard constraint outranks a plain exit in the same step.

@@ -124,6 +124,17 @@ private:
 	std::vector<double> inactive_; // 1 when inactive
 	std::vector<StepCounter> feet_; // one per (gait-steps A B)
 	std::vector<Read> reductions_, checks_;  // one per reduction and check, in the spec's order
+	// The reductions that are a number of the state or its magnitude,
+	// by kind (Reduction::Kind), as after_step takes them: where the number
+	// is, the mask that keeps its bits (all of them, or all but the sign)
+	// and its place in reduced_; the other reductions' places.
+	struct PlainRead {
+		const double* at;
+		double mask;
+		size_t acc;
+	};
+	std::vector<PlainRead> plain_[3];
+	std::vector<size_t> other_reductions_;
 	double phi_ = 0;
 	long steps_ = 0, samples_ = 0;
 };

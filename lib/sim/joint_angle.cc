@@ -387,20 +387,30 @@ bool JointAngles::universal_pair(const double* ax1, const double* ax2, double* a
 }
 
 #if defined(__SSE2__)
-// universal_pair's operands: the joint's axes in the world as lanes (a),
-// its bodies' quaternions, its constants.
-inline void JointAngles::universal_operands(__m128d* a, __m128d* body, __m128d* attach, __m128d* axis) const {
-	// rotate(r1_, axis1_) in lane 0, rotate(r2_, axis2_) in lane 1.
-	const V v[3] = {load(lane_axis_[0]), load(lane_axis_[1]), load(lane_axis_[2])};
+// universal_pair's first operands: the joint's axes in the world as lanes,
+// rotate(r1_, axis1_) in lane 0 and rotate(r2_, axis2_) in lane 1.
+inline void JointAngles::universal_axes(__m128d* a) const {
 #pragma GCC unroll 3
 	for (int i = 0; i < 3; i++) {
 		const double *p = r1_ + 4 * i, *q = r2_ + 4 * i;
-		a[i] = add(add(mul(lanes(p[0], q[0]), v[0]), mul(lanes(p[1], q[1]), v[1])), mul(lanes(p[2], q[2]), v[2]));
+		a[i] = add(add(mul(lanes(p[0], q[0]), load(lane_axis_[0])), mul(lanes(p[1], q[1]), load(lane_axis_[1]))),
+		           mul(lanes(p[2], q[2]), load(lane_axis_[2])));
 	}
+}
+
+// And from the cross frame on (qmul1, qmul2, about_operands): the operands
+// of its atan2s.  The bodies' quaternions and the constants are loaded
+// here, where they are used, rather than held in registers beside the
+// other joint's values.
+inline void JointAngles::universal_atan2_operands(const __m128d* cross, __m128d* y, __m128d* x) const {
+	V body[4], attach[4], axis[3], qq[4], qrel[4];
 #pragma GCC unroll 4
 	for (int k = 0; k < 4; k++) body[k] = lanes(q1_[k], q2_[k]), attach[k] = load(lane_qrel_[k]);
 #pragma GCC unroll 3
-	for (int k = 0; k < 3; k++) axis[k] = v[k];
+	for (int k = 0; k < 3; k++) axis[k] = load(lane_axis_[k]);
+	qmul1_2(qq, body, cross);
+	qmul2_2(qrel, qq, attach);
+	about_operands2(qrel, axis, y, x);
 }
 #endif
 
@@ -408,26 +418,23 @@ inline void JointAngles::universal_operands(__m128d* a, __m128d* body, __m128d* 
 // in the other; false where a cross frame vanishes.
 bool JointAngles::universal_two(const JointAngles& j, const JointAngles& k, double* const out[4]) {
 #if defined(__SSE2__)
-	// Stage by stage, j's then k's: the two chains close enough together
-	// in the instruction stream to overlap, each stage's values in registers.
-	V a[2][3], b[2][3], body[2][4], attach[2][4], axis[2][3], cross[2][4], qq[2][4], qrel[2][4];
-	j.universal_operands(a[0], body[0], attach[0], axis[0]);
-	k.universal_operands(a[1], body[1], attach[1], axis[1]);
+	// Stage by stage, j's then k's: the two chains of square roots and
+	// divisions close enough together in the instruction stream to overlap
+	// (one joint's whole chain before the other's overlaps much less).
+	V a[2][3], b[2][3], cross[2][4];
+	j.universal_axes(a[0]);
+	k.universal_axes(a[1]);
 #pragma GCC unroll 2
 	for (int l = 0; l < 2; l++)
 #pragma GCC unroll 3
 		for (int i = 0; i < 3; i++) b[l][i] = _mm_shuffle_pd(a[l][i], a[l][i], 1);
 	if (!frame_quaternion2(a[0], b[0], cross[0]) || !frame_quaternion2(a[1], b[1], cross[1])) return false;
-	gp::Pair y[2], x[2], t[2];
-#pragma GCC unroll 2
-	for (int l = 0; l < 2; l++) {
-		qmul1_2(qq[l], body[l], cross[l]);
-		qmul2_2(qrel[l], qq[l], attach[l]);
-		V vy, vx;
-		about_operands2(qrel[l], axis[l], &vy, &vx);
-		y[l] = gp::Pair(vy), x[l] = gp::Pair(vx);
-	}
-	gp::atan2_4(y, x, t);
+	V y[2], x[2];
+	j.universal_atan2_operands(cross[0], &y[0], &x[0]);
+	k.universal_atan2_operands(cross[1], &y[1], &x[1]);
+	const gp::Pair ys[2] = {gp::Pair(y[0]), gp::Pair(y[1])}, xs[2] = {gp::Pair(x[0]), gp::Pair(x[1])};
+	gp::Pair t[2];
+	gp::atan2_4(ys, xs, t);
 	// The second angle is the hinge angle negated: lane 1's negation undone.
 	const V signs = lanes(0.0, -0.0);
 #pragma GCC unroll 2

@@ -100,7 +100,8 @@ private:
 	double ode_rate(int axis) const;  // ODE's getter's
 	bool universal_pair(const double* ax1, const double* ax2, double* angle1, double* angle2) const;
 #if defined(__SSE2__)
-	void universal_operands(__m128d* a, __m128d* body, __m128d* attach, __m128d* axis) const;
+	void universal_axes(__m128d* a) const;
+	void universal_atan2_operands(const __m128d* cross, __m128d* y, __m128d* x) const;
 #endif
 	void euler_operands(const bool* ask, double* y, double* x) const;
 

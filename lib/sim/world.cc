@@ -432,60 +432,86 @@ double World::angle(int angle_index) const {
 	return out[a.axis];
 }
 
-void World::joint_angles(size_t k, const char* used, double* out, AngleBatch& batch) const {
-	const JointSpec& js = spec_.joints[k];
-	const JointAngles& ja = joint_angles_[k];
-	auto asked = [&](int x) { return used[x] ? out + x : nullptr; };
-	if (js.ball) ja.euler(batch, asked(0), asked(1), asked(2));
-	else if (js.universal) ja.universal_lanes(asked(0), asked(1));
-	else if (used[0]) out[0] = ja.hinge();
-}
-
 // A pair of hinges costs what one does: it is read if either is used.  Two
 // pairs of hinges, and two universal joints, are read at once, so that
 // their chains of square roots and divisions overlap.
-void World::angles(double* out, const char* used, AngleBatch& batch) const {
-	double* to[4];  // the outs of the two read at once
-	const Hinges* waiting = nullptr;
-	for (const Hinges& h : hinge_pairs_) {
-		const char a = used[h.angle_a], b = used[h.angle_b] && h.angle_b != h.angle_a;
+void World::plan_angles(const char* used, double* to, AnglePlan& plan) const {
+	plan.reads.clear();
+	using Read = AnglePlan::Read;
+	long waiting = -1;  // the read with a place for another (reads move as the vector grows)
+	for (size_t k = 0; k < hinge_pairs_.size(); k++) {
+		const Hinges& h = hinge_pairs_[k];
+		const bool a = used[h.angle_a], b = used[h.angle_b] && h.angle_b != h.angle_a;
 		if (!a && !b) continue;
-		double** o = to + (waiting ? 2 : 0);
-		o[0] = a ? out + h.angle_a : nullptr, o[1] = b ? out + h.angle_b : nullptr;
-		if (!waiting) {
-			waiting = &h;
+		double* const out[2] = {a ? to + h.angle_a : nullptr, b ? to + h.angle_b : nullptr};
+		if (waiting >= 0) {
+			Read& w = plan.reads[size_t(waiting)];
+			w.kind = AnglePlan::TwoHingePairs, w.b = int(k), w.out[2] = out[0], w.out[3] = out[1];
+			waiting = -1;
 			continue;
 		}
-		HingePair::angles_two(waiting->pair, h.pair, to);
-		waiting = nullptr;
+		waiting = long(plan.reads.size());
+		plan.reads.push_back(Read{AnglePlan::HingePair, int(k), -1, {out[0], out[1], nullptr, nullptr}});
 	}
-	if (waiting) waiting->pair.angles(to[0], to[1]);
-	const JointAngles* wait = nullptr;
+	waiting = -1;
 	for (int k : universals_) {
 		const int first = spec_.joints[size_t(k)].first_angle;
 		if (!used[first] && !used[first + 1]) continue;
-		const JointAngles& j = joint_angles_[size_t(k)];
-		double** o = to + (wait ? 2 : 0);
-		o[0] = used[first] ? out + first : nullptr, o[1] = used[first + 1] ? out + first + 1 : nullptr;
-		if (!j.available()) {
-			j.universal_lanes(o[0], o[1]);
+		double* const out[2] = {used[first] ? to + first : nullptr, used[first + 1] ? to + first + 1 : nullptr};
+		const bool available = joint_angles_[size_t(k)].available();
+		if (waiting >= 0 && available) {
+			Read& w = plan.reads[size_t(waiting)];
+			w.kind = AnglePlan::TwoUniversals, w.b = k, w.out[2] = out[0], w.out[3] = out[1];
+			waiting = -1;
 			continue;
 		}
-		if (!wait) {
-			wait = &j;
-			continue;
-		}
-		if (!JointAngles::universal_two(*wait, j, to)) {
-			wait->universal_lanes(to[0], to[1]);
-			j.universal_lanes(to[2], to[3]);
-		}
-		wait = nullptr;
+		if (available) waiting = long(plan.reads.size());
+		plan.reads.push_back(Read{AnglePlan::Universal, k, -1, {out[0], out[1], nullptr, nullptr}});
 	}
-	if (wait) wait->universal_lanes(to[0], to[1]);
 	for (int k : other_joints_) {
-		const int first = spec_.joints[size_t(k)].first_angle;
-		joint_angles(size_t(k), used + first, out + first, batch);
+		const int first = spec_.joints[size_t(k)].first_angle, n = spec_.joints[size_t(k)].ball ? 3 : 1;
+		Read r{AnglePlan::Joint, k, -1, {nullptr, nullptr, nullptr, nullptr}};
+		bool any = false;
+		for (int x = 0; x < n; x++) r.out[x] = used[first + x] ? to + first + x : nullptr, any |= used[first + x] != 0;
+		if (any) plan.reads.push_back(r);
 	}
+}
+
+void World::angles(const AnglePlan& plan, AngleBatch& batch) const {
+	for (const AnglePlan::Read& r : plan.reads) {
+		double* const* to = r.out;
+		switch (r.kind) {
+		case AnglePlan::TwoHingePairs:
+			HingePair::angles_two(hinge_pairs_[size_t(r.a)].pair, hinge_pairs_[size_t(r.b)].pair, to);
+			break;
+		case AnglePlan::HingePair:
+			hinge_pairs_[size_t(r.a)].pair.angles(to[0], to[1]);
+			break;
+		case AnglePlan::TwoUniversals: {
+			const JointAngles &j = joint_angles_[size_t(r.a)], &k = joint_angles_[size_t(r.b)];
+			if (JointAngles::universal_two(j, k, to)) break;
+			// A cross frame vanishes: each on its own, which sees to it.
+			j.universal_lanes(to[0], to[1]);
+			k.universal_lanes(to[2], to[3]);
+			break;
+		}
+		case AnglePlan::Universal:
+			joint_angles_[size_t(r.a)].universal_lanes(to[0], to[1]);
+			break;
+		case AnglePlan::Joint: {
+			const JointAngles& ja = joint_angles_[size_t(r.a)];
+			if (spec_.joints[size_t(r.a)].ball) ja.euler(batch, to[0], to[1], to[2]);
+			else *to[0] = ja.hinge();  // a hinge ODE's getter reads
+			break;
+		}
+		}
+	}
+}
+
+void World::angles(double* out, const char* used, AngleBatch& batch) const {
+	AnglePlan plan;
+	plan_angles(used, out, plan);
+	angles(plan, batch);
 }
 
 void World::add_torques(const double* torques) {

@@ -60,6 +60,21 @@ public:
 	// two, two hinges).  A ball joint's are in out once batch.run() has run:
 	// their atan2s are taken there, with any others the caller adds.
 	void angles(double* out, const char* used, AngleBatch& batch) const;
+	// Which reads angles() makes for one set of flags and one out (two
+	// universal joints at once, two pairs of hinges, ...), worked out once
+	// by plan_angles and then made by angles(plan, batch): the step loop's
+	// flags and inputs are the same for a whole individual.
+	struct AnglePlan {
+		enum Kind : unsigned char { TwoHingePairs, HingePair, TwoUniversals, Universal, Joint };
+		struct Read {
+			Kind kind;
+			int a, b;        // hinge_pairs_ or joint indices
+			double* out[4];  // where the angles go (null: not read)
+		};
+		std::vector<Read> reads;
+	};
+	void plan_angles(const char* used, double* out, AnglePlan& plan) const;
+	void angles(const AnglePlan& plan, AngleBatch& batch) const;
 	// How fast it turns, in radians per second: a ball joint's from its
 	// angular motor, the others' JointAngles::rate.  Inline, as a servo's
 	// control reads it every step.
@@ -132,7 +147,6 @@ private:
 	};
 	std::vector<RateOf> rate_of_;
 	void joint_angles(size_t k, const char* used, double* out) const;
-	void joint_angles(size_t k, const char* used, double* out, AngleBatch& batch) const;
 	std::vector<char> touching_;
 	// Where ODE keeps each body's position and angular velocity (in place
 	// for the life of the body): what sane() reads every step.
