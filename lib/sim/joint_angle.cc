@@ -484,9 +484,8 @@ double JointAngles::ode_rate(int axis) const {
 
 // The atan2s of the batch at once, then each angle finished as its getter
 // finishes it.
-void AngleBatch::run() {
+void AngleBatch::run_all() {
 	const size_t n = out_.size();
-	if (n == 0) return;  // most steps: no ball joint, no body sensor
 	a_.resize(n);
 	gp::atan2_batch(y_.data(), x_.data(), a_.data(), n);
 	for (size_t i = 0; i < n; i++) {

@@ -38,11 +38,15 @@ public:
 	void add(double y, double x, double* out, Finish finish) {
 		y_.push_back(y), x_.push_back(x), out_.push_back(out), finish_.push_back(finish);
 	}
-	// Stores every angle added since the last run, and empties the batch.
-	void run();
+	// Stores every angle added since the last run, and empties the batch
+	// (most steps: empty, no ball joint and no body sensor).
+	void run() {
+		if (!out_.empty()) run_all();
+	}
 	size_t size() const { return out_.size(); }
 
 private:
+	void run_all();
 	void clear() { y_.clear(), x_.clear(), out_.clear(), finish_.clear(); }
 	std::vector<double> y_, x_, a_;
 	std::vector<double*> out_;
