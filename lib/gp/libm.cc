@@ -335,6 +335,13 @@ void atan2_4(const Pair* ys, const Pair* xs, Pair* out) {
 	for (int r = 0; r < 2; r++) out[r] = atan2_each(ys[r], xs[r]);
 }
 
+void atan2_8(const Pair* ys, const Pair* xs, Pair* out) {
+#if defined(__SSE2__)
+	if (__builtin_expect(atan2_lanes<4>(ys, xs, out), 1)) return;
+#endif
+	for (int r = 0; r < 4; r++) out[r] = atan2_each(ys[r], xs[r]);
+}
+
 // Pairs through atan2_2, an odd last one through atan2.
 void atan2_batch(const double* y, const double* x, double* out, size_t n) {
 	double (*volatile scalar)(double, double) = atan2;

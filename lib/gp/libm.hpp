@@ -2,7 +2,7 @@
 // every machine (lib/gp/libm.cc): they replace the C library's in every
 // program linked with libgp.  sin2 and cos2 take two arguments at once
 // (packed SSE2 on x86-64), each lane the bits of sin or cos of its own,
-// and atan2_2 two atan2s (atan2_4 four); atan2_batch atan2 over many pairs.
+// and atan2_2 two atan2s (atan2_4 four, atan2_8 eight); atan2_batch atan2 over many pairs.
 #pragma once
 
 #include <cstddef>
@@ -22,4 +22,6 @@ Pair cos2(Pair x);
 Pair atan2_2(Pair y, Pair x);
 // atan2_2 of two pairs, out[r] = atan2_2(y[r], x[r]), their chains overlapped.
 void atan2_4(const Pair* y, const Pair* x, Pair* out);
+// And of four pairs.
+void atan2_8(const Pair* y, const Pair* x, Pair* out);
 }  // namespace gp

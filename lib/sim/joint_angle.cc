@@ -517,20 +517,25 @@ inline void HingePair::operands(__m128d* body1, __m128d* body2, __m128d* attach,
 }
 #endif
 
+#if defined(__SSE2__)
+// angles() up to its atan2: the operands y and x of each lane's.
+inline void HingePair::atan2_operands(__m128d* y, __m128d* x) const {
+	V body1[4], body2[4], attach[4], axis[3], qq[4], qrel[4];
+	operands(body1, body2, attach, axis);
+	qmul1_2(qq, body1, body2);
+	qmul2_2(qrel, qq, attach);
+	about_operands2(qrel, axis, y, x);
+}
+#endif
+
 void HingePair::angles_two(const HingePair& p, const HingePair& q, double* const out[4]) {
 #if defined(__SSE2__)
-	const HingePair* h[2] = {&p, &q};
-	gp::Pair y[2], x[2], t[2];
-#pragma GCC unroll 2
-	for (int l = 0; l < 2; l++) {
-		V body1[4], body2[4], attach[4], axis[3], qq[4], qrel[4], vy, vx;
-		h[l]->operands(body1, body2, attach, axis);
-		qmul1_2(qq, body1, body2);
-		qmul2_2(qrel, qq, attach);
-		about_operands2(qrel, axis, &vy, &vx);
-		y[l] = gp::Pair(vy), x[l] = gp::Pair(vx);
-	}
-	gp::atan2_4(y, x, t);
+	V y[2], x[2];
+	p.atan2_operands(&y[0], &x[0]);
+	q.atan2_operands(&y[1], &x[1]);
+	const gp::Pair ys[2] = {gp::Pair(y[0]), gp::Pair(y[1])}, xs[2] = {gp::Pair(x[0]), gp::Pair(x[1])};
+	gp::Pair t[2];
+	gp::atan2_4(ys, xs, t);
 #pragma GCC unroll 2
 	for (int l = 0; l < 2; l++) {
 		const V v = about_angle2(V(t[l]), _mm_setzero_pd());
@@ -540,6 +545,43 @@ void HingePair::angles_two(const HingePair& p, const HingePair& q, double* const
 #else
 	p.angles(out[0], out[1]);
 	q.angles(out[2], out[3]);
+#endif
+}
+
+bool JointAngles::universals_and_hinges(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
+                                        double* const out[8]) {
+#if defined(__SSE2__)
+	// The universal joints' cross frames first, the longest chains; the
+	// hinges' operands while those wait; then all eight atan2s at once.
+	V a[2][3], b[2][3], cross[2][4];
+	j.universal_axes(a[0]);
+	k.universal_axes(a[1]);
+#pragma GCC unroll 2
+	for (int l = 0; l < 2; l++)
+#pragma GCC unroll 3
+		for (int i = 0; i < 3; i++) b[l][i] = _mm_shuffle_pd(a[l][i], a[l][i], 1);
+	if (!frame_quaternion2(a[0], b[0], cross[0]) || !frame_quaternion2(a[1], b[1], cross[1])) return false;
+	V y[4], x[4];
+	p.atan2_operands(&y[2], &x[2]);
+	q.atan2_operands(&y[3], &x[3]);
+	j.universal_atan2_operands(cross[0], &y[0], &x[0]);
+	k.universal_atan2_operands(cross[1], &y[1], &x[1]);
+	gp::Pair ys[4], xs[4], t[4];
+#pragma GCC unroll 4
+	for (int l = 0; l < 4; l++) ys[l] = gp::Pair(y[l]), xs[l] = gp::Pair(x[l]);
+	gp::atan2_8(ys, xs, t);
+	// A universal joint's second angle is the hinge angle negated: lane 1's
+	// negation undone.
+	const V signs[4] = {lanes(0.0, -0.0), lanes(0.0, -0.0), _mm_setzero_pd(), _mm_setzero_pd()};
+#pragma GCC unroll 4
+	for (int l = 0; l < 4; l++) {
+		const V v = about_angle2(V(t[l]), signs[l]);
+		if (out[2 * l]) _mm_storel_pd(out[2 * l], v);
+		if (out[2 * l + 1]) _mm_storeh_pd(out[2 * l + 1], v);
+	}
+	return true;
+#else
+	return false;
 #endif
 }
 

@@ -53,6 +53,8 @@ private:
 	std::vector<Finish> finish_;
 };
 
+class HingePair;
+
 class JointAngles {
 public:
 	// Takes a hinge's or a universal joint's constants from its bodies as
@@ -80,6 +82,12 @@ public:
 	// into out[0] and out[1], k's into out[2] and out[3] (null: not wanted);
 	// false, nothing stored, where a cross frame vanishes.
 	static bool universal_two(const JointAngles& j, const JointAngles& k, double* const out[4]);
+	// universal_two of j and k and HingePair::angles_two of p and q at once
+	// (a biped's hips, knees and ankles): out[0 .. 3] as universal_two's,
+	// out[4 .. 7] as angles_two's; false, nothing stored, where a cross frame
+	// vanishes.
+	static bool universals_and_hinges(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
+	                                  double* const out[8]);
 	// euler() as angles of the batch: each is in its out once batch.run()
 	// has run.
 	void euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const;
@@ -140,7 +148,9 @@ public:
 private:
 #if defined(__SSE2__)
 	void operands(__m128d* body1, __m128d* body2, __m128d* attach, __m128d* axis) const;
+	void atan2_operands(__m128d* y, __m128d* x) const;
 #endif
+	friend class JointAngles;
 	const double *q1_[2], *q2_[2];  // each hinge's bodies' quaternions
 	double qrel_[4][2], axis_[3][2];  // their constants, as lanes
 };

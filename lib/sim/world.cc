@@ -451,7 +451,7 @@ void World::plan_angles(const char* used, double* to, AnglePlan& plan) const {
 			continue;
 		}
 		waiting = long(plan.reads.size());
-		plan.reads.push_back(Read{AnglePlan::HingePair, int(k), -1, {out[0], out[1], nullptr, nullptr}});
+		plan.reads.push_back(Read{AnglePlan::HingePair, int(k), -1, {out[0], out[1], nullptr, nullptr}, -1, -1});
 	}
 	waiting = -1;
 	for (int k : universals_) {
@@ -466,14 +466,29 @@ void World::plan_angles(const char* used, double* to, AnglePlan& plan) const {
 			continue;
 		}
 		if (available) waiting = long(plan.reads.size());
-		plan.reads.push_back(Read{AnglePlan::Universal, k, -1, {out[0], out[1], nullptr, nullptr}});
+		plan.reads.push_back(Read{AnglePlan::Universal, k, -1, {out[0], out[1], nullptr, nullptr}, -1, -1});
 	}
 	for (int k : other_joints_) {
 		const int first = spec_.joints[size_t(k)].first_angle, n = spec_.joints[size_t(k)].ball ? 3 : 1;
-		Read r{AnglePlan::Joint, k, -1, {nullptr, nullptr, nullptr, nullptr}};
+		Read r{AnglePlan::Joint, k, -1, {nullptr, nullptr, nullptr, nullptr}, -1, -1};
 		bool any = false;
 		for (int x = 0; x < n; x++) r.out[x] = used[first + x] ? to + first + x : nullptr, any |= used[first + x] != 0;
 		if (any) plan.reads.push_back(r);
+	}
+	// Two universal joints and two pairs of hinges (a biped's legs): all
+	// eight at once, the hinges' work beside the universal joints' chains.
+	auto find = [&plan](AnglePlan::Kind kind) {
+		for (size_t i = 0; i < plan.reads.size(); i++)
+			if (plan.reads[i].kind == kind) return long(i);
+		return -1L;
+	};
+	const long u = find(AnglePlan::TwoUniversals), h = find(AnglePlan::TwoHingePairs);
+	if (u >= 0 && h >= 0) {
+		Read& r = plan.reads[size_t(u)];
+		const Read& hinges = plan.reads[size_t(h)];
+		r.kind = AnglePlan::TwoUniversalsTwoHingePairs, r.c = hinges.a, r.d = hinges.b;
+		for (int x = 0; x < 4; x++) r.out[4 + x] = hinges.out[x];
+		plan.reads.erase(plan.reads.begin() + h);
 	}
 }
 
@@ -498,6 +513,15 @@ void World::angles(const AnglePlan& plan, AngleBatch& batch) const {
 		case AnglePlan::Universal:
 			joint_angles_[size_t(r.a)].universal_lanes(to[0], to[1]);
 			break;
+		case AnglePlan::TwoUniversalsTwoHingePairs: {
+			const JointAngles &j = joint_angles_[size_t(r.a)], &k = joint_angles_[size_t(r.b)];
+			const HingePair &p = hinge_pairs_[size_t(r.c)].pair, &q = hinge_pairs_[size_t(r.d)].pair;
+			if (JointAngles::universals_and_hinges(j, k, p, q, to)) break;
+			j.universal_lanes(to[0], to[1]);
+			k.universal_lanes(to[2], to[3]);
+			HingePair::angles_two(p, q, to + 4);
+			break;
+		}
 		case AnglePlan::Joint: {
 			const JointAngles& ja = joint_angles_[size_t(r.a)];
 			if (spec_.joints[size_t(r.a)].ball) ja.euler(batch, to[0], to[1], to[2]);

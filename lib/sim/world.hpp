@@ -65,11 +65,12 @@ public:
 	// by plan_angles and then made by angles(plan, batch): the step loop's
 	// flags and inputs are the same for a whole individual.
 	struct AnglePlan {
-		enum Kind : unsigned char { TwoHingePairs, HingePair, TwoUniversals, Universal, Joint };
+		enum Kind : unsigned char { TwoHingePairs, HingePair, TwoUniversals, Universal, Joint, TwoUniversalsTwoHingePairs };
 		struct Read {
 			Kind kind;
 			int a, b;        // hinge_pairs_ or joint indices
-			double* out[4];  // where the angles go (null: not read)
+			double* out[8];  // where the angles go (null: not read)
+			int c = -1, d = -1;  // and the hinge pairs of TwoUniversalsTwoHingePairs
 		};
 		std::vector<Read> reads;
 	};
