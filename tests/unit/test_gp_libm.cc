@@ -1,8 +1,8 @@
 // The deterministic sin, cos, sincos, atan, atan2, asin, acos and log: close
 // to the exact values (the C library's long double functions, which these
 // do not replace, stand in for exact), and right at the special values; the
-// batched atan2 (atan2_batch) and the two-lane atan2_2 the same bits as
-// atan2; and the two-lane sin2 and cos2 each lane the bits of sin and cos, over millions of arguments of every quadrant
+// batched atan2 (atan2_batch), the two-lane atan2_2 and its four- and
+// eight-lane atan2_4 and atan2_8 the same bits as atan2; and the two-lane sin2 and cos2 each lane the bits of sin and cos, over millions of arguments of every quadrant
 // and size, about the 2^19 where the scalar functions start to reduce by
 // fmod, and the special values, in either lane with anything in the other.
 #include <gtest/gtest.h>
@@ -245,6 +245,38 @@ TEST(DeterministicMaths, Atan2TwoLanesAreAtan2InEachLane) {
 				ADD_FAILURE() << std::hexfloat << "atan2_2 lane " << l << ": atan2(" << y[l] << ", " << x[l] << ") = " << a[l];
 	}
 	EXPECT_EQ(bad, 0);
+}
+
+// atan2_4 and atan2_8, two and four pairs at once: each lane atan2 of its
+// own, whatever the other lanes hold (a special value anywhere sends every
+// lane to the scalar function), over the angles' range and any magnitudes.
+TEST(DeterministicMaths, Atan2FourAndEightLanesAreAtan2InEachLane) {
+	gp::Rng rng(5, 0, "atan2-8", "random");
+	const double special[] = {0.0, -0.0, INFINITY, -INFINITY, std::numeric_limits<double>::quiet_NaN(), 4.9e-324};
+	long bad = 0, compared = 0;
+	for (int i = 0; i < 100000; i++) {
+		double y[8], x[8];
+		for (int l = 0; l < 8; l++) {
+			if (i % 3 == 0) y[l] = any_magnitude(rng), x[l] = any_magnitude(rng);
+			else y[l] = uniform(rng, -1, 1), x[l] = uniform(rng, -1, 1);
+			if (i % 13 == l) y[l] = special[rng.next() % 6];
+			if (i % 17 == l) x[l] = special[rng.next() % 6];
+		}
+		gp::Pair ys[4], xs[4], four[2], eight[4];
+		for (int r = 0; r < 4; r++) ys[r] = gp::Pair{y[2 * r], y[2 * r + 1]}, xs[r] = gp::Pair{x[2 * r], x[2 * r + 1]};
+		gp::atan2_4(ys, xs, four);
+		gp::atan2_8(ys, xs, eight);
+		for (int l = 0; l < 8; l++) {
+			const double want = ::atan2(y[l], x[l]);
+			const bool ok = same_bits(eight[l / 2][l % 2], want) && (l >= 4 || same_bits(four[l / 2][l % 2], want));
+			compared++;
+			if (!ok && bad++ < 5)
+				ADD_FAILURE() << std::hexfloat << "lane " << l << ": atan2(" << y[l] << ", " << x[l] << ") = " << want
+				              << ", atan2_8 " << eight[l / 2][l % 2];
+		}
+	}
+	EXPECT_EQ(bad, 0);
+	EXPECT_EQ(compared, 800000);
 }
 
 TEST(DeterministicMaths, Atan2BatchOfNoneOrOne) {

@@ -4,13 +4,16 @@
 // body states (any relative rotation, so every case of the cross frame's
 // quaternion is met) and over the states of a stepped world, where the
 // joints hold; and the same read two at a time in the lanes of SSE2
-// registers (JointAngles::universal_lanes, HingePair), as the step loop
-// reads them: in either lane, beside any other hinge.  The edges: hinges
+// registers (JointAngles::universal_lanes, HingePair), and two joints or
+// pairs, or a biped's eight angles, at once (universal_two, angles_two,
+// universals_and_hinges), as the step loop reads them: in any lane, beside
+// any other hinge.  The edges: hinges
 // about half a turn (the fold at +-pi), a universal joint near gimbal lock
 // and with its two axes one (the cross frame vanishes), joints at their
 // attachment poses (an atan2 of a zero).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -107,6 +110,22 @@ long compare(const sim::JointAngles& a, dJointID j, bool universal, const sim::J
 		sim::HingePair(a, a).angles(nullptr, &e);
 		EXPECT_TRUE(same_bits(ode, c[0]) && same_bits(ode, c[1]) && same_bits(ode, e))
 		    << "hinge: ODE " << ode << ", paired with itself " << c[0] << " " << c[1] << " " << e;
+		// Two pairs at once (HingePair::angles_two): in each of the four lanes.
+		const sim::HingePair self(a, a);
+		double four[4] = {0, 0, 0, 0};
+		double* const to[4] = {&four[0], &four[1], &four[2], &four[3]};
+		if (other) {
+			const sim::HingePair before(*other, a), after(a, *other);
+			sim::HingePair::angles_two(before, after, to);
+			EXPECT_TRUE(same_bits(ode, four[1]) && same_bits(ode, four[2]) && same_bits(other->hinge(), four[0]) &&
+			            same_bits(other->hinge(), four[3]))
+			    << "hinge in two pairs: ODE " << ode << ", " << four[1] << " " << four[2];
+		} else {
+			double* const some[4] = {nullptr, &four[1], &four[2], nullptr};
+			sim::HingePair::angles_two(self, self, some);
+			EXPECT_TRUE(same_bits(ode, four[1]) && same_bits(ode, four[2]) && four[0] == 0 && four[3] == 0)
+			    << "hinge in two pairs, two asked for: ODE " << ode << ", " << four[1] << " " << four[2];
+		}
 		if (other) {
 			const double o = other->hinge();
 			sim::HingePair(*other, a).angles(&d[0], &d[1]);
@@ -124,6 +143,27 @@ long compare(const sim::JointAngles& a, dJointID j, bool universal, const sim::J
 	    << "universal 1 in lanes: ODE " << dJointGetUniversalAngle1(j) << ", ours " << c1 << " " << d1;
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle2(j), c2) && same_bits(dJointGetUniversalAngle2(j), d2))
 	    << "universal 2 in lanes: ODE " << dJointGetUniversalAngle2(j) << ", ours " << c2 << " " << d2;
+	// Two joints at once (universal_two: the joint beside itself), and with
+	// two pairs of hinges (universals_and_hinges), every lane or some.
+	const double u1 = dJointGetUniversalAngle1(j), u2 = dJointGetUniversalAngle2(j);
+	double e[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+	double* const all[8] = {&e[0], &e[1], &e[2], &e[3], &e[4], &e[5], &e[6], &e[7]};
+	if (sim::JointAngles::universal_two(a, a, all)) {
+		EXPECT_TRUE(same_bits(u1, e[0]) && same_bits(u2, e[1]) && same_bits(u1, e[2]) && same_bits(u2, e[3]))
+		    << "universal beside itself: ODE " << u1 << " " << u2 << ", ours " << e[0] << " " << e[1] << " " << e[2] << " " << e[3];
+	} else {
+		ADD_FAILURE() << "universal_two: a cross frame vanished";
+	}
+	if (other) {
+		const sim::HingePair h(*other, *other);
+		double* const some[8] = {nullptr, &e[1], &e[2], nullptr, &e[4], nullptr, nullptr, &e[7]};
+		std::fill(e, e + 8, 0.0);
+		EXPECT_TRUE(sim::JointAngles::universals_and_hinges(a, a, h, h, some)) << "universals_and_hinges: no cross frame";
+		const double o = other->hinge();
+		EXPECT_TRUE(same_bits(u2, e[1]) && same_bits(u1, e[2]) && same_bits(o, e[4]) && same_bits(o, e[7]) && e[0] == 0 &&
+		            e[3] == 0 && e[5] == 0 && e[6] == 0)
+		    << "universal beside hinges: ODE " << u1 << " " << u2 << ", ours " << e[1] << " " << e[2];
+	}
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle1Rate(j), a.rate(0))) << "universal rate 1";
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle2Rate(j), a.rate(1))) << "universal rate 2";
 	double a1, a2, b1, b2;
