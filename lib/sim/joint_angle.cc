@@ -153,52 +153,41 @@ inline V lanes(double lane0, double lane1) { return _mm_set_pd(lane1, lane0); }
 inline V add(V a, V b) { return _mm_add_pd(a, b); }
 inline V sub(V a, V b) { return _mm_sub_pd(a, b); }
 inline V mul(V a, V b) { return _mm_mul_pd(a, b); }
-inline V div(V a, V b) { return _mm_div_pd(a, b); }
-inline V root(V a) { return _mm_sqrt_pd(a); }
 inline V neg(V a) { return _mm_xor_pd(a, _mm_set1_pd(-0.0)); }
-inline V flip(V a, V signs) { return _mm_xor_pd(a, signs); }
-inline V both_and(V a, V b) { return _mm_and_pd(a, b); }
-inline V both_or(V a, V b) { return _mm_or_pd(a, b); }
-inline V and_not(V a, V b) { return _mm_andnot_pd(a, b); }  // ~a & b
-inline V le(V a, V b) { return _mm_cmple_pd(a, b); }
-inline V ge(V a, V b) { return _mm_cmpge_pd(a, b); }
-inline V gt(V a, V b) { return _mm_cmpgt_pd(a, b); }
-inline bool any(V mask) { return _mm_movemask_pd(mask) != 0; }
 // mask's lanes of a, the others of b.
 inline V pick(V mask, V a, V b) { return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b)); }
-inline V splat(double v) { return _mm_set1_pd(v); }
 
-// frame_quaternion in each lane; false where any lane's frame vanishes.
+// frame_quaternion in each lane; false where either lane's frame vanishes.
 // Its case (the trace, else the largest diagonal element i) is picked per
 // lane: every case's square root operand and products are worked out, and
 // each lane keeps its own case's.
 inline bool frame_quaternion2(const V* a, const V* b, V* q) {
-	const V zero = splat(0), one = splat(1), half = splat(0.5);
+	const V zero = _mm_setzero_pd(), one = _mm_set1_pd(1), half = _mm_set1_pd(0.5);
 	V ax = a[0], ay = a[1], az = a[2], bx = b[0], by = b[1], bz = b[2];
-	V l = root(add(add(mul(ax, ax), mul(ay, ay)), mul(az, az)));
-	if (any(le(l, zero))) return false;
-	l = div(one, l);
+	V l = _mm_sqrt_pd(add(add(mul(ax, ax), mul(ay, ay)), mul(az, az)));
+	if (_mm_movemask_pd(_mm_cmple_pd(l, zero))) return false;
+	l = _mm_div_pd(one, l);
 	ax = mul(ax, l), ay = mul(ay, l), az = mul(az, l);
 	const V k = add(add(mul(ax, bx), mul(ay, by)), mul(az, bz));
 	bx = sub(bx, mul(k, ax)), by = sub(by, mul(k, ay)), bz = sub(bz, mul(k, az));
-	l = root(add(add(mul(bx, bx), mul(by, by)), mul(bz, bz)));
-	if (any(le(l, zero))) return false;
-	l = div(one, l);
+	l = _mm_sqrt_pd(add(add(mul(bx, bx), mul(by, by)), mul(bz, bz)));
+	if (_mm_movemask_pd(_mm_cmple_pd(l, zero))) return false;
+	l = _mm_div_pd(one, l);
 	bx = mul(bx, l), by = mul(by, l), bz = mul(bz, l);
 	const V r00 = ax, r10 = ay, r20 = az, r01 = bx, r11 = by, r21 = bz;
 	const V r02 = add(mul(neg(by), az), mul(ay, bz)), r12 = add(mul(neg(bz), ax), mul(az, bx)),
 	        r22 = add(mul(neg(bx), ay), mul(ax, by));
 	const V tr = add(add(r00, r11), r22);
-	const V t = ge(tr, zero);
+	const V t = _mm_cmpge_pd(tr, zero);
 	// i = r11 > r00 ? (r22 > r11 ? 2 : 1) : (r22 > r00 ? 2 : 0).
-	const V g10 = gt(r11, r00), g21 = gt(r22, r11), g20 = gt(r22, r00);
-	const V i1 = and_not(g21, g10), i2 = both_or(both_and(g10, g21), and_not(g10, g20));
+	const V g10 = _mm_cmpgt_pd(r11, r00), g21 = _mm_cmpgt_pd(r22, r11), g20 = _mm_cmpgt_pd(r22, r00);
+	const V i1 = _mm_andnot_pd(g21, g10), i2 = _mm_or_pd(_mm_and_pd(g10, g21), _mm_andnot_pd(g10, g20));
 	const V arg = pick(t, add(tr, one),
 	                   pick(i1, add(sub(r11, add(r22, r00)), one),
 	                        pick(i2, add(sub(r22, add(r00, r11)), one), add(sub(r00, add(r11, r22)), one))));
-	V s = root(arg);
+	V s = _mm_sqrt_pd(arg);
 	const V h = mul(half, s);
-	s = mul(half, div(one, s));
+	s = mul(half, _mm_div_pd(one, s));
 	const V d0 = mul(sub(r21, r12), s), d1 = mul(sub(r02, r20), s), d2 = mul(sub(r10, r01), s);
 	const V s01 = mul(add(r01, r10), s), s02 = mul(add(r20, r02), s), s12 = mul(add(r12, r21), s);
 	q[0] = pick(t, h, pick(i1, d1, pick(i2, d2, d0)));
@@ -227,9 +216,9 @@ inline V load(const double* lanes) { return _mm_loadu_pd(lanes); }
 
 // about_operands in each lane.
 inline void about_operands2(const V* q, const V* axis, V* y, V* x) {
-	*y = root(add(add(mul(q[1], q[1]), mul(q[2], q[2])), mul(q[3], q[3])));
+	*y = _mm_sqrt_pd(add(add(mul(q[1], q[1]), mul(q[2], q[2])), mul(q[3], q[3])));
 	const V d = add(add(mul(q[1], axis[0]), mul(q[2], axis[1])), mul(q[3], axis[2]));
-	*x = pick(ge(d, splat(0)), q[0], neg(q[0]));
+	*x = pick(_mm_cmpge_pd(d, _mm_setzero_pd()), q[0], neg(q[0]));
 }
 // And their atan2s (gp::atan2_2).
 inline V about_atan2(const V* q, const V* axis) {
@@ -238,12 +227,12 @@ inline V about_atan2(const V* q, const V* axis) {
 	return V(gp::atan2_2(gp::Pair(y), gp::Pair(x)));
 }
 
-// about_angle in each lane, the sign then flipped where signs' is set:
+// about_angle in each lane, the sign then flipped where flip's is set:
 // theta is 2a folded into (-pi, pi], and the angle -theta.
-inline V about_angle2(V a, V signs) {
-	V theta = mul(splat(2), a);
-	theta = pick(gt(theta, splat(M_PI)), sub(theta, splat(2 * M_PI)), theta);
-	return flip(neg(theta), signs);
+inline V about_angle2(V a, V flip) {
+	V theta = mul(_mm_set1_pd(2), a);
+	theta = pick(_mm_cmpgt_pd(theta, _mm_set1_pd(M_PI)), sub(theta, _mm_set1_pd(2 * M_PI)), theta);
+	return _mm_xor_pd(neg(theta), flip);
 }
 #endif
 

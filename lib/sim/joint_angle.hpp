@@ -15,9 +15,13 @@
 // (HingePair), each lane the same operations as the one-by-one getters and
 // gp::atan2_2 for their atan2s, so the same bits.  A step's sensing was
 // mostly the latency of these chains of square roots and divisions, one
-// angle after another; two to a register, two chains cost about one.  A
-// ball joint's angles and the body sensors' go through an AngleBatch, which
-// takes their atan2s together.
+// angle after another; two to a register, two chains cost about one.  And
+// two registers' chains, written stage by stage side by side, overlap in the
+// processor: two universal joints (universal_two), two pairs of hinges
+// (HingePair::angles_two), or a biped's hips, knees and ankles, all eight
+// angles with their atan2s together (universals_and_hinges, gp::atan2_8).
+// A ball joint's angles and the body sensors' go through an AngleBatch,
+// which takes their atan2s together.
 #pragma once
 #include <ode/ode.h>
 

@@ -58,7 +58,8 @@ public:
 	// The angles whose `used` flag is set, into out (in CharacterSpec::angles
 	// order); the same values as angle(), two at a time (a universal joint's
 	// two, two hinges).  A ball joint's are in out once batch.run() has run:
-	// their atan2s are taken there, with any others the caller adds.
+	// their atan2s are taken there, with any others the caller adds.  (A
+	// plan, below, made for the one call: the step loop plans once.)
 	void angles(double* out, const char* used, AngleBatch& batch) const;
 	// Which reads angles() makes for one set of flags and one out (two
 	// universal joints at once, two pairs of hinges, ...), worked out once
