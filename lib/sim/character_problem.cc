@@ -198,13 +198,27 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 		auto p = std::find_if(pairs.begin(), pairs.end(), [a](const SymmetrySpec::AnglePair& q) { return q.first == a; });
 		tree_pair_.push_back(p == pairs.end() ? -1 : int(p - pairs.begin()));
 	}
-	for (const AngleSpec& a : spec_.angles) any_servo_ |= a.servo;
 	// With no servo and no motor every output is a torque, clamped to its range.
 	clamp_only_ = true;
-	for (const AngleSpec& a : spec_.angles) {
+	std::vector<int> servos;
+	for (size_t k = 0; k < spec_.angles.size(); k++) {
+		const AngleSpec& a = spec_.angles[k];
 		clamp_only_ &= !a.servo && !a.motor;
 		clamp_lo_.push_back(-a.torque), clamp_hi_.push_back(a.torque);
+		(a.servo ? servos : a.motor ? motor_angles_ : torque_angles_).push_back(int(k));
 	}
+	for (size_t k = 0; k < servos.size(); k += 2) {
+		ServoLanes l;
+		for (int lane = 0; lane < 2; lane++) {
+			const size_t i = std::min(k + size_t(lane), servos.size() - 1);
+			const AngleSpec& a = spec_.angles[size_t(servos[i])];
+			l.angle[lane] = servos[i], l.rate[lane] = int(i);
+			l.kp[lane] = a.kp, l.kd[lane] = a.kd, l.lo[lane] = -a.torque, l.hi[lane] = a.torque;
+		}
+		servo_lanes_.push_back(l);
+	}
+	world_.plan_rates(servos, rate_plan_);
+	rates_.assign(servos.size(), 0);
 	terms_.assign(spec_.fitness.term_names.size(), 0);
 	term_sum_.assign(spec_.fitness.term_names.size(), 0);
 	make_mirror_moves();
@@ -277,12 +291,13 @@ void CharacterEvaluator::sense(long step) {
 // The state as the mirrored side sees it (SymmetrySpec): paired joint angles
 // and contacts swapped, balance x negated, oscillators shifted; the slots
 // each moves, from make_mirror_moves() once per character.
+// Only the slots the trees read are made (run() lists them).
 void CharacterEvaluator::mirror_inputs() {
 	const SymmetrySpec& sym = spec_.symmetry;
-	std::copy(inputs_.begin(), inputs_.end(), mirrored_.begin());
 	double* m = mirrored_.data();
 	const double* in = inputs_.data();
-	for (const SignedMove& v : mirror_moves_) m[v.to] = v.sign * in[v.from];
+	for (int s : mirror_copies_) m[s] = in[s];
+	for (const SignedMove& v : mirror_reads_) m[v.to] = v.sign * in[v.from];
 	m[problem_.clock_slot() + 1] = sym.shift;
 	if (spec_.sense_cycle) {
 		// The mirrored side's clock runs the symmetry's shift of a period ahead.
@@ -389,25 +404,53 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 	return finish_torques(t);
 }
 
+// Whether every t[a] of n is finite, two at a time.
+static bool all_finite(const double* t, size_t n) {
+	size_t a = 0;
+#if defined(__SSE2__)
+	const __m128d sign = _mm_set1_pd(-0.0), inf = _mm_set1_pd(HUGE_VAL);
+	__m128d finite = _mm_castsi128_pd(_mm_set1_epi32(-1));
+	for (; a + 2 <= n; a += 2) finite = _mm_and_pd(finite, _mm_cmplt_pd(_mm_andnot_pd(sign, _mm_loadu_pd(t + a)), inf));
+	bool ok = _mm_movemask_pd(finite) == 3;
+#else
+	bool ok = true;
+#endif
+	for (; a < n; a++) ok &= std::isfinite(t[a]);
+	return ok;
+}
+
 // Each output made a torque: a servo's PD control toward its target, a
-// motor's speed, each torque clamped; false on a non-finite output.
+// motor's speed, each torque clamped; false on a non-finite output (the
+// torques are then not used, so the outputs are checked all first).
 bool CharacterEvaluator::finish_torques(double* t) {
 	const size_t n = spec_.angles.size();
 	if (clamp_only_) return clamp_torques(t, clamp_lo_.data(), clamp_hi_.data(), n);
-	for (size_t a = 0; a < n; a++) {
-		if (!std::isfinite(t[a])) return false;
-		const AngleSpec& spec = spec_.angles[a];
-		// A servo's output is its target angle: PD control toward it.
-		if (spec.servo) {
-			t[a] = spec.kp * (t[a] - inputs_[a]) - spec.kd * world_.angle_rate(int(a));
-		} else if (spec.motor) {
-			// A motor's output is the speed toward its target; ODE holds it to the torque.
-			t[a] = (t[a] - inputs_[a]) / spec.motor_time;
-			continue;
+	if (!all_finite(t, n)) return false;
+	const double* in = inputs_.data();
+	// A servo's output is its target angle: PD control toward it, kp (t -
+	// angle) - kd rate, clamped as a torque (clamp_torques' maxpd and minpd).
+	world_.rates(rate_plan_, rates_.data());
+	const double* rate = rates_.data();
+	for (const ServoLanes& l : servo_lanes_) {
+		const int a = l.angle[0], b = l.angle[1];
+#if defined(__SSE2__)
+		auto two = [](const double* x, const double* y) { return _mm_loadh_pd(_mm_load_sd(x), y); };
+		const __m128d pd = _mm_sub_pd(_mm_mul_pd(_mm_loadu_pd(l.kp), _mm_sub_pd(two(t + a, t + b), two(in + a, in + b))),
+		                              _mm_mul_pd(_mm_loadu_pd(l.kd), two(rate + l.rate[0], rate + l.rate[1])));
+		const __m128d v = _mm_min_pd(_mm_loadu_pd(l.hi), _mm_max_pd(_mm_loadu_pd(l.lo), pd));
+		_mm_storeh_pd(t + b, v);  // lane 0 last: a lone servo's lanes are the same
+		_mm_store_sd(t + a, v);
+#else
+		for (int lane = 1; lane >= 0; lane--) {
+			const int x = l.angle[lane];
+			const double v = l.kp[lane] * (t[x] - in[x]) - l.kd[lane] * rate[l.rate[lane]];
+			t[x] = std::min(std::max(v, l.lo[lane]), l.hi[lane]);
 		}
-		double limit = spec.torque;
-		t[a] = std::min(std::max(t[a], -limit), limit);
+#endif
 	}
+	// A motor's output is the speed toward its target; ODE holds it to the torque.
+	for (int a : motor_angles_) t[a] = (t[a] - in[a]) / spec_.angles[size_t(a)].motor_time;
+	for (int a : torque_angles_) t[a] = std::min(std::max(t[a], clamp_lo_[size_t(a)]), clamp_hi_[size_t(a)]);
 	return true;
 }
 
@@ -419,6 +462,15 @@ bool CharacterEvaluator::control() {
 		// run_set's calls, without its cases (see run()).
 		double* t = torques_.data();
 		const double* in = inputs_.data();
+		if (!pair_calls_.empty()) {
+			mirror_inputs();
+			const double* m = mirrored_.data();
+			for (const PairCall& c : pair_calls_) {
+				const gp::Pair v = c.native2(in, m);
+				t[c.angle] = v[0];
+				t[c.mirror] = c.sign * v[1];
+			}
+		}
 		for (const TreeCall& c : calls_) t[c.angle] = c.native(in);
 		return finish_torques(t);
 	}
@@ -535,13 +587,20 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		for (auto* set : {&trees_, &unstable_trees_})
 			for (size_t k = 0; k < set->size() && k < tree_pair_.size(); k++) (*set)[k].paired = tree_pair_[k] >= 0;
 	jit_.compile({&trees_, &unstable_trees_});
-	// One set of trees of one angle each, no mirrored side, all machine
-	// code: control() calls them itself.
-	calls_.clear();
-	direct_ = !blending_ && spec_.layout != Layout::Single && !spec_.symmetry.declared;
+	// One set of trees of one angle each, all machine code (a paired tree's
+	// two-lane code): control() calls them itself.
+	calls_.clear(), pair_calls_.clear();
+	direct_ = !blending_ && spec_.layout != Layout::Single;
 	for (size_t k = 0; k < trees_.size() && direct_; k++) {
-		direct_ = trees_[k].native != nullptr;
-		calls_.push_back(TreeCall{trees_[k].native, tree_angle_[k]});
+		const int j = spec_.symmetry.declared ? tree_pair_[k] : -1;
+		if (j < 0) {
+			direct_ = trees_[k].native != nullptr;
+			calls_.push_back(TreeCall{trees_[k].native, tree_angle_[k]});
+			continue;
+		}
+		const SymmetrySpec::AnglePair& p = spec_.symmetry.angles[size_t(j)];
+		direct_ = trees_[k].native2 != nullptr;
+		pair_calls_.push_back(PairCall{trees_[k].native2, tree_angle_[k], p.second, p.sign});
 	}
 	// A watcher sees every sensor.
 	std::fill(used_.begin(), used_.end(), observer != nullptr);
@@ -557,6 +616,22 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		tree_read_.assign(used_.begin(), used_.end());
 		for (const SignedMove& v : mirror_moves_)
 			if (tree_read_[size_t(v.to)]) used_[size_t(v.from)] = 1;
+		// What mirror_inputs makes: each slot a tree reads (an oscillator
+		// its clock; the phase offset and the cycle it sets itself), moved
+		// there or copied.
+		for (const auto* set : {&trees_, &unstable_trees_})
+			for (const gp::Program& p : *set)
+				for (const gp::Node& n : p.tree.nodes)
+					if (n.op == gp::Op::Osc && n.index < tree_read_.size()) tree_read_[n.index] = 1;
+		mirror_reads_.clear(), mirror_copies_.clear();
+		std::vector<char>& moved = moved_;
+		moved.assign(tree_read_.size(), 0);
+		for (const SignedMove& v : mirror_moves_) {
+			moved[size_t(v.to)] = 1;
+			if (tree_read_[size_t(v.to)]) mirror_reads_.push_back(v);
+		}
+		for (size_t s = 0; s < tree_read_.size(); s++)
+			if (tree_read_[s] && !moved[s]) mirror_copies_.push_back(int(s));
 	}
 	// A servo or motor needs its angle every step: read once, in sense().
 	for (size_t a = 0; a < spec_.angles.size(); a++)

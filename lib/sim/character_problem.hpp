@@ -135,7 +135,7 @@ private:
 	};
 	std::vector<ContactRead> contact_reads_;  // the contact slots among them
 	AngleBatch angle_batch_;  // sense()'s atan2s, taken together
-	std::vector<char> tree_read_;  // the slots the trees name themselves (scratch for run())
+	std::vector<char> tree_read_, moved_;  // the slots the trees read themselves, those moved (scratch for run())
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
 	struct SignedMove {
 		int to, from;
@@ -144,16 +144,36 @@ private:
 	// mirrored_[to] = sign * inputs_[from]: paired slots swapped (contacts
 	// with sign 1), negated ones moved onto themselves with sign -1.
 	std::vector<SignedMove> mirror_moves_;
+	// Of these, what mirror_inputs makes of the slots the individual's trees
+	// read (run() decides once): the moves to them, the others copied.
+	std::vector<SignedMove> mirror_reads_;
+	std::vector<int> mirror_copies_;
 	std::vector<int> tree_angle_;                 // the joint angle each per-joint tree drives
 	std::vector<int> tree_pair_;                  // its pair in spec_.symmetry.angles, or -1
-	bool any_servo_ = false;
 	bool clamp_only_ = false;                     // no servo, no motor: run_set only clamps
 	struct TreeCall {
 		double (*native)(const double* inputs);
 		int angle;
 	};
+	// A paired tree's two-lane code: the angle it drives, then its mirror's.
+	struct PairCall {
+		gp::Pair (*native2)(const double* in0, const double* in1);
+		int angle, mirror;
+		double sign;
+	};
 	bool direct_ = false;          // control() calls the trees' machine code itself
-	std::vector<TreeCall> calls_;  // then these, in order
+	std::vector<TreeCall> calls_;  // then these
+	std::vector<PairCall> pair_calls_;
+	// finish_torques' angles by kind (from the character, once): the servos
+	// two at a time, each lane an angle's constants, a lone last one in both.
+	struct ServoLanes {
+		int angle[2], rate[2];  // rate: in rates_
+		double kp[2], kd[2], lo[2], hi[2];
+	};
+	std::vector<ServoLanes> servo_lanes_;
+	World::RatePlan rate_plan_;  // the servos' rates, two lanes' angles at a time
+	std::vector<double> rates_;
+	std::vector<int> motor_angles_, torque_angles_;
 	std::vector<double> clamp_lo_, clamp_hi_;     // each angle's torque range
 	std::vector<double> clip_angles_;             // the tracked angles now, for (clip-error)
 	void read_clip_angles();

@@ -110,6 +110,14 @@ public:
 		x -= ax[0] * w2_[0] + ax[1] * w2_[1] + ax[2] * w2_[2];
 		return x;
 	}
+	// rate()'s operands for an axis: the rotation it is turned by, the axis
+	// in that body's frame and the two bodies' angular velocities; false
+	// where rate() asks ODE (not available()).  For World::rates, which
+	// works two rates at once.
+	bool rate_operands(int axis, const double*& r, const double*& v, const double*& w1, const double*& w2) const {
+		r = axis == 0 ? r1_ : r2_, v = axis == 0 ? axis1_ : axis2_, w1 = w1_, w2 = w2_;
+		return fast_;
+	}
 
 private:
 	double universal_angle(int axis, const double* ax1, const double* ax2) const;

@@ -538,6 +538,62 @@ void World::angles(double* out, const char* used, AngleBatch& batch) const {
 	angles(plan, batch);
 }
 
+// Two available() rates to a register: a lone last one is paired with
+// itself.  A ball joint's and one left to ODE's getters are read one by one.
+void World::plan_rates(const std::vector<int>& angles, RatePlan& plan) const {
+	plan.lanes.clear(), plan.others.clear();
+	bool waiting = false;  // the last Lanes has a lane for another
+	for (size_t k = 0; k < angles.size(); k++) {
+		const RateOf& o = rate_of_[size_t(angles[k])];
+		const double *r, *v, *w1, *w2;
+		if (o.amotor || !joint_angles_[size_t(o.joint)].rate_operands(o.axis, r, v, w1, w2)) {
+			plan.others.push_back(RatePlan::One{angles[k], int(k)});
+			continue;
+		}
+		if (!waiting) plan.lanes.emplace_back();
+		RatePlan::Lanes& l = plan.lanes.back();
+		for (int lane = waiting ? 1 : 0; lane < 2; lane++) {
+			l.r[lane] = r, l.w1[lane] = w1, l.w2[lane] = w2, l.out[lane] = int(k);
+			for (int i = 0; i < 3; i++) l.v[i][lane] = v[i];
+		}
+		waiting = !waiting;
+	}
+}
+
+void World::rates(const RatePlan& plan, double* out) const {
+	for (const RatePlan::Lanes& l : plan.lanes) {
+#if defined(__SSE2__)
+		// JointAngles::rate in each lane: the axis in the world, dotted with
+		// each body's angular velocity, in its order.
+		auto two = [](const double* a, const double* b) { return _mm_loadh_pd(_mm_load_sd(a), b); };
+		const double *r0 = l.r[0], *r1 = l.r[1];
+		const __m128d v0 = _mm_loadu_pd(l.v[0]), v1 = _mm_loadu_pd(l.v[1]), v2 = _mm_loadu_pd(l.v[2]);
+		auto row = [&](int i) {
+			return _mm_add_pd(_mm_add_pd(_mm_mul_pd(two(r0 + i, r1 + i), v0), _mm_mul_pd(two(r0 + i + 1, r1 + i + 1), v1)),
+			                  _mm_mul_pd(two(r0 + i + 2, r1 + i + 2), v2));
+		};
+		const __m128d ax[3] = {row(0), row(4), row(8)};  // written out: a loop here was kept, its rows on the stack
+		auto dot = [&](const double* a, const double* b) {
+			return _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax[0], two(a, b)), _mm_mul_pd(ax[1], two(a + 1, b + 1))),
+			                  _mm_mul_pd(ax[2], two(a + 2, b + 2)));
+		};
+		const __m128d x = _mm_sub_pd(dot(l.w1[0], l.w1[1]), dot(l.w2[0], l.w2[1]));
+		_mm_storeh_pd(out + l.out[1], x);  // lane 0 last: a lone rate's lanes are the same
+		_mm_store_sd(out + l.out[0], x);
+#else
+		for (int lane = 0; lane < 2; lane++) {
+			const double *r = l.r[lane], *w1 = l.w1[lane], *w2 = l.w2[lane];
+			double ax[3];
+			for (int i = 0; i < 3; i++) ax[i] = r[4 * i] * l.v[0][lane] + r[4 * i + 1] * l.v[1][lane] + r[4 * i + 2] * l.v[2][lane];
+			double x = ax[0] * w1[0] + ax[1] * w1[1] + ax[2] * w1[2];
+			x -= ax[0] * w2[0] + ax[1] * w2[1] + ax[2] * w2[2];
+			out[l.out[lane]] = x;
+		}
+#endif
+	}
+	for (const RatePlan::One& o : plan.others) out[o.out] = angle_rate(o.angle);
+}
+
 void World::add_torques(const double* torques) {
 	for (size_t k = 0; k < spec_.joints.size(); k++) {
 		const JointSpec& j = spec_.joints[k];

@@ -84,6 +84,24 @@ public:
 		const RateOf& r = rate_of_[size_t(angle_index)];
 		return r.amotor ? dJointGetAMotorAngleRate(r.amotor, r.axis) : joint_angles_[size_t(r.joint)].rate(r.axis);
 	}
+	// angle_rate() of several angles, out[k] that of angles[k], planned once
+	// (plan_rates) and then read every step (rates): two at a time in the
+	// lanes of SSE2 registers, each lane rate()'s operations (the same bits),
+	// those rate() asks ODE for one by one.
+	struct RatePlan {
+		struct Lanes {
+			const double *r[2], *w1[2], *w2[2];  // each lane's operands (JointAngles::rate_operands)
+			double v[3][2];                      // and its axis, as lanes
+			int out[2];
+		};
+		std::vector<Lanes> lanes;
+		struct One {
+			int angle, out;
+		};
+		std::vector<One> others;
+	};
+	void plan_rates(const std::vector<int>& angles, RatePlan& plan) const;
+	void rates(const RatePlan& plan, double* out) const;
 	// Adds one torque per degree of freedom (in CharacterSpec::angles order);
 	// for an angle with a (motor ...), its value is the motor's speed.
 	void add_torques(const double* torques);
