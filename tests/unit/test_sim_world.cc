@@ -2,7 +2,8 @@
 // scored before it in the process, in a reused world or a new one, through
 // an evaluator or a trace; the medium of gp-character(5): buoyancy that
 // floats or sinks a box as its density says, drag whose terminal velocity is
-// the formula's, forces that are the same bytes on every run.
+// the formula's, forces that are the same bytes on every run; the joints'
+// rates read two at a time as planned, the one-by-one rates' bits.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -327,4 +328,43 @@ TEST(SimReplay, LcpMessagesAreCountedAndWritten) {
 	EXPECT_EQ(sim::ode_lcp_messages(), before + 1);
 	EXPECT_NE(err.find(": ode: LCP internal error, s <= 0 (s=-1.5000e-09)\n"), std::string::npos) << err;
 	EXPECT_NE(err.find(": ode: something else\n"), std::string::npos) << err;
+}
+
+// The rates World::rates reads two at a time, as planned for every angle
+// and for random subsets (a lone last one in both lanes, ball joints' and
+// ODE's among them), are World::angle_rate's, bit for bit, over a stepped
+// world: the servos' control reads them so.
+TEST(SimWorld, PlannedRatesAreTheOneByOneRates) {
+	sim::init_ode_for_thread();
+	gp::Rng rng(13, 0, "world", "rates");
+	for (const char* name : {"biped-walk-staged", "humanoid-walk", "creature", "creature-ball"}) {
+		auto p = load_shipped(name);
+		const sim::CharacterSpec& spec = p->character();
+		sim::World w(spec, p->world_settings());
+		w.reset();
+		const size_t n = spec.angles.size();
+		std::vector<double> torques(n);
+		long compared = 0;
+		for (int step = 0; step < 200; step++) {
+			for (double& t : torques) t = -30 + 60 * rng.uniform();
+			w.add_torques(torques.data());
+			w.step();
+			if (!w.sane()) break;
+			std::vector<int> angles;
+			for (size_t k = 0; k < n; k++)
+				if (step % 3 == 0 || rng.uniform() < 0.5) angles.push_back(int(k));
+			sim::World::RatePlan plan;
+			w.plan_rates(angles, plan);
+			std::vector<double> out(angles.size() + 1, -99.0);
+			w.rates(plan, out.data());
+			EXPECT_EQ(out.back(), -99.0) << name;
+			for (size_t k = 0; k < angles.size(); k++) {
+				const double one = w.angle_rate(angles[k]);
+				double a = out[k];
+				EXPECT_EQ(std::memcmp(&a, &one, sizeof a), 0) << name << " step " << step << " angle " << angles[k] << ": " << a << ", one by one " << one;
+				compared++;
+			}
+		}
+		EXPECT_GT(compared, 50 * long(n)) << name;
+	}
 }
