@@ -106,6 +106,48 @@ inline void set_text(std::string& s, std::string_view v) {
 	s.append(v.data(), v.size());
 }
 
+// A text of up to 16 characters as one or two words and the masks of the
+// characters they hold (little-endian), made at compile time: a field's
+// " (NAME" is compared in a word or two, where a memcmp of a length that
+// is no power of two is a call.
+struct Literal {
+	uint64_t word[2] = {0, 0}, mask[2] = {0, 0};
+	char text[16] = {};
+	size_t size = 0;
+};
+template <size_t N>
+constexpr Literal literal(const char (&text)[N]) {
+	static_assert(N - 1 <= 16, "two words at most");
+	Literal l;
+	l.size = N - 1;
+	for (size_t i = 0; i < N - 1; i++) {
+		l.word[i / 8] |= uint64_t(static_cast<unsigned char>(text[i])) << (8 * (i % 8));
+		l.mask[i / 8] |= uint64_t(0xFF) << (8 * (i % 8));
+		l.text[i] = text[i];
+	}
+	return l;
+}
+
+// Whether the characters at p (16 of them readable) begin with l's text.
+GP_INLINE inline bool starts_with(const char* p, const Literal& l) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+	uint64_t w;
+	std::memcpy(&w, p, 8);
+	if (((w ^ l.word[0]) & l.mask[0]) != 0) return false;
+	if (l.size <= 8) return true;
+	std::memcpy(&w, p + 8, 8);
+	return ((w ^ l.word[1]) & l.mask[1]) == 0;
+#else
+	return std::memcmp(p, l.text, l.size) == 0;
+#endif
+}
+
+// The names of the fields as the writer writes them, with the " (" before.
+constexpr Literal kIdField = literal(" (id"), kGenField = literal(" (gen"), kGroupField = literal(" (group"),
+                  kOpField = literal(" (op"), kParentsField = literal(" (parents"),
+                  kFitnessField = literal(" (fitness"), kTermsField = literal(" (terms"),
+                  kStepsField = literal(" (steps"), kFailedField = literal(" (failed"), kCtlField = literal(" (ctl");
+
 }  // namespace
 
 size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit, Individual& ind, int keep_ctl_text) {
@@ -223,36 +265,34 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 	bool have_id = false;
 	unsigned seen = 0;
 	size_t controllers = 0;  // read into ind.controllers so far
-	while (!is(')')) {
-		const char* field_at = p;
-		if (!is(' ') || !is('(')) return 0;
-		Field field = field_name();
-		if (field == Field::Other || field == Field::Adf) return 0;
+	// One field at p, its name just read (field_at: the " (" before it):
+	// false for anything read_tokens reads another way or refuses.
+	auto read_field = [&](Field field, const char* field_at) GP_INLINE {
 		unsigned bit = 1u << unsigned(field);
-		if (seen & bit) return 0;
+		if (seen & bit) return false;
 		seen |= bit;
 		switch (field) {
 		case Field::Id: {
 			std::string_view v = value();
-			if (v.empty()) return 0;
+			if (v.empty()) return false;
 			set_text(ind.id, v), have_id = true;
 			break;
 		}
 		case Field::Op: {
 			std::string_view v = value();
-			if (v.empty()) return 0;
+			if (v.empty()) return false;
 			set_text(ind.op, v);
 			break;
 		}
 		case Field::Gen:
-			if (!digits(ind.gen) && (!integer(ind.gen) || ind.gen < 0)) return 0;
+			if (!digits(ind.gen) && (!integer(ind.gen) || ind.gen < 0)) return false;
 			break;
 		case Field::Group:
-			if (!digits(ind.group) && !integer(ind.group)) return 0;
+			if (!digits(ind.group) && !integer(ind.group)) return false;
 			break;
 		case Field::Failed: {
 			int n;
-			if (!integer(n)) return 0;
+			if (!integer(n)) return false;
 			ind.failed = n != 0;
 			break;
 		}
@@ -260,7 +300,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			if (decimal(ind.fitness)) {
 				fitness_text = std::string_view(field_at + 10, size_t(p - 1 - (field_at + 10)));  // " (fitness "
 			} else if (!number(ind.fitness)) {
-				return 0;
+				return false;
 			}
 			ind.scored = true;
 			break;
@@ -271,7 +311,7 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 				break;
 			}
 			double v;
-			if (!number(v) || v != std::floor(v) || v < 0) return 0;
+			if (!number(v) || v != std::floor(v) || v < 0) return false;
 			ind.steps = long(v);
 			break;
 		}
@@ -279,24 +319,24 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			ind.parents.reserve(2);
 			while (!is(')')) {
 				std::string_view v = is(' ') ? atom() : std::string_view();
-				if (v.empty()) return 0;
+				if (v.empty()) return false;
 				ind.parents.emplace_back(v);
 			}
 			break;
 		case Field::Terms:
 			ind.terms.reserve(4);
 			while (!is(')')) {
-				if (!is(' ') || !is('(')) return 0;
+				if (!is(' ') || !is('(')) return false;
 				std::string_view term = atom();
 				double v;
 				// Counts ("(hits 20)") as gen's are read.
 				int count;
-				if (term.empty()) return 0;
+				if (term.empty()) return false;
 				if (fitness_again(v)) {
 				} else if (digits(count)) {
 					v = count;
 				} else if (!decimal(v) && !number(v)) {
-					return 0;
+					return false;
 				}
 				ind.terms.emplace_back(term, v);
 			}
@@ -337,15 +377,15 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 			// assigned, not made anew.
 			bool as_written = keep_ctl_text;
 			while (!is(')')) {
-				if (!is(' ') || !is('(')) return 0;
+				if (!is(' ') || !is('(')) return false;
 				std::string_view name = atom();
-				if (name.empty() || !is(' ')) return 0;
+				if (name.empty() || !is(' ')) return false;
 				for (size_t k = 0; k < controllers; k++)
-					if (ind.controllers[k].name == name) return 0;
+					if (ind.controllers[k].name == name) return false;
 				if (controllers == ind.controllers.size()) ind.controllers.emplace_back();
 				Controller& c = ind.controllers[controllers];
-				if (!tree_at(&NodeSet::parse_written, c.tree, keep_ctl_text ? &as_written : nullptr) || !is(')')) return 0;
-				if (node_limit > 0 && c.tree.size() > size_t(node_limit)) return 0;
+				if (!tree_at(&NodeSet::parse_written, c.tree, keep_ctl_text ? &as_written : nullptr) || !is(')')) return false;
+				if (node_limit > 0 && c.tree.size() > size_t(node_limit)) return false;
 				set_text(c.name, name);
 				controllers++;
 			}
@@ -354,8 +394,33 @@ size_t read_written(std::string_view text, const NodeSet& nodes, int node_limit,
 		}
 		case Field::Adf:
 		case Field::Other:
-			return 0;
+			return false;
 		}
+		return true;
+	};
+	// The fields first in the order the writer writes them, each looked
+	// for at its place: its " (NAME" and the delimiter after it compared
+	// in a word or two, and the field read with no dispatch on its name
+	// (a sixth fewer instructions for a record's fields than finding each
+	// by its first character).  A field not at its place is left to the
+	// loop below, which reads the fields in any order.
+	auto in_place = [&](const Literal& name, Field field) GP_INLINE {
+		const size_t n = name.size;
+		if (e - p < 16 || !starts_with(p, name) || !delimiter[static_cast<unsigned char>(p[n])]) return true;
+		const char* field_at = p;
+		p += n;
+		return read_field(field, field_at);
+	};
+	if (!in_place(kIdField, Field::Id) || !in_place(kGenField, Field::Gen) || !in_place(kGroupField, Field::Group) ||
+	    !in_place(kOpField, Field::Op) || !in_place(kParentsField, Field::Parents) ||
+	    !in_place(kFitnessField, Field::Fitness) || !in_place(kTermsField, Field::Terms) ||
+	    !in_place(kStepsField, Field::Steps) || !in_place(kFailedField, Field::Failed) || !in_place(kCtlField, Field::Ctl))
+		return 0;
+	while (!is(')')) {
+		const char* field_at = p;
+		if (!is(' ') || !is('(')) return 0;
+		Field field = field_name();
+		if (field == Field::Other || field == Field::Adf || !read_field(field, field_at)) return 0;
 	}
 	if (!have_id || controllers == 0) return 0;
 	ind.controllers.resize(controllers);

@@ -631,6 +631,55 @@ TEST(Records, FieldNamesAndCountsNearTheWrittenOnes) {
 	EXPECT_EQ(by_tokens("(ind (id a) (gene 3) (ctl (f x)))", set, 0).find("(gene 3)") != std::string::npos, true);
 }
 
+// The fields are looked for first in the order the writer writes them,
+// then in any order: records with fields left out, in other orders or given
+// twice (before and after the writer's place) read as the tokens read them,
+// or are left to them.
+TEST(Records, FieldsInTheWritersOrderAndInAnyOther) {
+	NodeSet set = every_kind();
+	const std::string scored = " (fitness -2.5) (terms (error 2.5) (hits 3)) (steps 20)";
+	for (const std::string& t : std::vector<std::string>{
+	         "(ind (id a) (gen 2) (group 1) (op grow) (parents b c)" + scored + " (failed 1) (ctl (f (+ x y))))",
+	         "(ind (id a) (op grow)" + scored + " (ctl (f x)))",
+	         "(ind (id a) (parents b) (ctl (f x)) (gen 3))",
+	         "(ind (gen 2) (id a) (ctl (f x)))",
+	         "(ind (ctl (f x)) (id a))",
+	         "(ind (id a) (steps 4) (gen 2) (op x) (group 1) (ctl (f x)))",
+	         "(ind (id a) (terms (hits 3)) (fitness 1) (ctl (f x)))",
+	         "(ind (id a) (gen 1) (id b) (ctl (f x)))",
+	         "(ind (id a) (gen 1) (ctl (f x)) (gen 2))",
+	         "(ind (id a) (ctl (f x)) (ctl (f y)))",
+	         "(ind (id a) (gen 1) (group 0) (gen 1) (ctl (f x)))",
+	         "(ind (id a) (ctl (f x)) (steps 1) (steps 1))",
+	         "(ind (id a)(gen 1) (ctl (f x)))",
+	         "(ind (id a) (gen 1) (ctl (f x)))",
+	         "(ind (id a) (ctl (f x)))"}) {
+		Individual f;
+		size_t n = read_written(std::string_view(t).substr(1), set, 0, f);
+		std::string tokens = by_tokens(t, set, 0);
+		if (n) {
+			EXPECT_EQ(n, t.size() - 1) << t;
+			EXPECT_EQ(held(f, set), tokens) << t;
+		} else {
+			EXPECT_FALSE(tokens.empty()) << t;
+		}
+	}
+	// Read from the characters whatever the order; a field given twice is
+	// the tokens' error, wherever the first one was.
+	Individual f;
+	std::string t = "(ind (gen 2) (id a) (ctl (f x)) (group 1))";
+	ASSERT_EQ(read_written(std::string_view(t).substr(1), set, 0, f), t.size() - 1);
+	EXPECT_EQ(f.id, "a");
+	EXPECT_EQ(f.gen, 2);
+	EXPECT_EQ(f.group, 1);
+	for (const char* twice : {"(ind (id a) (gen 1) (id b) (ctl (f x)))", "(ind (gen 1) (id a) (gen 2) (ctl (f x)))",
+	                          "(ind (id a) (ctl (f x)) (ctl (f y)))"}) {
+		Individual g;
+		EXPECT_EQ(read_written(std::string_view(twice).substr(1), set, 0, g), 0u) << twice;
+		EXPECT_NE(by_tokens(twice, set, 0).find("given twice"), std::string::npos) << twice;
+	}
+}
+
 // ---------------------------------------------------------------------------
 // The (ctl ...) text kept by tools that change no tree, and records read
 // once for every line that repeats them
