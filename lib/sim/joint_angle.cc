@@ -214,11 +214,16 @@ inline void qmul2_2(V* a, const V* b, const V* c) {
 
 inline V load(const double* lanes) { return _mm_loadu_pd(lanes); }
 
-// about_operands in each lane, and their atan2s (gp::atan2_2).
-inline V about_atan2(const V* q, const V* axis) {
-	const V y = _mm_sqrt_pd(add(add(mul(q[1], q[1]), mul(q[2], q[2])), mul(q[3], q[3])));
+// about_operands in each lane.
+inline void about_operands2(const V* q, const V* axis, V* y, V* x) {
+	*y = _mm_sqrt_pd(add(add(mul(q[1], q[1]), mul(q[2], q[2])), mul(q[3], q[3])));
 	const V d = add(add(mul(q[1], axis[0]), mul(q[2], axis[1])), mul(q[3], axis[2]));
-	const V x = pick(_mm_cmpge_pd(d, _mm_setzero_pd()), q[0], neg(q[0]));
+	*x = pick(_mm_cmpge_pd(d, _mm_setzero_pd()), q[0], neg(q[0]));
+}
+// And their atan2s (gp::atan2_2).
+inline V about_atan2(const V* q, const V* axis) {
+	V y, x;
+	about_operands2(q, axis, &y, &x);
 	return V(gp::atan2_2(gp::Pair(y), gp::Pair(x)));
 }
 
@@ -370,6 +375,69 @@ bool JointAngles::universal_pair(const double* ax1, const double* ax2, double* a
 #endif
 }
 
+#if defined(__SSE2__)
+// universal_pair's first operands: the joint's axes in the world as lanes,
+// rotate(r1_, axis1_) in lane 0 and rotate(r2_, axis2_) in lane 1.
+inline void JointAngles::universal_axes(__m128d* a) const {
+#pragma GCC unroll 3
+	for (int i = 0; i < 3; i++) {
+		const double *p = r1_ + 4 * i, *q = r2_ + 4 * i;
+		a[i] = add(add(mul(lanes(p[0], q[0]), load(lane_axis_[0])), mul(lanes(p[1], q[1]), load(lane_axis_[1]))),
+		           mul(lanes(p[2], q[2]), load(lane_axis_[2])));
+	}
+}
+
+// And from the cross frame on (qmul1, qmul2, about_operands): the operands
+// of its atan2s.  The bodies' quaternions and the constants are loaded
+// here, where they are used, rather than held in registers beside the
+// other joint's values.
+inline void JointAngles::universal_atan2_operands(const __m128d* cross, __m128d* y, __m128d* x) const {
+	V body[4], attach[4], axis[3], qq[4], qrel[4];
+#pragma GCC unroll 4
+	for (int k = 0; k < 4; k++) body[k] = lanes(q1_[k], q2_[k]), attach[k] = load(lane_qrel_[k]);
+#pragma GCC unroll 3
+	for (int k = 0; k < 3; k++) axis[k] = load(lane_axis_[k]);
+	qmul1_2(qq, body, cross);
+	qmul2_2(qrel, qq, attach);
+	about_operands2(qrel, axis, y, x);
+}
+#endif
+
+// universal_pair of two joints at once, j's lanes in one register and k's
+// in the other; false where a cross frame vanishes.
+bool JointAngles::universal_two(const JointAngles& j, const JointAngles& k, double* const out[4]) {
+#if defined(__SSE2__)
+	// Stage by stage, j's then k's: the two chains of square roots and
+	// divisions close enough together in the instruction stream to overlap
+	// (one joint's whole chain before the other's overlaps much less).
+	V a[2][3], b[2][3], cross[2][4];
+	j.universal_axes(a[0]);
+	k.universal_axes(a[1]);
+#pragma GCC unroll 2
+	for (int l = 0; l < 2; l++)
+#pragma GCC unroll 3
+		for (int i = 0; i < 3; i++) b[l][i] = _mm_shuffle_pd(a[l][i], a[l][i], 1);
+	if (!frame_quaternion2(a[0], b[0], cross[0]) || !frame_quaternion2(a[1], b[1], cross[1])) return false;
+	V y[2], x[2];
+	j.universal_atan2_operands(cross[0], &y[0], &x[0]);
+	k.universal_atan2_operands(cross[1], &y[1], &x[1]);
+	const gp::Pair ys[2] = {gp::Pair(y[0]), gp::Pair(y[1])}, xs[2] = {gp::Pair(x[0]), gp::Pair(x[1])};
+	gp::Pair t[2];
+	gp::atan2_4(ys, xs, t);
+	// The second angle is the hinge angle negated: lane 1's negation undone.
+	const V signs = lanes(0.0, -0.0);
+#pragma GCC unroll 2
+	for (int l = 0; l < 2; l++) {
+		const V v = about_angle2(V(t[l]), signs);
+		if (out[2 * l]) _mm_storel_pd(out[2 * l], v);
+		if (out[2 * l + 1]) _mm_storeh_pd(out[2 * l + 1], v);
+	}
+	return true;
+#else
+	return false;
+#endif
+}
+
 void JointAngles::universal_lanes(double* angle1, double* angle2) const {
 	if (!fast_) {
 		universal(angle1, angle2);
@@ -405,9 +473,8 @@ double JointAngles::ode_rate(int axis) const {
 
 // The atan2s of the batch at once, then each angle finished as its getter
 // finishes it.
-void AngleBatch::run() {
+void AngleBatch::run_all() {
 	const size_t n = out_.size();
-	if (n == 0) return;  // most steps: no ball joint, no body sensor
 	a_.resize(n);
 	gp::atan2_batch(y_.data(), x_.data(), a_.data(), n);
 	for (size_t i = 0; i < n; i++) {
@@ -424,6 +491,87 @@ HingePair::HingePair(const JointAngles& a, const JointAngles& b) {
 		for (int k = 0; k < 4; k++) qrel_[k][l] = h[l]->qrel1_[k];
 		for (int k = 0; k < 3; k++) axis_[k][l] = h[l]->axis1_[k];
 	}
+}
+
+#if defined(__SSE2__)
+// angles()' operands: the bodies' quaternions and the constants, as lanes.
+inline void HingePair::operands(__m128d* body1, __m128d* body2, __m128d* attach, __m128d* axis) const {
+#pragma GCC unroll 4
+	for (int k = 0; k < 4; k++) {
+		body1[k] = lanes(q1_[0][k], q1_[1][k]), body2[k] = lanes(q2_[0][k], q2_[1][k]);
+		attach[k] = load(qrel_[k]);
+	}
+#pragma GCC unroll 3
+	for (int k = 0; k < 3; k++) axis[k] = load(axis_[k]);
+}
+#endif
+
+#if defined(__SSE2__)
+// angles() up to its atan2: the operands y and x of each lane's.
+inline void HingePair::atan2_operands(__m128d* y, __m128d* x) const {
+	V body1[4], body2[4], attach[4], axis[3], qq[4], qrel[4];
+	operands(body1, body2, attach, axis);
+	qmul1_2(qq, body1, body2);
+	qmul2_2(qrel, qq, attach);
+	about_operands2(qrel, axis, y, x);
+}
+#endif
+
+void HingePair::angles_two(const HingePair& p, const HingePair& q, double* const out[4]) {
+#if defined(__SSE2__)
+	V y[2], x[2];
+	p.atan2_operands(&y[0], &x[0]);
+	q.atan2_operands(&y[1], &x[1]);
+	const gp::Pair ys[2] = {gp::Pair(y[0]), gp::Pair(y[1])}, xs[2] = {gp::Pair(x[0]), gp::Pair(x[1])};
+	gp::Pair t[2];
+	gp::atan2_4(ys, xs, t);
+#pragma GCC unroll 2
+	for (int l = 0; l < 2; l++) {
+		const V v = about_angle2(V(t[l]), _mm_setzero_pd());
+		if (out[2 * l]) _mm_storel_pd(out[2 * l], v);
+		if (out[2 * l + 1]) _mm_storeh_pd(out[2 * l + 1], v);
+	}
+#else
+	p.angles(out[0], out[1]);
+	q.angles(out[2], out[3]);
+#endif
+}
+
+bool JointAngles::universals_and_hinges(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
+                                        double* const out[8]) {
+#if defined(__SSE2__)
+	// The universal joints' cross frames first, the longest chains; the
+	// hinges' operands while those wait; then all eight atan2s at once.
+	V a[2][3], b[2][3], cross[2][4];
+	j.universal_axes(a[0]);
+	k.universal_axes(a[1]);
+#pragma GCC unroll 2
+	for (int l = 0; l < 2; l++)
+#pragma GCC unroll 3
+		for (int i = 0; i < 3; i++) b[l][i] = _mm_shuffle_pd(a[l][i], a[l][i], 1);
+	if (!frame_quaternion2(a[0], b[0], cross[0]) || !frame_quaternion2(a[1], b[1], cross[1])) return false;
+	V y[4], x[4];
+	p.atan2_operands(&y[2], &x[2]);
+	q.atan2_operands(&y[3], &x[3]);
+	j.universal_atan2_operands(cross[0], &y[0], &x[0]);
+	k.universal_atan2_operands(cross[1], &y[1], &x[1]);
+	gp::Pair ys[4], xs[4], t[4];
+#pragma GCC unroll 4
+	for (int l = 0; l < 4; l++) ys[l] = gp::Pair(y[l]), xs[l] = gp::Pair(x[l]);
+	gp::atan2_8(ys, xs, t);
+	// A universal joint's second angle is the hinge angle negated: lane 1's
+	// negation undone.
+	const V signs[4] = {lanes(0.0, -0.0), lanes(0.0, -0.0), _mm_setzero_pd(), _mm_setzero_pd()};
+#pragma GCC unroll 4
+	for (int l = 0; l < 4; l++) {
+		const V v = about_angle2(V(t[l]), signs[l]);
+		if (out[2 * l]) _mm_storel_pd(out[2 * l], v);
+		if (out[2 * l + 1]) _mm_storeh_pd(out[2 * l + 1], v);
+	}
+	return true;
+#else
+	return false;
+#endif
 }
 
 // hinge() in each lane: qmul1, qmul2, about_operands, the atan2 and

@@ -15,11 +15,19 @@
 // (HingePair), each lane the same operations as the one-by-one getters and
 // gp::atan2_2 for their atan2s, so the same bits.  A step's sensing was
 // mostly the latency of these chains of square roots and divisions, one
-// angle after another; two to a register, two chains cost about one.  A
-// ball joint's angles and the body sensors' go through an AngleBatch, which
-// takes their atan2s together.
+// angle after another; two to a register, two chains cost about one.  And
+// two registers' chains, written stage by stage side by side, overlap in the
+// processor: two universal joints (universal_two), two pairs of hinges
+// (HingePair::angles_two), or a biped's hips, knees and ankles, all eight
+// angles with their atan2s together (universals_and_hinges, gp::atan2_8).
+// A ball joint's angles and the body sensors' go through an AngleBatch,
+// which takes their atan2s together.
 #pragma once
 #include <ode/ode.h>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <vector>
 
@@ -34,16 +42,22 @@ public:
 	void add(double y, double x, double* out, Finish finish) {
 		y_.push_back(y), x_.push_back(x), out_.push_back(out), finish_.push_back(finish);
 	}
-	// Stores every angle added since the last run, and empties the batch.
-	void run();
+	// Stores every angle added since the last run, and empties the batch
+	// (most steps: empty, no ball joint and no body sensor).
+	void run() {
+		if (!out_.empty()) run_all();
+	}
 	size_t size() const { return out_.size(); }
 
 private:
+	void run_all();
 	void clear() { y_.clear(), x_.clear(), out_.clear(), finish_.clear(); }
 	std::vector<double> y_, x_, a_;
 	std::vector<double*> out_;
 	std::vector<Finish> finish_;
 };
+
+class HingePair;
 
 class JointAngles {
 public:
@@ -68,6 +82,16 @@ public:
 	void euler(double* angle0, double* angle1, double* angle2) const;
 	// universal(), both angles at once in two lanes (the same bits).
 	void universal_lanes(double* angle1, double* angle2) const;
+	// universal_lanes of two available() joints at once: j's angles 1 and 2
+	// into out[0] and out[1], k's into out[2] and out[3] (null: not wanted);
+	// false, nothing stored, where a cross frame vanishes.
+	static bool universal_two(const JointAngles& j, const JointAngles& k, double* const out[4]);
+	// universal_two of j and k and HingePair::angles_two of p and q at once
+	// (a biped's hips, knees and ankles): out[0 .. 3] as universal_two's,
+	// out[4 .. 7] as angles_two's; false, nothing stored, where a cross frame
+	// vanishes.
+	static bool universals_and_hinges(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
+	                                  double* const out[8]);
 	// euler() as angles of the batch: each is in its out once batch.run()
 	// has run.
 	void euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const;
@@ -91,6 +115,10 @@ private:
 	double universal_angle(int axis, const double* ax1, const double* ax2) const;
 	double ode_rate(int axis) const;  // ODE's getter's
 	bool universal_pair(const double* ax1, const double* ax2, double* angle1, double* angle2) const;
+#if defined(__SSE2__)
+	void universal_axes(__m128d* a) const;
+	void universal_atan2_operands(const __m128d* cross, __m128d* y, __m128d* x) const;
+#endif
 	void euler_operands(const bool* ask, double* y, double* x) const;
 
 	dJointID joint_ = nullptr;
@@ -117,8 +145,16 @@ public:
 	HingePair(const JointAngles& a, const JointAngles& b);
 	// Each hinge's angle into its out (null: not wanted).
 	void angles(double* angle_a, double* angle_b) const;
+	// angles() of two pairs at once: p's into out[0] and out[1], q's into
+	// out[2] and out[3].
+	static void angles_two(const HingePair& p, const HingePair& q, double* const out[4]);
 
 private:
+#if defined(__SSE2__)
+	void operands(__m128d* body1, __m128d* body2, __m128d* attach, __m128d* axis) const;
+	void atan2_operands(__m128d* y, __m128d* x) const;
+#endif
+	friend class JointAngles;
 	const double *q1_[2], *q2_[2];  // each hinge's bodies' quaternions
 	double qrel_[4][2], axis_[3][2];  // their constants, as lanes
 };
