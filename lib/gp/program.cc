@@ -254,6 +254,41 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 #undef FINISH
 }
 
+// Whether fold_constants would change t (tree.cc): a subtree with no
+// variable in it that is not a constant already, an Iflz on a constant, an
+// oscillator; or nodes after the root's subtree.  One pass from the last
+// node to the first, counting variables from the end, so that a subtree's
+// count is known when its root is met; it stops at the first fold found.
+// About half of random trees have none: those are copied as they are,
+// which is most of the cost of folding saved (a push of every node and, in
+// fold_constants, a first pass of its own).  ops: a bit for each op met.
+bool folds(const Tree& t, uint32_t& ops) {
+	constexpr auto bit = [](Op op) { return uint32_t(1) << unsigned(op); };
+	constexpr uint32_t kVariable =
+	    bit(Op::Input) | bit(Op::Set) | bit(Op::Osc) | bit(Op::Store) | bit(Op::Local) | bit(Op::Call) | bit(Op::Arg);
+	static_assert(kOpCount <= 32, "an op's bit fits");
+	const size_t n = t.size();
+	const Node* const nodes = t.nodes.data();
+	if (nodes[0].size != n) return true;
+	// after[k]: variables in nodes [k, n), kept from tree to tree.
+	static thread_local std::vector<uint32_t> after;
+	if (after.size() < n + 1) after.resize(std::max(n + 1, 2 * after.size()));
+	uint32_t* const v = after.data();
+	v[n] = 0;
+	uint32_t seen = 0;
+	for (size_t i = n; i-- > 0;) {
+		const Node& nd = nodes[i];
+		seen |= bit(nd.op);
+		const uint32_t here = v[i + 1] + ((kVariable >> unsigned(nd.op)) & 1);
+		v[i] = here;
+		if (nd.op == Op::Const) continue;
+		if (here == v[i + nd.size] || nd.op == Op::Osc) return true;
+		if (nd.op == Op::Iflz && nodes[i + 1].op == Op::Const) return true;
+	}
+	ops = seen;
+	return false;
+}
+
 }  // namespace
 
 Program compile(const Tree& t, bool share) {
@@ -263,7 +298,19 @@ Program compile(const Tree& t, bool share) {
 }
 
 void compile(const Tree& t, Program& p, bool share) {
-	fold_constants(t, p.tree);
+	uint32_t ops = 0;
+	if (t.nodes.empty() || folds(t, ops)) {
+		fold_constants(t, p.tree);
+	} else {
+		// What fold_constants makes of a tree it does not change: its nodes,
+		// whether one is a Set, and the local slots its Stores use.
+		p.tree.nodes.assign(t.nodes.begin(), t.nodes.end());
+		p.tree.side_effects = ops & (uint32_t(1) << unsigned(Op::Set));
+		p.tree.locals = 0;
+		if (ops & (uint32_t(1) << unsigned(Op::Store)))
+			for (const Node& n : p.tree.nodes)
+				if (n.op == Op::Store && n.index >= p.tree.locals) p.tree.locals = uint16_t(n.index + 1);
+	}
 	p.pure = !p.tree.side_effects;
 	if (share && p.pure) share_subtrees(p.tree);
 	p.locals = p.tree.locals;

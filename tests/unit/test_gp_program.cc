@@ -361,6 +361,33 @@ TEST(Program, OscillatorsAndIflzOnAnInputRunAsTheTreeEvaluates) {
 	EXPECT_EQ(compared, 1200);
 }
 
+TEST(Program, ItsTreeIsTheFoldedTreeWhetherOrNotAnythingFolds) {
+	// compile copies a tree with nothing to fold as it is, without
+	// fold_constants: the same nodes, side effects and locals as
+	// fold_constants makes, for trees with and without constant subtrees,
+	// Iflz on a constant, oscillators, Set nodes and locals.
+	gp::NodeSet set = standard_xy();
+	set.add_set("Set", "set", "a", 0);
+	set.add_oscillator("Osc", "osc", 2);
+	gp::define_nodes(set, gp::parse_all("(node twice (args a) (* a a))", "d.sx"), "d.sx");
+	std::vector<gp::Tree> trees;
+	for (const char* text : {"x", "3", "(+ x (* y x))", "(+ x (* 2 3))", "(iflz 1 x y)", "(iflz x 1 y)", "(iflz (- 2 3) x y)",
+	                         "(osc x y)", "(set a (iflz x y (- y x)))", "(set a 2)", "(* x (twice (+ x y)))", "(twice 2)"})
+		trees.push_back(set.expand(parse(set, text)));
+	for (int i = 0; i < 400; i++) trees.push_back(set.expand(random_tree(set, 12, i, 1 + i % 150)));
+	int unfolded = 0, folded = 0;
+	for (const gp::Tree& t : trees) {
+		const gp::Tree f = gp::fold_constants(t);
+		const gp::Program p = gp::compile(t, false);
+		ASSERT_EQ(p.tree, f);
+		ASSERT_EQ(p.tree.side_effects, f.side_effects);
+		ASSERT_EQ(p.tree.locals, f.locals);
+		(f == t ? unfolded : folded)++;
+	}
+	EXPECT_GT(unfolded, 50);
+	EXPECT_GT(folded, 50);
+}
+
 }  // namespace
 
 // Machine code a kept Program may still point at from its last compile.
