@@ -254,6 +254,147 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 #undef FINISH
 }
 
+// The same instructions and depth as emit, by recursion: a call a node
+// and each node's work in one place, instead of a frame pushed and visited
+// once a child (about half the cost of compiling a random tree's nodes).
+// It goes kMaxLevels deep at most, so no tree can overflow the call stack:
+// below that it stops, and the tree is emitted again by emit.
+class Recursive {
+public:
+	static constexpr unsigned kMaxLevels = 200;
+	Recursive(const Tree& t, Instruction* out) : nodes_(t.nodes.data()), out_(out), w_(out) {}
+	// False if the tree is too deep (out then holds nothing of use).
+	bool emit(size_t* depth, size_t* count, bool* native) {
+		*depth = node(0);
+		*count = size_t(w_ - out_);
+		*native = native_;
+		return !deep_;
+	}
+
+private:
+	const Node* const nodes_;
+	Instruction* const out_;
+	Instruction* w_;
+	unsigned level_ = 0;
+	bool deep_ = false, native_ = false;
+
+	uint32_t here() const { return uint32_t(w_ - out_); }
+	// A leaf's one instruction, as emit's call writes it.
+	uint32_t node(size_t i) {
+		const Node& n = nodes_[i];
+		switch (n.op) {
+		case Op::Const: *w_++ = Instruction{push_const, 0, 0, n.value}; return 1;
+		case Op::Input: *w_++ = Instruction{push_input, n.index}; return 1;
+		case Op::Local: *w_++ = Instruction{push_local, n.index}; return 1;
+		case Op::Call:
+		case Op::Arg: *w_++ = Instruction{push_const, 0, 0, NAN}; return 1;
+		default: break;
+		}
+		if (++level_ > kMaxLevels) {
+			deep_ = true;
+			level_--;
+			return 1;
+		}
+		const uint32_t d = inner(i, n);
+		level_--;
+		return d;
+	}
+	// A plug-in's call: its inputs last to first, so the first is on top.
+	// Out of line, so that its table of children is no part of every
+	// level's frame.
+	__attribute__((noinline)) uint32_t native(size_t i, const Node& n) {
+		const uint32_t k = n.arity;
+		size_t child[256];
+		size_t c = i + 1;
+		for (uint32_t j = 0; j < k; j++) child[j] = c, c += nodes_[c].size;
+		uint32_t deepest = 0;
+		for (uint32_t s = 0; s < k; s++) deepest = std::max(deepest, node(child[k - 1 - s]) + s);
+		*w_++ = Instruction{op_native, n.index, n.arity, n.value};
+		native_ = true;
+		return std::max<uint32_t>(deepest, 1);
+	}
+	uint32_t inner(size_t i, const Node& n) {
+		switch (n.op) {
+		case Op::Let: {
+			const size_t store = i + 1 + nodes_[i + 1].size;
+			const uint32_t value = node(store + 1);
+			*w_++ = Instruction{op_store, nodes_[store].index};
+			return std::max(value, node(i + 1));
+		}
+		case Op::Store: {
+			const uint32_t d = node(i + 1);
+			*w_++ = Instruction{op_store, n.index};
+			*w_++ = Instruction{push_local, n.index};
+			return d;
+		}
+		case Op::Native: return native(i, n);
+		case Op::Sin: {
+			// (sin (* K (+ X INPUT))), X no leaf: X, then one instruction.
+			const Node& mul = nodes_[i + 1];
+			if (mul.op == Op::Mul && nodes_[i + 2].op == Op::Const) {
+				const size_t add = i + 3;
+				const size_t x = add + 1, in = x + nodes_[x].size;
+				if (nodes_[add].op == Op::Add && !is_leaf(nodes_[x]) && nodes_[in].op == Op::Input) {
+					const uint32_t d = node(x);
+					*w_++ = Instruction{op_wave, nodes_[in].index, 0, nodes_[i + 2].value};
+					return d;
+				}
+			}
+		}
+			[[fallthrough]];
+		case Op::Cos: {
+			const uint32_t d = node(i + 1);
+			*w_++ = Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0};
+			return d;
+		}
+		case Op::Iflz: {
+			// condition; branch to else; then; jump to end; else: else; end:
+			const size_t first = i + 1, second = first + nodes_[first].size, third = second + nodes_[second].size;
+			uint32_t cond = 0, branch;
+			if (nodes_[first].op == Op::Input) {  // no push of the condition
+				branch = here();
+				*w_++ = Instruction{op_branch_i, nodes_[first].index};
+			} else {
+				cond = node(first);
+				branch = here();
+				*w_++ = Instruction{op_branch, 0};
+			}
+			const uint32_t then = node(second);
+			const uint32_t jump = here();
+			*w_++ = Instruction{op_jump, 0};
+			out_[branch].target = here();
+			const uint32_t other = node(third);
+			out_[jump].target = here();
+			return std::max({cond, then, other});
+		}
+		default: break;
+		}
+		// A binary function.
+		const size_t first = i + 1, second = first + nodes_[first].size;
+		const uint8_t base = binary_base(n.op);
+		const Node &a = nodes_[first], &b = nodes_[second];
+		Instruction both;
+		if (two_leaves(base, a, b, both)) {
+			*w_++ = both;
+			return 1;
+		}
+		if (is_leaf(a)) {
+			const uint32_t d = node(second);
+			*w_++ = leaf_instruction(uint8_t(base + fused(a, true)), a);
+			return d;
+		}
+		if (is_leaf(b)) {
+			const uint32_t d = node(first);
+			*w_++ = leaf_instruction(uint8_t(base + fused(b, false)), b);
+			return d;
+		}
+		const uint32_t db = node(second);
+		const uint32_t da = node(first);
+		*w_++ = Instruction{base, 0};
+		return std::max(db, da + 1);
+	}
+};
+
 // Whether fold_constants would change t (tree.cc): a subtree with no
 // variable in it that is not a constant already, an Iflz on a constant, an
 // oscillator; or nodes after the root's subtree.  One pass from the last
@@ -326,7 +467,10 @@ void compile(const Tree& t, Program& p, bool share) {
 		if (code.size() < emit_room(p.tree)) code.resize(std::max(emit_room(p.tree), 2 * code.size()));
 		size_t count = 0;
 		bool native = false;
-		p.depth = emit(p.tree, code.data(), &count, &native);
+#ifndef GP_PROGRAM_STEPWISE
+		if (!Recursive(p.tree, code.data()).emit(&p.depth, &count, &native))
+#endif
+			p.depth = emit(p.tree, code.data(), &count, &native);
 		p.code.assign(code.begin(), code.begin() + long(count));
 		p.lanes = !native;  // pure, and no plug-in call
 	}

@@ -240,6 +240,26 @@ TEST(Program, DeepTreesUseAStackBigEnough) {
 	EXPECT_TRUE(same_double(gp::run(p, in, nullptr), gp::evaluate(t, in, nullptr)));
 }
 
+TEST(Program, TreesAsDeepAsTheRecursionAndDeeperCompileAlike) {
+	// Trees up to some depth are compiled by recursion, deeper ones a frame
+	// at a time (program.cc): on either side of the boundary, the same
+	// instructions a level, the same stack, the tree's value.
+	gp::NodeSet set = standard_xy();
+	double in[2] = {0.3, -1.25};
+	for (int levels : {1, 50, 198, 199, 200, 201, 202, 260, 1000}) {
+		std::string chain = "x", sines = "x";
+		for (int i = 0; i < levels; i++) chain = "(- (* x y) " + chain + ")", sines = "(sin " + sines + ")";
+		const gp::Tree a = parse(set, chain), b = parse(set, sines);
+		const gp::Program pa = gp::compile(a), pb = gp::compile(b);
+		EXPECT_EQ(pa.code.size(), size_t(2 * levels)) << levels;  // x * y as one, then the subtraction
+		EXPECT_EQ(pa.depth, levels == 1 ? 1u : 2u) << levels;  // the chain below, then x * y on it
+		EXPECT_EQ(pb.code.size(), size_t(levels + 1)) << levels;
+		EXPECT_EQ(pb.depth, 1u) << levels;
+		EXPECT_TRUE(same_double(gp::run(pa, in, nullptr), gp::evaluate(a, in, nullptr))) << levels;
+		EXPECT_TRUE(same_double(gp::run(pb, in, nullptr), gp::evaluate(b, in, nullptr))) << levels;
+	}
+}
+
 TEST(Program, SideEffectsRunAsTheTree) {
 	gp::NodeSet set = standard_xy();
 	set.add_set("Set", "set", "a", 0);
