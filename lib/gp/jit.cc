@@ -147,7 +147,10 @@ public:
 		depth_at.assign(n + 1, -1);
 		at.resize(n + 1);
 		jumps.clear();
-		room(64);
+		// Room for the most any instruction takes, made once: a test of the
+		// buffer's size at every instruction cost more than the rest of
+		// its bookkeeping (the buffer is kept, so it grows only once).
+		room(64 + n * kMostBytes);
 		// Prologue: rbx saved (rsp 16-aligned from here on), the frame, rbx = inputs.
 		byte(0x53);
 		bytes({0x48, 0x81, 0xEC});
@@ -164,7 +167,6 @@ public:
 		for (size_t i = 0; i < n; i++) {
 			if (!reachable) d = depth_at[i], reachable = true;
 			if (d < 0 || (depth_at[i] >= 0 && depth_at[i] != d)) return false;
-			room(kMostBytes);
 			at[i] = pos_;
 			const Instruction& ins = code[i];
 			const uint8_t c = ins.code;
