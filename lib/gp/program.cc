@@ -395,40 +395,112 @@ private:
 	}
 };
 
-// Whether fold_constants would change t (tree.cc): a subtree with no
-// variable in it that is not a constant already, an Iflz on a constant, an
-// oscillator; or nodes after the root's subtree.  One pass from the last
-// node to the first, counting variables from the end, so that a subtree's
-// count is known when its root is met; it stops at the first fold found.
-// About half of random trees have none: those are copied as they are,
-// which is most of the cost of folding saved (a push of every node and, in
-// fold_constants, a first pass of its own).  ops: a bit for each op met.
-bool folds(const Tree& t, uint32_t& ops) {
-	constexpr auto bit = [](Op op) { return uint32_t(1) << unsigned(op); };
-	constexpr uint32_t kVariable =
-	    bit(Op::Input) | bit(Op::Set) | bit(Op::Osc) | bit(Op::Store) | bit(Op::Local) | bit(Op::Call) | bit(Op::Arg);
-	static_assert(kOpCount <= 32, "an op's bit fits");
-	const size_t n = t.size();
-	const Node* const nodes = t.nodes.data();
-	if (nodes[0].size != n) return true;
-	// after[k]: variables in nodes [k, n), kept from tree to tree.
-	static thread_local std::vector<uint32_t> after;
-	if (after.size() < n + 1) after.resize(std::max(n + 1, 2 * after.size()));
-	uint32_t* const v = after.data();
-	v[n] = 0;
-	uint32_t seen = 0;
-	for (size_t i = n; i-- > 0;) {
-		const Node& nd = nodes[i];
-		seen |= bit(nd.op);
-		const uint32_t here = v[i + 1] + ((kVariable >> unsigned(nd.op)) & 1);
-		v[i] = here;
-		if (nd.op == Op::Const) continue;
-		if (here == v[i + nd.size] || nd.op == Op::Osc) return true;
-		if (nd.op == Op::Iflz && nodes[i + 1].op == Op::Const) return true;
+// fold_constants (tree.cc) for compile, out the folded tree exactly as
+// fold_constants makes it, in less work: one pass from the last node to the
+// first counts the variables of every subtree (a subtree with none is
+// constant) and the places where something folds (a constant subtree that
+// is no constant node yet, an Iflz on a constant), so that a subtree with
+// none is copied whole, its sizes as they are, and only the nodes above
+// the folds are visited and given new sizes: no push of every node and no
+// fix_sizes.  About half of random trees fold nothing and are one copy.
+// False, out unusable, where fold_constants is left to do it: a tree with
+// oscillators (spelled out in nodes) or nodes after its root's subtree, and
+// folds deeper than Folder::kMaxLevels (no tree overflows the call stack).
+class Folder {
+public:
+	static constexpr unsigned kMaxLevels = 200;
+	Folder(const Tree& t, Tree& out) : t_(t), nodes_(t.nodes.data()), out_(out.nodes) {}
+
+	bool fold(Tree& out) {
+		constexpr auto bit = [](Op op) { return uint32_t(1) << unsigned(op); };
+		// As tree.cc's: sensors, side effects and defined nodes' locals are not constants.
+		constexpr uint32_t kVariable =
+		    bit(Op::Input) | bit(Op::Set) | bit(Op::Osc) | bit(Op::Store) | bit(Op::Local) | bit(Op::Call) | bit(Op::Arg);
+		static_assert(kOpCount <= 32, "an op's bit fits");
+		const size_t n = t_.size();
+		if (nodes_[0].size != n) return false;
+		// var[k], folds[k]: variables and places that fold in nodes [k, n).
+		static thread_local std::vector<uint32_t> counts;
+		if (counts.size() < 2 * (n + 1)) counts.resize(std::max(2 * (n + 1), 2 * counts.size()));
+		var_ = counts.data(), folds_ = var_ + n + 1;
+		var_[n] = folds_[n] = 0;
+		uint32_t seen = 0;
+		Op next = Op::Input;  // node i + 1's op: an Iflz's condition
+		for (size_t i = n; i-- > 0;) {
+			const Node& nd = nodes_[i];
+			seen |= bit(nd.op);
+			const uint32_t v = var_[i + 1] + ((kVariable >> unsigned(nd.op)) & 1);
+			var_[i] = v;
+			const bool folds = (nd.op != Op::Const && v == var_[i + nd.size]) || (nd.op == Op::Iflz && next == Op::Const);
+			folds_[i] = folds_[i + 1] + folds;
+			next = nd.op;
+		}
+		if (seen & bit(Op::Osc)) return false;
+		out_.clear();
+		if (folds_[0] == 0) {
+			out_.assign(t_.nodes.begin(), t_.nodes.end());
+		} else {
+			out_.reserve(n);
+			node(0);
+			if (deep_) return false;
+		}
+		// What fix_sizes says besides the sizes: whether a Set is left, and
+		// the local slots its Stores use.
+		out.side_effects = false, out.locals = 0;
+		if (seen & (bit(Op::Set) | bit(Op::Store)))
+			for (const Node& nd : out_) {
+				out.side_effects |= nd.op == Op::Set;
+				if (nd.op == Op::Store && nd.index >= out.locals) out.locals = uint16_t(nd.index + 1);
+			}
+		return true;
 	}
-	ops = seen;
-	return false;
-}
+
+private:
+	const Tree& t_;
+	const Node* const nodes_;
+	std::vector<Node>& out_;
+	uint32_t* var_ = nullptr;
+	uint32_t* folds_ = nullptr;
+	unsigned level_ = 0;
+	bool deep_ = false;
+
+	bool constant(size_t i) const { return var_[i] == var_[i + nodes_[i].size]; }
+	// The value of the constant subtree at i, as fold_constants finds it:
+	// evaluated as a tree of its own.
+	double value(size_t i) const {
+		static thread_local Tree sub;
+		sub.nodes.assign(t_.nodes.begin() + long(i), t_.nodes.begin() + long(i + nodes_[i].size));
+		sub.side_effects = false, sub.locals = 0;
+		return evaluate(sub, nullptr, nullptr);
+	}
+	void node(size_t i) {
+		const Node& nd = nodes_[i];
+		if (folds_[i] == folds_[i + nd.size]) {  // nothing folds in it
+			out_.insert(out_.end(), nodes_ + i, nodes_ + i + nd.size);
+			return;
+		}
+		if (nd.op != Op::Const && constant(i)) {
+			out_.push_back(Node{Op::Const, 0, 0, 1, value(i)});
+			return;
+		}
+		if (++level_ > kMaxLevels) {
+			deep_ = true;
+			level_--;
+			return;
+		}
+		if (nd.op == Op::Iflz && constant(i + 1)) {  // only the branch taken
+			const size_t c = i + 1, a = c + nodes_[c].size, b = a + nodes_[a].size;
+			node(value(c) < 0 ? a : b);
+		} else {
+			const size_t at = out_.size();
+			out_.push_back(nd);
+			size_t child = i + 1;
+			for (int k = 0; k < nd.arity; k++) node(child), child += nodes_[child].size;
+			out_[at].size = uint32_t(out_.size() - at);
+		}
+		level_--;
+	}
+};
 
 }  // namespace
 
@@ -439,19 +511,7 @@ Program compile(const Tree& t, bool share) {
 }
 
 void compile(const Tree& t, Program& p, bool share) {
-	uint32_t ops = 0;
-	if (t.nodes.empty() || folds(t, ops)) {
-		fold_constants(t, p.tree);
-	} else {
-		// What fold_constants makes of a tree it does not change: its nodes,
-		// whether one is a Set, and the local slots its Stores use.
-		p.tree.nodes.assign(t.nodes.begin(), t.nodes.end());
-		p.tree.side_effects = ops & (uint32_t(1) << unsigned(Op::Set));
-		p.tree.locals = 0;
-		if (ops & (uint32_t(1) << unsigned(Op::Store)))
-			for (const Node& n : p.tree.nodes)
-				if (n.op == Op::Store && n.index >= p.tree.locals) p.tree.locals = uint16_t(n.index + 1);
-	}
+	if (t.nodes.empty() || !Folder(t, p.tree).fold(p.tree)) fold_constants(t, p.tree);
 	p.pure = !p.tree.side_effects;
 	if (share && p.pure) share_subtrees(p.tree);
 	p.locals = p.tree.locals;

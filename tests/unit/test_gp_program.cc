@@ -382,27 +382,42 @@ TEST(Program, OscillatorsAndIflzOnAnInputRunAsTheTreeEvaluates) {
 }
 
 TEST(Program, ItsTreeIsTheFoldedTreeWhetherOrNotAnythingFolds) {
-	// compile copies a tree with nothing to fold as it is, without
-	// fold_constants: the same nodes, side effects and locals as
-	// fold_constants makes, for trees with and without constant subtrees,
-	// Iflz on a constant, oscillators, Set nodes and locals.
+	// compile folds trees its own way (program.cc): node for node, sizes
+	// and constants' bits, side effects and locals, what fold_constants
+	// makes, for trees with and without constant subtrees, Iflz on a
+	// constant (nested, and hiding a Set or a Store), oscillators, Set nodes,
+	// locals, folds deeper than its recursion goes.
 	gp::NodeSet set = standard_xy();
 	set.add_set("Set", "set", "a", 0);
 	set.add_oscillator("Osc", "osc", 2);
 	gp::define_nodes(set, gp::parse_all("(node twice (args a) (* a a))", "d.sx"), "d.sx");
 	std::vector<gp::Tree> trees;
 	for (const char* text : {"x", "3", "(+ x (* y x))", "(+ x (* 2 3))", "(iflz 1 x y)", "(iflz x 1 y)", "(iflz (- 2 3) x y)",
-	                         "(osc x y)", "(set a (iflz x y (- y x)))", "(set a 2)", "(* x (twice (+ x y)))", "(twice 2)"})
+	                         "(iflz -1 (iflz 2 x (+ y 1)) (set a x))", "(+ y (iflz 1 (set a x) (* (+ 1 2) y)))",
+	                         "(iflz 1 (twice x) y)", "(* (fmod 1 0) (iflz (sin 7) (max x 2) (min 3 (cos 4))))",
+	                         "(osc x y)", "(+ (osc (* 2 3) y) (- 1 1))", "(set a (iflz x y (- y x)))", "(set a 2)",
+	                         "(* x (twice (+ x y)))", "(twice 2)"})
 		trees.push_back(set.expand(parse(set, text)));
+	for (int levels : {150, 199, 200, 201, 300}) {
+		std::string text = "(+ 1 2)";
+		for (int i = 0; i < levels; i++) text = "(- x " + text + ")";
+		trees.push_back(parse(set, text));
+	}
 	for (int i = 0; i < 400; i++) trees.push_back(set.expand(random_tree(set, 12, i, 1 + i % 150)));
 	int unfolded = 0, folded = 0;
 	for (const gp::Tree& t : trees) {
 		const gp::Tree f = gp::fold_constants(t);
 		const gp::Program p = gp::compile(t, false);
-		ASSERT_EQ(p.tree, f);
-		ASSERT_EQ(p.tree.side_effects, f.side_effects);
-		ASSERT_EQ(p.tree.locals, f.locals);
-		(f == t ? unfolded : folded)++;
+		ASSERT_EQ(p.tree.size(), f.size());
+		for (size_t i = 0; i < f.size(); i++) {
+			const gp::Node &a = p.tree.nodes[i], &b = f.nodes[i];
+			ASSERT_TRUE(a.op == b.op && a.arity == b.arity && a.index == b.index && a.size == b.size &&
+			            bits(a.value) == bits(b.value))
+			    << "tree " << &t - trees.data() << " node " << i;
+		}
+		ASSERT_EQ(p.tree.side_effects, f.side_effects) << "tree " << &t - trees.data();
+		ASSERT_EQ(p.tree.locals, f.locals) << "tree " << &t - trees.data();
+		(f.size() == t.size() ? unfolded : folded)++;
 	}
 	EXPECT_GT(unfolded, 50);
 	EXPECT_GT(folded, 50);
