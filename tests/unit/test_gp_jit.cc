@@ -189,21 +189,35 @@ TEST(Jit, ReusedAcrossCompilesAndListsOfPrograms) {
 }
 
 TEST(Jit, EachProgramsCodeIsJitEmitsBytesWhateverWasCompiledBefore) {
-	// The code buffer is kept from compile to compile and never cleared:
-	// after large sets, smaller ones, each program's machine code is
-	// exactly what jit_emit makes of it alone, padding and pool included.
+	// The code is written into the executable memory itself, kept from
+	// compile to compile and never cleared: after large sets, smaller ones,
+	// each program's machine code is exactly what jit_emit (or, for a
+	// paired one, jit_emit_lanes) makes of it alone, padding and pool
+	// included.
 	gp::NodeSet set = jit_set();
 	gp::Jit jit;
+	int paired = 0;
 	for (int round = 0; round < 40; round++) {
 		std::vector<gp::Program> a;
 		const int count = 1 + (39 - round) % 7, limit = 10 + 15 * ((round * 7) % 5);
 		for (int k = 0; k < count; k++) {
 			gp::Rng rng(23, round, std::to_string(k), "bytes");
 			a.push_back(gp::compile(gp::full_tree(set, rng, limit), set));
+			a.back().paired = (round + k) % 3 == 0;
 		}
 		jit.compile({&a});
 		for (const gp::Program& p : a) {
 			std::vector<uint8_t> code;
+			if (p.paired) {
+				if (!gp::jit_emit_lanes(p, code)) {
+					EXPECT_EQ(p.native2, nullptr);
+					continue;
+				}
+				ASSERT_NE(p.native2, nullptr);
+				ASSERT_EQ(std::memcmp(reinterpret_cast<const void*>(p.native2), code.data(), code.size()), 0) << "round " << round;
+				paired++;
+				continue;
+			}
 			if (!gp::jit_emit(p, code)) {
 				EXPECT_EQ(p.native, nullptr);
 				continue;
@@ -218,6 +232,7 @@ TEST(Jit, EachProgramsCodeIsJitEmitsBytesWhateverWasCompiledBefore) {
 			ASSERT_EQ(std::memcmp(after.data() + 40, code.data(), code.size()), 0);
 		}
 	}
+	EXPECT_GT(paired, 20);
 }
 
 TEST(Jit, CodeIsNeverWritableAndExecutableAtOnce) {
