@@ -114,9 +114,10 @@ using Binary = double (*)(double, double);
 
 // What an Emitter works in, kept from program to program (and, in a Jit,
 // from individual to individual): the code, written at code[0, size) into a
-// vector never shrunk, so no byte is cleared before it is written, and the
-// emitter's tables, so emitting a program allocates nothing once they are
-// big enough.
+// vector never shrunk, so no byte is cleared before it is written (a Jit's
+// code goes into its executable memory instead, size its end there), and
+// the emitter's tables, so emitting a program allocates nothing once they
+// are big enough.
 struct JitScratch {
 	std::vector<uint8_t> code;
 	size_t size = 0;
