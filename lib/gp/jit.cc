@@ -114,10 +114,9 @@ using Binary = double (*)(double, double);
 
 // What an Emitter works in, kept from program to program (and, in a Jit,
 // from individual to individual): the code, written at code[0, size) into a
-// vector never shrunk, so no byte is cleared before it is written (a Jit's
-// code goes into its executable memory instead, size its end there), and
-// the emitter's tables, so emitting a program allocates nothing once they
-// are big enough.
+// vector never shrunk, so no byte is cleared before it is written, and the
+// emitter's tables, so emitting a program allocates nothing once they are
+// big enough.
 struct JitScratch {
 	std::vector<uint8_t> code;
 	size_t size = 0;
@@ -135,11 +134,6 @@ public:
 	// Appends p's code at s.code[s.size]; s.size moved past it when emit() succeeds.
 	Emitter(const Program& p, JitScratch& s)
 	    : CodeWriter(s.code, s.size), p_(p), s_(s), locals_(p.locals), pool_(s.pool), pool_uses_(s.pool_uses) {
-		pool_.clear(), pool_uses_.clear();
-	}
-	// The same at memory[s.size], memory[0, cap) big enough (jit_bound).
-	Emitter(const Program& p, JitScratch& s, uint8_t* memory, size_t cap)
-	    : CodeWriter(memory, cap, s.size), p_(p), s_(s), locals_(p.locals), pool_(s.pool), pool_uses_(s.pool_uses) {
 		pool_.clear(), pool_uses_.clear();
 	}
 
@@ -458,18 +452,6 @@ bool jit_emit(const Program& p, std::vector<uint8_t>& out) {
 // Two-lane code (lib/gp/jit_lanes.cc) written at code[size], code never
 // shrunk; size moved past it when made.
 bool emit_lanes_at(const Program& p, std::vector<uint8_t>& code, size_t& size);
-// The same at memory[size], memory[0, cap) big enough (jit_bound).
-bool emit_lanes_at(const Program& p, uint8_t* memory, size_t cap, size_t& size);
-
-namespace {
-
-// The most bytes either emitter writes for p, its alignment to 16 before
-// it included: 512 an instruction (kMostBytes, both emitters), as much
-// again for each Iflz's end and 64 for the constants of each in the
-// two-lane code, the prologue, epilogue and pool's alignment.
-size_t jit_bound(const Program& p) { return 16 + 192 + 1088 * p.code.size(); }
-
-}  // namespace
 
 Jit::Jit() : scratch_(new JitScratch) {}
 
@@ -478,26 +460,36 @@ Jit::~Jit() {
 }
 
 void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
-	size_t bound = 0;
+	for (std::vector<Program>* list : lists)
+		for (Program& p : *list) p.native = nullptr, p.native2 = nullptr;
+	if (refused_ || !jit_enabled()) return;
+	JitScratch& s = *scratch_;
+	s.size = 0;
+	std::vector<std::pair<Program*, size_t>>& made = made_;
+	made.clear();
 	for (std::vector<Program>* list : lists)
 		for (Program& p : *list) {
-			p.native = nullptr, p.native2 = nullptr;
-			if (p.pure && !p.code.empty()) bound += jit_bound(p);
+			if (s.size % 16) {
+				const size_t aligned = (s.size + 15) & ~size_t(15);
+				if (s.code.size() < aligned) s.code.resize(aligned);
+				std::memset(s.code.data() + s.size, 0xCC, aligned - s.size);
+				s.size = aligned;
+			}
+			const size_t at = s.size;
+			if (p.paired ? emit_lanes_at(p, s.code, s.size) : Emitter(p, s).emit()) made.push_back({&p, at});
 		}
-	if (bound == 0 || refused_ || !jit_enabled()) return;
-	// The code is written straight into the executable memory, made big
-	// enough for the most the programs can take (mapped, not touched, where
-	// they take less), not into a buffer and then copied: that copy cost as
-	// much as a tenth of making the code.  W^X: the memory is writable only
-	// while the code is written.  The whole mapping changes protection at
-	// once, and a page of no access on each side keeps the kernel from
-	// merging it with a neighbour at every change and splitting it again at
-	// the next (a cost measured at every individual).
+	if (made.empty()) return;
+	const size_t used_bytes = s.size;
+	// W^X: the memory is writable only while the code is copied in.  The
+	// whole mapping changes protection at once, and a page of no access on
+	// each side keeps the kernel from merging it with a neighbour at every
+	// change and splitting it again at the next (a cost measured at every
+	// individual).
 	const size_t page = size_t(sysconf(_SC_PAGESIZE));
-	const size_t need = (bound + page - 1) / page * page;
-	if (need > size_) {
+	const size_t used = (used_bytes + page - 1) / page * page;
+	if (used > size_) {
 		if (memory_) munmap(memory_ - page, size_ + 2 * page);
-		const size_t size = std::max(need, 2 * size_);
+		const size_t size = std::max(used, 2 * size_);
 		void* m = mmap(nullptr, size + 2 * page, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
 		memory_ = m == MAP_FAILED ? nullptr : static_cast<uint8_t*>(m) + page;
 		size_ = memory_ ? size : 0;
@@ -510,22 +502,7 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		refused_ = true;
 		return;
 	}
-	JitScratch& s = *scratch_;
-	s.size = 0;
-	std::vector<std::pair<Program*, size_t>>& made = made_;
-	made.clear();
-	for (std::vector<Program>* list : lists)
-		for (Program& p : *list) {
-			if (!p.pure || p.code.empty()) continue;  // nothing to make (as the emitters find)
-			if (s.size % 16) {
-				const size_t aligned = (s.size + 15) & ~size_t(15);
-				std::memset(memory_ + s.size, 0xCC, aligned - s.size);
-				s.size = aligned;
-			}
-			const size_t at = s.size;
-			if (p.paired ? emit_lanes_at(p, memory_, size_, s.size) : Emitter(p, s, memory_, size_).emit())
-				made.push_back({&p, at});
-		}
+	std::memcpy(memory_, s.code.data(), used_bytes);
 	if (mprotect(memory_, size_, PROT_READ | PROT_EXEC) != 0) {
 		refused_ = true;
 		return;

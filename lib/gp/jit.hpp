@@ -38,8 +38,7 @@ private:
 	uint8_t* memory_ = nullptr;  // mapped read+execute, written only between mprotects
 	size_t size_ = 0;
 	bool refused_ = false;  // the system refused executable memory once: interpret from then on
-	// The emitter's tables, kept from compile to compile (the code itself
-	// is written into memory_).
+	// The code and the emitter's tables, kept from compile to compile.
 	std::unique_ptr<JitScratch> scratch_;
 	std::vector<std::pair<Program*, size_t>> made_;  // each program made, and where its code is
 };

@@ -1,12 +1,9 @@
 // Machine code as the emitters of lib/gp/jit.cc (one lane) and
 // lib/gp/jit_lanes.cc (two) write it: bytes at buf_[pos_] in a vector made
 // big enough beforehand (room), not a push_back a byte, since emitting is
-// part of every individual's cost, or straight into a Jit's executable
-// memory, made big enough for the most the programs can take (no copy
-// afterwards); the rel32 fields of jumps; calls.
+// part of every individual's cost; the rel32 fields of jumps; calls.
 #pragma once
 #include <algorithm>
-#include <cstdlib>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -18,22 +15,16 @@ namespace gp {
 class CodeWriter {
 protected:
 	// Writes at code[at] on; code is made bigger as needed, never smaller.
-	CodeWriter(std::vector<uint8_t>& code, size_t at) : code_(&code), buf_(code.data()), cap_(code.size()), pos_(at) {}
-	// Writes at memory[at] on, memory[0, cap) writable and big enough
-	// (kMostBytes an instruction: see jit_bound).
-	CodeWriter(uint8_t* memory, size_t cap, size_t at) : buf_(memory), cap_(cap), pos_(at) {}
+	CodeWriter(std::vector<uint8_t>& code, size_t at) : code_(code), pos_(at) {}
 
-	std::vector<uint8_t>* const code_ = nullptr;
-	uint8_t* buf_;
-	size_t cap_;
+	std::vector<uint8_t>& code_;
+	uint8_t* buf_ = nullptr;
 	size_t pos_;
 
 	// Room for n more bytes at pos_ (every writer below needs it first).
 	void room(size_t n) {
-		if (pos_ + n <= cap_) return;
-		if (!code_) std::abort();  // more than the bound that memory was made for
-		code_->resize(std::max(2 * code_->size(), pos_ + n));
-		buf_ = code_->data(), cap_ = code_->size();
+		if (pos_ + n > code_.size()) code_.resize(std::max(2 * code_.size(), pos_ + n));
+		buf_ = code_.data();
 	}
 	void byte(uint8_t b) { buf_[pos_++] = b; }
 	void bytes(std::initializer_list<uint8_t> bs) {

@@ -96,8 +96,6 @@ public:
 	// Writes p's code at out[at] on, out made bigger as needed (never
 	// smaller); end() is where it ends.
 	Emitter2(const Program& p, std::vector<uint8_t>& out, size_t at) : CodeWriter(out, at), p_(p) {}
-	// The same at memory[at], memory[0, cap) big enough (lib/gp/jit.cc's jit_bound).
-	Emitter2(const Program& p, uint8_t* memory, size_t cap, size_t at) : CodeWriter(memory, cap, at), p_(p) {}
 	size_t end() const { return pos_; }
 
 	bool emit() {
@@ -495,17 +493,6 @@ private:
 bool emit_lanes_at(const Program& p, std::vector<uint8_t>& code, size_t& size) {
 #if defined(__x86_64__)
 	Emitter2 e(p, code, size);
-	if (!e.emit()) return false;
-	size = e.end();
-	return true;
-#else
-	return false;
-#endif
-}
-
-bool emit_lanes_at(const Program& p, uint8_t* memory, size_t cap, size_t& size) {
-#if defined(__x86_64__)
-	Emitter2 e(p, memory, cap, size);
 	if (!e.emit()) return false;
 	size = e.end();
 	return true;
