@@ -15,6 +15,10 @@
 
 #include "gp/libm.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace sim {
 
 static const double kInf = std::numeric_limits<double>::infinity();
@@ -428,30 +432,110 @@ double World::angle(int angle_index) const {
 	return out[a.axis];
 }
 
-void World::joint_angles(size_t k, const char* used, double* out, AngleBatch& batch) const {
-	const JointSpec& js = spec_.joints[k];
-	const JointAngles& ja = joint_angles_[k];
-	auto asked = [&](int x) { return used[x] ? out + x : nullptr; };
-	if (js.ball) ja.euler(batch, asked(0), asked(1), asked(2));
-	else if (js.universal) ja.universal_lanes(asked(0), asked(1));
-	else if (used[0]) out[0] = ja.hinge();
-}
-
-// A pair of hinges costs what one does: it is read if either is used.
-void World::angles(double* out, const char* used, AngleBatch& batch) const {
-	for (const Hinges& h : hinge_pairs_) {
-		const char a = used[h.angle_a], b = used[h.angle_b] && h.angle_b != h.angle_a;
-		if (a || b) h.pair.angles(a ? out + h.angle_a : nullptr, b ? out + h.angle_b : nullptr);
+// A pair of hinges costs what one does: it is read if either is used.  Two
+// pairs of hinges, and two universal joints, are read at once, so that
+// their chains of square roots and divisions overlap.
+void World::plan_angles(const char* used, double* to, AnglePlan& plan) const {
+	plan.reads.clear();
+	using Read = AnglePlan::Read;
+	long waiting = -1;  // the read with a place for another (reads move as the vector grows)
+	for (size_t k = 0; k < hinge_pairs_.size(); k++) {
+		const Hinges& h = hinge_pairs_[k];
+		const bool a = used[h.angle_a], b = used[h.angle_b] && h.angle_b != h.angle_a;
+		if (!a && !b) continue;
+		double* const out[2] = {a ? to + h.angle_a : nullptr, b ? to + h.angle_b : nullptr};
+		if (waiting >= 0) {
+			Read& w = plan.reads[size_t(waiting)];
+			w.kind = AnglePlan::TwoHingePairs, w.b = int(k), w.out[2] = out[0], w.out[3] = out[1];
+			waiting = -1;
+			continue;
+		}
+		waiting = long(plan.reads.size());
+		plan.reads.push_back(Read{AnglePlan::HingePair, int(k), -1, {out[0], out[1], nullptr, nullptr}, -1, -1});
 	}
+	waiting = -1;
 	for (int k : universals_) {
 		const int first = spec_.joints[size_t(k)].first_angle;
-		if (used[first] || used[first + 1])
-			joint_angles_[size_t(k)].universal_lanes(used[first] ? out + first : nullptr, used[first + 1] ? out + first + 1 : nullptr);
+		if (!used[first] && !used[first + 1]) continue;
+		double* const out[2] = {used[first] ? to + first : nullptr, used[first + 1] ? to + first + 1 : nullptr};
+		const bool available = joint_angles_[size_t(k)].available();
+		if (waiting >= 0 && available) {
+			Read& w = plan.reads[size_t(waiting)];
+			w.kind = AnglePlan::TwoUniversals, w.b = k, w.out[2] = out[0], w.out[3] = out[1];
+			waiting = -1;
+			continue;
+		}
+		if (available) waiting = long(plan.reads.size());
+		plan.reads.push_back(Read{AnglePlan::Universal, k, -1, {out[0], out[1], nullptr, nullptr}, -1, -1});
 	}
 	for (int k : other_joints_) {
-		const int first = spec_.joints[size_t(k)].first_angle;
-		joint_angles(size_t(k), used + first, out + first, batch);
+		const int first = spec_.joints[size_t(k)].first_angle, n = spec_.joints[size_t(k)].ball ? 3 : 1;
+		Read r{AnglePlan::Joint, k, -1, {nullptr, nullptr, nullptr, nullptr}, -1, -1};
+		bool any = false;
+		for (int x = 0; x < n; x++) r.out[x] = used[first + x] ? to + first + x : nullptr, any |= used[first + x] != 0;
+		if (any) plan.reads.push_back(r);
 	}
+	// Two universal joints and two pairs of hinges (a biped's legs): all
+	// eight at once, the hinges' work beside the universal joints' chains.
+	auto find = [&plan](AnglePlan::Kind kind) {
+		for (size_t i = 0; i < plan.reads.size(); i++)
+			if (plan.reads[i].kind == kind) return long(i);
+		return -1L;
+	};
+	const long u = find(AnglePlan::TwoUniversals), h = find(AnglePlan::TwoHingePairs);
+	if (u >= 0 && h >= 0) {
+		Read& r = plan.reads[size_t(u)];
+		const Read& hinges = plan.reads[size_t(h)];
+		r.kind = AnglePlan::TwoUniversalsTwoHingePairs, r.c = hinges.a, r.d = hinges.b;
+		for (int x = 0; x < 4; x++) r.out[4 + x] = hinges.out[x];
+		plan.reads.erase(plan.reads.begin() + h);
+	}
+}
+
+void World::angles(const AnglePlan& plan, AngleBatch& batch) const {
+	for (const AnglePlan::Read& r : plan.reads) {
+		double* const* to = r.out;
+		switch (r.kind) {
+		case AnglePlan::TwoHingePairs:
+			HingePair::angles_two(hinge_pairs_[size_t(r.a)].pair, hinge_pairs_[size_t(r.b)].pair, to);
+			break;
+		case AnglePlan::HingePair:
+			hinge_pairs_[size_t(r.a)].pair.angles(to[0], to[1]);
+			break;
+		case AnglePlan::TwoUniversals: {
+			const JointAngles &j = joint_angles_[size_t(r.a)], &k = joint_angles_[size_t(r.b)];
+			if (JointAngles::universal_two(j, k, to)) break;
+			// A cross frame vanishes: each on its own, which sees to it.
+			j.universal_lanes(to[0], to[1]);
+			k.universal_lanes(to[2], to[3]);
+			break;
+		}
+		case AnglePlan::Universal:
+			joint_angles_[size_t(r.a)].universal_lanes(to[0], to[1]);
+			break;
+		case AnglePlan::TwoUniversalsTwoHingePairs: {
+			const JointAngles &j = joint_angles_[size_t(r.a)], &k = joint_angles_[size_t(r.b)];
+			const HingePair &p = hinge_pairs_[size_t(r.c)].pair, &q = hinge_pairs_[size_t(r.d)].pair;
+			if (JointAngles::universals_and_hinges(j, k, p, q, to)) break;
+			j.universal_lanes(to[0], to[1]);
+			k.universal_lanes(to[2], to[3]);
+			HingePair::angles_two(p, q, to + 4);
+			break;
+		}
+		case AnglePlan::Joint: {
+			const JointAngles& ja = joint_angles_[size_t(r.a)];
+			if (spec_.joints[size_t(r.a)].ball) ja.euler(batch, to[0], to[1], to[2]);
+			else *to[0] = ja.hinge();  // a hinge ODE's getter reads
+			break;
+		}
+		}
+	}
+}
+
+void World::angles(double* out, const char* used, AngleBatch& batch) const {
+	AnglePlan plan;
+	plan_angles(used, out, plan);
+	angles(plan, batch);
 }
 
 void World::add_torques(const double* torques) {
@@ -504,6 +588,21 @@ void World::add_force(int body, const double* force) { dBodyAddForce(bodies_[siz
 // Every body's checks, all taken (a step that passes takes them all
 // anyway): no early way out to mispredict, and no call into ODE.
 bool World::sane() const {
+#if defined(__SSE2__)
+	// Two checks to a register: |x| and |y| against the reach, then |z|
+	// beside |v0 + v1 + v2| against the reach and infinity; a compare with
+	// a NaN is false, as above.
+	const __m128d sign = _mm_set1_pd(-0.0), reach = _mm_set1_pd(kWorldReach);
+	const __m128d reach_inf = _mm_set_pd(kInf, kWorldReach);
+	__m128d ok = _mm_castsi128_pd(_mm_set1_epi32(-1));
+	for (const BodyState& b : states_) {
+		const dReal *p = b.pos, *v = b.avel;
+		const __m128d xy = _mm_andnot_pd(sign, _mm_loadu_pd(p));
+		const __m128d zv = _mm_andnot_pd(sign, _mm_set_pd(v[0] + v[1] + v[2], p[2]));
+		ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmplt_pd(xy, reach), _mm_cmplt_pd(zv, reach_inf)));
+	}
+	return _mm_movemask_pd(ok) == 3;
+#else
 	bool ok = true;
 	for (const BodyState& b : states_) {
 		const dReal *p = b.pos, *v = b.avel;
@@ -512,6 +611,7 @@ bool World::sane() const {
 		      std::isfinite(v[0] + v[1] + v[2]);
 	}
 	return ok;
+#endif
 }
 
 const double* World::rotation(int body) const { return dBodyGetRotation(bodies_[size_t(body)]); }
