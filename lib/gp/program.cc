@@ -254,6 +254,254 @@ size_t emit(const Tree& t, Instruction* const out, size_t* count, bool* native) 
 #undef FINISH
 }
 
+// The same instructions and depth as emit, by recursion: a call a node
+// and each node's work in one place, instead of a frame pushed and visited
+// once a child (on random biped-feet trees, 40% fewer instructions).
+// It goes kMaxLevels deep at most, so no tree can overflow the call stack:
+// below that it stops, and the tree is emitted again by emit.
+class Recursive {
+public:
+	static constexpr unsigned kMaxLevels = 200;
+	Recursive(const Tree& t, Instruction* out) : nodes_(t.nodes.data()), out_(out), w_(out) {}
+	// False if the tree is too deep (out then holds nothing of use).
+	bool emit(size_t* depth, size_t* count, bool* native) {
+		*depth = node(0);
+		*count = size_t(w_ - out_);
+		*native = native_;
+		return !deep_;
+	}
+
+private:
+	const Node* const nodes_;
+	Instruction* const out_;
+	Instruction* w_;
+	unsigned level_ = 0;
+	bool deep_ = false, native_ = false;
+
+	uint32_t here() const { return uint32_t(w_ - out_); }
+	// A leaf's one instruction, as emit's call writes it.
+	uint32_t node(size_t i) {
+		const Node& n = nodes_[i];
+		switch (n.op) {
+		case Op::Const: *w_++ = Instruction{push_const, 0, 0, n.value}; return 1;
+		case Op::Input: *w_++ = Instruction{push_input, n.index}; return 1;
+		case Op::Local: *w_++ = Instruction{push_local, n.index}; return 1;
+		case Op::Call:
+		case Op::Arg: *w_++ = Instruction{push_const, 0, 0, NAN}; return 1;
+		default: break;
+		}
+		if (++level_ > kMaxLevels) {
+			deep_ = true;
+			level_--;
+			return 1;
+		}
+		const uint32_t d = inner(i, n);
+		level_--;
+		return d;
+	}
+	// A plug-in's call: its inputs last to first, so the first is on top.
+	// Out of line, so that its table of children is no part of every
+	// level's frame.
+	__attribute__((noinline)) uint32_t native(size_t i, const Node& n) {
+		const uint32_t k = n.arity;
+		size_t child[256];
+		size_t c = i + 1;
+		for (uint32_t j = 0; j < k; j++) child[j] = c, c += nodes_[c].size;
+		uint32_t deepest = 0;
+		for (uint32_t s = 0; s < k; s++) deepest = std::max(deepest, node(child[k - 1 - s]) + s);
+		*w_++ = Instruction{op_native, n.index, n.arity, n.value};
+		native_ = true;
+		return std::max<uint32_t>(deepest, 1);
+	}
+	uint32_t inner(size_t i, const Node& n) {
+		switch (n.op) {
+		case Op::Let: {
+			const size_t store = i + 1 + nodes_[i + 1].size;
+			const uint32_t value = node(store + 1);
+			*w_++ = Instruction{op_store, nodes_[store].index};
+			return std::max(value, node(i + 1));
+		}
+		case Op::Store: {
+			const uint32_t d = node(i + 1);
+			*w_++ = Instruction{op_store, n.index};
+			*w_++ = Instruction{push_local, n.index};
+			return d;
+		}
+		case Op::Native: return native(i, n);
+		case Op::Sin: {
+			// (sin (* K (+ X INPUT))), X no leaf: X, then one instruction.
+			const Node& mul = nodes_[i + 1];
+			if (mul.op == Op::Mul && nodes_[i + 2].op == Op::Const) {
+				const size_t add = i + 3;
+				const size_t x = add + 1, in = x + nodes_[x].size;
+				if (nodes_[add].op == Op::Add && !is_leaf(nodes_[x]) && nodes_[in].op == Op::Input) {
+					const uint32_t d = node(x);
+					*w_++ = Instruction{op_wave, nodes_[in].index, 0, nodes_[i + 2].value};
+					return d;
+				}
+			}
+		}
+			[[fallthrough]];
+		case Op::Cos: {
+			const uint32_t d = node(i + 1);
+			*w_++ = Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0};
+			return d;
+		}
+		case Op::Iflz: {
+			// condition; branch to else; then; jump to end; else: else; end:
+			const size_t first = i + 1, second = first + nodes_[first].size, third = second + nodes_[second].size;
+			uint32_t cond = 0, branch;
+			if (nodes_[first].op == Op::Input) {  // no push of the condition
+				branch = here();
+				*w_++ = Instruction{op_branch_i, nodes_[first].index};
+			} else {
+				cond = node(first);
+				branch = here();
+				*w_++ = Instruction{op_branch, 0};
+			}
+			const uint32_t then = node(second);
+			const uint32_t jump = here();
+			*w_++ = Instruction{op_jump, 0};
+			out_[branch].target = here();
+			const uint32_t other = node(third);
+			out_[jump].target = here();
+			return std::max({cond, then, other});
+		}
+		default: break;
+		}
+		// A binary function.
+		const size_t first = i + 1, second = first + nodes_[first].size;
+		const uint8_t base = binary_base(n.op);
+		const Node &a = nodes_[first], &b = nodes_[second];
+		Instruction both;
+		if (two_leaves(base, a, b, both)) {
+			*w_++ = both;
+			return 1;
+		}
+		if (is_leaf(a)) {
+			const uint32_t d = node(second);
+			*w_++ = leaf_instruction(uint8_t(base + fused(a, true)), a);
+			return d;
+		}
+		if (is_leaf(b)) {
+			const uint32_t d = node(first);
+			*w_++ = leaf_instruction(uint8_t(base + fused(b, false)), b);
+			return d;
+		}
+		const uint32_t db = node(second);
+		const uint32_t da = node(first);
+		*w_++ = Instruction{base, 0};
+		return std::max(db, da + 1);
+	}
+};
+
+// fold_constants (tree.cc) for compile, out the folded tree exactly as
+// fold_constants makes it, in less work: one pass from the last node to the
+// first counts the variables of every subtree (a subtree with none is
+// constant) and the places where something folds (a constant subtree that
+// is no constant node yet, an Iflz on a constant), so that a subtree with
+// none is copied whole, its sizes as they are, and only the nodes above
+// the folds are visited and given new sizes: no push of every node and no
+// fix_sizes.  About half of random trees fold nothing and are one copy.
+// False, out unusable, where fold_constants is left to do it: a tree with
+// oscillators (spelled out in nodes) or nodes after its root's subtree, and
+// folds deeper than Folder::kMaxLevels (no tree overflows the call stack).
+class Folder {
+public:
+	static constexpr unsigned kMaxLevels = 200;
+	Folder(const Tree& t, Tree& out) : t_(t), nodes_(t.nodes.data()), out_(out.nodes) {}
+
+	bool fold(Tree& out) {
+		constexpr auto bit = [](Op op) { return uint32_t(1) << unsigned(op); };
+		// As tree.cc's: sensors, side effects and defined nodes' locals are not constants.
+		constexpr uint32_t kVariable =
+		    bit(Op::Input) | bit(Op::Set) | bit(Op::Osc) | bit(Op::Store) | bit(Op::Local) | bit(Op::Call) | bit(Op::Arg);
+		static_assert(kOpCount <= 32, "an op's bit fits");
+		const size_t n = t_.size();
+		if (nodes_[0].size != n) return false;
+		// var[k], folds[k]: variables and places that fold in nodes [k, n).
+		static thread_local std::vector<uint32_t> counts;
+		if (counts.size() < 2 * (n + 1)) counts.resize(std::max(2 * (n + 1), 2 * counts.size()));
+		var_ = counts.data(), folds_ = var_ + n + 1;
+		var_[n] = folds_[n] = 0;
+		uint32_t seen = 0;
+		Op next = Op::Input;  // node i + 1's op: an Iflz's condition
+		for (size_t i = n; i-- > 0;) {
+			const Node& nd = nodes_[i];
+			seen |= bit(nd.op);
+			const uint32_t v = var_[i + 1] + ((kVariable >> unsigned(nd.op)) & 1);
+			var_[i] = v;
+			const bool folds = (nd.op != Op::Const && v == var_[i + nd.size]) || (nd.op == Op::Iflz && next == Op::Const);
+			folds_[i] = folds_[i + 1] + folds;
+			next = nd.op;
+		}
+		if (seen & bit(Op::Osc)) return false;
+		out_.clear();
+		if (folds_[0] == 0) {
+			out_.assign(t_.nodes.begin(), t_.nodes.end());
+		} else {
+			out_.reserve(n);
+			node(0);
+			if (deep_) return false;
+		}
+		// What fix_sizes says besides the sizes: whether a Set is left, and
+		// the local slots its Stores use.
+		out.side_effects = false, out.locals = 0;
+		if (seen & (bit(Op::Set) | bit(Op::Store)))
+			for (const Node& nd : out_) {
+				out.side_effects |= nd.op == Op::Set;
+				if (nd.op == Op::Store && nd.index >= out.locals) out.locals = uint16_t(nd.index + 1);
+			}
+		return true;
+	}
+
+private:
+	const Tree& t_;
+	const Node* const nodes_;
+	std::vector<Node>& out_;
+	uint32_t* var_ = nullptr;
+	uint32_t* folds_ = nullptr;
+	unsigned level_ = 0;
+	bool deep_ = false;
+
+	bool constant(size_t i) const { return var_[i] == var_[i + nodes_[i].size]; }
+	// The value of the constant subtree at i, as fold_constants finds it:
+	// evaluated as a tree of its own.
+	double value(size_t i) const {
+		static thread_local Tree sub;
+		sub.nodes.assign(t_.nodes.begin() + long(i), t_.nodes.begin() + long(i + nodes_[i].size));
+		sub.side_effects = false, sub.locals = 0;
+		return evaluate(sub, nullptr, nullptr);
+	}
+	void node(size_t i) {
+		const Node& nd = nodes_[i];
+		if (folds_[i] == folds_[i + nd.size]) {  // nothing folds in it
+			out_.insert(out_.end(), nodes_ + i, nodes_ + i + nd.size);
+			return;
+		}
+		if (nd.op != Op::Const && constant(i)) {
+			out_.push_back(Node{Op::Const, 0, 0, 1, value(i)});
+			return;
+		}
+		if (++level_ > kMaxLevels) {
+			deep_ = true;
+			level_--;
+			return;
+		}
+		if (nd.op == Op::Iflz && constant(i + 1)) {  // only the branch taken
+			const size_t c = i + 1, a = c + nodes_[c].size, b = a + nodes_[a].size;
+			node(value(c) < 0 ? a : b);
+		} else {
+			const size_t at = out_.size();
+			out_.push_back(nd);
+			size_t child = i + 1;
+			for (int k = 0; k < nd.arity; k++) node(child), child += nodes_[child].size;
+			out_[at].size = uint32_t(out_.size() - at);
+		}
+		level_--;
+	}
+};
+
 }  // namespace
 
 Program compile(const Tree& t, bool share) {
@@ -263,7 +511,7 @@ Program compile(const Tree& t, bool share) {
 }
 
 void compile(const Tree& t, Program& p, bool share) {
-	fold_constants(t, p.tree);
+	if (t.nodes.empty() || !Folder(t, p.tree).fold(p.tree)) fold_constants(t, p.tree);
 	p.pure = !p.tree.side_effects;
 	if (share && p.pure) share_subtrees(p.tree);
 	p.locals = p.tree.locals;
@@ -279,7 +527,10 @@ void compile(const Tree& t, Program& p, bool share) {
 		if (code.size() < emit_room(p.tree)) code.resize(std::max(emit_room(p.tree), 2 * code.size()));
 		size_t count = 0;
 		bool native = false;
-		p.depth = emit(p.tree, code.data(), &count, &native);
+#ifndef GP_PROGRAM_STEPWISE
+		if (!Recursive(p.tree, code.data()).emit(&p.depth, &count, &native))
+#endif
+			p.depth = emit(p.tree, code.data(), &count, &native);
 		p.code.assign(code.begin(), code.begin() + long(count));
 		p.lanes = !native;  // pure, and no plug-in call
 	}
