@@ -403,21 +403,30 @@ inline void JointAngles::universal_atan2_operands(const __m128d* cross, __m128d*
 }
 #endif
 
-// universal_pair of two joints at once, j's lanes in one register and k's
-// in the other; false where a cross frame vanishes.
-bool JointAngles::universal_two(const JointAngles& j, const JointAngles& k, double* const out[4]) {
 #if defined(__SSE2__)
-	// Stage by stage, j's then k's: the two chains of square roots and
-	// divisions close enough together in the instruction stream to overlap
-	// (one joint's whole chain before the other's overlaps much less).
-	V a[2][3], b[2][3], cross[2][4];
+// The cross frames of universal joints j and k, stage by stage, j's then
+// k's: the two chains of square roots and divisions close enough together
+// in the instruction stream to overlap (one joint's whole chain before the
+// other's overlaps much less).  False where one vanishes.
+__attribute__((always_inline)) inline bool JointAngles::cross_frames_two(const JointAngles& j, const JointAngles& k,
+                                                                        __m128d cross[2][4]) {
+	V a[2][3], b[2][3];
 	j.universal_axes(a[0]);
 	k.universal_axes(a[1]);
 #pragma GCC unroll 2
 	for (int l = 0; l < 2; l++)
 #pragma GCC unroll 3
 		for (int i = 0; i < 3; i++) b[l][i] = _mm_shuffle_pd(a[l][i], a[l][i], 1);
-	if (!frame_quaternion2(a[0], b[0], cross[0]) || !frame_quaternion2(a[1], b[1], cross[1])) return false;
+	return frame_quaternion2(a[0], b[0], cross[0]) && frame_quaternion2(a[1], b[1], cross[1]);
+}
+#endif
+
+// universal_pair of two joints at once, j's lanes in one register and k's
+// in the other; false where a cross frame vanishes.
+bool JointAngles::universal_two(const JointAngles& j, const JointAngles& k, double* const out[4]) {
+#if defined(__SSE2__)
+	V cross[2][4];
+	if (!cross_frames_two(j, k, cross)) return false;
 	V y[2], x[2];
 	j.universal_atan2_operands(cross[0], &y[0], &x[0]);
 	k.universal_atan2_operands(cross[1], &y[1], &x[1]);
@@ -542,14 +551,8 @@ bool JointAngles::universals_and_hinges(const JointAngles& j, const JointAngles&
 #if defined(__SSE2__)
 	// The universal joints' cross frames first, the longest chains; the
 	// hinges' operands while those wait; then all eight atan2s at once.
-	V a[2][3], b[2][3], cross[2][4];
-	j.universal_axes(a[0]);
-	k.universal_axes(a[1]);
-#pragma GCC unroll 2
-	for (int l = 0; l < 2; l++)
-#pragma GCC unroll 3
-		for (int i = 0; i < 3; i++) b[l][i] = _mm_shuffle_pd(a[l][i], a[l][i], 1);
-	if (!frame_quaternion2(a[0], b[0], cross[0]) || !frame_quaternion2(a[1], b[1], cross[1])) return false;
+	V cross[2][4];
+	if (!cross_frames_two(j, k, cross)) return false;
 	V y[4], x[4];
 	p.atan2_operands(&y[2], &x[2]);
 	q.atan2_operands(&y[3], &x[3]);

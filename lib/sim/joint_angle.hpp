@@ -126,6 +126,7 @@ private:
 #if defined(__SSE2__)
 	void universal_axes(__m128d* a) const;
 	void universal_atan2_operands(const __m128d* cross, __m128d* y, __m128d* x) const;
+	static bool cross_frames_two(const JointAngles& j, const JointAngles& k, __m128d cross[2][4]);
 #endif
 	void euler_operands(const bool* ask, double* y, double* x) const;
 

@@ -466,6 +466,20 @@ std::string by_tokens(const std::string& text, const NodeSet& set, int limit) {
 	}
 }
 
+// read_written reads the record t as read_tokens does, or declines it:
+// then the token reader reads it (another layout) or words its error.
+void expect_as_by_tokens(const std::string& t, const NodeSet& set) {
+	Individual f;
+	size_t n = read_written(std::string_view(t).substr(1), set, 0, f);
+	std::string tokens = by_tokens(t, set, 0);
+	if (n) {
+		EXPECT_EQ(n, t.size() - 1) << t;
+		EXPECT_EQ(held(f, set), tokens) << t;
+	} else {
+		EXPECT_FALSE(tokens.empty()) << t;
+	}
+}
+
 }  // namespace
 
 TEST(Records, WrittenRecordsReadFromTheCharactersAsByTokens) {
@@ -609,17 +623,7 @@ TEST(Records, FieldNamesAndCountsNearTheWrittenOnes) {
 	      "(ind (id a) (fitness nan) (ctl (f x)))", "(ind (id a) (fitness -11.681443489504302) (ctl (f x)))",
 	      "(ind (id a) (terms (error 1e-400) (hits 20)) (ctl (f x)))", "(ind (id a) (terms (error 2.5e+3)) (ctl (f x)))",
 	      "(ind (id a) (terms (error 1e5 )) (ctl (f x)))", "(ind (id a) (terms (error -1.5e-7)) (ctl (f x)))"}) {
-		std::string t = text;
-		Individual f;
-		size_t n = read_written(std::string_view(t).substr(1), set, 0, f);
-		std::string tokens = by_tokens(t, set, 0);
-		if (n) {
-			EXPECT_EQ(n, t.size() - 1) << t;
-			EXPECT_EQ(held(f, set), tokens) << t;
-		} else {
-			// Declined: the token reader reads it (another layout) or words its error.
-			EXPECT_FALSE(tokens.empty()) << t;
-		}
+		expect_as_by_tokens(text, set);
 	}
 	// The counts as numbers, and the near names as fields of their own.
 	Individual f;
@@ -653,17 +657,8 @@ TEST(Records, FieldsInTheWritersOrderAndInAnyOther) {
 	         "(ind (id a) (ctl (f x)) (steps 1) (steps 1))",
 	         "(ind (id a)(gen 1) (ctl (f x)))",
 	         "(ind (id a) (gen 1) (ctl (f x)))",
-	         "(ind (id a) (ctl (f x)))"}) {
-		Individual f;
-		size_t n = read_written(std::string_view(t).substr(1), set, 0, f);
-		std::string tokens = by_tokens(t, set, 0);
-		if (n) {
-			EXPECT_EQ(n, t.size() - 1) << t;
-			EXPECT_EQ(held(f, set), tokens) << t;
-		} else {
-			EXPECT_FALSE(tokens.empty()) << t;
-		}
-	}
+	         "(ind (id a) (ctl (f x)))"})
+		expect_as_by_tokens(t, set);
 	// Read from the characters whatever the order; a field given twice is
 	// the tokens' error, wherever the first one was.
 	Individual f;
