@@ -213,6 +213,11 @@ inline void qmul2_2(V* a, const V* b, const V* c) {
 }
 
 inline V load(const double* lanes) { return _mm_loadu_pd(lanes); }
+// v's lanes into the angles asked for (a null one is not wanted).
+inline void store_lanes(const V v, double* lane0, double* lane1) {
+	if (lane0) _mm_storel_pd(lane0, v);
+	if (lane1) _mm_storeh_pd(lane1, v);
+}
 
 // about_operands in each lane.
 inline void about_operands2(const V* q, const V* axis, V* y, V* x) {
@@ -367,8 +372,7 @@ bool JointAngles::universal_pair(const double* ax1, const double* ax2, double* a
 	qmul2_2(qrel, qq, attach);
 	// The second angle is the hinge angle negated: lane 1's negation undone.
 	const V v = about_angle2(about_atan2(qrel, axis), lanes(0.0, -0.0));
-	if (angle1) _mm_storel_pd(angle1, v);
-	if (angle2) _mm_storeh_pd(angle2, v);
+	store_lanes(v, angle1, angle2);
 	return true;
 #else
 	return false;
@@ -438,8 +442,7 @@ bool JointAngles::universal_two(const JointAngles& j, const JointAngles& k, doub
 #pragma GCC unroll 2
 	for (int l = 0; l < 2; l++) {
 		const V v = about_angle2(V(t[l]), signs);
-		if (out[2 * l]) _mm_storel_pd(out[2 * l], v);
-		if (out[2 * l + 1]) _mm_storeh_pd(out[2 * l + 1], v);
+		store_lanes(v, out[2 * l], out[2 * l + 1]);
 	}
 	return true;
 #else
@@ -537,8 +540,7 @@ void HingePair::angles_two(const HingePair& p, const HingePair& q, double* const
 #pragma GCC unroll 2
 	for (int l = 0; l < 2; l++) {
 		const V v = about_angle2(V(t[l]), _mm_setzero_pd());
-		if (out[2 * l]) _mm_storel_pd(out[2 * l], v);
-		if (out[2 * l + 1]) _mm_storeh_pd(out[2 * l + 1], v);
+		store_lanes(v, out[2 * l], out[2 * l + 1]);
 	}
 #else
 	p.angles(out[0], out[1]);
@@ -568,8 +570,7 @@ bool JointAngles::universals_and_hinges(const JointAngles& j, const JointAngles&
 #pragma GCC unroll 4
 	for (int l = 0; l < 4; l++) {
 		const V v = about_angle2(V(t[l]), signs[l]);
-		if (out[2 * l]) _mm_storel_pd(out[2 * l], v);
-		if (out[2 * l + 1]) _mm_storeh_pd(out[2 * l + 1], v);
+		store_lanes(v, out[2 * l], out[2 * l + 1]);
 	}
 	return true;
 #else
@@ -591,8 +592,7 @@ void HingePair::angles(double* angle_a, double* angle_b) const {
 	qmul1_2(qq, body1, body2);
 	qmul2_2(qrel, qq, attach);
 	const V v = about_angle2(about_atan2(qrel, axis), _mm_setzero_pd());
-	if (angle_a) _mm_storel_pd(angle_a, v);
-	if (angle_b) _mm_storeh_pd(angle_b, v);
+	store_lanes(v, angle_a, angle_b);
 #else
 	double* out[2] = {angle_a, angle_b};
 	for (int l = 0; l < 2; l++) {
