@@ -250,8 +250,11 @@ static int bench_records() {
 		gp::check_records(back, *problem, cfg, "bench", true);
 		t_check += cpu_seconds() - t1;
 		t_read += t1 - t0;
+		// Written into room made first, as write_records writes (its buffer
+		// reserved once), not into a string grown as it fills.
 		t0 = cpu_seconds();
 		std::string out;
+		out.reserve(text.size());
 		for (const auto& ind : back) gp::write_individual(out, ind, problem->nodes());
 		t_write += cpu_seconds() - t0;
 		if (out != text) throw std::runtime_error("records bench: written records differ from those read");
@@ -272,6 +275,7 @@ static int bench_records() {
 		auto kept = gp::parse_population(std::move(copy), "bench", problem->nodes(), limit, true);
 		t1 = cpu_seconds();
 		std::string out_kept;
+		out_kept.reserve(text.size());
 		for (const auto& ind : kept) gp::write_individual(out_kept, ind, problem->nodes());
 		t_kept_write += cpu_seconds() - t1;
 		t_kept_read += t1 - t0;
