@@ -101,6 +101,9 @@ TEST(InlineVector, CopiesMovesAndAssignments) {
 	}
 }
 
+// ---------------------------------------------------------------------------
+// Records
+
 TEST(Records, ARegressionRecordsFewFieldsAreInsideIt) {
 	// Its parents, terms and controller are read into the record's own
 	// room: no allocation of their own.
@@ -121,9 +124,6 @@ TEST(Records, ARegressionRecordsFewFieldsAreInsideIt) {
 	EXPECT_TRUE(inside(ind.controllers.data()));
 	EXPECT_EQ(ind.terms[1], std::make_pair(std::string("hits"), 3.0));
 }
-
-// ---------------------------------------------------------------------------
-// Records
 
 TEST(Records, KnownFields) {
 	NodeSet set = standard_with_x();
