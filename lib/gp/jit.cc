@@ -110,6 +110,28 @@ Loc memory(Base b, int32_t disp) { return Loc{false, 0, b, disp}; }
 using Unary = double (*)(double);
 using Binary = double (*)(double, double);
 
+// A jump as emitted: its instruction at `at` (room for the rel32 form
+// left), to a place in the code or, until the body is done, an instruction's
+// number.  Once all is emitted each jump gets the short (rel8) form where
+// its distance fits, and the code is closed up (Emitter::relax).
+struct Jump {
+	size_t at;
+	size_t target;
+	size_t after;   // the number of jumps at or before target (relax's table)
+	uint8_t cc;     // condition, or kJmp
+	bool insn;      // target is an instruction's number
+	bool near;      // rel8
+};
+constexpr uint8_t kJmp = 0xFF;
+
+// A guarded division's other result, out of line after the epilogue: out =
+// 1.0, then back to resume.
+struct Stub {
+	size_t jump;  // the guard's jump to it
+	Loc out;
+	size_t resume;
+};
+
 } // namespace
 
 // What an Emitter works in, kept from program to program (and, in a Jit,
@@ -121,20 +143,29 @@ struct JitScratch {
 	std::vector<uint8_t> code;
 	size_t size = 0;
 	std::vector<int> depth_at;
+	std::vector<uint8_t> zero_at;  // whether xmm15 holds 0 on every way into each instruction
 	std::vector<size_t> at;
-	std::vector<std::pair<size_t, uint32_t>> jumps;  // rel32 position, target instruction
+	std::vector<Jump> jumps;
+	std::vector<Stub> stubs;
+	std::vector<size_t> shrunk;  // bytes saved by the jumps before each jump (relax)
 	std::vector<double> pool;
 	std::vector<std::pair<size_t, size_t>> pool_uses;  // rel32 position, constant number
 };
 
 namespace {
 
+// The most bytes the prologue takes: push rbx, push rbp, sub rsp imm32, mov
+// rbx rdi, mov rbp imm64.  Room for it is left first and the prologue
+// written at its end once the frame is known; relax drops the room unused.
+constexpr size_t kPrologue = 22;
+
 class Emitter : CodeWriter {
 public:
 	// Appends p's code at s.code[s.size]; s.size moved past it when emit() succeeds.
 	Emitter(const Program& p, JitScratch& s)
-	    : CodeWriter(s.code, s.size), p_(p), s_(s), locals_(p.locals), pool_(s.pool), pool_uses_(s.pool_uses) {
-		pool_.clear(), pool_uses_.clear();
+	    : CodeWriter(s.code, s.size), p_(p), s_(s), locals_(p.locals), base_(s.size), pool_(s.pool),
+	      pool_uses_(s.pool_uses), jumps_(s.jumps), stubs_(s.stubs) {
+		pool_.clear(), pool_uses_.clear(), jumps_.clear(), stubs_.clear();
 	}
 
 	bool emit() {
@@ -142,21 +173,16 @@ public:
 		const size_t n = code.size();
 		if (n == 0 || !p_.pure) return false;
 		std::vector<int>& depth_at = s_.depth_at;
+		std::vector<uint8_t>& zero_at = s_.zero_at;
 		std::vector<size_t>& at = s_.at;
-		std::vector<std::pair<size_t, uint32_t>>& jumps = s_.jumps;
 		depth_at.assign(n + 1, -1);
+		zero_at.assign(n + 1, 1);
 		at.resize(n + 1);
-		jumps.clear();
 		// Room for the most any instruction takes, made once: a test of the
 		// buffer's size at every instruction cost more than the rest of
 		// its bookkeeping (the buffer is kept, so it grows only once).
 		room(64 + n * kMostBytes);
-		// Prologue: rbx saved (rsp 16-aligned from here on), the frame, rbx = inputs.
-		byte(0x53);
-		bytes({0x48, 0x81, 0xEC});
-		const size_t frame_at = pos_;
-		u32(0);
-		bytes({0x48, 0x89, 0xFB});
+		pos_ += kPrologue;
 		int d = 0, deepest = 0;
 		bool reachable = true;
 		auto to = [&](uint32_t target, int depth) {
@@ -164,8 +190,17 @@ public:
 			depth_at[target] = depth;
 			return true;
 		};
+		// A jump to instruction target: the zero of xmm15 known there only
+		// if known on every way in (a jump back finds it as it was assumed).
+		auto jump_to = [&](uint8_t cc, uint32_t target, size_t i) {
+			if (target > i) zero_at[target] &= uint8_t(zero_);
+			else if (zero_at[target] && !zero_) zero();
+			jump(cc, target, true);
+		};
 		for (size_t i = 0; i < n; i++) {
-			if (!reachable) d = depth_at[i], reachable = true;
+			if (!reachable) d = depth_at[i], reachable = true, zero_ = zero_at[i];
+			else zero_ = zero_ && zero_at[i];
+			zero_at[i] = uint8_t(zero_);
 			if (d < 0 || (depth_at[i] >= 0 && depth_at[i] != d)) return false;
 			at[i] = pos_;
 			const Instruction& ins = code[i];
@@ -193,18 +228,16 @@ public:
 			case op_branch:
 				d--;
 				zero_compare(slot(d));
-				jumps.push_back({jcc(0x6), ins.target});  // jbe: not below 0, or NaN
+				jump_to(0x6, ins.target, i);  // jbe: not below 0, or NaN
 				if (!to(ins.target, d)) return false;
 				break;
 			case op_branch_i:
 				zero_compare(input(ins.index));
-				jumps.push_back({jcc(0x6), ins.target});
+				jump_to(0x6, ins.target, i);
 				if (!to(ins.target, d)) return false;
 				break;
 			case op_jump:
-				byte(0xE9);
-				jumps.push_back({pos_, ins.target});
-				u32(0);
+				jump_to(kJmp, ins.target, i);
 				if (!to(ins.target, d)) return false;
 				reachable = false;
 				break;
@@ -236,16 +269,29 @@ public:
 		}
 		if (!reachable) d = depth_at[n];
 		if (d != 1 || (depth_at[n] >= 0 && depth_at[n] != 1)) return false;
-		// Epilogue: the value is slot 0's, in xmm0.
 		at[n] = pos_;
-		size_t frame = 8 * (size_t(locals_) + size_t(deepest));
-		frame = (frame + 15) & ~size_t(15);
-		bytes({0x48, 0x81, 0xC4});
-		u32(uint32_t(frame));
+		for (Jump& j : jumps_)
+			if (j.insn) j.target = at[j.target], j.insn = false;
+		// The frame: locals and homes, rsp 16-aligned after it (rbx, and
+		// rbp where it holds the guard's bound, pushed before).
+		const size_t need = 8 * (size_t(locals_) + size_t(deepest));
+		const size_t frame = bound_ ? ((need + 8 + 15) & ~size_t(15)) - 8 : (need + 15) & ~size_t(15);
+		// Epilogue: the value is slot 0's, in xmm0.
+		room(16);
+		if (frame < 128) bytes({0x48, 0x83, 0xC4, uint8_t(frame)});
+		else bytes({0x48, 0x81, 0xC4}), u32(uint32_t(frame));
+		if (bound_) byte(0x5D);
 		byte(0x5B);
 		byte(0xC3);
-		std::memcpy(&buf_[frame_at], &frame, 4);
-		for (const auto& [pos, target] : jumps) patch(pos, at[target]);
+		// The stubs, out of the way of the code that runs.
+		room(32 * stubs_.size());
+		for (const Stub& st : stubs_) {
+			jumps_[st.jump].target = pos_;
+			move(st.out, one());
+			jump(kJmp, st.resume, false);
+		}
+		prologue(frame);
+		relax();
 		room(8 * pool_.size() + 16);
 		while (pos_ % 8) byte(0xCC);
 		const size_t pool = pos_;
@@ -263,9 +309,15 @@ private:
 	const Program& p_;
 	JitScratch& s_;
 	const uint16_t locals_;
+	const size_t base_;  // where the function starts
+	size_t gap_ = 0;     // the room of the prologue left unused, at base_
 	std::vector<double>& pool_;
 	std::vector<std::pair<size_t, size_t>>& pool_uses_;
-
+	std::vector<Jump>& jumps_;
+	std::vector<Stub>& stubs_;
+	int one_ = -1;        // the pool's 1.0, once asked for
+	bool zero_ = false;   // xmm15 holds +0 here
+	bool bound_ = false;  // rbp holds the guard's bound (a division by a value)
 
 	Loc slot(int s) const {
 		return s < kRegisterSlots ? xmm(s) : memory(kRsp, int32_t(8 * (locals_ + s)));
@@ -276,6 +328,102 @@ private:
 	Loc constant(double v) {
 		pool_.push_back(v);
 		return memory(kRip, int32_t(pool_.size() - 1));
+	}
+	Loc one() {
+		if (one_ < 0) pool_.push_back(1.0), one_ = int(pool_.size() - 1);
+		return memory(kRip, one_);
+	}
+
+	// A jump's place, its bytes written by relax.
+	size_t jump(uint8_t cc, size_t target, bool insn) {
+		jumps_.push_back(Jump{pos_, target, 0, cc, insn, true});
+		pos_ += cc == kJmp ? 5 : 6;
+		return jumps_.size() - 1;
+	}
+
+	// The prologue at the end of its room: rbx saved, rbp too where it
+	// holds the guard's bound, the frame, rbx = inputs, rbp = the bound.
+	void prologue(size_t frame) {
+		const size_t len = 1 + bound_ + (frame < 128 ? 4 : 7) + 3 + 10 * bound_;
+		gap_ = kPrologue - len;
+		const size_t end = pos_;
+		pos_ = base_ + gap_;
+		byte(0x53);
+		if (bound_) byte(0x55);
+		if (frame < 128) bytes({0x48, 0x83, 0xEC, uint8_t(frame)});
+		else bytes({0x48, 0x81, 0xEC}), u32(uint32_t(frame));
+		bytes({0x48, 0x89, 0xFB});
+		if (bound_) {
+			const double tiny = 1e-6;
+			uint64_t bits;
+			std::memcpy(&bits, &tiny, 8);
+			bytes({0x48, 0xBD});  // mov rbp, imm64: 2 * bits(1e-6)
+			u64(bits << 1);
+		}
+		pos_ = end;
+	}
+
+	// Each jump short (rel8) where its distance fits, long (rel32) where
+	// not, and the code closed up behind the bytes so saved and the
+	// prologue's unused room; the constants' rel32 positions moved with it.
+	// The jumps start short and grow until every short one fits: growing
+	// one only lengthens the others' distances, so it ends.
+	void relax() {
+		std::vector<size_t>& shrunk = s_.shrunk;
+		const size_t count = jumps_.size();
+		shrunk.resize(count + 1);
+		for (Jump& j : jumps_) {
+			size_t lo = 0, hi = count;  // the first jump at or after the target
+			while (lo < hi) {
+				const size_t mid = (lo + hi) / 2;
+				if (jumps_[mid].at < j.target) lo = mid + 1;
+				else hi = mid;
+			}
+			j.after = lo;
+		}
+		for (bool grew = true; grew;) {
+			grew = false;
+			size_t sum = 0;
+			for (size_t k = 0; k < count; k++) {
+				shrunk[k] = sum;
+				if (jumps_[k].near) sum += jumps_[k].cc == kJmp ? 3 : 4;
+			}
+			shrunk[count] = sum;
+			for (size_t k = 0; k < count; k++) {
+				Jump& j = jumps_[k];
+				if (!j.near) continue;
+				const int64_t rel = int64_t(j.target - shrunk[j.after]) - int64_t(j.at - shrunk[k] + 2);
+				if (rel < -128 || rel > 127) j.near = false, grew = true;
+			}
+		}
+		// Closing up: bytes [from, at) of each jump moved down to `to`.
+		uint8_t* const b = buf_;
+		size_t from = base_ + gap_, to = base_;
+		for (size_t k = 0; k < count; k++) {
+			const Jump& j = jumps_[k];
+			std::memmove(b + to, b + from, j.at - from);
+			to += j.at - from;
+			const size_t target = j.target - gap_ - shrunk[j.after];
+			if (j.near) {
+				b[to] = j.cc == kJmp ? 0xEB : uint8_t(0x70 | j.cc);
+				b[to + 1] = uint8_t(int8_t(int64_t(target) - int64_t(to + 2)));
+				to += 2;
+			} else {
+				if (j.cc == kJmp) b[to++] = 0xE9;
+				else b[to++] = 0x0F, b[to++] = uint8_t(0x80 | j.cc);
+				const int32_t rel = int32_t(int64_t(target) - int64_t(to + 4));
+				std::memcpy(b + to, &rel, 4);
+				to += 4;
+			}
+			from = j.at + (j.cc == kJmp ? 5 : 6);
+		}
+		std::memmove(b + to, b + from, pos_ - from);
+		pos_ = to + (pos_ - from);
+		size_t k = 0;
+		for (auto& use : pool_uses_) {
+			while (k < count && jumps_[k].at < use.first) k++;
+			use.first -= gap_ + shrunk[k];
+		}
 	}
 
 	// The ModRM byte (and SIB, displacement) of register field r and operand
@@ -290,7 +438,6 @@ private:
 		} else if (rm.base == kRip) {
 			p[k++] = uint8_t(r << 3 | 5);
 			pool_uses_.push_back({pos_ + k, size_t(rm.disp)});
-			std::memset(p + k, 0, 4);
 			k += 4;
 		} else {
 			const int32_t disp = rm.disp;
@@ -330,23 +477,24 @@ private:
 			sse(0xF2, 0x11, kScratch, dst);
 		}
 	}
+	// xmm15 = +0 (xorpd), kept until a call or fmod's operands clobber it.
+	void zero() {
+		sse(0x66, 0x57, kScratch2, xmm(kScratch2));
+		zero_ = true;
+	}
 	// Flags of 0 against v: "above" exactly when v < 0.
 	__attribute__((always_inline)) void zero_compare(const Loc& v) {
-		sse(0x66, 0x57, kScratch2, xmm(kScratch2));  // xorpd
-		sse(0x66, 0x2E, kScratch2, v);               // ucomisd
+		if (!zero_) zero();
+		sse(0x66, 0x2E, kScratch2, v);  // ucomisd
 	}
-	// Jumps (returns the rel32's position) when |v| < 1e-6; v no constant.
+	// Jumps (returns the jump's number) when |v| < 1e-6; v no constant.
 	size_t jump_if_tiny(const Loc& v) {
 		if (v.reg) sse(0x66, 0x7E, v.x, xmm(0), true);  // movq rax, xmm
 		else bytes({0x48, 0x8B}), modrm(0, v);           // mov rax, m64
 		bytes({0x48, 0x01, 0xC0});                       // add rax, rax
-		const double tiny = 1e-6;
-		uint64_t bits;
-		std::memcpy(&bits, &tiny, 8);
-		bytes({0x48, 0xB9});  // mov rcx, imm64
-		u64(bits << 1);
-		bytes({0x48, 0x39, 0xC8});  // cmp rax, rcx
-		return jcc(0x2);            // jb
+		bytes({0x48, 0x39, 0xE8});                       // cmp rax, rbp
+		bound_ = true;
+		return jump(0x2, 0, false);  // jb, to a place set later
 	}
 	// The register slots below `live` to their homes, and back.
 	void spill(int live) {
@@ -360,6 +508,7 @@ private:
 		spill(s);
 		move(xmm(0), x);
 		call(reinterpret_cast<const void*>(fn));
+		zero_ = false;
 		move(slot(s), xmm(0));
 		reload(s);
 	}
@@ -376,9 +525,10 @@ private:
 			if (commutes) {
 				sse(0xF2, opcode, w, x);
 			} else {
-				move(xmm(kScratch2), x);
-				sse(0xF2, opcode, kScratch2, y);
-				movapd(w, kScratch2);
+				// w is a register slot here, so xmm14 is free (xmm15 may hold the zero).
+				move(xmm(kScratch), x);
+				sse(0xF2, opcode, kScratch, y);
+				movapd(w, kScratch);
 			}
 		} else {
 			move(xmm(w), x);
@@ -397,15 +547,13 @@ private:
 		case 2: arith(0x59, a, b, out, true); break;
 		case 3:
 			if (bk) {
-				if (std::fabs(*bk) < 1e-6) move(out, constant(1.0));
+				if (std::fabs(*bk) < 1e-6) move(out, one());
 				else arith(0x5E, a, b, out, false, a_dead);
 			} else {
+				// The guard, then divsd; 1.0 in a stub (emit).
 				const size_t tiny = jump_if_tiny(b);
 				arith(0x5E, a, b, out, false, a_dead);
-				const size_t done = jump();
-				patch(tiny, pos_);
-				move(out, constant(1.0));
-				patch(done, pos_);
+				stubs_.push_back(Stub{tiny, out, pos_});
 			}
 			break;
 		case 4: arith(0x5F, b, a, out, false); break;  // maxsd b, a: b > a ? b : a
@@ -417,6 +565,7 @@ private:
 			}
 			move(xmm(kScratch), a);
 			move(xmm(kScratch2), b);
+			zero_ = false;
 			{
 				const size_t tiny = bk ? 0 : jump_if_tiny(xmm(kScratch2));
 				spill(s);
@@ -425,7 +574,7 @@ private:
 				call(reinterpret_cast<const void*>(Binary(std::fmod)));
 				movapd(kScratch, 0);
 				reload(s);
-				if (!bk) patch(tiny, pos_);
+				if (!bk) jumps_[tiny].target = pos_;
 			}
 			move(out, xmm(kScratch));
 		}
