@@ -6,7 +6,9 @@
 // run interpreted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -154,6 +156,75 @@ TEST(Jit, NestedIflzTakesEachPath) {
 			ASSERT_TRUE(agrees(one[0], in0, in1)) << "x " << x << " y " << y;
 			EXPECT_TRUE(same_double(gp::run(one[0], in0, nullptr), gp::evaluate(t, in0, nullptr)));
 		}
+}
+
+TEST(Jit, JumpsOfEveryReachShortAndLong) {
+	// A branch over n levels and guarded divisions at every level, for n
+	// from none to past the 127 bytes a short jump reaches: the jumps of
+	// Iflz, to the divisions' stubs after the epilogue and back, of each
+	// length about where short and long forms meet.
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	std::string level = "y";
+	size_t smallest = SIZE_MAX, largest = 0;
+	for (int n = 0; n < 48; n++) {
+		for (const std::string& text : {"(iflz x " + level + " (/ y x))", "(/ (iflz (- x y) " + level + " x) (iflz y x (* x y)))",
+		                                "(iflz (/ x y) (max x y) " + level + ")"}) {
+			std::vector<gp::Program> one{gp::compile(parse(set, text), set)};
+			ASSERT_TRUE(jit_one(jit, one)) << text;
+			std::vector<uint8_t> code;
+			ASSERT_TRUE(gp::jit_emit(one[0], code));
+			smallest = std::min(smallest, code.size()), largest = std::max(largest, code.size());
+			for (double x : kOdd)
+				for (double y : kOdd) {
+					double in0[4] = {x, y, 0.25, 0}, in1[4] = {y, x, 0.5, 0.125};
+					ASSERT_TRUE(agrees(one[0], in0, in1)) << text << " x " << x << " y " << y;
+				}
+		}
+		level = "(- (/ " + level + " y) (/ x (+ y " + std::to_string(n) + ")))";
+	}
+	EXPECT_LT(smallest, size_t(128));
+	EXPECT_GT(largest, size_t(1000));
+}
+
+TEST(Jit, IflzZeroRemadeWhereAnyWayInClobberedIt) {
+	// The zero Iflz compares against is kept in a register from compare to
+	// compare, and made again after calls and fmod (whose divisor is put in
+	// that register): compares after joins where one way in called fmod or
+	// sin and the other did not, and after jumps of either kind.
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	for (const char* text : {"(iflz (iflz x (fmod y x) y) (iflz y 1 2) 3)", "(iflz (iflz x y (fmod y x)) (iflz y 1 2) 3)",
+	                         "(iflz (+ (iflz x (fmod y x) y) (iflz y (sin x) 2)) (iflz (fmod x y) x y) (iflz x y (fmod y x)))",
+	                         "(* (iflz y (fmod x y) (iflz x y 2)) (iflz (- x y) (iflz y x 3) (fmod y 0.5)))",
+	                         "(iflz (fmod x y) (iflz (cos y) x y) (iflz (fmod y x) (sin x) (iflz x 1 y)))"}) {
+		std::vector<gp::Program> one{gp::compile(parse(set, text), set)};
+		ASSERT_TRUE(jit_one(jit, one)) << text;
+		for (double x : kOdd)
+			for (double y : kOdd) {
+				double in0[4] = {x, y, 0.25, 0}, in1[4] = {-y, x, 0.5, 0.125};
+				ASSERT_TRUE(agrees(one[0], in0, in1)) << text << " x " << x << " y " << y;
+			}
+	}
+}
+
+TEST(Jit, DivisionsAndBranchesTakeFewBytes) {
+	// The code that runs every step is fetched again every step (the
+	// simulation's step evicts it): a guarded division is the guard and
+	// divsd, its 1.0 out of line; Iflz's zero and the guard's bound stay in
+	// registers; jumps are short where they reach.  Bounds of code, stubs
+	// and pool together, which code with the 1.0 and the bound inline at
+	// every division and rel32 jumps passed (304 bytes each).
+	gp::NodeSet set = jit_set();
+	const std::pair<const char*, size_t> cases[] = {
+	    {"(/ (/ (/ (/ x (- y x)) (+ x y)) (* x y)) (- x (* y y)))", 240},
+	    {"(iflz x (/ y (- x y)) (iflz y (/ x (+ y x)) (iflz (- x y) (* x y) (/ y x))))", 240},
+	};
+	for (const auto& [text, bound] : cases) {
+		std::vector<uint8_t> code;
+		ASSERT_TRUE(gp::jit_emit(gp::compile(parse(set, text), set), code)) << text;
+		EXPECT_LE(code.size(), bound) << text;
+	}
 }
 
 TEST(Jit, ReusedAcrossCompilesAndListsOfPrograms) {
