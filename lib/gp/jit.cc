@@ -3,15 +3,23 @@
 // A pure Program's instructions (program_codes.hpp) run on a value stack
 // whose depth before each instruction is known when compiling, so stack slot
 // s has a fixed place: xmm(s) for the first 14, memory above them.  xmm14
-// and xmm15 are scratch.  Locals and each slot's home (where a register slot
-// waits out a call: sin, cos and fmod clobber every xmm register) are in the
-// function's frame; the inputs' pointer in rbx; constants in a pool after
-// the code, read rip-relative, so the code runs wherever it is copied.
+// is scratch; xmm15 holds the 0 Iflz compares against from one compare to
+// the next, zeroed again only where a call or fmod's operands clobbered it.
+// Locals and each slot's home (where a register slot waits out a call: sin,
+// cos and fmod clobber every xmm register) are in the function's frame; the
+// inputs' pointer in rbx; the division guard's bound in rbp (when some
+// divisor is no constant); constants in a pool after the code, read
+// rip-relative, so the code runs wherever it is copied.
+//
+// The code runs every step and is fetched again each time (the physics step
+// evicts it), so it is kept small: what rarely runs (a tiny divisor's 1.0)
+// in stubs after the epilogue, and jumps short (rel8) wherever they reach.
 //
 // Each operation is the interpreter's exactly:
 //   a / b       the guard |b| < 1e-6 on the bits: |b| < 1e-6 exactly when
 //               2 * bits(b) (the sign shifted out) is below 2 * bits(1e-6),
-//               unsigned, and NaN's bits are above; then divsd.
+//               unsigned, and NaN's bits are above; then divsd, and
+//               the 1.0 of a tiny divisor in a stub.
 //   max(a, b)   std::max is a < b ? b : a; maxsd x, y gives x > y ? x : y,
 //               so maxsd with b as destination, a as source (NaN and -0 as
 //               std::max); min likewise with minsd: b < a ? b : a.
@@ -190,8 +198,9 @@ public:
 			depth_at[target] = depth;
 			return true;
 		};
-		// A jump to instruction target: the zero of xmm15 known there only
-		// if known on every way in (a jump back finds it as it was assumed).
+		// A jump to instruction target (to() has checked it): the zero of
+		// xmm15 known there only if known on every way in (a jump back finds
+		// it as it was assumed).
 		auto jump_to = [&](uint8_t cc, uint32_t target, size_t i) {
 			if (target > i) zero_at[target] &= uint8_t(zero_);
 			else if (zero_at[target] && !zero_) zero();
@@ -228,17 +237,17 @@ public:
 			case op_branch:
 				d--;
 				zero_compare(slot(d));
-				jump_to(0x6, ins.target, i);  // jbe: not below 0, or NaN
 				if (!to(ins.target, d)) return false;
+				jump_to(0x6, ins.target, i);  // jbe: not below 0, or NaN
 				break;
 			case op_branch_i:
 				zero_compare(input(ins.index));
-				jump_to(0x6, ins.target, i);
 				if (!to(ins.target, d)) return false;
+				jump_to(0x6, ins.target, i);
 				break;
 			case op_jump:
-				jump_to(kJmp, ins.target, i);
 				if (!to(ins.target, d)) return false;
+				jump_to(kJmp, ins.target, i);
 				reachable = false;
 				break;
 			default: {
