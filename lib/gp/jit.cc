@@ -123,21 +123,31 @@ using Binary = double (*)(double, double);
 // number.  Once all is emitted each jump gets the short (rel8) form where
 // its distance fits, and the code is closed up (Emitter::relax).
 struct Jump {
-	size_t at;
-	size_t target;
-	size_t after;   // the number of jumps at or before target (relax's table)
-	uint8_t cc;     // condition, or kJmp
-	bool insn;      // target is an instruction's number
-	bool near;      // rel8
+	uint32_t at;
+	uint32_t target;
+	uint32_t after;  // the number of jumps before target (relax's table)
+	uint8_t cc;      // condition, or kJmp
+	bool insn;       // target is an instruction's number
+	bool near;       // rel8
 };
 constexpr uint8_t kJmp = 0xFF;
 
 // A guarded division's other result, out of line after the epilogue: out =
 // 1.0, then back to resume.
+// Its jumps are no jumps of the table relax makes short: the guard's
+// reaches past the end of the code (in the workload's trees, none reached
+// within 127 bytes), and the one back is cold.
 struct Stub {
-	size_t jump;  // the guard's jump to it
+	uint32_t guard, guard_after;  // the rel32 of the guard's jb, and the jumps before it
+	uint32_t resume, after;       // where it returns, and the jumps before that
+	uint32_t start, back;         // where it is, and its jump back's rel32
 	Loc out;
-	size_t resume;
+};
+
+// A constant's use: its rel32's position, the constant's number, and the
+// number of jumps before it.
+struct PoolUse {
+	uint32_t pos, k, after;
 };
 
 } // namespace
@@ -153,11 +163,12 @@ struct JitScratch {
 	std::vector<int> depth_at;
 	std::vector<uint8_t> zero_at;  // whether xmm15 holds 0 on every way into each instruction
 	std::vector<size_t> at;
-	std::vector<Jump> jumps;
+	std::vector<uint32_t> jumps_before;  // the number of jumps before each instruction
+	std::vector<Jump> jumps;             // jumps[0, count), the table never shrunk
+	std::vector<uint32_t> shrunk;        // bytes saved by the jumps before each jump (relax)
 	std::vector<Stub> stubs;
-	std::vector<size_t> shrunk;  // bytes saved by the jumps before each jump (relax)
 	std::vector<double> pool;
-	std::vector<std::pair<size_t, size_t>> pool_uses;  // rel32 position, constant number
+	std::vector<PoolUse> pool_uses;
 };
 
 namespace {
@@ -166,6 +177,7 @@ namespace {
 // rbx rdi, mov rbp imm64.  Room for it is left first and the prologue
 // written at its end once the frame is known; relax drops the room unused.
 constexpr size_t kPrologue = 22;
+constexpr int kRelaxPasses = 2;
 
 class Emitter : CodeWriter {
 public:
@@ -173,7 +185,7 @@ public:
 	Emitter(const Program& p, JitScratch& s)
 	    : CodeWriter(s.code, s.size), p_(p), s_(s), locals_(p.locals), base_(s.size), pool_(s.pool),
 	      pool_uses_(s.pool_uses), jumps_(s.jumps), stubs_(s.stubs) {
-		pool_.clear(), pool_uses_.clear(), jumps_.clear(), stubs_.clear();
+		pool_.clear(), pool_uses_.clear(), stubs_.clear();
 	}
 
 	bool emit() {
@@ -183,9 +195,15 @@ public:
 		std::vector<int>& depth_at = s_.depth_at;
 		std::vector<uint8_t>& zero_at = s_.zero_at;
 		std::vector<size_t>& at = s_.at;
+		std::vector<uint32_t>& jumps_before = s_.jumps_before;
 		depth_at.assign(n + 1, -1);
 		zero_at.assign(n + 1, 1);
 		at.resize(n + 1);
+		jumps_before.resize(n + 1);
+		// At most one jump of the table an instruction, made room for at
+		// once as the code is.
+		if (jumps_.size() < n + 1) jumps_.resize(n + 1), s_.shrunk.resize(n + 2);
+		shrunk_ = s_.shrunk.data();
 		// Room for the most any instruction takes, made once: a test of the
 		// buffer's size at every instruction cost more than the rest of
 		// its bookkeeping (the buffer is kept, so it grows only once).
@@ -199,19 +217,20 @@ public:
 			return true;
 		};
 		// A jump to instruction target (to() has checked it): the zero of
-		// xmm15 known there only if known on every way in (a jump back finds
-		// it as it was assumed).
+		// xmm15 known there only if known on every way in; a jump back (none
+		// is compiled today) makes it, whatever its target assumed.
 		auto jump_to = [&](uint8_t cc, uint32_t target, size_t i) {
 			if (target > i) zero_at[target] &= uint8_t(zero_);
-			else if (zero_at[target] && !zero_) zero();
+			else if (!zero_) zero();
 			jump(cc, target, true);
 		};
 		for (size_t i = 0; i < n; i++) {
-			if (!reachable) d = depth_at[i], reachable = true, zero_ = zero_at[i];
-			else zero_ = zero_ && zero_at[i];
-			zero_at[i] = uint8_t(zero_);
-			if (d < 0 || (depth_at[i] >= 0 && depth_at[i] != d)) return false;
+			const int label = depth_at[i];  // >= 0 where jumps lead
+			if (!reachable) d = label, reachable = true, zero_ = zero_at[i];
+			else if (label >= 0) zero_ = zero_ && zero_at[i];
+			if (d < 0 || (label >= 0 && label != d)) return false;
 			at[i] = pos_;
+			jumps_before[i] = count_;
 			const Instruction& ins = code[i];
 			const uint8_t c = ins.code;
 			if (c >= code_count) return false;
@@ -279,8 +298,11 @@ public:
 		if (!reachable) d = depth_at[n];
 		if (d != 1 || (depth_at[n] >= 0 && depth_at[n] != 1)) return false;
 		at[n] = pos_;
-		for (Jump& j : jumps_)
-			if (j.insn) j.target = at[j.target], j.insn = false;
+		jumps_before[n] = count_;
+		for (size_t k = 0; k < count_; k++) {
+			Jump& j = jumps_[k];
+			if (j.insn) j.after = jumps_before[j.target], j.target = uint32_t(at[j.target]), j.insn = false;
+		}
 		// The frame: locals and homes, rsp 16-aligned after it (rbx, and
 		// rbp where it holds the guard's bound, pushed before).
 		const size_t need = 8 * (size_t(locals_) + size_t(deepest));
@@ -294,13 +316,22 @@ public:
 		byte(0xC3);
 		// The stubs, out of the way of the code that runs.
 		room(32 * stubs_.size());
-		for (const Stub& st : stubs_) {
-			jumps_[st.jump].target = pos_;
+		for (Stub& st : stubs_) {
+			st.start = uint32_t(pos_);
 			move(st.out, one());
-			jump(kJmp, st.resume, false);
+			byte(0xE9);
+			st.back = uint32_t(pos_);
+			pos_ += 4;
 		}
 		prologue(frame);
+		room(16);  // relax may read 8 bytes at a time up to 7 past the end
 		relax();
+		// The stubs moved as one, after every jump of the table.
+		const size_t moved = gap_ + shrunk_[count_];
+		for (const Stub& st : stubs_) {
+			patch(st.guard - gap_ - shrunk_[st.guard_after], st.start - moved);
+			patch(st.back - moved, st.resume - gap_ - shrunk_[st.after]);
+		}
 		room(8 * pool_.size() + 16);
 		while (pos_ % 8) byte(0xCC);
 		const size_t pool = pos_;
@@ -309,7 +340,7 @@ public:
 			std::memcpy(&bits, &v, 8);
 			u64(bits);
 		}
-		for (const auto& [pos, k] : pool_uses_) patch(pos, pool + 8 * k);
+		for (const PoolUse& u : pool_uses_) patch(u.pos, pool + 8 * size_t(u.k));
 		s_.size = pos_;
 		return true;
 	}
@@ -321,9 +352,11 @@ private:
 	const size_t base_;  // where the function starts
 	size_t gap_ = 0;     // the room of the prologue left unused, at base_
 	std::vector<double>& pool_;
-	std::vector<std::pair<size_t, size_t>>& pool_uses_;
+	std::vector<PoolUse>& pool_uses_;
 	std::vector<Jump>& jumps_;
 	std::vector<Stub>& stubs_;
+	uint32_t* shrunk_ = nullptr;  // s_.shrunk's
+	uint32_t count_ = 0;          // jumps made
 	int one_ = -1;        // the pool's 1.0, once asked for
 	bool zero_ = false;   // xmm15 holds +0 here
 	bool bound_ = false;  // rbp holds the guard's bound (a division by a value)
@@ -344,10 +377,10 @@ private:
 	}
 
 	// A jump's place, its bytes written by relax.
-	size_t jump(uint8_t cc, size_t target, bool insn) {
-		jumps_.push_back(Jump{pos_, target, 0, cc, insn, true});
+	__attribute__((always_inline)) uint32_t jump(uint8_t cc, size_t target, bool insn) {
+		jumps_[count_] = Jump{uint32_t(pos_), uint32_t(target), 0, cc, insn, false};
 		pos_ += cc == kJmp ? 5 : 6;
-		return jumps_.size() - 1;
+		return count_++;
 	}
 
 	// The prologue at the end of its room: rbx saved, rbp too where it
@@ -375,43 +408,52 @@ private:
 	// Each jump short (rel8) where its distance fits, long (rel32) where
 	// not, and the code closed up behind the bytes so saved and the
 	// prologue's unused room; the constants' rel32 positions moved with it.
-	// The jumps start short and grow until every short one fits: growing
-	// one only lengthens the others' distances, so it ends.
+	// The jumps start long; a pass makes short each that fits where the
+	// jumps before it are as this pass left them and those after it as the
+	// last did.  Shortening one only shortens the others' distances, so
+	// whatever fits stays fitting; a second pass finds most that fit only
+	// once others are short (passes until none changes would give the
+	// smallest code: on the random biped-feet trees a third pass saves 0.2
+	// bytes a tree, one pass alone costs 4.4 more than two).
 	void relax() {
-		std::vector<size_t>& shrunk = s_.shrunk;
-		const size_t count = jumps_.size();
-		shrunk.resize(count + 1);
-		for (Jump& j : jumps_) {
-			size_t lo = 0, hi = count;  // the first jump at or after the target
-			while (lo < hi) {
-				const size_t mid = (lo + hi) / 2;
-				if (jumps_[mid].at < j.target) lo = mid + 1;
-				else hi = mid;
-			}
-			j.after = lo;
-		}
-		for (bool grew = true; grew;) {
-			grew = false;
-			size_t sum = 0;
-			for (size_t k = 0; k < count; k++) {
+		uint32_t* const shrunk = shrunk_;
+		Jump* const jumps = jumps_.data();
+		const uint32_t count = count_;
+		std::memset(shrunk, 0, sizeof(uint32_t) * (count + 1));
+		for (int pass = 0; pass < kRelaxPasses; pass++) {
+			uint32_t sum = 0;
+			bool shortened = false;
+			for (uint32_t k = 0; k < count; k++) {
+				Jump& j = jumps[k];
 				shrunk[k] = sum;
-				if (jumps_[k].near) sum += jumps_[k].cc == kJmp ? 3 : 4;
+				if (!j.near) {
+					const int64_t rel = int64_t(j.target - shrunk[j.after]) - int64_t(j.at - sum + 2);
+					if (rel < -128 || rel > 127) continue;
+					j.near = shortened = true;
+				}
+				sum += j.cc == kJmp ? 3 : 4;
 			}
 			shrunk[count] = sum;
-			for (size_t k = 0; k < count; k++) {
-				Jump& j = jumps_[k];
-				if (!j.near) continue;
-				const int64_t rel = int64_t(j.target - shrunk[j.after]) - int64_t(j.at - shrunk[k] + 2);
-				if (rel < -128 || rel > 127) j.near = false, grew = true;
-			}
+			if (!shortened) break;
 		}
-		// Closing up: bytes [from, at) of each jump moved down to `to`.
+		// Closing up: bytes [from, at) before each jump moved down to `to`,
+		// 8 at a time where they are far enough apart that the last 8
+		// (which may run past the end) land on nothing still to be read.
 		uint8_t* const b = buf_;
 		size_t from = base_ + gap_, to = base_;
-		for (size_t k = 0; k < count; k++) {
-			const Jump& j = jumps_[k];
-			std::memmove(b + to, b + from, j.at - from);
-			to += j.at - from;
+		for (uint32_t k = 0; k < count; k++) {
+			const Jump& j = jumps[k];
+			const size_t len = j.at - from;
+			if (from - to >= 8) {
+				for (size_t c = 0; c < len; c += 8) {
+					uint64_t w;
+					std::memcpy(&w, b + from + c, 8);
+					std::memcpy(b + to + c, &w, 8);
+				}
+			} else {
+				std::memmove(b + to, b + from, len);
+			}
+			to += len;
 			const size_t target = j.target - gap_ - shrunk[j.after];
 			if (j.near) {
 				b[to] = j.cc == kJmp ? 0xEB : uint8_t(0x70 | j.cc);
@@ -428,11 +470,7 @@ private:
 		}
 		std::memmove(b + to, b + from, pos_ - from);
 		pos_ = to + (pos_ - from);
-		size_t k = 0;
-		for (auto& use : pool_uses_) {
-			while (k < count && jumps_[k].at < use.first) k++;
-			use.first -= gap_ + shrunk[k];
-		}
+		for (PoolUse& u : pool_uses_) u.pos -= uint32_t(gap_ + shrunk[u.after]);
 	}
 
 	// The ModRM byte (and SIB, displacement) of register field r and operand
@@ -446,7 +484,7 @@ private:
 			p[k++] = uint8_t(0xC0 | r << 3 | (rm.x & 7));
 		} else if (rm.base == kRip) {
 			p[k++] = uint8_t(r << 3 | 5);
-			pool_uses_.push_back({pos_ + k, size_t(rm.disp)});
+			pool_uses_.push_back(PoolUse{uint32_t(pos_ + k), uint32_t(rm.disp), count_});
 			k += 4;
 		} else {
 			const int32_t disp = rm.disp;
@@ -496,14 +534,13 @@ private:
 		if (!zero_) zero();
 		sse(0x66, 0x2E, kScratch2, v);  // ucomisd
 	}
-	// Jumps (returns the jump's number) when |v| < 1e-6; v no constant.
-	size_t jump_if_tiny(const Loc& v) {
+	// Flags "below" when |v| < 1e-6 (jb then jumps); v no constant.
+	void compare_tiny(const Loc& v) {
 		if (v.reg) sse(0x66, 0x7E, v.x, xmm(0), true);  // movq rax, xmm
 		else bytes({0x48, 0x8B}), modrm(0, v);           // mov rax, m64
 		bytes({0x48, 0x01, 0xC0});                       // add rax, rax
 		bytes({0x48, 0x39, 0xE8});                       // cmp rax, rbp
 		bound_ = true;
-		return jump(0x2, 0, false);  // jb, to a place set later
 	}
 	// The register slots below `live` to their homes, and back.
 	void spill(int live) {
@@ -560,9 +597,12 @@ private:
 				else arith(0x5E, a, b, out, false, a_dead);
 			} else {
 				// The guard, then divsd; 1.0 in a stub (emit).
-				const size_t tiny = jump_if_tiny(b);
+				compare_tiny(b);
+				bytes({0x0F, 0x82});  // jb rel32
+				const uint32_t guard = uint32_t(pos_), guard_after = count_;
+				pos_ += 4;
 				arith(0x5E, a, b, out, false, a_dead);
-				stubs_.push_back(Stub{tiny, out, pos_});
+				stubs_.push_back(Stub{guard, guard_after, uint32_t(pos_), count_, 0, 0, out});
 			}
 			break;
 		case 4: arith(0x5F, b, a, out, false); break;  // maxsd b, a: b > a ? b : a
@@ -576,14 +616,15 @@ private:
 			move(xmm(kScratch2), b);
 			zero_ = false;
 			{
-				const size_t tiny = bk ? 0 : jump_if_tiny(xmm(kScratch2));
+				uint32_t tiny = 0;
+				if (!bk) compare_tiny(xmm(kScratch2)), tiny = jump(0x2, 0, false);  // jb, to a place set below
 				spill(s);
 				movapd(0, kScratch);
 				movapd(1, kScratch2);
 				call(reinterpret_cast<const void*>(Binary(std::fmod)));
 				movapd(kScratch, 0);
 				reload(s);
-				if (!bk) jumps_[tiny].target = pos_;
+				if (!bk) jumps_[tiny].target = uint32_t(pos_), jumps_[tiny].after = count_;
 			}
 			move(out, xmm(kScratch));
 		}

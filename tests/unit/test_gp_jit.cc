@@ -217,8 +217,8 @@ TEST(Jit, DivisionsAndBranchesTakeFewBytes) {
 	// every division and rel32 jumps passed (304 bytes each).
 	gp::NodeSet set = jit_set();
 	const std::pair<const char*, size_t> cases[] = {
-	    {"(/ (/ (/ (/ x (- y x)) (+ x y)) (* x y)) (- x (* y y)))", 240},
-	    {"(iflz x (/ y (- x y)) (iflz y (/ x (+ y x)) (iflz (- x y) (* x y) (/ y x))))", 240},
+	    {"(/ (/ (/ (/ x (- y x)) (+ x y)) (* x y)) (- x (* y y)))", 256},
+	    {"(iflz x (/ y (- x y)) (iflz y (/ x (+ y x)) (iflz (- x y) (* x y) (/ y x))))", 256},
 	};
 	for (const auto& [text, bound] : cases) {
 		std::vector<uint8_t> code;
