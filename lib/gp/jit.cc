@@ -183,10 +183,7 @@ class Emitter : CodeWriter {
 public:
 	// Appends p's code at s.code[s.size]; s.size moved past it when emit() succeeds.
 	Emitter(const Program& p, JitScratch& s)
-	    : CodeWriter(s.code, s.size), p_(p), s_(s), locals_(p.locals), base_(s.size), pool_(s.pool),
-	      pool_uses_(s.pool_uses), jumps_(s.jumps), stubs_(s.stubs) {
-		pool_.clear(), pool_uses_.clear(), stubs_.clear();
-	}
+	    : CodeWriter(s.code, s.size), p_(p), s_(s), locals_(p.locals), base_(s.size), jumps_(s.jumps) {}
 
 	bool emit() {
 		const std::vector<Instruction>& code = p_.code;
@@ -204,6 +201,10 @@ public:
 		// once as the code is.
 		if (jumps_.size() < n + 1) jumps_.resize(n + 1), s_.shrunk.resize(n + 2);
 		shrunk_ = s_.shrunk.data();
+		// Likewise the constants (one an instruction, and the 1.0), their
+		// uses (one an instruction, one a stub) and the stubs.
+		if (s_.pool.size() < n + 1) s_.pool.resize(n + 1), s_.pool_uses.resize(2 * n), s_.stubs.resize(n);
+		pool_ = s_.pool.data(), uses_ = s_.pool_uses.data(), stubs_ = s_.stubs.data();
 		// Room for the most any instruction takes, made once: a test of the
 		// buffer's size at every instruction cost more than the rest of
 		// its bookkeeping (the buffer is kept, so it grows only once).
@@ -315,8 +316,8 @@ public:
 		byte(0x5B);
 		byte(0xC3);
 		// The stubs, out of the way of the code that runs.
-		room(32 * stubs_.size());
-		for (Stub& st : stubs_) {
+		room(32 * size_t(nstubs_));
+		for (Stub& st : stubs()) {
 			st.start = uint32_t(pos_);
 			move(st.out, one());
 			byte(0xE9);
@@ -328,19 +329,19 @@ public:
 		relax();
 		// The stubs moved as one, after every jump of the table.
 		const size_t moved = gap_ + shrunk_[count_];
-		for (const Stub& st : stubs_) {
+		for (const Stub& st : stubs()) {
 			patch(st.guard - gap_ - shrunk_[st.guard_after], st.start - moved);
 			patch(st.back - moved, st.resume - gap_ - shrunk_[st.after]);
 		}
-		room(8 * pool_.size() + 16);
+		room(8 * size_t(npool_) + 16);
 		while (pos_ % 8) byte(0xCC);
 		const size_t pool = pos_;
-		for (double v : pool_) {
+		for (double v : Span<double>{pool_, npool_}) {
 			uint64_t bits;
 			std::memcpy(&bits, &v, 8);
 			u64(bits);
 		}
-		for (const PoolUse& u : pool_uses_) patch(u.pos, pool + 8 * size_t(u.k));
+		for (const PoolUse& u : uses()) patch(u.pos, pool + 8 * size_t(u.k));
 		s_.size = pos_;
 		return true;
 	}
@@ -351,10 +352,21 @@ private:
 	const uint16_t locals_;
 	const size_t base_;  // where the function starts
 	size_t gap_ = 0;     // the room of the prologue left unused, at base_
-	std::vector<double>& pool_;
-	std::vector<PoolUse>& pool_uses_;
 	std::vector<Jump>& jumps_;
-	std::vector<Stub>& stubs_;
+	// s_'s tables, filled from 0 by count: no push_back (a call each, out of line).
+	double* pool_ = nullptr;
+	PoolUse* uses_ = nullptr;
+	Stub* stubs_ = nullptr;
+	uint32_t npool_ = 0, nuses_ = 0, nstubs_ = 0;
+	template <class T>
+	struct Span {
+		T* p;
+		uint32_t n;
+		T* begin() const { return p; }
+		T* end() const { return p + n; }
+	};
+	Span<PoolUse> uses() const { return {uses_, nuses_}; }
+	Span<Stub> stubs() const { return {stubs_, nstubs_}; }
 	uint32_t* shrunk_ = nullptr;  // s_.shrunk's
 	uint32_t count_ = 0;          // jumps made
 	int one_ = -1;        // the pool's 1.0, once asked for
@@ -368,11 +380,11 @@ private:
 	Loc input(uint16_t i) const { return memory(kRbx, int32_t(8 * i)); }
 	Loc local(uint16_t i) const { return memory(kRsp, int32_t(8 * i)); }
 	Loc constant(double v) {
-		pool_.push_back(v);
-		return memory(kRip, int32_t(pool_.size() - 1));
+		pool_[npool_] = v;
+		return memory(kRip, int32_t(npool_++));
 	}
 	Loc one() {
-		if (one_ < 0) pool_.push_back(1.0), one_ = int(pool_.size() - 1);
+		if (one_ < 0) pool_[npool_] = 1.0, one_ = int(npool_++);
 		return memory(kRip, one_);
 	}
 
@@ -470,7 +482,7 @@ private:
 		}
 		std::memmove(b + to, b + from, pos_ - from);
 		pos_ = to + (pos_ - from);
-		for (PoolUse& u : pool_uses_) u.pos -= uint32_t(gap_ + shrunk[u.after]);
+		for (PoolUse& u : uses()) u.pos -= uint32_t(gap_ + shrunk[u.after]);
 	}
 
 	// The ModRM byte (and SIB, displacement) of register field r and operand
@@ -484,7 +496,7 @@ private:
 			p[k++] = uint8_t(0xC0 | r << 3 | (rm.x & 7));
 		} else if (rm.base == kRip) {
 			p[k++] = uint8_t(r << 3 | 5);
-			pool_uses_.push_back(PoolUse{uint32_t(pos_ + k), uint32_t(rm.disp), count_});
+			uses_[nuses_++] = PoolUse{uint32_t(pos_ + k), uint32_t(rm.disp), count_};
 			k += 4;
 		} else {
 			const int32_t disp = rm.disp;
@@ -602,7 +614,7 @@ private:
 				const uint32_t guard = uint32_t(pos_), guard_after = count_;
 				pos_ += 4;
 				arith(0x5E, a, b, out, false, a_dead);
-				stubs_.push_back(Stub{guard, guard_after, uint32_t(pos_), count_, 0, 0, out});
+				stubs_[nstubs_++] = Stub{guard, guard_after, uint32_t(pos_), count_, 0, 0, out};
 			}
 			break;
 		case 4: arith(0x5F, b, a, out, false); break;  // maxsd b, a: b > a ? b : a
