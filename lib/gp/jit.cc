@@ -217,21 +217,22 @@ public:
 			depth_at[target] = depth;
 			return true;
 		};
-		// A jump to instruction target (to() has checked it): the zero of
-		// xmm15 known there only if known on every way in; a jump back (none
-		// is compiled today) makes it, whatever its target assumed.
+		// A jump to instruction target (to() has checked it), which must be
+		// ahead (programs jump only forward: program.cc), so that every way
+		// into an instruction is known when it is reached: the zero of xmm15
+		// is known there only if known on every way in.
 		auto jump_to = [&](uint8_t cc, uint32_t target, size_t i) {
-			if (target > i) zero_at[target] &= uint8_t(zero_);
-			else if (!zero_) zero();
+			if (target <= i) return false;
+			zero_at[target] &= uint8_t(zero_);
 			jump(cc, target, true);
+			return true;
 		};
 		for (size_t i = 0; i < n; i++) {
 			const int label = depth_at[i];  // >= 0 where jumps lead
 			if (!reachable) d = label, reachable = true, zero_ = zero_at[i];
 			else if (label >= 0) zero_ = zero_ && zero_at[i];
 			if (d < 0 || (label >= 0 && label != d)) return false;
-			at[i] = pos_;
-			jumps_before[i] = count_;
+			if (label >= 0) at[i] = pos_, jumps_before[i] = count_;  // where jumps lead
 			const Instruction& ins = code[i];
 			const uint8_t c = ins.code;
 			if (c >= code_count) return false;
@@ -258,16 +259,16 @@ public:
 				d--;
 				zero_compare(slot(d));
 				if (!to(ins.target, d)) return false;
-				jump_to(0x6, ins.target, i);  // jbe: not below 0, or NaN
+				if (!jump_to(0x6, ins.target, i)) return false;  // jbe: not below 0, or NaN
 				break;
 			case op_branch_i:
 				zero_compare(input(ins.index));
 				if (!to(ins.target, d)) return false;
-				jump_to(0x6, ins.target, i);
+				if (!jump_to(0x6, ins.target, i)) return false;
 				break;
 			case op_jump:
 				if (!to(ins.target, d)) return false;
-				jump_to(kJmp, ins.target, i);
+				if (!jump_to(kJmp, ins.target, i)) return false;
 				reachable = false;
 				break;
 			default: {
