@@ -25,8 +25,11 @@
 // interpreter's; no output depends on it (a NaN output fails).
 #include "gp/jit.hpp"
 
+#include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <array>
 #include <cmath>
@@ -35,6 +38,10 @@
 
 #include "gp/jit_code.hpp"
 #include "gp/program_codes.hpp"
+
+#ifndef MFD_EXEC
+#define MFD_EXEC 0x0010U  // Linux 6.3: a memory file that may be mapped executable
+#endif
 
 namespace gp {
 
@@ -453,10 +460,59 @@ bool jit_emit(const Program& p, std::vector<uint8_t>& out) {
 // shrunk; size moved past it when made.
 bool emit_lanes_at(const Program& p, std::vector<uint8_t>& code, size_t& size);
 
-Jit::Jit() : scratch_(new JitScratch) {}
+Jit::Jit(Memory memory) : views_(memory == Memory::two_views), scratch_(new JitScratch) {}
 
-Jit::~Jit() {
-	if (memory_) munmap(memory_ - sysconf(_SC_PAGESIZE), size_ + 2 * size_t(sysconf(_SC_PAGESIZE)));
+Jit::~Jit() { unmap(); }
+
+const uint8_t* Jit::writable(const void* p) const {
+	const uint8_t* at = static_cast<const uint8_t*>(p);
+	if (!writable_ || at < memory_ || at >= memory_ + size_) return nullptr;
+	return writable_ + (at - memory_);
+}
+
+void Jit::unmap() {
+	if (!memory_) return;
+	if (writable_) {
+		munmap(writable_, size_), munmap(memory_, size_);
+	} else {
+		const size_t page = size_t(sysconf(_SC_PAGESIZE));
+		munmap(memory_ - page, size_ + 2 * page);
+	}
+	memory_ = writable_ = nullptr, size_ = 0;
+}
+
+// Maps size bytes (whole pages): two views of a memory file if they are to
+// be tried and given, else one view of no access yet, with a page of no
+// access on each side, which keeps the kernel from merging it with a
+// neighbour at every change of protection and splitting it again at the
+// next (a cost measured at every individual).  False if neither is given.
+bool Jit::map(size_t size) {
+	unmap();
+	if (views_) {
+		// MFD_EXEC where the kernel knows it (a system may make memory files
+		// not executable by default), else without.
+		int fd = memfd_create("gp-jit", MFD_CLOEXEC | MFD_EXEC);
+		if (fd < 0 && errno == EINVAL) fd = memfd_create("gp-jit", MFD_CLOEXEC);
+		void* w = MAP_FAILED;
+		void* x = MAP_FAILED;
+		if (fd >= 0 && ftruncate(fd, off_t(size)) == 0) {
+			w = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+			if (w != MAP_FAILED) x = mmap(nullptr, size, PROT_READ | PROT_EXEC, MAP_SHARED, fd, 0);
+		}
+		if (fd >= 0) close(fd);  // the views keep the file
+		if (x != MAP_FAILED) {
+			writable_ = static_cast<uint8_t*>(w), memory_ = static_cast<uint8_t*>(x), size_ = size;
+			pid_ = long(getpid());
+			return true;
+		}
+		if (w != MAP_FAILED) munmap(w, size);
+		views_ = false;  // refused here: one view from now on
+	}
+	const size_t page = size_t(sysconf(_SC_PAGESIZE));
+	void* m = mmap(nullptr, size + 2 * page, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+	if (m == MAP_FAILED) return false;
+	memory_ = static_cast<uint8_t*>(m) + page, size_ = size;
+	return true;
 }
 
 void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
@@ -480,32 +536,32 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		}
 	if (made.empty()) return;
 	const size_t used_bytes = s.size;
-	// W^X: the memory is writable only while the code is copied in.  The
-	// whole mapping changes protection at once, and a page of no access on
-	// each side keeps the kernel from merging it with a neighbour at every
-	// change and splitting it again at the next (a cost measured at every
-	// individual).
 	const size_t page = size_t(sysconf(_SC_PAGESIZE));
 	const size_t used = (used_bytes + page - 1) / page * page;
-	if (used > size_) {
-		if (memory_) munmap(memory_ - page, size_ + 2 * page);
-		const size_t size = std::max(used, 2 * size_);
-		void* m = mmap(nullptr, size + 2 * page, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-		memory_ = m == MAP_FAILED ? nullptr : static_cast<uint8_t*>(m) + page;
-		size_ = memory_ ? size : 0;
-		if (!memory_) {
+	// A child forked after the views were mapped shares their pages with its
+	// parent: it maps its own before writing any code.
+	const bool forked = writable_ && long(getpid()) != pid_;
+	if ((used > size_ || forked) && !map(std::max(used, forked ? size_ : 2 * size_))) {
+		refused_ = true;
+		return;
+	}
+	if (writable_) {
+		// The code copied in through one view runs through the other at
+		// once: x86 keeps instruction fetch coherent with stores to the same
+		// physical memory, and the return from here orders the two.
+		std::memcpy(writable_, s.code.data(), used_bytes);
+	} else {
+		// W^X with one view: writable only while the code is copied in.  The
+		// whole mapping changes protection at once.
+		if (mprotect(memory_, size_, PROT_READ | PROT_WRITE) != 0) {
 			refused_ = true;
 			return;
 		}
-	}
-	if (mprotect(memory_, size_, PROT_READ | PROT_WRITE) != 0) {
-		refused_ = true;
-		return;
-	}
-	std::memcpy(memory_, s.code.data(), used_bytes);
-	if (mprotect(memory_, size_, PROT_READ | PROT_EXEC) != 0) {
-		refused_ = true;
-		return;
+		std::memcpy(memory_, s.code.data(), used_bytes);
+		if (mprotect(memory_, size_, PROT_READ | PROT_EXEC) != 0) {
+			refused_ = true;
+			return;
+		}
 	}
 	for (const auto& [p, at] : made) {
 		if (p->paired) p->native2 = reinterpret_cast<Pair (*)(const double*, const double*)>(memory_ + at);

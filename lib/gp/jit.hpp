@@ -21,10 +21,15 @@ struct JitScratch;
 
 // The executable memory of one user's programs (a CharacterEvaluator's
 // controllers): reused from one compile to the next, so that an individual's
-// trees cost no mapping of their own, only two changes of protection.
+// trees cost no mapping of their own and, where the system allows it, no
+// system call at all: the same pages mapped twice (a memory file), one view
+// read+write that the code is copied into, one read+execute that runs it.
+// Where that is refused (or asked against), one view whose protection
+// changes twice a compile.  No page is ever writable and executable at once.
 class Jit {
 public:
-	Jit();
+	enum class Memory { two_views, protect };
+	explicit Jit(Memory memory = Memory::two_views);
 	~Jit();
 	Jit(const Jit&) = delete;
 	Jit& operator=(const Jit&) = delete;
@@ -33,10 +38,20 @@ public:
 	// native, or native2 for a paired program (lib/gp/jit_lanes.cc); a
 	// program it cannot compile keeps them null, and runs interpreted.
 	void compile(std::initializer_list<std::vector<Program>*> lists);
+	// Whether the code is in two views of the same pages (for tests): false
+	// before the first compile that made code, and where they were refused.
+	bool two_views() const { return writable_ != nullptr; }
+	// The writable view of the code at p (for tests), or null.
+	const uint8_t* writable(const void* p) const;
 
 private:
-	uint8_t* memory_ = nullptr;  // mapped read+execute, written only between mprotects
+	bool map(size_t size);
+	void unmap();
+	uint8_t* memory_ = nullptr;    // read+execute (with protect: written only between mprotects)
+	uint8_t* writable_ = nullptr;  // two views: the same pages, read+write
 	size_t size_ = 0;
+	bool views_;            // two views still to be tried
+	long pid_ = 0;          // the process the views were mapped in (a forked child maps its own)
 	bool refused_ = false;  // the system refused executable memory once: interpret from then on
 	// The code and the emitter's tables, kept from compile to compile.
 	std::unique_ptr<JitScratch> scratch_;

@@ -235,24 +235,102 @@ TEST(Jit, EachProgramsCodeIsJitEmitsBytesWhateverWasCompiledBefore) {
 	EXPECT_GT(paired, 20);
 }
 
-TEST(Jit, CodeIsNeverWritableAndExecutableAtOnce) {
-	gp::NodeSet set = jit_set();
-	gp::Jit jit;
-	std::vector<gp::Program> one{gp::compile(parse(set, "(+ (sin x) (* x y))"), set)};
-	ASSERT_TRUE(jit_one(jit, one));
-	const uintptr_t at = reinterpret_cast<uintptr_t>(one[0].native);
+// The permissions of the mapping /proc/self/maps shows at p ("r-x", ...), or "".
+std::string permissions(const void* p) {
+	const uintptr_t at = reinterpret_cast<uintptr_t>(p);
 	std::ifstream maps("/proc/self/maps");
 	std::string line;
-	bool found = false;
 	while (std::getline(maps, line)) {
 		unsigned long lo, hi;
 		char perms[5] = {0};
 		if (std::sscanf(line.c_str(), "%lx-%lx %4s", &lo, &hi, perms) != 3) continue;
-		if (at < lo || at >= hi) continue;
-		found = true;
-		EXPECT_EQ(std::string(perms).substr(0, 3), "r-x") << line;
+		if (at >= lo && at < hi) return std::string(perms).substr(0, 3);
 	}
-	EXPECT_TRUE(found);
+	return "";
+}
+
+TEST(Jit, CodeIsNeverWritableAndExecutableAtOnce) {
+	gp::NodeSet set = jit_set();
+	for (gp::Jit::Memory memory : {gp::Jit::Memory::two_views, gp::Jit::Memory::protect}) {
+		gp::Jit jit(memory);
+		std::vector<gp::Program> one{gp::compile(parse(set, "(+ (sin x) (* x y))"), set)};
+		ASSERT_TRUE(jit_one(jit, one));
+		EXPECT_EQ(permissions(reinterpret_cast<const void*>(one[0].native)), "r-x");
+		if (jit.two_views()) {
+			EXPECT_EQ(permissions(jit.writable(reinterpret_cast<const void*>(one[0].native))), "rw-");
+		}
+	}
+}
+
+TEST(Jit, TwoViewsOfTheSamePagesWithoutAChangeOfProtection) {
+	// The code is copied in through a read+write view and runs through a
+	// read+execute view of the same pages, which never changes protection:
+	// a byte written through the one is read through the other at once.
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	std::vector<gp::Program> one{gp::compile(parse(set, "(+ (sin x) (* x y))"), set)};
+	ASSERT_TRUE(jit_one(jit, one));
+	ASSERT_TRUE(jit.two_views()) << "memory files mapped executable are allowed here";
+	const uint8_t* code = reinterpret_cast<const uint8_t*>(one[0].native);
+	uint8_t* w = const_cast<uint8_t*>(jit.writable(code));
+	ASSERT_NE(w, nullptr);
+	ASSERT_NE(static_cast<const void*>(w), static_cast<const void*>(code));
+	std::vector<uint8_t> want;
+	ASSERT_TRUE(gp::jit_emit(one[0], want));
+	EXPECT_EQ(std::memcmp(w, code, want.size()), 0);
+	EXPECT_EQ(std::memcmp(code, want.data(), want.size()), 0);
+	const uint8_t first = w[0];
+	w[0] = uint8_t(first ^ 0xFF);
+	EXPECT_EQ(code[0], uint8_t(first ^ 0xFF));
+	w[0] = first;
+	// New code written the same way runs at once, through the same view.
+	double in[4] = {0.5, -2, 0, 0};
+	for (const char* text : {"(- x (cos y))", "(max (* x x) (fmod y x))", "(iflz x (sin y) (/ y x))"}) {
+		std::vector<gp::Program> next{gp::compile(parse(set, text), set)};
+		ASSERT_TRUE(jit_one(jit, next));
+		EXPECT_EQ(reinterpret_cast<const void*>(next[0].native), static_cast<const void*>(code)) << text;
+		EXPECT_TRUE(agrees(next[0], in, in)) << text;
+	}
+	// A fresh view per growth: a set of programs bigger than the pages mapped.
+	std::vector<gp::Program> many;
+	for (int k = 0; k < 200; k++) {
+		gp::Rng rng(24, k, "many", "views");
+		many.push_back(gp::compile(gp::full_tree(set, rng, 150), set));
+	}
+	jit.compile({&many});
+	EXPECT_TRUE(jit.two_views());
+	for (const gp::Program& p : many)
+		if (p.native) {
+			EXPECT_EQ(permissions(reinterpret_cast<const void*>(p.native)), "r-x");
+			ASSERT_TRUE(agrees(p, in, in));
+		}
+}
+
+TEST(Jit, OneViewWhoseProtectionChangesWhereTwoAreNotWanted) {
+	// The fallback where two views are refused: the same code, in one view.
+	gp::NodeSet set = jit_set();
+	gp::Jit jit(gp::Jit::Memory::protect), two;
+	double in0[4] = {0.25, 3, 0, 0}, in1[4] = {-1, 0.5, 0, 0};
+	for (int round = 0; round < 20; round++) {
+		std::vector<gp::Program> a, b;
+		for (int k = 0; k < 1 + round % 5; k++) {
+			gp::Rng rng(25, round, std::to_string(k), "protect");
+			a.push_back(gp::compile(gp::grow_tree(set, rng, 30 + 20 * k), set));
+		}
+		b = a;
+		jit.compile({&a});
+		two.compile({&b});
+		EXPECT_FALSE(jit.two_views());
+		for (size_t k = 0; k < a.size(); k++) {
+			if (a[k].code.empty()) continue;
+			ASSERT_NE(a[k].native, nullptr);
+			EXPECT_EQ(jit.writable(reinterpret_cast<const void*>(a[k].native)), nullptr);
+			std::vector<uint8_t> want;
+			ASSERT_TRUE(gp::jit_emit(a[k], want));
+			EXPECT_EQ(std::memcmp(reinterpret_cast<const void*>(a[k].native), reinterpret_cast<const void*>(b[k].native), want.size()), 0);
+			ASSERT_TRUE(agrees(a[k], in0, in1));
+		}
+	}
 }
 
 TEST(Jit, InterpretsWhereNoNativeCodeIsMade) {
