@@ -39,6 +39,18 @@
 #include "gp/jit_code.hpp"
 #include "gp/program_codes.hpp"
 
+// Under valgrind, which translates code once and sees no change made
+// through another view, the code copied in is announced (a few no-op
+// instructions otherwise).
+#if defined(__has_include)
+#if __has_include(<valgrind/valgrind.h>)
+#include <valgrind/valgrind.h>
+#endif
+#endif
+#ifndef VALGRIND_DISCARD_TRANSLATIONS
+#define VALGRIND_DISCARD_TRANSLATIONS(at, size) ((void)(at), (void)(size))
+#endif
+
 #ifndef MFD_EXEC
 #define MFD_EXEC 0x0010U  // Linux 6.3: a memory file that may be mapped executable
 #endif
@@ -550,6 +562,7 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		// once: x86 keeps instruction fetch coherent with stores to the same
 		// physical memory, and the return from here orders the two.
 		std::memcpy(writable_, s.code.data(), used_bytes);
+		VALGRIND_DISCARD_TRANSLATIONS(memory_, used_bytes);
 	} else {
 		// W^X with one view: writable only while the code is copied in.  The
 		// whole mapping changes protection at once.
