@@ -152,10 +152,9 @@ struct Jump {
 constexpr uint8_t kJmp = 0xFF;
 
 // A guarded division's other result, out of line after the epilogue: out =
-// 1.0, then back to resume.
-// Its jumps are no jumps of the table relax makes short: the guard's
-// reaches past the end of the code (in the workload's trees, none reached
-// within 127 bytes), and the one back is cold.
+// 1.0, then back to resume.  Its two jumps stay rel32, out of relax's
+// table: the guard's reaches past the end of the code (on the random
+// biped-feet trees none was within 127 bytes), and the one back is cold.
 struct Stub {
 	uint32_t guard, guard_after;  // the rel32 of the guard's jb, and the jumps before it
 	uint32_t resume, after;       // where it returns, and the jumps before that
@@ -181,8 +180,8 @@ struct JitScratch {
 	size_t size = 0;
 	std::vector<int> depth_at;
 	std::vector<uint8_t> zero_at;  // whether xmm15 holds 0 on every way into each instruction
-	std::vector<size_t> at;
-	std::vector<uint32_t> jumps_before;  // the number of jumps before each instruction
+	std::vector<size_t> at;              // where each instruction that jumps lead to is
+	std::vector<uint32_t> jumps_before;  // and the number of jumps before it
 	std::vector<Jump> jumps;             // jumps[0, count), the table never shrunk
 	std::vector<uint32_t> shrunk;        // bytes saved by the jumps before each jump (relax)
 	std::vector<Stub> stubs;
