@@ -508,7 +508,7 @@ void Jit::compile(std::initializer_list<std::vector<Program>*> lists) {
 		return;
 	}
 	for (const auto& [p, at] : made) {
-		if (p->paired) p->native2 = reinterpret_cast<Pair (*)(const double*, const double*)>(memory_ + at);
+		if (p->paired) p->native2 = reinterpret_cast<decltype(p->native2)>(memory_ + at);
 		else p->native = reinterpret_cast<double (*)(const double*)>(memory_ + at);
 	}
 }

@@ -50,5 +50,8 @@ bool jit_enabled();
 bool jit_emit(const Program& p, std::vector<uint8_t>& out);
 // The two-lane machine code of one program (native2's), or false.  For tests.
 bool jit_emit_lanes(const Program& p, std::vector<uint8_t>& out);
+// How many input slots p reads (one past the highest): the pairs native2
+// is given.
+size_t lane_inputs(const Program& p);
 
 }  // namespace gp

@@ -4,18 +4,21 @@
 //
 // As the one-lane code of lib/gp/jit.cc, stack slot s has a fixed place:
 // xmm(s) for the first 12, each register both lanes, then 16 bytes of the
-// frame.  xmm12 and xmm13 take inputs (lane 0's from rbx, lane 1's from rbp:
-// movsd, then movhpd), xmm14 is the work register, xmm15 holds masks.
-// Locals, homes and each open Iflz's state are in the frame, 16-byte
-// aligned, so packed instructions take them as operands; constants, both
-// lanes alike, in a pool after the code, read rip-relative.  The function
-// takes the two input pointers and returns the pair in xmm0.
+// frame.  The inputs come as pairs side by side (input i's two lanes at
+// rbx + 16 i, 16-byte aligned), so that an input is one operand of a packed
+// instruction, not two loads; xmm12 and xmm13 are free for a divide's
+// constant, xmm14 is the work register, xmm15 holds masks.  Locals and
+// homes are in the frame, 16-byte aligned, so packed instructions take them
+// as operands; constants, both lanes alike, in a pool after the code, read
+// rip-relative (the guards' constants once each).  The function takes the
+// pairs' pointer and returns the pair in xmm0.
 //
 // Each packed operation gives each lane exactly the bits of the scalar one:
 //   + - * /     addpd subpd mulpd divpd with the operands in the same order.
 //   a / b       the guard |b| < 1e-6 per lane as the interpreter tests it
 //               (the sign cleared, cmpltpd: false for NaN), and 1.0 blended
-//               in where it holds (and, andn, or).
+//               in where it holds: its complement (cmpnltpd: true for NaN)
+//               keeps the quotient (and), 1.0 where it is clear (andn, or).
 //   max, min    maxpd b, a is b > a ? b : a per lane, as maxsd: std::max's
 //               NaN and -0; minpd likewise.
 //   iflz        the lanes' conditions cond < 0 as a mask (cmpltpd against
@@ -24,7 +27,10 @@
 //               the then branch, keep its value, run the else branch, and
 //               the mask picks each lane's value; inside those branches
 //               only the lane that takes it counts (r12d: the live lanes),
-//               so an Iflz there runs one branch only.  A program here is pure,
+//               so an Iflz there runs one branch only: lanes part at one
+//               Iflz at a time, whose level ebp holds (0: none), its mask
+//               and then-value in the frame's two last units; an Iflz
+//               whose lanes agree keeps nothing.  A program here is pure,
 //               and each local is stored by one let and read only in its
 //               body (NodeSet::expand gives every let its own slot), so a
 //               branch a lane does not take leaves nothing that lane reads;
@@ -49,7 +55,7 @@ namespace {
 using namespace codes;
 
 constexpr int kRegisterSlots = 12;  // slots 0 .. 11 in xmm0 .. xmm11
-constexpr int kInA = 12, kInB = 13, kWork = 14, kMask = 15;
+constexpr int kWork = 14, kMask = 15;
 constexpr size_t kMaxFrameUnits = 2048;  // 16 bytes each: 32 KiB of stack at most
 // The most bytes one instruction's code takes (a call with every register
 // slot spilled and reloaded: 2 * 12 moves of at most 10 bytes, the call,
@@ -59,11 +65,11 @@ constexpr size_t kMostBytes = 512;
 // fmod of each lane as the interpreter computes it.
 Pair fmod_pair(Pair a, Pair b) { return Pair{GP_FMOD(a[0], b[0]), GP_FMOD(a[1], b[1])}; }
 
-enum Kind : uint8_t { kReg, kMem, kPool, kInput };
+enum Kind : uint8_t { kReg, kMem, kPool };
 enum Base : uint8_t { kRbx = 3, kRsp = 4, kRbp = 5 };
 
-// An operand: an xmm register, 16 bytes of memory at base + disp, a pool
-// constant (disp its number) or an input pair (disp its index: two loads).
+// An operand: an xmm register, 16 bytes of memory at base + disp (an input
+// pair's too) or a pool constant (disp its number).
 struct Loc {
 	Kind kind;
 	int x;  // the register, or the base of memory
@@ -81,12 +87,12 @@ struct PoolUse {
 };
 
 // An Iflz whose end is still to come: where its else branch and its end are
-// (instruction numbers), its stack depth, its frame units, and the jumps to
-// patch at its else and its end.
+// (instruction numbers), its stack depth, its level (1 outermost: the
+// value ebp holds while its lanes part), and the jumps to patch at its
+// else and its end.
 struct Open {
 	uint32_t else_at, end_at;
-	int depth;
-	int32_t state;  // frame offset: the mask, then the then-value, then the mask's two bits
+	int depth, level;
 	size_t to_else = 0, to_end = 0;
 	bool in_else = false;
 };
@@ -107,15 +113,16 @@ public:
 		if (size_t(locals_) + size_t(depth_) > kMaxFrameUnits) return false;
 		room(64);
 		// Prologue: rbx, rbp and r12 saved, the frame (rsp 16-aligned from
-		// here on), rbx = lane 0's inputs, rbp = lane 1's, r12d = 3: both
-		// lanes live.
+		// here on), rbx = the input pairs, ebp = 0: no Iflz's lanes part,
+		// r12d = 3: both lanes live.
 		bytes({0x53, 0x55, 0x41, 0x54});
 		bytes({0x48, 0x81, 0xEC});
 		const size_t frame_at = pos_;
 		u32(0);
-		bytes({0x48, 0x89, 0xFB, 0x48, 0x89, 0xF5});
+		bytes({0x48, 0x89, 0xFB, 0x31, 0xED});
 		bytes({0x41, 0xBC}), u32(3);
-		int d = 0, nesting = 0;
+		int d = 0;
+		bool any_iflz = false;
 		for (size_t i = 0; i <= n; i++) {
 			// The Iflz that end here, innermost first.
 			while (!open_.empty() && open_.back().end_at == i) {
@@ -147,12 +154,14 @@ public:
 			case op_store: move(local(ins.index), slot(d - 1)); d--; break;
 			case op_sin: call1(reinterpret_cast<const void*>(&sin2), slot(d - 1), d - 1); break;
 			case op_cos: call1(reinterpret_cast<const void*>(&cos2), slot(d - 1), d - 1); break;
-			case op_wave:  // sin(value * (top + input))
-				move(xmm(kWork), slot(d - 1));
-				move(xmm(kInA), input(ins.index));
-				sse(0x66, 0x58, kWork, xmm(kInA));            // addpd
-				sse(0x66, 0x59, kWork, constant(ins.value));  // mulpd
-				call1(reinterpret_cast<const void*>(&sin2), xmm(kWork), d - 1);
+			case op_wave:  // sin(value * (top + input)), made in xmm0 once the slots below are spilled
+				spill(d - 1);
+				move(xmm(0), slot(d - 1));
+				sse(0x66, 0x58, 0, input(ins.index));     // addpd
+				sse(0x66, 0x59, 0, constant(ins.value));  // mulpd
+				call(reinterpret_cast<const void*>(&sin2));
+				move(slot(d - 1), xmm(0));
+				reload(d - 1);
 				break;
 			case op_branch:
 			case op_branch_i: {
@@ -162,10 +171,9 @@ public:
 				    code[t - 1].target > n)
 					return false;
 				if (!open_.empty() && (code[t - 1].target > open_.back().end_at)) return false;
-				const int level = int(open_.size());
-				nesting = std::max(nesting, level + 1);
-				if (size_t(locals_) + size_t(depth_) + 3 * size_t(nesting) > kMaxFrameUnits) return false;
-				Open o{t, code[t - 1].target, d, int32_t(16 * (locals_ + depth_ + 3 * level))};
+				if (!any_iflz && size_t(locals_) + size_t(depth_) + 2 > kMaxFrameUnits) return false;
+				any_iflz = true;
+				Open o{t, code[t - 1].target, d, int(open_.size()) + 1};
 				begin(o, c == op_branch ? slot(d) : input(ins.index));
 				open_.push_back(o);
 				break;
@@ -200,7 +208,7 @@ public:
 		if (d != 1 || !open_.empty()) return false;
 		// Epilogue: the pair is slot 0's, in xmm0.  Three pushes after the
 		// return address: rsp stays 16-aligned with a frame of 16-byte units.
-		const size_t frame = 16 * (size_t(locals_) + size_t(depth_) + 3 * size_t(nesting));
+		const size_t frame = 16 * (size_t(locals_) + size_t(depth_) + (any_iflz ? 2 : 0));
 		room(64);
 		bytes({0x48, 0x81, 0xC4});
 		u32(uint32_t(frame));
@@ -254,16 +262,25 @@ private:
 	Loc slot(int s) const { return s < kRegisterSlots ? xmm(s) : frame(16 * (locals_ + s)); }
 	Loc home(int s) const { return frame(16 * (locals_ + s)); }
 	Loc local(uint16_t i) const { return frame(16 * int32_t(i)); }
-	static Loc input(uint16_t i) { return Loc{kInput, 0, int32_t(i)}; }
+	static Loc input(uint16_t i) { return Loc{kMem, kRbx, 16 * int32_t(i)}; }
 	Loc constant(double v) {
 		pool_.push_back(v);
 		return Loc{kPool, 0, int32_t(pool_.size() - 1)};
 	}
-	Loc constant_bits(uint64_t b) {
-		double v;
-		std::memcpy(&v, &b, 8);
-		return constant(v);
+	// The guards' constants, one pool entry each however often used.
+	int32_t abs_k_ = -1, tiny_k_ = -1, one_k_ = -1, zero_k_ = -1;
+	Loc shared(int32_t& k, uint64_t b) {
+		if (k < 0) {
+			double v;
+			std::memcpy(&v, &b, 8);
+			k = constant(v).disp;
+		}
+		return Loc{kPool, 0, k};
 	}
+	Loc abs_mask() { return shared(abs_k_, ~(uint64_t(1) << 63)); }
+	Loc tiny() { return shared(tiny_k_, bits(1e-6)); }
+	Loc one() { return shared(one_k_, bits(1.0)); }
+	Loc zero() { return shared(zero_k_, 0); }
 
 	// The ModRM byte (and SIB, displacement) of register field r and operand
 	// rm, written at p[k]; returns k moved past them.  As in lib/gp/jit.cc,
@@ -315,14 +332,7 @@ private:
 		if (dst != src) sse(0x66, 0x28, dst, xmm(src));
 	}
 	// Register x = src.
-	__attribute__((always_inline)) void load(int x, const Loc& src) {
-		if (src.kind == kInput) {
-			sse(0xF2, 0x10, x, Loc{kMem, kRbx, 8 * src.disp});  // movsd: lane 0, lane 1 cleared
-			sse(0x66, 0x16, x, Loc{kMem, kRbp, 8 * src.disp});  // movhpd: lane 1
-		} else {
-			sse(0x66, 0x28, x, src);  // movapd
-		}
-	}
+	__attribute__((always_inline)) void load(int x, const Loc& src) { sse(0x66, 0x28, x, src); }  // movapd
 	__attribute__((always_inline)) void move(const Loc& dst, const Loc& src) {
 		if (dst == src) return;
 		if (dst.kind == kReg) {
@@ -349,76 +359,85 @@ private:
 		reload(s);
 	}
 
-	// The Iflz state in the frame: the condition's mask, the then branch's
-	// value, the live lanes that take the then branch (two bits) and the
-	// live lanes before the Iflz.
-	//
-	// r12d holds the live lanes: those whose values count.  In a branch
-	// that only one lane takes (the lanes parted at an Iflz around it), the
-	// other lane's values will be thrown away, so an Iflz there goes by the
-	// live lane alone and runs one branch, not both.
-	static Loc mask_of(const Open& o) { return frame(o.state); }
-	static Loc then_of(const Open& o) { return frame(o.state + 16); }
-	static Loc taking_of(const Open& o) { return frame(o.state + 32); }
-	static Loc live_of(const Open& o) { return frame(o.state + 36); }
-	void save_live(const Open& o) { bytes({0x44, 0x89}), modrm(4, live_of(o)); }     // mov [live], r12d
-	void restore_live(const Open& o) { bytes({0x44, 0x8B}), modrm(4, live_of(o)); }  // mov r12d, [live]
-
-	// The condition's mask kept, and which live lanes take the then branch;
-	// to the else branch if none does.  The then branch runs with those
-	// lanes live.
-	void begin(Open& o, const Loc& condition) {
-		move(xmm(kMask), condition);
-		sse(0x66, 0x57, kWork, xmm(kWork));  // xorpd: 0
-		cmppd(kMask, xmm(kWork), 1);         // lt: condition < 0, false for NaN
-		sse(0x66, 0x50, 0, xmm(kMask));      // movmskpd eax
-		bytes({0x44, 0x21, 0xE0});           // and eax, r12d
-		move(mask_of(o), xmm(kMask));
-		byte(0x89), modrm(0, taking_of(o));  // mov [taking], eax
-		save_live(o);
-		bytes({0x85, 0xC0});  // test eax, eax
-		o.to_else = jcc(0x4);  // jz
-		bytes({0x41, 0x89, 0xC4});  // mov r12d, eax
+	// The lanes' state at an Iflz.  r12d holds the live lanes: those whose
+	// values count.  In a branch that only one lane takes (the lanes parted
+	// at an Iflz around it), the other lane's values will be thrown away, so
+	// an Iflz there goes by the live lane alone and runs one branch, not
+	// both.  Lanes part only where both are live, so at one Iflz at a time:
+	// ebp holds its level, and the frame's two last units its mask and its
+	// then branch's value.  An Iflz whose live lanes agree keeps no state:
+	// r12d is as before it at its end, and ebp is not its level.
+	Loc parted_mask() const { return frame(16 * (locals_ + depth_)); }
+	Loc parted_then() const { return frame(16 * (locals_ + depth_ + 1)); }
+	void cmp_level(const Open& o) {  // cmp ebp, level
+		if (o.level < 128) bytes({0x83, 0xFD, uint8_t(o.level)});
+		else bytes({0x81, 0xFD}), u32(uint32_t(o.level));
 	}
-	// The then branch's end: done if every live lane took it; else its value
-	// kept, and the else branch runs with the other live lanes live.
+	// A short jump on condition cc forward to a place patched later (short_to).
+	size_t jcc8(uint8_t cc) {
+		bytes({uint8_t(0x70 | cc), 0});
+		return pos_ - 1;
+	}
+	void short_to(size_t at) { buf_[at] = uint8_t(pos_ - (at + 1)); }
+
+	// Which live lanes take the then branch: to the else branch if none
+	// does, on into it if all do; else the lanes part here (the mask kept,
+	// ebp this level) and the then branch runs with its lanes live.
+	void begin(Open& o, const Loc& condition) {
+		int x = kMask;
+		if (condition.kind == kReg) x = condition.x;  // popped: free to overwrite
+		else move(xmm(kMask), condition);
+		cmppd(x, zero(), 1);           // lt: condition < 0, false for NaN
+		sse(0x66, 0x50, 0, xmm(x));    // movmskpd eax
+		bytes({0x44, 0x21, 0xE0});     // and eax, r12d
+		o.to_else = jcc(0x4);          // jz
+		bytes({0x44, 0x39, 0xE0});     // cmp eax, r12d
+		const size_t agree = jcc8(0x4);  // je
+		move(parted_mask(), xmm(x));
+		bytes({0xBD}), u32(uint32_t(o.level));  // mov ebp, level
+		bytes({0x41, 0x89, 0xC4});              // mov r12d, eax
+		short_to(agree);
+	}
+	// The then branch's end: done unless the lanes part here; else its value
+	// kept, and the else branch runs with the other lane live.
 	void end_then(Open& o) {
-		restore_live(o);
-		byte(0x8B), modrm(0, taking_of(o));  // mov eax, [taking]
-		bytes({0x44, 0x39, 0xE0});           // cmp eax, r12d
-		o.to_end = jcc(0x4);                 // je
-		bytes({0x41, 0x31, 0xC4});           // xor r12d, eax: the live lanes not taking it
-		move(then_of(o), slot(o.depth));
+		cmp_level(o);
+		o.to_end = jcc(0x5);                 // jne
+		move(parted_then(), slot(o.depth));
+		bytes({0x41, 0x83, 0xF4, 0x03});     // xor r12d, 3
 		patch(o.to_else, pos_);
 		o.in_else = true;
 	}
-	// The else branch's end: if the live lanes parted, each its own
-	// branch's value; the live lanes as before the Iflz.
+	// The else branch's end: if the lanes parted here, each its own
+	// branch's value, both lanes live again and no lanes parted.
 	void end_else(Open& o) {
-		restore_live(o);
-		byte(0x83), modrm(7, taking_of(o)), byte(0);  // cmp dword [taking], 0
-		const size_t done = jcc(0x4);                 // je: no live lane took the then branch
+		cmp_level(o);
+		const size_t done = jcc8(0x5);  // jne
 		const Loc value = slot(o.depth);
-		move(xmm(kMask), mask_of(o));
-		movapd(kWork, kMask);
-		sse(0x66, 0x54, kWork, then_of(o));  // andpd: then where the mask is set
+		move(xmm(kMask), parted_mask());
+		move(xmm(kWork), parted_then());
+		sse(0x66, 0x54, kWork, xmm(kMask));  // andpd: then where the mask is set
 		sse(0x66, 0x55, kMask, value);       // andnpd: else where it is not
 		sse(0x66, 0x56, kMask, xmm(kWork));  // orpd
 		move(value, xmm(kMask));
-		patch(done, pos_);
+		bytes({0x41, 0xBC}), u32(3);  // mov r12d, 3
+		bytes({0x31, 0xED});          // xor ebp, ebp
+		short_to(done);
 		patch(o.to_end, pos_);
 	}
 
 	// out = x OP y packed, x the destination operand; x_dead: x is a
 	// register free to overwrite.  Returns the register left holding the
-	// result.  Uses no register but out's, x's and xmm14 (not xmm15, which
-	// holds the divide guard's mask).
+	// result; store false: out is not written (the caller does).  Uses no
+	// register but out's, x's and xmm14 (not xmm15, which holds the divide
+	// guard's mask).
 	// Inlined where used, as move and sse: emitting is part of every individual's cost.
-	__attribute__((always_inline)) int arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
+	__attribute__((always_inline)) int arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes,
+	                                         bool x_dead = false, bool store = true) {
 		const int w = out.kind == kReg ? out.x : kWork;
 		if (x_dead && x.kind == kReg && !(y.kind == kReg && y.x == x.x)) {
 			sse(0x66, opcode, x.x, y);
-			move(out, x);
+			if (store) move(out, x);
 			return x.x;
 		}
 		if (x.kind == kReg && x.x == w) {
@@ -435,7 +454,7 @@ private:
 			move(xmm(w), x);
 			sse(0x66, opcode, w, y);
 		}
-		if (out.kind != kReg) move(out, xmm(w));
+		if (store && out.kind != kReg) move(out, xmm(w));
 		return w;
 	}
 	// Slot s = fn(a, b) (fn: add, sub, mul, div, max, min, fmod); bk: b's
@@ -443,8 +462,6 @@ private:
 	// a_dead: a is a register slot above s, free to overwrite.
 	__attribute__((always_inline)) void binary(int fn, Loc a, Loc b, int s, const double* bk, bool a_dead = false) {
 		const Loc out = slot(s);
-		if (a.kind == kInput) move(xmm(kInA), a), a = xmm(kInA), a_dead = true;
-		if (b.kind == kInput) move(xmm(kInB), b), b = xmm(kInB);
 		switch (fn) {
 		case 0: arith(0x58, a, b, out, true); break;
 		case 1: arith(0x5C, a, b, out, false, a_dead); break;
@@ -454,18 +471,16 @@ private:
 				if (std::fabs(*bk) < 1e-6) move(out, constant(1.0));
 				else arith(0x5E, a, b, out, false, a_dead);
 			} else {
-				// The mask of the lanes with |b| < 1e-6, before b's register
-				// can be the quotient's.
+				// The mask of the lanes with |b| >= 1e-6 or NaN (not tiny),
+				// before b's register can be the quotient's.
 				move(xmm(kMask), b);
-				sse(0x66, 0x54, kMask, constant_bits(~(uint64_t(1) << 63)));  // andpd: |b|
-				cmppd(kMask, constant(1e-6), 1);                               // lt
-				const int q = arith(0x5E, a, b, out, false, a_dead);
-				const int one = q == kInA ? kInB : kInA;  // the inputs' registers are free by now
-				move(xmm(one), constant(1.0));
-				sse(0x66, 0x54, one, xmm(kMask));  // andpd: 1 where tiny
-				sse(0x66, 0x55, kMask, xmm(q));    // andnpd: the quotient elsewhere
-				sse(0x66, 0x56, kMask, xmm(one));  // orpd
-				move(out, xmm(kMask));
+				sse(0x66, 0x54, kMask, abs_mask());  // andpd: |b|
+				cmppd(kMask, tiny(), 5);             // nlt
+				const int q = arith(0x5E, a, b, out, false, a_dead, false);
+				sse(0x66, 0x54, q, xmm(kMask));      // andpd: the quotient where not tiny
+				sse(0x66, 0x55, kMask, one());       // andnpd: 1 where tiny
+				sse(0x66, 0x56, q, xmm(kMask));      // orpd
+				move(out, xmm(q));
 			}
 			break;
 		case 4: arith(0x5F, b, a, out, false); break;  // maxpd b, a: b > a ? b : a
@@ -499,6 +514,21 @@ bool emit_lanes_at(const Program& p, std::vector<uint8_t>& code, size_t& size) {
 #else
 	return false;
 #endif
+}
+
+size_t lane_inputs(const Program& p) {
+	size_t n = 0;
+	for (const Instruction& ins : p.code) {
+		const uint8_t c = ins.code;
+		bool reads = c == push_input || c == op_wave || c == op_branch_i;
+		if (c >= op_add && c < code_count) {
+			const int form = (c - op_add) % 10;
+			reads = form == 2 || form == 4 || form >= 7;
+			if (form == 7) n = std::max(n, size_t(uint16_t(ins.target)) + 1);
+		}
+		if (reads) n = std::max(n, size_t(ins.index) + 1);
+	}
+	return n;
 }
 
 bool jit_emit_lanes(const Program& p, std::vector<uint8_t>& out) {

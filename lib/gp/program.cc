@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "gp/jit.hpp"
 #include "gp/program_codes.hpp"
 #include "gp/share.hpp"
 
@@ -566,9 +567,21 @@ done:
 
 }  // namespace
 
+// native2 on two arrays of inputs, interleaved into pairs first.
+static Pair run_pairs(const Program& p, const double* in0, const double* in1) {
+	const size_t n = lane_inputs(p);
+	constexpr size_t small = 64;
+	Pair local[small];
+	std::vector<Pair> big;
+	Pair* pairs = local;
+	if (n > small) big.resize(n), pairs = big.data();
+	for (size_t i = 0; i < n; i++) pairs[i] = Pair{in0[i], in1[i]};
+	return p.native2(pairs);
+}
+
 double run(const Program& p, const double* in, double* actuators) {
 	if (p.native) return p.native(in);
-	if (p.native2) return p.native2(in, in)[0];
+	if (p.native2) return run_pairs(p, in, in)[0];
 	if (!p.pure || p.code.empty()) return evaluate(p.tree, in, actuators);
 	constexpr size_t small = 64;
 	double local[small];
@@ -623,7 +636,7 @@ __attribute__((noinline)) double* part_lanes(const Instruction* start, const Ins
 // alone (exec) and they go on together after it.
 void run2(const Program& p, const double* in0, const double* in1, double* actuators, double out[2]) {
 	if (p.native2) {  // both lanes in one call
-		const Pair v = p.native2(in0, in1);
+		const Pair v = run_pairs(p, in0, in1);
 		out[0] = v[0], out[1] = v[1];
 		return;
 	}

@@ -34,8 +34,11 @@ struct Program {
 	// Set by the program's user when run2 runs it (a paired tree of a
 	// symmetric character): the Jit then makes two-lane code instead, both
 	// lanes' values at once, which run2 calls (and run, with one input twice).
+	// Its inputs are pairs: in[i] holds input i of lane 0, then of lane 1
+	// (a symmetric character's user writes them so; run2 interleaves its two
+	// arrays).
 	bool paired = false;
-	Pair (*native2)(const double* in0, const double* in1) = nullptr;
+	Pair (*native2)(const Pair* in) = nullptr;
 };
 
 // Compiles an expanded tree (one with no defined nodes, see NodeSet::expand):

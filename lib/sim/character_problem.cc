@@ -307,10 +307,30 @@ void CharacterEvaluator::mirror_inputs() {
 	}
 }
 
+// The same values as mirror_inputs, each slot's beside the unmirrored one
+// in pairs_ (two-lane code loads a pair in one instruction).
+void CharacterEvaluator::pair_inputs() {
+	const SymmetrySpec& sym = spec_.symmetry;
+	gp::Pair* p = pairs_.data();
+	const double* in = inputs_.data();
+	for (int s : mirror_copies_) p[s] = gp::Pair{in[s], in[s]};
+	for (const SignedMove& v : mirror_reads_) p[v.to] = gp::Pair{in[v.to], v.sign * in[v.from]};
+	const int clock = problem_.clock_slot();
+	p[clock + 1] = gp::Pair{in[clock + 1], sym.shift};
+	if (spec_.sense_cycle) {
+		// The mirrored side's clock runs the symmetry's shift of a period ahead.
+		double a = 6.283185307179586 * (in[clock] / spec_.cycle_period + sym.shift);
+		const int cycle = problem_.cycle_slot();
+		p[cycle] = gp::Pair{in[cycle], std::sin(a)};
+		p[cycle + 1] = gp::Pair{in[cycle + 1], std::cos(a)};
+	}
+}
+
 // The slots mirror_inputs moves: each a different slot, read from inputs_.
 void CharacterEvaluator::make_mirror_moves() {
 	const SymmetrySpec& sym = spec_.symmetry;
 	mirrored_.assign(inputs_.size(), 0);
+	pairs_.assign(inputs_.size(), gp::Pair{0, 0});
 	if (!sym.declared) return;
 	for (const SymmetrySpec::AnglePair& p : sym.angles) {
 		mirror_moves_.push_back(SignedMove{p.first, p.second, p.sign});
@@ -372,6 +392,7 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 	size_t n = spec_.angles.size();
 	const SymmetrySpec& sym = spec_.symmetry;
 	if (sym.declared) mirror_inputs();
+	if (sym.declared && spec_.layout != Layout::Single) pair_inputs();
 	if (spec_.layout == Layout::Single) {
 		// Set nodes add into t; the sum per joint angle is clamped afterwards
 		// so that several set nodes cannot add up to superhuman strength.
@@ -396,7 +417,12 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 			}
 			const SymmetrySpec::AnglePair& p = sym.angles[size_t(j)];
 			double v[2];
-			gp::run2(trees[k], in, mirrored_.data(), scratch_.data(), v);
+			if (trees[k].native2) {
+				const gp::Pair w = trees[k].native2(pairs_.data());
+				v[0] = w[0], v[1] = w[1];
+			} else {
+				gp::run2(trees[k], in, mirrored_.data(), scratch_.data(), v);
+			}
 			t[tree_angle_[k]] = v[0];
 			t[p.second] = p.sign * v[1];
 		}
@@ -463,10 +489,10 @@ bool CharacterEvaluator::control() {
 		double* t = torques_.data();
 		const double* in = inputs_.data();
 		if (!pair_calls_.empty()) {
-			mirror_inputs();
-			const double* m = mirrored_.data();
+			pair_inputs();
+			const gp::Pair* pairs = pairs_.data();
 			for (const PairCall& c : pair_calls_) {
-				const gp::Pair v = c.native2(in, m);
+				const gp::Pair v = c.native2(pairs);
 				t[c.angle] = v[0];
 				t[c.mirror] = c.sign * v[1];
 			}

@@ -110,6 +110,7 @@ private:
 	bool run_set(const std::vector<gp::Program>& trees, double* torques);
 	bool finish_torques(double* torques);
 	void mirror_inputs();
+	void pair_inputs();
 	void make_mirror_moves();
 	bool choose_trees(const gp::Individual& ind);
 
@@ -137,6 +138,10 @@ private:
 	AngleBatch angle_batch_;  // sense()'s atan2s, taken together
 	std::vector<char> tree_read_, moved_;  // the slots the trees read themselves, those moved (scratch for run())
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
+	// Both sides' inputs side by side, as two-lane code reads them: pairs_[s]
+	// holds inputs_[s], then mirrored_[s] (pair_inputs makes the slots the
+	// trees read).
+	std::vector<gp::Pair> pairs_;
 	struct SignedMove {
 		int to, from;
 		double sign;
@@ -157,7 +162,7 @@ private:
 	};
 	// A paired tree's two-lane code: the angle it drives, then its mirror's.
 	struct PairCall {
-		gp::Pair (*native2)(const double* in0, const double* in1);
+		gp::Pair (*native2)(const gp::Pair* in);
 		int angle, mirror;
 		double sign;
 	};

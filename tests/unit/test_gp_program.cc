@@ -427,7 +427,7 @@ TEST(Program, ItsTreeIsTheFoldedTreeWhetherOrNotAnythingFolds) {
 
 // Machine code a kept Program may still point at from its last compile.
 static double planted_native(const double*) { return 0; }
-static gp::Pair planted_native2(const double*, const double*) { return gp::Pair{0, 0}; }
+static gp::Pair planted_native2(const gp::Pair*) { return gp::Pair{0, 0}; }
 
 TEST(Program, CompiledIntoAKeptProgramAsAfresh) {
 	// An evaluator compiles each individual's trees into the Programs it
