@@ -163,6 +163,39 @@ TEST(JitLanes, LanesAgreeingAndPartingAtEveryNestedIflz) {
 	EXPECT_EQ(compared, 4 * 11 * 11 * 11 * 11);
 }
 
+TEST(JitLanes, LanesPartingAtAnyOfHundredsOfNestedIflzAndInputsFarApart) {
+	// Iflz nested 3 to 200 deep, the deeper ones in the then branch and in
+	// the else branch by turns: level i goes deeper while x < c_i, c_i
+	// falling from 1 to -1, so two lanes of different x go down together
+	// and part where the greater x leaves (the level held as a byte below
+	// 128, as four bytes from there on), the other lane going on alone.
+	// Inputs in slots whose pairs lie beyond a byte's displacement.
+	gp::NodeSet set = jit_set();
+	set.add_input("Input", "a", "", 9);
+	set.add_input("Input", "b", "", 20);
+	gp::Jit jit;
+	long compared = 0;
+	for (int n : {3, 127, 128, 129, 200}) {
+		std::string text = "(sin (* a b))";
+		for (int i = n - 1; i >= 0; i--) {
+			char k[32];
+			std::snprintf(k, sizeof k, "%.17g", 1 - 2.0 * i / n);
+			text = i % 2 ? std::string("(iflz (- ") + k + " x) (* b y) (- " + text + " b))"
+			             : std::string("(iflz (- x ") + k + ") (+ " + text + " a) (- b x))";
+		}
+		std::vector<gp::Program> one{gp::compile(parse(set, text), set)};
+		ASSERT_TRUE(jit_paired(jit, one)) << n;
+		for (int j = 0; j <= 48; j++)
+			for (int m = 0; m <= 48; m += 3) {
+				double in0[21] = {0.05 * j - 1.2, 0.5}, in1[21] = {0.05 * m - 1.2, -0.25};
+				in0[9] = 0.75, in1[9] = kOdd[m % kOddCount], in0[20] = kOdd[j % kOddCount], in1[20] = -1.5;
+				ASSERT_TRUE(agrees(one[0], in0, in1)) << "depth " << n << " x " << in0[0] << " | " << in1[0];
+				compared++;
+			}
+	}
+	EXPECT_EQ(compared, 5 * 49 * 17);
+}
+
 TEST(JitLanes, StacksDeeperThanTheRegistersAndCallsAtEveryDepth) {
 	gp::NodeSet set = jit_set();
 	gp::Jit jit;
