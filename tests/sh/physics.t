@@ -78,6 +78,16 @@ check "scores are byte-identical with the CPU's FMA and AVX maths variants maske
 # keeps them interpreted, which must give the very same scores.
 GP_JIT=0 "$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --maxSteps=400 "$T/cpu.sx" >"$T/cpu-interpreted.sx"
 check "scores are byte-identical with the controllers interpreted (GP_JIT=0)" cmp -s "$T/cpu-native.sx" "$T/cpu-interpreted.sx"
+# A symmetric character's paired trees run as two-lane code on both sides'
+# inputs side by side (lib/gp/jit_lanes.cc); interpreted, each side's own
+# inputs: the same scores, a plain set of trees and a blend of two.
+"$B/gp-init" -c "$S/configs/biped-walk-staged.cfg" -s 5 --population=30 >"$T/pair.sx"
+"$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -j 2 --maxSteps=400 "$T/pair.sx" >"$T/pair-native.sx"
+GP_JIT=0 "$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -j 2 --maxSteps=400 "$T/pair.sx" >"$T/pair-interpreted.sx"
+check "paired trees score byte-identically with the controllers interpreted (GP_JIT=0)" cmp -s "$T/pair-native.sx" "$T/pair-interpreted.sx"
+"$B/gp-sim" -c "$S/configs/biped-stride-blend.cfg" "$S/blends/walk-balance-stride-blend.sx" >"$T/pair-blend-native.sx"
+GP_JIT=0 "$B/gp-sim" -c "$S/configs/biped-stride-blend.cfg" "$S/blends/walk-balance-stride-blend.sx" >"$T/pair-blend-interpreted.sx"
+check "and so does a blend of paired trees" cmp -s "$T/pair-blend-native.sx" "$T/pair-blend-interpreted.sx"
 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-FMA4,-AVX2,-AVX,-AVX512F \
 	"$B/gp-sim" -c "$S/configs/biped-walk.cfg" -g 40 "$S/blends/walker.sx" | grep -o '(fitness [^)]*)' >"$T/walker-plain"
 check "and the shipped walker scores as recorded" test "$(cat "$T/walker-plain")" = "$(grep -o '(fitness [^)]*)' "$S/blends/walker.sx")"
@@ -194,7 +204,7 @@ replays stride-gait.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0
 # The seeded census's best (biped-stride-seeded.cfg, seed 5): a walker
 # past 20; and seed 4's of the census at population 300.
 replays stride-seeded.txt 'g31.i60 20.145160370760323 1000 yes 5.891 0.706 20.124 0.266 6 5 0 yes' "walker-stride.sx replays its census line on biped-stride-seeded: a walker, 20.12 forward" \
-	-c "$S/configs/biped-stride-seeded.cfg" -s 5 --gait "$S/blends/walker-stride.sx"
+	-c "$S/configs/biped-stride-seeded.cfg" -s 5 --gait "$S/blends/walk-balance-stride-blend.sx"
 replays stride-seeded-300.txt 'g24.i121 18.442310929952303 1000 yes 6.302 0.959 18.351 0.059 5 6 0 yes' "walker-stride-300.sx replays its census line on biped-stride-seeded: a walker" \
 	-c "$S/configs/biped-stride-seeded.cfg" -s 4 --population=300 --gait "$S/blends/walker-stride-300.sx"
 replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
