@@ -6,12 +6,12 @@
 // xmm(s) for the first 12, each register both lanes, then 16 bytes of the
 // frame.  The inputs come as pairs side by side (input i's two lanes at
 // rbx + 16 i, 16-byte aligned), so that an input is one operand of a packed
-// instruction, not two loads; xmm12 and xmm13 are free for a divide's
-// constant, xmm14 is the work register, xmm15 holds masks.  Locals and
-// homes are in the frame, 16-byte aligned, so packed instructions take them
-// as operands; constants, both lanes alike, in a pool after the code, read
-// rip-relative (the guards' constants once each).  The function takes the
-// pairs' pointer and returns the pair in xmm0.
+// instruction, not two loads; xmm12 and xmm13 are not used, xmm14 is the
+// work register, xmm15 holds masks.  Locals and homes are in the frame,
+// 16-byte aligned, so packed instructions take them as operands;
+// constants, both lanes alike, in a pool after the code, read rip-relative
+// (the guards' constants once each).  The function takes the pairs'
+// pointer and returns the pair in xmm0.
 //
 // Each packed operation gives each lane exactly the bits of the scalar one:
 //   + - * /     addpd subpd mulpd divpd with the operands in the same order.
