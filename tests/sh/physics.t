@@ -204,7 +204,7 @@ replays stride-gait.txt 'g10.i255 4.05422705369617 1000 yes 6.393 0.864 3.990 -0
 # The seeded census's best (biped-stride-seeded.cfg, seed 5): a walker
 # past 20; and seed 4's of the census at population 300.
 replays stride-seeded.txt 'g31.i60 20.145160370760323 1000 yes 5.891 0.706 20.124 0.266 6 5 0 yes' "walker-stride.sx replays its census line on biped-stride-seeded: a walker, 20.12 forward" \
-	-c "$S/configs/biped-stride-seeded.cfg" -s 5 --gait "$S/blends/walk-balance-stride-blend.sx"
+	-c "$S/configs/biped-stride-seeded.cfg" -s 5 --gait "$S/blends/walker-stride.sx"
 replays stride-seeded-300.txt 'g24.i121 18.442310929952303 1000 yes 6.302 0.959 18.351 0.059 5 6 0 yes' "walker-stride-300.sx replays its census line on biped-stride-seeded: a walker" \
 	-c "$S/configs/biped-stride-seeded.cfg" -s 4 --population=300 --gait "$S/blends/walker-stride-300.sx"
 replays stride-hand.txt 'hand.stride 2.4581626682217426 1000 yes 6.084 0.663 12.166 3.318 6 6 0 yes' "walker-stride-hand.sx replays its census line on biped-stride: a walker" \
