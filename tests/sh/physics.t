@@ -78,6 +78,16 @@ check "scores are byte-identical with the CPU's FMA and AVX maths variants maske
 # keeps them interpreted, which must give the very same scores.
 GP_JIT=0 "$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --maxSteps=400 "$T/cpu.sx" >"$T/cpu-interpreted.sx"
 check "scores are byte-identical with the controllers interpreted (GP_JIT=0)" cmp -s "$T/cpu-native.sx" "$T/cpu-interpreted.sx"
+# A symmetric character's paired trees run as two-lane code on both sides'
+# inputs side by side (lib/gp/jit_lanes.cc); interpreted, each side's own
+# inputs: the same scores, a plain set of trees and a blend of two.
+"$B/gp-init" -c "$S/configs/biped-walk-staged.cfg" -s 5 --population=30 >"$T/pair.sx"
+"$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -j 2 --maxSteps=400 "$T/pair.sx" >"$T/pair-native.sx"
+GP_JIT=0 "$B/gp-sim" -c "$S/configs/biped-walk-staged.cfg" -j 2 --maxSteps=400 "$T/pair.sx" >"$T/pair-interpreted.sx"
+check "paired trees score byte-identically with the controllers interpreted (GP_JIT=0)" cmp -s "$T/pair-native.sx" "$T/pair-interpreted.sx"
+"$B/gp-sim" -c "$S/configs/biped-stride-blend.cfg" "$S/blends/walk-balance-stride-blend.sx" >"$T/pair-blend-native.sx"
+GP_JIT=0 "$B/gp-sim" -c "$S/configs/biped-stride-blend.cfg" "$S/blends/walk-balance-stride-blend.sx" >"$T/pair-blend-interpreted.sx"
+check "and so does a blend of paired trees" cmp -s "$T/pair-blend-native.sx" "$T/pair-blend-interpreted.sx"
 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-FMA4,-AVX2,-AVX,-AVX512F \
 	"$B/gp-sim" -c "$S/configs/biped-walk.cfg" -g 40 "$S/blends/walker.sx" | grep -o '(fitness [^)]*)' >"$T/walker-plain"
 check "and the shipped walker scores as recorded" test "$(cat "$T/walker-plain")" = "$(grep -o '(fitness [^)]*)' "$S/blends/walker.sx")"
