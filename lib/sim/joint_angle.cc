@@ -157,43 +157,68 @@ inline V neg(V a) { return _mm_xor_pd(a, _mm_set1_pd(-0.0)); }
 // mask's lanes of a, the others of b.
 inline V pick(V mask, V a, V b) { return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b)); }
 
-// frame_quaternion in each lane; false where either lane's frame vanishes.
-// Its case (the trace, else the largest diagonal element i) is picked per
-// lane: every case's square root operand and products are worked out, and
-// each lane keeps its own case's.
-inline bool frame_quaternion2(const V* a, const V* b, V* q) {
+// frame_quaternion in each lane of N registers' pairs of lanes (a[r], b[r]
+// and q[r] the r-th's axes and quaternion); false where any lane's frame
+// vanishes.  Its case (the trace, else the largest diagonal element i) is
+// picked per lane: every case's square root operand and products are
+// worked out, and each lane keeps its own case's.  Each stage is written
+// for all N one after another, so that their chains of square roots and
+// divisions overlap (two universal joints' frames, one after the other,
+// overlapped much less: each is a couple of hundred instructions).
+template <int N>
+inline bool frame_quaternions(const V (*a)[3], const V (*b)[3], V (*q)[4]) {
 	const V zero = _mm_setzero_pd(), one = _mm_set1_pd(1), half = _mm_set1_pd(0.5);
-	V ax = a[0], ay = a[1], az = a[2], bx = b[0], by = b[1], bz = b[2];
-	V l = _mm_sqrt_pd(add(add(mul(ax, ax), mul(ay, ay)), mul(az, az)));
-	if (_mm_movemask_pd(_mm_cmple_pd(l, zero))) return false;
-	l = _mm_div_pd(one, l);
-	ax = mul(ax, l), ay = mul(ay, l), az = mul(az, l);
-	const V k = add(add(mul(ax, bx), mul(ay, by)), mul(az, bz));
-	bx = sub(bx, mul(k, ax)), by = sub(by, mul(k, ay)), bz = sub(bz, mul(k, az));
-	l = _mm_sqrt_pd(add(add(mul(bx, bx), mul(by, by)), mul(bz, bz)));
-	if (_mm_movemask_pd(_mm_cmple_pd(l, zero))) return false;
-	l = _mm_div_pd(one, l);
-	bx = mul(bx, l), by = mul(by, l), bz = mul(bz, l);
-	const V r00 = ax, r10 = ay, r20 = az, r01 = bx, r11 = by, r21 = bz;
-	const V r02 = add(mul(neg(by), az), mul(ay, bz)), r12 = add(mul(neg(bz), ax), mul(az, bx)),
-	        r22 = add(mul(neg(bx), ay), mul(ax, by));
-	const V tr = add(add(r00, r11), r22);
-	const V t = _mm_cmpge_pd(tr, zero);
-	// i = r11 > r00 ? (r22 > r11 ? 2 : 1) : (r22 > r00 ? 2 : 0).
-	const V g10 = _mm_cmpgt_pd(r11, r00), g21 = _mm_cmpgt_pd(r22, r11), g20 = _mm_cmpgt_pd(r22, r00);
-	const V i1 = _mm_andnot_pd(g21, g10), i2 = _mm_or_pd(_mm_and_pd(g10, g21), _mm_andnot_pd(g10, g20));
-	const V arg = pick(t, add(tr, one),
-	                   pick(i1, add(sub(r11, add(r22, r00)), one),
-	                        pick(i2, add(sub(r22, add(r00, r11)), one), add(sub(r00, add(r11, r22)), one))));
-	V s = _mm_sqrt_pd(arg);
-	const V h = mul(half, s);
-	s = mul(half, _mm_div_pd(one, s));
-	const V d0 = mul(sub(r21, r12), s), d1 = mul(sub(r02, r20), s), d2 = mul(sub(r10, r01), s);
-	const V s01 = mul(add(r01, r10), s), s02 = mul(add(r20, r02), s), s12 = mul(add(r12, r21), s);
-	q[0] = pick(t, h, pick(i1, d1, pick(i2, d2, d0)));
-	q[1] = pick(t, d0, pick(i1, s01, pick(i2, s02, h)));
-	q[2] = pick(t, d1, pick(i1, h, pick(i2, s12, s01)));
-	q[3] = pick(t, d2, pick(i1, s12, pick(i2, h, s02)));
+	V ax[N], ay[N], az[N], bx[N], by[N], bz[N], l[N];
+	V vanish = zero;
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++) {
+		ax[r] = a[r][0], ay[r] = a[r][1], az[r] = a[r][2], bx[r] = b[r][0], by[r] = b[r][1], bz[r] = b[r][2];
+		l[r] = _mm_sqrt_pd(add(add(mul(ax[r], ax[r]), mul(ay[r], ay[r])), mul(az[r], az[r])));
+		vanish = _mm_or_pd(vanish, _mm_cmple_pd(l[r], zero));
+	}
+	if (_mm_movemask_pd(vanish)) return false;
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++) {
+		l[r] = _mm_div_pd(one, l[r]);
+		ax[r] = mul(ax[r], l[r]), ay[r] = mul(ay[r], l[r]), az[r] = mul(az[r], l[r]);
+		const V k = add(add(mul(ax[r], bx[r]), mul(ay[r], by[r])), mul(az[r], bz[r]));
+		bx[r] = sub(bx[r], mul(k, ax[r])), by[r] = sub(by[r], mul(k, ay[r])), bz[r] = sub(bz[r], mul(k, az[r]));
+		l[r] = _mm_sqrt_pd(add(add(mul(bx[r], bx[r]), mul(by[r], by[r])), mul(bz[r], bz[r])));
+		vanish = _mm_or_pd(vanish, _mm_cmple_pd(l[r], zero));
+	}
+	if (_mm_movemask_pd(vanish)) return false;
+	V r22[N], t[N], i1[N], i2[N], s[N];
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++) {
+		l[r] = _mm_div_pd(one, l[r]);
+		bx[r] = mul(bx[r], l[r]), by[r] = mul(by[r], l[r]), bz[r] = mul(bz[r], l[r]);
+		const V r00 = ax[r], r11 = by[r];
+		r22[r] = add(mul(neg(bx[r]), ay[r]), mul(ax[r], by[r]));
+		const V tr = add(add(r00, r11), r22[r]);
+		t[r] = _mm_cmpge_pd(tr, zero);
+		// i = r11 > r00 ? (r22 > r11 ? 2 : 1) : (r22 > r00 ? 2 : 0).
+		const V g10 = _mm_cmpgt_pd(r11, r00), g21 = _mm_cmpgt_pd(r22[r], r11), g20 = _mm_cmpgt_pd(r22[r], r00);
+		i1[r] = _mm_andnot_pd(g21, g10), i2[r] = _mm_or_pd(_mm_and_pd(g10, g21), _mm_andnot_pd(g10, g20));
+		const V arg = pick(t[r], add(tr, one),
+		                   pick(i1[r], add(sub(r11, add(r22[r], r00)), one),
+		                        pick(i2[r], add(sub(r22[r], add(r00, r11)), one), add(sub(r00, add(r11, r22[r])), one))));
+		s[r] = _mm_sqrt_pd(arg);
+	}
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++) {
+		// The frame's rows: (r00 r01 r02), (r10 r11 r12), (r20 r21 r22).
+		const V r10 = ay[r], r20 = az[r], r01 = bx[r], r21 = bz[r];
+		const V r02 = add(mul(neg(by[r]), az[r]), mul(ay[r], bz[r])), r12 = add(mul(neg(bz[r]), ax[r]), mul(az[r], bx[r]));
+		const V h = mul(half, s[r]);
+		const V u = mul(half, _mm_div_pd(one, s[r]));
+		const V d0 = mul(sub(r21, r12), u), d1 = mul(sub(r02, r20), u), d2 = mul(sub(r10, r01), u);
+		const V s01 = mul(add(r01, r10), u), s02 = mul(add(r20, r02), u), s12 = mul(add(r12, r21), u);
+		const V T = t[r], I1 = i1[r], I2 = i2[r];
+		q[r][0] = pick(T, h, pick(I1, d1, pick(I2, d2, d0)));
+		q[r][1] = pick(T, d0, pick(I1, s01, pick(I2, s02, h)));
+		q[r][2] = pick(T, d1, pick(I1, h, pick(I2, s12, s01)));
+		q[r][3] = pick(T, d2, pick(I1, s12, pick(I2, h, s02)));
+	}
 	return true;
 }
 
@@ -363,12 +388,12 @@ bool JointAngles::universal_pair(const double* ax1, const double* ax2, double* a
 #if defined(__SSE2__)
 	const V a[3] = {lanes(ax1[0], ax2[0]), lanes(ax1[1], ax2[1]), lanes(ax1[2], ax2[2])};
 	const V b[3] = {_mm_shuffle_pd(a[0], a[0], 1), _mm_shuffle_pd(a[1], a[1], 1), _mm_shuffle_pd(a[2], a[2], 1)};
-	V cross[4], qq[4], qrel[4];
-	if (!frame_quaternion2(a, b, cross)) return false;
+	V cross[1][4], qq[4], qrel[4];
+	if (!frame_quaternions<1>(&a, &b, cross)) return false;
 	const V body[4] = {lanes(q1_[0], q2_[0]), lanes(q1_[1], q2_[1]), lanes(q1_[2], q2_[2]), lanes(q1_[3], q2_[3])};
 	const V attach[4] = {load(lane_qrel_[0]), load(lane_qrel_[1]), load(lane_qrel_[2]), load(lane_qrel_[3])};
 	const V axis[3] = {load(lane_axis_[0]), load(lane_axis_[1]), load(lane_axis_[2])};
-	qmul1_2(qq, body, cross);
+	qmul1_2(qq, body, cross[0]);
 	qmul2_2(qrel, qq, attach);
 	// The second angle is the hinge angle negated: lane 1's negation undone.
 	const V v = about_angle2(about_atan2(qrel, axis), lanes(0.0, -0.0));
@@ -421,7 +446,7 @@ __attribute__((always_inline)) inline bool JointAngles::cross_frames_two(const J
 	for (int l = 0; l < 2; l++)
 #pragma GCC unroll 3
 		for (int i = 0; i < 3; i++) b[l][i] = _mm_shuffle_pd(a[l][i], a[l][i], 1);
-	return frame_quaternion2(a[0], b[0], cross[0]) && frame_quaternion2(a[1], b[1], cross[1]);
+	return frame_quaternions<2>(a, b, cross);
 }
 #endif
 

@@ -202,6 +202,51 @@ TEST(SimJointAngle, SameBitsAsOdeOverRandomBodyStates) {
 	EXPECT_EQ(compared, 20 * 500 * 3);
 }
 
+// Two different universal joints at once (universal_two, and beside two
+// different pairs of hinges in universals_and_hinges), over random body
+// states: each register's cross frame, worked out stage by stage beside the
+// other's, its own joint's, the bits of ODE's getters.
+TEST(SimJointAngle, TwoDifferentUniversalJointsAtOnceAreOdes) {
+	ASSERT_TRUE(gp::deterministic_maths);
+	sim::init_ode_for_thread();
+	gp::Rng rng(11, 0, "joint-angle", "two universals");
+	long compared = 0;
+	for (int round = 0; round < 20; round++) {
+		double dir[6][3], dir2[6][3];
+		Pair u[2] = {make_pair(rng, true, dir[0], dir2[0]), make_pair(rng, true, dir[1], dir2[1])};
+		Pair h[4] = {make_pair(rng, false, dir[2], dir2[2]), make_pair(rng, false, dir[3], dir2[3]),
+		             make_pair(rng, false, dir[4], dir2[4]), make_pair(rng, false, dir[5], dir2[5])};
+		const sim::JointAngles j(u[0].joint, dir[0], dir2[0]), k(u[1].joint, dir[1], dir2[1]);
+		std::vector<sim::JointAngles> hinges;
+		for (int i = 0; i < 4; i++) hinges.emplace_back(h[i].joint, dir[2 + i], nullptr);
+		ASSERT_TRUE(j.available() && k.available());
+		const sim::HingePair p(hinges[0], hinges[1]), q(hinges[2], hinges[3]);
+		for (int state = 0; state < 500; state++) {
+			for (Pair& x : u) place(rng, x.b1), place(rng, x.b2);
+			for (Pair& x : h) place(rng, x.b1), place(rng, x.b2);
+			const double want[8] = {dJointGetUniversalAngle1(u[0].joint), dJointGetUniversalAngle2(u[0].joint),
+			                        dJointGetUniversalAngle1(u[1].joint), dJointGetUniversalAngle2(u[1].joint),
+			                        dJointGetHingeAngle(h[0].joint),      dJointGetHingeAngle(h[1].joint),
+			                        dJointGetHingeAngle(h[2].joint),      dJointGetHingeAngle(h[3].joint)};
+			double e[8], f[8];
+			double* const all_e[8] = {&e[0], &e[1], &e[2], &e[3], &e[4], &e[5], &e[6], &e[7]};
+			double* const all_f[8] = {&f[0], &f[1], &f[2], &f[3], &f[4], &f[5], &f[6], &f[7]};
+			ASSERT_TRUE(sim::JointAngles::universal_two(j, k, all_e));
+			ASSERT_TRUE(sim::JointAngles::universals_and_hinges(j, k, p, q, all_f));
+			for (int l = 0; l < 8; l++) {
+				if (l < 4) {
+					EXPECT_TRUE(same_bits(want[l], e[l])) << "universal_two lane " << l << ": ODE " << want[l] << ", ours " << e[l];
+				}
+				EXPECT_TRUE(same_bits(want[l], f[l])) << "universals_and_hinges lane " << l << ": ODE " << want[l] << ", ours " << f[l];
+				compared++;
+			}
+		}
+		for (Pair& x : u) dWorldDestroy(x.world);
+		for (Pair& x : h) dWorldDestroy(x.world);
+	}
+	EXPECT_EQ(compared, 20 * 500 * 8);
+}
+
 TEST(SimJointAngle, SameBitsAsOdeOverASteppedWorld) {
 	sim::init_ode_for_thread();
 	gp::Rng rng(11, 0, "joint-angle", "stepped");
