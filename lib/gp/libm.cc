@@ -250,29 +250,30 @@ namespace {
 // register cost about one, and N registers' chains, each stage written for
 // all of them one after another, overlap.  False (nothing stored) when a
 // lane has a NaN, zero or infinite operand (rare: the scalar function's
-// special cases), which the caller sends through atan2 itself.
+// special cases) or a ratio below the smallest double, which the caller
+// sends through atan2 itself.
 template <int N>
 inline bool atan2_lanes(const Pair* ys, const Pair* xs, Pair* out) {
-	const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(__builtin_inf());
+	const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd();
 	__m128d vy[N], ay[N], ax[N], direct[N], t[N], c[N], d[N], s[N];
 	int k0[N], k1[N];
-	// Both operands of every lane finite and not zero (false for NaN).
+	// atan_ratio(|y|, |x|): num <= den divides num by den, else den by
+	// num; min and max give those operands (equal magnitudes are the
+	// same bits either way).  The ratio is also the one test of the
+	// special cases, for all lanes at once: t > 0 (t <= 1 when finite)
+	// unless an operand is zero or infinite (t 0, or inf / inf NaN) or
+	// NaN (min and max, operands in opposite orders, hand on a NaN: the
+	// one of min(a, b) is b's, of max(b, a) a's).  A t of 0 from ordinary
+	// operands (a ratio below the smallest double) goes through atan2 too.
 	__m128d ordinary = _mm_castsi128_pd(_mm_set1_epi32(-1));
 #pragma GCC unroll 4
 	for (int r = 0; r < N; r++) {
 		vy[r] = __m128d(ys[r]), ay[r] = _mm_andnot_pd(sign, vy[r]), ax[r] = _mm_andnot_pd(sign, __m128d(xs[r]));
-		ordinary = _mm_and_pd(ordinary, _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(zero, ay[r]), _mm_cmplt_pd(ay[r], inf)),
-		                                           _mm_and_pd(_mm_cmplt_pd(zero, ax[r]), _mm_cmplt_pd(ax[r], inf))));
+		direct[r] = _mm_cmple_pd(ay[r], ax[r]);
+		t[r] = _mm_div_pd(_mm_min_pd(ay[r], ax[r]), _mm_max_pd(ax[r], ay[r]));
+		ordinary = _mm_and_pd(ordinary, _mm_cmplt_pd(zero, t[r]));
 	}
 	if (__builtin_expect(_mm_movemask_pd(ordinary) != 3, 0)) return false;
-	// atan_ratio(|y|, |x|): num <= den divides num by den, else den by
-	// num; min and max give those operands (equal magnitudes are the
-	// same bits either way).
-#pragma GCC unroll 4
-	for (int r = 0; r < N; r++) {
-		direct[r] = _mm_cmple_pd(ay[r], ax[r]);
-		t[r] = _mm_div_pd(_mm_min_pd(ay[r], ax[r]), _mm_max_pd(ay[r], ax[r]));
-	}
 	// atan_unit(t) from the nearest k/8, k = int(t * 8 + 0.5) (a
 	// truncation, as the conversion to int).  For k == 0 the general
 	// formula gives the series' own bits: t - 0 is t, t / (1 + t 0) is t,

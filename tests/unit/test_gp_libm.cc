@@ -279,6 +279,39 @@ TEST(DeterministicMaths, Atan2FourAndEightLanesAreAtan2InEachLane) {
 	EXPECT_EQ(compared, 800000);
 }
 
+// atan2_8 with one operand out of the ordinary, y's or x's alone, in each
+// lane in turn and the other lanes ordinary: NaN, zeros, infinities, the
+// smallest doubles, and ratios below the smallest double (tiny over huge),
+// which the eight lanes' one test of the ratio sends to atan2 itself.
+TEST(DeterministicMaths, Atan2EightLanesWithOneOddOperand) {
+	const double odd[] = {0.0, -0.0, INFINITY, -INFINITY, std::numeric_limits<double>::quiet_NaN(),
+	                      -std::numeric_limits<double>::quiet_NaN(), 4.9e-324, -4.9e-324, 1e-300, -1e300, 0x1p-1022, 0x1.fffffffffffffp1023};
+	const double plain_y[8] = {0.3, -0.7, 0.9, 0.2, -0.4, 0.5, 0.1, 0.8};
+	const double plain_x[8] = {0.6, 0.1, -0.3, 0.9, 0.7, -0.2, 0.95, -0.4};
+	long bad = 0, compared = 0;
+	for (int l = 0; l < 8; l++)
+		for (double v : odd)
+			for (int which = 0; which < 2; which++)
+				for (double other : {1e300, 1e-300, -0.5}) {
+					double y[8], x[8];
+					for (int m = 0; m < 8; m++) y[m] = plain_y[m], x[m] = plain_x[m];
+					if (which == 0) y[l] = v, x[l] = other;
+					else x[l] = v, y[l] = other;
+					gp::Pair ys[4], xs[4], out[4];
+					for (int r = 0; r < 4; r++) ys[r] = gp::Pair{y[2 * r], y[2 * r + 1]}, xs[r] = gp::Pair{x[2 * r], x[2 * r + 1]};
+					gp::atan2_8(ys, xs, out);
+					for (int m = 0; m < 8; m++) {
+						const double want = ::atan2(y[m], x[m]);
+						compared++;
+						if (!same_bits(out[m / 2][m % 2], want) && bad++ < 5)
+							ADD_FAILURE() << std::hexfloat << "lane " << m << ": atan2(" << y[m] << ", " << x[m] << ") = " << want
+							              << ", atan2_8 " << out[m / 2][m % 2];
+					}
+				}
+	EXPECT_EQ(bad, 0);
+	EXPECT_EQ(compared, 8 * 12 * 2 * 3 * 8);
+}
+
 TEST(DeterministicMaths, Atan2BatchOfNoneOrOne) {
 	double out = 7;
 	gp::atan2_batch(nullptr, nullptr, &out, 0);
