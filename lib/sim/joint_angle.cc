@@ -164,9 +164,11 @@ inline V pick(V mask, V a, V b) { return _mm_or_pd(_mm_and_pd(mask, a), _mm_andn
 // worked out, and each lane keeps its own case's.  Each stage is written
 // for all N one after another, so that their chains of square roots and
 // divisions overlap (two universal joints' frames, one after the other,
-// overlapped much less: each is a couple of hundred instructions).
+// overlapped much less: each is a couple of hundred instructions).  Inline
+// always: out of line, its operands and results go through memory (about
+// 40 instructions a step more, and slower).
 template <int N>
-inline bool frame_quaternions(const V (*a)[3], const V (*b)[3], V (*q)[4]) {
+__attribute__((always_inline)) inline bool frame_quaternions(const V (*a)[3], const V (*b)[3], V (*q)[4]) {
 	const V zero = _mm_setzero_pd(), one = _mm_set1_pd(1), half = _mm_set1_pd(0.5);
 	V ax[N], ay[N], az[N], bx[N], by[N], bz[N], l[N];
 	V vanish = zero;
