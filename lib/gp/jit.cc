@@ -319,10 +319,6 @@ public:
 		if (d != 1 || (depth_at[n] >= 0 && depth_at[n] != 1)) return false;
 		at[n] = pos_;
 		jumps_before[n] = count_;
-		for (size_t k = 0; k < count_; k++) {
-			Jump& j = jumps_[k];
-			if (j.insn) j.after = jumps_before[j.target], j.target = uint32_t(at[j.target]), j.insn = false;
-		}
 		// The frame: locals and homes, rsp 16-aligned after it (rbx, and
 		// rbp where it holds the guard's bound, pushed before).
 		const size_t need = 8 * (size_t(locals_) + size_t(deepest));
@@ -360,7 +356,8 @@ public:
 			std::memcpy(&bits, &v, 8);
 			u64(bits);
 		}
-		for (const PoolUse& u : uses()) patch(u.pos, pool + 8 * size_t(u.k));
+		// The constants' rel32s, at their places once closed up (relax).
+		for (const PoolUse& u : uses()) patch(u.pos - gap_ - shrunk_[u.after], pool + 8 * size_t(u.k));
 		s_.size = pos_;
 		return true;
 	}
@@ -438,7 +435,8 @@ private:
 
 	// Each jump short (rel8) where its distance fits, long (rel32) where
 	// not, and the code closed up behind the bytes so saved and the
-	// prologue's unused room; the constants' rel32 positions moved with it.
+	// prologue's unused room (shrunk_ says by how much before each jump, for
+	// the constants' rel32s and the stubs).
 	// The jumps start long; a pass makes short each that fits where the
 	// jumps before it are as this pass left them and those after it as the
 	// last did.  Shortening one only shortens the others' distances, so
@@ -446,26 +444,46 @@ private:
 	// once others are short (passes until none changes would give the
 	// smallest code: on the random biped-feet trees a third pass saves 0.2
 	// bytes a tree, one pass alone costs 4.4 more than two).
+	// The first pass also turns instructions' numbers into places.  Every
+	// jump is forward (j.after > k), so the first pass sees none of the
+	// jumps after it shortened and reads no shrunk_ of them; the second is
+	// skipped where it could change nothing: none left long, or none made
+	// short (the first pass's distances again).
 	void relax() {
+		static_assert(kRelaxPasses == 2, "relax makes two passes");
 		uint32_t* const shrunk = shrunk_;
 		Jump* const jumps = jumps_.data();
 		const uint32_t count = count_;
-		std::memset(shrunk, 0, sizeof(uint32_t) * (count + 1));
-		for (int pass = 0; pass < kRelaxPasses; pass++) {
-			uint32_t sum = 0;
-			bool shortened = false;
+		const size_t* const at = s_.at.data();
+		const uint32_t* const jumps_before = s_.jumps_before.data();
+		uint32_t sum = 0;
+		bool left_long = false;
+		for (uint32_t k = 0; k < count; k++) {
+			Jump& j = jumps[k];
+			if (j.insn) j.after = jumps_before[j.target], j.target = uint32_t(at[j.target]), j.insn = false;
+			shrunk[k] = sum;
+			const int64_t rel = int64_t(j.target) - int64_t(j.at - sum + 2);
+			if (rel < -128 || rel > 127) {
+				left_long = true;
+				continue;
+			}
+			j.near = true;
+			sum += j.cc == kJmp ? 3 : 4;
+		}
+		shrunk[count] = sum;
+		if (left_long && sum) {
+			sum = 0;
 			for (uint32_t k = 0; k < count; k++) {
 				Jump& j = jumps[k];
 				shrunk[k] = sum;
 				if (!j.near) {
 					const int64_t rel = int64_t(j.target - shrunk[j.after]) - int64_t(j.at - sum + 2);
 					if (rel < -128 || rel > 127) continue;
-					j.near = shortened = true;
+					j.near = true;
 				}
 				sum += j.cc == kJmp ? 3 : 4;
 			}
 			shrunk[count] = sum;
-			if (!shortened) break;
 		}
 		// Closing up: bytes [from, at) before each jump moved down to `to`,
 		// 8 at a time where they are far enough apart that the last 8
@@ -501,7 +519,6 @@ private:
 		}
 		std::memmove(b + to, b + from, pos_ - from);
 		pos_ = to + (pos_ - from);
-		for (PoolUse& u : uses()) u.pos -= uint32_t(gap_ + shrunk[u.after]);
 	}
 
 	// The ModRM byte (and SIB, displacement) of register field r and operand
