@@ -432,7 +432,9 @@ public:
 			seen |= bit(nd.op);
 			const uint32_t v = var_[i + 1] + ((kVariable >> unsigned(nd.op)) & 1);
 			var_[i] = v;
-			const bool folds = (nd.op != Op::Const && v == var_[i + nd.size]) || (nd.op == Op::Iflz && next == Op::Const);
+			// (not a Const and no variable in it) or an Iflz on a Const,
+			// one test first (fewer instructions).
+			const bool folds = v == var_[i + nd.size] ? nd.op != Op::Const : nd.op == Op::Iflz && next == Op::Const;
 			folds_[i] = folds_[i + 1] + folds;
 			next = nd.op;
 		}
