@@ -1,6 +1,7 @@
 #include "gp/program.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -15,18 +16,18 @@ namespace {
 
 using namespace codes;
 
-Code binary_base(Op op) {
-	switch (op) {
-	case Op::Add: return op_add;
-	case Op::Sub: return op_sub;
-	case Op::Mul: return op_mul;
-	case Op::Div: return op_div;
-	case Op::Max: return op_max;
-	case Op::Min: return op_min;
-	case Op::Fmod: return op_fmod;
-	default: return code_count;
-	}
-}
+// A binary function's base code, code_count for any other op: a table, one
+// load where the switch took a chain of tests (both emitters ask it every
+// node that reaches it).
+constexpr std::array<uint8_t, kOpCount> kBinaryBase = [] {
+	std::array<uint8_t, kOpCount> t{};
+	for (uint8_t& c : t) c = code_count;
+	t[size_t(Op::Add)] = op_add, t[size_t(Op::Sub)] = op_sub, t[size_t(Op::Mul)] = op_mul;
+	t[size_t(Op::Div)] = op_div, t[size_t(Op::Max)] = op_max, t[size_t(Op::Min)] = op_min;
+	t[size_t(Op::Fmod)] = op_fmod;
+	return t;
+}();
+Code binary_base(Op op) { return Code(kBinaryBase[size_t(op)]); }
 
 bool is_leaf(const Node& n) { return n.op == Op::Const || n.op == Op::Input || n.op == Op::Local; }
 
