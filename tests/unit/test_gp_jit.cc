@@ -3,7 +3,7 @@
 // registers, nested Iflz, locals of defined nodes, inputs that make NaN,
 // infinities, signed zeros, denormals and divisors about 1e-6; and where no
 // native code is made (forced off, side effects, plug-in calls) the programs
-// run interpreted.
+// run interpreted.  The forms relax gives random trees' jumps are pinned.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -185,6 +185,29 @@ TEST(Jit, JumpsOfEveryReachShortAndLong) {
 	}
 	EXPECT_LT(smallest, size_t(128));
 	EXPECT_GT(largest, size_t(1000));
+}
+
+TEST(Jit, JumpFormsOfRandomTreesAsPinned) {
+	// Which jumps are short is relax's choice (two passes, each jump short
+	// where it fits as the passes before left the others): the size of each
+	// random tree's code, folded in order into one hash, as main made it
+	// before relax's first pass was made to skip the second where it could
+	// change nothing.  Sizes, not bytes: the calls hold the addresses of sin,
+	// cos and fmod, which move from run to run.
+	gp::NodeSet set = jit_set();
+	uint64_t hash = 14695981039346656037u;
+	size_t bytes = 0;
+	for (int i = 0; i < 2000; i++) {
+		gp::Rng rng(21, 3, std::to_string(i), "jumps");
+		const int limit = 10 + int(i % 9) * 30;
+		const gp::Tree t = i % 2 ? gp::full_tree(set, rng, limit) : gp::grow_tree(set, rng, limit);
+		std::vector<uint8_t> code;
+		if (!gp::jit_emit(gp::compile(t, set), code)) continue;  // a constant, or nothing made
+		for (size_t v = code.size(), k = 0; k < 4; k++, v >>= 8) hash = (hash ^ (v & 0xFF)) * 1099511628211u;
+		bytes += code.size();
+	}
+	EXPECT_EQ(bytes, size_t(6572824));
+	EXPECT_EQ(hash, uint64_t(2672884499867141933u));
 }
 
 TEST(Jit, IflzZeroRemadeWhereAnyWayInClobberedIt) {
