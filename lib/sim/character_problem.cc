@@ -291,39 +291,37 @@ void CharacterEvaluator::sense(long step) {
 // The state as the mirrored side sees it (SymmetrySpec): paired joint angles
 // and contacts swapped, balance x negated, oscillators shifted; the slots
 // each moves, from make_mirror_moves() once per character.
-// Only the slots the trees read are made (run() lists them).
-void CharacterEvaluator::mirror_inputs() {
+// Only the slots the trees read are made (run() lists them): put(slot,
+// value) for each, in one layout or the other below.
+template <class Put>
+void CharacterEvaluator::mirror_each(Put put) const {
 	const SymmetrySpec& sym = spec_.symmetry;
-	double* m = mirrored_.data();
 	const double* in = inputs_.data();
-	for (int s : mirror_copies_) m[s] = in[s];
-	for (const SignedMove& v : mirror_reads_) m[v.to] = v.sign * in[v.from];
-	m[problem_.clock_slot() + 1] = sym.shift;
-	if (spec_.sense_cycle) {
-		// The mirrored side's clock runs the symmetry's shift of a period ahead.
-		double a = 6.283185307179586 * (in[problem_.clock_slot()] / spec_.cycle_period + sym.shift);
-		m[problem_.cycle_slot()] = std::sin(a);
-		m[problem_.cycle_slot() + 1] = std::cos(a);
-	}
-}
-
-// The same values as mirror_inputs, each slot's beside the unmirrored one
-// in pairs_ (two-lane code loads a pair in one instruction).
-void CharacterEvaluator::pair_inputs() {
-	const SymmetrySpec& sym = spec_.symmetry;
-	gp::Pair* p = pairs_.data();
-	const double* in = inputs_.data();
-	for (int s : mirror_copies_) p[s] = gp::Pair{in[s], in[s]};
-	for (const SignedMove& v : mirror_reads_) p[v.to] = gp::Pair{in[v.to], v.sign * in[v.from]};
+	for (int s : mirror_copies_) put(s, in[s]);
+	for (const SignedMove& v : mirror_reads_) put(v.to, v.sign * in[v.from]);
 	const int clock = problem_.clock_slot();
-	p[clock + 1] = gp::Pair{in[clock + 1], sym.shift};
+	put(clock + 1, sym.shift);
 	if (spec_.sense_cycle) {
 		// The mirrored side's clock runs the symmetry's shift of a period ahead.
 		double a = 6.283185307179586 * (in[clock] / spec_.cycle_period + sym.shift);
 		const int cycle = problem_.cycle_slot();
-		p[cycle] = gp::Pair{in[cycle], std::sin(a)};
-		p[cycle + 1] = gp::Pair{in[cycle + 1], std::cos(a)};
+		put(cycle, std::sin(a));
+		put(cycle + 1, std::cos(a));
 	}
+}
+
+// The mirrored state in mirrored_, for one-lane runs of the mirrored side.
+void CharacterEvaluator::mirror_inputs() {
+	double* m = mirrored_.data();
+	mirror_each([m](int s, double v) { m[s] = v; });
+}
+
+// The mirrored state beside the unmirrored one in pairs_, as two-lane code
+// reads it (one instruction loads a pair).
+void CharacterEvaluator::pair_inputs() {
+	gp::Pair* p = pairs_.data();
+	const double* in = inputs_.data();
+	mirror_each([p, in](int s, double v) { p[s] = gp::Pair{in[s], v}; });
 }
 
 // The slots mirror_inputs moves: each a different slot, read from inputs_.
@@ -391,7 +389,10 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 	const double* in = inputs_.data();
 	size_t n = spec_.angles.size();
 	const SymmetrySpec& sym = spec_.symmetry;
-	if (sym.declared) mirror_inputs();
+	// The mirrored side in the layout its runs read: pairs for two-lane
+	// code, mirrored_ for one-lane runs (made once, when one needs it).
+	bool mirrored = false;
+	if (sym.declared && spec_.layout == Layout::Single) mirror_inputs(), mirrored = true;
 	if (sym.declared && spec_.layout != Layout::Single) pair_inputs();
 	if (spec_.layout == Layout::Single) {
 		// Set nodes add into t; the sum per joint angle is clamped afterwards
@@ -421,6 +422,7 @@ bool CharacterEvaluator::run_set(const std::vector<gp::Program>& trees, double* 
 				const gp::Pair w = trees[k].native2(pairs_.data());
 				v[0] = w[0], v[1] = w[1];
 			} else {
+				if (!mirrored) mirror_inputs(), mirrored = true;
 				gp::run2(trees[k], in, mirrored_.data(), scratch_.data(), v);
 			}
 			t[tree_angle_[k]] = v[0];

@@ -109,6 +109,8 @@ private:
 	bool control();
 	bool run_set(const std::vector<gp::Program>& trees, double* torques);
 	bool finish_torques(double* torques);
+	template <class Put>
+	void mirror_each(Put put) const;
 	void mirror_inputs();
 	void pair_inputs();
 	void make_mirror_moves();
