@@ -116,23 +116,90 @@ constexpr std::array<FnForm, code_count> fn_forms() {
 }
 constexpr std::array<FnForm, code_count> kFnForm = fn_forms();
 
+// Each form's operands a and b, as numbers of the operands an instruction
+// may name (slot d - 1, slot d - 2, its constant, input index, input
+// target, local index), and its result's slot from d.
+struct FormUse {
+	uint8_t a, b;
+	int8_t s;
+};
+constexpr FormUse kFormUse[10] = {{0, 1, -2}, {2, 0, -1}, {3, 0, -1}, {0, 2, -1}, {0, 3, -1},
+                                  {5, 0, -1}, {0, 5, -1}, {3, 4, 0},  {3, 2, 0},  {2, 3, 0}};
+
+// The functions one SSE instruction computes (all but a guarded division
+// and fmod), by number: its opcode, whether its operands go in swapped
+// (maxsd and minsd take b as destination: std::max is a < b ? b : a),
+// whether it commutes, and whether a dead first operand may be overwritten.
+struct FnUse {
+	uint8_t opcode;
+	bool swap, commutes, dead;
+};
+constexpr FnUse kFnUse[7] = {{0x58, false, true, false},  {0x5C, false, false, true}, {0x59, false, true, false},
+                             {0x5E, false, false, true},  {0x5F, true, false, false}, {0x5D, true, false, false},
+                             {0, false, false, false}};
+
 enum Base : uint8_t { kRbx = 3, kRsp = 4, kRip = 5 };
 
 // An operand: a register (xmm, or a general register where an instruction
-// takes one), or memory at base + disp; for kRip, disp is the constant's
-// number in the pool.
+// takes one), or memory at base + disp, or a constant of the pool
+// (rip-relative).  Each is kept as the bytes it adds to an instruction,
+// made once (for memory, from a table): the ModRM byte with its register
+// field 0, then SIB and displacement, which an instruction writes as one
+// 8-byte store with its register or'ed in, not a test and a store a byte.
+// A constant's rel32 holds its number in the pool until it is patched.
+// All in one word (a struct of fields was built field by field at every
+// use): the bytes in bits 0-47, then how many, REX.B (xmm8-15), whether a
+// register or a constant, and the register number in the top byte.  The
+// top two bytes are written too, past the operand, where the next bytes
+// overwrite them.
 struct Loc {
-	bool reg;
-	int x;
-	Base base;
-	int32_t disp;
-	bool operator==(const Loc& o) const {
-		return reg == o.reg && (reg ? x == o.x : base == o.base && disp == o.disp);
-	}
+	uint64_t v;
+	uint64_t enc() const { return v; }
+	unsigned len() const { return unsigned(v >> 48) & 7; }
+	unsigned b() const { return unsigned(v >> 51) & 1; }
+	bool reg() const { return (v >> 52) & 1; }
+	bool rip() const { return (v >> 53) & 1; }
+	int x() const { return int(v >> 56); }
+	uint32_t k() const { return uint32_t(v >> 8); }  // a constant's number
+	bool operator==(const Loc& o) const { return v == o.v; }
 };
+constexpr uint64_t kLen = 48, kB = 51, kReg = 52, kRipBit = 53, kX = 56;
 
-Loc xmm(int r) { return Loc{true, r, kRbx, 0}; }
-Loc memory(Base b, int32_t disp) { return Loc{false, 0, b, disp}; }
+constexpr Loc make_xmm(int r) {
+	return Loc{uint64_t(0xC0 | (r & 7)) | uint64_t(1) << kLen | uint64_t((r >> 3) & 1) << kB | uint64_t(1) << kReg |
+	           uint64_t(r) << kX};
+}
+// The registers from a table too: a register slot's number is known only
+// when emitting, and building its word took more than a load.
+constexpr std::array<Loc, 16> kXmm = [] {
+	std::array<Loc, 16> t{};
+	for (int r = 0; r < 16; r++) t[size_t(r)] = make_xmm(r);
+	return t;
+}();
+constexpr Loc xmm(int r) { return kXmm[size_t(r)]; }
+constexpr Loc memory(Base base, int32_t disp) {
+	const int mod = disp == 0 ? 0 : disp >= -128 && disp <= 127 ? 1 : 2;
+	uint64_t enc = uint64_t(mod << 6 | base);
+	unsigned k = 1;
+	if (base == kRsp) enc |= uint64_t(0x24) << 8, k++;
+	if (mod == 1) enc |= uint64_t(uint8_t(int8_t(disp))) << 8 * k, k++;
+	if (mod == 2) enc |= uint64_t(uint32_t(disp)) << 8 * k, k += 4;
+	return Loc{enc | uint64_t(k) << kLen};
+}
+constexpr Loc pooled(uint32_t k) { return Loc{0x05 | uint64_t(k) << 8 | uint64_t(5) << kLen | uint64_t(1) << kRipBit}; }
+
+// The operands at base + 8 * i for small i (inputs; locals and slots),
+// looked up: working out mod and displacement took more than the
+// instruction's other bytes.
+constexpr size_t kTabled = 256;
+constexpr std::array<Loc, kTabled> memory_table(Base base) {
+	std::array<Loc, kTabled> t{};
+	for (size_t i = 0; i < kTabled; i++) t[i] = memory(base, int32_t(8 * i));
+	return t;
+}
+constexpr std::array<Loc, kTabled> kInputs = memory_table(kRbx), kFrame = memory_table(kRsp);
+__attribute__((always_inline)) inline Loc input_at(size_t i) { return i < kTabled ? kInputs[i] : memory(kRbx, int32_t(8 * i)); }
+__attribute__((always_inline)) inline Loc frame_at(size_t i) { return i < kTabled ? kFrame[i] : memory(kRsp, int32_t(8 * i)); }
 
 using Unary = double (*)(double);
 using Binary = double (*)(double, double);
@@ -221,7 +288,7 @@ public:
 		shrunk_ = s_.shrunk.data();
 		// Likewise the constants (one an instruction, and the 1.0), their
 		// uses (one an instruction, one a stub) and the stubs.
-		if (s_.pool.size() < n + 1) s_.pool.resize(n + 1), s_.pool_uses.resize(2 * n), s_.stubs.resize(n);
+		if (s_.pool.size() < n + 1) s_.pool.resize(n + 1), s_.pool_uses.resize(2 * n + 2), s_.stubs.resize(n);
 		pool_ = s_.pool.data(), uses_ = s_.pool_uses.data(), stubs_ = s_.stubs.data();
 		// Room for the most any instruction takes, made once: a test of the
 		// buffer's size at every instruction cost more than the rest of
@@ -247,10 +314,14 @@ public:
 		};
 		for (size_t i = 0; i < n; i++) {
 			const int label = depth_at[i];  // >= 0 where jumps lead
-			if (!reachable) d = label, reachable = true, zero_ = zero_at[i];
-			else if (label >= 0) zero_ = zero_ && zero_at[i];
-			if (d < 0 || (label >= 0 && label != d)) return false;
-			if (label >= 0) at[i] = pos_, jumps_before[i] = count_;  // where jumps lead
+			// Where no jump leads and the last instruction falls through,
+			// nothing to check (d >= 0: no instruction pops more than it has).
+			if (label >= 0 || !reachable) {
+				if (!reachable) d = label, reachable = true, zero_ = zero_at[i];
+				else zero_ = zero_ && zero_at[i];
+				if (d < 0 || label != d) return false;
+				at[i] = pos_, jumps_before[i] = count_;  // where jumps lead
+			}
 			const Instruction& ins = code[i];
 			const uint8_t c = ins.code;
 			if (c >= code_count) return false;
@@ -293,23 +364,20 @@ public:
 				if (c < op_add || c >= code_count) return false;  // op_native: a plug-in's call
 				const int fn = kFnForm[c].fn, form = kFnForm[c].form;
 				const double k = ins.value;
-				// The operands of the form, then one place that emits any
-				// function of them (which the compiler can then inline).
-				Loc a, b;
-				int s = d - 1;
-				const double* bk = nullptr;
-				switch (form) {
-				case 0: a = slot(d - 1), b = slot(d - 2), s = d - 2; break;
-				case 1: a = constant(k), b = slot(d - 1); break;
-				case 2: a = input(ins.index), b = slot(d - 1); break;
-				case 3: a = slot(d - 1), b = constant(k), bk = &k; break;
-				case 4: a = slot(d - 1), b = input(ins.index); break;
-				case 5: a = local(ins.index), b = slot(d - 1); break;
-				case 6: a = slot(d - 1), b = local(ins.index); break;
-				case 7: a = input(ins.index), b = input(uint16_t(ins.target)), s = d; break;
-				case 8: a = input(ins.index), b = constant(k), bk = &k, s = d; break;
-				default: a = constant(k), b = input(ins.index), s = d; break;
-				}
+				// The operands of the form, from a table of every operand
+				// the forms use, then one place that emits any function of
+				// them: a branch on the form (as on the code) goes the way
+				// of random trees' codes, mispredicted most of the time.
+				const FormUse u = kFormUse[form];
+				Loc cand[6];
+				cand[0] = slot(std::max(d - 1, 0)), cand[1] = slot(std::max(d - 2, 0));
+				pool_[npool_] = k;
+				cand[2] = pooled(npool_);
+				npool_ += u.a == 2 || u.b == 2;
+				cand[3] = input(ins.index), cand[4] = input(uint16_t(ins.target)), cand[5] = local(ins.index);
+				const Loc a = cand[u.a], b = cand[u.b];
+				const int s = d + u.s;
+				const double* bk = u.b == 2 ? &k : nullptr;
 				binary(fn, a, b, s, bk, form == 0);
 				d = s + 1;
 			}
@@ -389,19 +457,17 @@ private:
 	bool zero_ = false;   // xmm15 holds +0 here
 	bool bound_ = false;  // rbp holds the guard's bound (a division by a value)
 
-	Loc slot(int s) const {
-		return s < kRegisterSlots ? xmm(s) : memory(kRsp, int32_t(8 * (locals_ + s)));
-	}
-	Loc home(int s) const { return memory(kRsp, int32_t(8 * (locals_ + s))); }
-	Loc input(uint16_t i) const { return memory(kRbx, int32_t(8 * i)); }
-	Loc local(uint16_t i) const { return memory(kRsp, int32_t(8 * i)); }
+	Loc slot(int s) const { return s < kRegisterSlots ? xmm(s) : frame_at(size_t(locals_) + size_t(s)); }
+	Loc home(int s) const { return frame_at(size_t(locals_) + size_t(s)); }
+	Loc input(uint16_t i) const { return input_at(i); }
+	Loc local(uint16_t i) const { return frame_at(i); }
 	Loc constant(double v) {
 		pool_[npool_] = v;
-		return memory(kRip, int32_t(npool_++));
+		return pooled(npool_++);
 	}
 	Loc one() {
 		if (one_ < 0) pool_[npool_] = 1.0, one_ = int(npool_++);
-		return memory(kRip, one_);
+		return pooled(uint32_t(one_));
 	}
 
 	// A jump's place, its bytes written by relax.
@@ -522,51 +588,40 @@ private:
 	}
 
 	// The ModRM byte (and SIB, displacement) of register field r and operand
-	// rm, written at p[k]; returns k moved past them.  The writers of whole
-	// instructions (modrm, sse) keep their place in locals, written back
-	// once: a store of a byte may alias any member, which would otherwise
-	// be read again after every byte.
-	__attribute__((always_inline)) size_t modrm_at(uint8_t* const p, size_t k, int r, const Loc rm) {
-		r &= 7;
-		if (rm.reg) {
-			p[k++] = uint8_t(0xC0 | r << 3 | (rm.x & 7));
-		} else if (rm.base == kRip) {
-			p[k++] = uint8_t(r << 3 | 5);
-			uses_[nuses_++] = PoolUse{uint32_t(pos_ + k), uint32_t(rm.disp), count_};
-			k += 4;
-		} else {
-			const int32_t disp = rm.disp;
-			const int mod = disp == 0 ? 0 : disp >= -128 && disp <= 127 ? 1 : 2;
-			p[k++] = uint8_t(mod << 6 | r << 3 | rm.base);
-			if (rm.base == kRsp) p[k++] = 0x24;
-			if (mod == 1) p[k++] = uint8_t(int8_t(disp));
-			if (mod == 2) std::memcpy(p + k, &disp, 4), k += 4;
-		}
-		return k;
+	// rm, written at pos_ + k (up to 8 bytes, room made for them); returns k
+	// moved past them.  A constant's use is noted for patching.
+	__attribute__((always_inline)) size_t modrm_at(size_t k, int r, const Loc& rm) {
+		const uint64_t e = rm.enc() | uint64_t((r & 7) << 3);
+		std::memcpy(buf_ + pos_ + k, &e, 8);
+		// Noted always, counted only for a constant (no branch).
+		uses_[nuses_] = PoolUse{uint32_t(pos_ + k + 1), rm.k(), count_};
+		nuses_ += rm.rip();
+		return k + rm.len();
 	}
-	void modrm(int r, const Loc& rm) { pos_ += modrm_at(buf_ + pos_, 0, r, rm); }
-	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
-	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& operand, bool wide = false) {
-		const Loc rm = operand;
-		uint8_t* const p = buf_ + pos_;
-		size_t k = 0;
-		p[k++] = prefix;
-		const uint8_t rex = uint8_t(0x40 | (wide ? 8 : 0) | ((reg >> 3) & 1) << 2 | (rm.reg ? (rm.x >> 3) & 1 : 0));
-		if (rex != 0x40) p[k++] = rex;
-		p[k++] = 0x0F;
-		p[k++] = opcode;
-		pos_ += modrm_at(p, k, reg, rm);
+	void modrm(int r, const Loc& rm) { pos_ += modrm_at(0, r, rm); }
+	// An SSE instruction: prefix, REX if needed, 0F opcode, operands; the
+	// first four as one store.
+	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm, bool wide = false) {
+		const uint32_t rex = (wide ? 8u : 0u) | uint32_t((reg >> 3) & 1) << 2 | rm.b();
+		// Without branches: whether a REX is needed goes the way of the
+		// registers of random trees.
+		const uint32_t with = prefix | (0x40 | rex) << 8 | 0x0F << 16 | uint32_t(opcode) << 24;
+		const uint32_t without = prefix | 0x0F << 8 | uint32_t(opcode) << 16;
+		const uint32_t head = rex ? with : without;
+		const size_t k = 3 + (rex != 0);
+		std::memcpy(buf_ + pos_, &head, 4);
+		pos_ += modrm_at(k, reg, rm);
 	}
 	void movapd(int dst, int src) {
 		if (dst != src) sse(0x66, 0x28, dst, xmm(src));
 	}
 	__attribute__((always_inline)) void move(const Loc& dst, const Loc& src) {
 		if (dst == src) return;
-		if (dst.reg) {
-			if (src.reg) movapd(dst.x, src.x);
-			else sse(0xF2, 0x10, dst.x, src);  // movsd xmm, m64
-		} else if (src.reg) {
-			sse(0xF2, 0x11, src.x, dst);  // movsd m64, xmm
+		if (dst.reg()) {
+			if (src.reg()) movapd(dst.x(), src.x());
+			else sse(0xF2, 0x10, dst.x(), src);  // movsd xmm, m64
+		} else if (src.reg()) {
+			sse(0xF2, 0x11, src.x(), dst);  // movsd m64, xmm
 		} else {
 			sse(0xF2, 0x10, kScratch, src);
 			sse(0xF2, 0x11, kScratch, dst);
@@ -584,7 +639,7 @@ private:
 	}
 	// Flags "below" when |v| < 1e-6 (jb then jumps); v no constant.
 	void compare_tiny(const Loc& v) {
-		if (v.reg) sse(0x66, 0x7E, v.x, xmm(0), true);  // movq rax, xmm
+		if (v.reg()) sse(0x66, 0x7E, v.x(), xmm(0), true);  // movq rax, xmm
 		else bytes({0x48, 0x8B}), modrm(0, v);           // mov rax, m64
 		bytes({0x48, 0x01, 0xC0});                       // add rax, rax
 		bytes({0x48, 0x39, 0xE8});                       // cmp rax, rbp
@@ -609,13 +664,13 @@ private:
 	// out = x OP y, x the destination operand of the SSE instruction; x_dead:
 	// x is a register free to overwrite (a slot above the result).
 	__attribute__((always_inline)) void arith(uint8_t opcode, const Loc& x, const Loc& y, const Loc& out, bool commutes, bool x_dead = false) {
-		const int w = out.reg ? out.x : kScratch;
-		if (x_dead && x.reg && !(y.reg && y.x == x.x)) {
-			sse(0xF2, opcode, x.x, y);
+		const int w = out.reg() ? out.x() : kScratch;
+		if (x_dead && x.reg() && !(y.reg() && y.x() == x.x())) {
+			sse(0xF2, opcode, x.x(), y);
 			move(out, x);
-		} else if (x.reg && x.x == w) {
+		} else if (x.reg() && x.x() == w) {
 			sse(0xF2, opcode, w, y);
-		} else if (y.reg && y.x == w) {
+		} else if (y.reg() && y.x() == w) {
 			if (commutes) {
 				sse(0xF2, opcode, w, x);
 			} else {
@@ -628,21 +683,23 @@ private:
 			move(xmm(w), x);
 			sse(0xF2, opcode, w, y);
 		}
-		if (!out.reg) move(out, xmm(w));
+		if (!out.reg()) move(out, xmm(w));
 	}
 	// Slot s = fn(a, b) (fn: add, sub, mul, div, max, min, fmod); bk: b's
 	// value when it is a constant, so that a guard on it is decided here.
 	// a_dead: a is a register slot above s, free to overwrite.
 	__attribute__((always_inline)) void binary(int fn, const Loc& a, const Loc& b, int s, const double* bk, bool a_dead = false) {
 		const Loc out = slot(s);
+		// One instruction: tested, not switched on (see emit).
+		if (((0x37 >> fn) & 1) || (fn == 3 && bk && !(std::fabs(*bk) < 1e-6))) {
+			const FnUse u = kFnUse[fn];
+			arith(u.opcode, u.swap ? b : a, u.swap ? a : b, out, u.commutes, a_dead && u.dead);
+			return;
+		}
 		switch (fn) {
-		case 0: arith(0x58, a, b, out, true); break;
-		case 1: arith(0x5C, a, b, out, false, a_dead); break;
-		case 2: arith(0x59, a, b, out, true); break;
 		case 3:
-			if (bk) {
-				if (std::fabs(*bk) < 1e-6) move(out, one());
-				else arith(0x5E, a, b, out, false, a_dead);
+			if (bk) {  // a tiny constant divisor
+				move(out, one());
 			} else {
 				// The guard, then divsd; 1.0 in a stub (emit).
 				compare_tiny(b);
@@ -653,9 +710,7 @@ private:
 				stubs_[nstubs_++] = Stub{guard, guard_after, uint32_t(pos_), count_, 0, 0, out};
 			}
 			break;
-		case 4: arith(0x5F, b, a, out, false); break;  // maxsd b, a: b > a ? b : a
-		case 5: arith(0x5D, b, a, out, false); break;  // minsd b, a: b < a ? b : a
-		default:                                       // fmod behind GP_FMOD's guard
+		default:  // fmod behind GP_FMOD's guard
 			if (bk && std::fabs(*bk) < 1e-6) {
 				move(out, a);
 				break;
