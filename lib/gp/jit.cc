@@ -588,29 +588,32 @@ private:
 	}
 
 	// The ModRM byte (and SIB, displacement) of register field r and operand
-	// rm, written at pos_ + k (up to 8 bytes, room made for them); returns k
-	// moved past them.  A constant's use is noted for patching.
-	__attribute__((always_inline)) size_t modrm_at(size_t k, int r, const Loc& rm) {
+	// rm, written at pos_ + k (up to 8 bytes, room made for them), after
+	// the head bytes [0, k) (up to 4); pos_ moved past them.  A constant's
+	// use is noted for patching: noted always, counted only for a constant
+	// (no branch).  Everything is read before the stores of bytes, which
+	// may alias any member and would have it read again.
+	__attribute__((always_inline)) void write(uint32_t head, size_t k, int r, const Loc& rm) {
+		uint8_t* const p = buf_ + pos_;
+		const size_t at = pos_;
 		const uint64_t e = rm.enc() | uint64_t((r & 7) << 3);
-		std::memcpy(buf_ + pos_ + k, &e, 8);
-		// Noted always, counted only for a constant (no branch).
-		uses_[nuses_] = PoolUse{uint32_t(pos_ + k + 1), rm.k(), count_};
+		uses_[nuses_] = PoolUse{uint32_t(at + k + 1), rm.k(), count_};
 		nuses_ += rm.rip();
-		return k + rm.len();
+		std::memcpy(p, &head, 4);
+		std::memcpy(p + k, &e, 8);
+		pos_ = at + k + rm.len();
 	}
-	void modrm(int r, const Loc& rm) { pos_ += modrm_at(0, r, rm); }
-	// An SSE instruction: prefix, REX if needed, 0F opcode, operands; the
-	// first four as one store.
+	// A general register's instruction on operand rm: its head bytes (up
+	// to 4, k of them) and rm with register field r.
+	void modrm(uint32_t head, size_t k, int r, const Loc& rm) { write(head, k, r, rm); }
+	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
 	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm, bool wide = false) {
 		const uint32_t rex = (wide ? 8u : 0u) | uint32_t((reg >> 3) & 1) << 2 | rm.b();
 		// Without branches: whether a REX is needed goes the way of the
 		// registers of random trees.
 		const uint32_t with = prefix | (0x40 | rex) << 8 | 0x0F << 16 | uint32_t(opcode) << 24;
 		const uint32_t without = prefix | 0x0F << 8 | uint32_t(opcode) << 16;
-		const uint32_t head = rex ? with : without;
-		const size_t k = 3 + (rex != 0);
-		std::memcpy(buf_ + pos_, &head, 4);
-		pos_ += modrm_at(k, reg, rm);
+		write(rex ? with : without, 3 + (rex != 0), reg, rm);
 	}
 	void movapd(int dst, int src) {
 		if (dst != src) sse(0x66, 0x28, dst, xmm(src));
@@ -640,7 +643,7 @@ private:
 	// Flags "below" when |v| < 1e-6 (jb then jumps); v no constant.
 	void compare_tiny(const Loc& v) {
 		if (v.reg()) sse(0x66, 0x7E, v.x(), xmm(0), true);  // movq rax, xmm
-		else bytes({0x48, 0x8B}), modrm(0, v);           // mov rax, m64
+		else modrm(0x8B48, 2, 0, v);                     // mov rax, m64
 		bytes({0x48, 0x01, 0xC0});                       // add rax, rax
 		bytes({0x48, 0x39, 0xE8});                       // cmp rax, rbp
 		bound_ = true;
