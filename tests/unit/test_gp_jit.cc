@@ -1,6 +1,6 @@
 // Programs as machine code (lib/gp/jit.cc) give exactly the interpreter's
-// values: random trees of every instruction code, stacks deeper than the
-// registers, nested Iflz, locals of defined nodes, inputs that make NaN,
+// values: random trees of every instruction code, inputs at every kind of
+// displacement, stacks deeper than the registers, nested Iflz, locals of defined nodes, inputs that make NaN,
 // infinities, signed zeros, denormals and divisors about 1e-6; and where no
 // native code is made (forced off, side effects, plug-in calls) the programs
 // run interpreted.  The forms relax gives random trees' jumps are pinned.
@@ -118,6 +118,39 @@ TEST(Jit, EveryFunctionOnEveryPairOfOddValues) {
 			}
 	}
 	EXPECT_GE(programs, 7 * 15);
+}
+
+TEST(Jit, InputsAtEveryKindOfDisplacement) {
+	// An operand's bytes come from tables for the first 256 slots and are
+	// worked out past them: random trees whose inputs read slots about
+	// each edge (no displacement, 8 bits, 32 bits, the tables' end), each
+	// slot a value of its own, so that a wrong displacement shows.
+	gp::NodeSet set = jit_set();
+	gp::Jit jit;
+	const uint16_t slots[] = {0, 1, 15, 16, 17, 31, 32, 127, 128, 255, 256, 257, 511, 512, 1000, 4095};
+	std::vector<double> in0(4096), in1(4096);
+	for (size_t i = 0; i < in0.size(); i++) in0[i] = 0.5 + double(i) / 1024, in1[i] = kOdd[i % kOddCount];
+	std::set<int> codes;
+	for (int i = 0; i < 400; i++) {
+		gp::Rng rng(21, 5, std::to_string(i), "slots");
+		gp::Tree t = set.expand(i % 2 ? gp::full_tree(set, rng, 10 + i % 60) : gp::grow_tree(set, rng, 10 + i % 60));
+		for (gp::Node& n : t.nodes)
+			if (n.op == gp::Op::Input) n.index = slots[rng.below(sizeof slots / sizeof slots[0])];
+		std::vector<gp::Program> one{gp::compile(t)};
+		if (one[0].code.empty()) continue;
+		ASSERT_TRUE(jit_one(jit, one)) << "tree " << i;
+		for (const gp::Instruction& ins : one[0].code) codes.insert(ins.code);
+		ASSERT_TRUE(agrees(one[0], in0.data(), in1.data())) << "tree " << i;
+		ASSERT_TRUE(agrees(one[0], in1.data(), in0.data())) << "tree " << i;
+	}
+	for (int c : {gp::codes::push_input, gp::codes::op_branch_i})
+		EXPECT_TRUE(codes.count(c)) << "no tree read an input with code " << c;
+	// Each form of a binary function that reads an input (program_codes.hpp).
+	for (int form : {2, 4, 7, 8, 9}) {
+		bool seen = false;
+		for (int c : codes) seen |= c >= gp::codes::op_add && (c - gp::codes::op_add) % 10 == form;
+		EXPECT_TRUE(seen) << "no tree read an input in form " << form;
+	}
 }
 
 TEST(Jit, StacksDeeperThanTheRegistersAndCallsAtEveryDepth) {
