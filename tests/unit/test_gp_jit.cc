@@ -1,9 +1,9 @@
 // Programs as machine code (lib/gp/jit.cc) give exactly the interpreter's
 // values: random trees of every instruction code, inputs at every kind of
-// displacement, stacks deeper than the registers, nested Iflz, locals of defined nodes, inputs that make NaN,
-// infinities, signed zeros, denormals and divisors about 1e-6; and where no
-// native code is made (forced off, side effects, plug-in calls) the programs
-// run interpreted.  The forms relax gives random trees' jumps are pinned.
+// displacement, stacks deeper than the registers, nested Iflz, locals of
+// defined nodes, inputs that make NaN, infinities, signed zeros, denormals
+// and divisors about 1e-6; and where no native code is made (forced off,
+// side effects, plug-in calls) the programs run interpreted.  The forms relax gives random trees' jumps are pinned.
 #include <gtest/gtest.h>
 
 #include <algorithm>
