@@ -408,7 +408,7 @@ public:
 			pos_ += 4;
 		}
 		prologue(frame);
-		room(16);  // relax may read 8 bytes at a time up to 7 past the end
+		room(16);  // relax may read 16 bytes at a time up to 15 past the end
 		relax();
 		// The stubs moved as one, after every jump of the table.
 		const size_t moved = gap_ + shrunk_[count_];
@@ -552,14 +552,21 @@ private:
 			shrunk[count] = sum;
 		}
 		// Closing up: bytes [from, at) before each jump moved down to `to`,
-		// 8 at a time where they are far enough apart that the last 8
-		// (which may run past the end) land on nothing still to be read.
+		// 16 (or 8) at a time where they are far enough apart that the last
+		// 16 (8), which may run past the end, land on nothing still to be
+		// read.
 		uint8_t* const b = buf_;
 		size_t from = base_ + gap_, to = base_;
 		for (uint32_t k = 0; k < count; k++) {
 			const Jump& j = jumps[k];
 			const size_t len = j.at - from;
-			if (from - to >= 8) {
+			if (from - to >= 16) {
+				for (size_t c = 0; c < len; c += 16) {
+					uint8_t w[16];
+					std::memcpy(w, b + from + c, 16);
+					std::memcpy(b + to + c, w, 16);
+				}
+			} else if (from - to >= 8) {
 				for (size_t c = 0; c < len; c += 8) {
 					uint64_t w;
 					std::memcpy(&w, b + from + c, 8);
