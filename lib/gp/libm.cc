@@ -391,14 +391,30 @@ inline __m128d poly2(__m128d cos_lanes, __m128d r) {
 	return select(cos_lanes, cos_end, sin_end);
 }
 
-// reduce of each lane, for |x| < 2^19 (no fmod): r, and the quadrants as
-// 32-bit integers in dwords 0 and 1 (n fits: |n| < 2^19).
+// reduce of each lane, for |x| < 2^19 (no fmod): r, and the quadrants n as
+// 32-bit integers in dwords 0 and 2 (n fits: |n| < 2^19).  reduce makes n
+// by truncating q + 0.5 (q - 0.5 below zero), q = x 2/pi; here q + 1.5 2^52
+// rounds q to an integer (ties to even), n in the low bits of the sum, and
+// taking 1.5 2^52 away again gives it as a double: two additions where the
+// conversions there and back took twice as long, on the path every sin
+// waits for.  The two roundings part only where q is within a rounding of
+// halfway (|q - n| is exact, as q and n are close): a tie, or q + 0.5
+// rounded up to the next integer (q = 0.5 - 2^-54); there, rare, reduce's
+// own rounding.
 inline __m128i reduce2(__m128d x, __m128d* r) {
 	const __m128d q = _mm_mul_pd(x, both(kTwoOverPi));
-	// q < 0 ? -0.5 : 0.5: 0.5 with the sign bit set where q < 0.
-	const __m128d half = _mm_or_pd(both(0.5), _mm_and_pd(_mm_cmplt_pd(q, _mm_setzero_pd()), both(-0.0)));
-	const __m128i n = _mm_cvttpd_epi32(_mm_add_pd(q, half));  // truncates, as the conversion to long long
-	const __m128d k = _mm_cvtepi32_pd(n);
+	const __m128d shift = both(0x1.8p52);
+	const __m128d sum = _mm_add_pd(q, shift);
+	__m128d k = _mm_sub_pd(sum, shift);
+	__m128i n = _mm_castpd_si128(sum);
+	const __m128d off = _mm_andnot_pd(both(-0.0), _mm_sub_pd(q, k));
+	if (__builtin_expect(_mm_movemask_pd(_mm_cmpge_pd(off, both(0x1.fffffffffffffp-2))), 0)) {
+		// q < 0 ? -0.5 : 0.5: 0.5 with the sign bit set where q < 0.
+		const __m128d half = _mm_or_pd(both(0.5), _mm_and_pd(_mm_cmplt_pd(q, _mm_setzero_pd()), both(-0.0)));
+		const __m128i t = _mm_cvttpd_epi32(_mm_add_pd(q, half));  // truncates, as the conversion to long long
+		k = _mm_cvtepi32_pd(t);
+		n = _mm_shuffle_epi32(t, _MM_SHUFFLE(1, 1, 0, 0));
+	}
 	*r = _mm_sub_pd(_mm_sub_pd(_mm_sub_pd(x, _mm_mul_pd(k, both(kPiOver2_1))), _mm_mul_pd(k, both(kPiOver2_2))),
 	                _mm_mul_pd(k, both(kPiOver2_3)));
 	return n;
@@ -406,7 +422,7 @@ inline __m128i reduce2(__m128d x, __m128d* r) {
 
 // Each lane all ones where bit b (1 or 2) of its quadrant n is set.
 inline __m128d bit_of(__m128i n, int b) {
-	const __m128i lanes = _mm_shuffle_epi32(n, _MM_SHUFFLE(1, 1, 0, 0));  // n0 n0 n1 n1
+	const __m128i lanes = _mm_shuffle_epi32(n, _MM_SHUFFLE(2, 2, 0, 0));  // n0 n0 n1 n1
 	const __m128i bit = _mm_set1_epi32(b);
 	return _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(lanes, bit), bit));
 }

@@ -415,6 +415,34 @@ TEST(LibmLanes, Cos2IsCosInEachLane) {
 	EXPECT_GT(compare_lanes(xs, [](double x) { return std::cos(x); }, gp::cos2, "cos2"), 5000000);
 }
 
+// Arguments whose x 2/pi is exactly halfway between two integers, or the
+// double just below 0.5 (which reduce's q + 0.5 rounds up to 1): where the
+// lanes' rounding of the quadrant parts from the scalar one and must give
+// way to it.
+TEST(LibmLanes, QuadrantsHalfwayRoundAsTheScalar) {
+	const double two_over_pi = 0x1.45f306dc9c883p-1;
+	std::vector<double> xs;
+	std::vector<double> targets = {std::nextafter(0.5, 0.0)};
+	for (int m = 0; m < 3000; m++) targets.push_back(m + 0.5);
+	for (double target : targets) {
+		double x = target / two_over_pi;
+		for (int j = 0; j < 40; j++) x = std::nextafter(x, 0.0);
+		for (int j = 0; j < 80; j++, x = std::nextafter(x, 1e300))
+			if (x * two_over_pi == target) xs.push_back(x), xs.push_back(-x);
+	}
+	ASSERT_GT(xs.size(), 1000u);
+	for (size_t i = 0; i < xs.size(); i++) {
+		const double a = xs[i], b = xs[(i * 7 + 3) % xs.size()] * 0.75;
+		for (const gp::Pair& in : {gp::Pair{a, b}, gp::Pair{b, a}, gp::Pair{a, a}}) {
+			const gp::Pair s = gp::sin2(in), c = gp::cos2(in);
+			ASSERT_EQ(bits(s[0]), bits(std::sin(in[0]))) << std::hexfloat << in[0];
+			ASSERT_EQ(bits(s[1]), bits(std::sin(in[1]))) << std::hexfloat << in[1];
+			ASSERT_EQ(bits(c[0]), bits(std::cos(in[0]))) << std::hexfloat << in[0];
+			ASSERT_EQ(bits(c[1]), bits(std::cos(in[1]))) << std::hexfloat << in[1];
+		}
+	}
+}
+
 TEST(LibmLanes, SignsOfZeroAndEveryQuadrant) {
 	// The sign of a zero kept by sin, cos of zeros 1; each of the four
 	// quadrants in each lane, the other lane in every other quadrant.
