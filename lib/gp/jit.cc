@@ -288,7 +288,7 @@ public:
 		shrunk_ = s_.shrunk.data();
 		// Likewise the constants (one an instruction, and the 1.0), their
 		// uses (one an instruction, one a stub) and the stubs.
-		if (s_.pool.size() < n + 1) s_.pool.resize(n + 1), s_.pool_uses.resize(2 * n + 2), s_.stubs.resize(n);
+		if (s_.pool.size() < n + 1) s_.pool.resize(n + 1), s_.pool_uses.resize(2 * n), s_.stubs.resize(n);
 		pool_ = s_.pool.data(), uses_ = s_.pool_uses.data(), stubs_ = s_.stubs.data();
 		// Room for the most any instruction takes, made once: a test of the
 		// buffer's size at every instruction cost more than the rest of
@@ -597,15 +597,16 @@ private:
 	// The ModRM byte (and SIB, displacement) of register field r and operand
 	// rm, written at pos_ + k (up to 8 bytes, room made for them), after
 	// the head bytes [0, k) (up to 4); pos_ moved past them.  A constant's
-	// use is noted for patching: noted always, counted only for a constant
-	// (no branch).  Everything is read before the stores of bytes, which
-	// may alias any member and would have it read again.
+	// use is noted for patching (noting every operand and counting only
+	// constants, without the branch, took a million more instructions on
+	// the random biped-feet trees and no less time).  Everything is read
+	// before the stores of bytes, which may alias any member and would
+	// have it read again.
 	__attribute__((always_inline)) void write(uint32_t head, size_t k, int r, const Loc& rm) {
 		uint8_t* const p = buf_ + pos_;
 		const size_t at = pos_;
 		const uint64_t e = rm.enc() | uint64_t((r & 7) << 3);
-		uses_[nuses_] = PoolUse{uint32_t(at + k + 1), rm.k(), count_};
-		nuses_ += rm.rip();
+		if (rm.rip()) uses_[nuses_++] = PoolUse{uint32_t(at + k + 1), rm.k(), count_};
 		std::memcpy(p, &head, 4);
 		std::memcpy(p + k, &e, 8);
 		pos_ = at + k + rm.len();
