@@ -254,6 +254,7 @@ struct JitScratch {
 	std::vector<Stub> stubs;
 	std::vector<double> pool;
 	std::vector<PoolUse> pool_uses;
+	std::vector<Loc> slots;  // each stack slot's operand, as deep as a program goes
 };
 
 namespace {
@@ -294,6 +295,11 @@ public:
 		// buffer's size at every instruction cost more than the rest of
 		// its bookkeeping (the buffer is kept, so it grows only once).
 		room(64 + n * kMostBytes);
+		// The slots' operands, made as the stack first reaches them:
+		// looked up where each instruction names two or three.
+		if (s_.slots.size() < kMaxFrameSlots + 1) s_.slots.resize(kMaxFrameSlots + 1);
+		slots_ = s_.slots.data();
+		slots_[0] = place(0);
 		pos_ += kPrologue;
 		int d = 0, deepest = 0;
 		bool reachable = true;
@@ -328,8 +334,9 @@ public:
 			const int pops = kStack[c].pops, after = d - pops + kStack[c].pushes;
 			if (d < pops) return false;
 			if (after > deepest) {
+				if (size_t(locals_) + size_t(after) > kMaxFrameSlots) return false;
+				for (int k = deepest + 1; k <= after; k++) slots_[k] = place(k);
 				deepest = after;
-				if (size_t(locals_) + size_t(deepest) > kMaxFrameSlots) return false;
 			}
 			switch (c) {
 			case push_const: move(slot(d), constant(ins.value)); d++; break;
@@ -452,12 +459,15 @@ private:
 	Span<PoolUse> uses() const { return {uses_, nuses_}; }
 	Span<Stub> stubs() const { return {stubs_, nstubs_}; }
 	uint32_t* shrunk_ = nullptr;  // s_.shrunk's
+	Loc* slots_ = nullptr;        // s_.slots's
 	uint32_t count_ = 0;          // jumps made
 	int one_ = -1;        // the pool's 1.0, once asked for
 	bool zero_ = false;   // xmm15 holds +0 here
 	bool bound_ = false;  // rbp holds the guard's bound (a division by a value)
 
-	Loc slot(int s) const { return s < kRegisterSlots ? xmm(s) : frame_at(size_t(locals_) + size_t(s)); }
+	// Slot s's operand (s no deeper than the stack has been).
+	Loc slot(int s) const { return slots_[s]; }
+	Loc place(int s) const { return s < kRegisterSlots ? xmm(s) : frame_at(size_t(locals_) + size_t(s)); }
 	Loc home(int s) const { return frame_at(size_t(locals_) + size_t(s)); }
 	Loc input(uint16_t i) const { return input_at(i); }
 	Loc local(uint16_t i) const { return frame_at(i); }
