@@ -122,9 +122,10 @@ constexpr std::array<FnForm, code_count> kFnForm = fn_forms();
 struct FormUse {
 	uint8_t a, b;
 	int8_t s;
+	uint8_t konst;  // whether a or b is the constant (2)
 };
-constexpr FormUse kFormUse[10] = {{0, 1, -2}, {2, 0, -1}, {3, 0, -1}, {0, 2, -1}, {0, 3, -1},
-                                  {5, 0, -1}, {0, 5, -1}, {3, 4, 0},  {3, 2, 0},  {2, 3, 0}};
+constexpr FormUse kFormUse[10] = {{0, 1, -2, 0}, {2, 0, -1, 1}, {3, 0, -1, 0}, {0, 2, -1, 1}, {0, 3, -1, 0},
+                                  {5, 0, -1, 0}, {0, 5, -1, 0}, {3, 4, 0, 0},  {3, 2, 0, 1},  {2, 3, 0, 1}};
 
 // The functions one SSE instruction computes (all but a guarded division
 // and fmod), by number: its opcode, whether its operands go in swapped
@@ -378,9 +379,10 @@ public:
 				const FormUse u = kFormUse[form];
 				Loc cand[6];
 				cand[0] = slot(std::max(d - 1, 0)), cand[1] = slot(std::max(d - 2, 0));
-				pool_[npool_] = k;
-				cand[2] = pooled(npool_);
-				npool_ += u.a == 2 || u.b == 2;
+				const uint32_t kn = npool_;
+				pool_[kn] = k;
+				cand[2] = pooled(kn);
+				npool_ = kn + u.konst;
 				cand[3] = input(ins.index), cand[4] = input(uint16_t(ins.target)), cand[5] = local(ins.index);
 				const Loc a = cand[u.a], b = cand[u.b];
 				const int s = d + u.s;
