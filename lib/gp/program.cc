@@ -267,7 +267,7 @@ public:
 	Recursive(const Tree& t, Instruction* out) : nodes_(t.nodes.data()), out_(out), w_(out) {}
 	// False if the tree is too deep (out then holds nothing of use).
 	bool emit(size_t* depth, size_t* count, bool* native) {
-		*depth = node(0);
+		*depth = node(0, 0);
 		*count = size_t(w_ - out_);
 		*native = native_;
 		return !deep_;
@@ -277,12 +277,13 @@ private:
 	const Node* const nodes_;
 	Instruction* const out_;
 	Instruction* w_;
-	unsigned level_ = 0;
 	bool deep_ = false, native_ = false;
 
 	uint32_t here() const { return uint32_t(w_ - out_); }
 	// A leaf's one instruction, as emit's call writes it.
-	uint32_t node(size_t i) {
+	// Its level (how many calls deep), an argument: kept in a member it was
+	// read and written again around every instruction stored.
+	uint32_t node(size_t i, unsigned level) {
 		const Node& n = nodes_[i];
 		switch (n.op) {
 		case Op::Const: *w_++ = Instruction{push_const, 0, 0, n.value}; return 1;
@@ -292,44 +293,41 @@ private:
 		case Op::Arg: *w_++ = Instruction{push_const, 0, 0, NAN}; return 1;
 		default: break;
 		}
-		if (++level_ > kMaxLevels) {
+		if (level >= kMaxLevels) {
 			deep_ = true;
-			level_--;
 			return 1;
 		}
-		const uint32_t d = inner(i, n);
-		level_--;
-		return d;
+		return inner(i, n, level + 1);
 	}
 	// A plug-in's call: its inputs last to first, so the first is on top.
 	// Out of line, so that its table of children is no part of every
 	// level's frame.
-	__attribute__((noinline)) uint32_t native(size_t i, const Node& n) {
+	__attribute__((noinline)) uint32_t native(size_t i, const Node& n, unsigned level) {
 		const uint32_t k = n.arity;
 		size_t child[256];
 		size_t c = i + 1;
 		for (uint32_t j = 0; j < k; j++) child[j] = c, c += nodes_[c].size;
 		uint32_t deepest = 0;
-		for (uint32_t s = 0; s < k; s++) deepest = std::max(deepest, node(child[k - 1 - s]) + s);
+		for (uint32_t s = 0; s < k; s++) deepest = std::max(deepest, node(child[k - 1 - s], level) + s);
 		*w_++ = Instruction{op_native, n.index, n.arity, n.value};
 		native_ = true;
 		return std::max<uint32_t>(deepest, 1);
 	}
-	uint32_t inner(size_t i, const Node& n) {
+	uint32_t inner(size_t i, const Node& n, unsigned level) {
 		switch (n.op) {
 		case Op::Let: {
 			const size_t store = i + 1 + nodes_[i + 1].size;
-			const uint32_t value = node(store + 1);
+			const uint32_t value = node(store + 1, level);
 			*w_++ = Instruction{op_store, nodes_[store].index};
-			return std::max(value, node(i + 1));
+			return std::max(value, node(i + 1, level));
 		}
 		case Op::Store: {
-			const uint32_t d = node(i + 1);
+			const uint32_t d = node(i + 1, level);
 			*w_++ = Instruction{op_store, n.index};
 			*w_++ = Instruction{push_local, n.index};
 			return d;
 		}
-		case Op::Native: return native(i, n);
+		case Op::Native: return native(i, n, level);
 		case Op::Sin: {
 			// (sin (* K (+ X INPUT))), X no leaf: X, then one instruction.
 			const Node& mul = nodes_[i + 1];
@@ -337,7 +335,7 @@ private:
 				const size_t add = i + 3;
 				const size_t x = add + 1, in = x + nodes_[x].size;
 				if (nodes_[add].op == Op::Add && !is_leaf(nodes_[x]) && nodes_[in].op == Op::Input) {
-					const uint32_t d = node(x);
+					const uint32_t d = node(x, level);
 					*w_++ = Instruction{op_wave, nodes_[in].index, 0, nodes_[i + 2].value};
 					return d;
 				}
@@ -345,7 +343,7 @@ private:
 		}
 			[[fallthrough]];
 		case Op::Cos: {
-			const uint32_t d = node(i + 1);
+			const uint32_t d = node(i + 1, level);
 			*w_++ = Instruction{uint8_t(n.op == Op::Sin ? op_sin : op_cos), 0};
 			return d;
 		}
@@ -357,15 +355,15 @@ private:
 				branch = here();
 				*w_++ = Instruction{op_branch_i, nodes_[first].index};
 			} else {
-				cond = node(first);
+				cond = node(first, level);
 				branch = here();
 				*w_++ = Instruction{op_branch, 0};
 			}
-			const uint32_t then = node(second);
+			const uint32_t then = node(second, level);
 			const uint32_t jump = here();
 			*w_++ = Instruction{op_jump, 0};
 			out_[branch].target = here();
-			const uint32_t other = node(third);
+			const uint32_t other = node(third, level);
 			out_[jump].target = here();
 			return std::max({cond, then, other});
 		}
@@ -381,17 +379,17 @@ private:
 			return 1;
 		}
 		if (is_leaf(a)) {
-			const uint32_t d = node(second);
+			const uint32_t d = node(second, level);
 			*w_++ = leaf_instruction(uint8_t(base + fused(a, true)), a);
 			return d;
 		}
 		if (is_leaf(b)) {
-			const uint32_t d = node(first);
+			const uint32_t d = node(first, level);
 			*w_++ = leaf_instruction(uint8_t(base + fused(b, false)), b);
 			return d;
 		}
-		const uint32_t db = node(second);
-		const uint32_t da = node(first);
+		const uint32_t db = node(second, level);
+		const uint32_t da = node(first, level);
 		*w_++ = Instruction{base, 0};
 		return std::max(db, da + 1);
 	}
