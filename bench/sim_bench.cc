@@ -129,11 +129,22 @@ static void jit_share(sim::CharacterEvaluator& e, const sim::CharacterProblem& p
                       const std::vector<gp::Individual>& inds, const char* key, const char* what) {
 	gp::Jit jit;
 	double t_jit = 0, t_scored = 0;
+	// A tree of a symmetric pair is made into two-lane code, as scoring makes it.
+	const sim::CharacterSpec& spec = p.character();
+	auto paired = [&spec](const std::string& name) {
+		if (!spec.symmetry.declared || spec.layout == sim::Layout::Single) return false;
+		for (const sim::SymmetrySpec::AnglePair& q : spec.symmetry.angles)
+			if (spec.angles[size_t(q.first)].name == name) return true;
+		return false;
+	};
 	for (const gp::Individual& ind : inds) {
 		std::vector<gp::Program> programs;
 		std::vector<const gp::Tree*> adfs = ind.adf_trees();
 		for (const std::string& n : p.base_controller_names())
-			if (const gp::Controller* c = ind.controller(n)) programs.push_back(gp::compile(p.nodes().expand(c->tree, adfs)));
+			if (const gp::Controller* c = ind.controller(n)) {
+				programs.push_back(gp::compile(p.nodes().expand(c->tree, adfs)));
+				programs.back().paired = paired(n);
+			}
 		double t0 = cpu_seconds();
 		jit.compile({&programs});
 		double t1 = cpu_seconds();
