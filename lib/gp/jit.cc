@@ -572,21 +572,9 @@ private:
 		for (uint32_t k = 0; k < count; k++) {
 			const Jump& j = jumps[k];
 			const size_t len = j.at - from;
-			if (from - to >= 16) {
-				for (size_t c = 0; c < len; c += 16) {
-					uint8_t w[16];
-					std::memcpy(w, b + from + c, 16);
-					std::memcpy(b + to + c, w, 16);
-				}
-			} else if (from - to >= 8) {
-				for (size_t c = 0; c < len; c += 8) {
-					uint64_t w;
-					std::memcpy(&w, b + from + c, 8);
-					std::memcpy(b + to + c, &w, 8);
-				}
-			} else {
-				std::memmove(b + to, b + from, len);
-			}
+			if (from - to >= 16) move_down<16>(b, from, to, len);
+			else if (from - to >= 8) move_down<8>(b, from, to, len);
+			else std::memmove(b + to, b + from, len);
 			to += len;
 			const size_t target = j.target - gap_ - shrunk[j.after];
 			if (j.near) {
@@ -606,6 +594,17 @@ private:
 		pos_ = to + (pos_ - from);
 	}
 
+	// len bytes at b + from moved down to b + to, W at a time: W or more
+	// apart, so that each W read lands where nothing is still to be read.
+	template <size_t W>
+	static void move_down(uint8_t* b, size_t from, size_t to, size_t len) {
+		for (size_t c = 0; c < len; c += W) {
+			uint8_t w[W];
+			std::memcpy(w, b + from + c, W);
+			std::memcpy(b + to + c, w, W);
+		}
+	}
+
 	// The ModRM byte (and SIB, displacement) of register field r and operand
 	// rm, written at pos_ + k (up to 8 bytes, room made for them), after
 	// the head bytes [0, k) (up to 4); pos_ moved past them.  A constant's
@@ -623,9 +622,6 @@ private:
 		std::memcpy(p + k, &e, 8);
 		pos_ = at + k + rm.len();
 	}
-	// A general register's instruction on operand rm: its head bytes (up
-	// to 4, k of them) and rm with register field r.
-	void modrm(uint32_t head, size_t k, int r, const Loc& rm) { write(head, k, r, rm); }
 	// An SSE instruction: prefix, REX if needed, 0F opcode, operands.
 	__attribute__((always_inline)) void sse(uint8_t prefix, uint8_t opcode, int reg, const Loc& rm, bool wide = false) {
 		const uint32_t rex = (wide ? 8u : 0u) | uint32_t((reg >> 3) & 1) << 2 | rm.b();
@@ -663,7 +659,7 @@ private:
 	// Flags "below" when |v| < 1e-6 (jb then jumps); v no constant.
 	void compare_tiny(const Loc& v) {
 		if (v.reg()) sse(0x66, 0x7E, v.x(), xmm(0), true);  // movq rax, xmm
-		else modrm(0x8B48, 2, 0, v);                     // mov rax, m64
+		else write(0x8B48, 2, 0, v);                     // mov rax, m64
 		bytes({0x48, 0x01, 0xC0});                       // add rax, rax
 		bytes({0x48, 0x39, 0xE8});                       // cmp rax, rbp
 		bound_ = true;
