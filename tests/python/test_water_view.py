@@ -72,7 +72,10 @@ class WaterView(gpfixture.RootCase):
         self.evolve(SWIM_CFG, SWIM, 100)
         shot = self.shot(SWIM, "swim")
         self.assertGreater(count(shot, tint), 20000)
-        self.assertEqual(count(shot, sky), 0)
+        # No sky behind the water: on land it fills more than 20000 pixels;
+        # here a lit body's edge, at whatever frame the playing page shows,
+        # may land a stray pixel or two within the sky's colour.
+        self.assertLess(count(shot, sky), 100)
         # On land the same page keeps its sky and has no tint.
         self.evolve(LAND_CFG, LAND, 60)
         shot = self.shot(LAND, "land")
