@@ -133,8 +133,8 @@ static void jit_share(sim::CharacterEvaluator& e, const sim::CharacterProblem& p
 	const sim::CharacterSpec& spec = p.character();
 	auto paired = [&spec](const std::string& name) {
 		if (!spec.symmetry.declared || spec.layout == sim::Layout::Single) return false;
-		for (const sim::SymmetrySpec::AnglePair& q : spec.symmetry.angles)
-			if (spec.angles[size_t(q.first)].name == name) return true;
+		for (size_t a = 0; a < spec.angles.size(); a++)
+			if (spec.angles[a].name == name) return spec.symmetry.pair_of(int(a)) >= 0;
 		return false;
 	};
 	for (const gp::Individual& ind : inds) {

@@ -28,6 +28,12 @@ bool SymmetrySpec::mirrored(int a) const {
 	return false;
 }
 
+int SymmetrySpec::pair_of(int a) const {
+	for (size_t k = 0; k < angles.size(); k++)
+		if (angles[k].first == a) return int(k);
+	return -1;
+}
+
 MediumSpec::MediumSpec() : surface(kInf) {}
 
 int CharacterSpec::body_index(const std::string& name) const {

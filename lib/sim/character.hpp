@@ -93,6 +93,8 @@ struct SymmetrySpec {
 	std::vector<std::pair<int, int>> bodies;  // contact bodies swapped by the mirror
 	// True when angle a is the second of a pair (driven by its mirror).
 	bool mirrored(int a) const;
+	// The pair whose first angle is a (a tree of it runs both sides), or -1.
+	int pair_of(int a) const;
 };
 
 // A fluid the character moves in (water): it fills the world below the

@@ -193,11 +193,7 @@ CharacterEvaluator::CharacterEvaluator(const CharacterProblem& problem)
 	mirror_out_.assign(spec_.angles.size() + 1, 0);
 	for (size_t k = 0; k < spec_.angles.size(); k++)
 		if (!spec_.symmetry.mirrored(int(k))) tree_angle_.push_back(int(k));
-	const std::vector<SymmetrySpec::AnglePair>& pairs = spec_.symmetry.angles;
-	for (int a : tree_angle_) {
-		auto p = std::find_if(pairs.begin(), pairs.end(), [a](const SymmetrySpec::AnglePair& q) { return q.first == a; });
-		tree_pair_.push_back(p == pairs.end() ? -1 : int(p - pairs.begin()));
-	}
+	for (int a : tree_angle_) tree_pair_.push_back(spec_.symmetry.pair_of(a));
 	// With no servo and no motor every output is a torque, clamped to its range.
 	clamp_only_ = true;
 	std::vector<int> servos;

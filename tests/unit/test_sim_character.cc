@@ -232,3 +232,14 @@ TEST(SimMedium, ErrorsAtTheirPlace) {
 	fails("(medium (surface 20000))", "lies outside the world");
 	fails("(medium)\n (medium)", "duplicate field 'medium'");
 }
+
+TEST(SimFormat, SymmetryNamesEachAnglesPair) {
+	sim::SymmetrySpec s;
+	s.angles = {{0, 3, 1}, {2, 5, -1}};
+	EXPECT_EQ(s.pair_of(0), 0);
+	EXPECT_EQ(s.pair_of(2), 1);
+	EXPECT_EQ(s.pair_of(3), -1);  // a second angle is driven by its mirror's tree
+	EXPECT_EQ(s.pair_of(1), -1);
+	EXPECT_TRUE(s.mirrored(5));
+	EXPECT_FALSE(s.mirrored(2));
+}
