@@ -25,6 +25,7 @@
 
 #if defined(__x86_64__)
 #include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 namespace {
@@ -313,6 +314,63 @@ inline bool atan2_lanes(const Pair* ys, const Pair* xs, Pair* out) {
 }  // namespace
 #endif
 
+#if defined(__x86_64__)
+namespace {
+
+// atan2_lanes in AVX's four-lane registers: the same operations on each
+// lane (the 256-bit +, -, *, /, sqrt, min, max and conversions round each
+// lane as the 128-bit ones do), half the instructions.  A compare's
+// predicate is the SSE2 one's: cmple is LE_OS, cmplt LT_OS (false for a NaN).
+template <int N>
+__attribute__((target("avx"), always_inline)) inline bool atan2_quads(const Quad* ys, const Quad* xs, Quad* out) {
+	const __m256d sign = _mm256_set1_pd(-0.0), zero = _mm256_setzero_pd();
+	__m256d vy[N], direct[N], t[N], c[N], d[N], s[N];
+	alignas(16) int k[N][4];
+	__m256d ordinary = _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ);  // all ones
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++) {
+		vy[r] = __m256d(ys[r]);
+		const __m256d ay = _mm256_andnot_pd(sign, vy[r]), ax = _mm256_andnot_pd(sign, __m256d(xs[r]));
+		direct[r] = _mm256_cmp_pd(ay, ax, _CMP_LE_OS);
+		t[r] = _mm256_div_pd(_mm256_min_pd(ay, ax), _mm256_max_pd(ax, ay));
+		ordinary = _mm256_and_pd(ordinary, _mm256_cmp_pd(zero, t[r], _CMP_LT_OS));
+	}
+	if (__builtin_expect(_mm256_movemask_pd(ordinary) != 15, 0)) return false;
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++) {
+		const __m128i kr = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(t[r], _mm256_set1_pd(8)), _mm256_set1_pd(0.5)));
+		c[r] = _mm256_mul_pd(_mm256_cvtepi32_pd(kr), _mm256_set1_pd(0.125));
+		_mm_store_si128(reinterpret_cast<__m128i*>(k[r]), kr);
+	}
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++)
+		d[r] = _mm256_div_pd(_mm256_sub_pd(t[r], c[r]), _mm256_add_pd(_mm256_set1_pd(1), _mm256_mul_pd(t[r], c[r])));
+	__m256d d2[N], p[N];
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++) d2[r] = _mm256_mul_pd(d[r], d[r]), p[r] = _mm256_set1_pd(kOdd[7]);
+#pragma GCC unroll 7
+	for (int j = 6; j >= 0; j--)
+#pragma GCC unroll 2
+		for (int r = 0; r < N; r++) p[r] = _mm256_sub_pd(_mm256_set1_pd(kOdd[j]), _mm256_mul_pd(d2[r], p[r]));
+#pragma GCC unroll 2
+	for (int r = 0; r < N; r++) {
+		s[r] = _mm256_mul_pd(d[r], p[r]);
+		const int* kr = k[r];
+		const __m256d hi = _mm256_set_pd(kAtanHi[kr[3]], kAtanHi[kr[2]], kAtanHi[kr[1]], kAtanHi[kr[0]]);
+		const __m256d lo = _mm256_set_pd(kAtanLo[kr[3]], kAtanLo[kr[2]], kAtanLo[kr[1]], kAtanLo[kr[0]]);
+		const __m256d u = _mm256_add_pd(hi, _mm256_add_pd(lo, s[r]));
+		const __m256d v = _mm256_add_pd(_mm256_sub_pd(_mm256_set1_pd(kPiOver2), u), _mm256_set1_pd(kPiOver2Lo));
+		__m256d a = _mm256_or_pd(_mm256_and_pd(direct[r], u), _mm256_andnot_pd(direct[r], v));
+		const __m256d left = _mm256_cmp_pd(__m256d(xs[r]), zero, _CMP_LT_OS);
+		a = _mm256_or_pd(_mm256_and_pd(left, _mm256_sub_pd(_mm256_set1_pd(kPi), a)), _mm256_andnot_pd(left, a));
+		out[r] = Quad(_mm256_or_pd(_mm256_andnot_pd(sign, a), _mm256_and_pd(sign, vy[r])));
+	}
+	return true;
+}
+
+}  // namespace
+#endif
+
 // Each lane through atan2 itself, not a copy inlined here: for two NaNs
 // its x + y gives the first operand's, and an inlined copy may add them
 // the other way.
@@ -342,6 +400,24 @@ void atan2_8(const Pair* ys, const Pair* xs, Pair* out) {
 #endif
 	for (int r = 0; r < 4; r++) out[r] = atan2_each(ys[r], xs[r]);
 }
+
+#if defined(__x86_64__)
+__attribute__((target("avx"))) void atan2_8_avx(const Quad* ys, const Quad* xs, Quad* out) {
+	if (__builtin_expect(atan2_quads<2>(ys, xs, out), 1)) return;
+	double (*volatile scalar)(double, double) = atan2;
+	for (int r = 0; r < 2; r++)
+		for (int l = 0; l < 4; l++) out[r][l] = scalar(ys[r][l], xs[r][l]);
+}
+
+bool have_avx() {
+	// The CPU's and the system's (it saves the wide registers): libgcc's
+	// check looks at both.
+	static const bool avx = __builtin_cpu_supports("avx");
+	return avx;
+}
+#else
+bool have_avx() { return false; }
+#endif
 
 // Pairs through atan2_2, an odd last one through atan2.
 void atan2_batch(const double* y, const double* x, double* out, size_t n) {

@@ -2,7 +2,8 @@
 // every machine (lib/gp/libm.cc): they replace the C library's in every
 // program linked with libgp.  sin2 and cos2 take two arguments at once
 // (packed SSE2 on x86-64), each lane the bits of sin or cos of its own,
-// and atan2_2 two atan2s (atan2_4 four, atan2_8 eight); atan2_batch atan2 over many pairs.
+// and atan2_2 two atan2s (atan2_4 four, atan2_8 eight, atan2_8_avx eight in
+// AVX registers); atan2_batch atan2 over many pairs.
 #pragma once
 
 #include <cstddef>
@@ -24,4 +25,13 @@ Pair atan2_2(Pair y, Pair x);
 void atan2_4(const Pair* y, const Pair* x, Pair* out);
 // And of four pairs.
 void atan2_8(const Pair* y, const Pair* x, Pair* out);
+
+// Whether the CPU (and the system, which must save its registers) has AVX:
+// then the *_avx functions may run.
+bool have_avx();
+// Four doubles in one AVX register, lane 0 the lowest.
+typedef double Quad __attribute__((vector_size(32)));
+// atan2_8 in two AVX registers: out[r] lane l atan2(y[r][l], x[r][l]), the
+// same bits; only where have_avx().
+void atan2_8_avx(const Quad* y, const Quad* x, Quad* out);
 }  // namespace gp

@@ -8,6 +8,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace sim {
 
@@ -266,6 +269,101 @@ inline V about_angle2(V a, V flip) {
 	theta = pick(_mm_cmpgt_pd(theta, _mm_set1_pd(M_PI)), sub(theta, _mm_set1_pd(2 * M_PI)), theta);
 	return _mm_xor_pd(neg(theta), flip);
 }
+#endif
+
+#if defined(__x86_64__)
+// The same in AVX's four-lane registers (universals_and_hinges_four): each
+// lane the scalar functions' operations, as in the two-lane ones above.  A
+// compare's predicate is the SSE2 one's (cmpge is GE_OS, false for a NaN).
+#define AVX __attribute__((target("avx"), always_inline)) inline
+using Q = __m256d;
+AVX Q add(Q a, Q b) { return _mm256_add_pd(a, b); }
+AVX Q sub(Q a, Q b) { return _mm256_sub_pd(a, b); }
+AVX Q mul(Q a, Q b) { return _mm256_mul_pd(a, b); }
+AVX Q neg(Q a) { return _mm256_xor_pd(a, _mm256_set1_pd(-0.0)); }
+AVX Q pick(Q mask, Q a, Q b) { return _mm256_or_pd(_mm256_and_pd(mask, a), _mm256_andnot_pd(mask, b)); }
+// Two lanes from a (lanes 0 and 1) and two from b (2 and 3).
+AVX Q quad(const double* a, const double* b) {
+	return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(a)), _mm_loadu_pd(b), 1);
+}
+// Element e of four 4-vectors (quaternions, or rows of rotations, padded
+// to 4), lane by lane: (a[e], b[e], c[e], d[e]) for e = 0 .. 3 into v[e].
+// Two loads a pair of lanes, and the unpacks sort them.
+AVX void transpose(const double* a, const double* b, const double* c, const double* d, Q* v, int n) {
+	const Q ac01 = quad(a, c), bd01 = quad(b, d);
+	v[0] = _mm256_unpacklo_pd(ac01, bd01), v[1] = _mm256_unpackhi_pd(ac01, bd01);
+	const Q ac23 = quad(a + 2, c + 2), bd23 = quad(b + 2, d + 2);
+	v[2] = _mm256_unpacklo_pd(ac23, bd23);
+	if (n == 4) v[3] = _mm256_unpackhi_pd(ac23, bd23);
+}
+
+// frame_quaternions<1> in four lanes.
+AVX bool frame_quaternion4(const Q* a, const Q* b, Q* q) {
+	const Q zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1), half = _mm256_set1_pd(0.5);
+	Q ax = a[0], ay = a[1], az = a[2], bx = b[0], by = b[1], bz = b[2];
+	Q l = _mm256_sqrt_pd(add(add(mul(ax, ax), mul(ay, ay)), mul(az, az)));
+	if (_mm256_movemask_pd(_mm256_cmp_pd(l, zero, _CMP_LE_OS))) return false;
+	l = _mm256_div_pd(one, l);
+	ax = mul(ax, l), ay = mul(ay, l), az = mul(az, l);
+	const Q k = add(add(mul(ax, bx), mul(ay, by)), mul(az, bz));
+	bx = sub(bx, mul(k, ax)), by = sub(by, mul(k, ay)), bz = sub(bz, mul(k, az));
+	l = _mm256_sqrt_pd(add(add(mul(bx, bx), mul(by, by)), mul(bz, bz)));
+	if (_mm256_movemask_pd(_mm256_cmp_pd(l, zero, _CMP_LE_OS))) return false;
+	l = _mm256_div_pd(one, l);
+	bx = mul(bx, l), by = mul(by, l), bz = mul(bz, l);
+	const Q r00 = ax, r11 = by;
+	const Q r22 = add(mul(neg(bx), ay), mul(ax, by));
+	const Q tr = add(add(r00, r11), r22);
+	const Q t = _mm256_cmp_pd(tr, zero, _CMP_GE_OS);
+	const Q g10 = _mm256_cmp_pd(r11, r00, _CMP_GT_OS), g21 = _mm256_cmp_pd(r22, r11, _CMP_GT_OS),
+	        g20 = _mm256_cmp_pd(r22, r00, _CMP_GT_OS);
+	const Q i1 = _mm256_andnot_pd(g21, g10), i2 = _mm256_or_pd(_mm256_and_pd(g10, g21), _mm256_andnot_pd(g10, g20));
+	const Q arg = pick(t, add(tr, one),
+	                   pick(i1, add(sub(r11, add(r22, r00)), one),
+	                        pick(i2, add(sub(r22, add(r00, r11)), one), add(sub(r00, add(r11, r22)), one))));
+	const Q s = _mm256_sqrt_pd(arg);
+	const Q r10 = ay, r20 = az, r01 = bx, r21 = bz;
+	const Q r02 = add(mul(neg(by), az), mul(ay, bz)), r12 = add(mul(neg(bz), ax), mul(az, bx));
+	const Q h = mul(half, s);
+	const Q u = mul(half, _mm256_div_pd(one, s));
+	const Q d0 = mul(sub(r21, r12), u), d1 = mul(sub(r02, r20), u), d2 = mul(sub(r10, r01), u);
+	const Q s01 = mul(add(r01, r10), u), s02 = mul(add(r20, r02), u), s12 = mul(add(r12, r21), u);
+	q[0] = pick(t, h, pick(i1, d1, pick(i2, d2, d0)));
+	q[1] = pick(t, d0, pick(i1, s01, pick(i2, s02, h)));
+	q[2] = pick(t, d1, pick(i1, h, pick(i2, s12, s01)));
+	q[3] = pick(t, d2, pick(i1, s12, pick(i2, h, s02)));
+	return true;
+}
+
+AVX void qmul1_4(Q* a, const Q* b, const Q* c) {
+	a[0] = add(add(add(mul(b[0], c[0]), mul(b[1], c[1])), mul(b[2], c[2])), mul(b[3], c[3]));
+	a[1] = add(sub(sub(mul(b[0], c[1]), mul(b[1], c[0])), mul(b[2], c[3])), mul(b[3], c[2]));
+	a[2] = add(sub(sub(mul(b[0], c[2]), mul(b[2], c[0])), mul(b[3], c[1])), mul(b[1], c[3]));
+	a[3] = add(sub(sub(mul(b[0], c[3]), mul(b[3], c[0])), mul(b[1], c[2])), mul(b[2], c[1]));
+}
+AVX void qmul2_4(Q* a, const Q* b, const Q* c) {
+	const Q nb0 = neg(b[0]);
+	a[0] = add(add(add(mul(b[0], c[0]), mul(b[1], c[1])), mul(b[2], c[2])), mul(b[3], c[3]));
+	a[1] = add(sub(add(mul(nb0, c[1]), mul(b[1], c[0])), mul(b[2], c[3])), mul(b[3], c[2]));
+	a[2] = add(sub(add(mul(nb0, c[2]), mul(b[2], c[0])), mul(b[3], c[1])), mul(b[1], c[3]));
+	a[3] = add(sub(add(mul(nb0, c[3]), mul(b[3], c[0])), mul(b[1], c[2])), mul(b[2], c[1]));
+}
+AVX void about_operands4(const Q* q, const Q* axis, Q* y, Q* x) {
+	*y = _mm256_sqrt_pd(add(add(mul(q[1], q[1]), mul(q[2], q[2])), mul(q[3], q[3])));
+	const Q d = add(add(mul(q[1], axis[0]), mul(q[2], axis[1])), mul(q[3], axis[2]));
+	*x = pick(_mm256_cmp_pd(d, _mm256_setzero_pd(), _CMP_GE_OS), q[0], neg(q[0]));
+}
+AVX Q about_angle4(Q a, Q flip) {
+	Q theta = mul(_mm256_set1_pd(2), a);
+	theta = pick(_mm256_cmp_pd(theta, _mm256_set1_pd(M_PI), _CMP_GT_OS), sub(theta, _mm256_set1_pd(2 * M_PI)), theta);
+	return _mm256_xor_pd(neg(theta), flip);
+}
+// v's lanes into the four angles asked for (a null one is not wanted).
+AVX void store_quad(Q v, double* const out[4]) {
+	store_lanes(_mm256_castpd256_pd128(v), out[0], out[1]);
+	store_lanes(_mm256_extractf128_pd(v, 1), out[2], out[3]);
+}
+#undef AVX
 #endif
 
 }  // namespace
@@ -576,7 +674,16 @@ void HingePair::angles_two(const HingePair& p, const HingePair& q, double* const
 }
 
 bool JointAngles::universals_and_hinges(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
-                                        double* const out[8]) {
+                                        double* const out[8], Lanes lanes) {
+#if defined(__x86_64__)
+	// Checked every call (a load and a branch): the step loop runs this once a step.
+	if (lanes == Four || (lanes == Best && gp::have_avx())) return universals_and_hinges_four(j, k, p, q, out);
+#endif
+	return universals_and_hinges_two(j, k, p, q, out);
+}
+
+bool JointAngles::universals_and_hinges_two(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
+                                            double* const out[8]) {
 #if defined(__SSE2__)
 	// The universal joints' cross frames first, the longest chains; the
 	// hinges' operands while those wait; then all eight atan2s at once.
@@ -604,6 +711,61 @@ bool JointAngles::universals_and_hinges(const JointAngles& j, const JointAngles&
 	return false;
 #endif
 }
+
+#if defined(__x86_64__)
+// universals_and_hinges_two's operations in four lanes: (j's angle 1, j's
+// angle 2, k's angle 1, k's angle 2) in one register, (p's two, q's two) in
+// another.  A universal joint's axes in the world (universal_axes), its
+// cross frames, and its relative rotations and the hinges' (qmul1, qmul2)
+// take half the instructions two registers' lanes did.
+__attribute__((target("avx"))) bool JointAngles::universals_and_hinges_four(const JointAngles& j, const JointAngles& k,
+                                                                          const HingePair& p, const HingePair& q,
+                                                                          double* const out[8]) {
+	// The axes: row i of each lane's rotation dotted with its axis.
+	Q axis[3], a[3], b[3], row[3];
+#pragma GCC unroll 3
+	for (int c = 0; c < 3; c++) axis[c] = quad(j.lane_axis_[c], k.lane_axis_[c]);
+#pragma GCC unroll 3
+	for (int i = 0; i < 3; i++) {
+		transpose(j.r1_ + 4 * i, j.r2_ + 4 * i, k.r1_ + 4 * i, k.r2_ + 4 * i, row, 3);
+		a[i] = add(add(mul(row[0], axis[0]), mul(row[1], axis[1])), mul(row[2], axis[2]));
+		b[i] = _mm256_permute_pd(a[i], 5);  // each joint's lanes swapped
+	}
+	Q cross[4];
+	if (!frame_quaternion4(a, b, cross)) return false;
+	Q y[2], x[2];
+	{
+		Q body1[4], body2[4], attach[4], axis_h[3], qq[4], qrel[4];
+		transpose(p.q1_[0], p.q1_[1], q.q1_[0], q.q1_[1], body1, 4);
+		transpose(p.q2_[0], p.q2_[1], q.q2_[0], q.q2_[1], body2, 4);
+#pragma GCC unroll 4
+		for (int e = 0; e < 4; e++) attach[e] = quad(p.qrel_[e], q.qrel_[e]);
+#pragma GCC unroll 3
+		for (int e = 0; e < 3; e++) axis_h[e] = quad(p.axis_[e], q.axis_[e]);
+		qmul1_4(qq, body1, body2);
+		qmul2_4(qrel, qq, attach);
+		about_operands4(qrel, axis_h, &y[1], &x[1]);
+	}
+	{
+		Q body[4], attach[4], qq[4], qrel[4];
+		transpose(j.q1_, j.q2_, k.q1_, k.q2_, body, 4);
+#pragma GCC unroll 4
+		for (int e = 0; e < 4; e++) attach[e] = quad(j.lane_qrel_[e], k.lane_qrel_[e]);
+		qmul1_4(qq, body, cross);
+		qmul2_4(qrel, qq, attach);
+		about_operands4(qrel, axis, &y[0], &x[0]);
+	}
+	const gp::Quad ys[2] = {gp::Quad(y[0]), gp::Quad(y[1])}, xs[2] = {gp::Quad(x[0]), gp::Quad(x[1])};
+	gp::Quad t[2];
+	gp::atan2_8_avx(ys, xs, t);
+	// A universal joint's second angle is the hinge angle negated: its
+	// lanes' negation undone.
+	const Q signs = _mm256_set_pd(-0.0, 0.0, -0.0, 0.0);
+	store_quad(about_angle4(Q(t[0]), signs), out);
+	store_quad(about_angle4(Q(t[1]), _mm256_setzero_pd()), out + 4);
+	return true;
+}
+#endif
 
 // hinge() in each lane: qmul1, qmul2, about_operands, the atan2 and
 // about_angle.

@@ -90,8 +90,12 @@ public:
 	// (a biped's hips, knees and ankles): out[0 .. 3] as universal_two's,
 	// out[4 .. 7] as angles_two's; false, nothing stored, where a cross frame
 	// vanishes.
+	// With AVX (gp::have_avx()), in its four-lane registers: j's and k's
+	// lanes in one, the hinges' in another (the same bits, half the
+	// instructions); `lanes` Two keeps to SSE2's two.
+	enum Lanes { Best, Two, Four };
 	static bool universals_and_hinges(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
-	                                  double* const out[8]);
+	                                  double* const out[8], Lanes lanes = Best);
 	// euler() as angles of the batch: each is in its out once batch.run()
 	// has run.
 	void euler(AngleBatch& batch, double* angle0, double* angle1, double* angle2) const;
@@ -128,6 +132,10 @@ private:
 	void universal_atan2_operands(const __m128d* cross, __m128d* y, __m128d* x) const;
 	static bool cross_frames_two(const JointAngles& j, const JointAngles& k, __m128d cross[2][4]);
 #endif
+	static bool universals_and_hinges_two(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
+	                                      double* const out[8]);
+	static bool universals_and_hinges_four(const JointAngles& j, const JointAngles& k, const HingePair& p, const HingePair& q,
+	                                       double* const out[8]);
 	void euler_operands(const bool* ask, double* y, double* x) const;
 
 	dJointID joint_ = nullptr;
