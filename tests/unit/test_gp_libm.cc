@@ -2,7 +2,8 @@
 // to the exact values (the C library's long double functions, which these
 // do not replace, stand in for exact), and right at the special values; the
 // batched atan2 (atan2_batch), the two-lane atan2_2 and its four- and
-// eight-lane atan2_4 and atan2_8 the same bits as atan2; and the two-lane sin2 and cos2 each lane the bits of sin and cos, over millions of arguments of every quadrant
+// eight-lane atan2_4 and atan2_8 (and atan2_8_avx in AVX's registers) the
+// same bits as atan2; and the two-lane sin2 and cos2 each lane the bits of sin and cos, over millions of arguments of every quadrant
 // and size, about the 2^19 where the scalar functions start to reduce by
 // fmod, and the special values, in either lane with anything in the other.
 #include <gtest/gtest.h>
@@ -29,6 +30,17 @@ double ulps(double got, long double exact) {
 }
 
 double uniform(gp::Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.uniform(); }
+
+// atan2_8_avx of eight operands, lane l of the pair of registers y[l / 4]'s
+// lane l % 4; false (nothing done) without AVX.
+bool atan2_8_avx(const double* y, const double* x, double* out) {
+	if (!gp::have_avx()) return false;
+	gp::Quad ys[2], xs[2], t[2];
+	for (int l = 0; l < 8; l++) ys[l / 4][l % 4] = y[l], xs[l / 4][l % 4] = x[l];
+	gp::atan2_8_avx(ys, xs, t);
+	for (int l = 0; l < 8; l++) out[l] = t[l / 4][l % 4];
+	return true;
+}
 
 }  // namespace
 
@@ -247,7 +259,8 @@ TEST(DeterministicMaths, Atan2TwoLanesAreAtan2InEachLane) {
 	EXPECT_EQ(bad, 0);
 }
 
-// atan2_4 and atan2_8, two and four pairs at once: each lane atan2 of its
+// atan2_4 and atan2_8, two and four pairs at once, and atan2_8_avx, two
+// registers of four (where the CPU has AVX): each lane atan2 of its
 // own, whatever the other lanes hold (a special value anywhere sends every
 // lane to the scalar function), over the angles' range and any magnitudes.
 TEST(DeterministicMaths, Atan2FourAndEightLanesAreAtan2InEachLane) {
@@ -266,21 +279,25 @@ TEST(DeterministicMaths, Atan2FourAndEightLanesAreAtan2InEachLane) {
 		for (int r = 0; r < 4; r++) ys[r] = gp::Pair{y[2 * r], y[2 * r + 1]}, xs[r] = gp::Pair{x[2 * r], x[2 * r + 1]};
 		gp::atan2_4(ys, xs, four);
 		gp::atan2_8(ys, xs, eight);
+		double quads[8];
+		const bool avx = atan2_8_avx(y, x, quads);
 		for (int l = 0; l < 8; l++) {
 			const double want = ::atan2(y[l], x[l]);
-			const bool ok = same_bits(eight[l / 2][l % 2], want) && (l >= 4 || same_bits(four[l / 2][l % 2], want));
+			const bool ok = same_bits(eight[l / 2][l % 2], want) && (l >= 4 || same_bits(four[l / 2][l % 2], want)) &&
+			                (!avx || same_bits(quads[l], want));
 			compared++;
 			if (!ok && bad++ < 5)
 				ADD_FAILURE() << std::hexfloat << "lane " << l << ": atan2(" << y[l] << ", " << x[l] << ") = " << want
-				              << ", atan2_8 " << eight[l / 2][l % 2];
+				              << ", atan2_8 " << eight[l / 2][l % 2] << ", atan2_8_avx " << (avx ? quads[l] : want);
 		}
 	}
 	EXPECT_EQ(bad, 0);
 	EXPECT_EQ(compared, 800000);
 }
 
-// atan2_8 with one operand out of the ordinary, y's or x's alone, in each
-// lane in turn and the other lanes ordinary: NaN, zeros, infinities, the
+// atan2_8 (and atan2_8_avx, where the CPU has AVX) with one operand out of
+// the ordinary, y's or x's alone, in each lane in turn and the other lanes
+// ordinary: NaN, zeros, infinities, the
 // smallest doubles, and ratios below the smallest double (tiny over huge),
 // which the eight lanes' one test of the ratio sends to atan2 itself.
 TEST(DeterministicMaths, Atan2EightLanesWithOneOddOperand) {
@@ -300,12 +317,14 @@ TEST(DeterministicMaths, Atan2EightLanesWithOneOddOperand) {
 					gp::Pair ys[4], xs[4], out[4];
 					for (int r = 0; r < 4; r++) ys[r] = gp::Pair{y[2 * r], y[2 * r + 1]}, xs[r] = gp::Pair{x[2 * r], x[2 * r + 1]};
 					gp::atan2_8(ys, xs, out);
+					double quads[8];
+					const bool avx = atan2_8_avx(y, x, quads);
 					for (int m = 0; m < 8; m++) {
 						const double want = ::atan2(y[m], x[m]);
 						compared++;
-						if (!same_bits(out[m / 2][m % 2], want) && bad++ < 5)
+						if ((!same_bits(out[m / 2][m % 2], want) || (avx && !same_bits(quads[m], want))) && bad++ < 5)
 							ADD_FAILURE() << std::hexfloat << "lane " << m << ": atan2(" << y[m] << ", " << x[m] << ") = " << want
-							              << ", atan2_8 " << out[m / 2][m % 2];
+							              << ", atan2_8 " << out[m / 2][m % 2] << ", atan2_8_avx " << (avx ? quads[m] : want);
 					}
 				}
 	EXPECT_EQ(bad, 0);

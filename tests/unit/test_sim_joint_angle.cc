@@ -6,11 +6,12 @@
 // joints hold; and the same read two at a time in the lanes of SSE2
 // registers (JointAngles::universal_lanes, HingePair), and two joints or
 // pairs, or a biped's eight angles, at once (universal_two, angles_two,
-// universals_and_hinges), as the step loop reads them: in any lane, beside
-// any other hinge.  The edges: hinges
+// universals_and_hinges, in SSE2's two lanes and AVX's four), as the step
+// loop reads them: in any lane, beside any other hinge.  The edges: hinges
 // about half a turn (the fold at +-pi), a universal joint near gimbal lock
 // and with its two axes one (the cross frame vanishes), joints at their
-// attachment poses (an atan2 of a zero).
+// attachment poses (an atan2 of a zero).  Four lanes against two: the
+// same, and both false where a cross frame vanishes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +33,14 @@
 namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// The lane widths universals_and_hinges can take here: SSE2's two, and
+// AVX's four where the CPU has AVX.
+std::vector<sim::JointAngles::Lanes> lane_widths() {
+	std::vector<sim::JointAngles::Lanes> v = {sim::JointAngles::Two};
+	if (gp::have_avx()) v.push_back(sim::JointAngles::Four);
+	return v;
+}
 
 // Two boxes joined at the origin, bodies at rest in their starting poses.
 struct Pair {
@@ -157,12 +166,14 @@ long compare(const sim::JointAngles& a, dJointID j, bool universal, const sim::J
 	if (other) {
 		const sim::HingePair h(*other, *other);
 		double* const some[8] = {nullptr, &e[1], &e[2], nullptr, &e[4], nullptr, nullptr, &e[7]};
-		std::fill(e, e + 8, 0.0);
-		EXPECT_TRUE(sim::JointAngles::universals_and_hinges(a, a, h, h, some)) << "universals_and_hinges: no cross frame";
-		const double o = other->hinge();
-		EXPECT_TRUE(same_bits(u2, e[1]) && same_bits(u1, e[2]) && same_bits(o, e[4]) && same_bits(o, e[7]) && e[0] == 0 &&
-		            e[3] == 0 && e[5] == 0 && e[6] == 0)
-		    << "universal beside hinges: ODE " << u1 << " " << u2 << ", ours " << e[1] << " " << e[2];
+		for (sim::JointAngles::Lanes lanes : lane_widths()) {
+			std::fill(e, e + 8, 0.0);
+			EXPECT_TRUE(sim::JointAngles::universals_and_hinges(a, a, h, h, some, lanes)) << "universals_and_hinges: no cross frame";
+			const double o = other->hinge();
+			EXPECT_TRUE(same_bits(u2, e[1]) && same_bits(u1, e[2]) && same_bits(o, e[4]) && same_bits(o, e[7]) && e[0] == 0 &&
+			            e[3] == 0 && e[5] == 0 && e[6] == 0)
+			    << "universal beside hinges in " << 2 * lanes << " lanes: ODE " << u1 << " " << u2 << ", ours " << e[1] << " " << e[2];
+		}
 	}
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle1Rate(j), a.rate(0))) << "universal rate 1";
 	EXPECT_TRUE(same_bits(dJointGetUniversalAngle2Rate(j), a.rate(1))) << "universal rate 2";
@@ -232,14 +243,15 @@ TEST(SimJointAngle, TwoDifferentUniversalJointsAtOnceAreOdes) {
 			double* const all_e[8] = {&e[0], &e[1], &e[2], &e[3], &e[4], &e[5], &e[6], &e[7]};
 			double* const all_f[8] = {&f[0], &f[1], &f[2], &f[3], &f[4], &f[5], &f[6], &f[7]};
 			ASSERT_TRUE(sim::JointAngles::universal_two(j, k, all_e));
-			ASSERT_TRUE(sim::JointAngles::universals_and_hinges(j, k, p, q, all_f));
-			for (int l = 0; l < 8; l++) {
-				if (l < 4) {
-					EXPECT_TRUE(same_bits(want[l], e[l])) << "universal_two lane " << l << ": ODE " << want[l] << ", ours " << e[l];
-				}
-				EXPECT_TRUE(same_bits(want[l], f[l])) << "universals_and_hinges lane " << l << ": ODE " << want[l] << ", ours " << f[l];
-				compared++;
+			for (int l = 0; l < 4; l++)
+				EXPECT_TRUE(same_bits(want[l], e[l])) << "universal_two lane " << l << ": ODE " << want[l] << ", ours " << e[l];
+			for (sim::JointAngles::Lanes lanes : lane_widths()) {
+				ASSERT_TRUE(sim::JointAngles::universals_and_hinges(j, k, p, q, all_f, lanes));
+				for (int l = 0; l < 8; l++)
+					EXPECT_TRUE(same_bits(want[l], f[l]))
+					    << "universals_and_hinges in " << 2 * lanes << " lanes, lane " << l << ": ODE " << want[l] << ", ours " << f[l];
 			}
+			compared += 8;
 		}
 		for (Pair& x : u) dWorldDestroy(x.world);
 		for (Pair& x : h) dWorldDestroy(x.world);
@@ -329,13 +341,16 @@ TEST(SimJointAngle, HingesAtAttachmentAndAboutHalfATurn) {
 TEST(SimJointAngle, UniversalJointsNearGimbalLock) {
 	sim::init_ode_for_thread();
 	gp::Rng rng(11, 0, "joint-angle", "gimbal");
+	double hdir[3], hdir2[3];
+	Pair h = make_pair(rng, false, hdir, hdir2);
+	const sim::JointAngles other(h.joint, hdir, nullptr);  // beside the universal joint in universals_and_hinges
 	long compared = 0;
 	for (int joint = 0; joint < 20; joint++) {
 		double dir[3], dir2[3];
 		Pair p = make_pair(rng, true, dir, dir2);
 		sim::JointAngles a(p.joint, dir, dir2);
 		ASSERT_TRUE(a.available());
-		compared += compare(a, p.joint, true);
+		compared += compare(a, p.joint, true, &other);
 		dQuaternion q0;
 		std::memcpy(q0, dBodyGetQuaternion(p.b2), sizeof q0);
 		// Axis 2 turned onto axis 1 (and onto its opposite) about their
@@ -347,11 +362,92 @@ TEST(SimJointAngle, UniversalJointsNearGimbalLock) {
 		for (double base : {onto, onto - M_PI})
 			for (double angle : angles_about(base)) {
 				turn(p.b2, q0, w, angle);
-				compared += compare(a, p.joint, true);
+				compared += compare(a, p.joint, true, &other);
 			}
 		dWorldDestroy(p.world);
 	}
+	dWorldDestroy(h.world);
 	EXPECT_EQ(compared, 20 * 2 * (1 + 2 * (9 + 104)));
+}
+
+// universals_and_hinges in AVX's four lanes against SSE2's two and ODE:
+// random body states with random angles asked for (the others left as
+// they were), the joints at their attachment poses (an atan2 of a zero in
+// the hinges' lanes, which sends them to atan2 itself), and a universal
+// joint whose axes are exactly one (its cross frame vanishes: both say so
+// and store nothing).
+TEST(SimJointAngle, FourLanesAreTwoLanes) {
+	if (!gp::have_avx()) GTEST_SKIP() << "no AVX on this CPU";
+	sim::init_ode_for_thread();
+	gp::Rng rng(11, 0, "joint-angle", "four lanes");
+	const auto Two = sim::JointAngles::Two, Four = sim::JointAngles::Four;
+	long compared = 0;
+	for (int round = 0; round < 20; round++) {
+		double dir[6][3], dir2[6][3];
+		Pair u[2] = {make_pair(rng, true, dir[0], dir2[0]), make_pair(rng, true, dir[1], dir2[1])};
+		Pair h[4] = {make_pair(rng, false, dir[2], dir2[2]), make_pair(rng, false, dir[3], dir2[3]),
+		             make_pair(rng, false, dir[4], dir2[4]), make_pair(rng, false, dir[5], dir2[5])};
+		const sim::JointAngles j(u[0].joint, dir[0], dir2[0]), k(u[1].joint, dir[1], dir2[1]);
+		std::vector<sim::JointAngles> hinges;
+		for (int i = 0; i < 4; i++) hinges.emplace_back(h[i].joint, dir[2 + i], nullptr);
+		const sim::HingePair p(hinges[0], hinges[1]), q(hinges[2], hinges[3]);
+		for (int state = 0; state < 500; state++) {
+			if (state > 0) {  // state 0: as attached
+				for (Pair& x : u) place(rng, x.b1), place(rng, x.b2);
+				for (Pair& x : h) place(rng, x.b1), place(rng, x.b2);
+			}
+			const double want[8] = {dJointGetUniversalAngle1(u[0].joint), dJointGetUniversalAngle2(u[0].joint),
+			                        dJointGetUniversalAngle1(u[1].joint), dJointGetUniversalAngle2(u[1].joint),
+			                        dJointGetHingeAngle(h[0].joint),      dJointGetHingeAngle(h[1].joint),
+			                        dJointGetHingeAngle(h[2].joint),      dJointGetHingeAngle(h[3].joint)};
+			double two[8], four[8];
+			double *to_two[8], *to_four[8];
+			for (int l = 0; l < 8; l++) {
+				const bool asked = state % 4 == 0 || rng.uniform() < 0.6;
+				two[l] = four[l] = -99, to_two[l] = asked ? &two[l] : nullptr, to_four[l] = asked ? &four[l] : nullptr;
+			}
+			ASSERT_TRUE(sim::JointAngles::universals_and_hinges(j, k, p, q, to_two, Two));
+			ASSERT_TRUE(sim::JointAngles::universals_and_hinges(j, k, p, q, to_four, Four));
+			for (int l = 0; l < 8; l++) {
+				if (!to_four[l]) {
+					EXPECT_EQ(four[l], -99.0) << "lane " << l << " not asked for";
+					continue;
+				}
+				EXPECT_TRUE(same_bits(want[l], four[l]) && same_bits(two[l], four[l]))
+				    << "round " << round << " state " << state << " lane " << l << ": ODE " << want[l] << ", two lanes "
+				    << two[l] << ", four " << four[l];
+				compared++;
+			}
+		}
+		for (Pair& x : u) dWorldDestroy(x.world);
+		for (Pair& x : h) dWorldDestroy(x.world);
+	}
+	EXPECT_GT(compared, 20 * 500 * 4);
+
+	// Axis 1 (1 0 0) in body 1, axis 2 (0 0 1) in body 2, both bodies
+	// unturned at attachment; body 2 then turned by the quaternion (1/2
+	// 1/2 1/2 1/2), whose rotation takes z exactly onto x.
+	dWorldID w = dWorldCreate();
+	dBodyID b1 = dBodyCreate(w), b2 = dBodyCreate(w), b3 = dBodyCreate(w);
+	dJointID uj = dJointCreateUniversal(w, nullptr), hj = dJointCreateHinge(w, nullptr);
+	dJointAttach(uj, b1, b2);
+	dJointAttach(hj, b2, b3);
+	const double x[3] = {1, 0, 0}, z[3] = {0, 0, 1};
+	dJointSetUniversalAxis1(uj, x[0], x[1], x[2]);
+	dJointSetUniversalAxis2(uj, z[0], z[1], z[2]);
+	dJointSetHingeAxis(hj, x[0], x[1], x[2]);
+	const sim::JointAngles a(uj, x, z), hinge(hj, x, nullptr);
+	ASSERT_TRUE(a.available() && hinge.available());
+	const sim::HingePair hp(hinge, hinge);
+	const dQuaternion onto = {0.5, 0.5, 0.5, 0.5};
+	dBodySetQuaternion(b2, onto);
+	double e[8];
+	std::fill(e, e + 8, -99.0);
+	double* const all[8] = {&e[0], &e[1], &e[2], &e[3], &e[4], &e[5], &e[6], &e[7]};
+	EXPECT_FALSE(sim::JointAngles::universals_and_hinges(a, a, hp, hp, all, Two));
+	EXPECT_FALSE(sim::JointAngles::universals_and_hinges(a, a, hp, hp, all, Four));
+	EXPECT_TRUE(std::all_of(e, e + 8, [](double v) { return v == -99.0; })) << "nothing stored where a cross frame vanishes";
+	dWorldDestroy(w);
 }
 
 // A character's angles through World::angles and a batch (every angle, and
