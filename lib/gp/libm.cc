@@ -19,7 +19,9 @@
 // at once, for two-lane native code, and atan2_2 two atan2s, for the joint
 // angles: the same operations as the scalar functions on each lane, packed
 // (SSE2, which every x86-64 has; plain C++ on each lane elsewhere), so each
-// lane has the scalar function's bits.
+// lane has the scalar function's bits.  atan2_8_avx is atan2_8 in AVX's
+// four-lane registers, for CPUs that have it (have_avx()): the same
+// operations, so the same bits.
 
 #include "gp/libm.hpp"
 

@@ -20,6 +20,11 @@
 // processor: two universal joints (universal_two), two pairs of hinges
 // (HingePair::angles_two), or a biped's hips, knees and ankles, all eight
 // angles with their atan2s together (universals_and_hinges, gp::atan2_8).
+// Where the CPU has AVX, those eight go four to a register, in two
+// registers (universals_and_hinges_four, gp::atan2_8_avx): the same
+// operations in each lane, half the instructions and about a fifth of
+// sensing's cycles fewer (what is left is mostly the chain of a universal
+// joint's square roots and divisions).
 // A ball joint's angles and the body sensors' go through an AngleBatch,
 // which takes their atan2s together.
 #pragma once
