@@ -28,6 +28,12 @@
 #if defined(__x86_64__)
 #include <emmintrin.h>
 #include <immintrin.h>
+#if __has_include(<sys/platform/x86.h>)
+#include <sys/platform/x86.h>  // glibc 2.33 on: the features it has made active
+#define GP_HAVE_X86_PLATFORM 1
+#else
+#define GP_HAVE_X86_PLATFORM 0
+#endif
 #endif
 
 namespace {
@@ -412,9 +418,16 @@ __attribute__((target("avx"))) void atan2_8_avx(const Quad* ys, const Quad* xs, 
 }
 
 bool have_avx() {
-	// The CPU's and the system's (it saves the wide registers): libgcc's
-	// check looks at both.
+	// The CPU's, the system's (it saves the wide registers) and the C
+	// library's: glibc's active features, which GLIBC_TUNABLES'
+	// glibc.cpu.hwcaps=-AVX masks as it does for glibc's own maths, so that a
+	// run so masked stands in for a machine without AVX (physics.t).
+	// libgcc's check, which sees no mask, where glibc does not say.
+#if GP_HAVE_X86_PLATFORM
+	static const bool avx = CPU_FEATURE_ACTIVE(AVX);
+#else
 	static const bool avx = __builtin_cpu_supports("avx");
+#endif
 	return avx;
 }
 #else

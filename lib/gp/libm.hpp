@@ -26,7 +26,8 @@ void atan2_4(const Pair* y, const Pair* x, Pair* out);
 // And of four pairs.
 void atan2_8(const Pair* y, const Pair* x, Pair* out);
 
-// Whether the CPU (and the system, which must save its registers) has AVX:
+// Whether the CPU (and the system, which must save its registers) has AVX
+// and glibc has not been told to mask it (GLIBC_TUNABLES' glibc.cpu.hwcaps):
 // then the *_avx functions may run.
 bool have_avx();
 // Four doubles in one AVX register, lane 0 the lowest.

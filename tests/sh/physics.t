@@ -67,8 +67,10 @@ done
 check "every shipped physics config was evolved ($evolved)" test "$evolved" -eq "$(ls "$S"/configs/*.cfg | grep -vc '/quartic.cfg$')" -a "$evolved" -ge 10
 
 # Machines differ in the maths library variant glibc picks (FMA, AVX2, AVX
-# or plain SSE2 builds of sin, cos, atan2 ...): masking those CPU features
-# stands in for another machine, and the scores must not change by a bit.
+# or plain SSE2 builds of sin, cos, atan2 ...) and in the lanes the joint
+# angles are read in (four with AVX, else two; gp::have_avx follows the
+# mask): masking those CPU features stands in for another machine, and the
+# scores must not change by a bit.
 "$B/gp-init" -c "$S/configs/biped-feet.cfg" -s 3 --population=40 >"$T/cpu.sx"
 "$B/gp-sim" -c "$S/configs/biped-feet.cfg" -j 2 --maxSteps=400 "$T/cpu.sx" >"$T/cpu-native.sx"
 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-FMA4,-AVX2,-AVX,-AVX512F \

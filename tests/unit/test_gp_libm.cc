@@ -12,9 +12,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "gp/libm.hpp"
 #include "gp/rng.hpp"
@@ -329,6 +333,33 @@ TEST(DeterministicMaths, Atan2EightLanesWithOneOddOperand) {
 				}
 	EXPECT_EQ(bad, 0);
 	EXPECT_EQ(compared, 8 * 12 * 2 * 3 * 8);
+}
+
+// have_avx() in a child of this test program started with env: the child
+// runs this test alone and only says, by its exit status, what it saw.
+int child_have_avx(const char* tunables) {
+	pid_t pid = fork();
+	if (pid == 0) {
+		if (tunables) setenv("GLIBC_TUNABLES", tunables, 1);
+		else unsetenv("GLIBC_TUNABLES");
+		setenv("GP_TEST_REPORT_AVX", "1", 1);
+		if (!freopen("/dev/null", "w", stdout)) _exit(127);
+		execl("/proc/self/exe", "test_gp_libm", "--gtest_filter=DeterministicMaths.AvxMaskedAsGlibcMasksIt",
+		      (char*)nullptr);
+		_exit(127);
+	}
+	int status = 0;
+	if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+	return WEXITSTATUS(status) == 3 ? 1 : WEXITSTATUS(status) == 4 ? 0 : -1;
+}
+
+// A run with AVX masked through glibc's tunables (as physics.t runs gp-sim,
+// standing in for a machine without it) takes the two-lane paths, not the
+// four-lane ones, so that comparing it with a plain run compares the two.
+TEST(DeterministicMaths, AvxMaskedAsGlibcMasksIt) {
+	if (std::getenv("GP_TEST_REPORT_AVX")) std::_Exit(gp::have_avx() ? 3 : 4);
+	EXPECT_EQ(child_have_avx(nullptr), gp::have_avx() ? 1 : 0);
+	EXPECT_EQ(child_have_avx("glibc.cpu.hwcaps=-AVX2,-AVX"), 0);
 }
 
 TEST(DeterministicMaths, Atan2BatchOfNoneOrOne) {
