@@ -296,11 +296,16 @@ public:
 		// buffer's size at every instruction cost more than the rest of
 		// its bookkeeping (the buffer is kept, so it grows only once).
 		room(64 + n * kMostBytes);
-		// The slots' operands, made as the stack first reaches them:
-		// looked up where each instruction names two or three.
+		// The slots' operands, looked up where each instruction names two or
+		// three: made at once as deep as the program says it goes, so that
+		// the test of each instruction's depth against them is never taken
+		// on a compiled program (against the deepest so far, it went either
+		// way at a jump of the depth).
 		if (s_.slots.size() < kMaxFrameSlots + 1) s_.slots.resize(kMaxFrameSlots + 1);
 		slots_ = s_.slots.data();
-		slots_[0] = place(0);
+		const size_t frame_room = size_t(locals_) < kMaxFrameSlots ? kMaxFrameSlots - size_t(locals_) : 0;
+		int made = int(std::min(p_.depth, frame_room));
+		for (int k = 0; k <= made; k++) slots_[k] = place(k);
 		pos_ += kPrologue;
 		int d = 0, deepest = 0;
 		bool reachable = true;
@@ -334,11 +339,12 @@ public:
 			if (c >= code_count) return false;
 			const int pops = kStack[c].pops, after = d - pops + kStack[c].pushes;
 			if (d < pops) return false;
-			if (after > deepest) {
+			if (after > made) {
 				if (size_t(locals_) + size_t(after) > kMaxFrameSlots) return false;
-				for (int k = deepest + 1; k <= after; k++) slots_[k] = place(k);
-				deepest = after;
+				for (int k = made + 1; k <= after; k++) slots_[k] = place(k);
+				made = after;
 			}
+			deepest = std::max(deepest, after);
 			switch (c) {
 			case push_const: move(slot(d), constant(ins.value)); d++; break;
 			case push_input: move(slot(d), input(ins.index)); d++; break;

@@ -594,6 +594,21 @@ bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
 	       find_trees(ind, set_controller_names(sets[1], base), nodes, unstable_trees_, adfs_, expanded_);
 }
 
+// flags[i] = 1 for each node of the programs with op `op` and index i < n;
+// flags[n] takes the store of every other node.  Without a branch: on random
+// trees whether a node is an input goes either way at about every other node,
+// and a branch on it made this scan cost 11k cycles an individual (3.4k so).
+static void mark_nodes(const std::vector<gp::Program>& set, gp::Op op, char* flags, size_t n) {
+	for (const gp::Program& p : set) {
+		const gp::Node* const nodes = p.tree.nodes.data();
+		const size_t count = p.tree.nodes.size();
+		for (size_t k = 0; k < count; k++) {
+			const size_t mask = size_t(0) - size_t(nodes[k].op == op);
+			flags[std::min<size_t>((nodes[k].index & mask) | (n & ~mask), n)] = 1;
+		}
+	}
+}
+
 gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalContext& ctx, Trace* trace,
                                   const StepObserver* observer) {
 	const FitnessSpec& f = spec_.fitness;
@@ -626,12 +641,11 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		direct_ = trees_[k].native2 != nullptr;
 		pair_calls_.push_back(PairCall{trees_[k].native2, tree_angle_[k], p.second, p.sign});
 	}
+	const size_t slots = used_.size();
+	marks_.assign(slots + 1, 0);
+	for (const auto* set : {&trees_, &unstable_trees_}) mark_nodes(*set, gp::Op::Input, marks_.data(), slots);
 	// A watcher sees every sensor.
-	std::fill(used_.begin(), used_.end(), observer != nullptr);
-	for (const auto* set : {&trees_, &unstable_trees_})
-		for (const gp::Program& p : *set)
-			for (const gp::Node& n : p.tree.nodes)
-				if (n.op == gp::Op::Input && n.index < used_.size()) used_[n.index] = 1;
+	for (size_t s = 0; s < slots; s++) used_[s] = char(marks_[s] | (observer != nullptr));
 	// The mirrored side of a symmetric character reads the same slots of the
 	// mirrored inputs, some of them moved there from other slots: those are
 	// read too (not the slots no tree reads on either side, such as the body
@@ -643,10 +657,9 @@ gp::Score CharacterEvaluator::run(const gp::Individual& ind, const gp::EvalConte
 		// What mirror_inputs makes: each slot a tree reads (an oscillator
 		// its clock; the phase offset and the cycle it sets itself), moved
 		// there or copied.
-		for (const auto* set : {&trees_, &unstable_trees_})
-			for (const gp::Program& p : *set)
-				for (const gp::Node& n : p.tree.nodes)
-					if (n.op == gp::Op::Osc && n.index < tree_read_.size()) tree_read_[n.index] = 1;
+		std::fill(marks_.begin(), marks_.end(), 0);
+		for (const auto* set : {&trees_, &unstable_trees_}) mark_nodes(*set, gp::Op::Osc, marks_.data(), slots);
+		for (size_t s = 0; s < slots; s++) tree_read_[s] |= marks_[s];
 		mirror_reads_.clear(), mirror_copies_.clear();
 		std::vector<char>& moved = moved_;
 		moved.assign(tree_read_.size(), 0);

@@ -139,6 +139,7 @@ private:
 	std::vector<ContactRead> contact_reads_;  // the contact slots among them
 	AngleBatch angle_batch_;  // sense()'s atan2s, taken together
 	std::vector<char> tree_read_, moved_;  // the slots the trees read themselves, those moved (scratch for run())
+	std::vector<char> marks_;              // run()'s scratch: slots its scans of the nodes mark, and one more
 	std::vector<double> mirrored_, mirror_out_;  // a symmetric character's mirrored inputs and outputs
 	// Both sides' inputs side by side, as two-lane code reads them: pairs_[s]
 	// holds inputs_[s], then mirrored_[s] (pair_inputs makes the slots the
