@@ -176,6 +176,25 @@ TEST(Jit, StacksDeeperThanTheRegistersAndCallsAtEveryDepth) {
 	}
 }
 
+TEST(Jit, CodeTheSameWhateverDepthTheProgramClaims) {
+	// The emitter makes its slots' operands as deep as Program::depth says
+	// at once, and the rest as the stack reaches them: a depth too small (or
+	// too big) changes no byte.
+	gp::NodeSet set = jit_set();
+	for (int n : {3, 15, 40, 300}) {
+		gp::Program p = gp::compile(set.expand(parse(set, nested_levels(n))), false);
+		std::vector<uint8_t> want, got;
+		ASSERT_TRUE(gp::jit_emit(p, want)) << n;
+		const size_t depth = p.depth;
+		for (size_t claimed : {size_t(0), size_t(1), depth / 2, depth + 7}) {
+			p.depth = claimed;
+			got.clear();
+			ASSERT_TRUE(gp::jit_emit(p, got)) << n << " claimed " << claimed;
+			EXPECT_EQ(got, want) << n << " claimed " << claimed;
+		}
+	}
+}
+
 TEST(Jit, NestedIflzTakesEachPath) {
 	gp::NodeSet set = jit_set();
 	gp::Tree t = parse(set, "(+ (iflz x (iflz y (* x y) (- x y)) (iflz (- y x) (sin x) (iflz y (max x y) 2)))"
