@@ -597,14 +597,16 @@ bool CharacterEvaluator::choose_trees(const gp::Individual& ind) {
 // flags[i] = 1 for each node of the programs with op `op` and index i < n;
 // flags[n] takes the store of every other node.  Without a branch: on random
 // trees whether a node is an input goes either way at about every other node,
-// and a branch on it made this scan cost 11k cycles an individual (3.4k so).
+// and a branch on it made this scan cost 11k cycles an individual (3-4k so).
 static void mark_nodes(const std::vector<gp::Program>& set, gp::Op op, char* flags, size_t n) {
 	for (const gp::Program& p : set) {
 		const gp::Node* const nodes = p.tree.nodes.data();
 		const size_t count = p.tree.nodes.size();
 		for (size_t k = 0; k < count; k++) {
-			const size_t mask = size_t(0) - size_t(nodes[k].op == op);
-			flags[std::min<size_t>((nodes[k].index & mask) | (n & ~mask), n)] = 1;
+			// index for a node of op, else n: a product, since the compiler
+			// makes a choice (?:) between them a branch again.
+			const size_t index = std::min<size_t>(nodes[k].index, n);
+			flags[n - (n - index) * size_t(nodes[k].op == op)] = 1;
 		}
 	}
 }
