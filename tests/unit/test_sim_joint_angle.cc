@@ -106,6 +106,48 @@ Pair make_pair(gp::Rng& rng, bool universal, double* dir, double* dir2) {
 	return p;
 }
 
+// A biped's legs for universals_and_hinges: two random universal joints and
+// two pairs of random hinges, each joint in a world of its own, with their
+// readers; place() turns every body anywhere, ode() is ODE's eight angles.
+struct Legs {
+	double dir[6][3], dir2[6][3];
+	Pair u[2], h[4];
+	std::vector<sim::JointAngles> readers;  // the universals', then the hinges'
+	std::vector<sim::HingePair> pairs;
+
+	explicit Legs(gp::Rng& rng)
+	    : u{make_pair(rng, true, dir[0], dir2[0]), make_pair(rng, true, dir[1], dir2[1])},
+	      h{make_pair(rng, false, dir[2], dir2[2]), make_pair(rng, false, dir[3], dir2[3]),
+	        make_pair(rng, false, dir[4], dir2[4]), make_pair(rng, false, dir[5], dir2[5])} {
+		readers.reserve(6);  // the pairs point at them
+		readers.emplace_back(u[0].joint, dir[0], dir2[0]);
+		readers.emplace_back(u[1].joint, dir[1], dir2[1]);
+		for (int i = 0; i < 4; i++) readers.emplace_back(h[i].joint, dir[2 + i], nullptr);
+		pairs.emplace_back(readers[2], readers[3]);
+		pairs.emplace_back(readers[4], readers[5]);
+	}
+	Legs(const Legs&) = delete;
+	Legs& operator=(const Legs&) = delete;
+	~Legs() {
+		for (Pair& x : u) dWorldDestroy(x.world);
+		for (Pair& x : h) dWorldDestroy(x.world);
+	}
+	const sim::JointAngles& j() const { return readers[0]; }
+	const sim::JointAngles& k() const { return readers[1]; }
+	void place(gp::Rng& rng) {
+		for (Pair& x : u) ::place(rng, x.b1), ::place(rng, x.b2);
+		for (Pair& x : h) ::place(rng, x.b1), ::place(rng, x.b2);
+	}
+	bool read(double* const out[8], sim::JointAngles::Lanes lanes) const {
+		return sim::JointAngles::universals_and_hinges(j(), k(), pairs[0], pairs[1], out, lanes);
+	}
+	void ode(double want[8]) const {
+		for (int i = 0; i < 2; i++)
+			want[2 * i] = dJointGetUniversalAngle1(u[i].joint), want[2 * i + 1] = dJointGetUniversalAngle2(u[i].joint);
+		for (int i = 0; i < 4; i++) want[4 + i] = dJointGetHingeAngle(h[i].joint);
+	}
+};
+
 // Compares every angle of the joint and its rate with ODE's, the angles
 // read one by one and two at a time (a hinge in either lane of a pair,
 // beside itself and beside another hinge); counts the angles compared.
@@ -223,22 +265,13 @@ TEST(SimJointAngle, TwoDifferentUniversalJointsAtOnceAreOdes) {
 	gp::Rng rng(11, 0, "joint-angle", "two universals");
 	long compared = 0;
 	for (int round = 0; round < 20; round++) {
-		double dir[6][3], dir2[6][3];
-		Pair u[2] = {make_pair(rng, true, dir[0], dir2[0]), make_pair(rng, true, dir[1], dir2[1])};
-		Pair h[4] = {make_pair(rng, false, dir[2], dir2[2]), make_pair(rng, false, dir[3], dir2[3]),
-		             make_pair(rng, false, dir[4], dir2[4]), make_pair(rng, false, dir[5], dir2[5])};
-		const sim::JointAngles j(u[0].joint, dir[0], dir2[0]), k(u[1].joint, dir[1], dir2[1]);
-		std::vector<sim::JointAngles> hinges;
-		for (int i = 0; i < 4; i++) hinges.emplace_back(h[i].joint, dir[2 + i], nullptr);
+		Legs legs(rng);
+		const sim::JointAngles &j = legs.j(), &k = legs.k();
 		ASSERT_TRUE(j.available() && k.available());
-		const sim::HingePair p(hinges[0], hinges[1]), q(hinges[2], hinges[3]);
 		for (int state = 0; state < 500; state++) {
-			for (Pair& x : u) place(rng, x.b1), place(rng, x.b2);
-			for (Pair& x : h) place(rng, x.b1), place(rng, x.b2);
-			const double want[8] = {dJointGetUniversalAngle1(u[0].joint), dJointGetUniversalAngle2(u[0].joint),
-			                        dJointGetUniversalAngle1(u[1].joint), dJointGetUniversalAngle2(u[1].joint),
-			                        dJointGetHingeAngle(h[0].joint),      dJointGetHingeAngle(h[1].joint),
-			                        dJointGetHingeAngle(h[2].joint),      dJointGetHingeAngle(h[3].joint)};
+			legs.place(rng);
+			double want[8];
+			legs.ode(want);
 			double e[8], f[8];
 			double* const all_e[8] = {&e[0], &e[1], &e[2], &e[3], &e[4], &e[5], &e[6], &e[7]};
 			double* const all_f[8] = {&f[0], &f[1], &f[2], &f[3], &f[4], &f[5], &f[6], &f[7]};
@@ -246,15 +279,13 @@ TEST(SimJointAngle, TwoDifferentUniversalJointsAtOnceAreOdes) {
 			for (int l = 0; l < 4; l++)
 				EXPECT_TRUE(same_bits(want[l], e[l])) << "universal_two lane " << l << ": ODE " << want[l] << ", ours " << e[l];
 			for (sim::JointAngles::Lanes lanes : lane_widths()) {
-				ASSERT_TRUE(sim::JointAngles::universals_and_hinges(j, k, p, q, all_f, lanes));
+				ASSERT_TRUE(legs.read(all_f, lanes));
 				for (int l = 0; l < 8; l++)
 					EXPECT_TRUE(same_bits(want[l], f[l]))
 					    << "universals_and_hinges in " << 2 * lanes << " lanes, lane " << l << ": ODE " << want[l] << ", ours " << f[l];
 			}
 			compared += 8;
 		}
-		for (Pair& x : u) dWorldDestroy(x.world);
-		for (Pair& x : h) dWorldDestroy(x.world);
 	}
 	EXPECT_EQ(compared, 20 * 500 * 8);
 }
@@ -383,31 +414,19 @@ TEST(SimJointAngle, FourLanesAreTwoLanes) {
 	const auto Two = sim::JointAngles::Two, Four = sim::JointAngles::Four;
 	long compared = 0;
 	for (int round = 0; round < 20; round++) {
-		double dir[6][3], dir2[6][3];
-		Pair u[2] = {make_pair(rng, true, dir[0], dir2[0]), make_pair(rng, true, dir[1], dir2[1])};
-		Pair h[4] = {make_pair(rng, false, dir[2], dir2[2]), make_pair(rng, false, dir[3], dir2[3]),
-		             make_pair(rng, false, dir[4], dir2[4]), make_pair(rng, false, dir[5], dir2[5])};
-		const sim::JointAngles j(u[0].joint, dir[0], dir2[0]), k(u[1].joint, dir[1], dir2[1]);
-		std::vector<sim::JointAngles> hinges;
-		for (int i = 0; i < 4; i++) hinges.emplace_back(h[i].joint, dir[2 + i], nullptr);
-		const sim::HingePair p(hinges[0], hinges[1]), q(hinges[2], hinges[3]);
+		Legs legs(rng);
 		for (int state = 0; state < 500; state++) {
-			if (state > 0) {  // state 0: as attached
-				for (Pair& x : u) place(rng, x.b1), place(rng, x.b2);
-				for (Pair& x : h) place(rng, x.b1), place(rng, x.b2);
-			}
-			const double want[8] = {dJointGetUniversalAngle1(u[0].joint), dJointGetUniversalAngle2(u[0].joint),
-			                        dJointGetUniversalAngle1(u[1].joint), dJointGetUniversalAngle2(u[1].joint),
-			                        dJointGetHingeAngle(h[0].joint),      dJointGetHingeAngle(h[1].joint),
-			                        dJointGetHingeAngle(h[2].joint),      dJointGetHingeAngle(h[3].joint)};
+			if (state > 0) legs.place(rng);  // state 0: as attached
+			double want[8];
+			legs.ode(want);
 			double two[8], four[8];
 			double *to_two[8], *to_four[8];
 			for (int l = 0; l < 8; l++) {
 				const bool asked = state % 4 == 0 || rng.uniform() < 0.6;
 				two[l] = four[l] = -99, to_two[l] = asked ? &two[l] : nullptr, to_four[l] = asked ? &four[l] : nullptr;
 			}
-			ASSERT_TRUE(sim::JointAngles::universals_and_hinges(j, k, p, q, to_two, Two));
-			ASSERT_TRUE(sim::JointAngles::universals_and_hinges(j, k, p, q, to_four, Four));
+			ASSERT_TRUE(legs.read(to_two, Two));
+			ASSERT_TRUE(legs.read(to_four, Four));
 			for (int l = 0; l < 8; l++) {
 				if (!to_four[l]) {
 					EXPECT_EQ(four[l], -99.0) << "lane " << l << " not asked for";
@@ -419,8 +438,6 @@ TEST(SimJointAngle, FourLanesAreTwoLanes) {
 				compared++;
 			}
 		}
-		for (Pair& x : u) dWorldDestroy(x.world);
-		for (Pair& x : h) dWorldDestroy(x.world);
 	}
 	EXPECT_GT(compared, 20 * 500 * 4);
 
